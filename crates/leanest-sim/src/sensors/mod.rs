@@ -1,0 +1,1 @@
+//! Virtual sensors (being written).

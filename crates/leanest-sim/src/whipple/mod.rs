@@ -1,0 +1,1 @@
+//! Whipple-Carvallo benchmark bicycle (being written).

@@ -1,0 +1,9 @@
+//! # leanest
+//!
+//! The canonical log format, scoring against a reference, and the `leanest`
+//! command line, over the estimators of `leanest-core`, the simulator of
+//! `leanest-sim` and the GPS pipeline of `leanest-track`.
+#![warn(missing_docs)]
+
+pub mod evaluate;
+pub mod log;

@@ -1,0 +1,1 @@
+//! Canonical log I/O (being written).
