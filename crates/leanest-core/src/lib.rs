@@ -22,9 +22,12 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod ahrs;
 pub mod columns;
 pub mod geodesy;
 pub mod kinematics;
+pub mod roll;
+pub mod split;
 
 /// Standard gravity used throughout the project, m/s^2.
 pub const G: f64 = 9.80665;

@@ -6,5 +6,14 @@
 //! deterministic from a seed.
 #![warn(missing_docs)]
 
+pub mod config;
+pub mod drive;
+pub mod motion;
+pub mod plan;
+pub mod ride;
+pub mod road;
+pub mod scenario;
 pub mod sensors;
+pub mod truth;
+pub mod vehicle;
 pub mod whipple;

@@ -1,0 +1,341 @@
+//! Blended estimator: a three-state Kalman filter that fuses the roll-rate
+//! gyro with both LF methods (the paper's open problem).
+//!
+//! **State** `x = [phi, b_x, b_z]`: roll, and the residual roll- and yaw-gyro
+//! biases left after calibration (rad, rad/s, rad/s).
+//!
+//! **Process.** Exact kinematics `phi_dot = cos(theta)*wx + sin(theta)*wz`;
+//! with the pitch unknown on board it is taken as `phi_dot = wx - b_x` and the
+//! neglected `sin(theta)*wz + (cos(theta) - 1)*wx` (0.04 rad/s in a 0.3 rad/s
+//! turn on a 8-degree climb) is covered by the roll-rate noise density `q_r`:
+//!
+//! ```text
+//! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b)
+//! F = [[1, -dt, 0], [0, 1, 0], [0, 0, 1]],   Q = diag(q_r, q_b, q_b)*dt
+//! P = F P F^T + Q   (written out: P00 += -2 dt P01 + dt^2 P11, P0j -= dt P1j)
+//! ```
+//!
+//! **Measurements**, each a scalar update `K = P h^T / s`,
+//! `s = h P h^T + R`, `x += K*nu`, `P -= K (P h^T)^T` (then symmetrised),
+//! with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
+//! not change with the sample rate. Its bandwidth against a measurement is
+//! `sqrt(q_r/R_c)`: the defaults put it at 1 rad/s, Boniolo's 0.15 Hz.
+//!
+//! * Speed: `phi_s = W(atan(v*(wz - b_z)/g))`. With `m = v*wz/g` and the
+//!   warping slope `S_m = |dphi/dm|`, a yaw-bias error `db_z` moves it by
+//!   `S_m*(v/g)*db_z`, so `h = [1, 0, S_m*v/g]` and
+//!   `R_c = (S_m*sigma_m)^2 + (rel*phi_s)^2`: the first term grows with lean
+//!   through `S_m` (`1/cos(phi)` ideal, unbounded at the fat-tyre peak), the
+//!   second covers warping, tyre and bank model error (proportional to lean).
+//!   Skipped when saturated (`S_m > max_sensitivity`).
+//! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`. With
+//!   `d(wy, wz)/d(gyro_z) = A^-1 e_z` (column of the LS inverse) and
+//!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`, `h = [1, 0, dphi/dgyro_z]`.
+//!   `R_c = cos^2(phi)*(sigma_g^2 + tau_p*p^2)/(wz^2 + eps^2)`: the ratio's
+//!   conditioning (unbounded as `wz -> 0`), inflated by the HF part `p` of
+//!   the pitch-rate indicator `wy - tan(phi)*wz` (`= theta_dot` when
+//!   `theta = 0`), so a braking dive switches the gyro method off for its
+//!   duration while a slowly wrong roll (which the same indicator would also
+//!   see, as a constant) does not.
+//! * Straight running (the [`BiasTracker`]'s detector): pseudo-measurements
+//!   `wx = b_x`, `wz = b_z` (every rate averages to zero on a straight), with
+//!   density `sigma_straight^2`. This is what makes `b_z` observable at small
+//!   lean, where `v*b_z/g` is indistinguishable from a gentle curve.
+//!
+//! Both measurements use every gyro through `b_z`; the remaining channels
+//! (`gyro_y`, 45-degree gyros) take their zero rates from the tracker.
+
+use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
+use super::gyro_lf::{ratio_roll, DEFAULT_EPS};
+use super::sample::{ImuSample, RollEstimate, RollEstimator};
+use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
+use super::warping::WarpingFunction;
+use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
+use crate::G;
+use libm::{atan, cos, sqrt, tan};
+
+const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
+
+/// Tuning of [`BlendedRoll`] (densities per square-root second).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlendConfig {
+    /// Calibrated zero rates.
+    pub zero: GyroZero,
+    /// Speed-method warping.
+    pub warping: WarpingFunction,
+    /// Straight-running detector and zero tracker for the other gyros.
+    pub tracker: TrackerConfig,
+    /// Roll-rate noise density `sqrt(q_r)`, rad/s/sqrt(Hz).
+    pub roll_rate_noise: f64,
+    /// Bias random-walk density `sqrt(q_b)`, rad/s/sqrt(s).
+    pub bias_walk: f64,
+    /// Speed measurement density `sigma_m` (unit of `v*wz/g` times sqrt(s)).
+    pub speed_noise: f64,
+    /// Relative model error of the speed method `rel` (times sqrt(s)).
+    pub speed_relative: f64,
+    /// Largest usable `|dphi/dm|`.
+    pub max_sensitivity: f64,
+    /// Gyro-ratio rate-error density `sigma_g`, rad/s*sqrt(s).
+    pub gyro_noise: f64,
+    /// Regularising yaw rate `eps`, rad/s.
+    pub eps: f64,
+    /// Weight `tau_p` of the pitch-rate indicator, s.
+    pub pitch_weight: f64,
+    /// Straight-running pseudo-measurement density, rad/s*sqrt(s).
+    pub straight_noise: f64,
+    /// Initial roll sigma, rad, and bias sigma, rad/s.
+    pub initial_std: [f64; 2],
+}
+
+impl Default for BlendConfig {
+    fn default() -> Self {
+        BlendConfig {
+            zero: GyroZero::default(),
+            warping: WarpingFunction::Ideal,
+            tracker: TrackerConfig::default(),
+            roll_rate_noise: 0.02,
+            bias_walk: 2e-4,
+            speed_noise: 0.02,
+            speed_relative: 0.03,
+            max_sensitivity: DEFAULT_MAX_SENSITIVITY,
+            gyro_noise: 0.02,
+            eps: DEFAULT_EPS,
+            pitch_weight: 1.0,
+            straight_noise: 0.02,
+            initial_std: [0.3, 0.03],
+        }
+    }
+}
+
+/// The blended Kalman estimator (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlendedRoll {
+    cfg: BlendConfig,
+    tracker: BiasTracker,
+    x: [f64; 3],
+    p: [[f64; 3]; 3],
+    pitch: FrequencySplit,
+    seen: bool,
+    lean_limit: f64,
+}
+
+/// Outcome of one measurement, for the estimate's internals.
+#[derive(Debug, Clone, Copy, Default)]
+struct Meas {
+    speed: Option<f64>,
+    gyro: Option<f64>,
+    saturated: bool,
+}
+
+impl BlendedRoll {
+    /// A filter with the given tuning, roll 0 and biases 0 to start.
+    pub fn new(cfg: BlendConfig) -> Self {
+        let [sr, sb] = cfg.initial_std;
+        BlendedRoll {
+            cfg,
+            tracker: BiasTracker::new(cfg.zero, cfg.tracker),
+            x: [0.0; 3],
+            p: [
+                [sr * sr, 0.0, 0.0],
+                [0.0, sb * sb, 0.0],
+                [0.0, 0.0, sb * sb],
+            ],
+            pitch: FrequencySplit::new(DEFAULT_FC_HZ, 0.0),
+            seen: false,
+            lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
+        }
+    }
+
+    /// Largest lean at which the speed method is used: past it (a fat tyre
+    /// past the peak of `v*wz/g`) the measurement is on the wrong branch,
+    /// which `m` alone cannot tell, so the filter's own roll decides.
+    pub fn speed_lean_limit(&self) -> f64 {
+        self.lean_limit
+    }
+
+    /// State `[phi, b_x, b_z]` (biases relative to the calibrated zero).
+    pub fn state(&self) -> [f64; 3] {
+        self.x
+    }
+
+    /// Covariance of the state.
+    pub fn covariance(&self) -> [[f64; 3]; 3] {
+        self.p
+    }
+
+    fn predict(&mut self, wx: Option<f64>, dt: f64) {
+        if let Some(w) = wx {
+            self.x[0] += dt * (w - self.x[1]);
+        }
+        let p = &mut self.p;
+        p[0][0] += -2.0 * dt * p[0][1] + dt * dt * p[1][1];
+        p[0][1] -= dt * p[1][1];
+        p[0][2] -= dt * p[1][2];
+        p[1][0] = p[0][1];
+        p[2][0] = p[0][2];
+        let c = &self.cfg;
+        // Without a roll rate the roll is a pure random walk of the rate's size.
+        let qr = if wx.is_some() {
+            c.roll_rate_noise * c.roll_rate_noise
+        } else {
+            0.25
+        };
+        p[0][0] += qr * dt;
+        p[1][1] += c.bias_walk * c.bias_walk * dt;
+        p[2][2] += c.bias_walk * c.bias_walk * dt;
+    }
+
+    /// Scalar update with `h`, innovation `nu`, variance `r`.
+    // Index loops mirror the matrix equations in the module docs.
+    #[allow(clippy::needless_range_loop)]
+    fn correct(&mut self, h: [f64; 3], nu: f64, r: f64) {
+        let p = &self.p;
+        let ph: [f64; 3] =
+            core::array::from_fn(|i| p[i][0] * h[0] + p[i][1] * h[1] + p[i][2] * h[2]);
+        let s = h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + r;
+        if !(s.is_finite() && s > 0.0 && nu.is_finite()) {
+            return;
+        }
+        let k = [ph[0] / s, ph[1] / s, ph[2] / s];
+        let mut p = self.p;
+        for i in 0..3 {
+            self.x[i] += k[i] * nu;
+            for j in 0..3 {
+                p[i][j] -= k[i] * ph[j];
+            }
+        }
+        for i in 0..3 {
+            p[i][i] = p[i][i].max(1e-12);
+            for j in 0..i {
+                let m = 0.5 * (p[i][j] + p[j][i]);
+                p[i][j] = m;
+                p[j][i] = m;
+            }
+        }
+        self.p = p;
+    }
+
+    fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
+        let cfg = self.cfg;
+        let dt = c.dt;
+        let mut out = Meas::default();
+        let wz = c.gyro_z.map(|w| w - cfg.zero.z - self.x[2]);
+        if let (Some(wz), Some(v)) = (wz, c.speed) {
+            let w = cfg.warping.apply(atan(v * wz / G), self.x[0]);
+            if w.saturated
+                || w.sensitivity.is_nan()
+                || w.sensitivity > cfg.max_sensitivity
+                || self.x[0].abs() > self.lean_limit
+            {
+                out.saturated = true;
+            } else {
+                out.speed = Some(w.roll);
+                let sm = w.sensitivity;
+                let (en, er) = (sm * cfg.speed_noise, cfg.speed_relative * w.roll);
+                let rc = en * en + er * er;
+                self.correct([1.0, 0.0, sm * v / G], w.roll - self.x[0], rc / dt);
+            }
+        }
+        // Least squares with the inverse's z column, written out (see gyro_lf).
+        let ch = [
+            c.gyro_y.map(|w| w - z.y),
+            wz,
+            c.gyro_y45.map(|w| w - z.y45),
+            c.gyro_z45.map(|w| w - z.z45),
+        ];
+        let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let dirs = [(1.0, 0.0), (0.0, 1.0), (C45, C45), (-C45, C45)];
+        for (m, (uy, uz)) in ch.iter().zip(dirs) {
+            if let Some(m) = m {
+                a11 += uy * uy;
+                a12 += uy * uz;
+                a22 += uz * uz;
+                b1 += uy * m;
+                b2 += uz * m;
+            }
+        }
+        let det = a11 * a22 - a12 * a12;
+        if det > 0.25 && wz.is_some() {
+            let (wy, wzl) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+            let phi = ratio_roll(wy, wzl);
+            out.gyro = Some(phi);
+            let om2 = wy * wy + wzl * wzl;
+            // Column z of A^-1 is (-a12, a11)/det.
+            let (dy, dz) = (-a12 / det, a11 / det);
+            let dphi = if om2 > 0.0 {
+                (wzl * dy - wy * dz) / om2
+            } else {
+                0.0
+            };
+            let pr = self
+                .pitch
+                .update(wy - tan(self.x[0].clamp(-1.4, 1.4)) * wzl, dt)
+                .hf;
+            // Conditioning at the filter's roll: the measured ratio itself is
+            // meaningless exactly when it is ill-conditioned.
+            let cphi = cos(self.x[0].clamp(-1.4, 1.4));
+            let rc = cphi * cphi * (cfg.gyro_noise * cfg.gyro_noise + cfg.pitch_weight * pr * pr)
+                / (wzl * wzl + cfg.eps * cfg.eps);
+            self.correct([1.0, 0.0, dphi], phi - self.x[0], rc / dt);
+        }
+        if self.tracker.learning() {
+            let r = cfg.straight_noise * cfg.straight_noise / dt;
+            if let Some(wx) = c.gyro_x {
+                let nu = wx - cfg.zero.x - self.x[1];
+                self.correct([0.0, 1.0, 0.0], nu, r);
+            }
+            if let Some(gz) = c.gyro_z {
+                let nu = gz - cfg.zero.z - self.x[2];
+                self.correct([0.0, 0.0, 1.0], nu, r);
+            }
+        }
+        out
+    }
+}
+
+/// Scan `phi_tilde` upwards until the warping saturates or its sensitivity
+/// exceeds `max_sens`; the last good lean (512 steps, once at construction).
+fn lean_limit(w: &WarpingFunction, max_sens: f64) -> f64 {
+    let mut good = 0.0;
+    for i in 1..512 {
+        let x = core::f64::consts::FRAC_PI_4 * i as f64 / 512.0;
+        let o = w.apply(x, good);
+        if o.saturated || o.sensitivity.is_nan() || o.sensitivity > max_sens {
+            break;
+        }
+        good = o.roll;
+    }
+    good
+}
+
+impl RollEstimator for BlendedRoll {
+    fn update(&mut self, s: &ImuSample) -> RollEstimate {
+        let c = s.clean();
+        let z = self.tracker.update(&c);
+        let wx = c.gyro_x.map(|w| w - self.cfg.zero.x);
+        let mut m = Meas::default();
+        if c.dt > 0.0 {
+            self.predict(wx, c.dt);
+            m = self.measure(&c, z);
+        }
+        self.seen |= m.speed.is_some() || m.gyro.is_some();
+        if !self.x.iter().all(|v| v.is_finite()) {
+            // Unreachable by construction; a last line against a silent NaN.
+            *self = BlendedRoll::new(self.cfg);
+        }
+        RollEstimate {
+            roll: self.x[0],
+            roll_lf_speed: m.speed,
+            roll_lf_gyro: m.gyro,
+            bias_x: Some(self.cfg.zero.x + self.x[1]),
+            bias_z: Some(self.cfg.zero.z + self.x[2]),
+            roll_std: Some(sqrt(self.p[0][0])),
+            valid: self.seen,
+            saturated: m.saturated,
+            ..Default::default()
+        }
+    }
+    fn name(&self) -> &'static str {
+        "blend"
+    }
+}

@@ -1,0 +1,294 @@
+//! Gyro zero-rate calibration: the paper's opening straight window, and an
+//! on-line tracker that only learns in straight, constant-speed running.
+//!
+//! **Window** (Boniolo et al.: 10 s straight at constant speed at the start of
+//! each test): in straight running every body rate averages to zero
+//! (`wx = phi_dot`, `wy = theta_dot`, `wz = psi_dot` with the attitude
+//! bounded), so the mean of each gyro over the window is its zero rate:
+//! `b_i = (1/N) * sum_k w_i[k]`.
+//!
+//! **Tracker**: the same idea applied whenever the vehicle is detected
+//! straight and steady. Detection looks at bias-corrected rates through a
+//! short low-pass (time constant `1/(2*pi*fc_detect)`): `|wz| < wz_max`,
+//! `|wx| < wx_max`, `|dv/dt| < accel_max`, all held for `hold` seconds. Then
+//! each bias moves towards the raw rate with a slow first-order law
+//! `b += (dt/tau)*(w - b)`; a residual turn rate `e` inside the detection
+//! band biases the result by at most `e`, and a detection slip lasting `T`
+//! moves the bias by at most `(T/tau)*e`.
+
+use super::error::RollError;
+use super::sample::CleanSample;
+use crate::split::FrequencySplit;
+
+/// Zero rates of every gyro, rad/s (0 for an absent channel).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GyroZero {
+    /// Roll gyro zero rate.
+    pub x: f64,
+    /// Pitch gyro zero rate.
+    pub y: f64,
+    /// Yaw gyro zero rate.
+    pub z: f64,
+    /// 45-degree y gyro zero rate.
+    pub y45: f64,
+    /// 45-degree z gyro zero rate.
+    pub z45: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Mean {
+    sum: f64,
+    n: u64,
+}
+
+impl Mean {
+    fn push(&mut self, v: Option<f64>) {
+        if let Some(v) = v {
+            self.sum += v;
+            self.n += 1;
+        }
+    }
+    fn get(&self) -> Option<f64> {
+        (self.n > 0).then(|| self.sum / self.n as f64)
+    }
+}
+
+/// Mean of each gyro over a time window `[start, end]` (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StraightCalibration {
+    start: f64,
+    end: f64,
+    t: f64,
+    m: [Mean; 5],
+}
+
+impl StraightCalibration {
+    /// A window from `start` to `end` seconds after the first sample.
+    pub fn new(start: f64, end: f64) -> Result<Self, RollError> {
+        let start = super::error::check("calibration start", start, 0.0, 1e9, "t >= 0 s")?;
+        let end = super::error::check("calibration end", end, start, 1e9, "end >= start")?;
+        Ok(StraightCalibration {
+            start,
+            end,
+            t: 0.0,
+            m: [Mean::default(); 5],
+        })
+    }
+
+    /// Feed one sample; time advances by its `dt` (the first sample is
+    /// `t = 0`). Returns `true` while the window is still open or ahead.
+    pub fn push(&mut self, s: &CleanSample) -> bool {
+        self.t += s.dt;
+        if self.t >= self.start && self.t <= self.end {
+            let ch = [s.gyro_x, s.gyro_y, s.gyro_z, s.gyro_y45, s.gyro_z45];
+            for (m, v) in self.m.iter_mut().zip(ch) {
+                m.push(v);
+            }
+        }
+        self.t <= self.end
+    }
+
+    /// The zero rates. The roll gyro must have samples in the window; other
+    /// channels without samples get zero.
+    pub fn finish(&self) -> Result<GyroZero, RollError> {
+        let x = self.m[0]
+            .get()
+            .ok_or(RollError::EmptyWindow { channel: "gyro_x" })?;
+        let g = |i: usize| self.m[i].get().unwrap_or(0.0);
+        Ok(GyroZero {
+            x,
+            y: g(1),
+            z: g(2),
+            y45: g(3),
+            z45: g(4),
+        })
+    }
+}
+
+/// Thresholds and rates of the on-line tracker (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackerConfig {
+    /// Largest filtered yaw rate counted as straight, rad/s.
+    pub wz_max: f64,
+    /// Largest filtered roll rate counted as straight, rad/s.
+    pub wx_max: f64,
+    /// Largest filtered `|dv/dt|` counted as constant speed, m/s^2.
+    pub accel_max: f64,
+    /// Smallest speed at which to learn, m/s (a stopped vehicle may be on a
+    /// stand being rocked).
+    pub speed_min: f64,
+    /// How long the conditions must hold before learning, s.
+    pub hold: f64,
+    /// Learning time constant `tau`, s.
+    pub tau: f64,
+    /// Cut-off of the detection low-pass, Hz.
+    pub fc_detect: f64,
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        TrackerConfig {
+            wz_max: 0.03,
+            wx_max: 0.03,
+            accel_max: 0.3,
+            speed_min: 3.0,
+            hold: 2.0,
+            tau: 30.0,
+            fc_detect: 0.5,
+        }
+    }
+}
+
+/// On-line zero-rate tracker (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiasTracker {
+    cfg: TrackerConfig,
+    zero: GyroZero,
+    wx: FrequencySplit,
+    wz: FrequencySplit,
+    v: FrequencySplit,
+    v_prev: Option<f64>,
+    accel: FrequencySplit,
+    straight_for: f64,
+}
+
+impl BiasTracker {
+    /// A tracker starting from the zero rates `initial`.
+    pub fn new(initial: GyroZero, cfg: TrackerConfig) -> Self {
+        BiasTracker {
+            cfg,
+            zero: initial,
+            wx: FrequencySplit::new(cfg.fc_detect, 0.0),
+            wz: FrequencySplit::new(cfg.fc_detect, 0.0),
+            v: FrequencySplit::new(cfg.fc_detect, 0.0),
+            v_prev: None,
+            accel: FrequencySplit::new(cfg.fc_detect, 0.0),
+            straight_for: 0.0,
+        }
+    }
+
+    /// Current zero rates.
+    pub fn zero(&self) -> GyroZero {
+        self.zero
+    }
+
+    /// `true` when the last sample was taken as straight, steady running.
+    pub fn learning(&self) -> bool {
+        self.straight_for >= self.cfg.hold
+    }
+
+    /// Feed one sample; returns the (possibly updated) zero rates.
+    pub fn update(&mut self, s: &CleanSample) -> GyroZero {
+        let dt = s.dt;
+        let wx = s.gyro_x.map(|w| self.wx.update(w - self.zero.x, dt).lf);
+        let wz = s.gyro_z.map(|w| self.wz.update(w - self.zero.z, dt).lf);
+        let mut accel = None;
+        if let Some(v) = s.speed {
+            if self.v_prev.is_none() {
+                self.v.reset(v);
+            }
+            let vf = self.v.update(v, dt).lf;
+            if let Some(p) = self.v_prev {
+                if dt > 0.0 {
+                    accel = Some(self.accel.update((vf - p) / dt, dt).lf);
+                }
+            }
+            self.v_prev = Some(vf);
+        }
+        let c = &self.cfg;
+        let straight = matches!((wx, wz, accel, s.speed),
+            (Some(x), Some(z), Some(a), Some(v))
+                if x.abs() < c.wx_max && z.abs() < c.wz_max && a.abs() < c.accel_max && v >= c.speed_min);
+        self.straight_for = if straight {
+            self.straight_for + dt
+        } else {
+            0.0
+        };
+        if self.learning() && c.tau > 0.0 {
+            let g = (dt / c.tau).min(1.0);
+            let learn = |b: &mut f64, w: Option<f64>| {
+                if let Some(w) = w {
+                    *b += g * (w - *b);
+                }
+            };
+            learn(&mut self.zero.x, s.gyro_x);
+            learn(&mut self.zero.y, s.gyro_y);
+            learn(&mut self.zero.z, s.gyro_z);
+            learn(&mut self.zero.y45, s.gyro_y45);
+            learn(&mut self.zero.z45, s.gyro_z45);
+        }
+        self.zero
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::roll::sample::ImuSample;
+    use libm::sin;
+
+    fn straight(t: f64, b: [f64; 3], v: f64) -> CleanSample {
+        // Upright straight with a small weave: rates average to zero.
+        ImuSample {
+            dt: 0.01,
+            gyro_x: b[0] + 0.01 * sin(3.0 * t),
+            gyro_y: Some(0.005 * sin(7.0 * t)),
+            gyro_z: Some(b[2] + 0.005 * sin(2.0 * t)),
+            speed: Some(v),
+            ..Default::default()
+        }
+        .clean()
+        .with_y(b[1])
+    }
+
+    trait WithY {
+        fn with_y(self, b: f64) -> Self;
+    }
+    impl WithY for CleanSample {
+        fn with_y(mut self, b: f64) -> Self {
+            self.gyro_y = self.gyro_y.map(|w| w + b);
+            self
+        }
+    }
+
+    #[test]
+    fn window_mean_removes_a_known_bias() {
+        let b = [0.0175, -0.01, 0.02];
+        let mut cal = StraightCalibration::new(0.0, 10.0).unwrap();
+        let mut k = 0;
+        while cal.push(&straight(k as f64 * 0.01, b, 20.0)) {
+            k += 1;
+        }
+        let z = cal.finish().unwrap();
+        // The weave terms average to at most 2*amp/(w*T) over T = 10 s.
+        assert!((z.x - b[0]).abs() < 2.0 * 0.01 / (3.0 * 10.0));
+        assert!((z.y - b[1]).abs() < 2.0 * 0.005 / (7.0 * 10.0));
+        assert!((z.z - b[2]).abs() < 2.0 * 0.005 / (2.0 * 10.0));
+        assert!(StraightCalibration::new(5.0, 1.0).is_err());
+        assert!(StraightCalibration::new(0.0, 1.0)
+            .unwrap()
+            .finish()
+            .is_err());
+    }
+
+    #[test]
+    fn tracker_learns_on_straights_only() {
+        let b = [0.0175, 0.0, 0.0175];
+        let mut tr = BiasTracker::new(GyroZero::default(), TrackerConfig::default());
+        // 60 s of a steady turn (yaw rate 0.3 rad/s): nothing learnt.
+        for k in 0..6000 {
+            let mut s = straight(k as f64 * 0.01, b, 20.0);
+            s.gyro_z = s.gyro_z.map(|w| w + 0.3);
+            tr.update(&s);
+        }
+        assert_eq!(tr.zero(), GyroZero::default());
+        // 150 s straight: after the 2 s hold, 148 s = 4.9 tau of learning, so
+        // the remaining error is e^-4.9 = 0.7 % of the bias plus the weave.
+        for k in 0..15_000 {
+            tr.update(&straight(k as f64 * 0.01, b, 20.0));
+        }
+        let z = tr.zero();
+        assert!((z.x - b[0]).abs() < 0.01 * b[0] + 1e-4, "{}", z.x);
+        assert!((z.z - b[2]).abs() < 0.01 * b[2] + 1e-4, "{}", z.z);
+    }
+}

@@ -1,0 +1,39 @@
+//! Roll of a two-wheeler from gyros and wheel speed (Boniolo et al. 2008,
+//! METHODS.md section 1), plus the blended estimator the paper leaves open.
+//!
+//! * [`hf`]: HF roll, the leaky integral of the HF roll rate.
+//! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.
+//! * [`gyro_lf`]: gyro-based LF roll with the 45-degree gyros.
+//! * [`calibration`]: zero rates from a straight window and on-line.
+//! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
+//! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro.
+//!
+//! Every estimator implements [`RollEstimator`]: one `update` per
+//! [`ImuSample`] with its real `dt`, no allocation, never a NaN.
+
+pub mod blend;
+pub mod boniolo;
+pub mod calibration;
+pub mod error;
+pub mod gyro_lf;
+pub mod hf;
+pub mod sample;
+pub mod speed_lf;
+pub mod tyre;
+pub mod warping;
+
+#[cfg(test)]
+pub(crate) mod synth;
+#[cfg(test)]
+pub(crate) mod tests;
+
+pub use blend::{BlendConfig, BlendedRoll};
+pub use boniolo::{GyroRoll, SpeedRoll, SplitConfig};
+pub use calibration::{BiasTracker, GyroZero, StraightCalibration, TrackerConfig};
+pub use error::RollError;
+pub use gyro_lf::{GyroBasedLf, GyroLfMode};
+pub use hf::HfRoll;
+pub use sample::{CleanSample, ImuSample, RollEstimate, RollEstimator};
+pub use speed_lf::SpeedBasedLf;
+pub use tyre::TyreGeometry;
+pub use warping::{fit_odd_polynomial, OddPolynomial, PolynomialFit, WarpingFunction};

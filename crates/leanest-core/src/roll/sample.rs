@@ -1,0 +1,175 @@
+//! Plain data in and out of every roll estimator, and the one streaming trait
+//! they all implement.
+
+use crate::kinematics::Body;
+
+/// Largest rate accepted as a real gyro reading, rad/s (automotive MEMS
+/// gyros saturate near 35 rad/s); larger values are treated as missing.
+pub const MAX_RATE: f64 = 100.0;
+/// Largest speed accepted as a real wheel speed, m/s.
+pub const MAX_SPEED: f64 = 150.0;
+/// Largest specific force accepted, m/s^2 (about 30 g).
+pub const MAX_ACC: f64 = 300.0;
+/// Longest step integrated in one go, s. A longer gap (a logger drop-out) is
+/// integrated as this long: the rate over a gap is unknown, and integrating
+/// a stale rate over seconds would be worse than losing the gap.
+pub const MAX_DT: f64 = 0.1;
+
+/// One IMU / wheel-speed sample, SI units, body frame FRD.
+///
+/// Any channel but `gyro_x` may be absent (`None`): a vehicle without that
+/// sensor, or no sample in this row of a multi-rate log.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ImuSample {
+    /// Time since the previous sample, s (the real step, not a nominal one).
+    pub dt: f64,
+    /// Roll rate `wx`, rad/s.
+    pub gyro_x: f64,
+    /// Pitch rate `wy`, rad/s.
+    pub gyro_y: Option<f64>,
+    /// Yaw rate `wz`, rad/s.
+    pub gyro_z: Option<f64>,
+    /// Rate about body y turned +45 degrees about x: `(wy + wz)/sqrt(2)`.
+    pub gyro_y45: Option<f64>,
+    /// Rate about body z turned +45 degrees about x: `(wz - wy)/sqrt(2)`.
+    pub gyro_z45: Option<f64>,
+    /// Specific force, m/s^2 (at rest, level: `z = -g`).
+    pub acc: Option<Body>,
+    /// Wheel speed, m/s.
+    pub speed: Option<f64>,
+}
+
+/// A sample with every implausible value removed: non-finite or out-of-range
+/// readings become `None`, and `dt` is clamped to `[0, MAX_DT]` (a non-finite
+/// or negative step counts as no time passing).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CleanSample {
+    /// Step to integrate over, s, in `[0, MAX_DT]`.
+    pub dt: f64,
+    /// Roll rate, if plausible.
+    pub gyro_x: Option<f64>,
+    /// Pitch rate, if plausible.
+    pub gyro_y: Option<f64>,
+    /// Yaw rate, if plausible.
+    pub gyro_z: Option<f64>,
+    /// 45-degree y gyro, if plausible.
+    pub gyro_y45: Option<f64>,
+    /// 45-degree z gyro, if plausible.
+    pub gyro_z45: Option<f64>,
+    /// Specific force, if every component is plausible.
+    pub acc: Option<Body>,
+    /// Wheel speed, if plausible (`0 <= v <= MAX_SPEED`; a reversing wheel
+    /// encoder reads the magnitude, so a small negative value is not kept).
+    pub speed: Option<f64>,
+}
+
+fn within(x: f64, max: f64) -> Option<f64> {
+    (x.is_finite() && x.abs() <= max).then_some(x)
+}
+
+impl ImuSample {
+    /// The sanitised view of this sample (see [`CleanSample`]).
+    pub fn clean(&self) -> CleanSample {
+        let dt = if self.dt.is_finite() && self.dt > 0.0 {
+            self.dt.min(MAX_DT)
+        } else {
+            0.0
+        };
+        let rate = |x: Option<f64>| x.and_then(|v| within(v, MAX_RATE));
+        let acc = self.acc.and_then(|a| {
+            Some(Body {
+                x: within(a.x, MAX_ACC)?,
+                y: within(a.y, MAX_ACC)?,
+                z: within(a.z, MAX_ACC)?,
+            })
+        });
+        CleanSample {
+            dt,
+            gyro_x: within(self.gyro_x, MAX_RATE),
+            gyro_y: rate(self.gyro_y),
+            gyro_z: rate(self.gyro_z),
+            gyro_y45: rate(self.gyro_y45),
+            gyro_z45: rate(self.gyro_z45),
+            acc,
+            speed: self
+                .speed
+                .and_then(|v| within(v, MAX_SPEED))
+                .filter(|v| *v >= 0.0),
+        }
+    }
+}
+
+/// What every roll estimator returns for one sample. Angles in rad, rates in
+/// rad/s. Internals a method does not have are `None`; `roll` is always
+/// finite.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RollEstimate {
+    /// Absolute roll from gravity's vertical, positive leaning right.
+    pub roll: f64,
+    /// HF roll `phi_HF` (Boniolo methods).
+    pub roll_hf: Option<f64>,
+    /// LF roll `phi_LF` actually used (`roll = roll_hf + roll_lf` for the
+    /// split methods).
+    pub roll_lf: Option<f64>,
+    /// Speed-based LF roll `W(atan(v_LF*wz_LF/g))`.
+    pub roll_lf_speed: Option<f64>,
+    /// Gyro-based LF roll `atan(wy_LF/wz_LF)`.
+    pub roll_lf_gyro: Option<f64>,
+    /// Current estimate of the roll-gyro bias, rad/s.
+    pub bias_x: Option<f64>,
+    /// Current estimate of the yaw-gyro bias, rad/s.
+    pub bias_z: Option<f64>,
+    /// One-sigma uncertainty of `roll` where the method models it, rad.
+    pub roll_std: Option<f64>,
+    /// `false` while the method has no usable information (no speed yet, no
+    /// yaw rate, before calibration...): `roll` is then a held value.
+    pub valid: bool,
+    /// The speed-based relation has lost its sensitivity (fat-tyre peak of
+    /// `v*wz/g`, or beyond the warping's fitted range): its LF is held.
+    pub saturated: bool,
+}
+
+/// A streaming roll estimator: one call per sample, with the sample's real
+/// `dt`. Implementations never panic and never return a non-finite `roll`,
+/// whatever the input.
+pub trait RollEstimator {
+    /// Consume one sample, return the estimate at its time.
+    fn update(&mut self, s: &ImuSample) -> RollEstimate;
+    /// Short method name as used on the command line (`speed`, `gyro`, ...).
+    fn name(&self) -> &'static str;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clean_removes_implausible_values() {
+        let s = ImuSample {
+            dt: f64::NAN,
+            gyro_x: 1e300,
+            gyro_y: Some(f64::INFINITY),
+            gyro_z: Some(0.2),
+            speed: Some(-3.0),
+            acc: Some(Body {
+                x: 0.0,
+                y: f64::NAN,
+                z: -9.8,
+            }),
+            ..Default::default()
+        };
+        let c = s.clean();
+        assert_eq!(c.dt, 0.0);
+        assert_eq!(c.gyro_x, None);
+        assert_eq!(c.gyro_y, None);
+        assert_eq!(c.gyro_z, Some(0.2));
+        assert_eq!(c.speed, None);
+        assert_eq!(c.acc, None);
+        let gap = ImuSample {
+            dt: 5.0,
+            ..Default::default()
+        }
+        .clean();
+        assert_eq!(gap.dt, MAX_DT);
+    }
+}

@@ -1,0 +1,372 @@
+//! Whole-estimator tests on exact synthetic rides.
+
+use super::synth::{self, run, Biases, PHI};
+use super::*;
+use core::f64::consts::PI;
+use libm::{cos, exp, sin};
+
+const DEG: f64 = PI / 180.0;
+const NONE: Biases = [0.0; 5];
+
+fn split_cfg(zero: GyroZero) -> SplitConfig {
+    SplitConfig {
+        zero,
+        tracker: None,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn speed_and_gyro_methods_are_exact_on_a_steady_turn() {
+    for m in [synth::steady_turn as synth::Motion, synth::steady_left_turn] {
+        let mut s = SpeedRoll::new(split_cfg(GyroZero::default()), WarpingFunction::Ideal);
+        // 200 s: the LF transients from the upright start decay as
+        // exp(-2 pi fc t) = 1e-82; the HF part of a constant is zero.
+        let (e, last) = run(&mut s, m, 0.01, 20_000, 150.0, NONE);
+        assert!(e < 1e-9, "speed {e}");
+        assert!(last.valid && !last.saturated);
+        for mode in [GyroLfMode::Switching, GyroLfMode::LeastSquares] {
+            let mut g = GyroRoll::new(split_cfg(GyroZero::default()), mode);
+            let (e, _) = run(&mut g, m, 0.01, 20_000, 150.0, NONE);
+            assert!(e < 1e-9, "gyro {mode:?} {e}");
+        }
+    }
+}
+
+#[test]
+fn constant_roll_bias_leaves_the_hf_bound_and_naive_drifts() {
+    // Unknown roll-gyro bias b on a straight: split error -> b*T*a/(1-a).
+    let (b, dt, fc) = (1.0 * DEG, 0.01, 0.15);
+    let mut s = SpeedRoll::new(split_cfg(GyroZero::default()), WarpingFunction::Ideal);
+    let (_, last) = run(
+        &mut s,
+        synth::straight,
+        dt,
+        20_000,
+        0.0,
+        [b, 0.0, 0.0, 0.0, 0.0],
+    );
+    let a = exp(-2.0 * PI * fc * dt);
+    assert!((last.roll - b * dt * a / (1.0 - a)).abs() < 1e-9);
+    let mut n = crate::ahrs::NaiveIntegration::new(0.0);
+    let (_, drift) = run(
+        &mut n,
+        synth::straight,
+        dt,
+        20_000,
+        0.0,
+        [b, 0.0, 0.0, 0.0, 0.0],
+    );
+    // 200 s of integration: b*200 s = 200 degrees, wrapped.
+    assert!((drift.roll - crate::kinematics::wrap_pi(b * 200.0)).abs() < 1e-6);
+}
+
+#[test]
+fn calibrated_bias_leaves_no_error() {
+    let b: Biases = [0.02, 0.01, -0.015, 0.01, 0.012];
+    let zero = GyroZero {
+        x: b[0],
+        y: b[1],
+        z: b[2],
+        y45: b[3],
+        z45: b[4],
+    };
+    let mut g = GyroRoll::new(split_cfg(zero), GyroLfMode::LeastSquares);
+    let (e, _) = run(&mut g, synth::steady_turn, 0.01, 20_000, 150.0, b);
+    assert!(e < 1e-9, "{e}");
+}
+
+#[test]
+fn hf_follows_a_fast_roll_sinusoid_with_the_predicted_gain() {
+    // Straight with a 2 Hz, 5-degree roll oscillation and no yaw: the LF is 0
+    // and the total is the HF transfer T*a/(1 - a e^{-jwT}) times jw.
+    fn wobble(
+        t: f64,
+    ) -> (
+        kinematics::Attitude,
+        kinematics::AttitudeRates,
+        f64,
+        kinematics::Ned,
+    ) {
+        let w = 2.0 * PI * 2.0;
+        (
+            kinematics::Attitude {
+                roll: 5.0 * DEG * sin(w * t),
+                ..Default::default()
+            },
+            kinematics::AttitudeRates {
+                roll: 5.0 * DEG * w * cos(w * t),
+                ..Default::default()
+            },
+            synth::V,
+            Default::default(),
+        )
+    }
+    use crate::kinematics;
+    let mut s = SpeedRoll::new(split_cfg(GyroZero::default()), WarpingFunction::Ideal);
+    let (e, _) = run(&mut s, wobble, 0.002, 50_000, 60.0, NONE);
+    // Error phasor A*(jw*H - 1), H = T*a/(1 - a*e^{-jwT}) (rectangle-rule
+    // leaky integrator): ~ wc/w = 7.5 % of 5 degrees plus the half-sample
+    // lead wT/2 of forward summation.
+    let (w, dt) = (4.0 * PI, 0.002);
+    let a = exp(-2.0 * PI * 0.15 * dt);
+    let (dr, di) = (1.0 - a * cos(w * dt), a * sin(w * dt));
+    let den = dr * dr + di * di;
+    let (hr, hi) = (dt * a * dr / den, -dt * a * di / den);
+    // jw*(hr + j hi) - 1 = (-w hi - 1) + j w hr
+    let want = 5.0 * DEG * libm::hypot(-w * hi - 1.0, w * hr);
+    assert!((e - want).abs() < 1e-3 * want, "{e} vs {want}");
+}
+
+#[test]
+fn blend_converges_on_a_steady_turn_with_one_degree_per_second_biases() {
+    let b: Biases = [1.0 * DEG, 0.0, 1.0 * DEG, 0.0, 0.0];
+    for m in [synth::steady_turn as synth::Motion, synth::steady_left_turn] {
+        let mut f = BlendedRoll::new(BlendConfig::default());
+        let (e, last) = run(&mut f, m, 0.01, 30_000, 200.0, b);
+        assert!(e < 0.05 * DEG, "roll error {} deg", e / DEG);
+        assert!((last.bias_x.unwrap() - b[0]).abs() < 0.01 * DEG);
+        assert!((last.bias_z.unwrap() - b[2]).abs() < 0.05 * DEG);
+        assert!(last.valid);
+    }
+}
+
+#[test]
+fn blend_survives_speed_saturation_at_extreme_lean() {
+    // Fat tyre (k = 0.09/0.51): lean ramps over 20 s to a thin-disc 55
+    // degrees, a true 63.3, past the 61-degree peak of v*wz/g. Past the peak
+    // the speed method reads a smaller lean; the filter must drop it there
+    // and ride on the gyro method.
+    fn extreme(
+        t: f64,
+    ) -> (
+        kinematics::Attitude,
+        kinematics::AttitudeRates,
+        f64,
+        kinematics::Ned,
+    ) {
+        let k = 0.09 / 0.51;
+        let (r, dr) = if t < 20.0 {
+            (t / 20.0, 1.0 / 20.0)
+        } else {
+            (1.0, 0.0)
+        };
+        let phi0 = 55.0 * DEG * r;
+        let phi = phi0 + libm::asin(k * sin(phi0));
+        let dphi = (1.0 + k * cos(phi0) / libm::sqrt(1.0 - k * k * sin(phi0) * sin(phi0)))
+            * 55.0
+            * DEG
+            * dr;
+        let om = 1.2;
+        (
+            kinematics::Attitude {
+                yaw: om * t,
+                roll: phi,
+                pitch: 0.0,
+            },
+            kinematics::AttitudeRates {
+                yaw: om,
+                roll: dphi,
+                pitch: 0.0,
+            },
+            crate::G * libm::tan(phi0) / om,
+            Default::default(),
+        )
+    }
+    use crate::kinematics;
+    let tyre = TyreGeometry::new(0.09, 0.6).unwrap();
+    let cfg = BlendConfig {
+        warping: WarpingFunction::Tyre(tyre),
+        ..Default::default()
+    };
+    let mut f = BlendedRoll::new(cfg);
+    let (e, last) = run(&mut f, extreme, 0.01, 12_000, 60.0, NONE);
+    assert!(last.saturated);
+    assert!(e < 0.1 * DEG, "{}", e / DEG);
+}
+
+#[test]
+fn blend_rides_through_a_braking_dive_on_a_straight() {
+    // Straight, upright, pitch oscillating +-3 degrees at 1 Hz (dive and
+    // rebound): wy = theta_dot up to 0.33 rad/s with wz = 0.
+    fn dive(
+        t: f64,
+    ) -> (
+        kinematics::Attitude,
+        kinematics::AttitudeRates,
+        f64,
+        kinematics::Ned,
+    ) {
+        let w = 2.0 * PI;
+        (
+            kinematics::Attitude {
+                pitch: 3.0 * DEG * sin(w * t),
+                ..Default::default()
+            },
+            kinematics::AttitudeRates {
+                pitch: 3.0 * DEG * w * cos(w * t),
+                ..Default::default()
+            },
+            synth::V,
+            Default::default(),
+        )
+    }
+    use crate::kinematics;
+    let mut f = BlendedRoll::new(BlendConfig::default());
+    let (e, _) = run(&mut f, dive, 0.01, 6_000, 10.0, NONE);
+    assert!(e < 0.5 * DEG, "{}", e / DEG);
+    let _ = PHI;
+}
+
+#[test]
+fn estimators_are_deterministic() {
+    let mut a = BlendedRoll::new(BlendConfig::default());
+    let mut b = BlendedRoll::new(BlendConfig::default());
+    let (_, x) = run(&mut a, synth::steady_turn, 0.01, 3000, 0.0, [0.01; 5]);
+    let (_, y) = run(&mut b, synth::steady_turn, 0.01, 3000, 0.0, [0.01; 5]);
+    assert_eq!(x, y);
+}
+
+/// Every estimator through a hostile stream: NaN, infinities, zeros, huge
+/// values, dt = 0, negative dt and gaps, mixed with real samples.
+pub(crate) fn fuzz<E: RollEstimator>(e: &mut E) {
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let pick = |r: u64| -> f64 {
+        match r % 9 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => -1e300,
+            3 => 0.0,
+            4 => 1e-320,
+            5 => 50.0,
+            _ => ((r >> 8) % 2000) as f64 / 1000.0 - 1.0,
+        }
+    };
+    for k in 0..20_000 {
+        let (mut s, _) = synth::sample(synth::steady_turn, k as f64 * 0.01, 0.01, [0.0; 5]);
+        let r = next();
+        if r % 3 == 0 {
+            s.gyro_x = pick(next());
+            s.gyro_y = (r % 5 != 0).then(|| pick(next()));
+            s.gyro_z = (r % 7 != 0).then(|| pick(next()));
+            s.gyro_y45 = Some(pick(next()));
+            s.gyro_z45 = (r % 11 != 0).then(|| pick(next()));
+            s.speed = (r % 13 != 0).then(|| pick(next()) * 40.0);
+            s.dt = match next() % 6 {
+                0 => 0.0,
+                1 => -0.01,
+                2 => 30.0,
+                3 => f64::NAN,
+                _ => 0.01,
+            };
+        }
+        let out = e.update(&s);
+        assert!(out.roll.is_finite(), "{} at {k}", e.name());
+        for v in [
+            out.roll_hf,
+            out.roll_lf,
+            out.roll_lf_speed,
+            out.roll_lf_gyro,
+            out.bias_x,
+            out.bias_z,
+            out.roll_std,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            assert!(v.is_finite(), "{} internal at {k}", e.name());
+        }
+    }
+}
+
+#[test]
+fn every_roll_estimator_survives_a_fuzzed_stream() {
+    let tyre = TyreGeometry::new(0.09, 0.6).unwrap();
+    fuzz(&mut SpeedRoll::new(
+        SplitConfig::default(),
+        WarpingFunction::Ideal,
+    ));
+    fuzz(&mut SpeedRoll::new(
+        SplitConfig::default(),
+        WarpingFunction::Tyre(tyre),
+    ));
+    fuzz(&mut GyroRoll::new(
+        SplitConfig::default(),
+        GyroLfMode::Switching,
+    ));
+    fuzz(&mut GyroRoll::new(
+        SplitConfig::default(),
+        GyroLfMode::LeastSquares,
+    ));
+    fuzz(&mut BlendedRoll::new(BlendConfig::default()));
+    fuzz(&mut BlendedRoll::new(BlendConfig {
+        warping: WarpingFunction::Tyre(tyre),
+        ..Default::default()
+    }));
+}
+
+/// Steady right helix on a 10-degree climb at 40 degrees of lean: body pitch
+/// `theta = asin(sin(beta)/cos(phi))` (the nose climbs by `cos(phi)*sin(theta)`
+/// in this order) and balance `tan(phi) = v*Omega*cos(theta)/g`.
+fn helix(
+    t: f64,
+) -> (
+    kinematics::Attitude,
+    kinematics::AttitudeRates,
+    f64,
+    kinematics::Ned,
+) {
+    let beta = 10.0 * DEG;
+    let theta = libm::asin(sin(beta) / cos(PHI));
+    let om = crate::G * libm::tan(PHI) / (synth::V * cos(theta));
+    (
+        kinematics::Attitude {
+            yaw: om * t,
+            roll: PHI,
+            pitch: theta,
+        },
+        kinematics::AttitudeRates {
+            yaw: om,
+            ..Default::default()
+        },
+        synth::V,
+        Default::default(),
+    )
+}
+use crate::kinematics;
+
+#[test]
+fn on_a_slope_speed_method_is_exact_and_gyro_method_reads_tan_over_cos() {
+    // Derived in speed_lf / gyro_lf: v*wz/g = sin(phi) exactly on any slope;
+    // wy/wz = tan(phi)/cos(theta).
+    let mut s = SpeedRoll::new(split_cfg(GyroZero::default()), WarpingFunction::Ideal);
+    let (_, last) = run(&mut s, helix, 0.01, 20_000, 150.0, NONE);
+    assert!(
+        (last.roll_lf.unwrap() - PHI).abs() < 1e-9,
+        "speed LF on slope"
+    );
+    // The HF part is not: with phi_dot = 0 the roll gyro reads
+    // wx = -sin(theta)*cos(phi)*psi_dot = -sin(beta)*psi_dot, a constant the
+    // leaky integrator turns into wx*T*a/(1 - a) ~ wx/(2 pi fc): 4.4 degrees
+    // here. This is the slope sensitivity the paper saw.
+    let (_, rates, _, _) = helix(0.0);
+    let wx = -sin(10.0 * DEG) * rates.yaw;
+    let a = exp(-2.0 * PI * 0.15 * 0.01);
+    let hf_want = wx * 0.01 * a / (1.0 - a);
+    assert!((last.roll_hf.unwrap() - hf_want).abs() < 1e-9);
+    assert!(hf_want.abs() > 4.0 * DEG);
+    let mut g = GyroRoll::new(split_cfg(GyroZero::default()), GyroLfMode::LeastSquares);
+    let (_, last) = run(&mut g, helix, 0.01, 20_000, 150.0, NONE);
+    let theta = libm::asin(sin(10.0 * DEG) / cos(PHI));
+    let want = libm::atan(libm::tan(PHI) / cos(theta));
+    let lf = last.roll_lf.unwrap();
+    assert!((lf - want).abs() < 1e-9, "{lf} vs {want}");
+    // ...which is a real bias, 0.8 degrees here.
+    assert!(want - PHI > 0.5 * DEG);
+}

@@ -1,0 +1,138 @@
+//! The frequency separator of Boniolo et al.: a first-order low-pass with unit
+//! DC gain and its complement.
+//!
+//! Continuous prototype `LF(s) = wc / (s + wc)`, `wc = 2*pi*fc`, discretised
+//! exactly for a piecewise-constant input over the sample's real step `dt`
+//! (zero-order hold):
+//!
+//! ```text
+//! a      = exp(-2*pi*fc*dt)
+//! lf[k]  = a*lf[k-1] + (1 - a)*u[k]
+//! hf[k]  = u[k] - lf[k]
+//! ```
+//!
+//! `LF + HF = u` holds exactly at every sample, whatever `dt` was, so nothing
+//! is lost by splitting. The state starts at a caller-given value (a gyro's
+//! calibrated zero rate, the first speed): starting at zero would feed a step
+//! of the whole offset into the HF branch and from there into the HF roll.
+
+use libm::exp;
+
+/// Default cut-off of Boniolo et al. (RMSE-optimal on their tests), Hz.
+pub const DEFAULT_FC_HZ: f64 = 0.15;
+
+/// A first-order low/high frequency split (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrequencySplit {
+    /// `2*pi*fc`, rad/s.
+    wc: f64,
+    lf: f64,
+}
+
+/// The two parts of a split sample: `lf + hf = u`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Split {
+    /// Low-frequency part `lf[k]`.
+    pub lf: f64,
+    /// High-frequency part `hf[k] = u[k] - lf[k]`.
+    pub hf: f64,
+}
+
+impl FrequencySplit {
+    /// A split with cut-off `fc_hz`, low-pass state initialised at `initial`.
+    /// A non-finite or negative `fc_hz` is taken as 0 (the low-pass then holds
+    /// `initial` for ever); a non-finite `initial` as 0.
+    pub fn new(fc_hz: f64, initial: f64) -> Self {
+        let fc = if fc_hz.is_finite() && fc_hz > 0.0 {
+            fc_hz
+        } else {
+            0.0
+        };
+        FrequencySplit {
+            wc: 2.0 * core::f64::consts::PI * fc,
+            lf: if initial.is_finite() { initial } else { 0.0 },
+        }
+    }
+
+    /// The pole `a = exp(-2*pi*fc*dt)` for a step `dt` (s); `dt <= 0` or
+    /// non-finite gives `a = 1` (no time passed, the state holds).
+    pub fn pole(&self, dt: f64) -> f64 {
+        if dt.is_finite() && dt > 0.0 {
+            exp(-self.wc * dt)
+        } else {
+            1.0
+        }
+    }
+
+    /// Feed one sample `u` held over `dt` seconds. A non-finite `u` leaves the
+    /// state untouched and returns `hf = 0` (the sample carries nothing).
+    pub fn update(&mut self, u: f64, dt: f64) -> Split {
+        if !u.is_finite() {
+            return Split {
+                lf: self.lf,
+                hf: 0.0,
+            };
+        }
+        let a = self.pole(dt);
+        self.lf = a * self.lf + (1.0 - a) * u;
+        Split {
+            lf: self.lf,
+            hf: u - self.lf,
+        }
+    }
+
+    /// Current low-pass state.
+    pub fn lf(&self) -> f64 {
+        self.lf
+    }
+
+    /// Overwrite the low-pass state (e.g. when a calibration finishes).
+    pub fn reset(&mut self, value: f64) {
+        if value.is_finite() {
+            self.lf = value;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parts_sum_to_input_and_dc_gain_is_one() {
+        let mut s = FrequencySplit::new(0.15, 0.0);
+        let mut out = Split::default();
+        for k in 0..20_000 {
+            let dt = if k % 3 == 0 { 0.004 } else { 0.011 };
+            out = s.update(2.5, dt);
+            assert!((out.lf + out.hf - 2.5).abs() < 1e-15);
+        }
+        // After 20000 samples (~175 s, 165 time constants) the LF is the input.
+        assert!((out.lf - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn step_response_is_exact_for_any_dt() {
+        // Exact ZOH discretisation: after time T the LF of a unit step from 0
+        // is 1 - exp(-wc*T) regardless of how T was cut into steps.
+        let fc = 0.4;
+        let mut s = FrequencySplit::new(fc, 0.0);
+        let steps = [0.001, 0.05, 0.013, 0.2, 0.007, 0.3];
+        let mut t = 0.0;
+        for &dt in steps.iter().cycle().take(60) {
+            s.update(1.0, dt);
+            t += dt;
+        }
+        let want = 1.0 - exp(-2.0 * core::f64::consts::PI * fc * t);
+        assert!((s.lf() - want).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_input_holds_state() {
+        let mut s = FrequencySplit::new(0.15, 1.0);
+        assert_eq!(s.update(f64::NAN, 0.01).hf, 0.0);
+        assert_eq!(s.update(5.0, 0.0).lf, 1.0);
+        assert_eq!(s.update(5.0, f64::INFINITY).lf, 1.0);
+        assert_eq!(s.lf(), 1.0);
+    }
+}
