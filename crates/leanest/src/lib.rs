@@ -5,5 +5,6 @@
 //! `leanest-sim` and the GPS pipeline of `leanest-track`.
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod evaluate;
 pub mod log;

@@ -12,6 +12,7 @@
 mod error;
 mod lines;
 mod mapping;
+mod mapping_toml;
 mod read;
 mod summary;
 pub mod units;

@@ -1,8 +1,16 @@
 //! `leanest`: the command line. A thin layer over the libraries: parse,
 //! call, print. Every command that prints results takes `--json`.
 
+mod bench_car;
+mod bench_gps;
+mod bench_imu;
+mod calibrate;
+mod clothoid;
 mod demo;
 mod eigen;
+mod estimate_car;
+mod estimate_gps;
+mod estimate_imu;
 mod evaluate;
 mod progress;
 mod simulate;
@@ -39,8 +47,52 @@ enum Command {
     /// scored after aligning the two by time (linear interpolation).
     /// Angles are reported in degrees.
     Evaluate(evaluate::Args),
+    /// Run an estimator over a log: roll from an IMU, slope and bank of a car, roll from GPS.
+    #[command(subcommand)]
+    Estimate(Estimate),
+    /// Fit what an estimator needs from calibration runs (the warping function).
+    #[command(subcommand)]
+    Calibrate(Calibrate),
+    /// Score every method and baseline on simulated rides over several seeds.
+    #[command(subcommand)]
+    Bench(Bench),
+    /// Clothoid (Euler spiral) tools.
+    #[command(subcommand)]
+    Clothoid(Clothoid),
     /// Eigenvalues of the Whipple-Carvallo benchmark bicycle against speed.
     Eigen(eigen::Args),
+}
+
+#[derive(Subcommand, Debug)]
+enum Estimate {
+    /// Two-wheeler roll in real time from gyros and wheel speed (Boniolo et al.).
+    Imu(estimate_imu::Args),
+    /// Car road slope and bank by sliding-mode observers (Jaballah et al.).
+    Car(estimate_car::Args),
+    /// Cyclist roll and road-plane accelerations from a GPS ride file (Zignoli).
+    Gps(estimate_gps::Args),
+}
+
+#[derive(Subcommand, Debug)]
+enum Calibrate {
+    /// Fit the warping function of the speed-based roll from steady circles.
+    Warping(calibrate::Args),
+}
+
+#[derive(Subcommand, Debug)]
+enum Bench {
+    /// Every roll method and baseline on every motorcycle scenario.
+    Imu(bench_imu::Args),
+    /// Every slope/bank method on every car scenario.
+    Car(bench_car::Args),
+    /// GPS roll methods on the bicycle scenarios.
+    Gps(bench_gps::Args),
+}
+
+#[derive(Subcommand, Debug)]
+enum Clothoid {
+    /// The G1 Hermite clothoid joining two poses (Bertolazzi & Frego 2015).
+    Fit(clothoid::Args),
 }
 
 /// Exit codes: 0 success, 1 the work failed (bad input, no convergence),
@@ -53,6 +105,14 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a, ui),
         Command::Evaluate(a) => evaluate::run(a, ui),
         Command::Eigen(a) => eigen::run(a, ui),
+        Command::Estimate(Estimate::Imu(a)) => estimate_imu::run(a, ui),
+        Command::Estimate(Estimate::Car(a)) => estimate_car::run(a, ui),
+        Command::Estimate(Estimate::Gps(a)) => estimate_gps::run(a, ui),
+        Command::Calibrate(Calibrate::Warping(a)) => calibrate::run(a, ui),
+        Command::Bench(Bench::Imu(a)) => bench_imu::run(a, ui),
+        Command::Bench(Bench::Car(a)) => bench_car::run(a, ui),
+        Command::Bench(Bench::Gps(a)) => bench_gps::run(a, ui),
+        Command::Clothoid(Clothoid::Fit(a)) => clothoid::run(a, ui),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,1 @@
+//! Benchmark: car methods (being written).

@@ -1,0 +1,1 @@
+//! Benchmark: gps methods (being written).

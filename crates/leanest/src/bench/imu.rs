@@ -1,0 +1,1 @@
+//! Benchmark: imu methods (being written).

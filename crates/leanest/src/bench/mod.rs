@@ -1,0 +1,6 @@
+//! The benchmark suite: every method and the baselines a user would pick
+//! instead, on the same simulated rides, over several seeds.
+
+pub mod car;
+pub mod gps;
+pub mod imu;
