@@ -31,6 +31,8 @@ pub struct Scenario {
     pub origin: (f64, f64, f64),
     /// Largest lean the rider uses here, degrees.
     pub lean_max_deg: f64,
+    /// Hardest braking the rider uses here, m/s^2 (at most the machine's).
+    pub brake_max: f64,
     course: fn() -> Course,
 }
 
@@ -71,6 +73,7 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Motorcycle,
         origin: (44.3439, 11.7167, 40.0),
         lean_max_deg: 55.0,
+        brake_max: 9.5,
         course: track,
     },
     Scenario {
@@ -79,6 +82,7 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Motorcycle,
         origin: (45.8, 9.3, 400.0),
         lean_max_deg: 40.0,
+        brake_max: 6.0,
         course: country,
     },
     Scenario {
@@ -87,14 +91,16 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Motorcycle,
         origin: (45.6, 9.2, 150.0),
         lean_max_deg: 58.0,
+        brake_max: 4.0,
         course: circles,
     },
     Scenario {
         name: "motorcycle-slalom",
-        description: "slalom: fast roll reversals (~40 deg each way, ~70 deg/s) at 16 and 20 m/s",
+        description: "slalom: fast roll reversals (~45 deg each way, up to ~110 deg/s) at 16 and 20 m/s",
         kind: Kind::Motorcycle,
         origin: (45.6, 9.2, 150.0),
         lean_max_deg: 50.0,
+        brake_max: 4.0,
         course: slalom,
     },
     Scenario {
@@ -103,6 +109,7 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Motorcycle,
         origin: (45.4642, 9.19, 120.0),
         lean_max_deg: 30.0,
+        brake_max: 4.5,
         course: city,
     },
     Scenario {
@@ -111,6 +118,7 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Bicycle,
         origin: (46.5286, 10.4531, 2757.0),
         lean_max_deg: 40.0,
+        brake_max: 4.0,
         course: descent,
     },
     Scenario {
@@ -119,6 +127,7 @@ pub const SCENARIOS: &[Scenario] = &[
         kind: Kind::Bicycle,
         origin: (45.07, 7.68, 240.0),
         lean_max_deg: 40.0,
+        brake_max: 3.5,
         course: criterium,
     },
 ];

@@ -313,6 +313,17 @@ fn every_scenario_opens_with_ten_seconds_straight_at_constant_speed() {
             col(&r, "slope_ref"),
         );
         let n = t.iter().take_while(|&&x| x <= 10.0).count();
+        // The wheel is already turning at t = 0: the first encoder reading is a
+        // full-window one (within one count, 0.19 m/s, and the drawn radius
+        // error of a few tenths of a percent), not a start-up transient.
+        let wheel = col(&r, "speed");
+        assert!(
+            (wheel[0] - v[0]).abs() < 0.2 + 0.01 * v[0],
+            "{}: first wheel speed {} vs {}",
+            sc.name,
+            wheel[0],
+            v[0]
+        );
         for k in 0..n {
             assert_eq!(kappa[k], 0.0, "{}", sc.name);
             assert_eq!(slope[k], 0.0, "{}", sc.name);

@@ -15,8 +15,9 @@
 //! `floor(theta * N / 2 pi)` for `N` steps per revolution.
 //!
 //! **ECU.** It knows only the nominal `R0` and reports
-//! `v_m = (c(t) - c(t - W)) * 2 pi R0 / (N W)` for a window `W` (shorter at
-//! the start of a ride, until one window has elapsed; 0 before two steps).
+//! `v_m = (c(t) - c(t - W)) * 2 pi R0 / (N W)` for a window `W`. A ride
+//! starts in motion, so the window before its first step is filled as if
+//! the wheel had turned at the first step's rate.
 //! The count truncation makes `v_m` exact to one count per window,
 //! `2 pi R0 / (N W)` (0.19 m/s for 100 steps, 0.30 m and 0.1 s), and its mean
 //! is
@@ -86,10 +87,23 @@ impl Encoder {
     pub fn step(&mut self, truth: &TruthSample) {
         let r = rolling_radius(self.true_radius, self.ct, truth.road_roll);
         let rate = truth.speed * (1.0 + truth.wheel_slip) / r;
+        let count_of = |angle: f64| (angle * self.steps / core::f64::consts::TAU).floor() as i64;
+        if self.len == 0 && rate.is_finite() {
+            // The ride starts in motion: the wheel has been turning at this
+            // rate for a whole window already, so the first reading is a
+            // full-window reading, not a start-up transient.
+            let n = self.history.len();
+            for j in 0..n {
+                let back = (n - 1 - j) as f64 * rate * self.dt;
+                self.history[(self.head + 1 + j) % n] = count_of(self.angle - back);
+            }
+            self.head = (self.head + n) % n;
+            self.len = n - 1;
+        }
         if rate.is_finite() {
             self.angle += rate * self.dt;
         }
-        let count = (self.angle * self.steps / core::f64::consts::TAU).floor() as i64;
+        let count = count_of(self.angle);
         self.head = (self.head + 1) % self.history.len();
         self.history[self.head] = count;
         self.len = (self.len + 1).min(self.history.len());
