@@ -8,3 +8,4 @@
 pub mod bench;
 pub mod evaluate;
 pub mod log;
+pub mod report;

@@ -129,6 +129,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     std::fs::create_dir_all(&args.out_dir)
         .with_context(|| format!("creating {}", args.out_dir.display()))?;
     let mut summaries = Vec::new();
+    let mut logs = Vec::new();
     for name in ["motorcycle-country", "bicycle-criterium"] {
         let scenario = scenario_named(name)?;
         let cfg = config_for(scenario, None)?;
@@ -143,8 +144,22 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
         summaries.push(summary);
     }
+    let report = args.out_dir.join("report.html");
+    let html = leanest::report::render(&leanest::report::ReportInput {
+        title: "leanest demo: motorcycle-country".to_string(),
+        est: logs.first(),
+        truth: None,
+        method: Some("simulated ride (truth and sensors)".to_string()),
+        params: vec![("seed".to_string(), args.seed.to_string())],
+        bench_markdown: None,
+        mu: (1.0, 1.0),
+        warmup: 0.0,
+    });
+    std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summaries)?);
+    } else {
+        ui.say(&format!("report: {}", report.display()));
     }
     Ok(())
 }

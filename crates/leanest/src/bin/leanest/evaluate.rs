@@ -28,10 +28,8 @@ pub struct Args {
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let id = ColumnMapping::identity();
-    let est = Log::read_path(&args.est, &id)
-        .with_context(|| format!("reading estimates {}", args.est.display()))?;
-    let truth = Log::read_path(&args.truth, &id)
-        .with_context(|| format!("reading truth {}", args.truth.display()))?;
+    let est = Log::read_path(&args.est, &id).context("reading the estimates")?;
+    let truth = Log::read_path(&args.truth, &id).context("reading the truth")?;
     let eval = evaluate(
         &est,
         &truth,

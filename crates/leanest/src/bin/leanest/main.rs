@@ -13,6 +13,7 @@ mod estimate_gps;
 mod estimate_imu;
 mod evaluate;
 mod progress;
+mod report;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -61,6 +62,8 @@ enum Command {
     Clothoid(Clothoid),
     /// Eigenvalues of the Whipple-Carvallo benchmark bicycle against speed.
     Eigen(eigen::Args),
+    /// One self-contained HTML report of an estimate (plots drawn as SVG, works offline).
+    Report(report::Args),
 }
 
 #[derive(Subcommand, Debug)]
@@ -105,6 +108,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a, ui),
         Command::Evaluate(a) => evaluate::run(a, ui),
         Command::Eigen(a) => eigen::run(a, ui),
+        Command::Report(a) => report::run(a, ui),
         Command::Estimate(Estimate::Imu(a)) => estimate_imu::run(a, ui),
         Command::Estimate(Estimate::Car(a)) => estimate_car::run(a, ui),
         Command::Estimate(Estimate::Gps(a)) => estimate_gps::run(a, ui),
