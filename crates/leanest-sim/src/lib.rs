@@ -6,6 +6,7 @@
 //! deterministic from a seed.
 #![warn(missing_docs)]
 
+pub mod car;
 pub mod config;
 pub mod drive;
 pub mod motion;

@@ -7,3 +7,10 @@
 #![warn(missing_docs)]
 
 pub use leanest_core::geodesy;
+
+pub mod clothoid;
+pub mod handling;
+pub mod ocp;
+pub mod plane;
+pub mod ride;
+pub mod steady;

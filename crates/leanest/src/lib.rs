@@ -7,5 +7,6 @@
 
 pub mod bench;
 pub mod evaluate;
+pub mod imu_pipeline;
 pub mod log;
 pub mod report;

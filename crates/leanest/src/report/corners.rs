@@ -34,7 +34,7 @@ pub fn find_corners(log: &Log, roll: &str, threshold: f64, min_duration: f64) ->
     let mut out = Vec::new();
     let mut k = 0;
     while k < r.len() {
-        if !(r[k].abs() > threshold) {
+        if r[k].is_nan() || r[k].abs() <= threshold {
             k += 1;
             continue;
         }

@@ -69,7 +69,7 @@ fn bounds(series: &[Series]) -> Option<(f64, f64, f64, f64)> {
 
 /// "Nice" tick values covering `[a, b]`: steps of 1, 2 or 5 times a power of ten.
 pub fn ticks(a: f64, b: f64, target: usize) -> Vec<f64> {
-    if !(b > a) {
+    if a.is_nan() || b.is_nan() || b <= a {
         return vec![a];
     }
     let raw = (b - a) / target.max(1) as f64;
@@ -361,10 +361,15 @@ mod tests {
             },
         );
         assert_eq!(svg.matches("<path").count(), 1);
+        let d = svg
+            .split("<path d=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .unwrap();
         assert_eq!(
-            svg.matches(" M").count() + svg.matches("\"M").count(),
+            d.matches('M').count(),
             2,
-            "{svg}"
+            "the NaN breaks the line in two: {d}"
         );
         let none = line_chart(
             &[],

@@ -1,11 +1,48 @@
-//! `leanest bench_gps` (being written).
+//! `leanest bench gps`: optimal control and steady baseline on the simulated
+//! bicycle scenarios over several seeds.
 
 use crate::progress::Ui;
-use anyhow::{bail, Result};
+use anyhow::{Context, Result};
+use leanest::bench::gps::{run_one, table};
+use leanest_track::ocp::Params;
 
+/// Options of `leanest bench gps`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Print JSON instead of a markdown table.
+    #[arg(long)]
+    pub json: bool,
+    /// Seeds to run (each scenario once per seed).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    pub seeds: Vec<u64>,
+    /// OCP parameter overrides (TOML).
+    #[arg(long)]
+    pub params: Option<std::path::PathBuf>,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> Result<()> {
-    bail!("this command is not built yet")
+/// Run the benchmark.
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let params = match &args.params {
+        Some(p) => Params::from_toml(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )?,
+        None => Params::default(),
+    };
+    let scenarios = ["bicycle-descent", "bicycle-criterium"];
+    let bar = ui.bar("bench gps");
+    let total = (scenarios.len() * args.seeds.len()).max(1);
+    let mut scores = Vec::new();
+    for (i, sc) in scenarios.iter().enumerate() {
+        for (j, &seed) in args.seeds.iter().enumerate() {
+            scores.extend(run_one(sc, seed, &params).with_context(|| format!("{sc} seed {seed}"))?);
+            bar.set_position((1000 * (i * args.seeds.len() + j + 1) / total) as u64);
+        }
+    }
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&scores)?);
+    } else {
+        print!("{}", table(&scores));
+    }
+    Ok(())
 }

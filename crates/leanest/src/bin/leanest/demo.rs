@@ -135,9 +135,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         let cfg = config_for(scenario, None)?;
         let ride = simulate_with_bar(ui, scenario, &cfg, args.seed, 100.0)?;
         let path = args.out_dir.join(format!("{name}.csv"));
-        ride_log(&ride, &path.display().to_string())?
-            .write_path(&path)
+        let log = ride_log(&ride, &path.display().to_string())?;
+        log.write_path(&path)
             .with_context(|| format!("writing {}", path.display()))?;
+        logs.push(log);
         let summary = RideSummary::of(&ride);
         if !args.json {
             ui.say(&format!("{}\n  -> {}", summary.to_text(), path.display()));

@@ -1,11 +1,153 @@
-//! `leanest estimate_imu` (being written).
+//! `leanest estimate imu`: roll from gyros and wheel speed over a log.
 
 use crate::progress::Ui;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
+use leanest::imu_pipeline::warping_fit::load_warping;
+use leanest::imu_pipeline::{
+    run_stream, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
+};
+use leanest::log::{ColumnMapping, LogReader, LogWriter};
+use leanest_core::roll::{TyreGeometry, WarpingFunction};
+use leanest_core::split::DEFAULT_FC_HZ;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+#[command(
+    after_help = "Methods: speed (gyro_x, gyro_z, speed), gyro (gyro_x + two of gyro_y/z/y45/z45), \
+blend (default: Kalman fusion of both), and the baselines naive, inclinometer, madgwick, mahony, fusion.\n\
+Output: t, roll (rad), roll_hf, roll_lf, roll_lf_speed, roll_lf_gyro, gyro_x_bias, gyro_z_bias (rad/s), \
+roll_std, valid, saturated.\n\
+Example:\n  leanest simulate motorcycle-country -o run.csv\n  leanest estimate imu run.csv -o est.csv\n  \
+leanest evaluate est.csv --truth run.csv --warmup 10"
+)]
+pub struct Args {
+    /// Canonical log (CSV) with the gyros and wheel speed.
+    log: PathBuf,
+    /// Output estimates (CSV).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Estimator.
+    #[arg(long, default_value = "blend")]
+    method: Method,
+    /// Frequency-separator cut-off, Hz.
+    #[arg(long, default_value_t = DEFAULT_FC_HZ, value_name = "HZ")]
+    fc: f64,
+    /// Warping polynomial from `leanest calibrate warping`.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["tyre_radius", "cog_height"])]
+    warping: Option<PathBuf>,
+    /// Tyre cross-section radius for the toroidal-tyre warping, m.
+    #[arg(long, value_name = "M", requires = "cog_height")]
+    tyre_radius: Option<f64>,
+    /// CoG height along the symmetry plane for the tyre warping, m.
+    #[arg(long, value_name = "M", requires = "tyre_radius")]
+    cog_height: Option<f64>,
+    /// Gyro calibration window in log seconds (default: detect the opening
+    /// straight); `none` for no calibration.
+    #[arg(long, value_name = "START:END")]
+    calibration: Option<String>,
+    /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
+    #[arg(long = "map", value_name = "COL=SRC:UNIT")]
+    map: Vec<String>,
+    /// Column mapping file (TOML); --map entries override it.
+    #[arg(long, value_name = "FILE.toml")]
+    mapping: Option<PathBuf>,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> Result<()> {
-    bail!("this command is not built yet")
+/// `START:END` seconds, or `none`.
+pub fn parse_window(text: &str) -> Result<CalibrationWindow> {
+    if text.trim() == "none" {
+        return Ok(CalibrationWindow::None);
+    }
+    let Some((a, b)) = text.split_once(':') else {
+        bail!("--calibration '{text}': expected START:END in seconds, e.g. 0:10, or none")
+    };
+    let num = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .with_context(|| format!("--calibration '{text}': '{s}' is not a number of seconds"))
+    };
+    Ok(CalibrationWindow::Fixed {
+        start: num(a)?,
+        end: num(b)?,
+    })
+}
+
+/// The mapping from `--mapping` and `--map`.
+pub fn mapping_from(file: Option<&PathBuf>, flags: &[String]) -> Result<ColumnMapping> {
+    let base = match file {
+        Some(p) => ColumnMapping::from_toml_path(p)
+            .with_context(|| format!("reading mapping {}", p.display()))?,
+        None => ColumnMapping::identity(),
+    };
+    Ok(base.with_flags(flags)?)
+}
+
+fn count_rows(path: &Path) -> u64 {
+    std::fs::File::open(path)
+        .map(|f| BufReader::new(f).lines().count().saturating_sub(1) as u64)
+        .unwrap_or(0)
+}
+
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let warping = match (&args.warping, args.tyre_radius, args.cog_height) {
+        (Some(p), _, _) => load_warping(p)?,
+        (None, Some(ct), Some(h)) => {
+            WarpingFunction::Tyre(TyreGeometry::new(ct, h).context("--tyre-radius / --cog-height")?)
+        }
+        _ => WarpingFunction::Ideal,
+    };
+    if !(args.fc.is_finite() && args.fc > 0.0) {
+        bail!(
+            "--fc {}: give a cut-off in Hz > 0 (Boniolo: 0.1-0.4, default 0.15)",
+            args.fc
+        );
+    }
+    let calibration = match &args.calibration {
+        Some(w) => parse_window(w)?,
+        None => CalibrationWindow::default(),
+    };
+    let opts = EstimatorOptions {
+        method: args.method,
+        fc_hz: args.fc,
+        warping,
+        calibration,
+    };
+    let mapping = mapping_from(args.mapping.as_ref(), &args.map)?;
+    let mut reader = LogReader::open(&args.log, &mapping)?;
+    let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
+    let total = count_rows(&args.log).max(1);
+    let bar = ui.bar(args.method.name());
+    let summary = run_stream(&mut reader, &mut writer, opts, &mut |rows| {
+        bar.set_position(rows * 1000 / total)
+    })
+    .with_context(|| format!("estimating roll over {}", args.log.display()))?;
+    bar.finish_and_clear();
+    if !ui.quiet {
+        if let Some(w) = summary.window {
+            let d = |v: f64| v.to_degrees();
+            eprintln!(
+                "calibration: {} window t = {:.2} .. {:.2} s ({} samples); zero rates deg/s: x {:+.3}, y {:+.3}, z {:+.3}, y45 {:+.3}, z45 {:+.3}",
+                if w.detected { "detected" } else { "given" },
+                w.start,
+                w.end,
+                w.samples,
+                d(w.zero[0]),
+                d(w.zero[1]),
+                d(w.zero[2]),
+                d(w.zero[3]),
+                d(w.zero[4])
+            );
+        }
+    }
+    ui.say(&format!(
+        "wrote {} ({} rows of {} read, method {}; {} rows saturated, {} rows without information yet)",
+        args.output.display(),
+        summary.rows_out,
+        summary.rows_in,
+        args.method,
+        summary.saturated,
+        summary.invalid
+    ));
+    Ok(())
 }

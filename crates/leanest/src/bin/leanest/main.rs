@@ -6,12 +6,14 @@ mod bench_gps;
 mod bench_imu;
 mod calibrate;
 mod clothoid;
+mod completions;
 mod demo;
 mod eigen;
 mod estimate_car;
 mod estimate_gps;
 mod estimate_imu;
 mod evaluate;
+mod inspect;
 mod progress;
 mod report;
 mod simulate;
@@ -26,7 +28,7 @@ use std::process::ExitCode;
 /// roll > 0 leaning right, SI units in every file (angles in rad).
 #[derive(Parser, Debug)]
 #[command(name = "leanest", version, about, long_about = None, propagate_version = true)]
-struct Cli {
+pub struct Cli {
     /// Print nothing but errors (results still go to files and --json output).
     #[arg(long, short, global = true)]
     quiet: bool,
@@ -64,6 +66,12 @@ enum Command {
     Eigen(eigen::Args),
     /// One self-contained HTML report of an estimate (plots drawn as SVG, works offline).
     Report(report::Args),
+    /// What a file holds (channels, rates, gaps, repairs) and which estimators can run on it.
+    Inspect(inspect::Args),
+    /// Shell completions, generated from the command line's definition.
+    Completions(completions::CompletionArgs),
+    /// Man pages, generated from the command line's definition.
+    Man(completions::ManArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -109,6 +117,9 @@ fn main() -> ExitCode {
         Command::Evaluate(a) => evaluate::run(a, ui),
         Command::Eigen(a) => eigen::run(a, ui),
         Command::Report(a) => report::run(a, ui),
+        Command::Inspect(a) => inspect::run(a, ui),
+        Command::Completions(a) => completions::completions(a),
+        Command::Man(a) => completions::man(a),
         Command::Estimate(Estimate::Imu(a)) => estimate_imu::run(a, ui),
         Command::Estimate(Estimate::Car(a)) => estimate_car::run(a, ui),
         Command::Estimate(Estimate::Gps(a)) => estimate_gps::run(a, ui),

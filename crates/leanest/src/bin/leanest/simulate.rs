@@ -55,10 +55,61 @@ pub fn config_for(scenario: &Scenario, file: Option<&PathBuf>) -> Result<SimConf
     }
 }
 
+/// `simulate` for a car scenario: same options, the car's own model.
+fn run_car(car: &leanest_sim::car::CarScenario, args: &Args, ui: Ui) -> Result<()> {
+    let overrides = match &args.config {
+        Some(p) => {
+            Some(std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)
+        }
+        None => None,
+    };
+    if args.print_config {
+        print!(
+            "{}",
+            leanest_sim::car::config_for(car, overrides.as_deref())?.to_toml()
+        );
+        return Ok(());
+    }
+    let Some(out) = &args.output else {
+        bail!("say where to write the ride: -o FILE.csv")
+    };
+    let bar = ui.bar(car.name);
+    let ride = leanest_sim::car::simulate_named(
+        car.name,
+        overrides.as_deref(),
+        args.seed,
+        args.rate,
+        &mut |f| bar.set_position((f * 1000.0) as u64),
+    )
+    .with_context(|| format!("simulating {}", car.name))?;
+    bar.finish_and_clear();
+    ride_log(&ride, &out.display().to_string())?
+        .write_path(out)
+        .with_context(|| format!("writing {}", out.display()))?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({"scenario": car.name, "seed": args.seed, "rows": ride.len(), "columns": ride.names})
+        );
+    } else {
+        ui.say(&format!(
+            "wrote {} ({} rows, {} columns)",
+            out.display(),
+            ride.len(),
+            ride.names.len()
+        ));
+    }
+    Ok(())
+}
+
 /// Find a scenario or say which exist.
 pub fn scenario_named(name: &str) -> Result<&'static Scenario> {
     scenario::find(name).with_context(|| {
-        let names: Vec<&str> = SCENARIOS.iter().map(|s| s.name).collect();
+        let names: Vec<&str> = SCENARIOS
+            .iter()
+            .map(|s| s.name)
+            .chain(leanest_sim::car::CAR_SCENARIOS.iter().map(|s| s.name))
+            .collect();
         format!(
             "no scenario named '{name}'; choose one of: {}",
             names.join(", ")
@@ -94,15 +145,23 @@ pub fn ride_log(ride: &Ride, source: &str) -> Result<Log> {
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     if args.list {
-        let width = SCENARIOS.iter().map(|s| s.name.len()).max().unwrap_or(0);
-        for s in SCENARIOS {
-            println!("{:width$}  {}", s.name, s.description);
+        let names = SCENARIOS.iter().map(|s| (s.name, s.description));
+        let cars = leanest_sim::car::CAR_SCENARIOS
+            .iter()
+            .map(|s| (s.name, s.description));
+        let all: Vec<(&str, &str)> = names.chain(cars).collect();
+        let width = all.iter().map(|s| s.0.len()).max().unwrap_or(0);
+        for (name, description) in all {
+            println!("{name:width$}  {description}");
         }
         return Ok(());
     }
     let Some(name) = args.scenario.as_deref() else {
         bail!("name a scenario (see --list)")
     };
+    if let Some(car) = leanest_sim::car::find(name) {
+        return run_car(car, &args, ui);
+    }
     let scenario = scenario_named(name)?;
     let cfg = config_for(scenario, args.config.as_ref())?;
     if args.print_config {

@@ -1,0 +1,296 @@
+//! Every slope and bank method behind one streaming interface.
+//!
+//! | [`Method`] | slope | bank |
+//! |---|---|---|
+//! | `Smo` | cascade over [`FirstOrderSmo`] | two-step estimator over [`FirstOrderSmo`] |
+//! | `SuperTwisting` | cascade over [`SuperTwisting`] | two-step over [`SuperTwisting`] |
+//! | `Accel` | [`AccelSlope`] | [`static_bank`] |
+//! | `Kalman` | [`KalmanSlope`] | [`static_bank`] |
+//!
+//! All share the zero-offset calibration on the opening straight and the
+//! absolute-roll source of [`crate::observer::roll_source`]. The gains are
+//! set from physical bounds in [`Tuning`].
+
+use super::accel::AccelSlope;
+use super::bank::{static_bank, BankEstimator};
+use super::differentiator::{Differentiator, FirstOrderSmo};
+use super::kalman::{KalmanSlope, KalmanTuning};
+use super::model::{CarModel, CarSample};
+use super::roll_source::{AbsoluteRoll, StraightZero};
+use super::slope::SlopeCascade;
+use super::super_twisting::SuperTwisting;
+use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
+
+/// Which estimator to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The paper's first-order sliding-mode observers.
+    Smo,
+    /// Super-twisting (second-order sliding-mode) observers.
+    SuperTwisting,
+    /// Accelerometer minus wheel-speed derivative (baseline).
+    Accel,
+    /// Lingman & Schmidtbauer style Kalman filter (baseline).
+    Kalman,
+}
+
+impl Method {
+    /// Every method, in table order.
+    pub const ALL: [Method; 4] = [
+        Method::Smo,
+        Method::SuperTwisting,
+        Method::Accel,
+        Method::Kalman,
+    ];
+    /// Command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Smo => "smo",
+            Method::SuperTwisting => "super-twisting",
+            Method::Accel => "accel",
+            Method::Kalman => "kalman",
+        }
+    }
+    /// Parse a command-line name.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// Gains and cut-offs, from the bounds of the signals they differentiate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tuning {
+    /// Bound on `|omega''|`, rad/s^3: longitudinal jerk / `Re`.
+    pub wheel_jerk: f64,
+    /// First-order SMO: time constant `L1/L2` of its rate estimate, s.
+    pub smo_tau: f64,
+    /// Bound on `|phi''|`, rad/s^3 (for the `phi` differentiator).
+    pub roll_accel: f64,
+    /// Bound on `|phi'''|`, rad/s^4 (for the `phi'` differentiator).
+    pub roll_jerk: f64,
+    /// Cut-off of the absolute-roll blend, Hz.
+    pub roll_fc: f64,
+    /// Cut-off of the accelerometer baseline's filters, Hz.
+    pub accel_fc: f64,
+    /// Calibration window at the start, s.
+    pub cal_time: f64,
+    /// Kalman noise settings.
+    pub kalman: KalmanTuning,
+}
+
+impl Default for Tuning {
+    fn default() -> Self {
+        Tuning {
+            wheel_jerk: 3.0,
+            smo_tau: 0.3,
+            roll_accel: 0.3,
+            roll_jerk: 1.0,
+            roll_fc: 0.3,
+            accel_fc: 0.5,
+            cal_time: 9.0,
+            kalman: KalmanTuning::default(),
+        }
+    }
+}
+
+impl Tuning {
+    /// First-order SMO with `L2 = bound`, `L1 = tau L2`.
+    pub fn smo(&self, bound: f64) -> FirstOrderSmo {
+        FirstOrderSmo::new(self.smo_tau * bound, bound)
+    }
+}
+
+/// One output of the [`CarObserver`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarEstimate {
+    /// Road slope, rad (held while invalid).
+    pub slope: f64,
+    /// Road bank, rad.
+    pub bank: f64,
+    /// Absolute roll used by the bank estimator, rad.
+    pub roll: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Acceleration `vx'`, m/s^2.
+    pub accel: f64,
+    /// Estimated tyre force `Fx`, N (NaN for methods without it).
+    pub fx: f64,
+    /// Whether `slope` is trustworthy now.
+    pub valid: bool,
+    /// Wheel monitor status.
+    pub status: WheelStatus,
+}
+
+#[derive(Debug, Clone)]
+enum Inner {
+    Smo(SlopeCascade<FirstOrderSmo>, BankEstimator<FirstOrderSmo>),
+    St(SlopeCascade<SuperTwisting>, BankEstimator<SuperTwisting>),
+    Accel(AccelSlope, WheelMonitor),
+    Kalman(KalmanSlope, WheelMonitor),
+}
+
+/// Slope and bank of a car, by one [`Method`].
+#[derive(Debug, Clone)]
+pub struct CarObserver {
+    model: CarModel,
+    zero: StraightZero,
+    roll: AbsoluteRoll,
+    inner: Inner,
+    slope: f64,
+}
+
+impl CarObserver {
+    /// Observer for `model` by `method` with `tuning`.
+    pub fn new(model: CarModel, method: Method, tuning: Tuning) -> Self {
+        let re = model.wheel_radius;
+        let wj = tuning.wheel_jerk / re;
+        let inner = match method {
+            Method::Smo => Inner::Smo(
+                SlopeCascade::new(model, tuning.smo(wj)),
+                BankEstimator::new(
+                    model,
+                    tuning.smo(tuning.roll_accel),
+                    tuning.smo(tuning.roll_jerk),
+                ),
+            ),
+            Method::SuperTwisting => Inner::St(
+                SlopeCascade::new(model, SuperTwisting::from_bound(wj)),
+                BankEstimator::new(
+                    model,
+                    SuperTwisting::from_bound(tuning.roll_accel),
+                    SuperTwisting::from_bound(tuning.roll_jerk),
+                ),
+            ),
+            Method::Accel => Inner::Accel(
+                AccelSlope::new(tuning.accel_fc),
+                WheelMonitor::new(WheelLimits::new(re)),
+            ),
+            Method::Kalman => Inner::Kalman(
+                KalmanSlope::new(model, tuning.kalman),
+                WheelMonitor::new(WheelLimits::new(re)),
+            ),
+        };
+        CarObserver {
+            model,
+            zero: StraightZero::new(tuning.cal_time),
+            roll: AbsoluteRoll::new(tuning.roll_fc),
+            inner,
+            slope: 0.0,
+        }
+    }
+
+    /// Start every slope state at `slope` (rad) and, for the sliding-mode
+    /// methods, the wheel differentiator at a wrong rate `accel` (m/s^2):
+    /// for convergence tests from a wrong initial state.
+    pub fn with_wrong_start(mut self, slope: f64, speed: f64, accel: f64) -> Self {
+        let re = self.model.wheel_radius;
+        match &mut self.inner {
+            Inner::Smo(c, _) => {
+                c.differentiator_mut().reset(speed / re, accel / re);
+                *c = c.clone().with_slope(slope);
+            }
+            Inner::St(c, _) => {
+                c.differentiator_mut().reset(speed / re, accel / re);
+                *c = c.clone().with_slope(slope);
+            }
+            Inner::Kalman(k, _) => *k = k.with_slope(slope),
+            Inner::Accel(..) => {}
+        }
+        self.slope = slope;
+        self
+    }
+
+    /// One sample `s`, taken `dt` s after the previous one.
+    pub fn update(&mut self, s: &CarSample, dt: f64) -> CarEstimate {
+        let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
+        let re = self.model.wheel_radius;
+        let (slope, speed, accel, fx, valid, status, bank_fn): (_, _, _, _, _, _, BankKind) =
+            match &mut self.inner {
+                Inner::Smo(c, _) => {
+                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
+                    (
+                        e.slope,
+                        e.speed,
+                        e.accel,
+                        e.fx,
+                        e.valid,
+                        e.status,
+                        BankKind::Smo,
+                    )
+                }
+                Inner::St(c, _) => {
+                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
+                    (
+                        e.slope,
+                        e.speed,
+                        e.accel,
+                        e.fx,
+                        e.valid,
+                        e.status,
+                        BankKind::St,
+                    )
+                }
+                Inner::Accel(a, mon) => {
+                    let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
+                    let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
+                    if chk.recovered {
+                        a.restart();
+                    }
+                    let v = re * chk.omega;
+                    let (sl, dv) = if usable {
+                        a.update(v, ax, dt)
+                    } else {
+                        (self.slope, 0.0)
+                    };
+                    (sl, v, dv, f64::NAN, chk.valid, chk.status, BankKind::Static)
+                }
+                Inner::Kalman(k, mon) => {
+                    let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
+                    let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
+                    let v = if usable { re * chk.omega } else { f64::NAN };
+                    let sl = k.update(v, s.drive_torque, dt);
+                    let acc = k.accel(s.drive_torque);
+                    (
+                        sl,
+                        k.speed(),
+                        acc,
+                        f64::NAN,
+                        chk.valid,
+                        chk.status,
+                        BankKind::Static,
+                    )
+                }
+            };
+        self.slope = slope;
+        let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
+        let bank = match (bank_fn, &mut self.inner) {
+            (BankKind::Smo, Inner::Smo(_, b)) => b.update(phi, ay, dt).bank,
+            (BankKind::St, Inner::St(_, b)) => b.update(phi, ay, dt).bank,
+            _ => {
+                let b = static_bank(&self.model, phi, ay);
+                if b.is_finite() {
+                    b
+                } else {
+                    phi
+                }
+            }
+        };
+        CarEstimate {
+            slope,
+            bank,
+            roll: phi,
+            speed,
+            accel,
+            fx,
+            valid,
+            status,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum BankKind {
+    Smo,
+    St,
+    Static,
+}

@@ -1,0 +1,130 @@
+//! The paper's first-order sliding-mode observer, used as a robust
+//! differentiator, and the trait both differentiators share.
+//!
+//! For a measured position-like signal `y` (here a wheel speed, a vehicle
+//! speed or a roll angle) with unknown rate `y'`:
+//!
+//! ```text
+//! e        = x1 - y
+//! x1'      = x2 - L1 sign(e)
+//! x2'      =    - L2 sign(e)
+//! ```
+//!
+//! With `V = e^2/2`, `V' = e (x2 - y') - L1 |e| < 0` while `L1 > |x2 - y'|`,
+//! so `e` reaches zero in finite time `t1 <= |e(0)| / (L1 - max|x2 - y'|)` and
+//! stays there (sliding). On the sliding surface the equivalent injection is
+//! `sign_eq(e) = (x2 - y')/L1`, hence `x2' = -(L2/L1) (x2 - y')`: the rate
+//! estimate converges EXPONENTIALLY with time constant `L1/L2`, a first-order
+//! low-pass of `y'`. That, and the discontinuous `sign` injected straight
+//! into `x1`, is why this observer chatters (see the super-twisting one).
+//!
+//! Discretised by explicit Euler with the sample's real `dt`: at sample rate
+//! the sliding band is `|e| <= L1 dt`.
+
+use libm::fabs;
+
+/// A value and its rate, as a differentiator estimates them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Derivative {
+    /// Filtered value `x1`.
+    pub value: f64,
+    /// Estimated rate `x2`.
+    pub rate: f64,
+}
+
+/// A streaming differentiator: one `update` per sample with the real `dt`.
+pub trait Differentiator {
+    /// Feed the measurement `y` taken `dt` s after the previous one. A
+    /// non-finite `y` or `dt <= 0` leaves the state unchanged.
+    fn update(&mut self, y: f64, dt: f64) -> Derivative;
+    /// Current state.
+    fn state(&self) -> Derivative;
+    /// Overwrite the state (after a data gap or a wheel lock).
+    fn reset(&mut self, value: f64, rate: f64);
+}
+
+/// Longest step integrated in one go, s: a longer gap is a data gap, and an
+/// Euler step over it would throw the state far off.
+pub const MAX_STEP: f64 = 0.1;
+
+/// `sign` with `sign(0) = 0` (a sample exactly on the surface injects nothing).
+pub(crate) fn sign(e: f64) -> f64 {
+    if e > 0.0 {
+        1.0
+    } else if e < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Whether a sample can be used: finite measurement, positive finite step.
+pub(crate) fn usable(y: f64, dt: f64) -> bool {
+    y.is_finite() && dt.is_finite() && dt > 0.0
+}
+
+/// First-order sliding-mode observer (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstOrderSmo {
+    l1: f64,
+    l2: f64,
+    x: Derivative,
+    started: bool,
+}
+
+impl FirstOrderSmo {
+    /// Observer with gains `l1` (units of `y'`) and `l2` (units of `y''`);
+    /// non-finite or negative gains are taken as their magnitude or 0. The
+    /// first sample initialises `x1 = y`, `x2 = 0`.
+    pub fn new(l1: f64, l2: f64) -> Self {
+        let clean = |g: f64| if g.is_finite() { fabs(g) } else { 0.0 };
+        FirstOrderSmo {
+            l1: clean(l1),
+            l2: clean(l2),
+            x: Derivative::default(),
+            started: false,
+        }
+    }
+
+    /// Start from a given (possibly wrong) state instead of the first sample.
+    pub fn with_state(mut self, value: f64, rate: f64) -> Self {
+        self.reset(value, rate);
+        self
+    }
+
+    /// The gains `(L1, L2)`.
+    pub fn gains(&self) -> (f64, f64) {
+        (self.l1, self.l2)
+    }
+}
+
+impl Differentiator for FirstOrderSmo {
+    fn update(&mut self, y: f64, dt: f64) -> Derivative {
+        if !y.is_finite() {
+            return self.x;
+        }
+        if !self.started {
+            self.reset(y, 0.0);
+            return self.x;
+        }
+        if !usable(y, dt) {
+            return self.x;
+        }
+        let h = dt.min(MAX_STEP);
+        let s = sign(self.x.value - y);
+        self.x.value += h * (self.x.rate - self.l1 * s);
+        self.x.rate -= h * self.l2 * s;
+        self.x
+    }
+
+    fn state(&self) -> Derivative {
+        self.x
+    }
+
+    fn reset(&mut self, value: f64, rate: f64) {
+        if value.is_finite() && rate.is_finite() {
+            self.x = Derivative { value, rate };
+            self.started = true;
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! Road slope and bank of a car by sliding-mode observers (Jaballah et al.
+//! 2009, METHODS.md section 3), a super-twisting observer beside them, and
+//! the baselines a user would pick instead.
+//!
+//! * [`differentiator`]: the paper's first-order sliding-mode observer used
+//!   as a robust differentiator, and the [`Differentiator`] trait.
+//! * [`super_twisting`]: Levant's super-twisting differentiator.
+//! * [`wheels`]: four wheel speeds to one reference speed, with dropout,
+//!   lock and spin detection.
+//! * [`slope`]: the three-step slope cascade.
+//! * [`roll_source`]: where the absolute roll the bank estimator needs comes
+//!   from (made explicit: roll-rate gyro HF + lateral kinematics LF).
+//! * [`bank`]: the two-step bank estimator.
+//! * [`accel`], [`kalman`]: slope baselines (accelerometer inclinometer,
+//!   Lingman & Schmidtbauer Kalman filter for slope and mass).
+//! * [`car`]: everything wired together per [`Method`], one `update` per
+//!   [`CarSample`].
+//!
+//! Sign conventions (project, METHODS.md section 0): slope `sigma > 0`
+//! uphill, bank `chi > 0` right side low, absolute roll `phi > 0` leaning
+//! right, road roll `rho = phi - chi` (the suspension's roll, positive
+//! right). The paper's `theta` (body roll relative to the road) is `-rho`
+//! and its `theta_x = chi - theta` is our `phi`.
+
+pub mod accel;
+pub mod bank;
+pub mod car;
+pub mod differentiator;
+pub mod kalman;
+pub mod model;
+pub mod roll_source;
+pub mod slope;
+pub mod super_twisting;
+pub mod wheels;
+
+#[cfg(test)]
+mod tests;
+
+pub use accel::AccelSlope;
+pub use bank::{static_bank, BankEstimate, BankEstimator};
+pub use car::{CarEstimate, CarObserver, Method, Tuning};
+pub use differentiator::{Derivative, Differentiator, FirstOrderSmo};
+pub use kalman::{KalmanSlope, KalmanTuning};
+pub use model::{CarModel, CarSample};
+pub use roll_source::{AbsoluteRoll, StraightZero};
+pub use slope::{SlopeCascade, SlopeEstimate};
+pub use super_twisting::SuperTwisting;
+pub use wheels::{WheelCheck, WheelLimits, WheelMonitor, WheelStatus};

@@ -1,0 +1,115 @@
+//! The car model the observers invert, and one sample of the car's sensors.
+
+/// Physical parameters of a car as the observers see them (SI units).
+///
+/// Longitudinal model (Jaballah et al. eq. 1-2, plus rolling resistance):
+///
+/// ```text
+/// M vx'      = Fx - 0.5 rho Cx A vx^2 - M g sin(sigma) - Crr M g cos(sigma)
+/// J omega'   = Tf - Re Fx         (all four wheels: J = 4 J_wheel, Fx total)
+/// ```
+///
+/// Roll model about a roll axis on the road (sprung mass `Ms` at height `h`,
+/// accelerometer at the sprung mass's centre of gravity):
+///
+/// ```text
+/// Jxx rho'' + Cr rho' + Kr rho = -Ms h ay_s
+/// ```
+///
+/// where `ay_s` is the body-frame lateral specific force. The gravity and
+/// centripetal terms of the paper's right-hand side are exactly `-ay_s`
+/// (a pendulum feels only specific force), see [`crate::observer::bank`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarModel {
+    /// Total mass `M`, kg.
+    pub mass: f64,
+    /// Effective rolling radius `Re`, m.
+    pub wheel_radius: f64,
+    /// Spin inertia of ONE wheel (with its share of the driveline), kg m^2.
+    pub wheel_inertia: f64,
+    /// Drag area `Cx A`, m^2.
+    pub drag_area: f64,
+    /// Air density `rho`, kg/m^3.
+    pub air_density: f64,
+    /// Rolling-resistance coefficient `Crr`.
+    pub rolling_resistance: f64,
+    /// Sprung mass `Ms`, kg.
+    pub sprung_mass: f64,
+    /// Height `h` of the sprung mass's centre of gravity above the roll axis, m.
+    pub roll_arm: f64,
+    /// Roll inertia of the sprung mass about its centre of gravity `Jxx`, kg m^2.
+    pub roll_inertia: f64,
+    /// Roll stiffness `Kr`, N m/rad.
+    pub roll_stiffness: f64,
+    /// Roll damping `Cr`, N m s/rad.
+    pub roll_damping: f64,
+}
+
+impl CarModel {
+    /// Aerodynamic drag `0.5 rho Cx A v^2`, N (signed with `v`).
+    pub fn drag(&self, v: f64) -> f64 {
+        0.5 * self.air_density * self.drag_area * v * libm::fabs(v)
+    }
+
+    /// Whether every parameter is finite and positive where it must be
+    /// (rolling resistance and damping may be zero).
+    pub fn is_valid(&self) -> bool {
+        let pos = [
+            self.mass,
+            self.wheel_radius,
+            self.sprung_mass,
+            self.roll_stiffness,
+        ];
+        let nonneg = [
+            self.wheel_inertia,
+            self.drag_area,
+            self.air_density,
+            self.rolling_resistance,
+            self.roll_arm,
+            self.roll_inertia,
+            self.roll_damping,
+        ];
+        pos.iter().all(|x| x.is_finite() && *x > 0.0)
+            && nonneg.iter().all(|x| x.is_finite() && *x >= 0.0)
+    }
+
+    /// Slope from the net road-plane force per unit weight
+    /// `s = (Fx - drag - M vx') / (M g) = sin(sigma) + Crr cos(sigma)`,
+    /// solved exactly: `sigma = asin(clamp(s / sqrt(1 + Crr^2))) - atan(Crr)`.
+    pub fn slope_from_ratio(&self, s: f64) -> f64 {
+        let c = self.rolling_resistance;
+        let k = libm::sqrt(1.0 + c * c);
+        libm::asin((s / k).clamp(-1.0, 1.0)) - libm::atan(c)
+    }
+}
+
+/// One sample of a car's sensors (canonical log columns). A missing channel
+/// is NaN.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarSample {
+    /// Wheel angular speeds FL, FR, RL, RR, rad/s.
+    pub wheel_speed: [f64; 4],
+    /// Total wheel torque (drive positive, brake negative), N m.
+    pub drive_torque: f64,
+    /// Longitudinal specific force, m/s^2.
+    pub acc_x: f64,
+    /// Lateral specific force, m/s^2.
+    pub acc_y: f64,
+    /// Roll-rate gyro, rad/s.
+    pub gyro_x: f64,
+    /// Yaw-rate gyro, rad/s.
+    pub gyro_z: f64,
+}
+
+impl Default for CarSample {
+    fn default() -> Self {
+        CarSample {
+            wheel_speed: [f64::NAN; 4],
+            drive_torque: f64::NAN,
+            acc_x: f64::NAN,
+            acc_y: f64::NAN,
+            gyro_x: f64::NAN,
+            gyro_z: f64::NAN,
+        }
+    }
+}

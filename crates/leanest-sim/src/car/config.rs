@@ -1,0 +1,85 @@
+//! A car simulation's whole configuration, and TOML overrides of any part.
+
+use super::params::CarParams;
+use super::sensors::CarSensorConfig;
+use serde::{Deserialize, Serialize};
+
+/// Vehicle and sensors of a car simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarConfig {
+    /// The car.
+    pub vehicle: CarParams,
+    /// Its sensors.
+    pub sensors: CarSensorConfig,
+}
+
+impl CarConfig {
+    /// Preset `vehicle` with default sensors.
+    pub fn new(vehicle: CarParams) -> Self {
+        CarConfig {
+            vehicle,
+            sensors: CarSensorConfig::default(),
+        }
+    }
+
+    /// Apply the TOML overrides in `text` (any subset of keys, e.g.
+    /// `[vehicle] mass = 1400.0`) on top of `self`.
+    pub fn with_overrides(&self, text: &str) -> Result<CarConfig, String> {
+        let over: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+        let mut base = toml::Table::try_from(self).map_err(|e| e.to_string())?;
+        merge(&mut base, over);
+        toml::Value::Table(base)
+            .try_into()
+            .map_err(|e: toml::de::Error| e.to_string())
+    }
+
+    /// The whole configuration as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+/// A vehicle from a preset name, or from a TOML file's text (`[vehicle]`
+/// table over the `bmw-320i` preset, or a bare table of vehicle keys).
+pub fn vehicle_from(spec: &str, file_text: Option<&str>) -> Result<CarParams, String> {
+    if let Some(p) = CarParams::preset(spec) {
+        return Ok(p);
+    }
+    let Some(text) = file_text else {
+        return Err(format!(
+            "no vehicle preset '{spec}'; choose one of {} or give a TOML file",
+            CarParams::PRESETS.join(", ")
+        ));
+    };
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    let wrapped = if table.contains_key("vehicle") {
+        text.to_string()
+    } else {
+        format!("[vehicle]\n{text}")
+    };
+    let base = match table
+        .get("vehicle")
+        .and_then(|v| v.get("name"))
+        .or_else(|| table.get("name"))
+        .and_then(|v| v.as_str())
+        .and_then(CarParams::preset)
+    {
+        Some(p) => p,
+        None => CarParams::bmw_320i(),
+    };
+    let cfg = CarConfig::new(base).with_overrides(&wrapped)?;
+    cfg.vehicle.check()?;
+    Ok(cfg.vehicle)
+}
+
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}

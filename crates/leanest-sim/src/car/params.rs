@@ -1,0 +1,292 @@
+//! Car parameters: presets from published sets and TOML overrides.
+//!
+//! Masses, inertias, heights, suspension and wheel data are the CommonRoad
+//! multi-body parameter sets (M. Althoff, G. Würsching, "CommonRoad: Vehicle
+//! Models", TUM, vehicle IDs 1-3, from the US DOT vehicle-dynamics data, in
+//! US units there; converted here with the constants below). Roll stiffness
+//! and damping about a roll axis on the road (CommonRoad's roll-axis heights
+//! are 0) follow from springs at half-track on each side plus the auxiliary
+//! anti-roll torsion stiffness:
+//!
+//! ```text
+//! Kr = Ksf Tf^2/2 + Ksr Tr^2/2 - Ktsf - Ktsr        Cr = Ksdf Tf^2/2 + Ksdr Tr^2/2
+//! ```
+//!
+//! (BMW 320i: 51 300 N m/rad and 3 250 N m s/rad, the issue's figures).
+//! Drag area, rolling resistance and driven axle are NOT in CommonRoad:
+//! typical published values for these models (drag coefficient times
+//! frontal area) and a typical passenger-car tyre rolling-resistance
+//! coefficient (0.012, Wong, Theory of Ground Vehicles); change them in TOML.
+//! The tyre's longitudinal magic-formula coefficients are CommonRoad's
+//! (ADAMS handbook) pure-slip values, the same for the three cars.
+
+use leanest_core::observer::CarModel;
+use serde::{Deserialize, Serialize};
+
+/// lb s^2 / ft (slug) in kg.
+const SLUG: f64 = 14.593_903;
+/// ft in m.
+const FT: f64 = 0.3048;
+/// lb ft s^2 in kg m^2 (also ft lb in N m).
+const LBFT: f64 = 1.355_818;
+/// lbf / ft in N/m (also lbf s / ft in N s / m).
+const LBF_FT: f64 = 14.593_903;
+
+/// Which wheels the engine drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DrivenAxle {
+    /// Front-wheel drive.
+    Front,
+    /// Rear-wheel drive.
+    Rear,
+    /// Four-wheel drive, torque split evenly.
+    All,
+}
+
+/// Longitudinal tyre force, Pacejka magic formula (pure slip):
+/// `Fx = mu_scale Fz D sin(C atan(B k - E (B k - atan(B k))))`, with
+/// `B = Kx / (C D)` (`Kx` the slip stiffness per unit load).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TyreParams {
+    /// Shape factor `C` (CommonRoad `p_cx1`).
+    pub shape: f64,
+    /// Peak friction `D` (CommonRoad `p_dx1`).
+    pub peak: f64,
+    /// Curvature `E` (CommonRoad `p_ex1`).
+    pub curvature: f64,
+    /// Slip stiffness per unit load `Kx = B C D` (CommonRoad `p_kx1`).
+    pub slip_stiffness: f64,
+    /// Road friction relative to the tyre's test surface (1 = dry asphalt).
+    pub mu_scale: f64,
+}
+
+impl Default for TyreParams {
+    fn default() -> Self {
+        TyreParams {
+            shape: 1.6411,
+            peak: 1.1739,
+            curvature: 0.46403,
+            slip_stiffness: 22.303,
+            mu_scale: 1.0,
+        }
+    }
+}
+
+/// A car's parameters (SI).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarParams {
+    /// Preset name or a label of one's own.
+    pub name: String,
+    /// Total mass, kg.
+    pub mass: f64,
+    /// Sprung mass, kg.
+    pub sprung_mass: f64,
+    /// Sprung-mass roll inertia about its centre of gravity, kg m^2.
+    pub roll_inertia: f64,
+    /// Sprung-mass centre-of-gravity height above the roll axis (road), m.
+    pub sprung_cg_height: f64,
+    /// Total-mass centre-of-gravity height (load transfer), m.
+    pub cg_height: f64,
+    /// Centre of gravity to front axle, m.
+    pub cg_to_front: f64,
+    /// Centre of gravity to rear axle, m.
+    pub cg_to_rear: f64,
+    /// Roll stiffness, N m/rad.
+    pub roll_stiffness: f64,
+    /// Roll damping, N m s/rad.
+    pub roll_damping: f64,
+    /// Effective rolling radius, m.
+    pub wheel_radius: f64,
+    /// Spin inertia of one wheel, kg m^2.
+    pub wheel_inertia: f64,
+    /// Drag area `Cx A`, m^2.
+    pub drag_area: f64,
+    /// Air density, kg/m^3.
+    pub air_density: f64,
+    /// Rolling-resistance coefficient.
+    pub rolling_resistance: f64,
+    /// Share of the brake torque on the front axle.
+    pub brake_front_share: f64,
+    /// Driven axle.
+    pub driven: DrivenAxle,
+    /// Tyre.
+    pub tyre: TyreParams,
+}
+
+/// Roll stiffness and damping from per-side springs and dampers at
+/// half-track plus auxiliary torsion stiffness (module docs).
+fn roll_axis(k: [f64; 2], c: [f64; 2], track: [f64; 2], torsion: [f64; 2]) -> (f64, f64) {
+    let kr = 0.5 * (k[0] * track[0].powi(2) + k[1] * track[1].powi(2)) - torsion[0] - torsion[1];
+    let cr = 0.5 * (c[0] * track[0].powi(2) + c[1] * track[1].powi(2));
+    (kr, cr)
+}
+
+impl CarParams {
+    /// CommonRoad vehicle 2, BMW 320i (rear-wheel drive; drag 0.30 x 1.93 m^2).
+    pub fn bmw_320i() -> Self {
+        let (kr, cr) = roll_axis(
+            [1675.0 * LBF_FT, 1345.0 * LBF_FT],
+            [122.3966 * LBF_FT, 112.9981 * LBF_FT],
+            [4.55 * FT, 4.475 * FT],
+            [-5100.155 * LBFT, -1949.82 * LBFT],
+        );
+        CarParams {
+            name: "bmw-320i".into(),
+            mass: 74.91452 * SLUG,
+            sprung_mass: 66.17221 * SLUG,
+            roll_inertia: 152.871 * LBFT,
+            sprung_cg_height: 2.01355 * FT,
+            cg_height: 1.886053 * FT,
+            cg_to_front: 3.793293 * FT,
+            cg_to_rear: 4.667707 * FT,
+            roll_stiffness: kr,
+            roll_damping: cr,
+            wheel_radius: 0.344,
+            wheel_inertia: 1.7,
+            drag_area: 0.30 * 1.93,
+            air_density: 1.204,
+            rolling_resistance: 0.012,
+            brake_front_share: 0.66,
+            driven: DrivenAxle::Rear,
+            tyre: TyreParams::default(),
+        }
+    }
+
+    /// CommonRoad vehicle 1, Ford Escort (front-wheel drive; drag 0.34 x 1.85 m^2).
+    /// CommonRoad publishes this set in SI already.
+    pub fn ford_escort() -> Self {
+        let (kr, cr) = roll_axis(
+            [21898.33, 21898.33],
+            [1459.39, 1459.39],
+            [1.389888, 1.423416],
+            [-12880.27, 0.0],
+        );
+        CarParams {
+            name: "ford-escort".into(),
+            mass: 1225.888,
+            sprung_mass: 1094.543,
+            roll_inertia: 244.047,
+            sprung_cg_height: 0.59436,
+            cg_height: 0.557784,
+            cg_to_front: 0.88392,
+            cg_to_rear: 1.50876,
+            roll_stiffness: kr,
+            roll_damping: cr,
+            wheel_radius: 0.344,
+            wheel_inertia: 1.7,
+            drag_area: 0.34 * 1.85,
+            air_density: 1.204,
+            rolling_resistance: 0.012,
+            brake_front_share: 0.76,
+            driven: DrivenAxle::Front,
+            tyre: TyreParams::default(),
+        }
+    }
+
+    /// CommonRoad vehicle 3, VW Vanagon (rear-wheel drive; drag 0.44 x 2.9 m^2).
+    pub fn vw_vanagon() -> Self {
+        let (kr, cr) = roll_axis(
+            [2300.0 * LBF_FT, 2680.0 * LBF_FT],
+            [164.8335 * LBF_FT, 189.7866 * LBF_FT],
+            [5.165 * FT, 5.065 * FT],
+            [-25038.92 * LBFT, -5702.369 * LBFT],
+        );
+        CarParams {
+            name: "vw-vanagon".into(),
+            mass: 101.3367 * SLUG,
+            sprung_mass: 90.21635 * SLUG,
+            roll_inertia: 353.9445 * LBFT,
+            sprung_cg_height: 2.639405 * FT,
+            cg_height: 2.453467 * FT,
+            cg_to_front: 3.775563 * FT,
+            cg_to_rear: 4.334437 * FT,
+            roll_stiffness: kr,
+            roll_damping: cr,
+            wheel_radius: 0.344,
+            wheel_inertia: 1.7,
+            drag_area: 0.44 * 2.9,
+            air_density: 1.204,
+            rolling_resistance: 0.012,
+            brake_front_share: 0.64,
+            driven: DrivenAxle::Rear,
+            tyre: TyreParams::default(),
+        }
+    }
+
+    /// Preset names.
+    pub const PRESETS: [&'static str; 3] = ["bmw-320i", "ford-escort", "vw-vanagon"];
+
+    /// A preset by name.
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "bmw-320i" => Some(Self::bmw_320i()),
+            "ford-escort" => Some(Self::ford_escort()),
+            "vw-vanagon" => Some(Self::vw_vanagon()),
+            _ => None,
+        }
+    }
+
+    /// What the observers need to know of this car.
+    pub fn model(&self) -> CarModel {
+        CarModel {
+            mass: self.mass,
+            wheel_radius: self.wheel_radius,
+            wheel_inertia: self.wheel_inertia,
+            drag_area: self.drag_area,
+            air_density: self.air_density,
+            rolling_resistance: self.rolling_resistance,
+            sprung_mass: self.sprung_mass,
+            roll_arm: self.sprung_cg_height,
+            roll_inertia: self.roll_inertia,
+            roll_stiffness: self.roll_stiffness,
+            roll_damping: self.roll_damping,
+        }
+    }
+
+    /// Check the values a simulation divides by or needs positive.
+    pub fn check(&self) -> Result<(), String> {
+        let t = &self.tyre;
+        let positive = [
+            ("mass", self.mass),
+            ("sprung_mass", self.sprung_mass),
+            ("roll_inertia", self.roll_inertia),
+            ("roll_stiffness", self.roll_stiffness),
+            ("wheel_radius", self.wheel_radius),
+            ("wheel_inertia", self.wheel_inertia),
+            ("cg_to_front", self.cg_to_front),
+            ("cg_to_rear", self.cg_to_rear),
+            ("tyre.shape", t.shape),
+            ("tyre.peak", t.peak),
+            ("tyre.slip_stiffness", t.slip_stiffness),
+            ("tyre.mu_scale", t.mu_scale),
+        ];
+        for (k, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("vehicle.{k} must be a positive number, got {v}"));
+            }
+        }
+        let nonneg = [
+            ("roll_damping", self.roll_damping),
+            ("drag_area", self.drag_area),
+            ("air_density", self.air_density),
+            ("rolling_resistance", self.rolling_resistance),
+            ("sprung_cg_height", self.sprung_cg_height),
+            ("cg_height", self.cg_height),
+        ];
+        for (k, v) in nonneg {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("vehicle.{k} must be >= 0, got {v}"));
+            }
+        }
+        if self.sprung_mass > self.mass {
+            return Err("vehicle.sprung_mass exceeds vehicle.mass".into());
+        }
+        if !(0.0..=1.0).contains(&self.brake_front_share) {
+            return Err("vehicle.brake_front_share must be in [0, 1]".into());
+        }
+        Ok(())
+    }
+}

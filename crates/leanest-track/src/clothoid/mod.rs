@@ -1,0 +1,52 @@
+//! Clothoids: Fresnel-type integrals, the G1 Hermite problem (Bertolazzi &
+//! Frego 2015), and clothoid splines fitted through a GPS track.
+//!
+//! Coordinates are `[north, east]` in metres (the local plane of
+//! [`crate::plane`]); headings are rad from north towards east; positive
+//! curvature turns right.
+
+mod banded;
+pub mod curve;
+pub mod fresnel;
+pub mod g1;
+mod interpolate;
+mod smooth;
+mod spline;
+
+pub use curve::Clothoid;
+pub use g1::g1_hermite;
+pub use smooth::SmoothConfig;
+pub use spline::{ClothoidSpline, FitMethod};
+
+/// Why a clothoid or a clothoid spline could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ClothoidError {
+    /// An input coordinate or heading is NaN or infinite.
+    #[error("non-finite input to the clothoid fit")]
+    NonFinite,
+    /// The two end points coincide, so the G1 problem has no chord.
+    #[error("the two points coincide: no G1 clothoid joins them")]
+    CoincidentPoints,
+    /// Newton on the G1 equation did not converge.
+    #[error("G1 Newton iteration did not converge (phi0 = {phi0}, phi1 = {phi1})")]
+    NoConvergence {
+        /// Start angle to the chord, rad.
+        phi0: f64,
+        /// End angle to the chord, rad.
+        phi1: f64,
+    },
+    /// Too few distinct points for a spline.
+    #[error("need at least {needed} distinct points for the spline, got {got}")]
+    TooFewPoints {
+        /// Minimum.
+        needed: usize,
+        /// Given (after merging points closer than the minimum spacing).
+        got: usize,
+    },
+    /// A fit parameter is out of range.
+    #[error("invalid fit parameter: {0}")]
+    Config(String),
+    /// The smoothing fit's normal equations were not positive definite.
+    #[error("smoothing fit: singular normal equations")]
+    Singular,
+}

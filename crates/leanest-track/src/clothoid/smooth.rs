@@ -1,0 +1,285 @@
+//! Least-squares clothoid spline with a curvature-rate penalty.
+//!
+//! Knots every `h` m of arc length carry the unknowns `z_j = (x_j, y_j, θ_j, κ_j)`;
+//! segment `j` is the clothoid from pose `(x_j, y_j, θ_j)` with curvature
+//! going linearly from `κ_j` to `κ_{j+1}`. The fit minimises
+//!
+//! ```text
+//! Σ_i |P(s_i) - z_i|² / σ²                                  (fixes)
+//!   + λ Σ_j (κ_{j+1} - κ_j)² / h                            (≈ λ ∫ κ'(s)² ds)
+//!   + W² Σ_j (|E_j - (x_{j+1}, y_{j+1})|² + h² (Θ_j - θ_{j+1})²) / σ²   (continuity)
+//! ```
+//!
+//! where `E_j`, `Θ_j` are segment `j`'s end position and heading. Giving each
+//! knot its own pose (multiple shooting) makes every residual depend on two
+//! neighbouring knots only, so the Gauss–Newton normal matrix is banded
+//! (half-bandwidth 7) and each iteration costs time linear in the ride
+//! length; the stiff continuity penalty `W` leaves gaps of order
+//! `σ/W²`, reported as [`super::ClothoidSpline::max_gap`]. The Jacobian is
+//! analytic, from the Fresnel moments: with `θ(w) = θ_j + κ_j w + (κ_{j+1} -
+//! κ_j) w²/(2h)` and `J = [-sin θ, cos θ]`,
+//! `∂P(u)/∂θ_j = u [-Y_0, X_0]`, `∂P(u)/∂κ_{j+1} = u³/(2h) [-Y_2, X_2]`,
+//! `∂P(u)/∂κ_j = u² [-Y_1, X_1] - u³/(2h) [-Y_2, X_2]`,
+//! arguments `(κ'_j u², κ_j u, θ_j)`. After each accepted step the fixes are
+//! re-projected onto the curve (one Newton step along the tangent), so the
+//! residual becomes the distance of each fix to the curve, not to a fixed
+//! station. Levenberg–Marquardt damping keeps the first steps safe.
+
+use super::banded::Banded;
+use super::curve::Clothoid;
+use super::fresnel::moments;
+use super::spline::ClothoidSpline;
+use super::ClothoidError;
+
+/// Settings of the smoothing fit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct SmoothConfig {
+    /// Arc length between curvature knots `h`, m.
+    pub knot_spacing: f64,
+    /// Standard deviation of a fix's position error `σ`, m.
+    pub sigma: f64,
+    /// Curvature-rate penalty `λ`, m³ (larger: smoother curvature).
+    pub lambda: f64,
+    /// Continuity weight `W` (dimensionless).
+    pub continuity: f64,
+    /// Most Gauss–Newton iterations.
+    pub max_iter: usize,
+}
+
+impl Default for SmoothConfig {
+    fn default() -> Self {
+        // λ and h chosen on the simulated criterium (tests/clothoid_sim.rs).
+        SmoothConfig {
+            knot_spacing: 10.0,
+            sigma: 1.5,
+            lambda: 1.0e3,
+            continuity: 1.0e3,
+            max_iter: 40,
+        }
+    }
+}
+
+const NV: usize = 4;
+
+struct Problem<'a> {
+    z: &'a [[f64; 2]],
+    h: f64,
+    k: usize,
+    cfg: SmoothConfig,
+}
+
+/// One residual: value and up to 8 Jacobian entries `(unknown, ∂r/∂unknown)`.
+type Row = (f64, [(usize, f64); 8], usize);
+
+impl Problem<'_> {
+    fn segment(&self, v: &[f64], j: usize) -> Clothoid {
+        let b = NV * j;
+        Clothoid {
+            x0: v[b],
+            y0: v[b + 1],
+            theta0: v[b + 2],
+            kappa0: v[b + 3],
+            dkappa: (v[b + 7] - v[b + 3]) / self.h,
+            length: self.h,
+        }
+    }
+    fn seg_of(&self, s: f64) -> (usize, f64) {
+        let j = ((s / self.h).floor().max(0.0) as usize).min(self.k - 1);
+        (j, s - j as f64 * self.h)
+    }
+    /// Position residual rows (x then y) of a point at local `u` on segment `j`
+    /// against `target`, scaled by `scale`, plus the extra `(unknown, ±1)` entries.
+    fn pos_rows(&self, v: &[f64], j: usize, u: f64, target: [f64; 2], scale: f64) -> [Row; 2] {
+        let c = self.segment(v, j);
+        let (x, y) = moments(c.dkappa * u * u, c.kappa0 * u, c.theta0);
+        let p = [c.x0 + u * x[0], c.y0 + u * y[0]];
+        let b = NV * j;
+        let (u2, u3h) = (u * u, u * u * u / (2.0 * self.h));
+        let mk = |comp: usize| -> Row {
+            // comp 0: x uses -Y_k; comp 1: y uses X_k.
+            let m = |k: usize| if comp == 0 { -y[k] } else { x[k] };
+            let mut e = [(0usize, 0.0); 8];
+            e[0] = (b + comp, scale);
+            e[1] = (b + 2, scale * u * m(0));
+            e[2] = (b + 3, scale * (u2 * m(1) - u3h * m(2)));
+            e[3] = (b + 7, scale * u3h * m(2));
+            (scale * (p[comp] - target[comp]), e, 4)
+        };
+        [mk(0), mk(1)]
+    }
+    fn rows(&self, v: &[f64], s: &[f64], out: &mut Vec<Row>) {
+        out.clear();
+        let inv = 1.0 / self.cfg.sigma;
+        for (zi, &si) in self.z.iter().zip(s) {
+            let (j, u) = self.seg_of(si);
+            out.extend(self.pos_rows(v, j, u, *zi, inv));
+        }
+        let w = self.cfg.continuity * inv;
+        let pen = (self.cfg.lambda / self.h).sqrt();
+        for j in 0..self.k {
+            let b = NV * j;
+            let next = [v[b + NV], v[b + NV + 1]];
+            for (c, mut row) in self.pos_rows(v, j, self.h, next, w).into_iter().enumerate() {
+                row.1[row.2] = (b + NV + c, -w);
+                row.2 += 1;
+                out.push(row);
+            }
+            let hw = w * self.h;
+            let th_end = v[b + 2] + 0.5 * self.h * (v[b + 3] + v[b + 7]);
+            let mut e = [(0usize, 0.0); 8];
+            e[0] = (b + 2, hw);
+            e[1] = (b + 3, hw * 0.5 * self.h);
+            e[2] = (b + 7, hw * 0.5 * self.h);
+            e[3] = (b + 6, -hw);
+            out.push((hw * (th_end - v[b + 6]), e, 4));
+            let mut e = [(0usize, 0.0); 8];
+            e[0] = (b + 3, -pen);
+            e[1] = (b + 7, pen);
+            out.push((pen * (v[b + 7] - v[b + 3]), e, 2));
+        }
+    }
+}
+
+fn cost(rows: &[Row]) -> f64 {
+    rows.iter().map(|r| r.0 * r.0).sum()
+}
+
+/// Fit the smoothing spline (see the module docs).
+pub(super) fn smooth(
+    points: &[[f64; 2]],
+    cfg: &SmoothConfig,
+) -> Result<ClothoidSpline, ClothoidError> {
+    let ok = |x: f64| x.is_finite() && x > 0.0;
+    let lambda_ok = cfg.lambda.is_finite() && cfg.lambda >= 0.0;
+    if !(ok(cfg.knot_spacing) && ok(cfg.sigma) && ok(cfg.continuity) && lambda_ok) {
+        return Err(ClothoidError::Config(format!("{cfg:?}")));
+    }
+    if points.len() < 3 {
+        return Err(ClothoidError::TooFewPoints {
+            needed: 3,
+            got: points.len(),
+        });
+    }
+    // Chord-length stations and their total.
+    let mut s = vec![0.0; points.len()];
+    for i in 1..points.len() {
+        let (a, b) = (points[i - 1], points[i]);
+        s[i] = s[i - 1] + (b[0] - a[0]).hypot(b[1] - a[1]);
+    }
+    let total = s[s.len() - 1];
+    if total < 2.0 * cfg.knot_spacing.min(1.0) {
+        return Err(ClothoidError::TooFewPoints { needed: 3, got: 1 });
+    }
+    let k = ((total / cfg.knot_spacing).round() as usize).max(1);
+    let h = total / k as f64;
+    let along = |q: f64| -> [f64; 2] {
+        let q = q.clamp(0.0, total);
+        let i = s.partition_point(|&x| x <= q).clamp(1, s.len() - 1);
+        let (a, b) = (points[i - 1], points[i]);
+        let d = s[i] - s[i - 1];
+        let f = if d > 0.0 { (q - s[i - 1]) / d } else { 0.0 };
+        [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+    };
+    let mut v = vec![0.0; NV * (k + 1)];
+    let mut prev_th: Option<f64> = None;
+    for j in 0..=k {
+        let sj = j as f64 * h;
+        let p = along(sj);
+        let (a, b) = (along(sj - h), along(sj + h));
+        let th = (b[1] - a[1]).atan2(b[0] - a[0]);
+        let th = prev_th.map_or(th, |q| q + leanest_core::kinematics::wrap_pi(th - q));
+        prev_th = Some(th);
+        v[NV * j..NV * j + 3].copy_from_slice(&[p[0], p[1], th]);
+    }
+    let prob = Problem {
+        z: points,
+        h,
+        k,
+        cfg: *cfg,
+    };
+    let n = v.len();
+    let mut rows = Vec::new();
+    prob.rows(&v, &s, &mut rows);
+    let mut c0 = cost(&rows);
+    let mut mu = 1e-3;
+    let mut iterations = 0;
+    for it in 0..cfg.max_iter {
+        iterations = it + 1;
+        let mut nm = Banded::zeros(n, 7);
+        let mut g = vec![0.0; n];
+        for (r, e, m) in &rows {
+            for a in 0..*m {
+                let (ia, va) = e[a];
+                g[ia] += va * r;
+                for &(ib, vb) in &e[..=a] {
+                    nm.add(ia, ib, va * vb);
+                }
+            }
+        }
+        let diag: Vec<f64> = (0..n).map(|i| nm.diag(i)).collect();
+        let mut accepted = false;
+        for _ in 0..12 {
+            let mut damped = nm.clone();
+            for (i, d) in diag.iter().enumerate() {
+                damped.add(i, i, mu * d.max(1e-12));
+            }
+            let rhs: Vec<f64> = g.iter().map(|x| -x).collect();
+            let step = damped.solve(&rhs).ok_or(ClothoidError::Singular)?;
+            let trial: Vec<f64> = v.iter().zip(&step).map(|(a, b)| a + b).collect();
+            let mut trows = Vec::new();
+            prob.rows(&trial, &s, &mut trows);
+            let c1 = cost(&trows);
+            if c1.is_finite() && c1 <= c0 {
+                v = trial;
+                mu = (mu / 3.0).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu *= 10.0;
+        }
+        if !accepted {
+            break;
+        }
+        // Re-project every fix onto the curve along the tangent.
+        let mut moved: f64 = 0.0;
+        for (zi, si) in points.iter().zip(s.iter_mut()) {
+            let (j, u) = prob.seg_of(*si);
+            let c = prob.segment(&v, j);
+            let p = c.position(u);
+            let (sn, cs) = c.heading(u).sin_cos();
+            let ds = ((zi[0] - p[0]) * cs + (zi[1] - p[1]) * sn).clamp(-h, h);
+            let new = (*si + ds).clamp(0.0, total);
+            moved = moved.max((new - *si).abs());
+            *si = new;
+        }
+        prob.rows(&v, &s, &mut rows);
+        let c1 = cost(&rows);
+        let done = (c0 - c1).abs() <= 1e-10 * c0.max(1e-300) && moved < 1e-6;
+        c0 = c1;
+        if done {
+            break;
+        }
+    }
+    let segments: Vec<Clothoid> = (0..k).map(|j| prob.segment(&v, j)).collect();
+    let mut max_gap: f64 = 0.0;
+    for j in 0..k.saturating_sub(1) {
+        let (x, y, _) = segments[j].end_pose();
+        let nx = &segments[j + 1];
+        max_gap = max_gap.max((x - nx.x0).hypot(y - nx.y0));
+    }
+    let offsets = points
+        .iter()
+        .zip(&s)
+        .map(|(zi, &si)| {
+            let (j, u) = prob.seg_of(si);
+            let c = &segments[j];
+            let p = c.position(u);
+            let (sn, cs) = c.heading(u).sin_cos();
+            -(zi[0] - p[0]) * sn + (zi[1] - p[1]) * cs
+        })
+        .collect();
+    Ok(ClothoidSpline::from_parts(
+        segments, s, offsets, max_gap, iterations,
+    ))
+}

@@ -1,0 +1,160 @@
+//! The cost as a sum of squared residuals, for Gauss-Newton.
+//!
+//! Running cost (METHODS.md section 2), integrated over time, `dt = h / s_dot`
+//! per mesh interval (rectangle rule at the interval's start):
+//!
+//! ```text
+//! J = sum_k dt_k [ ((v - v_gps)/dw_v)^2 + (n/dw_n)^2
+//!                + (u_delta/(dw_delta delta_dot_max/delta_max))^2
+//!                + (u_W/(dw_W W_dot_max/W_max))^2 + w_time ]
+//!   + rho h sum_k [ (|delta_n| - 1)+^2 + (|W_n| - 1)+^2 + (W_n - cap(phi))+^2
+//!                 + (|ay|/ay_max - 1)+^2 + (|ax|/ax_max - 1)+^2 ]
+//!   + w_T (phi_N^2 + phi_dot_N^2)
+//! ```
+//!
+//! The control rates are normalised (1/s), so their scales are the
+//! paper's dimensional maxima divided by the ranges (`delta_dot_max /
+//! delta_max`, `W_dot_max / W_max`), which keeps each term dimensionless.
+//! The bounds and the no-pedalling rule are exterior quadratic penalties
+//! (`(z)+ = max(z, 0)`) with weight rho: a violation of `e` costs `rho h e^2`,
+//! so at the optimum violations are of order `gradient / rho`, negligible at
+//! the default `rho = 1e4`. `cap(phi)` is [`super::model::power_cap`].
+
+use nalgebra::{SMatrix, SVector};
+
+use super::model::{
+    acc_lat, acc_long, power_cap, s_dot, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
+    PHI_DOT, POWER, V,
+};
+use super::params::Params;
+
+/// Size of a stage's variable `(x, u)`.
+pub const NZ: usize = NX + NU;
+
+/// Gauss-Newton model of one stage: `cost = sum r^2`, gradient `g = 2 J^T r`,
+/// Hessian `H = 2 J^T J` in the stage's `(x, u)`.
+#[derive(Debug, Clone, Copy)]
+pub struct Quadratic {
+    /// Sum of squared residuals.
+    pub cost: f64,
+    /// Gradient.
+    pub g: SVector<f64, NZ>,
+    /// Gauss-Newton Hessian.
+    pub h: SMatrix<f64, NZ, NZ>,
+}
+
+impl Quadratic {
+    fn new() -> Self {
+        Quadratic {
+            cost: 0.0,
+            g: SVector::zeros(),
+            h: SMatrix::zeros(),
+        }
+    }
+    fn add(&mut self, r: f64, j: &SVector<f64, NZ>, with_model: bool) {
+        self.cost += r * r;
+        if with_model {
+            self.g += j * (2.0 * r);
+            self.h += (j * j.transpose()) * 2.0;
+        }
+    }
+}
+
+/// `(z)+` with its derivative's switch.
+fn plus(z: f64) -> (f64, f64) {
+    if z > 0.0 {
+        (z, 1.0)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// Stage cost at node k (and its Gauss-Newton model when `with_model`).
+pub fn stage(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+) -> Quadratic {
+    let w = &p.weights;
+    let mut q = Quadratic::new();
+    let (sd, gs) = s_dot(x, road.curvature);
+    // sqrt(dt) and its gradient: d sqrt(h/S) = -sqrt(h/S) dS / (2 S).
+    let sq = (h / sd).sqrt();
+    let mut dsq = SVector::<f64, NZ>::zeros();
+    for i in [N, ALPHA, V] {
+        dsq[i] = -sq * gs[i] / (2.0 * sd);
+    }
+    let steer_scale = w.steer_rate * p.steer_rate_max / p.steer_max;
+    let power_scale = w.power_rate * p.power_rate_max / p.power_max;
+    // (error, d error / dz index, d error / d that variable)
+    let terms = [
+        ((x[V] - v_ref) / w.speed, V, 1.0 / w.speed),
+        (x[N] / w.lateral, N, 1.0 / w.lateral),
+        (u[0] / steer_scale, NX, 1.0 / steer_scale),
+        (u[1] / power_scale, NX + 1, 1.0 / power_scale),
+    ];
+    for (e, i, de) in terms {
+        let mut j = dsq * e;
+        j[i] += sq * de;
+        q.add(sq * e, &j, with_model);
+    }
+    if w.time > 0.0 {
+        let c = w.time.sqrt();
+        q.add(sq * c, &(dsq * c), with_model);
+    }
+    let pen = (w.penalty * h).sqrt();
+    // Bounds |delta_n| <= 1 and |W_n| <= 1.
+    for i in [DELTA, POWER] {
+        let (z, on) = plus(x[i].abs() - 1.0);
+        let mut j = SVector::<f64, NZ>::zeros();
+        j[i] = pen * on * x[i].signum();
+        q.add(pen * z, &j, with_model);
+    }
+    // No pedalling above the roll limit: W_n <= cap(phi).
+    let (cap, dcap) = power_cap(x[PHI], p);
+    let (z, on) = plus(x[POWER] - cap);
+    let mut j = SVector::<f64, NZ>::zeros();
+    j[POWER] = pen * on;
+    j[PHI] = -pen * on * dcap;
+    q.add(pen * z, &j, with_model);
+    // |ay| <= ay_max, ay = v^2 delta_n delta_max / L.
+    let ay = acc_lat(x, p);
+    let (z, on) = plus(ay.abs() / p.acc_lat_max - 1.0);
+    let mut j = SVector::<f64, NZ>::zeros();
+    let c = pen * on * ay.signum() / p.acc_lat_max;
+    j[V] = c * 2.0 * ay / x[V];
+    j[DELTA] = c * x[V] * x[V] * p.steer_max / p.wheelbase;
+    q.add(pen * z, &j, with_model);
+    // |ax| <= ax_max.
+    let ax = acc_long(x, road, p);
+    let (z, on) = plus(ax.abs() / p.acc_long_max - 1.0);
+    let mut j = SVector::<f64, NZ>::zeros();
+    let c = pen * on * ax.signum() / p.acc_long_max;
+    let pw = if x[POWER] >= 0.0 {
+        p.power_max
+    } else {
+        p.brake_power_max
+    };
+    j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
+    j[POWER] = c * pw / (p.mass * x[V]);
+    q.add(pen * z, &j, with_model);
+    q
+}
+
+/// Terminal cost `w_T (phi_N^2 + phi_dot_N^2)`: cost, gradient, Hessian in x.
+pub fn terminal(x: &State, p: &Params) -> (f64, SVector<f64, NX>, SMatrix<f64, NX, NX>) {
+    let wt = p.weights.terminal_roll;
+    let mut g = SVector::<f64, NX>::zeros();
+    let mut h = SMatrix::<f64, NX, NX>::zeros();
+    let mut cost = 0.0;
+    for i in [PHI, PHI_DOT] {
+        cost += wt * x[i] * x[i];
+        g[i] = 2.0 * wt * x[i];
+        h[(i, i)] = 2.0 * wt;
+    }
+    (cost, g, h)
+}

@@ -1,0 +1,172 @@
+//! The bike-rider model over arc length (METHODS.md section 2): a point mass
+//! on an inverted pendulum in curvilinear coordinates about the reference
+//! path, and its Jacobians.
+//!
+//! State `x = (n, alpha, v, phi, phi_dot, delta_n, W_n)`, control
+//! `u = (u_delta, u_W)` (normalised rates, 1/s). In time:
+//!
+//! ```text
+//! s_dot     = v cos(alpha) / (1 - n k)
+//! n_dot     = v sin(alpha)
+//! alpha_dot = v delta_n delta_max / L - k s_dot
+//! v_dot     = (W_n P / v - m g (Crr cos(beta) + sin(beta)) - kv v^2) / m
+//! phi_ddot  = (m h / Ix) (g phi - v^2 delta_n delta_max / L)
+//! delta_n_dot = u_delta,   W_n_dot = u_W
+//! ```
+//!
+//! and over arc length `dx/ds = x_dot / s_dot`. Project signs (METHODS.md
+//! section 0): `k > 0` turns right, `n > 0` is right of the path, `alpha > 0`
+//! heads right of the tangent, `phi > 0` leans right; the pendulum's
+//! equilibrium `phi = ay / g` with `ay = v^2 delta / L` leans into the turn.
+//! `P` is `power_max` when `W_n >= 0` and `brake_power_max` otherwise.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::params::Params;
+
+/// Number of states.
+pub const NX: usize = 7;
+/// Number of controls.
+pub const NU: usize = 2;
+/// State vector.
+pub type State = SVector<f64, NX>;
+/// Control vector.
+pub type Control = SVector<f64, NU>;
+/// d(dx/ds)/dx.
+pub type JacX = SMatrix<f64, NX, NX>;
+/// d(dx/ds)/du.
+pub type JacU = SMatrix<f64, NX, NU>;
+
+/// Index of the lateral offset n, m.
+pub const N: usize = 0;
+/// Index of the relative heading alpha, rad.
+pub const ALPHA: usize = 1;
+/// Index of the speed v, m/s.
+pub const V: usize = 2;
+/// Index of the roll phi, rad.
+pub const PHI: usize = 3;
+/// Index of the roll rate phi_dot, rad/s.
+pub const PHI_DOT: usize = 4;
+/// Index of the normalised steering delta_n.
+pub const DELTA: usize = 5;
+/// Index of the normalised power W_n.
+pub const POWER: usize = 6;
+
+/// The road under the rider at one arc length: curvature and slope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Road {
+    /// Path curvature k, 1/m (positive turning right).
+    pub curvature: f64,
+    /// Road slope beta, rad (positive uphill).
+    pub slope: f64,
+}
+
+/// Force scale of the normalised power at this sign: `P` of the module docs.
+fn power_scale(w_n: f64, p: &Params) -> f64 {
+    if w_n >= 0.0 {
+        p.power_max
+    } else {
+        p.brake_power_max
+    }
+}
+
+/// `s_dot = v cos(alpha) / (1 - n k)` and its gradient in x.
+pub fn s_dot(x: &State, k: f64) -> (f64, SVector<f64, NX>) {
+    let (n, a, v) = (x[N], x[ALPHA], x[V]);
+    let e = 1.0 - n * k;
+    let sd = v * a.cos() / e;
+    let mut g = SVector::<f64, NX>::zeros();
+    g[N] = sd * k / e;
+    g[ALPHA] = -v * a.sin() / e;
+    g[V] = a.cos() / e;
+    (sd, g)
+}
+
+/// Longitudinal acceleration `v_dot` (road plane), m/s^2.
+pub fn acc_long(x: &State, road: &Road, p: &Params) -> f64 {
+    let (v, w) = (x[V], x[POWER]);
+    let m = p.mass;
+    (w * power_scale(w, p) / v
+        - m * p.gravity * (p.rolling_resistance * road.slope.cos() + road.slope.sin())
+        - p.drag * v * v)
+        / m
+}
+
+/// Lateral acceleration `ay = v^2 delta_n delta_max / L`, m/s^2 (positive right).
+pub fn acc_lat(x: &State, p: &Params) -> f64 {
+    x[V] * x[V] * x[DELTA] * p.steer_max / p.wheelbase
+}
+
+/// Time derivatives `q = x_dot` (except `alpha_dot`'s `- k s_dot`, added
+/// in [`rhs`]) and their Jacobians.
+fn time_rhs(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX, JacU) {
+    let (a, v, phi, dn, w) = (x[ALPHA], x[V], x[PHI], x[DELTA], x[POWER]);
+    let cd = p.steer_max / p.wheelbase;
+    let cr = p.mass * p.cog_height / p.roll_inertia;
+    let pw = power_scale(w, p);
+    let mut q = State::zeros();
+    let mut jx = JacX::zeros();
+    let mut ju = JacU::zeros();
+    q[N] = v * a.sin();
+    jx[(N, ALPHA)] = v * a.cos();
+    jx[(N, V)] = a.sin();
+    q[ALPHA] = v * dn * cd;
+    jx[(ALPHA, V)] = dn * cd;
+    jx[(ALPHA, DELTA)] = v * cd;
+    q[V] = acc_long(x, road, p);
+    jx[(V, V)] = -w * pw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass;
+    jx[(V, POWER)] = pw / (p.mass * v);
+    q[PHI] = x[PHI_DOT];
+    jx[(PHI, PHI_DOT)] = 1.0;
+    q[PHI_DOT] = cr * (p.gravity * phi - v * v * dn * cd);
+    jx[(PHI_DOT, PHI)] = cr * p.gravity;
+    jx[(PHI_DOT, V)] = -2.0 * cr * v * dn * cd;
+    jx[(PHI_DOT, DELTA)] = -cr * v * v * cd;
+    q[DELTA] = u[0];
+    ju[(DELTA, 0)] = 1.0;
+    q[POWER] = u[1];
+    ju[(POWER, 1)] = 1.0;
+    (q, jx, ju)
+}
+
+/// `dx/ds = x_dot / s_dot` (with `alpha' = alpha_dot / s_dot`, whose
+/// `- k s_dot` term becomes the constant `- k`).
+pub fn rhs(x: &State, u: &Control, road: &Road, p: &Params) -> State {
+    rhs_jac(x, u, road, p).0
+}
+
+/// `dx/ds` and its Jacobians: `d(q/S)/dx = (dq/dx) / S - q (dS/dx)^T / S^2`.
+pub fn rhs_jac(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX, JacU) {
+    let (q, jq, juq) = time_rhs(x, u, road, p);
+    let (sd, gs) = s_dot(x, road.curvature);
+    let inv = 1.0 / sd;
+    let mut f = q * inv;
+    let jx = jq * inv - (q * gs.transpose()) * (inv * inv);
+    let ju = juq * inv;
+    f[ALPHA] -= road.curvature;
+    (f, jx, ju)
+}
+
+/// Power cap from the no-pedalling rule: 1 below `no_pedal_roll - width`,
+/// 0 above `no_pedal_roll`, a C1 smooth step `1 - (3 z^2 - 2 z^3)` between.
+/// Returns the cap and its derivative in phi.
+pub fn power_cap(phi: f64, p: &Params) -> (f64, f64) {
+    let z = (phi.abs() - (p.no_pedal_roll - p.no_pedal_width)) / p.no_pedal_width;
+    if z <= 0.0 {
+        (1.0, 0.0)
+    } else if z >= 1.0 {
+        (0.0, 0.0)
+    } else {
+        let dz = phi.signum() / p.no_pedal_width;
+        (1.0 - z * z * (3.0 - 2.0 * z), -6.0 * z * (1.0 - z) * dz)
+    }
+}
+
+/// Whether `x` is inside the model's domain (positive speed above `min_speed`,
+/// forward heading, inside the path's centre of curvature).
+pub fn admissible(x: &State, k: f64, p: &Params) -> bool {
+    x.iter().all(|v| v.is_finite())
+        && x[V] >= p.solver.min_speed
+        && x[ALPHA].cos() > 0.1
+        && 1.0 - x[N] * k > 0.05
+}

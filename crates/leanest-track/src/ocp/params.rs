@@ -1,0 +1,213 @@
+//! Parameters of the bike-rider model, its cost and its solver (Zignoli 2025,
+//! METHODS.md section 2), with the paper's values as defaults and TOML
+//! overrides (`--params FILE`).
+//!
+//! ```toml
+//! mass = 80.0          # kg
+//! [weights]
+//! lateral = 2.0        # dw_n, m
+//! [solver]
+//! max_iterations = 80
+//! ```
+//!
+//! Unknown keys are errors: a typo must not silently leave a default.
+
+use serde::{Deserialize, Serialize};
+
+use super::OcpError;
+
+/// Physical parameters of the point-mass inverted-pendulum bike-rider.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Rider plus bike mass m, kg (76 + 9).
+    pub mass: f64,
+    /// Centre-of-mass height h above the contact line, m.
+    pub cog_height: f64,
+    /// Roll moment of inertia about the contact line Ix, kg m^2.
+    pub roll_inertia: f64,
+    /// Wheelbase L, m.
+    pub wheelbase: f64,
+    /// Rolling-resistance coefficient Crr.
+    pub rolling_resistance: f64,
+    /// Aerodynamic drag coefficient kv in `F = kv * v^2`, kg/m (0.5 CD A rho).
+    pub drag: f64,
+    /// Largest pedalling power W_max, W (`W_n = 1`).
+    pub power_max: f64,
+    /// Largest braking power, W (`W_n = -1`). The paper's symmetric bound
+    /// `|W_n| <= 1` makes this equal to `power_max`.
+    pub brake_power_max: f64,
+    /// Largest rate of power W_dot_max, W/s (scales the power-rate cost).
+    pub power_rate_max: f64,
+    /// Largest steering angle delta_max, rad (`delta_n = 1`).
+    pub steer_max: f64,
+    /// Largest steering rate delta_dot_max, rad/s (scales the steering-rate cost).
+    pub steer_rate_max: f64,
+    /// Largest longitudinal acceleration |ax|, m/s^2.
+    pub acc_long_max: f64,
+    /// Largest lateral acceleration |ay|, m/s^2.
+    pub acc_lat_max: f64,
+    /// Gravity g, m/s^2 (the paper's 9.81).
+    pub gravity: f64,
+    /// Lean above which the rider does not pedal, rad (15 degrees).
+    pub no_pedal_roll: f64,
+    /// Width of the smooth step that takes the power cap from 1 to 0 just
+    /// below `no_pedal_roll`, rad.
+    pub no_pedal_width: f64,
+    /// Cost weights.
+    pub weights: Weights,
+    /// Solver settings.
+    pub solver: SolverSettings,
+}
+
+/// The cost's scales: each term is `(value / scale)^2` per second.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Weights {
+    /// dw_v: speed error scale, m/s.
+    pub speed: f64,
+    /// dw_n: lateral offset scale, m.
+    pub lateral: f64,
+    /// dw_delta: steering-rate scale, in units of delta_dot_max.
+    pub steer_rate: f64,
+    /// dw_W: power-rate scale, in units of W_dot_max.
+    pub power_rate: f64,
+    /// Weight of the paper's minimum-time term `1` in J3 (per second). The
+    /// paper's J3 reads `1 + ...`; METHODS.md omits it, so 0 by default.
+    pub time: f64,
+    /// Terminal weight on roll (rad^-2) and roll rate ((rad/s)^-2): the
+    /// paper leaves the end free, which leaves the unstable pendulum's
+    /// growing mode unpenalised; an upright end selects the bounded roll.
+    pub terminal_roll: f64,
+    /// Exterior-penalty weight rho on bound violations (per metre).
+    pub penalty: f64,
+}
+
+/// Gauss-Newton / Riccati solver settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSettings {
+    /// Most Gauss-Newton iterations.
+    pub max_iterations: usize,
+    /// Converged when the predicted decrease of a full step is below
+    /// `tolerance * max(J, 1)`.
+    pub tolerance: f64,
+    /// Lowest speed a trial trajectory may reach, m/s (the model divides by v).
+    pub min_speed: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mass: 85.0,
+            cog_height: 1.0,
+            roll_inertia: 77.0,
+            wheelbase: 1.4,
+            rolling_resistance: 0.004,
+            drag: 0.15,
+            power_max: 1200.0,
+            brake_power_max: 1200.0,
+            power_rate_max: 50.0,
+            steer_max: 0.52,
+            steer_rate_max: 0.52,
+            acc_long_max: 9.81,
+            acc_lat_max: 9.81,
+            gravity: 9.81,
+            no_pedal_roll: 15f64.to_radians(),
+            no_pedal_width: 3f64.to_radians(),
+            weights: Weights::default(),
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights {
+            speed: 1.0,
+            lateral: 1.0,
+            steer_rate: 10.0,
+            power_rate: 10.0,
+            time: 0.0,
+            terminal_roll: 100.0,
+            penalty: 1.0e3,
+        }
+    }
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            max_iterations: 100,
+            tolerance: 1e-5,
+            min_speed: 0.5,
+        }
+    }
+}
+
+impl Params {
+    /// The defaults with the overrides in the TOML text `text`.
+    pub fn from_toml(text: &str) -> Result<Params, OcpError> {
+        let p: Params = toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Check every value is usable (positive where the model divides by it).
+    pub fn validate(&self) -> Result<(), OcpError> {
+        let positive = [
+            ("mass", self.mass),
+            ("cog_height", self.cog_height),
+            ("roll_inertia", self.roll_inertia),
+            ("wheelbase", self.wheelbase),
+            ("power_max", self.power_max),
+            ("brake_power_max", self.brake_power_max),
+            ("power_rate_max", self.power_rate_max),
+            ("steer_max", self.steer_max),
+            ("steer_rate_max", self.steer_rate_max),
+            ("acc_long_max", self.acc_long_max),
+            ("acc_lat_max", self.acc_lat_max),
+            ("gravity", self.gravity),
+            ("no_pedal_roll", self.no_pedal_roll),
+            ("no_pedal_width", self.no_pedal_width),
+            ("weights.speed", self.weights.speed),
+            ("weights.lateral", self.weights.lateral),
+            ("weights.steer_rate", self.weights.steer_rate),
+            ("weights.power_rate", self.weights.power_rate),
+            ("weights.terminal_roll", self.weights.terminal_roll),
+            ("weights.penalty", self.weights.penalty),
+            ("solver.tolerance", self.solver.tolerance),
+            ("solver.min_speed", self.solver.min_speed),
+        ];
+        let non_negative = [
+            ("rolling_resistance", self.rolling_resistance),
+            ("drag", self.drag),
+            ("weights.time", self.weights.time),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(OcpError::Params(format!(
+                    "{name} must be a positive number, got {v}"
+                )));
+            }
+        }
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(OcpError::Params(format!(
+                    "{name} must be a non-negative number, got {v}"
+                )));
+            }
+        }
+        if self.no_pedal_width >= self.no_pedal_roll {
+            return Err(OcpError::Params(
+                "no_pedal_width must be smaller than no_pedal_roll".into(),
+            ));
+        }
+        if self.solver.max_iterations == 0 {
+            return Err(OcpError::Params(
+                "solver.max_iterations must be at least 1".into(),
+            ));
+        }
+        Ok(())
+    }
+}

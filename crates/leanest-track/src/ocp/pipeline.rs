@@ -1,0 +1,177 @@
+//! A ride file's fixes to roll and road-plane accelerations at every fix
+//! (METHODS.md section 2): local plane, clothoid spline, curvature k(s),
+//! GPS speed v*(s), slope beta(s) from altitude, then the optimal-control
+//! tracker (or only the steady baseline) on the arc-length mesh, read back
+//! at each fix's arc length.
+
+use crate::clothoid::{ClothoidSpline, FitMethod};
+use crate::handling::RoadSlope;
+use crate::plane::local_track;
+use crate::ride::Ride;
+use crate::steady::steady_roll;
+
+use super::{solve, Convergence, OcpError, Params, Solution, Track};
+
+/// Which estimator gives `roll`, `acc_long`, `acc_lat`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The optimal-control tracker.
+    Ocp,
+    /// `atan(v^2 k / g)` and `v^2 k`, `v dv/ds` on the same fitted track.
+    Steady,
+}
+
+/// Estimates at every fix of the ride.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Time from the first fix, s.
+    pub t: Vec<f64>,
+    /// Latitude, deg.
+    pub lat: Vec<f64>,
+    /// Longitude, deg.
+    pub lon: Vec<f64>,
+    /// Arc length along the fitted spline, m.
+    pub s: Vec<f64>,
+    /// Speed, m/s (the model's for OCP, the GPS speed for steady).
+    pub speed: Vec<f64>,
+    /// Curvature of the fitted spline, 1/m.
+    pub curvature: Vec<f64>,
+    /// Roll, rad (positive right).
+    pub roll: Vec<f64>,
+    /// Steady-state roll, rad.
+    pub roll_steady: Vec<f64>,
+    /// Longitudinal acceleration, m/s^2.
+    pub acc_long: Vec<f64>,
+    /// Lateral acceleration, m/s^2.
+    pub acc_lat: Vec<f64>,
+    /// Road slope, rad.
+    pub slope: Vec<f64>,
+    /// The solver's report (`None` for the steady method).
+    pub convergence: Option<Convergence>,
+    /// Whole OCP solution on the mesh (`None` for the steady method).
+    pub solution: Option<Solution>,
+}
+
+/// Why the pipeline failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    /// The clothoid fit failed.
+    #[error("clothoid fit: {0}")]
+    Clothoid(String),
+    /// The optimal control failed (a non-converged solve is returned, flagged).
+    #[error(transparent)]
+    Ocp(#[from] OcpError),
+}
+
+/// Linear interpolation of `ys(xs)` at `x` (xs non-decreasing), clamped.
+fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let i = xs.partition_point(|&a| a <= x).clamp(1, n - 1);
+    let d = xs[i] - xs[i - 1];
+    if d <= 0.0 {
+        return ys[i];
+    }
+    ys[i - 1] + (x - xs[i - 1]) / d * (ys[i] - ys[i - 1])
+}
+
+/// Run the pipeline on `ride`. A solve that hits the iteration limit is
+/// returned with `convergence.converged == false`: callers must report it.
+pub fn estimate(
+    ride: &Ride,
+    method: Method,
+    fit: FitMethod,
+    mesh: f64,
+    params: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Estimate, PipelineError> {
+    let local = local_track(ride);
+    let spline = ClothoidSpline::fit(&local.points, fit)
+        .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
+    // Arc length of each fix, forced non-decreasing (projections can step back).
+    let mut s: Vec<f64> = spline.fix_s().to_vec();
+    for i in 1..s.len() {
+        s[i] = s[i].max(s[i - 1]);
+    }
+    let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
+    let n = s.len();
+    // GPS speed: the device's where logged, else ds/dt of the fixes.
+    let speed_gps: Vec<f64> = (0..n)
+        .map(|i| {
+            ride.records[i]
+                .speed
+                .filter(|v| v.is_finite())
+                .unwrap_or_else(|| {
+                    let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+                    if t[b] > t[a] {
+                        (s[b] - s[a]) / (t[b] - t[a])
+                    } else {
+                        0.0
+                    }
+                })
+        })
+        .collect();
+    let down: Vec<f64> = local
+        .down
+        .iter()
+        .map(|d| d.map_or(f64::NAN, |d| -d))
+        .collect();
+    let road_slope = RoadSlope::fit(&s, &down, 100.0).ok();
+    let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
+    let curvature: Vec<f64> = s.iter().map(|&x| spline.curvature(x)).collect();
+    let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
+    let roll_steady: Vec<f64> = (0..n)
+        .map(|i| steady_roll(speed_gps[i], curvature[i]))
+        .collect();
+    let base = Estimate {
+        t,
+        lat: ride.records.iter().map(|r| r.lat_deg).collect(),
+        lon: ride.records.iter().map(|r| r.lon_deg).collect(),
+        s: s.clone(),
+        speed: speed_gps.clone(),
+        curvature: curvature.clone(),
+        roll: roll_steady.clone(),
+        roll_steady,
+        acc_long: crate::handling::acc_long(&s, &speed_gps).unwrap_or_else(|_| vec![0.0; n]),
+        acc_lat: (0..n)
+            .map(|i| speed_gps[i] * speed_gps[i] * curvature[i])
+            .collect(),
+        slope,
+        convergence: None,
+        solution: None,
+    };
+    if method == Method::Steady {
+        return Ok(base);
+    }
+    let track = Track::sample(spline.length(), mesh, |x| {
+        (
+            spline.curvature(x).clamp(-0.9, 0.9),
+            slope_at(x).clamp(-0.45, 0.45),
+            interp(&s, &speed_gps, x).max(0.0),
+        )
+    })?;
+    // A non-converged solve is kept but flagged (`convergence.converged`).
+    let sol = match solve(&track, params, progress) {
+        Ok(sol) => sol,
+        Err(OcpError::NotConverged(sol)) => *sol,
+        Err(e) => return Err(e.into()),
+    };
+    let at = |col: &[f64], x: f64| interp(&sol.s, col, x);
+    Ok(Estimate {
+        speed: s.iter().map(|&x| at(&sol.speed, x)).collect(),
+        roll: s.iter().map(|&x| at(&sol.roll, x)).collect(),
+        acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),
+        acc_lat: s.iter().map(|&x| at(&sol.acc_lat, x)).collect(),
+        convergence: Some(sol.convergence),
+        solution: Some(sol),
+        ..base
+    })
+}

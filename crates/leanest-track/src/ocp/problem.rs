@@ -1,0 +1,142 @@
+//! The reference the rider tracks, sampled on the uniform arc-length mesh:
+//! curvature k(s) of the fitted path, road slope beta(s) and GPS speed v*(s).
+
+use super::integrate::Interval;
+use super::model::Road;
+use super::OcpError;
+
+/// Reference on the mesh `s_k = k * mesh`, `k = 0..=N` (all vectors N + 1 long).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Mesh spacing h, m (the paper's 0.5 m).
+    pub mesh: f64,
+    /// Path curvature k(s_k), 1/m (positive turning right).
+    pub curvature: Vec<f64>,
+    /// Road slope beta(s_k), rad (positive uphill).
+    pub slope: Vec<f64>,
+    /// GPS speed v*(s_k), m/s.
+    pub speed: Vec<f64>,
+}
+
+impl Track {
+    /// Sample `reference(s) -> (curvature, slope, speed)` over `[0, length]`
+    /// at spacing close to `mesh` (the last node lands on `length`).
+    pub fn sample(
+        length: f64,
+        mesh: f64,
+        mut reference: impl FnMut(f64) -> (f64, f64, f64),
+    ) -> Result<Track, OcpError> {
+        if !(mesh.is_finite() && mesh > 0.0) {
+            return Err(OcpError::Track(format!(
+                "mesh must be a positive length, got {mesh}"
+            )));
+        }
+        if !(length.is_finite() && length >= 2.0 * mesh) {
+            return Err(OcpError::Track(format!(
+                "track of {length} m is shorter than two mesh intervals of {mesh} m"
+            )));
+        }
+        let n = (length / mesh).round().max(2.0) as usize;
+        let h = length / n as f64;
+        let (mut curvature, mut slope, mut speed) = (
+            Vec::with_capacity(n + 1),
+            Vec::with_capacity(n + 1),
+            Vec::with_capacity(n + 1),
+        );
+        for k in 0..=n {
+            let (c, b, v) = reference(k as f64 * h);
+            curvature.push(c);
+            slope.push(b);
+            speed.push(v);
+        }
+        let t = Track {
+            mesh: h,
+            curvature,
+            slope,
+            speed,
+        };
+        t.validate()?;
+        Ok(t)
+    }
+
+    /// Number of mesh intervals N.
+    pub fn intervals(&self) -> usize {
+        self.curvature.len().saturating_sub(1)
+    }
+
+    /// Arc length of node k, m.
+    pub fn s(&self, k: usize) -> f64 {
+        k as f64 * self.mesh
+    }
+
+    /// Road at node k.
+    pub fn road(&self, k: usize) -> Road {
+        Road {
+            curvature: self.curvature[k],
+            slope: self.slope[k],
+        }
+    }
+
+    /// Interval k (nodes k and k + 1; the middle is their mean, exact for
+    /// a clothoid's linear curvature).
+    pub fn interval(&self, k: usize) -> Interval {
+        let (a, b) = (self.road(k), self.road(k + 1));
+        Interval {
+            start: a,
+            mid: Road {
+                curvature: 0.5 * (a.curvature + b.curvature),
+                slope: 0.5 * (a.slope + b.slope),
+            },
+            end: b,
+            h: self.mesh,
+        }
+    }
+
+    /// Check lengths agree, values are finite, speeds positive and the
+    /// curvature leaves room for the rider (|k| * 1 m < 1).
+    pub fn validate(&self) -> Result<(), OcpError> {
+        let n = self.curvature.len();
+        if n < 3 || self.slope.len() != n || self.speed.len() != n {
+            return Err(OcpError::Track(format!(
+                "curvature, slope and speed need the same length of at least 3 nodes, got {}, {}, {}",
+                n,
+                self.slope.len(),
+                self.speed.len()
+            )));
+        }
+        if !(self.mesh.is_finite() && self.mesh > 0.0) {
+            return Err(OcpError::Track(format!(
+                "mesh must be a positive length, got {}",
+                self.mesh
+            )));
+        }
+        for k in 0..n {
+            let (c, b, v) = (self.curvature[k], self.slope[k], self.speed[k]);
+            if !(c.is_finite() && b.is_finite() && v.is_finite()) {
+                return Err(OcpError::Track(format!(
+                    "non-finite reference at node {k} (s = {} m)",
+                    self.s(k)
+                )));
+            }
+            if c.abs() >= 1.0 {
+                return Err(OcpError::Track(format!(
+                    "curvature {c} 1/m at node {k} (s = {} m): radius under 1 m",
+                    self.s(k)
+                )));
+            }
+            if b.abs() >= 0.5 {
+                return Err(OcpError::Track(format!(
+                    "slope {b} rad at node {k} (s = {} m) is not a road",
+                    self.s(k)
+                )));
+            }
+            if v < 0.0 {
+                return Err(OcpError::Track(format!(
+                    "negative speed {v} m/s at node {k} (s = {} m)",
+                    self.s(k)
+                )));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,114 @@
+//! The Gauss-Newton step of the whole ride by a backward Riccati recursion.
+//!
+//! Linearising the dynamics `x_{k+1} = F(x_k, u_k)` (RK4, [`super::integrate`])
+//! about the current trajectory and taking each stage's Gauss-Newton model
+//! gives an equality-constrained quadratic programme whose KKT matrix is
+//! block tridiagonal (blocks of the 9 stage variables and the 7 costates).
+//! Eliminating it from the end backwards is the discrete Riccati recursion,
+//! linear in the number of nodes:
+//!
+//! ```text
+//! P_N = H_T,  p_N = g_T
+//! Qxx = Hxx + A^T P A    Quu = Huu + B^T P B + mu I    Qux = Hux + B^T P A
+//! qx  = gx + A^T p       qu  = gu + B^T p
+//! K = -Quu^-1 Qux        k = -Quu^-1 qu
+//! P = Qxx + K^T Quu K + K^T Qux + Qux^T K     (Quu without mu)
+//! p = qx + K^T Quu k + K^T qu + Qux^T k
+//! ```
+//!
+//! (the last two equal `Qxx + Qux^T K`, `qx + Qux^T k` when mu = 0; the
+//! long form stays the exact cost-to-go of the regularised gains).
+//!
+//! The step is then rolled out through the nonlinear dynamics with the
+//! feedback `du = alpha k + K dx` (see [`super::solver`]), which keeps every
+//! iterate dynamically exact and stabilises the unstable roll mode in the
+//! forward pass. The same sweep carries the plain costate
+//! `lambda_k = gx + A^T lambda_{k+1}`, whose `gu + B^T lambda_{k+1}` is the
+//! exact gradient of the cost in `u_k`: its largest entry is the reported
+//! KKT (stationarity) residual.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::cost::{stage, terminal};
+use super::integrate::step_jac;
+use super::model::{Control, State, NU, NX};
+use super::params::Params;
+use super::problem::Track;
+
+/// Feedback law of one stage: `du = alpha * ff + fb * dx`.
+#[derive(Debug, Clone, Copy)]
+pub struct Gain {
+    /// Feed-forward step k.
+    pub ff: SVector<f64, NU>,
+    /// Feedback K.
+    pub fb: SMatrix<f64, NU, NX>,
+}
+
+/// What one backward sweep found.
+#[derive(Debug, Clone, Copy)]
+pub struct Sweep {
+    /// Linear term of the predicted change `d1 alpha + d2 alpha^2 / 2`.
+    pub d1: f64,
+    /// Quadratic term of the predicted change.
+    pub d2: f64,
+    /// Largest |dJ/du_k| over the ride.
+    pub gradient: f64,
+}
+
+/// Why a sweep failed.
+#[derive(Debug, Clone, Copy)]
+pub struct Indefinite;
+
+/// Backward sweep about `(xs, us)`, writing the gains into `gains`.
+pub fn sweep(
+    track: &Track,
+    xs: &[State],
+    us: &[Control],
+    p: &Params,
+    mu: f64,
+    gains: &mut [Gain],
+) -> Result<Sweep, Indefinite> {
+    let nk = us.len();
+    let (_, gt, ht) = terminal(&xs[nk], p);
+    let mut pm = ht;
+    let mut pv = gt;
+    let (mut d1, mut d2, mut gradient) = (0.0, 0.0, 0.0f64);
+    for k in (0..nk).rev() {
+        let iv = track.interval(k);
+        let (_, a, b) = step_jac(&xs[k], &us[k], &iv, p);
+        let q = stage(&xs[k], &us[k], &iv.start, track.speed[k], iv.h, p, true);
+        let hxx = q.h.fixed_view::<NX, NX>(0, 0);
+        let hux = q.h.fixed_view::<NU, NX>(NX, 0);
+        let huu = q.h.fixed_view::<NU, NU>(NX, NX);
+        let gx = q.g.fixed_rows::<NX>(0);
+        let gu = q.g.fixed_rows::<NU>(NX);
+        let pa = pm * a;
+        let pb = pm * b;
+        let qxx = hxx + a.transpose() * pa;
+        let qux = hux + b.transpose() * pa;
+        let mut quu = huu + b.transpose() * pb;
+        for i in 0..NU {
+            quu[(i, i)] += mu;
+        }
+        let qx = gx + a.transpose() * pv;
+        let qu = gu + b.transpose() * pv;
+        gradient = gradient.max(qu.amax());
+        let quu0 = huu + b.transpose() * pb;
+        let chol = quu.cholesky().ok_or(Indefinite)?;
+        let ff = -chol.solve(&qu);
+        let fb = -chol.solve(&qux);
+        d1 += ff.dot(&qu);
+        d2 += ff.dot(&(quu0 * ff));
+        // Valid for any gains (also with mu > 0): P = Qxx + K^T Quu K + K^T Qux + Qux^T K.
+        let mut pn =
+            qxx + fb.transpose() * (quu0 * fb) + fb.transpose() * qux + qux.transpose() * fb;
+        pn = (pn + pn.transpose()) * 0.5;
+        pv = qx + fb.transpose() * (quu0 * ff) + fb.transpose() * qu + qux.transpose() * ff;
+        pm = pn;
+        if !pm.iter().all(|v| v.is_finite()) {
+            return Err(Indefinite);
+        }
+        gains[k] = Gain { ff, fb };
+    }
+    Ok(Sweep { d1, d2, gradient })
+}

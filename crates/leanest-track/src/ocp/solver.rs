@@ -1,0 +1,224 @@
+//! Gauss-Newton multiple shooting with a Riccati step and a backtracking
+//! line search on the exact cost (an iterative-LQR form of SQP).
+//!
+//! 1. **Warm start** from the steady state on the same track: on the path
+//!    (`n = alpha = 0`), at the GPS speed, steering `delta = L k`, the
+//!    pendulum's equilibrium `phi = v^2 k / g` and the power that holds the
+//!    GPS speed's acceleration. Rolled out through the dynamics with the
+//!    Riccati feedback of a sweep about that guess, so the first iterate is
+//!    dynamically exact and close to it.
+//! 2. **Iterate**: sweep ([`super::riccati`]), roll out `u + alpha k + K dx`
+//!    for `alpha = 1, 1/2, ...` until the cost falls by at least a tenth of
+//!    the predicted `-(d1 alpha + d2 alpha^2 / 2)`; if no step is accepted the
+//!    Levenberg term mu grows tenfold and the sweep is repeated.
+//! 3. **Stop** when the predicted decrease of a full step falls below
+//!    `tolerance * max(J, 1)`; otherwise, after `max_iterations`, return
+//!    [`OcpError::NotConverged`] carrying the last iterate.
+
+use super::cost::{stage, terminal};
+use super::integrate::step;
+use super::model::{admissible, Control, State, DELTA, PHI, POWER, V};
+use super::params::Params;
+use super::problem::Track;
+use super::riccati::{sweep, Gain};
+use super::solution::{Convergence, Solution};
+use super::OcpError;
+
+/// Reference speed the model can follow: the model divides by v, so GPS
+/// speeds below `2 * min_speed` (stops, dropouts) are raised to it.
+fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
+    track.speed[k].max(2.0 * p.solver.min_speed)
+}
+
+/// The steady-state guess (module docs, step 1).
+fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>) {
+    let nk = track.intervals();
+    let h = track.mesh;
+    let mut xs = Vec::with_capacity(nk + 1);
+    for k in 0..=nk {
+        let v = speed_ref(track, k, p);
+        let kappa = track.curvature[k];
+        let v_next = speed_ref(track, (k + 1).min(nk), p);
+        let v_prev = speed_ref(track, k.saturating_sub(1), p);
+        let span = h * ((k + 1).min(nk) - k.saturating_sub(1)) as f64;
+        // v dv/ds is the acceleration of the reference speed.
+        let acc = v * (v_next - v_prev) / span;
+        let road = track.road(k);
+        let resist =
+            p.mass * p.gravity * (p.rolling_resistance * road.slope.cos() + road.slope.sin())
+                + p.drag * v * v;
+        let force = p.mass * acc + resist;
+        let scale = if force >= 0.0 {
+            p.power_max
+        } else {
+            p.brake_power_max
+        };
+        let mut x = State::zeros();
+        x[V] = v;
+        x[DELTA] = (kappa * p.wheelbase / p.steer_max).clamp(-1.0, 1.0);
+        x[PHI] = v * v * kappa / p.gravity;
+        x[POWER] = (force * v / scale).clamp(-1.0, 1.0);
+        xs.push(x);
+    }
+    let mut x0 = State::zeros();
+    x0[V] = speed_ref(track, 0, p);
+    xs[0] = x0;
+    let us = (0..nk)
+        .map(|k| {
+            let dt = h / xs[k][V];
+            Control::new(
+                (xs[k + 1][DELTA] - xs[k][DELTA]) / dt,
+                (xs[k + 1][POWER] - xs[k][POWER]) / dt,
+            )
+        })
+        .collect();
+    (xs, us)
+}
+
+/// Roll out `u_k + alpha ff_k + K_k (x_new - x_k)` from `xs[0]`; `None` when
+/// the trial leaves the model's domain.
+fn rollout(
+    track: &Track,
+    xs: &[State],
+    us: &[Control],
+    gains: &[Gain],
+    alpha: f64,
+    p: &Params,
+) -> Option<(Vec<State>, Vec<Control>, f64)> {
+    let nk = us.len();
+    let mut nx = Vec::with_capacity(nk + 1);
+    let mut nu = Vec::with_capacity(nk);
+    let mut x = xs[0];
+    let mut j = 0.0;
+    nx.push(x);
+    for k in 0..nk {
+        let g = &gains[k];
+        let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
+        let iv = track.interval(k);
+        j += stage(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, false).cost;
+        x = step(&x, &u, &iv, p);
+        if !admissible(&x, iv.end.curvature, p) {
+            return None;
+        }
+        nx.push(x);
+        nu.push(u);
+    }
+    j += terminal(&x, p).0;
+    j.is_finite().then_some((nx, nu, j))
+}
+
+/// Solve the tracking problem on `track`. `progress(iteration, cost)` is
+/// called after every accepted step.
+pub fn solve(
+    track: &Track,
+    p: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Solution, OcpError> {
+    p.validate()?;
+    track.validate()?;
+    let nk = track.intervals();
+    let (guess_x, guess_u) = warm_start(track, p);
+    let mut gains = vec![
+        Gain {
+            ff: Default::default(),
+            fb: Default::default(),
+        };
+        nk
+    ];
+    let mut mu = 1e-9;
+    // Feedback-only rollout about the (dynamically inexact) guess.
+    let (mut xs, mut us, mut j) = loop {
+        if sweep(track, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
+            if let Some(r) = rollout(track, &guess_x, &guess_u, &gains, 0.0, p) {
+                break r;
+            }
+        }
+        mu *= 100.0;
+        if mu > 1e6 {
+            return Err(OcpError::Diverged(
+                "the warm start could not be rolled out".into(),
+            ));
+        }
+    };
+    mu = 1e-9;
+    let mut last = Convergence {
+        converged: false,
+        iterations: 0,
+        cost: j,
+        predicted_decrease: f64::INFINITY,
+        kkt_residual: f64::INFINITY,
+    };
+    for it in 1..=p.solver.max_iterations {
+        let sw = match sweep(track, &xs, &us, p, mu, &mut gains) {
+            Ok(s) => s,
+            Err(_) => {
+                mu = (mu * 10.0).max(1e-6);
+                if mu > 1e8 {
+                    return Err(OcpError::Diverged(
+                        "Riccati sweep not positive definite".into(),
+                    ));
+                }
+                continue;
+            }
+        };
+        let predicted = -(sw.d1 + 0.5 * sw.d2);
+        last = Convergence {
+            converged: false,
+            iterations: it,
+            cost: j,
+            predicted_decrease: predicted,
+            kkt_residual: sw.gradient / track.mesh,
+        };
+        if predicted <= p.solver.tolerance * j.max(1.0) {
+            last.converged = true;
+            break;
+        }
+        let mut alpha = 1.0;
+        let mut accepted = false;
+        while alpha > 1e-4 {
+            if let Some((nx, nu, nj)) = rollout(track, &xs, &us, &gains, alpha, p) {
+                let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
+                if j - nj >= 0.1 * expect {
+                    (xs, us, j) = (nx, nu, nj);
+                    accepted = true;
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        if accepted {
+            mu = (mu * 0.1).max(1e-9);
+            progress(it, j);
+        } else {
+            mu = (mu * 10.0).max(1e-6);
+            if mu > 1e8 {
+                return Err(OcpError::Diverged(format!(
+                    "line search failed at iteration {it} (cost {j:.6e})"
+                )));
+            }
+        }
+    }
+    let solution = Solution::from_trajectory(track, &xs, &us, p, last);
+    if last.converged {
+        Ok(solution)
+    } else {
+        Err(OcpError::NotConverged(Box::new(solution)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ocp::model::{ALPHA, N};
+
+    #[test]
+    fn warm_start_sits_on_the_path() {
+        let p = Params::default();
+        let t = Track::sample(100.0, 0.5, |_| (0.02, 0.0, 10.0)).unwrap();
+        let (xs, us) = warm_start(&t, &p);
+        assert_eq!(xs.len(), us.len() + 1);
+        assert!(xs.iter().all(|x| x[N] == 0.0 && x[ALPHA] == 0.0));
+        // delta = L k / delta_max on a circle.
+        assert!((xs[10][DELTA] - 0.02 * 1.4 / 0.52).abs() < 1e-12);
+    }
+}

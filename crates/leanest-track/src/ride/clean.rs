@@ -1,0 +1,186 @@
+//! Cleaning raw records: drop what cannot be a fix, keep time strictly
+//! increasing, and report gaps. Each rule reports a [`Repair`].
+
+use super::{Repair, RideRecord};
+use leanest_core::geodesy::{Geodetic, LocalNed};
+
+/// Thresholds of [`clean`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CleanConfig {
+    /// A time step longer than this (s) between fixes is a gap.
+    pub gap: f64,
+    /// A gap over which the rider moved less than this (m) is a pause, else a dropout.
+    pub pause_distance: f64,
+}
+
+impl Default for CleanConfig {
+    fn default() -> Self {
+        // 1 Hz loggers and "smart recording" (up to ~8 s between points on a
+        // straight) are normal; beyond 10 s the track between fixes is unknown.
+        CleanConfig {
+            gap: 10.0,
+            pause_distance: 10.0,
+        }
+    }
+}
+
+/// Clean `raw` (times in any origin, records in file order): drop invalid and
+/// zero fixes, drop records repeating a timestamp or going back in time,
+/// shift time so the first kept fix is `t = 0`, and report gaps. Records are
+/// never reordered: a device clock that jumps back is a fault, and sorting
+/// would splice two parts of the ride together.
+pub fn clean(raw: Vec<RideRecord>, cfg: &CleanConfig) -> (Vec<RideRecord>, Vec<Repair>) {
+    let mut repairs = Vec::new();
+    let (mut zero, mut invalid) = (0, 0);
+    let mut dup = (0usize, f64::NAN);
+    let mut back = (0usize, f64::NAN);
+    let mut out: Vec<RideRecord> = Vec::with_capacity(raw.len());
+    for r in raw {
+        let valid = r.t.is_finite()
+            && r.lat_deg.is_finite()
+            && r.lon_deg.is_finite()
+            && r.lat_deg.abs() <= 90.0
+            && r.lon_deg.abs() <= 180.0;
+        if !valid {
+            invalid += 1;
+            continue;
+        }
+        if r.lat_deg == 0.0 && r.lon_deg == 0.0 {
+            zero += 1;
+            continue;
+        }
+        if let Some(last) = out.last() {
+            if r.t == last.t {
+                if dup.0 == 0 {
+                    dup.1 = r.t;
+                }
+                dup.0 += 1;
+                continue;
+            }
+            if r.t < last.t {
+                if back.0 == 0 {
+                    back.1 = r.t;
+                }
+                back.0 += 1;
+                continue;
+            }
+        }
+        let mut r = r;
+        for v in [
+            &mut r.alt,
+            &mut r.speed,
+            &mut r.distance,
+            &mut r.power,
+            &mut r.cadence,
+            &mut r.heart_rate,
+        ] {
+            if v.is_some_and(|x| !x.is_finite()) {
+                *v = None;
+            }
+        }
+        out.push(r);
+    }
+    let t0 = out.first().map_or(0.0, |r| r.t);
+    for r in &mut out {
+        r.t -= t0;
+    }
+    if invalid > 0 {
+        repairs.push(Repair::InvalidFix { count: invalid });
+    }
+    if zero > 0 {
+        repairs.push(Repair::ZeroFix { count: zero });
+    }
+    if dup.0 > 0 {
+        repairs.push(Repair::DuplicateTime {
+            count: dup.0,
+            first_t: dup.1 - t0,
+        });
+    }
+    if back.0 > 0 {
+        repairs.push(Repair::TimeWentBack {
+            count: back.0,
+            first_t: back.1 - t0,
+        });
+    }
+    if let Some(first) = out.first() {
+        let plane = LocalNed::new(Geodetic {
+            lat_deg: first.lat_deg,
+            lon_deg: first.lon_deg,
+            alt: 0.0,
+        });
+        let xy = |r: &RideRecord| {
+            let p = plane.to_ned(Geodetic {
+                lat_deg: r.lat_deg,
+                lon_deg: r.lon_deg,
+                alt: 0.0,
+            });
+            (p.n, p.e)
+        };
+        for w in out.windows(2) {
+            let dt = w[1].t - w[0].t;
+            if dt > cfg.gap {
+                let (a, b) = (xy(&w[0]), xy(&w[1]));
+                let d = (b.0 - a.0).hypot(b.1 - a.1);
+                repairs.push(if d < cfg.pause_distance {
+                    Repair::Pause {
+                        t: w[0].t,
+                        duration: dt,
+                    }
+                } else {
+                    Repair::Dropout {
+                        t: w[0].t,
+                        duration: dt,
+                        distance: d,
+                    }
+                });
+            }
+        }
+    }
+    (out, repairs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rec(t: f64, lat: f64, lon: f64) -> RideRecord {
+        RideRecord::at(t, lat, lon)
+    }
+
+    #[test]
+    fn every_rule_reports() {
+        let raw = vec![
+            rec(100.0, 0.0, 0.0),  // zero fix
+            rec(101.0, 45.0, 7.0), // first kept: t = 0
+            rec(101.0, 45.0, 7.0), // duplicate
+            rec(102.0, 45.0001, 7.0),
+            rec(101.5, 45.0, 7.0),    // back in time
+            rec(130.0, 45.0001, 7.0), // pause 28 s, no movement
+            rec(160.0, 45.01, 7.0),   // dropout 30 s, ~1.1 km
+            rec(161.0, f64::NAN, 7.0),
+        ];
+        let (out, rep) = clean(raw, &CleanConfig::default());
+        let ts: Vec<f64> = out.iter().map(|r| r.t).collect();
+        assert_eq!(ts, vec![0.0, 1.0, 29.0, 59.0]);
+        assert!(rep.contains(&Repair::ZeroFix { count: 1 }));
+        assert!(rep.contains(&Repair::InvalidFix { count: 1 }));
+        assert!(rep.contains(&Repair::DuplicateTime {
+            count: 1,
+            first_t: 0.0
+        }));
+        assert!(rep.contains(&Repair::TimeWentBack {
+            count: 1,
+            first_t: 0.5
+        }));
+        assert!(rep.contains(&Repair::Pause {
+            t: 1.0,
+            duration: 28.0
+        }));
+        let drop = rep.iter().find_map(|r| match r {
+            Repair::Dropout { distance, .. } => Some(*distance),
+            _ => None,
+        });
+        // 0.0099 deg of latitude at 45 deg is about 1100 m.
+        assert!(drop.is_some_and(|d| (d - 1100.0).abs() < 10.0), "{drop:?}");
+    }
+}

@@ -1,0 +1,353 @@
+//! Ride files: FIT, GPX, TCX and canonical CSV read into one record type,
+//! then cleaned ([`clean`]) with every repair reported, never silent.
+//!
+//! Time `t` is seconds from the first record that has a position fix; the
+//! first fix is also the origin of the local plane ([`crate::plane`]).
+
+mod clean;
+mod csv_log;
+mod fit;
+mod gpx_file;
+mod tcx;
+
+pub use clean::{clean, CleanConfig};
+
+use std::path::{Path, PathBuf};
+
+/// One position fix of a ride with whatever the device logged beside it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RideRecord {
+    /// Seconds from the first fix.
+    pub t: f64,
+    /// WGS84 latitude, degrees.
+    pub lat_deg: f64,
+    /// WGS84 longitude, degrees.
+    pub lon_deg: f64,
+    /// Altitude above the ellipsoid or mean sea level (as the device logs it), m.
+    pub alt: Option<f64>,
+    /// Speed, m/s.
+    pub speed: Option<f64>,
+    /// Cumulative distance logged by the device, m.
+    pub distance: Option<f64>,
+    /// Power, W.
+    pub power: Option<f64>,
+    /// Cadence, rpm.
+    pub cadence: Option<f64>,
+    /// Heart rate, beats per minute.
+    pub heart_rate: Option<f64>,
+}
+
+impl RideRecord {
+    /// A record with only time and position.
+    pub fn at(t: f64, lat_deg: f64, lon_deg: f64) -> Self {
+        RideRecord {
+            t,
+            lat_deg,
+            lon_deg,
+            alt: None,
+            speed: None,
+            distance: None,
+            power: None,
+            cadence: None,
+            heart_rate: None,
+        }
+    }
+}
+
+/// Something the reader or the cleaner changed or noticed in a ride.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub enum Repair {
+    /// Records without a position fix (no lat/lon) were skipped.
+    NoFix {
+        /// How many.
+        count: usize,
+    },
+    /// Fixes at exactly lat = lon = 0 (a receiver's "no fix" placeholder) were dropped.
+    ZeroFix {
+        /// How many.
+        count: usize,
+    },
+    /// Fixes with a non-finite or out-of-range coordinate were dropped.
+    InvalidFix {
+        /// How many.
+        count: usize,
+    },
+    /// Records repeating an earlier timestamp were dropped (the first one kept).
+    DuplicateTime {
+        /// How many.
+        count: usize,
+        /// Time of the first duplicate, s.
+        first_t: f64,
+    },
+    /// Records whose time went backwards were dropped.
+    TimeWentBack {
+        /// How many.
+        count: usize,
+        /// Time of the first such record, s.
+        first_t: f64,
+    },
+    /// A gap in the fixes while the rider moved (GPS dropout).
+    Dropout {
+        /// Time of the last fix before the gap, s.
+        t: f64,
+        /// Gap length, s.
+        duration: f64,
+        /// Straight-line distance covered during the gap, m.
+        distance: f64,
+    },
+    /// A gap in the fixes while the rider stood still (auto-pause or a stop).
+    Pause {
+        /// Time of the last fix before the pause, s.
+        t: f64,
+        /// Pause length, s.
+        duration: f64,
+    },
+    /// The file broke off; the records before the break were kept.
+    Truncated {
+        /// Byte offset of the break.
+        offset: usize,
+        /// Records decoded before it.
+        records_kept: usize,
+        /// What the decoder said.
+        reason: String,
+    },
+    /// The file's checksum did not match; its records were still decoded.
+    BadChecksum {
+        /// Checksum stored in the file.
+        stored: u16,
+        /// Checksum computed from the data.
+        computed: u16,
+    },
+}
+
+impl std::fmt::Display for Repair {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Repair::NoFix { count } => write!(f, "skipped {count} records without a position fix"),
+            Repair::ZeroFix { count } => write!(f, "dropped {count} fixes at lat = lon = 0"),
+            Repair::InvalidFix { count } => {
+                write!(f, "dropped {count} fixes with an invalid coordinate")
+            }
+            Repair::DuplicateTime { count, first_t } => write!(
+                f,
+                "dropped {count} records repeating a timestamp (first at t = {first_t} s)"
+            ),
+            Repair::TimeWentBack { count, first_t } => write!(
+                f,
+                "dropped {count} records whose time went backwards (first at t = {first_t} s)"
+            ),
+            Repair::Dropout { t, duration, distance } => write!(
+                f,
+                "GPS dropout at t = {t} s: no fix for {duration} s while moving {distance:.0} m"
+            ),
+            Repair::Pause { t, duration } => write!(f, "pause at t = {t} s for {duration} s"),
+            Repair::Truncated { offset, records_kept, reason } => write!(
+                f,
+                "file breaks off at byte {offset} ({reason}); kept the {records_kept} records before it"
+            ),
+            Repair::BadChecksum { stored, computed } => write!(
+                f,
+                "checksum mismatch (stored {stored:#06x}, computed {computed:#06x}); records kept"
+            ),
+        }
+    }
+}
+
+/// A ride: its cleaned fixes in time order and what was repaired on the way.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Ride {
+    /// Where it came from (file path or a label).
+    pub source: String,
+    /// Fixes, strictly increasing in `t`, first at `t = 0`.
+    pub records: Vec<RideRecord>,
+    /// Every repair, in the order they were made.
+    pub repairs: Vec<Repair>,
+}
+
+impl Ride {
+    /// Clean raw records (any time origin) with the default [`CleanConfig`]
+    /// into a ride; `repairs` are those the reader already made.
+    pub fn from_records(
+        source: impl Into<String>,
+        raw: Vec<RideRecord>,
+        repairs: Vec<Repair>,
+    ) -> Result<Ride, RideError> {
+        let source = source.into();
+        let (records, mut more) = clean(raw, &CleanConfig::default());
+        if records.len() < 2 {
+            return Err(RideError::TooFewFixes {
+                file: PathBuf::from(&source),
+                count: records.len(),
+            });
+        }
+        let mut all = repairs;
+        all.append(&mut more);
+        Ok(Ride {
+            source,
+            records,
+            repairs: all,
+        })
+    }
+}
+
+/// Why a ride file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum RideError {
+    /// The file could not be opened or read.
+    #[error("{}: {source}", file.display())]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// Neither the extension nor the first bytes name a known format.
+    #[error("{}: unknown ride format (expected .fit, .gpx, .tcx or .csv)", file.display())]
+    UnknownFormat {
+        /// The file.
+        file: PathBuf,
+    },
+    /// A FIT file that cannot be decoded (bad header, or broken before any fix).
+    #[error("{}: corrupt FIT file at byte {offset} after {records} records: {reason}", file.display())]
+    Fit {
+        /// The file.
+        file: PathBuf,
+        /// Byte offset where decoding failed.
+        offset: usize,
+        /// Data records decoded before the failure.
+        records: usize,
+        /// What the decoder said.
+        reason: String,
+    },
+    /// A GPX, TCX or CSV file that does not parse.
+    #[error("{}: {reason}", file.display())]
+    Parse {
+        /// The file.
+        file: PathBuf,
+        /// What was wrong, with a line or record number where known.
+        reason: String,
+    },
+    /// Fewer than two usable fixes remain.
+    #[error("{}: only {count} usable position fixes (need at least 2)", file.display())]
+    TooFewFixes {
+        /// The file.
+        file: PathBuf,
+        /// How many remained.
+        count: usize,
+    },
+}
+
+/// File formats [`read_ride`] knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Garmin/ANT FIT.
+    Fit,
+    /// GPX 1.0/1.1.
+    Gpx,
+    /// Garmin Training Center XML.
+    Tcx,
+    /// Canonical leanest CSV log with `lat`/`lon` columns.
+    Csv,
+}
+
+/// The format of `bytes` from its magic bytes, else from the extension of `path`.
+pub fn detect_format(path: &Path, bytes: &[u8]) -> Option<Format> {
+    if bytes.len() >= 12 && &bytes[8..12] == b".FIT" {
+        return Some(Format::Fit);
+    }
+    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    if head.contains("<gpx") {
+        return Some(Format::Gpx);
+    }
+    if head.contains("<TrainingCenterDatabase") {
+        return Some(Format::Tcx);
+    }
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("fit") => Some(Format::Fit),
+        Some("gpx") => Some(Format::Gpx),
+        Some("tcx") => Some(Format::Tcx),
+        Some("csv") => Some(Format::Csv),
+        _ => None,
+    }
+}
+
+/// Read and clean a ride file of any known format.
+pub fn read_ride(path: impl AsRef<Path>) -> Result<Ride, RideError> {
+    let path = path.as_ref();
+    let bytes = std::fs::read(path).map_err(|source| RideError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    let (raw, repairs) = match detect_format(path, &bytes) {
+        Some(Format::Fit) => fit::read(path, &bytes)?,
+        Some(Format::Gpx) => gpx_file::read(path, &bytes)?,
+        Some(Format::Tcx) => tcx::read(path, &bytes)?,
+        Some(Format::Csv) => csv_log::read(path, &bytes)?,
+        None => {
+            return Err(RideError::UnknownFormat {
+                file: path.to_path_buf(),
+            })
+        }
+    };
+    Ride::from_records(path.display().to_string(), raw, repairs)
+}
+
+/// Seconds since the Unix epoch of an ISO-8601 / RFC 3339 UTC time
+/// `YYYY-MM-DDTHH:MM:SS[.fff][Z|+hh:mm]` (GPX and TCX timestamps).
+pub(crate) fn parse_iso_time(text: &str) -> Option<f64> {
+    let s = text.trim();
+    let num = |a: usize, b: usize| s.get(a..b)?.parse::<i64>().ok();
+    let (y, mo, d) = (num(0, 4)?, num(5, 7)?, num(8, 10)?);
+    let (h, mi) = (num(11, 13)?, num(14, 16)?);
+    let rest = s.get(17..)?;
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(rest.len());
+    let sec: f64 = rest[..end].parse().ok()?;
+    let tz = &rest[end..];
+    let offset = match tz {
+        "" | "Z" => 0,
+        _ => {
+            let sign = if tz.starts_with('-') { -1 } else { 1 };
+            let hh: i64 = tz.get(1..3)?.parse().ok()?;
+            let mm: i64 = tz.get(4..6).and_then(|m| m.parse().ok()).unwrap_or(0);
+            sign * (hh * 3600 + mm * 60)
+        }
+    };
+    if !(1..=12).contains(&mo) || !(1..=31).contains(&d) {
+        return None;
+    }
+    // Days from the civil date (proleptic Gregorian), Howard Hinnant's formula.
+    let yy = if mo <= 2 { y - 1 } else { y };
+    let era = yy.div_euclid(400);
+    let yoe = yy - era * 400;
+    let mp = (mo + 9) % 12;
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    let days = era * 146_097 + doe - 719_468;
+    Some((days * 86_400 + h * 3600 + mi * 60 - offset) as f64 + sec)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_iso_time;
+
+    #[test]
+    fn iso_times() {
+        assert_eq!(parse_iso_time("1970-01-01T00:00:00Z"), Some(0.0));
+        // 2008-12-28T16:13:27Z = 1230480807 (date -d ... +%s).
+        assert_eq!(
+            parse_iso_time("2008-12-28T16:13:27Z"),
+            Some(1_230_480_807.0)
+        );
+        assert_eq!(
+            parse_iso_time("2008-12-28T17:13:27.5+01:00"),
+            Some(1_230_480_807.5)
+        );
+        assert_eq!(parse_iso_time("garbage"), None);
+    }
+}

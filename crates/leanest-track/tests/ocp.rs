@@ -1,0 +1,179 @@
+//! The optimal-control tracker on analytic tracks: equilibria, signs, the
+//! roll lead, the no-pedalling rule, the Jacobians and the convergence flag.
+
+use leanest_track::ocp::integrate::{step, step_jac, Interval};
+use leanest_track::ocp::model::{Control, Road, State, NX};
+use leanest_track::ocp::{solve, OcpError, Params, Track};
+
+fn solved(track: &Track, p: &Params) -> leanest_track::ocp::Solution {
+    match solve(track, p, &mut |_, _| {}) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// On a long circle at constant speed the rider settles on the pendulum's
+/// equilibrium phi = v^2 k / g, on the path, at the GPS speed.
+#[test]
+fn circle_settles_on_the_pendulum_equilibrium() {
+    let (v, k) = (8.0, 1.0 / 30.0);
+    let p = Params::default();
+    let t = Track::sample(600.0, 0.5, |_| (k, 0.0, v)).unwrap();
+    let sol = solved(&t, &p);
+    assert!(sol.convergence.converged);
+    let mid = sol.s.iter().position(|&s| s >= 300.0).unwrap();
+    let phi_eq = v * v * k / p.gravity;
+    // Exponential transients have died out after 300 m (time constants < 2 s).
+    assert!(
+        (sol.roll[mid] - phi_eq).abs() < 1e-3,
+        "{} vs {phi_eq}",
+        sol.roll[mid]
+    );
+    assert!((sol.acc_lat[mid] - v * v * k).abs() < 1e-2);
+    assert!(sol.n[mid].abs() < 1e-2);
+    assert!((sol.speed[mid] - v).abs() < 1e-2);
+    assert!(sol.roll[mid] > 0.0, "a right turn leans right");
+}
+
+/// A left turn mirrors a right turn exactly.
+#[test]
+fn mirror_symmetry() {
+    let p = Params::default();
+    let prof = |s: f64| {
+        if (100.0..160.0).contains(&s) {
+            0.04
+        } else {
+            0.0
+        }
+    };
+    let r = solved(
+        &Track::sample(300.0, 0.5, |s| (prof(s), 0.0, 9.0)).unwrap(),
+        &p,
+    );
+    let l = solved(
+        &Track::sample(300.0, 0.5, |s| (-prof(s), 0.0, 9.0)).unwrap(),
+        &p,
+    );
+    for k in 0..r.roll.len() {
+        assert!((r.roll[k] + l.roll[k]).abs() < 1e-6);
+        assert!((r.speed[k] - l.speed[k]).abs() < 1e-6);
+    }
+}
+
+/// The bounded solution of the unstable pendulum leans before the path
+/// bends (countersteering lead): roll is already into the turn before a
+/// clothoid entry begins.
+#[test]
+fn roll_leads_the_curvature() {
+    let p = Params::default();
+    let v = 10.0;
+    // Straight to 200 m, clothoid ramp over 20 m to k = 0.04, then the arc.
+    let k = |s: f64| ((s - 200.0) / 20.0).clamp(0.0, 1.0) * 0.04;
+    let sol = solved(&Track::sample(400.0, 0.5, |s| (k(s), 0.0, v)).unwrap(), &p);
+    let before = sol.s.iter().position(|&s| s >= 198.0).unwrap();
+    assert!(
+        sol.roll[before] > 0.005,
+        "roll {} before the entry",
+        sol.roll[before]
+    );
+    // and the heading stays tracked: offset well under the 1 m weight
+    assert!(sol.n.iter().all(|n| n.abs() < 0.5));
+}
+
+/// No pedalling above 15 degrees: through a 20-degree
+/// turn the power stays at zero or below while the lean exceeds the limit.
+#[test]
+fn no_pedalling_while_leaning_hard() {
+    let p = Params::default();
+    let v: f64 = 8.0;
+    let kk = (20f64.to_radians()).tan() * p.gravity / (v * v);
+    let k = |s: f64| if (150.0..300.0).contains(&s) { kk } else { 0.0 };
+    let sol = solved(&Track::sample(450.0, 0.5, |s| (k(s), 0.0, v)).unwrap(), &p);
+    let mut checked = 0;
+    for i in 0..sol.roll.len() {
+        if sol.roll[i].abs() > p.no_pedal_roll + 0.5f64.to_radians() {
+            assert!(
+                sol.power[i] < 1e-2,
+                "power {} at roll {}",
+                sol.power[i],
+                sol.roll[i]
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+    // Without power, drag slows the rider in the turn.
+    let mid = sol.s.iter().position(|&s| s >= 290.0).unwrap();
+    assert!(sol.speed[mid] < v);
+}
+
+/// RK4's Jacobians agree with central finite differences.
+#[test]
+fn step_jacobian_matches_finite_differences() {
+    let p = Params::default();
+    let x = State::from_column_slice(&[0.3, 0.05, 9.0, 0.1, -0.2, 0.08, 0.2]);
+    let u = Control::new(0.1, -0.05);
+    let r = |c| Road {
+        curvature: c,
+        slope: -0.03,
+    };
+    let iv = Interval {
+        start: r(0.02),
+        mid: r(0.021),
+        end: r(0.022),
+        h: 0.5,
+    };
+    let (f0, a, b) = step_jac(&x, &u, &iv, &p);
+    assert!((f0 - step(&x, &u, &iv, &p)).amax() < 1e-15);
+    let eps = 1e-6;
+    for j in 0..NX {
+        let mut dx = State::zeros();
+        dx[j] = eps;
+        let fd = (step(&(x + dx), &u, &iv, &p) - step(&(x - dx), &u, &iv, &p)) / (2.0 * eps);
+        // Central differences err by O(eps^2 f''') ~ 1e-12, rounding by ~1e-10.
+        assert!((fd - a.column(j)).amax() < 1e-7, "column {j}");
+    }
+    for j in 0..2 {
+        let mut du = Control::zeros();
+        du[j] = eps;
+        let fd = (step(&x, &(u + du), &iv, &p) - step(&x, &(u - du), &iv, &p)) / (2.0 * eps);
+        assert!((fd - b.column(j)).amax() < 1e-7, "control column {j}");
+    }
+}
+
+/// A capped iteration count is reported, never passed off as converged.
+#[test]
+fn iteration_limit_is_an_error_with_the_iterate() {
+    let mut p = Params::default();
+    p.solver.max_iterations = 1;
+    let t = Track::sample(300.0, 0.5, |s| {
+        (if s > 100.0 { 0.05 } else { 0.0 }, 0.0, 9.0)
+    })
+    .unwrap();
+    match solve(&t, &p, &mut |_, _| {}) {
+        Err(OcpError::NotConverged(sol)) => {
+            assert!(!sol.convergence.converged);
+            assert_eq!(sol.roll.len(), t.curvature.len());
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+}
+
+/// Parameter files override only what they name; typos are errors.
+#[test]
+fn params_from_toml() {
+    let p = Params::from_toml("mass = 70.0\n[weights]\nlateral = 2.0\n").unwrap();
+    assert_eq!(p.mass, 70.0);
+    assert_eq!(p.weights.lateral, 2.0);
+    assert_eq!(p.roll_inertia, 77.0);
+    assert!(Params::from_toml("mas = 70.0").is_err());
+    assert!(Params::from_toml("mass = -1.0").is_err());
+}
+
+/// Bad tracks are typed errors.
+#[test]
+fn bad_tracks_are_rejected() {
+    assert!(Track::sample(0.4, 0.5, |_| (0.0, 0.0, 5.0)).is_err());
+    assert!(Track::sample(100.0, 0.5, |_| (f64::NAN, 0.0, 5.0)).is_err());
+    assert!(Track::sample(100.0, 0.5, |_| (2.0, 0.0, 5.0)).is_err());
+}

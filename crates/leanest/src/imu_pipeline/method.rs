@@ -1,0 +1,232 @@
+//! Every roll method by name, what it needs from a log, and how it is built
+//! from the calibrated zero rates.
+
+use std::fmt;
+use std::str::FromStr;
+
+use leanest_core::ahrs::{madgwick::DEFAULT_BETA, mahony::DEFAULT_KI, mahony::DEFAULT_KP};
+use leanest_core::ahrs::{
+    FusionAhrs, FusionConfig, Inclinometer, Madgwick, Mahony, NaiveIntegration,
+};
+use leanest_core::roll::{
+    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, GyroZero, ImuSample, RollEstimate,
+    RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
+};
+use leanest_core::split::DEFAULT_FC_HZ;
+
+use super::calibration::CalibrationWindow;
+
+/// A roll estimator of `leanest-core`, by its command-line name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Boniolo: HF roll + speed-based LF (`gyro_x`, `gyro_z`, `speed`).
+    Speed,
+    /// Boniolo: HF roll + gyro-based LF, least squares over every gyro.
+    Gyro,
+    /// Kalman blend of the roll-rate gyro with both LF methods.
+    Blend,
+    /// Baseline: integrate the roll-rate gyro.
+    Naive,
+    /// Baseline: accelerometer `atan2` inclinometer.
+    Inclinometer,
+    /// Baseline: Madgwick AHRS, library default gain.
+    Madgwick,
+    /// Baseline: Mahony AHRS, library default gains.
+    Mahony,
+    /// Baseline: rejection-style complementary AHRS (x-io Fusion style).
+    Fusion,
+}
+
+impl Method {
+    /// Every method, Boniolo's and the blend first, then the baselines.
+    pub const ALL: [Method; 8] = [
+        Method::Speed,
+        Method::Gyro,
+        Method::Blend,
+        Method::Naive,
+        Method::Inclinometer,
+        Method::Madgwick,
+        Method::Mahony,
+        Method::Fusion,
+    ];
+
+    /// Command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Speed => "speed",
+            Method::Gyro => "gyro",
+            Method::Blend => "blend",
+            Method::Naive => "naive",
+            Method::Inclinometer => "inclinometer",
+            Method::Madgwick => "madgwick",
+            Method::Mahony => "mahony",
+            Method::Fusion => "fusion",
+        }
+    }
+
+    /// What the method needs, in words (for errors and `--help`).
+    pub fn needs(self) -> &'static str {
+        match self {
+            Method::Speed => "gyro_x, gyro_z and speed",
+            Method::Gyro => "gyro_x and two of gyro_y, gyro_z, gyro_y45, gyro_z45",
+            Method::Blend => "gyro_x, gyro_z and speed or one of gyro_y, gyro_y45, gyro_z45",
+            Method::Naive => "gyro_x",
+            Method::Inclinometer => "acc_x, acc_y and acc_z",
+            Method::Madgwick | Method::Mahony | Method::Fusion => {
+                "gyro_x, gyro_y, gyro_z, acc_x, acc_y and acc_z"
+            }
+        }
+    }
+
+    /// The columns missing from `has` for this method (empty: runnable).
+    pub fn missing(self, has: &dyn Fn(&str) -> bool) -> Vec<String> {
+        let all = |cols: &[&str]| -> Vec<String> {
+            cols.iter()
+                .filter(|c| !has(c))
+                .map(|c| c.to_string())
+                .collect()
+        };
+        let any = |cols: &[&str]| -> Vec<String> {
+            if cols.iter().any(|c| has(c)) {
+                Vec::new()
+            } else {
+                vec![format!("one of {}", cols.join("/"))]
+            }
+        };
+        let acc = ["acc_x", "acc_y", "acc_z"];
+        match self {
+            Method::Speed => all(&["gyro_x", "gyro_z", "speed"]),
+            Method::Gyro => {
+                let mut m = all(&["gyro_x"]);
+                let n = ["gyro_y", "gyro_z", "gyro_y45", "gyro_z45"]
+                    .iter()
+                    .filter(|c| has(c))
+                    .count();
+                if n < 2 {
+                    m.push("two of gyro_y/gyro_z/gyro_y45/gyro_z45".to_string());
+                }
+                m
+            }
+            Method::Blend => {
+                let mut m = all(&["gyro_x", "gyro_z"]);
+                m.extend(any(&["speed", "gyro_y", "gyro_y45", "gyro_z45"]));
+                m
+            }
+            Method::Naive => all(&["gyro_x"]),
+            Method::Inclinometer => all(&acc),
+            Method::Madgwick | Method::Mahony | Method::Fusion => {
+                all(&["gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z"])
+            }
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!("unknown method '{s}'; choose one of {}", names.join(", "))
+            })
+    }
+}
+
+/// Everything that decides an estimate besides the log itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorOptions {
+    /// Which estimator.
+    pub method: Method,
+    /// Frequency-separator cut-off, Hz (Boniolo's 0.15 by default).
+    pub fc_hz: f64,
+    /// Speed-method warping (ideal, fitted polynomial or tyre).
+    pub warping: WarpingFunction,
+    /// Gyro calibration window.
+    pub calibration: CalibrationWindow,
+}
+
+impl Default for EstimatorOptions {
+    fn default() -> Self {
+        EstimatorOptions {
+            method: Method::Blend,
+            fc_hz: DEFAULT_FC_HZ,
+            warping: WarpingFunction::Ideal,
+            calibration: CalibrationWindow::default(),
+        }
+    }
+}
+
+/// A baseline fed with the calibrated zero rates removed, as a user of that
+/// filter would do after the same opening straight.
+struct Corrected<E> {
+    inner: E,
+    zero: GyroZero,
+}
+
+impl<E: RollEstimator> RollEstimator for Corrected<E> {
+    fn update(&mut self, s: &ImuSample) -> RollEstimate {
+        let z = self.zero;
+        let sub = |w: Option<f64>, b: f64| w.map(|w| w - b);
+        let c = ImuSample {
+            gyro_x: s.gyro_x - z.x,
+            gyro_y: sub(s.gyro_y, z.y),
+            gyro_z: sub(s.gyro_z, z.z),
+            gyro_y45: sub(s.gyro_y45, z.y45),
+            gyro_z45: sub(s.gyro_z45, z.z45),
+            ..*s
+        };
+        let mut e = self.inner.update(&c);
+        e.bias_x = Some(z.x);
+        e.bias_z = Some(z.z);
+        e
+    }
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+}
+
+impl EstimatorOptions {
+    /// The estimator, started from the calibrated zero rates `zero`.
+    pub fn build(&self, zero: GyroZero) -> Box<dyn RollEstimator + Send> {
+        let split = SplitConfig {
+            fc_hz: self.fc_hz,
+            zero,
+            ..SplitConfig::default()
+        };
+        match self.method {
+            Method::Speed => Box::new(SpeedRoll::new(split, self.warping)),
+            Method::Gyro => Box::new(GyroRoll::new(split, GyroLfMode::LeastSquares)),
+            Method::Blend => Box::new(BlendedRoll::new(BlendConfig {
+                zero,
+                warping: self.warping,
+                ..BlendConfig::default()
+            })),
+            Method::Naive => Box::new(Corrected {
+                inner: NaiveIntegration::new(0.0),
+                zero,
+            }),
+            Method::Inclinometer => Box::new(Inclinometer::new()),
+            Method::Madgwick => Box::new(Corrected {
+                inner: Madgwick::new(DEFAULT_BETA),
+                zero,
+            }),
+            Method::Mahony => Box::new(Corrected {
+                inner: Mahony::new(DEFAULT_KP, DEFAULT_KI),
+                zero,
+            }),
+            Method::Fusion => Box::new(Corrected {
+                inner: FusionAhrs::new(FusionConfig::default()),
+                zero,
+            }),
+        }
+    }
+}

@@ -1,0 +1,272 @@
+//! The streaming core: calibrate on the window, then one estimator `update`
+//! per sample with the real `dt`.
+//!
+//! Samples are buffered only until the calibration window closes (the zero
+//! rates must be known before the first `update`, or the HF integral and the
+//! LF ratio start from a biased state); they are then replayed through the
+//! estimator, so the output still starts at the first sample, and the
+//! buffer is dropped. After that, memory is constant whatever the log's
+//! length.
+
+use leanest_core::roll::{GyroZero, ImuSample, RollEstimate, RollEstimator};
+
+use super::calibration::{CalibrationWindow, StraightDetector, WindowReport};
+use super::channels::ImuColumns;
+use super::error::ImuError;
+use super::method::EstimatorOptions;
+
+/// Columns of an IMU estimate log (`valid`, `saturated`: 1 or 0; an
+/// internal the method does not have is an empty cell).
+pub const OUTPUT_COLUMNS: [&str; 11] = [
+    "t",
+    "roll",
+    "roll_hf",
+    "roll_lf",
+    "roll_lf_speed",
+    "roll_lf_gyro",
+    "gyro_x_bias",
+    "gyro_z_bias",
+    "roll_std",
+    "valid",
+    "saturated",
+];
+
+/// Longest span buffered for a calibration window, s.
+pub const MAX_WINDOW_SPAN: f64 = 600.0;
+
+enum State {
+    Calibrating {
+        buf: Vec<(f64, ImuSample)>,
+        det: StraightDetector,
+    },
+    Running(Box<dyn RollEstimator + Send>),
+}
+
+/// The streaming estimator over rows of a log (see module docs).
+pub struct Pipeline {
+    opts: EstimatorOptions,
+    file: String,
+    cols: ImuColumns,
+    state: State,
+    t0: Option<f64>,
+    last_imu_t: Option<f64>,
+    last_t: f64,
+    report: Option<WindowReport>,
+}
+
+/// One estimate as an output row in [`OUTPUT_COLUMNS`] order.
+pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 11] {
+    let o = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let b = |v: bool| if v { 1.0 } else { 0.0 };
+    [
+        t,
+        e.roll,
+        o(e.roll_hf),
+        o(e.roll_lf),
+        o(e.roll_lf_speed),
+        o(e.roll_lf_gyro),
+        o(e.bias_x),
+        o(e.bias_z),
+        o(e.roll_std),
+        b(e.valid),
+        b(e.saturated),
+    ]
+}
+
+impl Pipeline {
+    /// A pipeline for a log with header `names` (after mapping); `file`
+    /// names the log in errors. Checks the method's columns and the window.
+    pub fn new<S: AsRef<str>>(
+        opts: EstimatorOptions,
+        names: &[S],
+        file: &str,
+    ) -> Result<Self, ImuError> {
+        ImuColumns::check(names, opts.method, file)?;
+        match opts.calibration {
+            CalibrationWindow::Fixed { start, end } => {
+                let why = if !(start.is_finite() && end.is_finite()) {
+                    Some("both ends must be finite numbers of seconds")
+                } else if end <= start {
+                    Some("END must be after START")
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    return Err(ImuError::BadWindow { start, end, why });
+                }
+            }
+            CalibrationWindow::Auto { min_s, max_s } => {
+                if !(min_s.is_finite() && max_s.is_finite() && min_s > 0.0 && max_s >= min_s) {
+                    return Err(ImuError::BadWindow {
+                        start: min_s,
+                        end: max_s,
+                        why: "the detected window needs 0 < min <= max seconds",
+                    });
+                }
+            }
+            CalibrationWindow::None => {}
+        }
+        Ok(Pipeline {
+            opts,
+            file: file.to_string(),
+            cols: ImuColumns::from_names(names),
+            state: State::Calibrating {
+                buf: Vec::new(),
+                det: StraightDetector::default(),
+            },
+            t0: None,
+            last_imu_t: None,
+            last_t: f64::NAN,
+            report: None,
+        })
+    }
+
+    /// The calibration used, once the window has closed.
+    pub fn window(&self) -> Option<WindowReport> {
+        self.report
+    }
+
+    /// Feed one row (`t` and the values in header order); every estimate
+    /// that becomes available goes to `out` as an [`OUTPUT_COLUMNS`] row.
+    pub fn push(
+        &mut self,
+        t: f64,
+        values: &[f64],
+        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+    ) -> Result<(), ImuError> {
+        let t0 = *self.t0.get_or_insert(t);
+        self.last_t = t;
+        // dt since the previous IMU row: GNSS-only rows do not reset it.
+        let dt = self.last_imu_t.map_or(0.0, |p| t - p);
+        let Some(s) = self.cols.sample(values, dt) else {
+            return Ok(());
+        };
+        self.last_imu_t = Some(t);
+        let close = match &mut self.state {
+            State::Running(e) => return out(&output_row(t, &e.update(&s))),
+            State::Calibrating { buf, det } => {
+                buf.push((t, s));
+                match self.opts.calibration {
+                    CalibrationWindow::None => Some((t0, t0, false)),
+                    CalibrationWindow::Fixed { start, end } => {
+                        if t - t0 > MAX_WINDOW_SPAN && t <= end {
+                            return Err(ImuError::BadWindow {
+                                start,
+                                end,
+                                why: "it ends more than 600 s into the log (the samples before it are buffered)",
+                            });
+                        }
+                        (t > end).then_some((start, end, false))
+                    }
+                    CalibrationWindow::Auto { min_s, max_s } => {
+                        if t - t0 >= max_s {
+                            Some((t0, t0 + max_s, true))
+                        } else if !det.push(&s) {
+                            let end = t - det.margin;
+                            if end - t0 < min_s {
+                                return Err(ImuError::NoStraight {
+                                    file: self.file.clone(),
+                                    min_s,
+                                    found_s: t - t0,
+                                });
+                            }
+                            Some((t0, end, true))
+                        } else {
+                            None
+                        }
+                    }
+                }
+            }
+        };
+        match close {
+            Some((a, b, detected)) => self.close_window(a, b, detected, out),
+            None => Ok(()),
+        }
+    }
+
+    /// End of the log: closes a window still open (a detected straight that
+    /// lasted the whole log, if long enough) and flushes its estimates.
+    pub fn finish(
+        &mut self,
+        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+    ) -> Result<(), ImuError> {
+        if matches!(self.state, State::Running(_)) {
+            return Ok(());
+        }
+        let Some(t0) = self.t0 else { return Ok(()) };
+        let t_end = self.last_t;
+        match self.opts.calibration {
+            CalibrationWindow::None => self.close_window(t0, t0, false, out),
+            CalibrationWindow::Fixed { end, .. } => Err(ImuError::EndedInWindow {
+                file: self.file.clone(),
+                t_end,
+                window_end: end,
+            }),
+            CalibrationWindow::Auto { min_s, .. } => {
+                if t_end - t0 < min_s {
+                    return Err(ImuError::NoStraight {
+                        file: self.file.clone(),
+                        min_s,
+                        found_s: t_end - t0,
+                    });
+                }
+                self.close_window(t0, t_end, true, out)
+            }
+        }
+    }
+
+    fn close_window(
+        &mut self,
+        start: f64,
+        end: f64,
+        detected: bool,
+        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+    ) -> Result<(), ImuError> {
+        let State::Calibrating { buf, .. } = &mut self.state else {
+            return Ok(());
+        };
+        let buf = std::mem::take(buf);
+        let mut sum = [0.0; 5];
+        let mut n = [0usize; 5];
+        if !matches!(self.opts.calibration, CalibrationWindow::None) {
+            for (_, s) in buf.iter().filter(|(t, _)| *t >= start && *t <= end) {
+                let c = s.clean();
+                let ch = [c.gyro_x, c.gyro_y, c.gyro_z, c.gyro_y45, c.gyro_z45];
+                for (i, v) in ch.into_iter().enumerate() {
+                    if let Some(v) = v {
+                        sum[i] += v;
+                        n[i] += 1;
+                    }
+                }
+            }
+            if n[0] == 0 {
+                return Err(ImuError::EmptyWindow {
+                    file: self.file.clone(),
+                    start,
+                    end,
+                });
+            }
+        }
+        let zero: [f64; 5] =
+            std::array::from_fn(|i| if n[i] > 0 { sum[i] / n[i] as f64 } else { 0.0 });
+        self.report = Some(WindowReport {
+            start,
+            end,
+            samples: n[0],
+            detected,
+            zero,
+        });
+        let mut est = self.opts.build(GyroZero {
+            x: zero[0],
+            y: zero[1],
+            z: zero[2],
+            y45: zero[3],
+            z45: zero[4],
+        });
+        for (t, s) in &buf {
+            out(&output_row(*t, &est.update(s)))?;
+        }
+        self.state = State::Running(est);
+        Ok(())
+    }
+}

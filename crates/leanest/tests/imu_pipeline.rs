@@ -1,0 +1,101 @@
+//! End-to-end tests of the IMU pipeline on short simulated rides.
+
+use leanest::bench::imu::{fit_on_ride, run_on_ride};
+use leanest::imu_pipeline::warping_fit::{parse_warping, FitOptions};
+use leanest::imu_pipeline::{run_stream, EstimatorOptions, ImuError, Method, OUTPUT_COLUMNS};
+use leanest::log::{ColumnMapping, Log, LogReader, LogWriter};
+use leanest_sim::config::SimConfig;
+use leanest_sim::ride::{simulate, Ride};
+use leanest_sim::scenario::find;
+
+fn ride(name: &str, seed: u64, rate: f64) -> Ride {
+    let sc = find(name).unwrap();
+    simulate(sc, &SimConfig::for_scenario(sc), seed, rate, &mut |_| ()).unwrap()
+}
+
+fn csv_of(r: &Ride, drop: &[&str]) -> Vec<u8> {
+    let keep: Vec<usize> = (0..r.names.len())
+        .filter(|&i| !drop.contains(&r.names[i].as_str()))
+        .collect();
+    let names = keep.iter().map(|&i| r.names[i].clone()).collect();
+    let cols = keep.iter().map(|&i| r.columns[i].clone()).collect();
+    let log = Log::from_columns("ride.csv", names, cols).unwrap();
+    let mut buf = Vec::new();
+    log.write_to(&mut buf).unwrap();
+    buf
+}
+
+#[test]
+fn estimate_streams_from_a_reader_and_writes_every_column() {
+    let r = ride("motorcycle-city", 1, 50.0);
+    let bytes = csv_of(&r, &[]);
+    // The reader is a byte slice: the runner never sees a whole Log.
+    let mut reader =
+        LogReader::new(bytes.as_slice(), "ride.csv", &ColumnMapping::identity()).unwrap();
+    let mut out = Vec::new();
+    let mut writer = LogWriter::new(&mut out, &OUTPUT_COLUMNS).unwrap();
+    let s = run_stream(
+        &mut reader,
+        &mut writer,
+        EstimatorOptions::default(),
+        &mut |_| (),
+    )
+    .unwrap();
+    drop(writer);
+    assert_eq!(s.rows_out, r.len() as u64);
+    let w = s.window.unwrap();
+    assert!(w.detected && w.end - w.start >= 3.0);
+    let est = Log::from_reader(out.as_slice(), "est.csv", &ColumnMapping::identity()).unwrap();
+    assert_eq!(est.names(), OUTPUT_COLUMNS);
+    assert!(est.column("roll").unwrap().iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn speed_method_without_gyro_z_says_what_is_missing() {
+    let r = ride("motorcycle-city", 1, 20.0);
+    let bytes = csv_of(&r, &["gyro_z"]);
+    let mut reader =
+        LogReader::new(bytes.as_slice(), "ride.csv", &ColumnMapping::identity()).unwrap();
+    let mut out = Vec::new();
+    let mut writer = LogWriter::new(&mut out, &OUTPUT_COLUMNS).unwrap();
+    let opts = EstimatorOptions {
+        method: Method::Speed,
+        ..EstimatorOptions::default()
+    };
+    let e = run_stream(&mut reader, &mut writer, opts, &mut |_| ()).unwrap_err();
+    assert!(
+        matches!(&e, ImuError::MissingColumns { missing, .. } if missing == &["gyro_z".to_string()])
+    );
+    let text = e.to_string();
+    assert!(text.contains("gyro_z") && text.contains("speed") && text.contains("gyro_x"));
+}
+
+#[test]
+fn warping_fit_on_circles_round_trips() {
+    let r = ride("motorcycle-circles", 1001, 50.0);
+    let fit = fit_on_ride(&r, FitOptions::default()).unwrap();
+    assert_eq!(fit.segments.len(), 10);
+    // Residual budget: per segment the yaw-bias error after calibration is
+    // the bias random walk 0.005 deg/s/sqrt(s) over <= 600 s (0.12 deg/s),
+    // i.e. v*db/g <= 25*0.002/9.8 = 0.3 degrees of lean times the warping
+    // slope (<= 2 up to 56 degrees): 0.6 degrees at the worst segment, plus
+    // the 0.5 % gyro scale error (0.3 degrees at 56). Bound: 1 degree.
+    assert!(
+        fit.max_abs.to_degrees() < 1.0,
+        "{}",
+        fit.max_abs.to_degrees()
+    );
+    let w = parse_warping(&fit.to_toml(3)).unwrap();
+    assert_eq!(w, fit.warping());
+    // And the fitted warping runs: speed method on the same circles.
+    let est = run_on_ride(
+        &r,
+        EstimatorOptions {
+            method: Method::Speed,
+            warping: w,
+            ..EstimatorOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(est.iter().all(|e| e[1].is_finite()));
+}
