@@ -125,42 +125,128 @@ impl RideSummary {
     }
 }
 
+/// The headline table of the IMU benchmark (RMSE / peak per method and scenario).
+fn headline(markdown: &str) -> &str {
+    markdown
+        .split("\nEvery metric")
+        .next()
+        .unwrap_or(markdown)
+        .trim()
+}
+
 pub fn run(args: Args, ui: Ui) -> Result<()> {
+    use leanest::bench;
+    use leanest::imu_pipeline::{EstimatorOptions, Method};
     std::fs::create_dir_all(&args.out_dir)
         .with_context(|| format!("creating {}", args.out_dir.display()))?;
     let mut summaries = Vec::new();
-    let mut logs = Vec::new();
+    let mut rides = Vec::new();
     for name in ["motorcycle-country", "bicycle-criterium"] {
         let scenario = scenario_named(name)?;
         let cfg = config_for(scenario, None)?;
         let ride = simulate_with_bar(ui, scenario, &cfg, args.seed, 100.0)?;
         let path = args.out_dir.join(format!("{name}.csv"));
-        let log = ride_log(&ride, &path.display().to_string())?;
-        log.write_path(&path)
+        ride_log(&ride, &path.display().to_string())?
+            .write_path(&path)
             .with_context(|| format!("writing {}", path.display()))?;
-        logs.push(log);
         let summary = RideSummary::of(&ride);
         if !args.json {
             ui.say(&format!("{}\n  -> {}", summary.to_text(), path.display()));
         }
         summaries.push(summary);
+        rides.push(ride);
     }
+
+    // Roll: every method and baseline on every motorcycle scenario, this seed.
+    let bar = ui.bar("bench imu");
+    let imu_opts = bench::imu::BenchOptions {
+        seeds: 1,
+        first_seed: args.seed,
+        ..Default::default()
+    };
+    let imu = bench::imu::run_bench(&imu_opts, &|_| bar.inc(150))?;
+    bar.finish_and_clear();
+    let imu_md = imu.to_markdown();
+
+    // Car slope and bank: every observer on every car scenario.
+    let bar = ui.bar("bench car");
+    let car = bench::car::run(1, 100.0, Default::default(), &mut |_, f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    let car_md = bench::car::markdown(&bench::car::summarise(&car));
+
+    // The blend on the country ride, scored and reported against its truth.
+    let circles = scenario_named("motorcycle-circles")?;
+    let circles_ride = leanest_sim::ride::simulate(
+        circles,
+        &config_for(circles, None)?,
+        imu_opts.warping_seed,
+        100.0,
+        &mut |_| {},
+    )?;
+    let fit = bench::imu::fit_on_ride(&circles_ride, Default::default())?;
+    let country = &rides[0];
+    let opts = EstimatorOptions {
+        method: Method::Blend,
+        warping: fit.warping(),
+        ..Default::default()
+    };
+    let rows = bench::imu::run_on_ride(country, opts)?;
+    let est_path = args.out_dir.join("motorcycle-country-blend.csv");
+    let mut est = leanest::log::Log::new(
+        &est_path.display().to_string(),
+        rows.iter().map(|r| r[0]).collect(),
+    )?;
+    est.push_column("roll", rows.iter().map(|r| r[1]).collect())?;
+    est.write_path(&est_path)
+        .with_context(|| format!("writing {}", est_path.display()))?;
+    let truth = ride_log(country, "motorcycle-country.csv")?;
+    let eval = leanest::evaluate::evaluate(
+        &est,
+        &truth,
+        &leanest::evaluate::EvalOptions {
+            warmup: imu_opts.warmup_s,
+        },
+    )?;
+
     let report = args.out_dir.join("report.html");
+    let bench_md = format!("{}\n\n{}", headline(&imu_md), car_md);
     let html = leanest::report::render(&leanest::report::ReportInput {
-        title: "leanest demo: motorcycle-country".to_string(),
-        est: logs.first(),
-        truth: None,
-        method: Some("simulated ride (truth and sensors)".to_string()),
-        params: vec![("seed".to_string(), args.seed.to_string())],
-        bench_markdown: None,
+        title: "leanest demo: roll on motorcycle-country (blend)".to_string(),
+        est: Some(&est),
+        truth: Some(&truth),
+        method: Some(
+            "blend (Kalman filter over Boniolo's speed- and gyro-based LF roll)".to_string(),
+        ),
+        params: vec![
+            ("seed".to_string(), args.seed.to_string()),
+            ("fc".to_string(), format!("{} Hz", opts.fc_hz)),
+            (
+                "warping".to_string(),
+                format!(
+                    "fitted on motorcycle-circles seed {}",
+                    imu_opts.warping_seed
+                ),
+            ),
+        ],
+        bench_markdown: Some(bench_md),
         mu: (1.0, 1.0),
-        warmup: 0.0,
+        warmup: imu_opts.warmup_s,
     });
     std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summaries)?);
+        let out = serde_json::json!({ "rides": summaries, "imu": imu, "car": bench::car::summarise(&car), "country_blend": eval });
+        println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        ui.say(&format!("report: {}", report.display()));
+        println!(
+            "\nRoll error in degrees, RMSE / peak, seed {} (10 s calibration not scored):\n\n{}",
+            args.seed,
+            headline(&imu_md)
+        );
+        println!("\nCar slope and bank, seed 1:\n\n{car_md}");
+        println!("blend on motorcycle-country:\n{}", eval.to_table());
+        println!("report: {}", report.display());
     }
     Ok(())
 }
