@@ -1,0 +1,102 @@
+//! Cost of one `update` per roll estimator, with Madgwick in the same run as
+//! the yardstick. Run: `cargo bench -p leanest-core --bench update`.
+//!
+//! The stream is a 60 s ride at 100 Hz (straight, then a slow weave of
+//! turns at 12-40 degrees with noise and 1 deg/s gyro biases), replayed in a
+//! loop, so branch predictors see realistic variation rather than a constant.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use leanest_core::ahrs::{FusionAhrs, FusionConfig, Madgwick, Mahony, NaiveIntegration};
+use leanest_core::kinematics::{body_rates, to_45, Attitude, AttitudeRates, Body};
+use leanest_core::roll::{
+    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimator, SpeedRoll,
+    SplitConfig, WarpingFunction,
+};
+use leanest_core::G;
+use std::hint::black_box;
+
+fn stream() -> Vec<ImuSample> {
+    let dt = 0.01;
+    let v = 20.0;
+    let mut out = Vec::with_capacity(6000);
+    let mut noise = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = move || {
+        noise ^= noise << 13;
+        noise ^= noise >> 7;
+        noise ^= noise << 17;
+        (noise as f64 / u64::MAX as f64 - 0.5) * 0.02
+    };
+    for k in 0..6000 {
+        let t = k as f64 * dt;
+        let w = 0.4;
+        let (roll, roll_dot) = if t < 10.0 {
+            (0.0, 0.0)
+        } else {
+            (0.5 * (w * t).sin(), 0.5 * w * (w * t).cos())
+        };
+        let yaw_rate = G * roll.tan() / v;
+        let att = Attitude {
+            yaw: 0.0,
+            roll,
+            pitch: 0.0,
+        };
+        let b = body_rates(
+            att,
+            AttitudeRates {
+                yaw: yaw_rate,
+                roll: roll_dot,
+                pitch: 0.0,
+            },
+        );
+        let (y45, z45) = to_45(b.y, b.z);
+        let bias = 1f64.to_radians();
+        out.push(ImuSample {
+            dt,
+            gyro_x: b.x + bias + rnd(),
+            gyro_y: Some(b.y + bias + rnd()),
+            gyro_z: Some(b.z + bias + rnd()),
+            gyro_y45: Some(y45 + bias + rnd()),
+            gyro_z45: Some(z45 + bias + rnd()),
+            acc: Some(Body {
+                x: rnd(),
+                y: rnd(),
+                z: -G / roll.cos() + rnd(),
+            }),
+            speed: Some(v + rnd()),
+        });
+    }
+    out
+}
+
+fn bench(c: &mut Criterion) {
+    let samples = stream();
+    let mut group = c.benchmark_group("update");
+    group.throughput(Throughput::Elements(1));
+    let mut run = |name: &str, est: &mut dyn RollEstimator| {
+        let mut k = 0;
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                let e = est.update(black_box(&samples[k]));
+                k = (k + 1) % samples.len();
+                black_box(e.roll)
+            })
+        });
+    };
+    run("madgwick", &mut Madgwick::new(0.1));
+    run("mahony", &mut Mahony::new(0.5, 0.0));
+    run("fusion", &mut FusionAhrs::new(FusionConfig::default()));
+    run("naive", &mut NaiveIntegration::new(0.0));
+    run(
+        "speed",
+        &mut SpeedRoll::new(SplitConfig::default(), WarpingFunction::Ideal),
+    );
+    run(
+        "gyro",
+        &mut GyroRoll::new(SplitConfig::default(), GyroLfMode::LeastSquares),
+    );
+    run("blend", &mut BlendedRoll::new(BlendConfig::default()));
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
