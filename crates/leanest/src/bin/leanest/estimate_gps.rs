@@ -51,7 +51,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     };
     let ride = read_ride(&args.ride)?;
     for r in &ride.repairs {
-        ui.say(&format!("repair: {r:?}"));
+        ui.say(&format!("repair: {r}"));
     }
     let method = match args.method {
         MethodArg::Ocp => Method::Ocp,
