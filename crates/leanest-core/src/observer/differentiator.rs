@@ -63,13 +63,66 @@ pub(crate) fn usable(y: f64, dt: f64) -> bool {
     y.is_finite() && dt.is_finite() && dt > 0.0
 }
 
+/// A gain as given, made safe: its magnitude, or 0 when not finite.
+pub(crate) fn clean_gain(g: f64) -> f64 {
+    if g.is_finite() {
+        fabs(g)
+    } else {
+        0.0
+    }
+}
+
+/// The state and the sample guards both sliding-mode differentiators share;
+/// they differ only in their correction law.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Sliding {
+    pub(crate) x: Derivative,
+    started: bool,
+}
+
+impl Sliding {
+    /// One Euler step of `x1' = x2 - c1(e)`, `x2' = -c2(e)` with
+    /// `(c1, c2) = law(e)`, `e = x1 - y`, over `min(dt, MAX_STEP)`. The
+    /// first finite sample initialises `x1 = y`, `x2 = 0`; a non-finite `y`
+    /// or `dt <= 0` leaves the state unchanged.
+    pub(crate) fn step(
+        &mut self,
+        y: f64,
+        dt: f64,
+        law: impl FnOnce(f64) -> (f64, f64),
+    ) -> Derivative {
+        if !y.is_finite() {
+            return self.x;
+        }
+        if !self.started {
+            self.reset(y, 0.0);
+            return self.x;
+        }
+        if !usable(y, dt) {
+            return self.x;
+        }
+        let h = dt.min(MAX_STEP);
+        let (c1, c2) = law(self.x.value - y);
+        self.x.value += h * (self.x.rate - c1);
+        self.x.rate -= h * c2;
+        self.x
+    }
+
+    /// Overwrite the state (ignored unless both values are finite).
+    pub(crate) fn reset(&mut self, value: f64, rate: f64) {
+        if value.is_finite() && rate.is_finite() {
+            self.x = Derivative { value, rate };
+            self.started = true;
+        }
+    }
+}
+
 /// First-order sliding-mode observer (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FirstOrderSmo {
     l1: f64,
     l2: f64,
-    x: Derivative,
-    started: bool,
+    s: Sliding,
 }
 
 impl FirstOrderSmo {
@@ -77,12 +130,10 @@ impl FirstOrderSmo {
     /// non-finite or negative gains are taken as their magnitude or 0. The
     /// first sample initialises `x1 = y`, `x2 = 0`.
     pub fn new(l1: f64, l2: f64) -> Self {
-        let clean = |g: f64| if g.is_finite() { fabs(g) } else { 0.0 };
         FirstOrderSmo {
-            l1: clean(l1),
-            l2: clean(l2),
-            x: Derivative::default(),
-            started: false,
+            l1: clean_gain(l1),
+            l2: clean_gain(l2),
+            s: Sliding::default(),
         }
     }
 
@@ -100,31 +151,15 @@ impl FirstOrderSmo {
 
 impl Differentiator for FirstOrderSmo {
     fn update(&mut self, y: f64, dt: f64) -> Derivative {
-        if !y.is_finite() {
-            return self.x;
-        }
-        if !self.started {
-            self.reset(y, 0.0);
-            return self.x;
-        }
-        if !usable(y, dt) {
-            return self.x;
-        }
-        let h = dt.min(MAX_STEP);
-        let s = sign(self.x.value - y);
-        self.x.value += h * (self.x.rate - self.l1 * s);
-        self.x.rate -= h * self.l2 * s;
-        self.x
+        let (l1, l2) = (self.l1, self.l2);
+        self.s.step(y, dt, |e| (l1 * sign(e), l2 * sign(e)))
     }
 
     fn state(&self) -> Derivative {
-        self.x
+        self.s.x
     }
 
     fn reset(&mut self, value: f64, rate: f64) {
-        if value.is_finite() && rate.is_finite() {
-            self.x = Derivative { value, rate };
-            self.started = true;
-        }
+        self.s.reset(value, rate);
     }
 }

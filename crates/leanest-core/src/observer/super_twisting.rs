@@ -15,7 +15,7 @@
 //! observer. With measurement noise of amplitude `eps` the rate error is
 //! `O(sqrt(L eps))`: `L` trades noise against tracking.
 
-use super::differentiator::{sign, usable, Derivative, Differentiator, MAX_STEP};
+use super::differentiator::{clean_gain, sign, Derivative, Differentiator, Sliding};
 use libm::{fabs, sqrt};
 
 /// Super-twisting differentiator (see module docs).
@@ -23,8 +23,7 @@ use libm::{fabs, sqrt};
 pub struct SuperTwisting {
     k1: f64,
     k2: f64,
-    x: Derivative,
-    started: bool,
+    s: Sliding,
 }
 
 impl SuperTwisting {
@@ -36,12 +35,10 @@ impl SuperTwisting {
 
     /// Explicit gains `k1` (units of `sqrt(y'')`), `k2` (units of `y''`).
     pub fn new(k1: f64, k2: f64) -> Self {
-        let clean = |g: f64| if g.is_finite() { fabs(g) } else { 0.0 };
         SuperTwisting {
-            k1: clean(k1),
-            k2: clean(k2),
-            x: Derivative::default(),
-            started: false,
+            k1: clean_gain(k1),
+            k2: clean_gain(k2),
+            s: Sliding::default(),
         }
     }
 
@@ -59,32 +56,16 @@ impl SuperTwisting {
 
 impl Differentiator for SuperTwisting {
     fn update(&mut self, y: f64, dt: f64) -> Derivative {
-        if !y.is_finite() {
-            return self.x;
-        }
-        if !self.started {
-            self.reset(y, 0.0);
-            return self.x;
-        }
-        if !usable(y, dt) {
-            return self.x;
-        }
-        let h = dt.min(MAX_STEP);
-        let e = self.x.value - y;
-        let s = sign(e);
-        self.x.value += h * (self.x.rate - self.k1 * sqrt(fabs(e)) * s);
-        self.x.rate -= h * self.k2 * s;
-        self.x
+        let (k1, k2) = (self.k1, self.k2);
+        self.s
+            .step(y, dt, |e| (k1 * sqrt(fabs(e)) * sign(e), k2 * sign(e)))
     }
 
     fn state(&self) -> Derivative {
-        self.x
+        self.s.x
     }
 
     fn reset(&mut self, value: f64, rate: f64) {
-        if value.is_finite() && rate.is_finite() {
-            self.x = Derivative { value, rate };
-            self.started = true;
-        }
+        self.s.reset(value, rate);
     }
 }
