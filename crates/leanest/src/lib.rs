@@ -6,7 +6,10 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod config;
 pub mod evaluate;
+pub mod gps_reference;
 pub mod imu_pipeline;
 pub mod log;
+pub mod preset;
 pub mod report;

@@ -1,0 +1,1 @@
+//! Column-mapping presets for real-world logs (phone sensor apps, data loggers).
