@@ -23,6 +23,16 @@ pub enum LogError {
         error: std::io::Error,
     },
 
+    /// The Parquet library rejected the file or the data (not a Parquet
+    /// file, a column that is not a number, a truncated file...).
+    #[error("{file}: Parquet: {message}")]
+    Parquet {
+        /// File name.
+        file: String,
+        /// What was wrong.
+        message: String,
+    },
+
     /// The csv parser rejected the input (for instance invalid UTF-8).
     #[error("{file}{}: not a readable CSV: {message}", line.map_or(String::new(), |l| format!(", line {l}")))]
     Csv {

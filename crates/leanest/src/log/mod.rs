@@ -8,11 +8,18 @@
 //!
 //! [`Log`] holds a whole file in memory, column-major; [`LogReader`] and
 //! [`LogWriter`] stream row by row for constant-memory estimators.
+//!
+//! A path ending in `.parquet` is read and written as Apache Parquet instead
+//! of CSV ([`LogFormat`]), with units, version and the method's parameters
+//! in the footer's key-value metadata ([`Metadata`]).
 
 mod error;
 mod lines;
 mod mapping;
 mod mapping_toml;
+mod metadata;
+mod parquet_read;
+mod parquet_write;
 mod read;
 mod summary;
 pub mod units;
@@ -23,9 +30,11 @@ use std::path::Path;
 
 pub use error::{LogError, MappingError};
 pub use mapping::{ColumnMapping, ColumnSource};
+pub use metadata::{Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX, UNIT_PREFIX};
+pub use parquet_write::PARQUET_ROW_GROUP_ROWS;
 pub use read::{LogReader, Row};
 pub use summary::{ColumnSummary, LogSummary};
-pub use write::{format_value, LogWriter};
+pub use write::{format_value, LogFormat, LogWriter};
 
 /// A whole log in memory, column-major.
 ///
@@ -208,9 +217,23 @@ impl Log {
         self.write_rows(&mut w)
     }
 
-    /// Write the log as CSV to the file `path` (created or truncated).
+    /// Write the log to the file `path` (created or truncated): Parquet when
+    /// it ends in `.parquet`, recording [`Log::source`] as `leanest.source`;
+    /// CSV otherwise.
     pub fn write_path(&self, path: impl AsRef<Path>) -> Result<(), LogError> {
+        self.write_path_with(path, &Metadata::new())
+    }
+
+    /// As [`Log::write_path`], adding `metadata` (method, parameters...) to
+    /// a Parquet file's footer; its keys win over the defaults.
+    pub fn write_path_with(
+        &self,
+        path: impl AsRef<Path>,
+        metadata: &Metadata,
+    ) -> Result<(), LogError> {
         let mut w = LogWriter::create(path, &self.names)?;
+        w.add_metadata(&Metadata::new().source(self.source.as_str()));
+        w.add_metadata(metadata);
         self.write_rows(&mut w)
     }
 

@@ -4,6 +4,10 @@
 //!
 //! Every cell is checked: an empty cell is "no sample" (NaN), text and
 //! non-finite numbers are errors, `t` must be present and strictly increase.
+//!
+//! [`LogReader::open`] reads Parquet instead when the path ends in
+//! `.parquet` (see [`super::parquet_read`]); the same mapping and checks
+//! apply, and a row's `line` is then `row + 1`, as for a log in memory.
 
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -12,6 +16,8 @@ use std::path::Path;
 use super::error::LogError;
 use super::lines::LineTracked;
 use super::mapping::{ColumnMapping, OutputColumn};
+use super::parquet_read::ParquetSource;
+use super::write::LogFormat;
 
 /// One row of a log: the values in the reader's column order (NaN: no
 /// sample), and where the row is in its file.
@@ -43,12 +49,24 @@ impl Row {
     }
 }
 
-/// Reads a canonical (or mapped foreign) CSV log row by row.
+enum Source<R: Read> {
+    Csv {
+        csv: csv::Reader<LineTracked<R>>,
+        record: csv::StringRecord,
+        width: usize,
+    },
+    // Only `open` makes one, on a file of its own: not generic.
+    Parquet {
+        source: Box<ParquetSource>,
+        raw: Vec<f64>,
+    },
+}
+
+/// Reads a canonical (or mapped foreign) log row by row: CSV from any
+/// reader, or Parquet from a `.parquet` file through [`LogReader::open`].
 pub struct LogReader<R: Read> {
     file: String,
-    csv: csv::Reader<LineTracked<R>>,
-    record: csv::StringRecord,
-    width: usize,
+    src: Source<R>,
     header: Vec<String>,
     columns: Vec<OutputColumn>,
     names: Vec<String>,
@@ -57,7 +75,8 @@ pub struct LogReader<R: Read> {
 }
 
 impl LogReader<BufReader<File>> {
-    /// Open `path` and read its header through `mapping`.
+    /// Open `path` and read its header through `mapping`; Parquet when
+    /// `path` ends in `.parquet` ([`LogFormat::of_path`]), CSV otherwise.
     pub fn open(path: impl AsRef<Path>, mapping: &ColumnMapping) -> Result<Self, LogError> {
         let path = path.as_ref();
         let file = path.display().to_string();
@@ -66,6 +85,14 @@ impl LogReader<BufReader<File>> {
             action: "open",
             error,
         })?;
+        if LogFormat::of_path(path) == LogFormat::Parquet {
+            let (source, header) = ParquetSource::open(f, &file)?;
+            let src = Source::Parquet {
+                source: Box::new(source),
+                raw: Vec::with_capacity(header.len()),
+            };
+            return Self::with_header(src, header, &file, mapping);
+        }
         LogReader::new(BufReader::new(f), &file, mapping)
     }
 }
@@ -89,6 +116,23 @@ impl<R: Read> LogReader<R> {
             });
         }
         let header: Vec<String> = record.iter().map(str::to_string).collect();
+        let width = header.len();
+        let src = Source::Csv { csv, record, width };
+        Self::with_header(src, header, file, mapping)
+    }
+
+    /// Check the header's names and resolve the mapping over them.
+    fn with_header(
+        src: Source<R>,
+        header: Vec<String>,
+        file: &str,
+        mapping: &ColumnMapping,
+    ) -> Result<Self, LogError> {
+        if header.is_empty() {
+            return Err(LogError::Empty {
+                file: file.to_string(),
+            });
+        }
         for (i, name) in header.iter().enumerate() {
             if name.is_empty() {
                 return Err(LogError::BlankColumnName {
@@ -109,9 +153,7 @@ impl<R: Read> LogReader<R> {
         let names = columns.iter().map(|c| c.name.clone()).collect();
         Ok(Self {
             file: file.to_string(),
-            csv,
-            record,
-            width: header.len(),
+            src,
             header,
             columns,
             names,
@@ -144,9 +186,12 @@ impl<R: Read> LogReader<R> {
     /// end of the input; a file whose header is followed by no row at all is
     /// [`LogError::NoSamples`].
     pub fn next_row(&mut self, row: &mut Row) -> Result<bool, LogError> {
-        let got = match self.csv.read_record(&mut self.record) {
-            Ok(got) => got,
-            Err(e) => return Err(csv_error(&self.file, &mut self.csv, &e)),
+        let got = match &mut self.src {
+            Source::Csv { csv, record, .. } => match csv.read_record(record) {
+                Ok(got) => got,
+                Err(e) => return Err(csv_error(&self.file, csv, &e)),
+            },
+            Source::Parquet { source, raw } => source.next(raw)?,
         };
         if !got {
             if self.rows == 0 {
@@ -157,24 +202,39 @@ impl<R: Read> LogReader<R> {
             return Ok(false);
         }
         self.rows += 1;
-        let line = record_line(&mut self.csv, self.record.position());
-        if self.record.len() != self.width {
-            return Err(LogError::Ragged {
-                file: self.file.clone(),
-                row: self.rows,
-                line,
-                expected: self.width,
-                found: self.record.len(),
-            });
-        }
         row.values.clear();
         row.row = self.rows;
+        let line = match &mut self.src {
+            Source::Csv { csv, record, width } => {
+                let line = record_line(csv, record.position());
+                if record.len() != *width {
+                    return Err(LogError::Ragged {
+                        file: self.file.clone(),
+                        row: self.rows,
+                        line,
+                        expected: *width,
+                        found: record.len(),
+                    });
+                }
+                for col in &self.columns {
+                    let text = record.get(col.field).unwrap_or("");
+                    let value = parse_cell(&self.file, &self.header, self.rows, text, col, line)?;
+                    row.values.push(value);
+                }
+                line
+            }
+            Source::Parquet { raw, .. } => {
+                let line = self.rows + 1;
+                for col in &self.columns {
+                    let raw = raw.get(col.field).copied().unwrap_or(f64::NAN);
+                    let value =
+                        convert_number(&self.file, &self.header, self.rows, raw, col, line)?;
+                    row.values.push(value);
+                }
+                line
+            }
+        };
         row.line = line;
-        for col in &self.columns {
-            let text = self.record.get(col.field).unwrap_or("");
-            let value = self.parse_cell(text, col, line)?;
-            row.values.push(value);
-        }
         let t = row.values[0];
         if t.is_nan() {
             return Err(LogError::EmptyTime {
@@ -198,33 +258,68 @@ impl<R: Read> LogReader<R> {
         self.prev_t = t;
         Ok(true)
     }
+}
 
-    fn parse_cell(&self, text: &str, col: &OutputColumn, line: u64) -> Result<f64, LogError> {
-        if text.is_empty() {
-            return Ok(f64::NAN);
-        }
-        let column = || self.header[col.field].clone();
-        let raw: f64 = text.parse().map_err(|_| LogError::NotANumber {
-            file: self.file.clone(),
-            row: self.rows,
-            line,
-            column: column(),
-            text: text.to_string(),
-        })?;
-        let value = col.source.as_ref().map_or(raw, |s| s.convert(raw));
-        // Rust parses "NaN" and "inf"; both are refused, as is a finite
-        // value that a unit conversion pushes out of range.
-        if !value.is_finite() {
-            return Err(LogError::NonFinite {
-                file: self.file.clone(),
-                row: self.rows,
-                line,
-                column: column(),
-                text: text.to_string(),
-            });
-        }
-        Ok(value)
+/// A CSV cell: empty is "no sample" (NaN), text is an error, the number
+/// goes through the column's conversion.
+fn parse_cell(
+    file: &str,
+    header: &[String],
+    row: u64,
+    text: &str,
+    col: &OutputColumn,
+    line: u64,
+) -> Result<f64, LogError> {
+    if text.is_empty() {
+        return Ok(f64::NAN);
     }
+    let raw: f64 = text.parse().map_err(|_| LogError::NotANumber {
+        file: file.to_string(),
+        row,
+        line,
+        column: header[col.field].clone(),
+        text: text.to_string(),
+    })?;
+    convert_checked(file, header, row, raw, col, line, text)
+}
+
+/// A number read from a binary file: NaN (or null) is "no sample".
+fn convert_number(
+    file: &str,
+    header: &[String],
+    row: u64,
+    raw: f64,
+    col: &OutputColumn,
+    line: u64,
+) -> Result<f64, LogError> {
+    if raw.is_nan() {
+        return Ok(f64::NAN);
+    }
+    convert_checked(file, header, row, raw, col, line, &raw.to_string())
+}
+
+fn convert_checked(
+    file: &str,
+    header: &[String],
+    row: u64,
+    raw: f64,
+    col: &OutputColumn,
+    line: u64,
+    text: &str,
+) -> Result<f64, LogError> {
+    let value = col.source.as_ref().map_or(raw, |s| s.convert(raw));
+    // Rust parses "NaN" and "inf"; both are refused, as is a finite
+    // value that a unit conversion pushes out of range.
+    if !value.is_finite() {
+        return Err(LogError::NonFinite {
+            file: file.to_string(),
+            row,
+            line,
+            column: header[col.field].clone(),
+            text: text.to_string(),
+        });
+    }
+    Ok(value)
 }
 
 /// The file's line of a record at csv position `pos` (see [`LineTracked`]).

@@ -4,6 +4,10 @@
 //! and reading back gives the same bits; NaN ("no sample") is an empty cell.
 //! The writer refuses what the reader would refuse (non-increasing time,
 //! infinities), so every file it writes reads back.
+//!
+//! [`LogWriter::create`] writes Parquet instead when the path ends in
+//! `.parquet` (see [`super::parquet_write`] for the schema), with
+//! [`Metadata`] in its footer.
 
 use std::fmt::Write as _;
 use std::fs::File;
@@ -11,11 +15,50 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use super::error::LogError;
+use super::metadata::Metadata;
+use super::parquet_write::ParquetSink;
 
-/// Writes a canonical CSV log row by row.
+/// The on-disk format of a log, chosen by the file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogFormat {
+    /// Comma-separated text, one header row (any extension but `.parquet`).
+    Csv,
+    /// Apache Parquet, one DOUBLE column per log column (`.parquet`).
+    Parquet,
+}
+
+impl LogFormat {
+    /// Parquet for a path ending in `.parquet` (any case), CSV otherwise.
+    pub fn of_path(path: impl AsRef<Path>) -> Self {
+        let parquet = path
+            .as_ref()
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+        if parquet {
+            LogFormat::Parquet
+        } else {
+            LogFormat::Csv
+        }
+    }
+}
+
+enum Sink<W: Write> {
+    // Boxed: csv's writer carries its buffer state inline (~350 bytes).
+    Csv(Box<csv::Writer<W>>),
+    // Parquet only ever goes to a file of our own (`create`), so the sink is
+    // not generic: keeps `W` free of the `Send` bound the parquet crate needs.
+    Parquet(Box<ParquetSink>),
+}
+
+/// Writes a canonical log row by row: CSV to any writer, or Parquet to a file
+/// made by [`LogWriter::create`] with a `.parquet` path.
+///
+/// A Parquet file is complete only once its footer is written, by
+/// [`LogWriter::flush`] (or, errors then unseen, when the writer is
+/// dropped): flush once, after the last row.
 pub struct LogWriter<W: Write> {
     file: String,
-    csv: csv::Writer<W>,
+    sink: Sink<W>,
     names: Vec<String>,
     rows: u64,
     prev_t: f64,
@@ -23,16 +66,36 @@ pub struct LogWriter<W: Write> {
 }
 
 impl LogWriter<BufWriter<File>> {
-    /// Create (truncate) `path` and write the header.
+    /// Create (truncate) `path` and write the header; Parquet when `path`
+    /// ends in `.parquet` ([`LogFormat::of_path`]), CSV otherwise.
     pub fn create<S: AsRef<str>>(path: impl AsRef<Path>, names: &[S]) -> Result<Self, LogError> {
         let path = path.as_ref();
         let file = path.display().to_string();
+        let format = LogFormat::of_path(path);
+        if format == LogFormat::Parquet {
+            let refs: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+            // Check before creating, so a bad header leaves no file behind.
+            check_names(&file, &refs)?;
+        }
         let f = File::create(path).map_err(|error| LogError::Io {
             file: file.clone(),
             action: "create",
             error,
         })?;
-        Self::with_name(BufWriter::new(f), &file, names)
+        match format {
+            LogFormat::Csv => Self::with_name(BufWriter::new(f), &file, names),
+            LogFormat::Parquet => {
+                let sink = ParquetSink::new(BufWriter::new(f), &file, names)?;
+                Ok(Self {
+                    file,
+                    sink: Sink::Parquet(Box::new(sink)),
+                    names: names.iter().map(|s| s.as_ref().to_string()).collect(),
+                    rows: 0,
+                    prev_t: f64::NAN,
+                    cell: String::new(),
+                })
+            }
+        }
     }
 }
 
@@ -50,7 +113,7 @@ impl<W: Write> LogWriter<W> {
         csv.write_record(&names).map_err(|e| csv_error(file, &e))?;
         Ok(Self {
             file: file.to_string(),
-            csv,
+            sink: Sink::Csv(Box::new(csv)),
             names: names.iter().map(|s| s.to_string()).collect(),
             rows: 0,
             prev_t: f64::NAN,
@@ -82,16 +145,19 @@ impl<W: Write> LogWriter<W> {
                 });
             }
         }
-        for &v in values {
-            self.cell.clear();
-            format_value(&mut self.cell, v);
-            self.csv
-                .write_field(&self.cell)
-                .map_err(|e| csv_error(&self.file, &e))?;
+        match &mut self.sink {
+            Sink::Csv(csv) => {
+                for &v in values {
+                    self.cell.clear();
+                    format_value(&mut self.cell, v);
+                    csv.write_field(&self.cell)
+                        .map_err(|e| csv_error(&self.file, &e))?;
+                }
+                csv.write_record(None::<&[u8]>)
+                    .map_err(|e| csv_error(&self.file, &e))?;
+            }
+            Sink::Parquet(p) => p.push(values)?,
         }
-        self.csv
-            .write_record(None::<&[u8]>)
-            .map_err(|e| csv_error(&self.file, &e))?;
         self.rows = row;
         self.prev_t = values[0];
         Ok(())
@@ -107,13 +173,61 @@ impl<W: Write> LogWriter<W> {
         self.rows
     }
 
-    /// Flush buffered output to the destination.
+    /// The format being written.
+    pub fn format(&self) -> LogFormat {
+        match self.sink {
+            Sink::Csv(_) => LogFormat::Csv,
+            Sink::Parquet(_) => LogFormat::Parquet,
+        }
+    }
+
+    /// Add one key-value pair to the file's metadata (Parquet footer; a CSV
+    /// log has no place for it and ignores it). See [`Metadata`] for the
+    /// conventional keys.
+    pub fn with_metadata(mut self, key: impl Into<String>, value: impl Into<String>) -> Self {
+        self.add_metadata(&Metadata::new().with(key, value));
+        self
+    }
+
+    /// Add every entry of `metadata` (later values of a key win).
+    pub fn add_metadata(&mut self, metadata: &Metadata) {
+        if let Sink::Parquet(p) = &mut self.sink {
+            p.metadata_mut().extend(metadata);
+        }
+    }
+
+    /// Rows per Parquet row group from now on (default
+    /// [`PARQUET_ROW_GROUP_ROWS`](super::PARQUET_ROW_GROUP_ROWS); no effect on
+    /// CSV). Memory held is about `rows * columns * 8` bytes.
+    pub fn set_row_group_rows(&mut self, rows: usize) {
+        if let Sink::Parquet(p) = &mut self.sink {
+            p.set_group_rows(rows);
+        }
+    }
+
+    /// Flush buffered output to the destination. For Parquet this writes the
+    /// last row group and the footer, which ends the file: a row written
+    /// after it is an error.
     pub fn flush(&mut self) -> Result<(), LogError> {
-        self.csv.flush().map_err(|error| LogError::Io {
-            file: self.file.clone(),
-            action: "write",
-            error,
-        })
+        match &mut self.sink {
+            Sink::Csv(csv) => csv.flush().map_err(|error| LogError::Io {
+                file: self.file.clone(),
+                action: "write",
+                error,
+            }),
+            Sink::Parquet(p) => p.finish(),
+        }
+    }
+}
+
+impl<W: Write> Drop for LogWriter<W> {
+    fn drop(&mut self) {
+        // A Parquet file without its footer is unreadable: finish it even
+        // when the caller forgot to flush (an error here has nowhere to go;
+        // `flush` is the way to see it).
+        if let Sink::Parquet(p) = &mut self.sink {
+            let _ = p.finish();
+        }
     }
 }
 

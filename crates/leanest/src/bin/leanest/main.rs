@@ -7,6 +7,7 @@ mod bench_imu;
 mod calibrate;
 mod clothoid;
 mod completions;
+mod config;
 mod demo;
 mod eigen;
 mod estimate_car;
@@ -19,6 +20,8 @@ mod report;
 mod simulate;
 
 use clap::{Parser, Subcommand};
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Estimate how a vehicle leans and how the road tilts under it, from the
@@ -26,12 +29,25 @@ use std::process::ExitCode;
 ///
 /// Conventions: world NED, body FRD, attitude Rz(yaw)*Rx(roll)*Ry(pitch),
 /// roll > 0 leaning right, SI units in every file (angles in rad).
+///
+/// Defaults for any command's options can be kept in a leanest.toml (one
+/// table per command, e.g. [estimate.imu] with fc = 0.2); flags given on
+/// the command line win over it.
 #[derive(Parser, Debug)]
 #[command(name = "leanest", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
     /// Print nothing but errors (results still go to files and --json output).
     #[arg(long, short, global = true)]
     quiet: bool,
+    /// Read option defaults from FILE instead of ./leanest.toml or
+    /// ~/.config/leanest/config.toml (flags still win over it).
+    #[arg(long, global = true, value_name = "FILE")]
+    #[allow(dead_code, reason = "read from the matches by config::parse")]
+    config: Option<PathBuf>,
+    /// Ignore every configuration file: built-in defaults and flags only.
+    #[arg(long, global = true, conflicts_with = "config")]
+    #[allow(dead_code, reason = "read from the matches by config::parse")]
+    no_config: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -107,9 +123,16 @@ enum Clothoid {
 }
 
 /// Exit codes: 0 success, 1 the work failed (bad input, no convergence),
-/// 2 the command line was wrong (clap's own).
+/// 2 the command line or the configuration file was wrong.
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match config::parse(std::env::args_os().collect()) {
+        Ok(cli) => cli,
+        Err(e) => {
+            eprintln!("error: {e}");
+            eprintln!("(fix the file, or run with --no-config to ignore it)");
+            return ExitCode::from(2);
+        }
+    };
     let ui = progress::Ui { quiet: cli.quiet };
     let result = match cli.command {
         Command::Demo(a) => demo::run(a, ui),
