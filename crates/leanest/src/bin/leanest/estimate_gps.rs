@@ -1,14 +1,17 @@
-//! `leanest estimate gps`: roll and road-plane accelerations from a ride file.
+//! `leanest estimate gps`: roll and road-plane accelerations from a ride file,
+//! optionally validated against the log's own IMU (`--reference imu`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
+use leanest::gps_reference::{validate, LatencyConfig, ReferenceOptions, RollScore, Validation};
+use leanest::log::{ColumnMapping, Log, LogWriter};
 use leanest_track::clothoid::FitMethod;
 use leanest_track::handling::{corners, CornerConfig};
-use leanest_track::ocp::pipeline::{estimate, Method};
+use leanest_track::ocp::pipeline::{estimate, Estimate, Method};
 use leanest_track::ocp::Params;
-use leanest_track::ride::read_ride;
+use leanest_track::ride::{detect_format, read_ride, Format, Ride};
 
 /// Estimator choice on the command line.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -17,6 +20,13 @@ pub enum MethodArg {
     Ocp,
     /// Steady-state balance atan(v^2 k / g).
     Steady,
+}
+
+/// What to score the GPS estimate against.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum ReferenceArg {
+    /// The log's own IMU (Boniolo's blend), after correcting the GNSS latency.
+    Imu,
 }
 
 /// Options of `leanest estimate gps`.
@@ -39,40 +49,30 @@ pub struct Args {
     /// Write the corner table here.
     #[arg(long)]
     pub corners: Option<PathBuf>,
+    /// Score against a reference from the same log: `imu` needs a canonical
+    /// CSV with GNSS and IMU columns; adds `roll_imu`, `roll_err` (rad).
+    #[arg(long, value_enum)]
+    pub reference: Option<ReferenceArg>,
+    /// GNSS latency to correct, s (default: estimated by cross-correlation).
+    #[arg(long, value_name = "SECONDS", requires = "reference")]
+    pub latency: Option<f64>,
+    /// Largest GNSS latency searched (both signs), s.
+    #[arg(long, value_name = "SECONDS", default_value_t = LatencyConfig::default().max_lag)]
+    pub max_lag: f64,
+    /// Weakest correlation peak accepted by the latency search.
+    #[arg(long, value_name = "R", default_value_t = LatencyConfig::default().min_corr)]
+    pub min_corr: f64,
+    /// GNSS antenna distance ahead of the rear contact point, m: its course
+    /// leads the heading by this over the speed (see the library docs).
+    #[arg(long, value_name = "M", default_value_t = 0.0, requires = "reference")]
+    pub antenna_ahead: f64,
+    /// Print the validation scores as JSON on stdout.
+    #[arg(long, requires = "reference")]
+    pub json: bool,
 }
 
-/// Run the estimate.
-pub fn run(args: Args, ui: Ui) -> Result<()> {
-    let params = match &args.params {
-        Some(p) => Params::from_toml(
-            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-        )?,
-        None => Params::default(),
-    };
-    let ride = read_ride(&args.ride)?;
-    for r in &ride.repairs {
-        ui.say(&format!("repair: {r}"));
-    }
-    let method = match args.method {
-        MethodArg::Ocp => Method::Ocp,
-        MethodArg::Steady => Method::Steady,
-    };
-    let bar = ui.bar("estimate");
-    let max_it = params.solver.max_iterations.max(1) as u64;
-    let est = estimate(
-        &ride,
-        method,
-        FitMethod::default(),
-        args.mesh,
-        &params,
-        &mut |it, _| {
-            bar.set_position((1000 * it as u64 / max_it).min(999));
-        },
-    )?;
-    bar.finish_and_clear();
-    let mut w = csv::Writer::from_path(&args.output)
-        .with_context(|| format!("creating {}", args.output.display()))?;
-    w.write_record([
+fn write_estimate(path: &Path, est: &Estimate, check: Option<&Validation>) -> Result<()> {
+    let mut names = vec![
         "t",
         "lat",
         "lon",
@@ -84,9 +84,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         "acc_long",
         "acc_lat",
         "slope",
-    ])?;
+    ];
+    if check.is_some() {
+        names.extend(["roll_imu", "roll_err"]);
+    }
+    let mut w = LogWriter::create(path, &names)?;
+    let mut row = Vec::with_capacity(names.len());
     for i in 0..est.t.len() {
-        let row = [
+        row.clear();
+        row.extend([
             est.t[i],
             est.lat[i],
             est.lon[i],
@@ -98,10 +104,121 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             est.acc_long[i],
             est.acc_lat[i],
             est.slope[i],
-        ];
-        w.write_record(row.iter().map(|v| format!("{v:.9}")))?;
+        ]);
+        if let Some(v) = check {
+            row.extend([v.roll_imu[i], v.roll_err[i]]);
+        }
+        w.write_row(&row)?;
     }
     w.flush()?;
+    Ok(())
+}
+
+fn say_score(say: &dyn Fn(&str), what: &str, s: Option<&RollScore>) {
+    match s {
+        Some(s) => say(&format!(
+            "{what}: RMSE {:.2} deg, bias {:+.2} deg, max error {:.2} deg, peak {:.1} vs {:.1} deg, correlation {:.3} ({} points)",
+            s.rmse_deg, s.bias_deg, s.max_abs_err_deg, s.peak_deg, s.peak_ref_deg, s.corr, s.n
+        )),
+        None => say(&format!("{what}: no common valid instant to score")),
+    }
+}
+
+/// Run the estimate.
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let params = match &args.params {
+        Some(p) => Params::from_toml(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )?,
+        None => Params::default(),
+    };
+    let method = match args.method {
+        MethodArg::Ocp => Method::Ocp,
+        MethodArg::Steady => Method::Steady,
+    };
+    let bar = ui.bar("estimate");
+    let max_it = params.solver.max_iterations.max(1) as u64;
+    let mut run_on = |ride: &Ride| {
+        estimate(
+            ride,
+            method,
+            FitMethod::default(),
+            args.mesh,
+            &params,
+            &mut |it, _| {
+                bar.set_position((1000 * it as u64 / max_it).min(999));
+            },
+        )
+    };
+    let (est, check) = match args.reference {
+        None => {
+            let ride = read_ride(&args.ride)?;
+            for r in &ride.repairs {
+                ui.say(&format!("repair: {r}"));
+            }
+            (run_on(&ride)?, None)
+        }
+        Some(ReferenceArg::Imu) => {
+            let head = std::fs::read(&args.ride)
+                .with_context(|| format!("reading {}", args.ride.display()))?;
+            if let Some(f @ (Format::Fit | Format::Gpx | Format::Tcx)) =
+                detect_format(&args.ride, &head)
+            {
+                bail!(
+                    "--reference imu needs a canonical CSV log with GNSS and IMU columns; {} is a {f:?} file without gyros",
+                    args.ride.display()
+                );
+            }
+            let log = Log::read_path(&args.ride, &ColumnMapping::identity())?;
+            let opts = ReferenceOptions {
+                fixed_latency: args.latency,
+                latency: LatencyConfig {
+                    max_lag: args.max_lag,
+                    min_corr: args.min_corr,
+                    antenna_ahead: args.antenna_ahead,
+                    ..LatencyConfig::default()
+                },
+                ..ReferenceOptions::default()
+            };
+            let v = validate(&log, &opts, &mut run_on).with_context(|| {
+                format!("validating against the IMU of {}", args.ride.display())
+            })?;
+            (v.estimate.clone(), Some(v))
+        }
+    };
+    bar.finish_and_clear();
+    write_estimate(&args.output, &est, check.as_ref())?;
+    // With --json, stdout carries only the JSON: the words go to stderr.
+    let say = |text: &str| {
+        if !args.json {
+            ui.say(text)
+        } else if !ui.quiet {
+            eprintln!("{text}")
+        }
+    };
+    if let Some(v) = &check {
+        let r = &v.report;
+        match &r.latency_search {
+            Some(l) => say(&format!(
+                "GNSS latency {:.3} s +- {:.3} s (correlation peak {:.3} over {} fix pairs); fixes shifted by it",
+                l.latency, l.std_err, l.peak_corr, l.pairs
+            )),
+            None => say(&format!("GNSS latency {:.3} s (given)", r.latency_s)),
+        }
+        say(&format!(
+            "IMU reference: method {}, speed from {:?}",
+            r.imu_method, r.speed_source
+        ));
+        say_score(&say, "GPS roll vs IMU", r.gps_vs_imu.as_ref());
+        say_score(&say, "steady roll vs IMU", r.steady_vs_imu.as_ref());
+        if r.imu_vs_truth.is_some() {
+            say_score(&say, "IMU roll vs truth", r.imu_vs_truth.as_ref());
+            say_score(&say, "GPS roll vs truth", r.gps_vs_truth.as_ref());
+        }
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(r)?);
+        }
+    }
     if let Some(path) = &args.corners {
         let list = corners(
             &est.s,
@@ -118,7 +235,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         w.flush()?;
     }
     if let Some(c) = est.convergence {
-        ui.say(&format!(
+        say(&format!(
             "OCP: {} iterations, cost {:.6e}, predicted decrease {:.2e}, KKT residual {:.2e}",
             c.iterations, c.cost, c.predicted_decrease, c.kkt_residual
         ));
