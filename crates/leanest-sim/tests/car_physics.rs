@@ -124,3 +124,151 @@ fn toml_overrides_reach_the_vehicle_and_bad_keys_are_refused() {
         p.roll_damping
     );
 }
+
+/// Faults on `car-hills`: FL lost (NaN) 25-27 s, RR reading 0 50-51 s, a
+/// hard brake 40-41 s and a hard launch 70-71.5 s.
+const FAULTS: &str = "
+[[faults.dropouts]]
+wheel = 0
+start = 25.0
+duration = 2.0
+nan = true
+[[faults.dropouts]]
+wheel = 3
+start = 50.0
+duration = 1.0
+[[faults.torque]]
+start = 40.0
+duration = 1.0
+torque = -9000.0
+[[faults.torque]]
+start = 70.0
+duration = 1.5
+torque = 5000.0
+";
+
+fn in_window(t: f64, a: f64, b: f64) -> bool {
+    t >= a && t < b
+}
+
+#[test]
+fn hard_braking_locks_and_a_hard_launch_spins_the_wheels() {
+    let ride = simulate_named("car-hills", Some(FAULTS), 1, 100.0, &mut |_| {}).expect("ride");
+    let col = |n: &str| ride.column(n).expect(n);
+    let (t, v) = (col("t"), col("speed_ref"));
+    let w = [
+        col("wheel_speed_fl"),
+        col("wheel_speed_fr"),
+        col("wheel_speed_rl"),
+        col("wheel_speed_rr"),
+    ];
+    let re = CarParams::bmw_320i().wheel_radius;
+    let (mut locked, mut spun) = (false, false);
+    for k in 0..t.len() {
+        // 9 kN m of brake is twice what the tyres transmit at mu ~ 1.17
+        // (mu M g Re ~ 4.4 kN m): the wheels stop while the car slides on.
+        if in_window(t[k], 40.3, 41.0) {
+            assert!(v[k] > 5.0, "the car stopped at {}", t[k]);
+            locked |= w[1][k] * re < 0.1 * v[k];
+        }
+        // 5 kN m on the rear axle (rear load ~ 5.3 kN, mu Fz Re ~ 2.1 kN m):
+        // the driven wheels run away from the road speed.
+        if in_window(t[k], 70.5, 71.5) {
+            spun |= w[2][k] * re > 1.2 * v[k];
+            // The undriven front wheels still roll with the car.
+            assert!((w[0][k] * re - v[k]).abs() < 0.05 * v[k] + 0.2, "{}", t[k]);
+        }
+        if in_window(t[k], 25.0, 27.0) {
+            assert!(w[0][k].is_nan());
+        } else {
+            assert!(w[0][k].is_finite());
+        }
+        if in_window(t[k], 50.0, 51.0) {
+            assert_eq!(w[3][k], 0.0);
+        }
+    }
+    assert!(locked, "no lock under 9 kN m of brake");
+    assert!(spun, "no spin under 5 kN m of drive");
+    // The rest of the ride is still a ride: it ends on the road's end.
+    assert!(col("distance_ref").last().copied().unwrap_or(0.0) > 2000.0);
+}
+
+#[test]
+fn every_observer_holds_or_flags_through_dropouts_lock_and_spin_and_recovers() {
+    use leanest_core::observer::{CarObserver, CarSample, Method, Tuning};
+    let ride = simulate_named("car-hills", Some(FAULTS), 1, 100.0, &mut |_| {}).expect("ride");
+    let clean = simulate_named("car-hills", None, 1, 100.0, &mut |_| {}).expect("ride");
+    let model = CarParams::bmw_320i().model();
+    let run = |r: &leanest_sim::ride::Ride, m: Method| {
+        let col = |n: &str| r.column(n).expect(n).to_vec();
+        let (t, tq, ax, ay, gx, gz) = (
+            col("t"),
+            col("drive_torque"),
+            col("acc_x"),
+            col("acc_y"),
+            col("gyro_x"),
+            col("gyro_z"),
+        );
+        let w = [
+            col("wheel_speed_fl"),
+            col("wheel_speed_fr"),
+            col("wheel_speed_rl"),
+            col("wheel_speed_rr"),
+        ];
+        let mut obs = CarObserver::new(model, m, Tuning::default());
+        let mut out = Vec::new();
+        for k in 0..t.len() {
+            let dt = if k == 0 { 0.0 } else { t[k] - t[k - 1] };
+            let s = CarSample {
+                wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
+                drive_torque: tq[k],
+                acc_x: ax[k],
+                acc_y: ay[k],
+                gyro_x: gx[k],
+                gyro_z: gz[k],
+            };
+            out.push((t[k], obs.update(&s, dt)));
+        }
+        out
+    };
+    let slope_ref = ride.column("slope_ref").expect("slope_ref");
+    for m in Method::ALL {
+        let est = run(&ride, m);
+        // Worst error of the fault-free ride past calibration: the scale of
+        // this method's normal accuracy.
+        let normal = run(&clean, m)
+            .iter()
+            .zip(clean.column("slope_ref").expect("ref"))
+            .filter(|((t, _), _)| *t > 10.0)
+            .map(|((_, e), r)| (e.slope - r).abs())
+            .fold(0.0f64, f64::max);
+        let (mut flagged_lock, mut flagged_spin) = (false, false);
+        for ((t, e), r) in est.iter().zip(slope_ref) {
+            assert!(
+                e.slope.is_finite() && e.bank.is_finite() && e.speed.is_finite(),
+                "{m:?} NaN at {t}: {e:?}"
+            );
+            flagged_lock |= in_window(*t, 40.0, 41.5) && !e.valid;
+            flagged_spin |= in_window(*t, 70.0, 72.0) && !e.valid;
+            // Whatever is flagged valid is as good as on the clean ride
+            // (plus 0.5 deg: the faults change the speed profile).
+            if e.valid && *t > 10.0 {
+                assert!(
+                    (e.slope - r).abs() < normal + 0.5f64.to_radians(),
+                    "{m:?} valid but off at {t}: {} vs {}",
+                    e.slope.to_degrees(),
+                    r.to_degrees()
+                );
+            }
+        }
+        assert!(flagged_lock, "{m:?}: lock never flagged");
+        assert!(flagged_spin, "{m:?}: spin never flagged");
+        // Recovered: valid for most of the last 30 s.
+        let tail: Vec<_> = est
+            .iter()
+            .filter(|(t, _)| *t > est.last().map_or(0.0, |l| l.0) - 30.0)
+            .collect();
+        let share = tail.iter().filter(|(_, e)| e.valid).count() as f64 / tail.len().max(1) as f64;
+        assert!(share > 0.95, "{m:?}: valid {share}");
+    }
+}

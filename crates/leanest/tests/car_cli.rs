@@ -49,6 +49,56 @@ fn estimate_car_writes_slope_and_bank_for_every_method() {
 }
 
 #[test]
+fn faulty_wheel_speeds_give_finite_estimates_flagged_invalid() {
+    // FL missing (empty cells) 25-27 s, a hard brake that locks the wheels
+    // 40-41 s: the estimate holds (finite), says so (valid = 0), recovers.
+    let faults = "[[faults.dropouts]]\nwheel = 0\nstart = 25.0\nduration = 2.0\nnan = true\n\
+                  [[faults.torque]]\nstart = 40.0\nduration = 1.0\ntorque = -9000.0\n";
+    let d = dir("faults");
+    let path = d.join("hills-faults.csv");
+    let ride = leanest_sim::car::simulate_named("car-hills", Some(faults), 1, 100.0, &mut |_| {})
+        .expect("simulate");
+    let log = Log::from_columns("ride", ride.names.clone(), ride.columns.clone()).expect("log");
+    log.write_path(&path).expect("write");
+    for m in ["smo", "super-twisting", "accel", "kalman"] {
+        let out = d.join(format!("est-{m}.csv"));
+        let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .args(["--quiet", "estimate", "car"])
+            .arg(&path)
+            .arg("-o")
+            .arg(&out)
+            .args(["--method", m])
+            .status()
+            .expect("run leanest");
+        assert!(status.success(), "{m}");
+        let est = Log::read_path(&out, &leanest::log::ColumnMapping::identity()).expect("read");
+        let (t, slope, valid) = (
+            est.column("t").expect("t"),
+            est.column("slope").expect("slope"),
+            est.column("valid").expect("valid"),
+        );
+        assert!(slope.iter().all(|v| v.is_finite()), "{m}: NaN slope");
+        let at = |a: f64, b: f64| {
+            t.iter()
+                .zip(valid)
+                .filter(|(t, _)| **t >= a && **t < b)
+                .map(|(_, v)| *v)
+                .collect::<Vec<f64>>()
+        };
+        assert!(
+            at(40.3, 41.0).iter().all(|v| *v == 0.0),
+            "{m}: lock not flagged"
+        );
+        let tail = at(100.0, f64::INFINITY);
+        assert!(
+            tail.iter().filter(|v| **v == 1.0).count() * 10 > tail.len() * 9,
+            "{m}: not recovered"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn a_bad_vehicle_is_a_clear_error() {
     let d = dir("vehicle");
     let ride = d.join("banked.csv");

@@ -13,7 +13,7 @@
 
 use super::accel::AccelSlope;
 use super::bank::{static_bank, BankEstimator};
-use super::differentiator::{Differentiator, FirstOrderSmo};
+use super::differentiator::FirstOrderSmo;
 use super::kalman::{KalmanSlope, KalmanTuning};
 use super::model::{CarModel, CarSample};
 use super::roll_source::{AbsoluteRoll, StraightZero};
@@ -60,8 +60,11 @@ impl Method {
 /// Gains and cut-offs, from the bounds of the signals they differentiate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tuning {
-    /// Bound on `|omega''|`, rad/s^3: longitudinal jerk / `Re`.
-    pub wheel_jerk: f64,
+    /// Bound on the road's slope rate `|sigma'|`, rad/s (speed times the
+    /// steepest change of grade per metre). It bounds the derivative of the
+    /// only unknown the slope observers track,
+    /// `|d'| <= M g |sigma'| / (Me Re)` ([`CarModel::wheel_grade_rate`]).
+    pub slope_rate: f64,
     /// First-order SMO: time constant `L1/L2` of its rate estimate, s.
     pub smo_tau: f64,
     /// Bound on `|phi''|`, rad/s^3 (for the `phi` differentiator).
@@ -81,7 +84,7 @@ pub struct Tuning {
 impl Default for Tuning {
     fn default() -> Self {
         Tuning {
-            wheel_jerk: 3.0,
+            slope_rate: 0.05,
             smo_tau: 0.3,
             roll_accel: 0.3,
             roll_jerk: 1.0,
@@ -94,9 +97,13 @@ impl Default for Tuning {
 }
 
 impl Tuning {
-    /// First-order SMO with `L2 = bound`, `L1 = tau L2`.
+    /// First-order SMO for a bound `L` on the derivative of the unknown:
+    /// `L2 = 1.1 L` (the margin of Levant's `k2 = 1.1 L`, so that both
+    /// observers move their top state by the same `1.1 L dt` per sample),
+    /// `L1 = tau L2`.
     pub fn smo(&self, bound: f64) -> FirstOrderSmo {
-        FirstOrderSmo::new(self.smo_tau * bound, bound)
+        let l2 = 1.1 * bound;
+        FirstOrderSmo::new(self.smo_tau * l2, l2)
     }
 }
 
@@ -126,7 +133,7 @@ enum Inner {
     Smo(SlopeCascade<FirstOrderSmo>, BankEstimator<FirstOrderSmo>),
     St(SlopeCascade<SuperTwisting>, BankEstimator<SuperTwisting>),
     Accel(AccelSlope, WheelMonitor),
-    Kalman(KalmanSlope, WheelMonitor),
+    Kalman(KalmanSlope, WheelMonitor, f64),
 }
 
 /// Slope and bank of a car, by one [`Method`].
@@ -143,7 +150,7 @@ impl CarObserver {
     /// Observer for `model` by `method` with `tuning`.
     pub fn new(model: CarModel, method: Method, tuning: Tuning) -> Self {
         let re = model.wheel_radius;
-        let wj = tuning.wheel_jerk / re;
+        let wj = model.wheel_grade_rate(tuning.slope_rate);
         let inner = match method {
             Method::Smo => Inner::Smo(
                 SlopeCascade::new(model, tuning.smo(wj)),
@@ -168,6 +175,7 @@ impl CarObserver {
             Method::Kalman => Inner::Kalman(
                 KalmanSlope::new(model, tuning.kalman),
                 WheelMonitor::new(WheelLimits::new(re)),
+                f64::INFINITY,
             ),
         };
         CarObserver {
@@ -180,20 +188,13 @@ impl CarObserver {
     }
 
     /// Start every slope state at `slope` (rad) and, for the sliding-mode
-    /// methods, the wheel differentiator at a wrong rate `accel` (m/s^2):
-    /// for convergence tests from a wrong initial state.
-    pub fn with_wrong_start(mut self, slope: f64, speed: f64, accel: f64) -> Self {
-        let re = self.model.wheel_radius;
+    /// methods, the speed state at `speed` (m/s): for convergence tests
+    /// from a wrong initial state.
+    pub fn with_wrong_start(mut self, slope: f64, speed: f64) -> Self {
         match &mut self.inner {
-            Inner::Smo(c, _) => {
-                c.differentiator_mut().reset(speed / re, accel / re);
-                *c = c.clone().with_slope(slope);
-            }
-            Inner::St(c, _) => {
-                c.differentiator_mut().reset(speed / re, accel / re);
-                *c = c.clone().with_slope(slope);
-            }
-            Inner::Kalman(k, _) => *k = k.with_slope(slope),
+            Inner::Smo(c, _) => *c = c.clone().with_state(slope, speed),
+            Inner::St(c, _) => *c = c.clone().with_state(slope, speed),
+            Inner::Kalman(k, ..) => *k = k.with_slope(slope),
             Inner::Accel(..) => {}
         }
         self.slope = slope;
@@ -244,18 +245,41 @@ impl CarObserver {
                     };
                     (sl, v, dv, f64::NAN, chk.valid, chk.status, BankKind::Static)
                 }
-                Inner::Kalman(k, mon) => {
+                Inner::Kalman(k, mon, level) => {
                     let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
                     let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
-                    let v = if usable { re * chk.omega } else { f64::NAN };
-                    let sl = k.update(v, s.drive_torque, dt);
+                    // Outside its model (lock, spin, lost wheels) the filter
+                    // is frozen, not run on the torque alone: a locked car's
+                    // brake torque says nothing about its deceleration.
+                    let v = re * chk.omega;
+                    if chk.recovered {
+                        k.resync_speed(v);
+                    }
+                    let sl = if usable {
+                        k.update(v, s.drive_torque, dt)
+                    } else {
+                        k.hold(dt);
+                        k.slope()
+                    };
+                    // Trusted again once its own slope uncertainty is back
+                    // within 20 % of where it was before the fault (`level`
+                    // follows it while settled, freezes through a fault and
+                    // is forgotten at 10 %/s after it, in case the new
+                    // operating point's steady uncertainty is larger).
+                    let sig = k.slope_sigma();
+                    let settled = usable && chk.valid && sig <= 1.2 * *level;
+                    if settled || !level.is_finite() {
+                        *level = sig;
+                    } else if usable && dt.is_finite() && dt > 0.0 {
+                        *level *= 1.0 + 0.1 * dt.min(0.1);
+                    }
                     let acc = k.accel(s.drive_torque);
                     (
                         sl,
                         k.speed(),
                         acc,
                         f64::NAN,
-                        chk.valid,
+                        settled,
                         chk.status,
                         BankKind::Static,
                     )

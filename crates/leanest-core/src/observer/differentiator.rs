@@ -1,22 +1,34 @@
 //! The paper's first-order sliding-mode observer, used as a robust
 //! differentiator, and the trait both differentiators share.
 //!
-//! For a measured position-like signal `y` (here a wheel speed, a vehicle
-//! speed or a roll angle) with unknown rate `y'`:
+//! For a measured position-like signal `y` (here a wheel speed or a roll
+//! angle) whose rate is `y' = u + d`, with `u` a known model term (0 for a
+//! plain differentiator) and `d` unknown:
 //!
 //! ```text
 //! e        = x1 - y
-//! x1'      = x2 - L1 sign(e)
-//! x2'      =    - L2 sign(e)
+//! x1'      = x2 + u - L1 sign(e)
+//! x2'      =        - L2 sign(e)
 //! ```
 //!
-//! With `V = e^2/2`, `V' = e (x2 - y') - L1 |e| < 0` while `L1 > |x2 - y'|`,
-//! so `e` reaches zero in finite time `t1 <= |e(0)| / (L1 - max|x2 - y'|)` and
-//! stays there (sliding). On the sliding surface the equivalent injection is
-//! `sign_eq(e) = (x2 - y')/L1`, hence `x2' = -(L2/L1) (x2 - y')`: the rate
-//! estimate converges EXPONENTIALLY with time constant `L1/L2`, a first-order
-//! low-pass of `y'`. That, and the discontinuous `sign` injected straight
-//! into `x1`, is why this observer chatters (see the super-twisting one).
+//! so `x2` estimates the unknown part `d` of the rate (the whole rate when
+//! `u = 0`). With `V = e^2/2`, `V' = e (x2 - d) - L1 |e| < 0` while
+//! `L1 > |x2 - d|`, so `e` reaches zero in finite time
+//! `t1 <= |e(0)| / (L1 - max|x2 - d|)` and stays there (sliding). On the
+//! sliding surface the equivalent injection is `sign_eq(e) = (x2 - d)/L1`,
+//! hence `x2' = -(L2/L1) (x2 - d)`: the estimate converges EXPONENTIALLY
+//! with time constant `L1/L2`, a first-order low-pass of `d` that lags a
+//! ramp `|d'| <= L` by `(L1/L2) L`. The sliding condition wants `L1` above
+//! every error `x2 - d` can have, the lag wants `L1/L2` small: the
+//! first-order observer can only buy accuracy with a large `L2`.
+//!
+//! Chattering: the top state moves by `L2 dt` on EVERY sample (the sign is
+//! never 0 on noisy data), so its total variation is `L2` per second
+//! whatever the signal; the same holds for `k2` of super-twisting. The
+//! chattering of the estimate is set by the gain of the discontinuous
+//! term, i.e. by the bound on the derivative of the unknown, which is why
+//! the slope cascade puts the known vehicle dynamics into `u` and leaves
+//! only the slope (whose rate is physically small) to the sliding term.
 //!
 //! Discretised by explicit Euler with the sample's real `dt`: at sample rate
 //! the sliding band is `|e| <= L1 dt`.
@@ -28,7 +40,8 @@ use libm::fabs;
 pub struct Derivative {
     /// Filtered value `x1`.
     pub value: f64,
-    /// Estimated rate `x2`.
+    /// Estimated rate `x2` (its unknown part `d` when a model term `u` is
+    /// given, see [`Differentiator::update_with`]).
     pub rate: f64,
 }
 
@@ -36,7 +49,13 @@ pub struct Derivative {
 pub trait Differentiator {
     /// Feed the measurement `y` taken `dt` s after the previous one. A
     /// non-finite `y` or `dt <= 0` leaves the state unchanged.
-    fn update(&mut self, y: f64, dt: f64) -> Derivative;
+    fn update(&mut self, y: f64, dt: f64) -> Derivative {
+        self.update_with(y, 0.0, dt)
+    }
+    /// Feed `y` whose rate is `u + d` with the known model term `u`
+    /// (`x1' = x2 + u - c1(e)`): `x2` then estimates `d`. A non-finite
+    /// `u` is taken as 0.
+    fn update_with(&mut self, y: f64, u: f64, dt: f64) -> Derivative;
     /// Current state.
     fn state(&self) -> Derivative;
     /// Overwrite the state (after a data gap or a wheel lock).
@@ -81,13 +100,14 @@ pub(crate) struct Sliding {
 }
 
 impl Sliding {
-    /// One Euler step of `x1' = x2 - c1(e)`, `x2' = -c2(e)` with
+    /// One Euler step of `x1' = x2 + u - c1(e)`, `x2' = -c2(e)` with
     /// `(c1, c2) = law(e)`, `e = x1 - y`, over `min(dt, MAX_STEP)`. The
     /// first finite sample initialises `x1 = y`, `x2 = 0`; a non-finite `y`
     /// or `dt <= 0` leaves the state unchanged.
     pub(crate) fn step(
         &mut self,
         y: f64,
+        u: f64,
         dt: f64,
         law: impl FnOnce(f64) -> (f64, f64),
     ) -> Derivative {
@@ -103,7 +123,8 @@ impl Sliding {
         }
         let h = dt.min(MAX_STEP);
         let (c1, c2) = law(self.x.value - y);
-        self.x.value += h * (self.x.rate - c1);
+        let u = if u.is_finite() { u } else { 0.0 };
+        self.x.value += h * (self.x.rate + u - c1);
         self.x.rate -= h * c2;
         self.x
     }
@@ -150,9 +171,9 @@ impl FirstOrderSmo {
 }
 
 impl Differentiator for FirstOrderSmo {
-    fn update(&mut self, y: f64, dt: f64) -> Derivative {
+    fn update_with(&mut self, y: f64, u: f64, dt: f64) -> Derivative {
         let (l1, l2) = (self.l1, self.l2);
-        self.s.step(y, dt, |e| (l1 * sign(e), l2 * sign(e)))
+        self.s.step(y, u, dt, |e| (l1 * sign(e), l2 * sign(e)))
     }
 
     fn state(&self) -> Derivative {

@@ -94,6 +94,39 @@ impl KalmanSlope {
         self
     }
 
+    /// Restart the speed state at the measurement `vx` after a stretch the
+    /// filter could not trust (lock, spin, lost wheels): slope and mass
+    /// carry on, the speed's variance becomes the measurement's and its
+    /// correlations are dropped (the old speed says nothing now).
+    pub fn resync_speed(&mut self, vx: f64) {
+        if !vx.is_finite() {
+            return;
+        }
+        self.x[0] = vx;
+        for i in 0..3 {
+            self.p[0][i] = 0.0;
+            self.p[i][0] = 0.0;
+        }
+        self.p[0][0] = self.tuning.r_v;
+        self.started = true;
+    }
+
+    /// Skip a sample the model cannot explain: the state is held, the
+    /// random walks of slope and mass go on growing their variances
+    /// (`P11 += q_slope dt`, `P22 += q_mu dt`).
+    pub fn hold(&mut self, dt: f64) {
+        if dt.is_finite() && dt > 0.0 {
+            let h = dt.min(0.1);
+            self.p[1][1] += self.tuning.q_slope * h;
+            self.p[2][2] += self.tuning.q_mu * h;
+        }
+    }
+
+    /// Standard deviation of the slope estimate, `sqrt(P11)`, rad.
+    pub fn slope_sigma(&self) -> f64 {
+        libm::sqrt(self.p[1][1].max(0.0))
+    }
+
     /// Estimated slope, rad.
     pub fn slope(&self) -> f64 {
         self.x[1]

@@ -34,6 +34,8 @@ pub mod super_twisting;
 pub mod wheels;
 
 #[cfg(test)]
+mod convergence_tests;
+#[cfg(test)]
 mod tests;
 
 pub use accel::AccelSlope;

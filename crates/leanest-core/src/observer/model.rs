@@ -51,6 +51,38 @@ impl CarModel {
         0.5 * self.air_density * self.drag_area * v * libm::fabs(v)
     }
 
+    /// Mass with the four wheels' spin inertia, `Me = M + 4 Jw / Re^2`, kg:
+    /// the inertia the drive torque accelerates (`Me vx' = Tf/Re - D - M g
+    /// (sin sigma + Crr cos sigma)`, wheel and body equations summed).
+    pub fn effective_mass(&self) -> f64 {
+        self.mass + 4.0 * self.wheel_inertia / (self.wheel_radius * self.wheel_radius)
+    }
+
+    /// The known part `u` of the wheel's acceleration at wheel speed
+    /// `omega` and total torque `tf`: `omega' = u + d` with
+    /// `u = (Tf/Re - D(Re omega)) / (Me Re)` and the slope's share
+    /// `d = -M g (sin sigma + Crr cos sigma) / (Me Re)`.
+    pub fn wheel_drive(&self, omega: f64, tf: f64) -> f64 {
+        let re = self.wheel_radius;
+        (tf / re - self.drag(re * omega)) / (self.effective_mass() * re)
+    }
+
+    /// The slope's share `d` of the wheel's acceleration (see
+    /// [`CarModel::wheel_drive`]), rad/s^2.
+    pub fn wheel_grade(&self, slope: f64) -> f64 {
+        let s = libm::sin(slope) + self.rolling_resistance * libm::cos(slope);
+        -self.mass * crate::G * s / (self.effective_mass() * self.wheel_radius)
+    }
+
+    /// Bound on `|d'|` for a slope rate bound `slope_rate` (rad/s):
+    /// `|d'| = M g |cos sigma - Crr sin sigma| |sigma'| / (Me Re)
+    /// <= M g sqrt(1 + Crr^2) |sigma'| / (Me Re)`, rad/s^3.
+    pub fn wheel_grade_rate(&self, slope_rate: f64) -> f64 {
+        let c = self.rolling_resistance;
+        self.mass * crate::G * libm::sqrt(1.0 + c * c) * libm::fabs(slope_rate)
+            / (self.effective_mass() * self.wheel_radius)
+    }
+
     /// Whether every parameter is finite and positive where it must be
     /// (rolling resistance and damping may be zero).
     pub fn is_valid(&self) -> bool {

@@ -1,21 +1,31 @@
 //! The three-step slope cascade of Jaballah et al.
 //!
-//! 1. A differentiator (the paper's first-order sliding-mode observer, or the
+//! 1. A sliding-mode observer (the paper's first-order one, or the
 //!    super-twisting one) on the mean wheel speed gives `omega` and
-//!    `omega'`. With four wheels rolling without slip `vx = Re omega`, so the
-//!    paper's second step-1 observer (on `vx`) would see the same signal
-//!    scaled by `Re`: one differentiator gives `vx = Re omega`,
-//!    `vx' = Re omega'`.
+//!    `omega'`. The known vehicle dynamics go in as the model term the paper
+//!    allows ("+ model term where known", METHODS.md section 3): wheel and
+//!    body equations summed (`Fx` eliminated),
+//!    `omega' = u + d`, `u = (Tf/Re - D(Re omega)) / (Me Re)`,
+//!    `d = -M g (sin sigma + Crr cos sigma) / (Me Re)`, `Me = M + 4 Jw/Re^2`
+//!    ([`CarModel::wheel_drive`]). The sliding term then only has to track
+//!    `d`, whose rate is bounded by the road's slope rate
+//!    (`|d'| <= M g |sigma'| / (Me Re)`, ~1.5 rad/s^3 at 0.05 rad/s) instead
+//!    of the whole wheel jerk (driver, drag, slope: ~9 rad/s^3 at
+//!    3 m/s^3): its gains, and hence its chattering, drop by that ratio.
+//!    `vx = Re omega`, `vx' = Re omega'` with `omega' = u + x2`.
 //! 2. Wheel equation summed over the four wheels, `4 Jw omega' = Tf - Re Fx`:
 //!    `Fx = (Tf - 4 Jw omega') / Re`.
 //! 3. Body equation: `s = (Fx - 0.5 rho Cx A vx^2 - M vx') / (M g)
 //!    = sin(sigma) + Crr cos(sigma)`, solved for `sigma`
 //!    ([`CarModel::slope_from_ratio`]; the paper has `Crr = 0`, where this
-//!    is its `asin(s)`).
+//!    is its `asin(s)`). Steps 2 and 3 together give exactly
+//!    `s = -Me Re x2 / (M g)`: the slope is the observer's `x2` rescaled.
 //!
 //! While the [`WheelMonitor`] says the wheels cannot be trusted (lock, spin,
 //! standstill, no data) or the torque is missing, the estimate holds its last
-//! value and is flagged invalid; it never becomes NaN.
+//! value and is flagged invalid; it never becomes NaN. At the first usable
+//! sample after that, the speed state restarts at the measurement and the
+//! slope state carries on from the held value.
 
 use super::differentiator::Differentiator;
 use super::model::CarModel;
@@ -45,6 +55,10 @@ pub struct SlopeCascade<D: Differentiator> {
     monitor: WheelMonitor,
     diff: D,
     out: SlopeEstimate,
+    /// The differentiator has a state (first sample seen or state given).
+    started: bool,
+    /// Restart the speed state at the next usable sample.
+    resync: bool,
 }
 
 impl<D: Differentiator> SlopeCascade<D> {
@@ -62,6 +76,8 @@ impl<D: Differentiator> SlopeCascade<D> {
                 valid: false,
                 status: WheelStatus::NoData,
             },
+            started: false,
+            resync: false,
         }
     }
 
@@ -73,9 +89,23 @@ impl<D: Differentiator> SlopeCascade<D> {
         self
     }
 
-    /// The differentiator, e.g. to set a wrong initial state in a test.
-    pub fn differentiator_mut(&mut self) -> &mut D {
-        &mut self.diff
+    /// Start from a given (possibly wrong) state: slope `slope` (rad) and
+    /// speed `speed` (m/s), for convergence tests.
+    pub fn with_state(mut self, slope: f64, speed: f64) -> Self {
+        if slope.is_finite() && speed.is_finite() {
+            let m = self.model;
+            self.out.slope = slope;
+            self.diff
+                .reset(speed / m.wheel_radius, m.wheel_grade(slope));
+            self.started = true;
+        }
+        self
+    }
+
+    /// The differentiator's state (`value` wheel speed rad/s, `rate` the
+    /// slope's share `d` of the wheel acceleration, rad/s^2).
+    pub fn state(&self) -> super::differentiator::Derivative {
+        self.diff.state()
     }
 
     /// Feed wheel speeds FL, FR, RL, RR (rad/s) and the total wheel torque
@@ -84,24 +114,29 @@ impl<D: Differentiator> SlopeCascade<D> {
         let check = self.monitor.update(wheels, torque, dt);
         self.out.status = check.status;
         let usable = matches!(check.status, WheelStatus::Ok | WheelStatus::Dropout);
-        if !usable {
+        if !usable || !torque.is_finite() {
             self.out.valid = false;
+            self.resync |= self.started;
             return self.out;
         }
-        if check.recovered {
-            self.diff.reset(check.omega, 0.0);
+        let m = self.model;
+        if !self.started {
+            // Level road until told otherwise (the held initial slope).
+            self.diff.reset(check.omega, m.wheel_grade(self.out.slope));
+            self.started = true;
+        } else if check.recovered || self.resync {
+            let d = self.diff.state().rate;
+            self.diff.reset(check.omega, d);
         }
-        let d = self.diff.update(check.omega, dt);
-        let m = &self.model;
+        self.resync = false;
+        let u = m.wheel_drive(self.diff.state().value, torque);
+        let d = self.diff.update_with(check.omega, u, dt);
         let re = m.wheel_radius;
-        let (vx, ax) = (re * d.value, re * d.rate);
+        let omega_dot = u + d.rate;
+        let (vx, ax) = (re * d.value, re * omega_dot);
         self.out.speed = vx;
         self.out.accel = ax;
-        if !torque.is_finite() {
-            self.out.valid = false;
-            return self.out;
-        }
-        let fx = (torque - 4.0 * m.wheel_inertia * d.rate) / re;
+        let fx = (torque - 4.0 * m.wheel_inertia * omega_dot) / re;
         let s = (fx - m.drag(vx) - m.mass * ax) / (m.mass * crate::G);
         self.out.fx = fx;
         let slope = m.slope_from_ratio(s);

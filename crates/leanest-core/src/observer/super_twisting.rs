@@ -2,12 +2,13 @@
 //!
 //! ```text
 //! e    = x1 - y
-//! x1'  = x2 - k1 |e|^(1/2) sign(e)
-//! x2'  =    - k2 sign(e)
+//! x1'  = x2 + u - k1 |e|^(1/2) sign(e)
+//! x2'  =        - k2 sign(e)
 //! ```
 //!
-//! If `|y''| <= L`, the gains `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L` (Levant 1998)
-//! make BOTH `e` and `x2 - y'` vanish in finite time. The discontinuity now
+//! with `y' = u + d`, `u` a known model term (0 for a plain differentiator),
+//! so that `x2` estimates `d`. If `|d'| <= L`, the gains `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L` (Levant 1998)
+//! make BOTH `e` and `x2 - d` vanish in finite time. The discontinuity now
 //! sits only in `x2'`, so `x2` is continuous (the integral of a bounded
 //! switching term) and `x1` sees the continuous `|e|^(1/2)` term: with
 //! sampling step `dt` the accuracies are `|e| = O(L dt^2)` and
@@ -55,10 +56,10 @@ impl SuperTwisting {
 }
 
 impl Differentiator for SuperTwisting {
-    fn update(&mut self, y: f64, dt: f64) -> Derivative {
+    fn update_with(&mut self, y: f64, u: f64, dt: f64) -> Derivative {
         let (k1, k2) = (self.k1, self.k2);
         self.s
-            .step(y, dt, |e| (k1 * sqrt(fabs(e)) * sign(e), k2 * sign(e)))
+            .step(y, u, dt, |e| (k1 * sqrt(fabs(e)) * sign(e), k2 * sign(e)))
     }
 
     fn state(&self) -> Derivative {

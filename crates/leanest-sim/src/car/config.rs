@@ -1,5 +1,6 @@
 //! A car simulation's whole configuration, and TOML overrides of any part.
 
+use super::faults::CarFaults;
 use super::params::CarParams;
 use super::sensors::CarSensorConfig;
 use serde::{Deserialize, Serialize};
@@ -12,6 +13,9 @@ pub struct CarConfig {
     pub vehicle: CarParams,
     /// Its sensors.
     pub sensors: CarSensorConfig,
+    /// Scheduled faults (none by default).
+    #[serde(default)]
+    pub faults: CarFaults,
 }
 
 impl CarConfig {
@@ -20,6 +24,7 @@ impl CarConfig {
         CarConfig {
             vehicle,
             sensors: CarSensorConfig::default(),
+            faults: CarFaults::default(),
         }
     }
 

@@ -6,12 +6,14 @@
 //!
 //! * [`params`]: presets (CommonRoad BMW 320i, Ford Escort, VW Vanagon).
 //! * [`tyre`], [`dynamics`]: the physics; [`driver`]: the speed plan.
-//! * [`sensors`]: error models; [`scenario`]: `car-hills`, `car-banked`,
+//! * [`sensors`]: error models; [`faults`]: scheduled dropouts, wheel
+//!   lock and spin; [`scenario`]: `car-hills`, `car-banked`,
 //!   `car-mixed`; [`ride`]: the simulation loop into a [`crate::ride::Ride`].
 
 pub mod config;
 pub mod driver;
 pub mod dynamics;
+pub mod faults;
 pub mod params;
 pub mod ride;
 pub mod scenario;
@@ -19,6 +21,7 @@ pub mod sensors;
 pub mod tyre;
 
 pub use config::{vehicle_from, CarConfig};
+pub use faults::{CarFaults, TorqueEvent, WheelDropout};
 pub use params::{CarParams, DrivenAxle, TyreParams};
 pub use ride::{config_for, simulate, simulate_course, simulate_named, CarSimError};
 pub use scenario::{find, CarScenario, CAR_SCENARIOS};

@@ -120,6 +120,7 @@ pub fn simulate_course(
     let sub = (FINE_RATE / rate).round().max(1.0) as usize;
     let dt = 1.0 / (rate * sub as f64);
     cfg.sensors.check(dt).map_err(CarSimError::Config)?;
+    cfg.faults.check().map_err(CarSimError::Config)?;
     let road = &course.road;
     let length = road.length();
     let v0 = course.target_speed(0.0);
@@ -134,7 +135,8 @@ pub fn simulate_course(
         if x.t > t_max || (x.t > 20.0 && x.v < 0.05) {
             return Err(CarSimError::Stalled(x.s, length));
         }
-        let total = driver.torque(p, course, x.s, x.v, dt);
+        let demand = driver.torque(p, course, x.s, x.v, dt);
+        let total = cfg.faults.torque_at(x.t).unwrap_or(demand);
         step(p, road, &mut x, distribute(p, total), dt);
         let (sigma, sigma_s, chi, chi_s, kappa) = road_at(road, x.s);
         let phi = chi + x.rho;
@@ -150,14 +152,24 @@ pub fn simulate_course(
         if !k.is_multiple_of(sub) {
             continue;
         }
-        let m = sensors.read(x.t);
+        let mut m = sensors.read(x.t);
+        cfg.faults.apply_dropouts(x.t, &mut m[..4]);
         // Project attitude R = Rz Rx Ry from the car's Rz Ry Rx.
         let roll = (sigma.cos() * phi.sin()).asin();
         let pitch = (sigma.sin() / roll.cos()).clamp(-1.0, 1.0).asin();
         let yaw = leanest_core::kinematics::wrap_pi(
             road.heading(x.s) - (roll.sin() * pitch.sin()).atan2(pitch.cos()),
         );
-        let speed = p.wheel_radius * (m[0] + m[1] + m[2] + m[3]) / 4.0;
+        // A lost channel leaves the speed column to the others.
+        let (sum, n) = m[..4]
+            .iter()
+            .filter(|w| w.is_finite())
+            .fold((0.0, 0.0), |(s, n), w| (s + w, n + 1.0));
+        let speed = if n > 0.0 {
+            p.wheel_radius * sum / n
+        } else {
+            f64::NAN
+        };
         let row: [f64; MEASURED.len() + TRUTH.len()] = [
             x.t,
             m[0],

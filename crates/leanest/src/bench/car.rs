@@ -7,8 +7,8 @@
 //! * RMSE and peak error of slope and bank (degrees);
 //! * chattering: total variation of the estimate per second,
 //!   `sum |x[k] - x[k-1]| / T` (deg/s), beside the truth's own;
-//! * convergence time from a wrong initial state (slope +5 deg, wheel
-//!   acceleration +2 m/s^2): the first time after which the wrong-start
+//! * convergence time from a wrong initial state (slope +5 deg, speed
+//!   +2 m/s): the first time after which the wrong-start
 //!   estimate stays within [`BAND_DEG`] of the right-start one (same ride,
 //!   same noise) for [`HOLD`] s. Comparing the two runs isolates the
 //!   observer's forgetting of its initial state from its noise floor.
@@ -118,7 +118,7 @@ pub fn estimate<'a>(
             .sum::<f64>()
             / 4.0
             * model.wheel_radius;
-        obs = obs.with_wrong_start(5f64.to_radians(), v0, 2.0);
+        obs = obs.with_wrong_start(5f64.to_radians(), v0 + 2.0);
     }
     let mut out = CarTrace::default();
     let mut prev = f64::NAN;

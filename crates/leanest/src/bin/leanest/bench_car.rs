@@ -9,7 +9,7 @@ use leanest_core::observer::Tuning;
 #[command(
     after_help = "Methods: smo (first-order sliding mode, Jaballah et al.), super-twisting,\n\
 accel (accelerometer minus wheel-speed derivative), kalman (Lingman & Schmidtbauer style EKF).\n\
-Scores after the 10 s calibration straight; convergence from slope +5 deg, accel +2 m/s^2."
+Scores after the 10 s calibration straight; convergence from slope +5 deg, speed +2 m/s."
 )]
 pub struct Args {
     /// Seeds per scenario (1..=N).
