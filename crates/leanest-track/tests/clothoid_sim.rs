@@ -5,7 +5,9 @@
 
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
-use leanest_track::clothoid::{ClothoidSpline, FitMethod, SmoothConfig};
+use leanest_track::clothoid::{
+    ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod, SmoothConfig,
+};
 use leanest_track::ride::{Ride, RideRecord};
 
 struct Case {
@@ -78,6 +80,7 @@ fn smoothing_beats_interpolation_on_the_criterium() {
         assert!(ks < 0.5 * kr, "smooth {ks} vs signal {kr}");
         assert!(rs < 3.0, "residual {rs}");
         assert!(sp.max_gap() < 1e-2);
+        assert!(sp.converged(), "smoothing fit hit its cap");
     }
     let _ = report;
 }
@@ -98,6 +101,151 @@ fn lambda_sweep() {
             eprintln!(
                 "h {h:>4} lambda {lambda:>8.0e}: curvature RMSE {k:.5}, residual {r:.3}, iters {}",
                 sp.iterations()
+            );
+        }
+    }
+}
+
+/// Error budget of the roll (run with `--ignored --nocapture`): see the
+/// brief's step 1.
+#[test]
+#[ignore]
+fn roll_error_budget() {
+    for name in ["bicycle-descent", "bicycle-criterium"] {
+        let scn = leanest_sim::scenario::find(name).expect("scenario");
+        let cfg = SimConfig::for_scenario(scn);
+        let lag = (cfg.sensors.gnss.latency * 10.0).round() as usize;
+        let sim = simulate(scn, &cfg, 1, 10.0, &mut |_| {}).expect("simulate");
+        let c = |n: &str| sim.column(n).unwrap();
+        let (t, lat, lon, gs, course) = (c("t"), c("lat"), c("lon"), c("gnss_speed"), c("course"));
+        let (roll, v, k) = (c("roll_ref"), c("speed_ref"), c("curvature_ref"));
+        let rows: Vec<usize> = (0..t.len())
+            .filter(|&i| lat[i].is_finite() && i >= lag)
+            .collect();
+        let recs = rows
+            .iter()
+            .map(|&i| RideRecord::at(t[i], lat[i], lon[i]))
+            .collect();
+        let ride = Ride::from_records("sim", recs, vec![]).expect("ride");
+        let pts = leanest_track::plane::local_track(&ride).points;
+        let sp = ClothoidSpline::fit(&pts, FitMethod::smooth()).expect("fit");
+        let g = leanest_core::G;
+        let st = |v: f64, k: f64| (v * v * k / g).atan();
+        let rms = |f: &dyn Fn(usize, usize) -> f64| {
+            let n = rows.len();
+            let (a, b) = (n / 50, n - n / 50);
+            ((a..b).map(|j| f(j, rows[j]).powi(2)).sum::<f64>() / (b - a) as f64).sqrt()
+        };
+        // Course-rate curvature: local regression of the unwrapped course on s over +-m fixes.
+        let mut th: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
+        for j in 1..th.len() {
+            th[j] = th[j - 1] + leanest_core::kinematics::wrap_pi(th[j] - th[j - 1]);
+        }
+        let sfix = sp.fix_s();
+        let kc = |j: usize, m: usize| {
+            let (a, b) = (j.saturating_sub(m), (j + m).min(th.len() - 1));
+            let n = (b - a + 1) as f64;
+            let ms = (a..=b).map(|q| sfix[q]).sum::<f64>() / n;
+            let mt = (a..=b).map(|q| th[q]).sum::<f64>() / n;
+            let sxy: f64 = (a..=b).map(|q| (sfix[q] - ms) * (th[q] - mt)).sum();
+            let sxx: f64 = (a..=b).map(|q| (sfix[q] - ms).powi(2)).sum();
+            if sxx > 0.0 {
+                sxy / sxx
+            } else {
+                0.0
+            }
+        };
+        let d = |_j: usize, i: usize| i - lag;
+        eprintln!("{name}: {} fixes, latency {lag} rows", rows.len());
+        eprintln!(
+            "  roll RMS            {:.2} deg",
+            rms(&|_, i| roll[i]).to_degrees()
+        );
+        eprintln!(
+            "  model  (truth v,k)  {:.2} deg",
+            rms(&|_, i| roll[i] - st(v[i], k[i])).to_degrees()
+        );
+        let ay = c("acc_lat_ref");
+        eprintln!(
+            "  truth roll vs atan(acc_lat_ref/g) {:.2} deg, vs acc_lat_ref/g (linear) {:.2} deg",
+            rms(&|_, i| roll[i] - (ay[i] / g).atan()).to_degrees(),
+            rms(&|_, i| roll[i] - ay[i] / g).to_degrees()
+        );
+        // Bounded pendulum response: two-sided exponential kernel, tau = sqrt(Ix/(m h g)).
+        let tau = (77.0f64 / (85.0 * 9.81)).sqrt();
+        let pend = |i: usize| {
+            let (mut num, mut den) = (0.0, 0.0);
+            let a = i.saturating_sub(30);
+            for (q, aq) in ay.iter().enumerate().take((i + 30).min(ay.len())).skip(a) {
+                let w = (-((q as f64 - i as f64).abs() * 0.1) / tau).exp();
+                num += w * (aq / g).atan();
+                den += w;
+            }
+            num / den
+        };
+        eprintln!(
+            "  truth roll vs pendulum-smoothed atan(ay/g) {:.2} deg",
+            rms(&|_, i| roll[i] - pend(i)).to_degrees()
+        );
+        eprintln!(
+            "  truth ay vs v^2 k (truth) {:.3} g",
+            rms(&|_, i| ay[i] - v[i] * v[i] * k[i]) / g
+        );
+        eprintln!(
+            "  latency: roll(t) vs roll(t-lat) {:.2} deg",
+            rms(&|_, i| roll[i] - roll[i - lag]).to_degrees()
+        );
+        let ksp = |j: usize| sp.curvature(sfix[j]);
+        eprintln!(
+            "  kappa RMSE spline   {:.5} 1/m (truth k RMS {:.5})",
+            rms(&|j, i| ksp(j) - k[d(j, i)]),
+            rms(&|_, i| k[i])
+        );
+        eprintln!(
+            "  spline k, true v (described instant) {:.2} deg",
+            rms(&|j, i| roll[d(j, i)] - st(v[d(j, i)], ksp(j))).to_degrees()
+        );
+        eprintln!(
+            "  spline k, gnss v (described instant) {:.2} deg",
+            rms(&|j, i| roll[d(j, i)] - st(gs[i], ksp(j))).to_degrees()
+        );
+        eprintln!(
+            "  spline k, gnss v (fix time)          {:.2} deg",
+            rms(&|j, i| roll[i] - st(gs[i], ksp(j))).to_degrees()
+        );
+        eprintln!(
+            "  speed: gnss vs true v RMSE {:.3} m/s",
+            rms(&|_, i| gs[i] - v[d(0, i)])
+        );
+        eprintln!(
+            "  smooth fit: {} iterations, converged {}",
+            sp.iterations(),
+            sp.converged()
+        );
+        let sv = cfg.sensors.gnss.speed_sigma;
+        let cs: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
+        let vs: Vec<f64> = rows.iter().map(|&i| gs[i]).collect();
+        for h in [2.0, 4.0, 8.0] {
+            for lambda in [1e1, 3e1, 1e2] {
+                let cc = CourseFitConfig {
+                    knot_spacing: h,
+                    lambda,
+                    speed_sigma: sv,
+                    ..CourseFitConfig::default()
+                };
+                let kf = CourseCurvature::fit(sfix, &cs, &vs, &cc).expect("course fit");
+                let k2 = |j: usize| kf.curvature(sfix[j]);
+                eprintln!("  course fit h {h} lambda {lambda:e}: kappa RMSE {:.5}, roll (gnss v, described) {:.2} deg, (true v) {:.2}",
+                    rms(&|j, i| k2(j) - k[d(j, i)]),
+                    rms(&|j, i| roll[d(j, i)] - st(gs[i], k2(j))).to_degrees(),
+                    rms(&|j, i| roll[d(j, i)] - st(v[d(j,i)], k2(j))).to_degrees());
+            }
+        }
+        for m in [1usize, 2] {
+            eprintln!(
+                "  course-rate k (+-{m}): kappa RMSE {:.5}, roll (gnss v, described) {:.2} deg",
+                rms(&|j, i| kc(j, m) - k[d(j, i)]),
+                rms(&|j, i| roll[d(j, i)] - st(gs[i], kc(j, m))).to_degrees()
             );
         }
     }

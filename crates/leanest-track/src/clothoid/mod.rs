@@ -6,6 +6,7 @@
 //! curvature turns right.
 
 mod banded;
+pub mod course;
 pub mod curve;
 pub mod fresnel;
 pub mod g1;
@@ -13,6 +14,7 @@ mod interpolate;
 mod smooth;
 mod spline;
 
+pub use course::{CourseCurvature, CourseFitConfig};
 pub use curve::Clothoid;
 pub use g1::g1_hermite;
 pub use smooth::SmoothConfig;

@@ -5,7 +5,7 @@
 //! going linearly from `κ_j` to `κ_{j+1}`. The fit minimises
 //!
 //! ```text
-//! Σ_i |P(s_i) - z_i|² / σ²                                  (fixes)
+//! Σ_i d(z_i, P)² / σ²                                      (fixes: distance to the curve)
 //!   + λ Σ_j (κ_{j+1} - κ_j)² / h                            (≈ λ ∫ κ'(s)² ds)
 //!   + W² Σ_j (|E_j - (x_{j+1}, y_{j+1})|² + h² (Θ_j - θ_{j+1})²) / σ²   (continuity)
 //! ```
@@ -45,6 +45,13 @@ pub struct SmoothConfig {
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
     pub max_iter: usize,
+    /// Converged when the largest step (positions in m, headings times
+    /// `h`, curvatures times `h²`) and the largest re-projection move are
+    /// both below this, m, or when an iteration changes the cost by less
+    /// than 1e-5 of itself. The curve can slide along itself almost freely
+    /// (only its ends pin it), so the iterates creep by millimetres long
+    /// after the shape has settled: 1 mm is three orders below a fix's error.
+    pub tolerance: f64,
 }
 
 impl Default for SmoothConfig {
@@ -55,7 +62,8 @@ impl Default for SmoothConfig {
             sigma: 1.5,
             lambda: 1.0e3,
             continuity: 1.0e3,
-            max_iter: 40,
+            max_iter: 100,
+            tolerance: 1e-3,
         }
     }
 }
@@ -108,12 +116,31 @@ impl Problem<'_> {
         };
         [mk(0), mk(1)]
     }
+    /// Distance row of a fix: the position residual's component along the
+    /// curve's normal `[-sin θ, cos θ]` at the fix's foot point. With the
+    /// station at the foot point the tangential component vanishes and,
+    /// by the envelope theorem, the distance's gradient is the normal's
+    /// projection of `∂P/∂z` (point-to-curve Gauss–Newton), which removes the
+    /// slow sliding of a point-to-point fit.
+    fn normal_row(&self, v: &[f64], j: usize, u: f64, target: [f64; 2], scale: f64) -> Row {
+        let [rx, ry] = self.pos_rows(v, j, u, target, scale);
+        let (sn, cs) = self.segment(v, j).heading(u).sin_cos();
+        let mut e = [(0usize, 0.0); 8];
+        e[0] = rx.1[0];
+        e[0].1 *= -sn;
+        e[1] = ry.1[0];
+        e[1].1 *= cs;
+        for m in 1..4 {
+            e[m + 1] = (rx.1[m].0, -sn * rx.1[m].1 + cs * ry.1[m].1);
+        }
+        (-sn * rx.0 + cs * ry.0, e, 5)
+    }
     fn rows(&self, v: &[f64], s: &[f64], out: &mut Vec<Row>) {
         out.clear();
         let inv = 1.0 / self.cfg.sigma;
         for (zi, &si) in self.z.iter().zip(s) {
             let (j, u) = self.seg_of(si);
-            out.extend(self.pos_rows(v, j, u, *zi, inv));
+            out.push(self.normal_row(v, j, u, *zi, inv));
         }
         let w = self.cfg.continuity * inv;
         let pen = (self.cfg.lambda / self.h).sqrt();
@@ -151,6 +178,9 @@ pub(super) fn smooth(
     cfg: &SmoothConfig,
 ) -> Result<ClothoidSpline, ClothoidError> {
     let ok = |x: f64| x.is_finite() && x > 0.0;
+    if !ok(cfg.tolerance) || cfg.max_iter == 0 {
+        return Err(ClothoidError::Config(format!("{cfg:?}")));
+    }
     let lambda_ok = cfg.lambda.is_finite() && cfg.lambda >= 0.0;
     if !(ok(cfg.knot_spacing) && ok(cfg.sigma) && ok(cfg.continuity) && lambda_ok) {
         return Err(ClothoidError::Config(format!("{cfg:?}")));
@@ -204,6 +234,15 @@ pub(super) fn smooth(
     let mut c0 = cost(&rows);
     let mut mu = 1e-3;
     let mut iterations = 0;
+    let mut converged = false;
+    // Step scale: positions in m, headings times h, curvatures times h².
+    let scale: Vec<f64> = (0..n)
+        .map(|i| match i % NV {
+            2 => h,
+            3 => h * h,
+            _ => 1.0,
+        })
+        .collect();
     for it in 0..cfg.max_iter {
         iterations = it + 1;
         let mut nm = Banded::zeros(n, 7);
@@ -219,6 +258,7 @@ pub(super) fn smooth(
         }
         let diag: Vec<f64> = (0..n).map(|i| nm.diag(i)).collect();
         let mut accepted = false;
+        let mut step_norm = f64::INFINITY;
         for _ in 0..12 {
             let mut damped = nm.clone();
             for (i, d) in diag.iter().enumerate() {
@@ -231,6 +271,10 @@ pub(super) fn smooth(
             prob.rows(&trial, &s, &mut trows);
             let c1 = cost(&trows);
             if c1.is_finite() && c1 <= c0 {
+                step_norm = step
+                    .iter()
+                    .zip(&scale)
+                    .fold(0.0f64, |a, (d, w)| a.max((d * w).abs()));
                 v = trial;
                 mu = (mu / 3.0).max(1e-12);
                 accepted = true;
@@ -239,6 +283,13 @@ pub(super) fn smooth(
             mu *= 10.0;
         }
         if !accepted {
+            // No decrease even with heavy damping: a minimum only if the
+            // gradient vanishes (to rounding of the cost).
+            let gmax = g
+                .iter()
+                .zip(&scale)
+                .fold(0.0f64, |a, (x, w)| a.max((x / w).abs()));
+            converged = gmax <= 1e-9 * c0.max(1.0);
             break;
         }
         // Re-project every fix onto the curve along the tangent.
@@ -255,9 +306,10 @@ pub(super) fn smooth(
         }
         prob.rows(&v, &s, &mut rows);
         let c1 = cost(&rows);
-        let done = (c0 - c1).abs() <= 1e-10 * c0.max(1e-300) && moved < 1e-6;
+        let stalled = (c0 - c1).abs() <= 1e-5 * c0.max(1e-300);
         c0 = c1;
-        if done {
+        if (step_norm <= cfg.tolerance && moved <= cfg.tolerance) || stalled {
+            converged = true;
             break;
         }
     }
@@ -279,7 +331,8 @@ pub(super) fn smooth(
             -(zi[0] - p[0]) * sn + (zi[1] - p[1]) * cs
         })
         .collect();
-    Ok(ClothoidSpline::from_parts(
-        segments, s, offsets, max_gap, iterations,
-    ))
+    Ok(
+        ClothoidSpline::from_parts(segments, s, offsets, max_gap, iterations)
+            .with_convergence(converged),
+    )
 }

@@ -55,6 +55,8 @@ pub struct ClothoidSpline {
     max_gap: f64,
     /// Iterations the smoothing fit took (0 for interpolation).
     iterations: usize,
+    /// Whether the smoothing fit met its stopping test (true for interpolation).
+    converged: bool,
 }
 
 impl ClothoidSpline {
@@ -96,7 +98,21 @@ impl ClothoidSpline {
             offsets,
             max_gap,
             iterations,
+            converged: true,
         }
+    }
+
+    /// Set the convergence flag.
+    pub(crate) fn with_convergence(mut self, converged: bool) -> Self {
+        self.converged = converged;
+        self
+    }
+
+    /// Whether the smoothing fit met its stopping test (step and
+    /// re-projection moves below [`SmoothConfig::tolerance`]) before its
+    /// iteration cap; a `false` fit is the best iterate and must be flagged.
+    pub fn converged(&self) -> bool {
+        self.converged
     }
 
     /// Total arc length, m.

@@ -4,7 +4,7 @@
 //! tracker (or only the steady baseline) on the arc-length mesh, read back
 //! at each fix's arc length.
 
-use crate::clothoid::{ClothoidSpline, FitMethod};
+use crate::clothoid::{ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod};
 use crate::handling::RoadSlope;
 use crate::plane::local_track;
 use crate::ride::Ride;
@@ -50,6 +50,21 @@ pub struct Estimate {
     pub convergence: Option<Convergence>,
     /// Whole OCP solution on the mesh (`None` for the steady method).
     pub solution: Option<Solution>,
+    /// Things the caller should print: a smoothing fit or an OCP solve
+    /// that stopped before its convergence test passed.
+    pub warnings: Vec<String>,
+}
+
+/// The receiver's course over ground at every fix, for
+/// [`estimate_with_courses`].
+#[derive(Debug, Clone, Copy)]
+pub struct Courses<'a> {
+    /// Course at each record of the ride, rad from north towards east
+    /// (NaN where missing), one per record.
+    pub course: &'a [f64],
+    /// The course fit's settings (its `speed_sigma` is the receiver's
+    /// velocity error per axis).
+    pub config: CourseFitConfig,
 }
 
 /// Why the pipeline failed.
@@ -84,9 +99,45 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 }
 
 /// Run the pipeline on `ride`. A solve that hits the iteration limit is
-/// returned with `convergence.converged == false`: callers must report it.
+/// returned with `convergence.converged == false` and a warning: callers
+/// must report it.
 pub fn estimate(
     ride: &Ride,
+    method: Method,
+    fit: FitMethod,
+    mesh: f64,
+    params: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Estimate, PipelineError> {
+    run(ride, None, method, fit, mesh, params, progress)
+}
+
+/// [`estimate`] with the receiver's Doppler course: the curvature then
+/// comes from [`CourseCurvature`] on the position fit's stations, which on
+/// the simulated rides halves the curvature error (the position fit still
+/// gives the arc length of each fix).
+pub fn estimate_with_courses(
+    ride: &Ride,
+    courses: Courses<'_>,
+    method: Method,
+    fit: FitMethod,
+    mesh: f64,
+    params: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Estimate, PipelineError> {
+    if courses.course.len() != ride.records.len() {
+        return Err(PipelineError::Clothoid(format!(
+            "{} courses for {} records",
+            courses.course.len(),
+            ride.records.len()
+        )));
+    }
+    run(ride, Some(courses), method, fit, mesh, params, progress)
+}
+
+fn run(
+    ride: &Ride,
+    courses: Option<Courses<'_>>,
     method: Method,
     fit: FitMethod,
     mesh: f64,
@@ -96,6 +147,13 @@ pub fn estimate(
     let local = local_track(ride);
     let spline = ClothoidSpline::fit(&local.points, fit)
         .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
+    let mut warnings = Vec::new();
+    if !spline.converged() {
+        warnings.push(format!(
+            "clothoid smoothing fit stopped at its iteration cap ({} iterations) before converging",
+            spline.iterations()
+        ));
+    }
     // Arc length of each fix, forced non-decreasing (projections can step back).
     let mut s: Vec<f64> = spline.fix_s().to_vec();
     for i in 1..s.len() {
@@ -126,7 +184,19 @@ pub fn estimate(
         .collect();
     let road_slope = RoadSlope::fit(&s, &down, 100.0).ok();
     let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
-    let curvature: Vec<f64> = s.iter().map(|&x| spline.curvature(x)).collect();
+    let from_course = match courses {
+        Some(c) => Some(
+            CourseCurvature::fit(&s, c.course, &speed_gps, &c.config)
+                .map_err(|e| PipelineError::Clothoid(e.to_string()))?,
+        ),
+        None => None,
+    };
+    let kappa_at = |x: f64| {
+        from_course
+            .as_ref()
+            .map_or_else(|| spline.curvature(x), |c| c.curvature(x))
+    };
+    let curvature: Vec<f64> = s.iter().map(|&x| kappa_at(x)).collect();
     let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
     let roll_steady: Vec<f64> = (0..n)
         .map(|i| steady_roll(speed_gps[i], curvature[i]))
@@ -147,31 +217,45 @@ pub fn estimate(
         slope,
         convergence: None,
         solution: None,
+        warnings,
     };
     if method == Method::Steady {
         return Ok(base);
     }
     let track = Track::sample(spline.length(), mesh, |x| {
         (
-            spline.curvature(x).clamp(-0.9, 0.9),
+            kappa_at(x).clamp(-0.9, 0.9),
             slope_at(x).clamp(-0.45, 0.45),
             interp(&s, &speed_gps, x).max(0.0),
         )
     })?;
     // A non-converged solve is kept but flagged (`convergence.converged`).
+    let mut warnings = base.warnings.clone();
     let sol = match solve(&track, params, progress) {
         Ok(sol) => sol,
-        Err(OcpError::NotConverged(sol)) => *sol,
+        Err(OcpError::NotConverged(sol)) => {
+            warnings.push(format!(
+                "OCP not converged after {} iterations (predicted decrease {:.3e}, KKT residual {:.3e})",
+                sol.convergence.iterations,
+                sol.convergence.predicted_decrease,
+                sol.convergence.kkt_residual
+            ));
+            *sol
+        }
         Err(e) => return Err(e.into()),
     };
     let at = |col: &[f64], x: f64| interp(&sol.s, col, x);
     Ok(Estimate {
         speed: s.iter().map(|&x| at(&sol.speed, x)).collect(),
-        roll: s.iter().map(|&x| at(&sol.roll, x)).collect(),
+        // The linearised pendulum balances at phi = ay / g, which is the
+        // exact balance's tan(roll): report atan(phi), the lean itself
+        // (on the simulated rides this is 1 degree RMS closer to the truth).
+        roll: s.iter().map(|&x| at(&sol.roll, x).atan()).collect(),
         acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),
         acc_lat: s.iter().map(|&x| at(&sol.acc_lat, x)).collect(),
         convergence: Some(sol.convergence),
         solution: Some(sol),
+        warnings,
         ..base
     })
 }

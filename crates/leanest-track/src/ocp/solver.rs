@@ -30,16 +30,50 @@ fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
     track.speed[k].max(2.0 * p.solver.min_speed)
 }
 
-/// The steady-state guess (module docs, step 1).
+/// The GPS speed cut to what the model can ride: `|W_n| <= 1` limits the
+/// braking force to `brake_power_max / v` and the drive to `power_max / v`,
+/// so a backward pass caps the speed where the rider could not brake in
+/// time (`v_k^2 <= v_{k+1}^2 + 2 h a_brake`) and a forward pass where it
+/// could not accelerate. With the paper's 1200 W at 13 m/s the rider brakes
+/// at most ~1.1 m/s^2 on the level (0.4 m/s^2 at -7 %), far below a real
+/// rider's 3-4 m/s^2 before a hairpin: the raw GPS speed is no guess the
+/// dynamics can follow.
+fn reachable_speed(track: &Track, p: &Params) -> Vec<f64> {
+    let nk = track.intervals();
+    let h = track.mesh;
+    let m = p.mass;
+    let resist = |k: usize, v: f64| {
+        let b = track.slope[k];
+        m * p.gravity * (p.rolling_resistance * b.cos() + b.sin()) + p.drag * v * v
+    };
+    let vmin = 2.0 * p.solver.min_speed;
+    let mut v: Vec<f64> = (0..=nk).map(|k| speed_ref(track, k, p)).collect();
+    for k in (0..nk).rev() {
+        let vn = v[k + 1];
+        let dec = (p.brake_power_max / vn + resist(k + 1, vn)) / m;
+        let cap = (vn * vn + 2.0 * h * dec).max(vmin * vmin).sqrt();
+        v[k] = v[k].min(cap);
+    }
+    for k in 0..nk {
+        let vk = v[k];
+        let acc = (p.power_max / vk - resist(k, vk)) / m;
+        let cap = (vk * vk + 2.0 * h * acc).max(vmin * vmin).sqrt();
+        v[k + 1] = v[k + 1].min(cap);
+    }
+    v
+}
+
+/// The steady-state guess (module docs, step 1) on the reachable speed.
 fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>) {
     let nk = track.intervals();
     let h = track.mesh;
+    let vr = reachable_speed(track, p);
     let mut xs = Vec::with_capacity(nk + 1);
     for k in 0..=nk {
-        let v = speed_ref(track, k, p);
+        let v = vr[k];
         let kappa = track.curvature[k];
-        let v_next = speed_ref(track, (k + 1).min(nk), p);
-        let v_prev = speed_ref(track, k.saturating_sub(1), p);
+        let v_next = vr[(k + 1).min(nk)];
+        let v_prev = vr[k.saturating_sub(1)];
         let span = h * ((k + 1).min(nk) - k.saturating_sub(1)) as f64;
         // v dv/ds is the acceleration of the reference speed.
         let acc = v * (v_next - v_prev) / span;
@@ -61,7 +95,7 @@ fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>) {
         xs.push(x);
     }
     let mut x0 = State::zeros();
-    x0[V] = speed_ref(track, 0, p);
+    x0[V] = vr[0];
     xs[0] = x0;
     let us = (0..nk)
         .map(|k| {
@@ -107,8 +141,18 @@ fn rollout(
     j.is_finite().then_some((nx, nu, j))
 }
 
+/// A trajectory and how its solve ended.
+type Stage = (Vec<State>, Vec<Control>, Convergence);
+
 /// Solve the tracking problem on `track`. `progress(iteration, cost)` is
 /// called after every accepted step.
+///
+/// The no-pedalling cap makes the problem nonconvex (the power bound
+/// depends on the roll), and a Gauss-Newton start from the steady state
+/// stalls on it. So the solve is a continuation: first without the cap,
+/// then with the cap's smooth step at twice its width, then at the
+/// requested width, each stage warm-started from the last. Only the last
+/// stage's stopping test decides `converged`; iterations add up.
 pub fn solve(
     track: &Track,
     p: &Params,
@@ -116,8 +160,54 @@ pub fn solve(
 ) -> Result<Solution, OcpError> {
     p.validate()?;
     track.validate()?;
+    let mut stages = Vec::new();
+    let mut free = *p;
+    // A cap above any reachable lean (the model's lean is bounded by the
+    // lateral-acceleration bound, atan(ay_max / g) < 45 degrees).
+    free.no_pedal_roll = std::f64::consts::FRAC_PI_2;
+    free.no_pedal_width = p.no_pedal_width.min(0.5);
+    stages.push(free);
+    if 2.0 * p.no_pedal_width < p.no_pedal_roll {
+        let mut wide = *p;
+        wide.no_pedal_width = 2.0 * p.no_pedal_width;
+        stages.push(wide);
+    }
+    stages.push(*p);
+    let mut guess = warm_start(track, p);
+    let mut done = 0;
+    let mut last = None;
+    let n_stages = stages.len();
+    for (i, sp) in stages.iter_mut().enumerate() {
+        // Intermediate stages only make a guess: a looser stop saves
+        // iterations that the next stage would undo anyway.
+        if i + 1 < n_stages {
+            sp.solver.tolerance *= 100.0;
+        }
+        let mut prog = |it: usize, j: f64| progress(done + it, j);
+        let (xs, us, mut conv) = solve_stage(track, sp, guess, &mut prog)?;
+        done += conv.iterations;
+        conv.iterations = done;
+        guess = (xs, us);
+        last = Some(conv);
+    }
+    let last = last.ok_or_else(|| OcpError::Diverged("no solver stage ran".into()))?;
+    let solution = Solution::from_trajectory(track, &guess.0, &guess.1, p, last);
+    if last.converged {
+        Ok(solution)
+    } else {
+        Err(OcpError::NotConverged(Box::new(solution)))
+    }
+}
+
+/// One Gauss-Newton solve from `guess` (module docs, steps 2-3).
+fn solve_stage(
+    track: &Track,
+    p: &Params,
+    guess: (Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Stage, OcpError> {
     let nk = track.intervals();
-    let (guess_x, guess_u) = warm_start(track, p);
+    let (guess_x, guess_u) = guess;
     let mut gains = vec![
         Gain {
             ff: Default::default(),
@@ -198,12 +288,7 @@ pub fn solve(
             }
         }
     }
-    let solution = Solution::from_trajectory(track, &xs, &us, p, last);
-    if last.converged {
-        Ok(solution)
-    } else {
-        Err(OcpError::NotConverged(Box::new(solution)))
-    }
+    Ok((xs, us, last))
 }
 
 #[cfg(test)]

@@ -1,14 +1,21 @@
 //! Benchmark: roll and road-plane accelerations from GPS only (Zignoli 2025)
 //! on the simulated bicycle scenarios, optimal control against the steady
 //! baseline, scored at every 1 Hz fix against the simulator's truth.
+//!
+//! Both use the receiver's Doppler course for the curvature
+//! ([`estimate_with_courses`]). A fix describes the antenna `latency` s
+//! before its time stamp (0.2 s for the simulated bicycle receiver, as
+//! Zignoli realigned ~0.9 s against the phone's IMU): the estimate at a fix
+//! is scored against the truth at the instant the fix describes.
 
 use std::time::Instant;
 
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;
+use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::clothoid::FitMethod;
-use leanest_track::ocp::pipeline::{estimate, Method};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
 use leanest_track::ocp::Params;
 use leanest_track::ride::{Ride, RideRecord};
 
@@ -61,7 +68,9 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
 pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScore>, GpsBenchError> {
     let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
     let cfg = SimConfig::for_scenario(sc);
-    let sim = simulate(sc, &cfg, seed, 10.0, &mut |_| {})
+    let rate = 10.0;
+    let lag = (cfg.sensors.gnss.latency * rate).round() as usize;
+    let sim = simulate(sc, &cfg, seed, rate, &mut |_| {})
         .map_err(|e| GpsBenchError::Sim(e.to_string()))?;
     let col = |n: &str| {
         sim.column(n)
@@ -80,9 +89,13 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
         col("acc_lat_ref")?,
         col("distance_ref")?,
     );
-    let rows: Vec<usize> = (0..t.len())
+    let course = col("course")?;
+    let rows: Vec<usize> = (lag..t.len())
         .filter(|&i| lat[i].is_finite() && lon[i].is_finite())
         .collect();
+    if rows.is_empty() {
+        return Err(GpsBenchError::Sim("no GNSS fix".into()));
+    }
     let raw: Vec<RideRecord> = rows
         .iter()
         .map(|&i| RideRecord {
@@ -93,12 +106,27 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
         .collect();
     let ride = Ride::from_records(scenario, raw, vec![])
         .map_err(|e| GpsBenchError::Ride(e.to_string()))?;
+    let course_fix: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
+    if ride.records.len() != rows.len() {
+        return Err(GpsBenchError::Ride(format!(
+            "the cleaner changed the fixes: {:?}",
+            ride.repairs
+        )));
+    }
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
     for (method, name) in [(Method::Ocp, "ocp"), (Method::Steady, "steady")] {
         let t0 = Instant::now();
-        let est = estimate(
+        let courses = Courses {
+            course: &course_fix,
+            config: CourseFitConfig {
+                speed_sigma: cfg.sensors.gnss.speed_sigma,
+                ..CourseFitConfig::default()
+            },
+        };
+        let est = estimate_with_courses(
             &ride,
+            courses,
             method,
             FitMethod::default(),
             0.5,
@@ -123,7 +151,8 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
                 "cleaned fixes do not match the simulated rows".into(),
             ));
         }
-        let pick = |c: &[f64]| idx.iter().map(|&i| c[i]).collect::<Vec<f64>>();
+        // Truth at the instant each fix describes.
+        let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
         out.push(GpsScore {
             scenario: scenario.into(),

@@ -1,0 +1,218 @@
+//! Curvature from the receiver's course over ground (Doppler), a linear
+//! least-squares heading spline.
+//!
+//! A GNSS receiver's course is the direction of its Doppler velocity: its
+//! error is white, about `σ_v / v` rad, and unrelated to the slowly
+//! wandering position error. Twice-differenced positions at 1 Hz mix that
+//! wander's increments into the curvature; differencing the course once
+//! does not. Knots every `h` m carry `(θ_j, κ_j)`; between knots the
+//! curvature is linear (a clothoid), so `θ(s)` is quadratic:
+//!
+//! ```text
+//! θ(s_j + u) = θ_j + κ_j u + (κ_{j+1} - κ_j) u² / (2h)
+//! minimise  Σ_i ((θ(s_i) - c_i) / σ_i)²                       (courses)
+//!         + W² Σ_j (θ_{j+1} - θ_j - h (κ_j + κ_{j+1}) / 2)²   (continuity)
+//!         + λ Σ_j (κ_{j+1} - κ_j)² / h                        (≈ λ ∫ κ'² ds)
+//! ```
+//!
+//! Every residual is linear in the unknowns, so one banded Cholesky solve
+//! (half-bandwidth 3) gives the exact minimiser, in time linear in the
+//! ride's length: no iteration, nothing to converge. The stations `s_i` come
+//! from the position fit ([`super::ClothoidSpline::fix_s`]).
+
+use super::banded::Banded;
+use super::ClothoidError;
+use leanest_core::kinematics::wrap_pi;
+
+/// Settings of the course fit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct CourseFitConfig {
+    /// Knot spacing h, m.
+    pub knot_spacing: f64,
+    /// Curvature-rate penalty λ, m³.
+    pub lambda: f64,
+    /// Course error of the receiver's velocity per axis σ_v, m/s: a fix at
+    /// speed v weighs `v / σ_v` (1/rad).
+    pub speed_sigma: f64,
+    /// Below this speed a fix's course is ignored, m/s (noise dominates).
+    pub min_speed: f64,
+}
+
+impl Default for CourseFitConfig {
+    fn default() -> Self {
+        // Chosen on the simulated bicycle rides (tests/clothoid_sim.rs).
+        CourseFitConfig {
+            knot_spacing: 4.0,
+            lambda: 30.0,
+            speed_sigma: 0.2,
+            min_speed: 2.0,
+        }
+    }
+}
+
+/// Piecewise-linear curvature (and quadratic heading) from the courses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CourseCurvature {
+    s0: f64,
+    h: f64,
+    theta: Vec<f64>,
+    kappa: Vec<f64>,
+}
+
+impl CourseCurvature {
+    /// Fit from stations `s` (non-decreasing, m), courses `course` (rad
+    /// from north towards east, NaN where missing) and speeds `speed` (m/s).
+    pub fn fit(
+        s: &[f64],
+        course: &[f64],
+        speed: &[f64],
+        cfg: &CourseFitConfig,
+    ) -> Result<CourseCurvature, ClothoidError> {
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        if !(pos(cfg.knot_spacing)
+            && pos(cfg.speed_sigma)
+            && cfg.lambda.is_finite()
+            && cfg.lambda >= 0.0
+            && cfg.min_speed.is_finite())
+        {
+            return Err(ClothoidError::Config(format!("{cfg:?}")));
+        }
+        if s.len() != course.len() || s.len() != speed.len() {
+            return Err(ClothoidError::Config(format!(
+                "stations {}, courses {}, speeds {} differ in length",
+                s.len(),
+                course.len(),
+                speed.len()
+            )));
+        }
+        // Usable fixes, with the course unwrapped along the ride.
+        let mut data: Vec<(f64, f64, f64)> = Vec::with_capacity(s.len());
+        for i in 0..s.len() {
+            let (si, c, v) = (s[i], course[i], speed[i]);
+            if !(si.is_finite() && c.is_finite() && v.is_finite() && v >= cfg.min_speed) {
+                continue;
+            }
+            let c = data.last().map_or(c, |&(_, p, _)| p + wrap_pi(c - p));
+            data.push((si, c, v / cfg.speed_sigma));
+        }
+        if data.len() < 3 {
+            return Err(ClothoidError::TooFewPoints {
+                needed: 3,
+                got: data.len(),
+            });
+        }
+        let s0 = data[0].0;
+        let total = data[data.len() - 1].0 - s0;
+        if total <= 0.0 {
+            return Err(ClothoidError::TooFewPoints { needed: 3, got: 1 });
+        }
+        let k = ((total / cfg.knot_spacing).ceil() as usize).max(1);
+        let h = total / k as f64;
+        let n = 2 * (k + 1);
+        let mut nm = Banded::zeros(n, 3);
+        let mut rhs = vec![0.0; n];
+        let mut add = |e: &[(usize, f64)], r0: f64| {
+            // Residual sum_e a x - r0: normal equations N += a a^T, b += a r0.
+            for (a, &(ia, va)) in e.iter().enumerate() {
+                rhs[ia] += va * r0;
+                for &(ib, vb) in &e[..=a] {
+                    nm.add(ia, ib, va * vb);
+                }
+            }
+        };
+        let wmax = data.iter().fold(0.0f64, |a, d| a.max(d.2));
+        for &(si, c, w) in &data {
+            let j = (((si - s0) / h).floor().max(0.0) as usize).min(k - 1);
+            let u = si - s0 - j as f64 * h;
+            let q = u * u / (2.0 * h);
+            add(
+                &[(2 * j, w), (2 * j + 1, w * (u - q)), (2 * j + 3, w * q)],
+                w * c,
+            );
+        }
+        // Continuity stiff against the best course weight (gaps ~ 1e-4 σ).
+        let wc = 1e4 * wmax;
+        let pen = (cfg.lambda / h).sqrt();
+        for j in 0..k {
+            let b = 2 * j;
+            add(
+                &[
+                    (b, -wc),
+                    (b + 1, -wc * 0.5 * h),
+                    (b + 2, wc),
+                    (b + 3, -wc * 0.5 * h),
+                ],
+                0.0,
+            );
+            if pen > 0.0 {
+                add(&[(b + 1, -pen), (b + 3, pen)], 0.0);
+            }
+        }
+        let x = nm.solve(&rhs).ok_or(ClothoidError::Singular)?;
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(ClothoidError::Singular);
+        }
+        Ok(CourseCurvature {
+            s0,
+            h,
+            theta: x.iter().step_by(2).copied().collect(),
+            kappa: x.iter().skip(1).step_by(2).copied().collect(),
+        })
+    }
+
+    fn locate(&self, s: f64) -> (usize, f64) {
+        let k = self.kappa.len() - 1;
+        let x = if s.is_nan() {
+            0.0
+        } else {
+            (s - self.s0).clamp(0.0, k as f64 * self.h)
+        };
+        let j = ((x / self.h).floor() as usize).min(k - 1);
+        (j, x - j as f64 * self.h)
+    }
+
+    /// Curvature at station `s`, 1/m (clamped to the fitted span).
+    pub fn curvature(&self, s: f64) -> f64 {
+        let (j, u) = self.locate(s);
+        self.kappa[j] + (self.kappa[j + 1] - self.kappa[j]) * u / self.h
+    }
+
+    /// Heading at station `s`, rad (unwrapped, clamped to the fitted span).
+    pub fn heading(&self, s: f64) -> f64 {
+        let (j, u) = self.locate(s);
+        self.theta[j]
+            + self.kappa[j] * u
+            + (self.kappa[j + 1] - self.kappa[j]) * u * u / (2.0 * self.h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A clothoid's exact headings are reproduced: the model holds
+    /// `θ = θ0 + κ0 s + c s² / 2` exactly, so without the penalty (every
+    /// segment holding a fix keeps the system regular) the fit is exact
+    /// to rounding.
+    #[test]
+    fn exact_on_a_clothoid() {
+        let (th0, k0, c) = (0.3, 0.01, 2e-4);
+        let s: Vec<f64> = (0..60).map(|i| 3.0 + 7.3 * i as f64).collect();
+        let course: Vec<f64> = s
+            .iter()
+            .map(|&x| wrap_pi(th0 + k0 * (x - 3.0) + 0.5 * c * (x - 3.0).powi(2)))
+            .collect();
+        let v = vec![10.0; s.len()];
+        let cfg = CourseFitConfig {
+            lambda: 0.0,
+            knot_spacing: 10.0,
+            ..CourseFitConfig::default()
+        };
+        let f = CourseCurvature::fit(&s, &course, &v, &cfg).unwrap();
+        for &x in &[3.0, 50.0, 200.0, 400.0] {
+            assert!((f.curvature(x) - (k0 + c * (x - 3.0))).abs() < 1e-7, "{x}");
+        }
+        assert!(CourseCurvature::fit(&s[..2], &course[..2], &v[..2], &cfg).is_err());
+    }
+}
