@@ -15,6 +15,11 @@
 //! is lost by splitting. The state starts at a caller-given value (a gyro's
 //! calibrated zero rate, the first speed): starting at zero would feed a step
 //! of the whole offset into the HF branch and from there into the HF roll.
+//!
+//! **Cost.** `exp` is most of a filter step's cost, yet a logger's `dt` is
+//! almost always the same from one sample to the next. The pole is therefore
+//! cached, keyed on the exact bit pattern of the last `dt`: the result is
+//! bit-identical to recomputing it, and `exp` runs only when `dt` changes.
 
 use libm::exp;
 
@@ -22,11 +27,22 @@ use libm::exp;
 pub const DEFAULT_FC_HZ: f64 = 0.15;
 
 /// A first-order low/high frequency split (see module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct FrequencySplit {
     /// `2*pi*fc`, rad/s.
     wc: f64,
     lf: f64,
+    /// Bit pattern of the `dt` the cached pole `a` belongs to.
+    dt_bits: u64,
+    /// Cached `pole(dt)` for `dt_bits`.
+    a: f64,
+}
+
+/// Equal filters: same cut-off and state (the pole cache is not state).
+impl PartialEq for FrequencySplit {
+    fn eq(&self, other: &Self) -> bool {
+        self.wc == other.wc && self.lf == other.lf
+    }
 }
 
 /// The two parts of a split sample: `lf + hf = u`.
@@ -51,6 +67,9 @@ impl FrequencySplit {
         FrequencySplit {
             wc: 2.0 * core::f64::consts::PI * fc,
             lf: if initial.is_finite() { initial } else { 0.0 },
+            // dt = 0 has pole 1 (the state holds): a correct starting entry.
+            dt_bits: 0,
+            a: 1.0,
         }
     }
 
@@ -64,6 +83,17 @@ impl FrequencySplit {
         }
     }
 
+    /// [`Self::pole`] through the one-entry cache (see module docs).
+    #[inline]
+    fn cached_pole(&mut self, dt: f64) -> f64 {
+        let bits = dt.to_bits();
+        if bits != self.dt_bits {
+            self.a = self.pole(dt);
+            self.dt_bits = bits;
+        }
+        self.a
+    }
+
     /// Feed one sample `u` held over `dt` seconds. A non-finite `u` leaves the
     /// state untouched and returns `hf = 0` (the sample carries nothing).
     pub fn update(&mut self, u: f64, dt: f64) -> Split {
@@ -73,7 +103,7 @@ impl FrequencySplit {
                 hf: 0.0,
             };
         }
-        let a = self.pole(dt);
+        let a = self.cached_pole(dt);
         self.lf = a * self.lf + (1.0 - a) * u;
         Split {
             lf: self.lf,
@@ -125,6 +155,21 @@ mod tests {
         }
         let want = 1.0 - exp(-2.0 * core::f64::consts::PI * fc * t);
         assert!((s.lf() - want).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cached_pole_is_bit_identical_to_recomputing() {
+        // Alternate steps so the cache both hits and misses; every output
+        // must equal the uncached recursion exactly.
+        let mut s = FrequencySplit::new(0.15, 0.3);
+        let mut lf = 0.3;
+        for k in 0..1000 {
+            let dt = [0.01, 0.01, 0.01, 0.004, 0.0, -1.0, 0.01][k % 7];
+            let u = libm::sin(k as f64 * 0.01);
+            let a = s.pole(dt);
+            lf = a * lf + (1.0 - a) * u;
+            assert_eq!(s.update(u, dt).lf.to_bits(), lf.to_bits(), "k={k}");
+        }
     }
 
     #[test]

@@ -71,7 +71,7 @@ use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
 use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
 use crate::G;
-use libm::{atan, cos, sqrt, tan};
+use libm::{sqrt, tan};
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 
@@ -217,56 +217,61 @@ impl BlendedRoll {
         p[2][2] += c.bias_walk * c.bias_walk * dt;
     }
 
+    /// `P h^T` and the innovation variance `s = h P h^T + r`.
+    fn innovation(&self, h: [f64; 3], r: f64) -> ([f64; 3], f64) {
+        let p = &self.p;
+        let ph: [f64; 3] =
+            core::array::from_fn(|i| p[i][0] * h[0] + p[i][1] * h[1] + p[i][2] * h[2]);
+        (ph, h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + r)
+    }
+
     /// [`Self::correct`] unless the normalised innovation `nu^2/s` exceeds
     /// `gate^2` (an outlier: a pitch transient the indicator missed).
     fn correct_gated(&mut self, h: [f64; 3], nu: f64, r: f64, gate: f64) {
-        let p = &self.p;
-        let ph0 = p[0][0] * h[0] + p[0][1] * h[1] + p[0][2] * h[2];
-        let ph1 = p[1][0] * h[0] + p[1][1] * h[1] + p[1][2] * h[2];
-        let ph2 = p[2][0] * h[0] + p[2][1] * h[1] + p[2][2] * h[2];
-        let s = h[0] * ph0 + h[1] * ph1 + h[2] * ph2 + r;
+        let (ph, s) = self.innovation(h, r);
         if nu * nu <= gate * gate * s {
-            self.correct(h, nu, r);
+            self.apply(ph, s, nu);
         }
     }
 
     /// Scalar update with `h`, innovation `nu`, variance `r`.
+    fn correct(&mut self, h: [f64; 3], nu: f64, r: f64) {
+        let (ph, s) = self.innovation(h, r);
+        self.apply(ph, s, nu);
+    }
+
+    /// `x += K nu`, `P -= K (P h^T)^T` with `K = P h^T / s`. The update term
+    /// `ph_i ph_j / s` is symmetric, so only the upper triangle is computed
+    /// and mirrored: `P` stays exactly symmetric without a separate pass.
     // Index loops mirror the matrix equations in the module docs.
     #[allow(clippy::needless_range_loop)]
-    fn correct(&mut self, h: [f64; 3], nu: f64, r: f64) {
-        let p = &self.p;
-        let ph: [f64; 3] =
-            core::array::from_fn(|i| p[i][0] * h[0] + p[i][1] * h[1] + p[i][2] * h[2]);
-        let s = h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + r;
+    fn apply(&mut self, ph: [f64; 3], s: f64, nu: f64) {
         if !(s.is_finite() && s > 0.0 && nu.is_finite()) {
             return;
         }
-        let k = [ph[0] / s, ph[1] / s, ph[2] / s];
-        let mut p = self.p;
+        let inv = 1.0 / s;
+        let k = [ph[0] * inv, ph[1] * inv, ph[2] * inv];
+        let p = &mut self.p;
         for i in 0..3 {
             self.x[i] += k[i] * nu;
-            for j in 0..3 {
-                p[i][j] -= k[i] * ph[j];
+            for j in i..3 {
+                let v = p[i][j] - k[i] * ph[j];
+                p[i][j] = v;
+                p[j][i] = v;
             }
-        }
-        for i in 0..3 {
             p[i][i] = p[i][i].max(1e-12);
-            for j in 0..i {
-                let m = 0.5 * (p[i][j] + p[j][i]);
-                p[i][j] = m;
-                p[j][i] = m;
-            }
         }
-        self.p = p;
     }
 
     fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
         let cfg = self.cfg;
         let dt = c.dt;
+        // R = R_c/dt for every measurement of this sample: one division.
+        let inv_dt = 1.0 / dt;
         let mut out = Meas::default();
         let wz = c.gyro_z.map(|w| w - cfg.zero.z - self.x[2]);
         if let (Some(wz), Some(v)) = (wz, c.speed) {
-            let w = cfg.warping.apply(atan(v * wz / G), self.x[0]);
+            let w = cfg.warping.apply_measurement(v * wz / G, self.x[0]);
             if w.saturated
                 || w.sensitivity.is_nan()
                 || w.sensitivity > cfg.max_sensitivity
@@ -290,7 +295,7 @@ impl BlendedRoll {
                 let rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - self.x[1]);
                 let pred = self.x[0] - tau * rate;
                 let hx = if c.gyro_x.is_some() { tau } else { 0.0 };
-                self.correct([1.0, hx, sm * v / G], w.roll - pred, rc / dt);
+                self.correct([1.0, hx, sm * v / G], w.roll - pred, rc * inv_dt);
             }
         }
         // Least squares with the inverse's z column, written out (see gyro_lf).
@@ -316,14 +321,13 @@ impl BlendedRoll {
             let (wy, wzl) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
             let phi = ratio_roll(wy, wzl);
             out.gyro = Some(phi);
-            let pr = self
-                .pitch
-                .update(wy - tan(self.x[0].clamp(-1.4, 1.4)) * wzl, dt)
-                .hf;
+            let tphi = tan(self.x[0].clamp(-1.4, 1.4));
+            let pr = self.pitch.update(wy - tphi * wzl, dt).hf;
             // Conditioning at the filter's roll: the measured ratio itself is
             // meaningless exactly when it is ill-conditioned.
-            let cphi = cos(self.x[0].clamp(-1.4, 1.4));
-            let rc = cphi * cphi * (cfg.gyro_noise * cfg.gyro_noise + cfg.pitch_weight * pr * pr)
+            // cos^2(phi) = 1/(1 + tan^2(phi)): no second transcendental.
+            let cphi2 = 1.0 / (1.0 + tphi * tphi);
+            let rc = cphi2 * (cfg.gyro_noise * cfg.gyro_noise + cfg.pitch_weight * pr * pr)
                 / (wzl * wzl + cfg.eps * cfg.eps);
             // The ratio's Jacobian in the yaw bias grows as 1/|w| where the
             // linearisation is worst; the gate below keeps the ratio out of
@@ -332,10 +336,10 @@ impl BlendedRoll {
             // (wz, -wy)/|w|^2, bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
             let dphi = (wzl * (-a12 / det) - wy * (a11 / det)) / om2;
-            self.correct_gated([1.0, 0.0, dphi], phi - self.x[0], rc / dt, cfg.gate);
+            self.correct_gated([1.0, 0.0, dphi], phi - self.x[0], rc * inv_dt, cfg.gate);
         }
         if self.tracker.learning() {
-            let r = cfg.straight_noise * cfg.straight_noise / dt;
+            let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
                 let nu = wx - cfg.zero.x - self.x[1];
                 self.correct([0.0, 1.0, 0.0], nu, r);

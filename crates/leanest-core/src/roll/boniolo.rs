@@ -6,6 +6,17 @@
 //! if enabled, the on-line [`BiasTracker`]) before splitting, so a bias `b`
 //! that is known leaves no error and an unknown remainder `e` leaves the HF
 //! bound `e/(2*pi*fc)`.
+//!
+//! **Balance lead.** A rider tips the machine before the path bends
+//! (countersteering), so the steady-turn balance that the speed method
+//! inverts describes the lean `tau` seconds ago: `m(t) = sin(phi(t - tau))`.
+//! Its LF is then `LF(phi) - tau*LF(phi_dot)` to first order, an error of
+//! `tau*d(phi_LF)/dt` that peaks on fast corner entries and exits (0.15 s
+//! times 29 deg/s = 4.3 degrees on the country road's braking entry into a
+//! 38-degree corner). [`SplitConfig::balance_lag`] adds the first-order
+//! correction back: `phi_LF = W(m_LF) + tau*LF(wx - b_x)`, with the roll-rate
+//! low-pass the HF integrator already keeps (`LF(wx) = LF(phi_dot)` without
+//! pitch), so it costs one multiply-add.
 
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{GyroBasedLf, GyroLfMode, DEFAULT_EPS};
@@ -24,6 +35,11 @@ pub struct SplitConfig {
     pub zero: GyroZero,
     /// On-line zero tracking (`None`: calibration only).
     pub tracker: Option<TrackerConfig>,
+    /// Time `tau` by which the lean leads the steady-turn balance, s (see
+    /// module docs; used by [`SpeedRoll`]). It depends on rider and machine;
+    /// the default 0 assumes nothing, as [`super::BlendConfig::balance_lag`]
+    /// does.
+    pub balance_lag: f64,
 }
 
 impl Default for SplitConfig {
@@ -32,6 +48,7 @@ impl Default for SplitConfig {
             fc_hz: DEFAULT_FC_HZ,
             zero: GyroZero::default(),
             tracker: Some(TrackerConfig::default()),
+            balance_lag: 0.0,
         }
     }
 }
@@ -68,6 +85,7 @@ pub struct SpeedRoll {
     zero: Zero,
     hf: HfRoll,
     lf: SpeedBasedLf,
+    lag: f64,
 }
 
 impl SpeedRoll {
@@ -77,6 +95,12 @@ impl SpeedRoll {
             zero: Zero::new(&cfg),
             hf: HfRoll::new(cfg.fc_hz, 0.0),
             lf: SpeedBasedLf::new(cfg.fc_hz, warping, DEFAULT_MAX_SENSITIVITY),
+            // A non-finite or negative lead is no lead.
+            lag: if cfg.balance_lag.is_finite() && cfg.balance_lag > 0.0 {
+                cfg.balance_lag
+            } else {
+                0.0
+            },
         }
     }
 }
@@ -87,11 +111,14 @@ impl RollEstimator for SpeedRoll {
         let z = self.zero.update(&c);
         let hf = self.hf.update(sub(c.gyro_x, z.x), c.dt);
         let lf = self.lf.update(sub(c.gyro_z, z.z), c.speed, c.dt);
+        // Balance lead (module docs): the HF integrator's roll-rate low-pass
+        // is LF(wx - b_x).
+        let roll_lf = lf.roll + self.lag * self.hf.wx_lf();
         RollEstimate {
-            roll: hf + lf.roll,
+            roll: hf + roll_lf,
             roll_hf: Some(hf),
-            roll_lf: Some(lf.roll),
-            roll_lf_speed: Some(lf.roll),
+            roll_lf: Some(roll_lf),
+            roll_lf_speed: Some(roll_lf),
             bias_x: Some(z.x),
             bias_z: Some(z.z),
             valid: lf.valid,

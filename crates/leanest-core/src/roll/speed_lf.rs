@@ -51,14 +51,23 @@ pub struct SpeedBasedLf {
 pub struct SpeedLf {
     /// LF roll, rad (held while saturated or invalid).
     pub roll: f64,
-    /// Balance angle `atan(v_LF*wz_LF/g)`, rad.
-    pub phi_tilde: f64,
+    /// Measurement `m = v_LF*wz_LF/g` (the balance angle is `atan(m)`,
+    /// see [`SpeedLf::phi_tilde`]).
+    pub measurement: f64,
     /// `|dphi/dm|` at this point.
     pub sensitivity: f64,
     /// Sensitivity lost: `roll` is the last good value.
     pub saturated: bool,
     /// Speed and yaw rate have both been seen.
     pub valid: bool,
+}
+
+impl SpeedLf {
+    /// Balance angle `phi_tilde = atan(v_LF*wz_LF/g)`, rad (computed on
+    /// demand: the warping works on `m` directly).
+    pub fn phi_tilde(&self) -> f64 {
+        atan(self.measurement)
+    }
 }
 
 impl SpeedBasedLf {
@@ -101,8 +110,8 @@ impl SpeedBasedLf {
             self.wz_seen = true;
         }
         let valid = self.v_seen && self.wz_seen;
-        let phi_tilde = atan(self.v.lf() * self.wz.lf() / G);
-        let w: Warped = self.warping.apply(phi_tilde, self.last);
+        let measurement = self.v.lf() * self.wz.lf() / G;
+        let w: Warped = self.warping.apply_measurement(measurement, self.last);
         let saturated =
             w.saturated || w.sensitivity.is_nan() || w.sensitivity > self.max_sensitivity;
         if valid && !saturated {
@@ -110,7 +119,7 @@ impl SpeedBasedLf {
         }
         SpeedLf {
             roll: self.last,
-            phi_tilde,
+            measurement,
             sensitivity: w.sensitivity,
             saturated: valid && saturated,
             valid,

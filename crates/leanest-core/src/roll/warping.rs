@@ -15,10 +15,16 @@
 //! Every variant also returns the sensitivity `|dphi/dm|` with
 //! `m = v*wz/g = tan(x)`, which the blended estimator uses as the speed
 //! method's noise gain: `dphi/dm = W'(x) * cos^2(x)`.
+//!
+//! The estimators hold `m`, not `x`, so [`WarpingFunction::apply_measurement`]
+//! takes `m` and skips the transcendental chains with algebraic identities:
+//! ideal `asin(tan(atan(m))) = asin(m)` with `dphi/dm = 1/sqrt(1 - m^2)`;
+//! polynomial `cos^2(atan(m)) = 1/(1 + m^2)` (only `atan` remains); tyre
+//! inverts `m` itself.
 
 use super::error::RollError;
 use super::tyre::TyreGeometry;
-use libm::{asin, cos, sqrt, tan};
+use libm::{asin, atan, cos, sqrt, tan};
 
 /// Most odd terms a polynomial warping may have (`x, x^3, ..., x^9`).
 pub const MAX_TERMS: usize = 5;
@@ -110,6 +116,56 @@ impl WarpingFunction {
                 // The tyre inverse wants the thin-disc guess; the true lean is
                 // a fine start (Newton is safeguarded).
                 let l = t.invert(tan(x), guess);
+                Warped {
+                    roll: l.roll,
+                    sensitivity: l.sensitivity,
+                    saturated: l.saturated,
+                }
+            }
+        }
+    }
+}
+
+impl WarpingFunction {
+    /// Evaluate at the measurement `m = v*wz/g = tan(phi_tilde)` (see module
+    /// docs); equal to `apply(atan(m), guess)` up to rounding.
+    pub fn apply_measurement(&self, m: f64, guess: f64) -> Warped {
+        if !m.is_finite() {
+            return Warped::default();
+        }
+        match self {
+            WarpingFunction::Ideal => {
+                if m.abs() >= 1.0 {
+                    return Warped {
+                        roll: core::f64::consts::FRAC_PI_2.copysign(m),
+                        sensitivity: f64::INFINITY,
+                        saturated: true,
+                    };
+                }
+                Warped {
+                    roll: asin(m),
+                    sensitivity: 1.0 / sqrt(1.0 - m * m),
+                    saturated: false,
+                }
+            }
+            WarpingFunction::Polynomial(p) => {
+                let x = atan(m);
+                let outside = x.abs() > p.x_max;
+                let (w, dw) = p.eval(x.clamp(-p.x_max, p.x_max));
+                Warped {
+                    roll: w,
+                    // cos^2 at the clamped point only matters when inside,
+                    // where clamped = x: cos^2(atan m) = 1/(1 + m^2).
+                    sensitivity: if dw > 0.0 && !outside {
+                        dw / (1.0 + m * m)
+                    } else {
+                        f64::INFINITY
+                    },
+                    saturated: outside || dw <= 0.0,
+                }
+            }
+            WarpingFunction::Tyre(t) => {
+                let l = t.invert(m, guess);
                 Warped {
                     roll: l.roll,
                     sensitivity: l.sensitivity,
@@ -247,7 +303,40 @@ fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use libm::{atan, sin};
+    use libm::sin;
+
+    #[test]
+    fn measurement_form_matches_the_angle_form() {
+        let t = TyreGeometry::new(0.09, 0.6).unwrap();
+        let xs: [f64; 11] = core::array::from_fn(|j| -0.62 + 0.12 * j as f64);
+        let ys: [f64; 11] = core::array::from_fn(|j| asin(tan(xs[j])));
+        let p = fit_odd_polynomial(&xs, &ys, 4).unwrap().polynomial;
+        let ws = [
+            WarpingFunction::Ideal,
+            WarpingFunction::Polynomial(p),
+            WarpingFunction::Tyre(t),
+        ];
+        for w in ws {
+            for k in 0..=200 {
+                let m = -1.1 + 0.011 * k as f64;
+                let (a, b) = (w.apply(atan(m), 0.3), w.apply_measurement(m, 0.3));
+                assert_eq!(a.saturated, b.saturated, "{w:?} m={m}");
+                // tan(atan(m)) = m to 1 ulp; asin' = 1/cos is at most 1e8
+                // ulp-amplification only within 1e-8 of |m| = 1.
+                assert!((a.roll - b.roll).abs() < 1e-12, "{w:?} m={m}");
+                if a.sensitivity.is_finite() {
+                    let rel = (a.sensitivity - b.sensitivity).abs() / a.sensitivity;
+                    assert!(rel < 1e-12, "{w:?} m={m}");
+                } else {
+                    assert!(b.sensitivity.is_infinite());
+                }
+            }
+        }
+        assert_eq!(
+            WarpingFunction::Ideal.apply_measurement(f64::NAN, 0.0),
+            Warped::default()
+        );
+    }
 
     #[test]
     fn ideal_is_exact_on_the_balance() {
