@@ -81,7 +81,7 @@ impl SimConfig {
             .map_err(|e: toml::de::Error| ConfigError::Toml(e.to_string()))
     }
 
-    /// The whole configuration as TOML (what `leanest simulate --print-config` shows).
+    /// The whole configuration as TOML (what `leanest simulate --print-params` shows).
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()
     }

@@ -68,7 +68,22 @@ fn to_record(rec: &fitparser::FitDataRecord) -> (Option<RideRecord>, bool) {
 }
 
 /// Decode `bytes` (the whole file) into raw records and repairs.
+///
+/// `fitparser` 0.10 panics on some corrupt inputs (an index out of range in
+/// its parser, found by fuzzing); a bad file must be an error, not a crash,
+/// so the decoder runs behind `catch_unwind`.
 pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
+    std::panic::catch_unwind(|| decode(path, bytes)).unwrap_or_else(|_| {
+        Err(RideError::Fit {
+            file: path.to_path_buf(),
+            offset: 0,
+            records: 0,
+            reason: "the FIT decoder failed on corrupt data; the file is damaged".into(),
+        })
+    })
+}
+
+fn decode(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
     let mut proc = FitStreamProcessor::new();
     let mut buf = bytes;
     let mut out = Vec::new();

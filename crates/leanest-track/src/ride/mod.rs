@@ -153,6 +153,10 @@ impl std::fmt::Display for Repair {
     }
 }
 
+/// Fixes closer than this in both latitude and longitude (degrees, about
+/// 1 cm) count as the same position.
+const STILL_DEG: f64 = 1e-7;
+
 /// A ride: its cleaned fixes in time order and what was repaired on the way.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Ride {
@@ -178,6 +182,20 @@ impl Ride {
             return Err(RideError::TooFewFixes {
                 file: PathBuf::from(&source),
                 count: records.len(),
+            });
+        }
+        // A receiver that never got a fix, or a file of a stationary trainer
+        // session, repeats one position: no track to fit or lean to find.
+        let first = &records[0];
+        let same = |r: &RideRecord| {
+            (r.lat_deg - first.lat_deg).abs() < STILL_DEG
+                && (r.lon_deg - first.lon_deg).abs() < STILL_DEG
+        };
+        if records.iter().all(same) {
+            return Err(RideError::NoMovement {
+                file: PathBuf::from(&source),
+                count: records.len(),
+                duration: records.last().map_or(0.0, |r| r.t),
             });
         }
         let mut all = repairs;
@@ -228,12 +246,23 @@ pub enum RideError {
         reason: String,
     },
     /// Fewer than two usable fixes remain.
-    #[error("{}: only {count} usable position fixes (need at least 2)", file.display())]
+    #[error("{}: only {count} usable position fixes (need at least 2); was the GPS on? `leanest inspect` lists what the file holds and every record dropped", file.display())]
     TooFewFixes {
         /// The file.
         file: PathBuf,
         /// How many remained.
         count: usize,
+    },
+    /// Every fix is at the same position (GPS without a fix, or an indoor
+    /// trainer session).
+    #[error("{}: all {count} fixes over {duration:.0} s are at one position: the ride never moves (GPS stuck or an indoor session); nothing to estimate", file.display())]
+    NoMovement {
+        /// The file.
+        file: PathBuf,
+        /// How many fixes.
+        count: usize,
+        /// Their time span, s.
+        duration: f64,
     },
 }
 
@@ -282,11 +311,18 @@ pub fn read_ride(path: impl AsRef<Path>) -> Result<Ride, RideError> {
         file: path.to_path_buf(),
         source,
     })?;
-    let (raw, repairs) = match detect_format(path, &bytes) {
-        Some(Format::Fit) => fit::read(path, &bytes)?,
-        Some(Format::Gpx) => gpx_file::read(path, &bytes)?,
-        Some(Format::Tcx) => tcx::read(path, &bytes)?,
-        Some(Format::Csv) => csv_log::read(path, &bytes)?,
+    read_ride_bytes(path, &bytes)
+}
+
+/// Read and clean a ride held in memory; `path` names it in errors and its
+/// extension decides the format when the bytes do not (CSV).
+pub fn read_ride_bytes(path: impl AsRef<Path>, bytes: &[u8]) -> Result<Ride, RideError> {
+    let path = path.as_ref();
+    let (raw, repairs) = match detect_format(path, bytes) {
+        Some(Format::Fit) => fit::read(path, bytes)?,
+        Some(Format::Gpx) => gpx_file::read(path, bytes)?,
+        Some(Format::Tcx) => tcx::read(path, bytes)?,
+        Some(Format::Csv) => csv_log::read(path, bytes)?,
         None => {
             return Err(RideError::UnknownFormat {
                 file: path.to_path_buf(),

@@ -67,6 +67,36 @@ impl Metadata {
         self.with(format!("{PARAM_PREFIX}{name}"), value.to_string())
     }
 
+    /// Record every field of a serialisable parameter set, nested tables
+    /// flattened with dots (`leanest.param.weights.roll` = `1`), so the whole
+    /// set travels with the estimate without each command listing it.
+    pub fn params_of<T: serde::Serialize>(mut self, value: &T) -> Self {
+        fn walk(m: &mut Metadata, prefix: &str, v: &serde_json::Value) {
+            match v {
+                serde_json::Value::Object(map) => {
+                    for (k, v) in map {
+                        let key = if prefix.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{prefix}.{k}")
+                        };
+                        walk(m, &key, v);
+                    }
+                }
+                serde_json::Value::String(text) => {
+                    m.insert(format!("{PARAM_PREFIX}{prefix}"), text.clone())
+                }
+                other => m.insert(format!("{PARAM_PREFIX}{prefix}"), other.to_string()),
+            }
+        }
+        // A value serde_json cannot represent (a map with non-string keys)
+        // is recorded as absent rather than failing the whole write.
+        if let Ok(v) = serde_json::to_value(value) {
+            walk(&mut self, "", &v);
+        }
+        self
+    }
+
     /// Value of `key`, if set.
     pub fn get(&self, key: &str) -> Option<&str> {
         self.entries

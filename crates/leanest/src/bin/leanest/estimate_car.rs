@@ -3,7 +3,7 @@
 use crate::progress::Ui;
 use anyhow::{Context, Result};
 use leanest::bench::car::{estimate, TRACE_COLUMNS};
-use leanest::log::{ColumnMapping, Log};
+use leanest::log::{ColumnMapping, Log, Metadata};
 use leanest_core::observer::{Method, Tuning};
 use leanest_sim::car::{vehicle_from, CarParams};
 use std::path::PathBuf;
@@ -44,7 +44,7 @@ leanest evaluate est.csv --truth hills.csv --warmup 10"
 pub struct Args {
     /// Canonical car log (CSV).
     log: PathBuf,
-    /// Output estimates (CSV).
+    /// Output estimates: CSV, or Parquet when the name ends in .parquet.
     #[arg(short, long)]
     output: PathBuf,
     /// Estimator.
@@ -86,7 +86,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         TRACE_COLUMNS.iter().map(|s| s.to_string()).collect(),
         trace.columns(),
     )?;
-    out.write_path(&args.output)
+    let meta = Metadata::new()
+        .source(args.log.display().to_string())
+        .method(Method::from(args.method).name())
+        .params_of(&vehicle);
+    out.write_path_with(&args.output, &meta)
         .with_context(|| format!("writing {}", args.output.display()))?;
     let held = trace.valid.iter().filter(|v| **v == 0.0).count();
     ui.say(&format!(

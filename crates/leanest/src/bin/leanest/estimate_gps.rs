@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest::gps_reference::{validate, LatencyConfig, ReferenceOptions, RollScore, Validation};
-use leanest::log::{ColumnMapping, Log, LogWriter};
+use leanest::log::{ColumnMapping, Log, LogWriter, Metadata};
 use leanest_track::clothoid::FitMethod;
 use leanest_track::handling::{corners, CornerConfig};
 use leanest_track::ocp::pipeline::{estimate, Estimate, Method};
@@ -34,7 +34,7 @@ pub enum ReferenceArg {
 pub struct Args {
     /// Ride file (.fit, .gpx, .tcx or canonical .csv with lat/lon).
     pub ride: PathBuf,
-    /// Output CSV.
+    /// Output file: CSV, or Parquet when it ends in .parquet.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Estimator.
@@ -71,7 +71,12 @@ pub struct Args {
     pub json: bool,
 }
 
-fn write_estimate(path: &Path, est: &Estimate, check: Option<&Validation>) -> Result<()> {
+fn write_estimate(
+    path: &Path,
+    est: &Estimate,
+    check: Option<&Validation>,
+    meta: &Metadata,
+) -> Result<()> {
     let mut names = vec![
         "t",
         "lat",
@@ -89,6 +94,7 @@ fn write_estimate(path: &Path, est: &Estimate, check: Option<&Validation>) -> Re
         names.extend(["roll_imu", "roll_err"]);
     }
     let mut w = LogWriter::create(path, &names)?;
+    w.add_metadata(meta);
     let mut row = Vec::with_capacity(names.len());
     for i in 0..est.t.len() {
         row.clear();
@@ -187,7 +193,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
     };
     bar.finish_and_clear();
-    write_estimate(&args.output, &est, check.as_ref())?;
+    let meta = Metadata::new()
+        .source(args.ride.display().to_string())
+        .method(format!("{:?}", args.method).to_lowercase())
+        .param("mesh", args.mesh)
+        .params_of(&params);
+    write_estimate(&args.output, &est, check.as_ref(), &meta)?;
+    for w in &est.warnings {
+        ui.warn(w);
+    }
     // With --json, stdout carries only the JSON: the words go to stderr.
     let say = |text: &str| {
         if !args.json {

@@ -7,6 +7,7 @@ use leanest::imu_pipeline::{
     run_stream, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
 };
 use leanest::log::{ColumnMapping, LogReader, LogWriter};
+use leanest::preset::{self, Mount, PresetOptions};
 use leanest_core::roll::{TyreGeometry, WarpingFunction};
 use leanest_core::split::DEFAULT_FC_HZ;
 use std::io::{BufRead, BufReader};
@@ -22,7 +23,8 @@ Example:\n  leanest simulate motorcycle-country -o run.csv\n  leanest estimate i
 leanest evaluate est.csv --truth run.csv --warmup 10"
 )]
 pub struct Args {
-    /// Canonical log (CSV) with the gyros and wheel speed.
+    /// Canonical log (CSV) with the gyros and wheel speed, or with --preset the
+    /// foreign export (a file, or a phyphox directory).
     log: PathBuf,
     /// Output estimates (CSV).
     #[arg(short, long)]
@@ -52,6 +54,19 @@ pub struct Args {
     /// Column mapping file (TOML); --map entries override it.
     #[arg(long, value_name = "FILE.toml")]
     mapping: Option<PathBuf>,
+    /// Read a foreign export through a preset (sensorlog, phyphox) instead
+    /// of a canonical log; GNSS speed stands in for a missing wheel speed.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["map", "mapping"])]
+    preset: Option<String>,
+    /// With --preset: phone axes for body x (forward), y (right), z (down),
+    /// e.g. -y,-x,-z; default: estimate the mounting from the data.
+    #[arg(
+        long,
+        value_name = "AXES",
+        requires = "preset",
+        allow_hyphen_values = true
+    )]
+    mount: Option<String>,
 }
 
 /// `START:END` seconds, or `none`.
@@ -89,6 +104,26 @@ fn count_rows(path: &Path) -> u64 {
         .unwrap_or(0)
 }
 
+/// The foreign export through its preset, as canonical CSV bytes (so the
+/// streaming runner reads it like a file) and its row count.
+fn load_preset(name: &str, args: &Args, ui: Ui) -> Result<(Vec<u8>, u64)> {
+    let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
+    let opts = PresetOptions { mount };
+    let (mut log, report) = preset::load(name, std::slice::from_ref(&args.log), &opts)
+        .with_context(|| format!("reading {} through preset {name}", args.log.display()))?;
+    if !ui.quiet {
+        eprint!("{report}");
+    }
+    if preset::gnss_speed_as_wheel_speed(&mut log)? && !ui.quiet {
+        eprintln!(
+            "  note: no wheel speed: GNSS ground speed stands in for it (speed = gnss_speed)"
+        );
+    }
+    let mut bytes = Vec::new();
+    log.write_to(&mut bytes)?;
+    Ok((bytes, (log.len() as u64).max(1)))
+}
+
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let warping = match (&args.warping, args.tyre_radius, args.cog_height) {
         (Some(p), _, _) => load_warping(p)?,
@@ -113,14 +148,26 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         warping,
         calibration,
     };
-    let mapping = mapping_from(args.mapping.as_ref(), &args.map)?;
-    let mut reader = LogReader::open(&args.log, &mapping)?;
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
-    let total = count_rows(&args.log).max(1);
     let bar = ui.bar(args.method.name());
-    let summary = run_stream(&mut reader, &mut writer, opts, &mut |rows| {
-        bar.set_position(rows * 1000 / total)
-    })
+    let summary = if let Some(name) = &args.preset {
+        let (log, total) = load_preset(name, &args, ui)?;
+        let mut reader = LogReader::new(
+            log.as_slice(),
+            &args.log.display().to_string(),
+            &ColumnMapping::identity(),
+        )?;
+        run_stream(&mut reader, &mut writer, opts, &mut |rows| {
+            bar.set_position(rows * 1000 / total)
+        })
+    } else {
+        let mapping = mapping_from(args.mapping.as_ref(), &args.map)?;
+        let mut reader = LogReader::open(&args.log, &mapping)?;
+        let total = count_rows(&args.log).max(1);
+        run_stream(&mut reader, &mut writer, opts, &mut |rows| {
+            bar.set_position(rows * 1000 / total)
+        })
+    }
     .with_context(|| format!("estimating roll over {}", args.log.display()))?;
     bar.finish_and_clear();
     if !ui.quiet {

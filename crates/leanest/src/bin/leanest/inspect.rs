@@ -13,8 +13,22 @@ gaps in time. Ride files (.fit, .gpx, .tcx): the fixes, the fields present and e
 Both: which estimators can run on the file, and what is missing for the others."
 )]
 pub struct Args {
-    /// A canonical CSV log or a ride file (.fit, .gpx, .tcx).
-    file: PathBuf,
+    /// A canonical CSV log, a ride file (.fit, .gpx, .tcx), or with --preset
+    /// a foreign export (phyphox: a directory or its CSV files).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Read a foreign export through a preset: sensorlog, phyphox.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["mapping", "maps"])]
+    preset: Option<String>,
+    /// With --preset: phone axes for body x (forward), y (right), z (down),
+    /// e.g. -y,-x,-z; default: estimate the mounting from the data.
+    #[arg(
+        long,
+        value_name = "AXES",
+        requires = "preset",
+        allow_hyphen_values = true
+    )]
+    mount: Option<String>,
     /// Column mapping for a foreign CSV (TOML, see the README).
     #[arg(long, value_name = "FILE.toml")]
     mapping: Option<PathBuf>,
@@ -177,10 +191,63 @@ fn print_capabilities(caps: &[Capability]) {
     }
 }
 
+#[derive(Debug, Serialize)]
+struct PresetInspect {
+    preset: leanest::preset::PresetReport,
+    log: CsvReport,
+    speed_from_gnss: bool,
+}
+
+fn inspect_preset(name: &str, args: &Args) -> Result<()> {
+    let mount = args
+        .mount
+        .as_deref()
+        .map(leanest::preset::Mount::from_axes)
+        .transpose()?;
+    let opts = leanest::preset::PresetOptions { mount };
+    let (log, report) = leanest::preset::load(name, &args.files, &opts)
+        .with_context(|| format!("inspecting through preset {name}"))?;
+    let (median_step, gaps) = gaps(log.t(), args.gap_factor);
+    // `estimate imu --preset` lets GNSS speed stand in for wheel speed.
+    let speed_from_gnss = !log.has("speed") && log.has("gnss_speed");
+    let estimators = capabilities(&|c| log.has(c) || (c == "speed" && speed_from_gnss));
+    let out = PresetInspect {
+        preset: report,
+        log: CsvReport {
+            summary: log.summary(),
+            median_step,
+            gaps,
+            estimators,
+        },
+        speed_from_gnss,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    print!("{}", out.preset);
+    println!("{}", out.log.summary);
+    if speed_from_gnss {
+        println!("speed: no wheel speed; estimate imu --preset uses gnss_speed in its place");
+    }
+    print_capabilities(&out.log.estimators);
+    Ok(())
+}
+
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let _ = ui;
-    if is_ride_file(&args.file) {
-        let report = inspect_ride(&args.file)?;
+    if let Some(name) = &args.preset {
+        return inspect_preset(name, &args);
+    }
+    let [file] = args.files.as_slice() else {
+        anyhow::bail!(
+            "{} files given: inspect takes one file (several only with --preset phyphox)",
+            args.files.len()
+        )
+    };
+    let file = file.clone();
+    if is_ride_file(&file) {
+        let report = inspect_ride(&file)?;
         if args.json {
             println!("{}", serde_json::to_string_pretty(&report)?);
             return Ok(());
@@ -211,8 +278,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         None => ColumnMapping::identity(),
     };
     mapping = mapping.with_flags(&args.maps)?;
-    let log = Log::read_path(&args.file, &mapping)
-        .with_context(|| format!("inspecting {}", args.file.display()))?;
+    let log = Log::read_path(&file, &mapping)
+        .with_context(|| format!("inspecting {}", file.display()))?;
     let (median_step, gaps) = gaps(log.t(), args.gap_factor);
     let estimators = capabilities(&|c| log.has(c));
     let report = CsvReport {

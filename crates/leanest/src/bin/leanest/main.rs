@@ -125,6 +125,7 @@ enum Clothoid {
 /// Exit codes: 0 success, 1 the work failed (bad input, no convergence),
 /// 2 the command line or the configuration file was wrong.
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = match config::parse(std::env::args_os().collect()) {
         Ok(cli) => cli,
         Err(e) => {
@@ -160,3 +161,19 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// `leanest eigen --json | head` must end quietly, like any Unix filter,
+/// instead of panicking in `println!`: Rust ignores SIGPIPE by default, so a
+/// closed pipe turns every later write into an error; restoring the default
+/// action lets the kernel end the process when the reader goes away.
+#[cfg(unix)]
+fn restore_sigpipe() {
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL
+    // is a valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(not(unix))]
+fn restore_sigpipe() {}

@@ -34,4 +34,12 @@ impl Ui {
             println!("{text}");
         }
     }
+
+    /// A warning: the work went on but its result deserves a look. On
+    /// stderr, so `--json` output on stdout stays clean; muted by `--quiet`.
+    pub fn warn(&self, text: &str) {
+        if !self.quiet {
+            eprintln!("warning: {text}");
+        }
+    }
 }

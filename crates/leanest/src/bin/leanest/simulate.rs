@@ -21,18 +21,19 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Output file (CSV).
-    #[arg(short, long, required_unless_present_any = ["list", "print_config"])]
+    #[arg(short, long, required_unless_present_any = ["list", "print_params"])]
     output: Option<PathBuf>,
     /// Output sample rate, Hz.
     #[arg(long, default_value_t = 100.0)]
     rate: f64,
     /// TOML file overriding any vehicle, rider, sensor or origin parameter
-    /// (see --print-config for every key and its default).
+    /// (see --print-params for every key and its default). Not to be
+    /// confused with the global --config, which names a leanest.toml.
     #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
-    /// Print the scenario's full configuration as TOML and exit.
+    params: Option<PathBuf>,
+    /// Print the scenario's full parameter set as TOML and exit.
     #[arg(long)]
-    print_config: bool,
+    print_params: bool,
     /// List the scenarios with a line on each.
     #[arg(long)]
     list: bool,
@@ -57,13 +58,13 @@ pub fn config_for(scenario: &Scenario, file: Option<&PathBuf>) -> Result<SimConf
 
 /// `simulate` for a car scenario: same options, the car's own model.
 fn run_car(car: &leanest_sim::car::CarScenario, args: &Args, ui: Ui) -> Result<()> {
-    let overrides = match &args.config {
+    let overrides = match &args.params {
         Some(p) => {
             Some(std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)
         }
         None => None,
     };
-    if args.print_config {
+    if args.print_params {
         print!(
             "{}",
             leanest_sim::car::config_for(car, overrides.as_deref())?.to_toml()
@@ -163,8 +164,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         return run_car(car, &args, ui);
     }
     let scenario = scenario_named(name)?;
-    let cfg = config_for(scenario, args.config.as_ref())?;
-    if args.print_config {
+    let cfg = config_for(scenario, args.params.as_ref())?;
+    if args.print_params {
         print!("{}", cfg.to_toml());
         return Ok(());
     }
