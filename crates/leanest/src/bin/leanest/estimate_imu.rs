@@ -6,7 +6,7 @@ use leanest::imu_pipeline::warping_fit::load_warping;
 use leanest::imu_pipeline::{
     run_stream, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
 };
-use leanest::log::{ColumnMapping, LogReader, LogWriter};
+use leanest::log::{ColumnMapping, LogReader, LogWriter, Metadata};
 use leanest::preset::{self, Mount, PresetOptions};
 use leanest_core::roll::{TyreGeometry, WarpingFunction};
 use leanest_core::split::DEFAULT_FC_HZ;
@@ -26,7 +26,7 @@ pub struct Args {
     /// Canonical log (CSV) with the gyros and wheel speed, or with --preset the
     /// foreign export (a file, or a phyphox directory).
     log: PathBuf,
-    /// Output estimates (CSV).
+    /// Output estimates: CSV, or Parquet when the name ends in .parquet.
     #[arg(short, long)]
     output: PathBuf,
     /// Estimator.
@@ -149,6 +149,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         calibration,
     };
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
+    // What made these numbers travels with them (Parquet footer; CSV has no place for it).
+    writer.add_metadata(
+        &Metadata::new()
+            .source(args.log.display().to_string())
+            .method(args.method.name())
+            .param("fc_hz", args.fc)
+            .param("warping", format!("{:?}", opts.warping))
+            .param("calibration", format!("{:?}", opts.calibration)),
+    );
     let bar = ui.bar(args.method.name());
     let summary = if let Some(name) = &args.preset {
         let (log, total) = load_preset(name, &args, ui)?;

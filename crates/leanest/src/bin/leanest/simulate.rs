@@ -20,7 +20,7 @@ pub struct Args {
     /// Seed of every random draw (sensor errors, rider oscillation).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Output file (CSV).
+    /// Output file: CSV, or Parquet when the name ends in .parquet.
     #[arg(short, long, required_unless_present_any = ["list", "print_params"])]
     output: Option<PathBuf>,
     /// Output sample rate, Hz.
