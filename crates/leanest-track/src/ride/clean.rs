@@ -73,6 +73,7 @@ pub fn clean(raw: Vec<RideRecord>, cfg: &CleanConfig) -> (Vec<RideRecord>, Vec<R
             &mut r.power,
             &mut r.cadence,
             &mut r.heart_rate,
+            &mut r.course,
         ] {
             if v.is_some_and(|x| !x.is_finite()) {
                 *v = None;

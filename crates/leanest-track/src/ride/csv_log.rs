@@ -1,7 +1,7 @@
 //! The canonical leanest CSV log (the simulator's output): a `t` column and
 //! `lat`/`lon` columns, empty (or NaN) between GNSS fixes. Optional columns by
 //! name: `alt`, `speed` (else `gnss_speed`), `distance`, `power`, `cadence`,
-//! `heart_rate`.
+//! `heart_rate`, `course` (rad from north towards east).
 
 use super::{Repair, RideError, RideRecord};
 use std::path::Path;
@@ -26,6 +26,7 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
         return Err(perr("CSV needs columns t, lat and lon".into()));
     };
     let ialt = col("alt");
+    let icourse = col("course");
     let ispeed = col("speed").or(col("gnss_speed"));
     let (idist, ipow, icad, ihr) = (
         col("distance"),
@@ -55,6 +56,7 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
         let mut r = RideRecord::at(t, lat, lon);
         r.alt = get(ialt)?;
         r.speed = get(ispeed)?;
+        r.course = get(icourse)?;
         r.distance = get(idist)?;
         r.power = get(ipow)?;
         r.cadence = get(icad)?;

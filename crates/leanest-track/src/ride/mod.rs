@@ -35,6 +35,10 @@ pub struct RideRecord {
     pub cadence: Option<f64>,
     /// Heart rate, beats per minute.
     pub heart_rate: Option<f64>,
+    /// Course over ground from the receiver's Doppler velocity, rad from
+    /// north towards east; when a ride has it, the curvature comes from it
+    /// rather than from the positions (see `clothoid::CourseCurvature`).
+    pub course: Option<f64>,
 }
 
 impl RideRecord {
@@ -50,6 +54,7 @@ impl RideRecord {
             power: None,
             cadence: None,
             heart_rate: None,
+            course: None,
         }
     }
 }

@@ -138,6 +138,7 @@ pub fn shifted_ride(log: &Log, fixes: &Fixes, latency: f64) -> Result<(Ride, f64
             let t = fixes.t[k] - latency;
             let mut r = RideRecord::at(t, fixes.lat[k], fixes.lon[k]);
             r.alt = Some(fixes.alt[k]).filter(|a| a.is_finite());
+            r.course = Some(fixes.course[k]).filter(|c| c.is_finite());
             r.speed = wheel
                 .as_ref()
                 .and_then(|(wt, wv)| interp(wt, wv, t))

@@ -7,9 +7,9 @@ use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest::gps_reference::{validate, LatencyConfig, ReferenceOptions, RollScore, Validation};
 use leanest::log::{ColumnMapping, Log, LogWriter, Metadata};
-use leanest_track::clothoid::FitMethod;
+use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::handling::{corners, CornerConfig};
-use leanest_track::ocp::pipeline::{estimate, Estimate, Method};
+use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Estimate, Method};
 use leanest_track::ocp::Params;
 use leanest_track::ride::{detect_format, read_ride, Format, Ride};
 
@@ -145,16 +145,40 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let bar = ui.bar("estimate");
     let max_it = params.solver.max_iterations.max(1) as u64;
     let mut run_on = |ride: &Ride| {
-        estimate(
-            ride,
-            method,
-            FitMethod::default(),
-            args.mesh,
-            &params,
-            &mut |it, _| {
-                bar.set_position((1000 * it as u64 / max_it).min(999));
-            },
-        )
+        let mut progress = |it: usize, _: f64| {
+            bar.set_position((1000 * it as u64 / max_it).min(999));
+        };
+        // The Doppler course, where the receiver logged it, gives about half
+        // the curvature error of the position fit (README, GPS status).
+        let course: Vec<f64> = ride
+            .records
+            .iter()
+            .map(|r| r.course.unwrap_or(f64::NAN))
+            .collect();
+        if course.iter().any(|c| c.is_finite()) {
+            let courses = Courses {
+                course: &course,
+                config: CourseFitConfig::default(),
+            };
+            estimate_with_courses(
+                ride,
+                courses,
+                method,
+                FitMethod::default(),
+                args.mesh,
+                &params,
+                &mut progress,
+            )
+        } else {
+            estimate(
+                ride,
+                method,
+                FitMethod::default(),
+                args.mesh,
+                &params,
+                &mut progress,
+            )
+        }
     };
     let (est, check) = match args.reference {
         None => {
