@@ -160,7 +160,9 @@ pub fn simulate_course(
         let yaw = leanest_core::kinematics::wrap_pi(
             road.heading(x.s) - (roll.sin() * pitch.sin()).atan2(pitch.cos()),
         );
-        // A lost channel leaves the speed column to the others.
+        // A channel lost as NaN leaves the speed column to the others; one
+        // that reads 0 is indistinguishable from a stopped wheel here and
+        // still enters the mean, as it would in a real car's ECU.
         let (sum, n) = m[..4]
             .iter()
             .filter(|w| w.is_finite())

@@ -107,6 +107,12 @@ pub fn estimate_latency(
             cfg.max_lag
         )));
     }
+    if !(-1.0..=1.0).contains(&cfg.min_corr) {
+        return Err(ReferenceError::BadOption(format!(
+            "min_corr {} must be a correlation in [-1, 1]",
+            cfg.min_corr
+        )));
+    }
     if !cfg.antenna_ahead.is_finite() {
         return Err(ReferenceError::BadOption(format!(
             "antenna_ahead {} m",
@@ -147,6 +153,16 @@ pub fn estimate_latency(
                 *p += cfg.antenna_ahead * r / v;
             }
         }
+    }
+    // Every lag needs the IMU record on both sides of each fix pair, so a
+    // search wider than half the record has nothing to correlate, and the
+    // lag grid (2 max_lag / h + 1 points) stays bounded by the record's size.
+    let span = it[it.len() - 1] - it[0];
+    if cfg.max_lag > 0.5 * span {
+        return Err(ReferenceError::BadOption(format!(
+            "max_lag {} s is more than half the IMU record ({:.1} s)",
+            cfg.max_lag, span
+        )));
     }
     let (t_lo, t_hi) = (it[0] + cfg.max_lag, it[it.len() - 1] - cfg.max_lag);
     let fixes: Vec<usize> = (0..fix_t.len())

@@ -57,10 +57,10 @@ pub struct Args {
     #[arg(long, value_name = "SECONDS", requires = "reference")]
     pub latency: Option<f64>,
     /// Largest GNSS latency searched (both signs), s.
-    #[arg(long, value_name = "SECONDS", default_value_t = LatencyConfig::default().max_lag)]
+    #[arg(long, value_name = "SECONDS", default_value_t = LatencyConfig::default().max_lag, requires = "reference")]
     pub max_lag: f64,
     /// Weakest correlation peak accepted by the latency search.
-    #[arg(long, value_name = "R", default_value_t = LatencyConfig::default().min_corr)]
+    #[arg(long, value_name = "R", default_value_t = LatencyConfig::default().min_corr, requires = "reference")]
     pub min_corr: f64,
     /// GNSS antenna distance ahead of the rear contact point, m: its course
     /// leads the heading by this over the speed (see the library docs).
