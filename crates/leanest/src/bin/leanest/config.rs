@@ -28,7 +28,18 @@ pub fn parse(argv: Vec<OsString>) -> Result<Cli, Box<ConfigError>> {
         None => matches,
         Some(config) => {
             let argv = config.apply(&cmd, &matches, &argv).map_err(Box::new)?;
-            cmd.try_get_matches_from(argv).unwrap_or_else(|e| e.exit())
+            cmd.try_get_matches_from(argv).unwrap_or_else(|e| {
+                // The command line alone parsed, so the file's values are what
+                // clap refuses (an option that conflicts with a flag given, or
+                // one that needs another): say which file, or the user is left
+                // looking for an option they never typed.
+                eprintln!(
+                    "note: option defaults from {} were applied to this command line; \
+                     remove the clashing key or run with --no-config",
+                    config.file()
+                );
+                e.exit()
+            })
         }
     };
     Ok(Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit()))
