@@ -82,21 +82,6 @@ impl WarpingFunction {
             return Warped::default();
         }
         match self {
-            WarpingFunction::Ideal => {
-                let m = tan(x);
-                if m.abs() >= 1.0 {
-                    return Warped {
-                        roll: core::f64::consts::FRAC_PI_2.copysign(m),
-                        sensitivity: f64::INFINITY,
-                        saturated: true,
-                    };
-                }
-                Warped {
-                    roll: asin(m),
-                    sensitivity: 1.0 / sqrt(1.0 - m * m),
-                    saturated: false,
-                }
-            }
             WarpingFunction::Polynomial(p) => {
                 let clamped = x.clamp(-p.x_max, p.x_max);
                 let (w, dw) = p.eval(clamped);
@@ -112,15 +97,10 @@ impl WarpingFunction {
                     saturated: outside || dw <= 0.0,
                 }
             }
-            WarpingFunction::Tyre(t) => {
-                // The tyre inverse wants the thin-disc guess; the true lean is
-                // a fine start (Newton is safeguarded).
-                let l = t.invert(tan(x), guess);
-                Warped {
-                    roll: l.roll,
-                    sensitivity: l.sensitivity,
-                    saturated: l.saturated,
-                }
+            // The ideal and tyre warpings are functions of `m = tan(x)`: one
+            // implementation, in `apply_measurement`.
+            WarpingFunction::Ideal | WarpingFunction::Tyre(_) => {
+                self.apply_measurement(tan(x), guess)
             }
         }
     }
