@@ -77,6 +77,11 @@ pub const REF_SUFFIX: &str = "_ref";
 /// Sample time column name.
 pub const T: &str = "t";
 
+/// The input log's own time of an estimate row, when the estimate's `t`
+/// has another origin (`estimate gps` counts `t` from the first fix).
+/// [`T_LOG`] is what lines an estimate up with the log it came from.
+pub const T_LOG: &str = "t_log";
+
 /// Every canonical measurement column (DESIGN.md), in canonical order.
 pub const CANONICAL: &[Column] = &[
     c("t", Quantity::Time, "sample time"),
@@ -140,6 +145,11 @@ pub const CANONICAL: &[Column] = &[
 /// Estimated / reference quantities that are not sensor channels. Each may
 /// appear bare (an estimate) or with [`REF_SUFFIX`] (the truth).
 pub const ESTIMATES: &[Column] = &[
+    c(
+        "t_log",
+        Quantity::Time,
+        "the input log's own time of the row (t counts from the first fix)",
+    ),
     c(
         "roll",
         Quantity::Angle,

@@ -30,6 +30,16 @@ impl Default for CleanConfig {
 /// never reordered: a device clock that jumps back is a fault, and sorting
 /// would splice two parts of the ride together.
 pub fn clean(raw: Vec<RideRecord>, cfg: &CleanConfig) -> (Vec<RideRecord>, Vec<Repair>) {
+    let (records, repairs, _) = clean_with_origin(raw, cfg);
+    (records, repairs)
+}
+
+/// [`clean`], also returning the time origin it subtracted: the first kept
+/// fix's time in the file's own clock (0 when nothing was kept).
+pub fn clean_with_origin(
+    raw: Vec<RideRecord>,
+    cfg: &CleanConfig,
+) -> (Vec<RideRecord>, Vec<Repair>, f64) {
     let mut repairs = Vec::new();
     let (mut zero, mut invalid) = (0, 0);
     let mut dup = (0usize, f64::NAN);
@@ -137,7 +147,7 @@ pub fn clean(raw: Vec<RideRecord>, cfg: &CleanConfig) -> (Vec<RideRecord>, Vec<R
             }
         }
     }
-    (out, repairs)
+    (out, repairs, t0)
 }
 
 #[cfg(test)]

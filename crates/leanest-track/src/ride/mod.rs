@@ -10,7 +10,7 @@ mod fit;
 mod gpx_file;
 mod tcx;
 
-pub use clean::{clean, CleanConfig};
+pub use clean::{clean, clean_with_origin, CleanConfig};
 
 use std::path::{Path, PathBuf};
 
@@ -169,6 +169,10 @@ pub struct Ride {
     pub source: String,
     /// Fixes, strictly increasing in `t`, first at `t = 0`.
     pub records: Vec<RideRecord>,
+    /// The first fix's time in the file's own clock, s: `records[i].t +
+    /// time_origin` is the time stamp the file gave (seconds since the UNIX
+    /// epoch for FIT, GPX and TCX; the log's `t` for canonical CSV).
+    pub time_origin: f64,
     /// Every repair, in the order they were made.
     pub repairs: Vec<Repair>,
 }
@@ -182,7 +186,7 @@ impl Ride {
         repairs: Vec<Repair>,
     ) -> Result<Ride, RideError> {
         let source = source.into();
-        let (records, mut more) = clean(raw, &CleanConfig::default());
+        let (records, mut more, time_origin) = clean_with_origin(raw, &CleanConfig::default());
         if records.len() < 2 {
             return Err(RideError::TooFewFixes {
                 file: PathBuf::from(&source),
@@ -208,6 +212,7 @@ impl Ride {
         Ok(Ride {
             source,
             records,
+            time_origin,
             repairs: all,
         })
     }

@@ -6,12 +6,18 @@
 //! [`align`]) inside the truth's time span, after a warm-up measured from
 //! the truth's first time. Angles are reported in degrees, everything else
 //! in SI; headings have their errors wrapped to (-pi, pi].
+//!
+//! Times are each log's [`Log::time_axis`]: an estimate that carries the
+//! input log's clock as `t_log` (`estimate gps`, whose `t` starts at the
+//! first fix) is lined up by it, so a GPS estimate of a simulated ride meets
+//! its truth without a manual shift. What is left is the receiver's
+//! latency (a fix describes the antenna some time before its stamp).
 
 mod align;
 mod metrics;
 mod report;
 
-use leanest_core::columns::{quantity_of, Quantity, REF_SUFFIX, T};
+use leanest_core::columns::{quantity_of, Quantity, REF_SUFFIX, T, T_LOG};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -145,7 +151,7 @@ pub fn evaluate(est: &Log, truth: &Log, opts: &EvalOptions) -> Result<Evaluation
         });
     }
     let span = |log: &Log| {
-        let t = log.t();
+        let t = log.time_axis();
         [
             t.first().copied().unwrap_or(f64::NAN),
             t.last().copied().unwrap_or(f64::NAN),
@@ -167,6 +173,9 @@ pub fn evaluate(est: &Log, truth: &Log, opts: &EvalOptions) -> Result<Evaluation
     let mut pairs = Vec::new();
     let mut unpaired = Vec::new();
     for (name, values) in est.names().iter().zip(est.columns()).skip(1) {
+        if name == T_LOG {
+            continue;
+        }
         let reference = format!("{name}{REF_SUFFIX}");
         let Some(truth_values) = truth.column(&reference) else {
             unpaired.push(name.clone());
@@ -175,9 +184,9 @@ pub fn evaluate(est: &Log, truth: &Log, opts: &EvalOptions) -> Result<Evaluation
         let quantity = quantity_of(name);
         let heading = quantity == Quantity::Heading;
         let aligned = align(
-            est.t(),
+            est.time_axis(),
             values,
-            truth.t(),
+            truth.time_axis(),
             truth_values,
             window[0],
             window[1],
@@ -204,7 +213,12 @@ pub fn evaluate(est: &Log, truth: &Log, opts: &EvalOptions) -> Result<Evaluation
         return Err(EvalError::NoPairs {
             estimate: est.source().to_string(),
             truth: truth.source().to_string(),
-            est_columns: est.names().iter().filter(|n| *n != T).cloned().collect(),
+            est_columns: est
+                .names()
+                .iter()
+                .filter(|n| *n != T && *n != T_LOG)
+                .cloned()
+                .collect(),
             truth_columns: truth.names().iter().filter(|n| *n != T).cloned().collect(),
         });
     }

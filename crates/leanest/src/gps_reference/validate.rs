@@ -147,14 +147,8 @@ pub fn shifted_ride(log: &Log, fixes: &Fixes, latency: f64) -> Result<(Ride, f64
             r
         })
         .collect();
-    let ride = Ride::from_records(log.source(), raw.clone(), Vec::new())?;
-    // The cleaner re-bases time on its first kept fix: find it in the raw list.
-    let first = ride.records[0];
-    let offset = raw
-        .iter()
-        .find(|r| r.lat_deg == first.lat_deg && r.lon_deg == first.lon_deg)
-        .map_or(raw[0].t, |r| r.t)
-        - first.t;
+    let ride = Ride::from_records(log.source(), raw, Vec::new())?;
+    let offset = ride.time_origin;
     Ok((ride, offset))
 }
 

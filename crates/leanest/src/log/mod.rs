@@ -139,6 +139,15 @@ impl Log {
         &self.columns[0]
     }
 
+    /// The times to line this log up with another by: the input log's own
+    /// clock [`T_LOG`](leanest_core::columns::T_LOG) when the log carries
+    /// it (an estimate whose `t` counts from its first fix), else `t`.
+    pub fn time_axis(&self) -> &[f64] {
+        self.column(leanest_core::columns::T_LOG)
+            .filter(|c| c.iter().any(|x| x.is_finite()))
+            .unwrap_or_else(|| self.t())
+    }
+
     /// Column `name`, if present (NaN: no sample at that row).
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names

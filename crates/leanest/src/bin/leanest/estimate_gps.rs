@@ -7,6 +7,7 @@ use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest::gps_reference::{validate, LatencyConfig, ReferenceOptions, RollScore, Validation};
 use leanest::log::{ColumnMapping, Log, LogWriter, Metadata};
+use leanest_core::columns::T_LOG;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::handling::{corners, CornerConfig};
 use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Estimate, Method};
@@ -74,11 +75,13 @@ pub struct Args {
 fn write_estimate(
     path: &Path,
     est: &Estimate,
+    time_origin: f64,
     check: Option<&Validation>,
     meta: &Metadata,
 ) -> Result<()> {
     let mut names = vec![
         "t",
+        T_LOG,
         "lat",
         "lon",
         "s",
@@ -100,6 +103,7 @@ fn write_estimate(
         row.clear();
         row.extend([
             est.t[i],
+            est.t[i] + time_origin,
             est.lat[i],
             est.lon[i],
             est.s[i],
@@ -144,7 +148,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     };
     let bar = ui.bar("estimate");
     let max_it = params.solver.max_iterations.max(1) as u64;
+    // The ride's own clock, so `t_log` can line the estimate up with the log
+    // (and `evaluate --truth` with a simulated run).
+    let time_origin = std::cell::Cell::new(0.0);
     let mut run_on = |ride: &Ride| {
+        time_origin.set(ride.time_origin);
         let mut progress = |it: usize, _: f64| {
             bar.set_position((1000 * it as u64 / max_it).min(999));
         };
@@ -222,7 +230,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .method(format!("{:?}", args.method).to_lowercase())
         .param("mesh", args.mesh)
         .params_of(&params);
-    write_estimate(&args.output, &est, check.as_ref(), &meta)?;
+    write_estimate(&args.output, &est, time_origin.get(), check.as_ref(), &meta)?;
     for w in &est.warnings {
         ui.warn(w);
     }

@@ -1,0 +1,77 @@
+//! End to end: simulate a bicycle ride, write it as a canonical log, run
+//! `leanest estimate gps` on it and score the estimate with `evaluate`.
+//!
+//! `estimate gps` counts `t` from the first fix (the contract) and
+//! carries the log's own clock as `t_log`; `evaluate` lines the two logs up
+//! by it. The simulator's first fix is not at its `t = 0`, so scoring by `t`
+//! alone compares each fix with the truth of another instant.
+
+use leanest::evaluate::{evaluate, EvalOptions};
+use leanest::log::{ColumnMapping, Log};
+use leanest_sim::config::SimConfig;
+use leanest_sim::ride::simulate;
+use leanest_sim::scenario::find;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("leanest-gps-cli-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+#[test]
+fn estimate_gps_keeps_the_log_clock_and_evaluate_uses_it() {
+    let d = dir("t-log");
+    let sc = find("bicycle-criterium").expect("scenario");
+    let sim = simulate(sc, &SimConfig::for_scenario(sc), 1, 10.0, &mut |_| {}).expect("simulate");
+    let truth = Log::from_columns("truth", sim.names.clone(), sim.columns.clone()).expect("log");
+    let ride = d.join("ride.csv");
+    truth.write_path(&ride).expect("write");
+    let first_fix = {
+        let lat = truth.column("lat").expect("lat");
+        let i = lat.iter().position(|x| x.is_finite()).expect("a fix");
+        truth.t()[i]
+    };
+
+    let out = d.join("est.csv");
+    let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "--no-config", "estimate", "gps"])
+        .arg(&ride)
+        .arg("-o")
+        .arg(&out)
+        .args(["--method", "steady"])
+        .status()
+        .expect("run leanest");
+    assert!(status.success());
+    let est = Log::read_path(&out, &ColumnMapping::identity()).expect("read");
+    let (t, t_log) = (est.t(), est.column("t_log").expect("t_log column"));
+    assert_eq!(t[0], 0.0);
+    // CSV round trip keeps about 1e-9 s of a time stamp.
+    for (a, b) in t.iter().zip(t_log) {
+        assert!((b - a - first_fix).abs() < 1e-6, "t_log - t = {} s", b - a);
+    }
+
+    let opts = EvalOptions { warmup: 5.0 };
+    let aligned = evaluate(&est, &truth, &opts).expect("evaluate");
+    let roll = aligned.get("roll").and_then(|p| p.metrics).expect("roll");
+    // The same estimate without its clock: lined up by `t` from the first fix.
+    let keep: Vec<usize> = (0..est.names().len())
+        .filter(|&i| est.names()[i] != "t_log")
+        .collect();
+    let bare = Log::from_columns(
+        "bare",
+        keep.iter().map(|&i| est.names()[i].clone()).collect(),
+        keep.iter().map(|&i| est.columns()[i].clone()).collect(),
+    )
+    .expect("log");
+    let shifted = evaluate(&bare, &truth, &opts).expect("evaluate");
+    let roll_shifted = shifted.get("roll").and_then(|p| p.metrics).expect("roll");
+    assert!(
+        roll.rmse < roll_shifted.rmse,
+        "aligned {:.2} deg vs shifted {:.2} deg",
+        roll.rmse,
+        roll_shifted.rmse
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
