@@ -23,7 +23,7 @@ fn estimate_car_writes_slope_and_bank_for_every_method() {
     let d = dir("methods");
     let ride = d.join("hills.csv");
     write_ride("car-hills", &ride);
-    for m in ["smo", "super-twisting", "accel", "kalman"] {
+    for m in ["smo", "super-twisting", "levant", "accel", "kalman"] {
         let out = d.join(format!("est-{m}.csv"));
         let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
             .args(["--quiet", "estimate", "car"])
@@ -60,7 +60,7 @@ fn faulty_wheel_speeds_give_finite_estimates_flagged_invalid() {
         .expect("simulate");
     let log = Log::from_columns("ride", ride.names.clone(), ride.columns.clone()).expect("log");
     log.write_path(&path).expect("write");
-    for m in ["smo", "super-twisting", "accel", "kalman"] {
+    for m in ["smo", "super-twisting", "levant", "accel", "kalman"] {
         let out = d.join(format!("est-{m}.csv"));
         let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
             .args(["--quiet", "estimate", "car"])
@@ -113,4 +113,44 @@ fn a_bad_vehicle_is_a_clear_error() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bmw-320i"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn bench_car_sweep_scores_every_method_at_every_bound() {
+    let out = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "bench", "car", "--sweep", "--seeds", "1"])
+        .args(["--rate", "50", "--bounds", "0.04,0.06", "--json"])
+        .output()
+        .expect("run leanest");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let points = v["points"].as_array().expect("points");
+    // smo, super-twisting, levant at two bounds each.
+    assert_eq!(points.len(), 6);
+    for p in points {
+        assert_eq!(p["rides"], 3, "{p}");
+        for k in ["slope_rmse", "slope_tv", "bank_rmse", "bank_tv"] {
+            let x = p[k].as_f64().unwrap_or(f64::NAN);
+            assert!(x.is_finite() && x > 0.0, "{k} in {p}");
+        }
+    }
+    // A two-state observer's slope moves by 1.1 L dt on every noisy
+    // sample: its TV is the gain, 1.1 * bound * (slope per d), i.e. 1.5
+    // times larger at 0.06 than at 0.04 within the drag term's share.
+    let tv = |m: &str, b: f64| {
+        points
+            .iter()
+            .find(|p| p["method"] == m && (p["bound"].as_f64().unwrap_or(0.0) - b).abs() < 1e-12)
+            .and_then(|p| p["slope_tv"].as_f64())
+            .unwrap_or(f64::NAN)
+    };
+    for m in ["smo", "super-twisting"] {
+        let r = tv(m, 0.06) / tv(m, 0.04);
+        assert!((r - 1.5).abs() < 0.01, "{m}: TV ratio {r}");
+    }
+    let bad = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "bench", "car", "--sweep", "--bounds", "0.05,-1"])
+        .output()
+        .expect("run leanest");
+    assert!(!bad.status.success());
 }

@@ -4,6 +4,7 @@
 //! |---|---|---|
 //! | `Smo` | cascade over [`FirstOrderSmo`] | two-step estimator over [`FirstOrderSmo`] |
 //! | `SuperTwisting` | cascade over [`SuperTwisting`] | two-step over [`SuperTwisting`] |
+//! | `Levant` | cascade over [`Levant3`] | two-step over [`SuperTwisting`] |
 //! | `Accel` | [`AccelSlope`] | [`static_bank`] |
 //! | `Kalman` | [`KalmanSlope`] | [`static_bank`] |
 //!
@@ -15,6 +16,7 @@ use super::accel::AccelSlope;
 use super::bank::{static_bank, BankEstimator};
 use super::differentiator::FirstOrderSmo;
 use super::kalman::{KalmanSlope, KalmanTuning};
+use super::levant3::Levant3;
 use super::model::{CarModel, CarSample};
 use super::roll_source::{AbsoluteRoll, StraightZero};
 use super::slope::SlopeCascade;
@@ -28,6 +30,10 @@ pub enum Method {
     Smo,
     /// Super-twisting (second-order sliding-mode) observers.
     SuperTwisting,
+    /// Levant's second-order differentiator (3-sliding) in the slope
+    /// cascade, whose slope state is not the one its sign term drives;
+    /// super-twisting bank.
+    Levant,
     /// Accelerometer minus wheel-speed derivative (baseline).
     Accel,
     /// Lingman & Schmidtbauer style Kalman filter (baseline).
@@ -36,9 +42,10 @@ pub enum Method {
 
 impl Method {
     /// Every method, in table order.
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Smo,
         Method::SuperTwisting,
+        Method::Levant,
         Method::Accel,
         Method::Kalman,
     ];
@@ -47,6 +54,7 @@ impl Method {
         match self {
             Method::Smo => "smo",
             Method::SuperTwisting => "super-twisting",
+            Method::Levant => "levant",
             Method::Accel => "accel",
             Method::Kalman => "kalman",
         }
@@ -65,6 +73,14 @@ pub struct Tuning {
     /// only unknown the slope observers track,
     /// `|d'| <= M g |sigma'| / (Me Re)` ([`CarModel::wheel_grade_rate`]).
     pub slope_rate: f64,
+    /// Bound on the road's slope acceleration `|sigma''|`, rad/s^2, for
+    /// [`Method::Levant`], whose sign term needs a bound on `|d''|`:
+    /// `d'' = -M g ((cos sigma - Crr sin sigma) sigma''
+    /// - (sin sigma + Crr cos sigma) sigma'^2) / (Me Re)`, so
+    /// `|d''| <= M g sqrt(1 + Crr^2) (|sigma''| + sigma'^2) / (Me Re)`.
+    /// The cubic grade transitions of the car scenarios peak at
+    /// `6 (delta sigma) / T^2`, up to 0.047 rad/s^2 (-8 % in 80 m at 25 m/s).
+    pub slope_accel: f64,
     /// First-order SMO: time constant `L1/L2` of its rate estimate, s.
     pub smo_tau: f64,
     /// Bound on `|phi''|`, rad/s^3 (for the `phi` differentiator).
@@ -85,6 +101,7 @@ impl Default for Tuning {
     fn default() -> Self {
         Tuning {
             slope_rate: 0.05,
+            slope_accel: 0.05,
             smo_tau: 0.3,
             roll_accel: 0.3,
             roll_jerk: 1.0,
@@ -104,6 +121,14 @@ impl Tuning {
     pub fn smo(&self, bound: f64) -> FirstOrderSmo {
         let l2 = 1.1 * bound;
         FirstOrderSmo::new(self.smo_tau * l2, l2)
+    }
+
+    /// Levant's second-order differentiator for the slope cascade of
+    /// `model`: `L = M g sqrt(1 + Crr^2) (slope_accel + slope_rate^2) /
+    /// (Me Re)` bounds `|d''|` (see [`Tuning::slope_accel`]).
+    pub fn levant(&self, model: &CarModel) -> Levant3 {
+        let r = self.slope_rate;
+        Levant3::from_bound(model.wheel_grade_rate(libm::fabs(self.slope_accel) + r * r))
     }
 }
 
@@ -132,6 +157,7 @@ pub struct CarEstimate {
 enum Inner {
     Smo(SlopeCascade<FirstOrderSmo>, BankEstimator<FirstOrderSmo>),
     St(SlopeCascade<SuperTwisting>, BankEstimator<SuperTwisting>),
+    L3(SlopeCascade<Levant3>, BankEstimator<SuperTwisting>),
     Accel(AccelSlope, WheelMonitor),
     Kalman(KalmanSlope, WheelMonitor, f64),
 }
@@ -168,6 +194,14 @@ impl CarObserver {
                     SuperTwisting::from_bound(tuning.roll_jerk),
                 ),
             ),
+            Method::Levant => Inner::L3(
+                SlopeCascade::new(model, tuning.levant(&model)),
+                BankEstimator::new(
+                    model,
+                    SuperTwisting::from_bound(tuning.roll_accel),
+                    SuperTwisting::from_bound(tuning.roll_jerk),
+                ),
+            ),
             Method::Accel => Inner::Accel(
                 AccelSlope::new(tuning.accel_fc),
                 WheelMonitor::new(WheelLimits::new(re)),
@@ -194,6 +228,7 @@ impl CarObserver {
         match &mut self.inner {
             Inner::Smo(c, _) => *c = c.clone().with_state(slope, speed),
             Inner::St(c, _) => *c = c.clone().with_state(slope, speed),
+            Inner::L3(c, _) => *c = c.clone().with_state(slope, speed),
             Inner::Kalman(k, ..) => *k = k.with_slope(slope),
             Inner::Accel(..) => {}
         }
@@ -229,6 +264,18 @@ impl CarObserver {
                         e.valid,
                         e.status,
                         BankKind::St,
+                    )
+                }
+                Inner::L3(c, _) => {
+                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
+                    (
+                        e.slope,
+                        e.speed,
+                        e.accel,
+                        e.fx,
+                        e.valid,
+                        e.status,
+                        BankKind::L3,
                     )
                 }
                 Inner::Accel(a, mon) => {
@@ -290,6 +337,7 @@ impl CarObserver {
         let bank = match (bank_fn, &mut self.inner) {
             (BankKind::Smo, Inner::Smo(_, b)) => b.update(phi, ay, dt).bank,
             (BankKind::St, Inner::St(_, b)) => b.update(phi, ay, dt).bank,
+            (BankKind::L3, Inner::L3(_, b)) => b.update(phi, ay, dt).bank,
             _ => {
                 let b = static_bank(&self.model, phi, ay);
                 if b.is_finite() {
@@ -316,5 +364,6 @@ impl CarObserver {
 enum BankKind {
     Smo,
     St,
+    L3,
     Static,
 }

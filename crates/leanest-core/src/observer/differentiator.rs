@@ -29,6 +29,8 @@
 //! term, i.e. by the bound on the derivative of the unknown, which is why
 //! the slope cascade puts the known vehicle dynamics into `u` and leaves
 //! only the slope (whose rate is physically small) to the sliding term.
+//! To go below that floor the sign term has to drive a state above the
+//! estimate: [`crate::observer::levant3`].
 //!
 //! Discretised by explicit Euler with the sample's real `dt`: at sample rate
 //! the sliding band is `|e| <= L1 dt`.

@@ -5,6 +5,8 @@
 //! * [`differentiator`]: the paper's first-order sliding-mode observer used
 //!   as a robust differentiator, and the [`Differentiator`] trait.
 //! * [`super_twisting`]: Levant's super-twisting differentiator.
+//! * [`levant3`]: Levant's second-order (three-state) differentiator, whose
+//!   slope state is not the one its sign term drives (less chattering).
 //! * [`wheels`]: four wheel speeds to one reference speed, with dropout,
 //!   lock and spin detection.
 //! * [`slope`]: the three-step slope cascade.
@@ -27,6 +29,7 @@ pub mod bank;
 pub mod car;
 pub mod differentiator;
 pub mod kalman;
+pub mod levant3;
 pub mod model;
 pub mod roll_source;
 pub mod slope;
@@ -43,6 +46,7 @@ pub use bank::{static_bank, BankEstimate, BankEstimator};
 pub use car::{CarEstimate, CarObserver, Method, Tuning};
 pub use differentiator::{Derivative, Differentiator, FirstOrderSmo};
 pub use kalman::{KalmanSlope, KalmanTuning};
+pub use levant3::Levant3;
 pub use model::{CarModel, CarSample};
 pub use roll_source::{AbsoluteRoll, StraightZero};
 pub use slope::{SlopeCascade, SlopeEstimate};

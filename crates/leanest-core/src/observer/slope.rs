@@ -1,8 +1,8 @@
 //! The three-step slope cascade of Jaballah et al.
 //!
-//! 1. A sliding-mode observer (the paper's first-order one, or the
-//!    super-twisting one) on the mean wheel speed gives `omega` and
-//!    `omega'`. The known vehicle dynamics go in as the model term the paper
+//! 1. A sliding-mode observer (the paper's first-order one, the
+//!    super-twisting one or Levant's second-order one) on the mean wheel
+//!    speed gives `omega` and `omega'`. The known vehicle dynamics go in as the model term the paper
 //!    allows ("+ model term where known", METHODS.md section 3): wheel and
 //!    body equations summed (`Fx` eliminated),
 //!    `omega' = u + d`, `u = (Tf/Re - D(Re omega)) / (Me Re)`,

@@ -2,5 +2,6 @@
 //! instead, on the same simulated rides, over several seeds.
 
 pub mod car;
+pub mod car_sweep;
 pub mod gps;
 pub mod imu;

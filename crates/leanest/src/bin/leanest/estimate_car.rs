@@ -15,6 +15,9 @@ pub enum MethodArg {
     Smo,
     /// Super-twisting (second-order sliding-mode) observers.
     SuperTwisting,
+    /// Levant's second-order differentiator for slope (its sign term drives
+    /// the slope rate, not the slope), super-twisting for bank.
+    Levant,
     /// Accelerometer minus wheel-speed derivative (baseline).
     Accel,
     /// Kalman filter for slope and mass (baseline).
@@ -26,6 +29,7 @@ impl From<MethodArg> for Method {
         match m {
             MethodArg::Smo => Method::Smo,
             MethodArg::SuperTwisting => Method::SuperTwisting,
+            MethodArg::Levant => Method::Levant,
             MethodArg::Accel => Method::Accel,
             MethodArg::Kalman => Method::Kalman,
         }
@@ -48,7 +52,7 @@ pub struct Args {
     #[arg(short, long)]
     output: PathBuf,
     /// Estimator.
-    #[arg(long, value_enum, default_value = "super-twisting")]
+    #[arg(long, value_enum, default_value = "levant")]
     method: MethodArg,
     /// Vehicle preset name or TOML file.
     #[arg(long, default_value = "bmw-320i", value_name = "PRESET|FILE")]
