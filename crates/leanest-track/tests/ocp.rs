@@ -2,7 +2,7 @@
 //! roll lead, the no-pedalling rule, the Jacobians and the convergence flag.
 
 use leanest_track::ocp::integrate::{step, step_jac, Interval};
-use leanest_track::ocp::model::{Control, Road, State, NX};
+use leanest_track::ocp::model::{rhs, rhs_jac, Control, Road, State, NX};
 use leanest_track::ocp::{solve, OcpError, Params, Track};
 
 fn solved(track: &Track, p: &Params) -> leanest_track::ocp::Solution {
@@ -141,6 +141,70 @@ fn step_jacobian_matches_finite_differences() {
     }
 }
 
+/// The value-only right-hand side of the rollouts is the one whose
+/// Jacobians the sweep uses (same formula, written twice for speed).
+#[test]
+fn rhs_values_agree_with_rhs_jac() {
+    let p = Params::default();
+    for (i, w) in [0.2, -0.4, 0.0].into_iter().enumerate() {
+        let x = State::from_column_slice(&[0.3, -0.05, 7.0 + i as f64, 0.1, -0.2, 0.08, w]);
+        let u = Control::new(0.1, -0.05);
+        let road = Road {
+            curvature: 0.02 * (i as f64 - 1.0),
+            slope: -0.04,
+        };
+        let (a, b) = (rhs(&x, &u, &road, &p), rhs_jac(&x, &u, &road, &p).0);
+        // Same operations in a different order: rounding only.
+        assert!((a - b).amax() < 1e-12 * (1.0 + b.amax()), "{a} vs {b}");
+    }
+}
+
+/// A rider braking from 16 to 9 m/s in 30 m (2.9 m/s^2, as the simulated
+/// riders do before a hairpin) is followed: the default braking bound
+/// allows 0.6 g up to 20 m/s, and only the power-rate penalty rounds the
+/// profile (balancing `(u_W / 0.42)^2` against the speed error over a
+/// ramp-in of ~0.6 s gives ~0.9 m/s). Under the paper's 1200 W the force
+/// is at most `P / v`: the best a trajectory can do is to be `e` low at
+/// the ramp's start and `e` high at its end with
+/// `m ((16 - e)^3 - (9 + e)^3) / (3 P) = 30 m`, so `e` = 2.15 m/s without
+/// drag; drag adds at most 30 % to the deceleration, so `e` > 1.5 m/s.
+#[test]
+fn hard_braking_is_followed() {
+    let v = |s: f64| 16.0 - 7.0 * ((s - 150.0) / 30.0).clamp(0.0, 1.0);
+    let t = Track::sample(300.0, 0.5, |s| (0.0, 0.0, v(s))).unwrap();
+    let worst = |sol: &leanest_track::ocp::Solution| {
+        sol.s
+            .iter()
+            .zip(&sol.speed)
+            .fold(0.0f64, |a, (&s, &u)| a.max((u - v(s)).abs()))
+    };
+    let fast = worst(&solved(&t, &Params::default()));
+    // The power-rate penalty rounds the speed profile's corners.
+    assert!(fast < 1.2, "{fast}");
+    let paper = Params {
+        brake_power_max: 1200.0,
+        ..Params::default()
+    };
+    let slow = worst(&solved(&t, &paper));
+    assert!(slow > 1.5, "{slow}");
+}
+
+/// The timing road is what its documentation says.
+#[test]
+fn synthetic_track_shape() {
+    let t = Track::synthetic(2000.0, 0.5).unwrap();
+    assert_eq!(t.intervals(), 4000);
+    let kmax = t.curvature.iter().fold(0.0f64, |a, k| a.max(k.abs()));
+    assert!(kmax <= 1.0 / 25.0 + 1e-12 && kmax > 1.0 / 106.0);
+    assert!(t
+        .speed
+        .iter()
+        .all(|&v| (9.0 - 1e-12..=15.0 + 1e-12).contains(&v)));
+    // Straights at 15 m/s at the start of each 400 m block.
+    assert_eq!(t.curvature[100], 0.0);
+    assert_eq!(t.speed[100], 15.0);
+}
+
 /// A capped iteration count is reported, never passed off as converged.
 #[test]
 fn iteration_limit_is_an_error_with_the_iterate() {
@@ -224,9 +288,9 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len().max(1) as f64).sqrt()
 }
 
-/// With the paper's parameters (1200 W braking, no pedalling above 15
-/// degrees) the tracker converges on both simulated bicycle rides, and
-/// its roll is no worse than the steady baseline's on the same curvature.
+/// With the default parameters (the paper's, but 10 kW braking; no
+/// pedalling above 15 degrees) the tracker converges on both simulated
+/// bicycle rides (the accuracy is `leanest bench gps`'s business).
 #[test]
 fn converges_on_the_bicycle_scenarios() {
     use leanest_track::clothoid::{CourseFitConfig, FitMethod};

@@ -18,7 +18,7 @@
 //! The bounds and the no-pedalling rule are exterior quadratic penalties
 //! (`(z)+ = max(z, 0)`) with weight rho: a violation of `e` costs `rho h e^2`,
 //! so at the optimum violations are of order `gradient / rho`, negligible at
-//! the default `rho = 1e4`. `cap(phi)` is [`super::model::power_cap`].
+//! the default `rho = 1e3`. `cap(phi)` is [`super::model::power_cap`].
 
 use nalgebra::{SMatrix, SVector};
 
@@ -110,6 +110,9 @@ pub fn stage(
     // Bounds |delta_n| <= 1 and |W_n| <= 1.
     for i in [DELTA, POWER] {
         let (z, on) = plus(x[i].abs() - 1.0);
+        if on == 0.0 {
+            continue;
+        }
         let mut j = SVector::<f64, NZ>::zeros();
         j[i] = pen * on * x[i].signum();
         q.add(pen * z, &j, with_model);
@@ -117,31 +120,37 @@ pub fn stage(
     // No pedalling above the roll limit: W_n <= cap(phi).
     let (cap, dcap) = power_cap(x[PHI], p);
     let (z, on) = plus(x[POWER] - cap);
-    let mut j = SVector::<f64, NZ>::zeros();
-    j[POWER] = pen * on;
-    j[PHI] = -pen * on * dcap;
-    q.add(pen * z, &j, with_model);
+    if on > 0.0 {
+        let mut j = SVector::<f64, NZ>::zeros();
+        j[POWER] = pen * on;
+        j[PHI] = -pen * on * dcap;
+        q.add(pen * z, &j, with_model);
+    }
     // |ay| <= ay_max, ay = v^2 delta_n delta_max / L.
     let ay = acc_lat(x, p);
     let (z, on) = plus(ay.abs() / p.acc_lat_max - 1.0);
-    let mut j = SVector::<f64, NZ>::zeros();
-    let c = pen * on * ay.signum() / p.acc_lat_max;
-    j[V] = c * 2.0 * ay / x[V];
-    j[DELTA] = c * x[V] * x[V] * p.steer_max / p.wheelbase;
-    q.add(pen * z, &j, with_model);
+    if on > 0.0 {
+        let mut j = SVector::<f64, NZ>::zeros();
+        let c = pen * on * ay.signum() / p.acc_lat_max;
+        j[V] = c * 2.0 * ay / x[V];
+        j[DELTA] = c * x[V] * x[V] * p.steer_max / p.wheelbase;
+        q.add(pen * z, &j, with_model);
+    }
     // |ax| <= ax_max.
     let ax = acc_long(x, road, p);
     let (z, on) = plus(ax.abs() / p.acc_long_max - 1.0);
-    let mut j = SVector::<f64, NZ>::zeros();
-    let c = pen * on * ax.signum() / p.acc_long_max;
-    let pw = if x[POWER] >= 0.0 {
-        p.power_max
-    } else {
-        p.brake_power_max
-    };
-    j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
-    j[POWER] = c * pw / (p.mass * x[V]);
-    q.add(pen * z, &j, with_model);
+    if on > 0.0 {
+        let mut j = SVector::<f64, NZ>::zeros();
+        let c = pen * on * ax.signum() / p.acc_long_max;
+        let pw = if x[POWER] >= 0.0 {
+            p.power_max
+        } else {
+            p.brake_power_max
+        };
+        j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
+        j[POWER] = c * pw / (p.mass * x[V]);
+        q.add(pen * z, &j, with_model);
+    }
     q
 }
 

@@ -72,13 +72,19 @@ fn power_scale(w_n: f64, p: &Params) -> f64 {
 
 /// `s_dot = v cos(alpha) / (1 - n k)` and its gradient in x.
 pub fn s_dot(x: &State, k: f64) -> (f64, SVector<f64, NX>) {
-    let (n, a, v) = (x[N], x[ALPHA], x[V]);
+    s_dot_sc(x, k, x[ALPHA].sin_cos())
+}
+
+/// [`s_dot`] with `(sin alpha, cos alpha)` already known (one `sin_cos` per
+/// model evaluation: it is a large share of the solver's time).
+fn s_dot_sc(x: &State, k: f64, (sa, ca): (f64, f64)) -> (f64, SVector<f64, NX>) {
+    let (n, v) = (x[N], x[V]);
     let e = 1.0 - n * k;
-    let sd = v * a.cos() / e;
+    let sd = v * ca / e;
     let mut g = SVector::<f64, NX>::zeros();
     g[N] = sd * k / e;
-    g[ALPHA] = -v * a.sin() / e;
-    g[V] = a.cos() / e;
+    g[ALPHA] = -v * sa / e;
+    g[V] = ca / e;
     (sd, g)
 }
 
@@ -86,9 +92,8 @@ pub fn s_dot(x: &State, k: f64) -> (f64, SVector<f64, NX>) {
 pub fn acc_long(x: &State, road: &Road, p: &Params) -> f64 {
     let (v, w) = (x[V], x[POWER]);
     let m = p.mass;
-    (w * power_scale(w, p) / v
-        - m * p.gravity * (p.rolling_resistance * road.slope.cos() + road.slope.sin())
-        - p.drag * v * v)
+    let (sb, cb) = road.slope.sin_cos();
+    (w * power_scale(w, p) / v - m * p.gravity * (p.rolling_resistance * cb + sb) - p.drag * v * v)
         / m
 }
 
@@ -98,18 +103,24 @@ pub fn acc_lat(x: &State, p: &Params) -> f64 {
 }
 
 /// Time derivatives `q = x_dot` (except `alpha_dot`'s `- k s_dot`, added
-/// in [`rhs`]) and their Jacobians.
-fn time_rhs(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX, JacU) {
-    let (a, v, phi, dn, w) = (x[ALPHA], x[V], x[PHI], x[DELTA], x[POWER]);
+/// in [`rhs`]) and their Jacobians; `sc` is `(sin alpha, cos alpha)`.
+fn time_rhs(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    p: &Params,
+    (sa, ca): (f64, f64),
+) -> (State, JacX, JacU) {
+    let (v, phi, dn, w) = (x[V], x[PHI], x[DELTA], x[POWER]);
     let cd = p.steer_max / p.wheelbase;
     let cr = p.mass * p.cog_height / p.roll_inertia;
     let pw = power_scale(w, p);
     let mut q = State::zeros();
     let mut jx = JacX::zeros();
     let mut ju = JacU::zeros();
-    q[N] = v * a.sin();
-    jx[(N, ALPHA)] = v * a.cos();
-    jx[(N, V)] = a.sin();
+    q[N] = v * sa;
+    jx[(N, ALPHA)] = v * ca;
+    jx[(N, V)] = sa;
     q[ALPHA] = v * dn * cd;
     jx[(ALPHA, V)] = dn * cd;
     jx[(ALPHA, DELTA)] = v * cd;
@@ -130,15 +141,32 @@ fn time_rhs(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX, Ja
 }
 
 /// `dx/ds = x_dot / s_dot` (with `alpha' = alpha_dot / s_dot`, whose
-/// `- k s_dot` term becomes the constant `- k`).
+/// `- k s_dot` term becomes the constant `- k`). The values of
+/// [`rhs_jac`] without its Jacobians, for the rollouts.
 pub fn rhs(x: &State, u: &Control, road: &Road, p: &Params) -> State {
-    rhs_jac(x, u, road, p).0
+    let (n, a, v, phi, dn) = (x[N], x[ALPHA], x[V], x[PHI], x[DELTA]);
+    let (sa, ca) = a.sin_cos();
+    let k = road.curvature;
+    let cd = p.steer_max / p.wheelbase;
+    let cr = p.mass * p.cog_height / p.roll_inertia;
+    // 1 / s_dot = (1 - n k) / (v cos(alpha)).
+    let inv = (1.0 - n * k) / (v * ca);
+    State::from([
+        v * sa * inv,
+        v * dn * cd * inv - k,
+        acc_long(x, road, p) * inv,
+        x[PHI_DOT] * inv,
+        cr * (p.gravity * phi - v * v * dn * cd) * inv,
+        u[0] * inv,
+        u[1] * inv,
+    ])
 }
 
 /// `dx/ds` and its Jacobians: `d(q/S)/dx = (dq/dx) / S - q (dS/dx)^T / S^2`.
 pub fn rhs_jac(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX, JacU) {
-    let (q, jq, juq) = time_rhs(x, u, road, p);
-    let (sd, gs) = s_dot(x, road.curvature);
+    let sc = x[ALPHA].sin_cos();
+    let (q, jq, juq) = time_rhs(x, u, road, p, sc);
+    let (sd, gs) = s_dot_sc(x, road.curvature, sc);
     let inv = 1.0 / sd;
     let mut f = q * inv;
     let jx = jq * inv - (q * gs.transpose()) * (inv * inv);

@@ -34,8 +34,19 @@ pub struct Params {
     pub drag: f64,
     /// Largest pedalling power W_max, W (`W_n = 1`).
     pub power_max: f64,
-    /// Largest braking power, W (`W_n = -1`). The paper's symmetric bound
-    /// `|W_n| <= 1` makes this equal to `power_max`.
+    /// Largest braking power, W (`W_n = -1`).
+    ///
+    /// **Not the paper's value.** The paper's symmetric bound `|W_n| <= 1`
+    /// makes this equal to `power_max` (1200 W), which lets the model brake
+    /// at only `1200 / (m v)` = 1.1 m/s^2 at 13 m/s (0.4 m/s^2 on a -7 %
+    /// descent, where gravity pushes 58 N). Brakes are not power-limited:
+    /// a road bike's deceleration is limited by tyre grip and pitch-over,
+    /// about 0.6 g with the rider's centre of mass 1 m up. 85 kg at 0.6 g
+    /// from 20 m/s dissipates 10 kW, so 10 kW lets the model brake as a
+    /// rider can up to 20 m/s (the `acc_long_max` bound still applies).
+    /// With 1200 W, on the simulated descent the model arrives at each
+    /// hairpin 3 m/s too fast, saturates `acc_lat_max` and leaves the path:
+    /// roll RMSE 4.97 deg against 2.61 deg with 10 kW.
     pub brake_power_max: f64,
     /// Largest rate of power W_dot_max, W/s (scales the power-rate cost).
     pub power_rate_max: f64,
@@ -90,7 +101,9 @@ pub struct SolverSettings {
     /// Most Gauss-Newton iterations.
     pub max_iterations: usize,
     /// Converged when the predicted decrease of a full step is below
-    /// `tolerance * max(J, 1)`.
+    /// `tolerance * max(J, 1)`: 1e-3, a further step would lower the cost
+    /// by under 0.1 %. On the simulated bicycle rides 1e-5 costs 1.6 times
+    /// the iterations and moves the roll RMSE by under 0.02 deg.
     pub tolerance: f64,
     /// Lowest speed a trial trajectory may reach, m/s (the model divides by v).
     pub min_speed: f64,
@@ -106,7 +119,7 @@ impl Default for Params {
             rolling_resistance: 0.004,
             drag: 0.15,
             power_max: 1200.0,
-            brake_power_max: 1200.0,
+            brake_power_max: 10_000.0,
             power_rate_max: 50.0,
             steer_max: 0.52,
             steer_rate_max: 0.52,
@@ -139,7 +152,7 @@ impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings {
             max_iterations: 100,
-            tolerance: 1e-5,
+            tolerance: 1e-3,
             min_speed: 0.5,
         }
     }

@@ -59,6 +59,27 @@ impl Track {
         Ok(t)
     }
 
+    /// A synthetic road `length` m long for timing the solver: every 400 m a
+    /// 150 m straight, a 25 m clothoid entry, a 50 m arc of radius 25-105 m
+    /// (alternating sides), a 25 m clothoid exit and a 150 m straight; the
+    /// reference speed drops from 15 to 9 m/s through each corner (about
+    /// the criterium's lateral accelerations) and the slope swings by
+    /// +-2 % over 4.4 km.
+    pub fn synthetic(length: f64, mesh: f64) -> Result<Track, OcpError> {
+        Track::sample(length, mesh, |s| {
+            let i = (s / 400.0) as u64;
+            let x = s - 400.0 * i as f64;
+            let radius = 25.0 + ((i * 37) % 11) as f64 * 8.0;
+            let side = if i.is_multiple_of(2) { 1.0 } else { -1.0 };
+            let ramp = ((x - 150.0) / 25.0).clamp(0.0, 1.0) - ((x - 225.0) / 25.0).clamp(0.0, 1.0);
+            (
+                side * ramp / radius,
+                0.02 * (s / 700.0).sin(),
+                15.0 - 6.0 * ramp,
+            )
+        })
+    }
+
     /// Number of mesh intervals N.
     pub fn intervals(&self) -> usize {
         self.curvature.len().saturating_sub(1)

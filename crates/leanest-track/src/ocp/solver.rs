@@ -17,7 +17,7 @@
 
 use super::cost::{stage, terminal};
 use super::integrate::step;
-use super::model::{admissible, Control, State, DELTA, PHI, POWER, V};
+use super::model::{admissible, power_cap, Control, State, DELTA, PHI, POWER, V};
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain};
@@ -151,7 +151,8 @@ type Stage = (Vec<State>, Vec<Control>, Convergence);
 /// depends on the roll), and a Gauss-Newton start from the steady state
 /// stalls on it. So the solve is a continuation: first without the cap,
 /// then with the cap's smooth step at twice its width, then at the
-/// requested width, each stage warm-started from the last. Only the last
+/// requested width, each stage warm-started from the last with its power
+/// projected under the stage's cap (`W_n <= cap(phi)`). Only the last
 /// stage's stopping test decides `converged`; iterations add up.
 pub fn solve(
     track: &Track,
@@ -182,6 +183,13 @@ pub fn solve(
         // iterations that the next stage would undo anyway.
         if i + 1 < n_stages {
             sp.solver.tolerance *= 100.0;
+        }
+        // Start each stage under its own cap: the last stage's rider
+        // pedalled while leaning where this cap forbids it, and paying that
+        // violation's penalty first costs tens of short Gauss-Newton steps
+        // (on the simulated descent 64 iterations against 25 in all).
+        for x in guess.0.iter_mut() {
+            x[POWER] = x[POWER].min(power_cap(x[PHI], sp).0);
         }
         let mut prog = |it: usize, j: f64| progress(done + it, j);
         let (xs, us, mut conv) = solve_stage(track, sp, guess, &mut prog)?;

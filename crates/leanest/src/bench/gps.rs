@@ -16,7 +16,7 @@ use leanest_sim::scenario::find;
 use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::clothoid::FitMethod;
 use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
-use leanest_track::ocp::Params;
+use leanest_track::ocp::{solve, OcpError, Params, Track};
 use leanest_track::ride::{Ride, RideRecord};
 
 /// One scenario, seed and method.
@@ -36,6 +36,8 @@ pub struct GpsScore {
     pub acc_lat_rmse_g: f64,
     /// Wall time of the estimate per km of ride, s/km.
     pub seconds_per_km: f64,
+    /// CPU time of the estimate per km of ride, s/km (the machine is shared).
+    pub cpu_seconds_per_km: f64,
     /// Solver iterations (0 for steady).
     pub iterations: usize,
     /// Whether the solver converged (true for steady).
@@ -57,6 +59,9 @@ pub enum GpsBenchError {
     /// The estimate failed.
     #[error("estimate: {0}")]
     Estimate(String),
+    /// A dump file could not be written.
+    #[error("writing {0}")]
+    Io(String),
 }
 
 fn rmse(a: &[f64], b: &[f64]) -> f64 {
@@ -66,6 +71,18 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
 
 /// Simulate `scenario` with `seed` at 10 Hz and score both methods.
 pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScore>, GpsBenchError> {
+    run_one_dump(scenario, seed, params, None)
+}
+
+/// [`run_one`], also writing per-fix truth and estimates
+/// (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
+/// (`DIR/SCENARIO-SEED-mesh.csv`) when `dump` names a directory.
+pub fn run_one_dump(
+    scenario: &str,
+    seed: u64,
+    params: &Params,
+    dump: Option<&std::path::Path>,
+) -> Result<Vec<GpsScore>, GpsBenchError> {
     let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
     let cfg = SimConfig::for_scenario(sc);
     let rate = 10.0;
@@ -115,8 +132,9 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
     }
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
+    let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
     for (method, name) in [(Method::Ocp, "ocp"), (Method::Steady, "steady")] {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), cpu_time());
         let courses = Courses {
             course: &course_fix,
             config: CourseFitConfig {
@@ -135,6 +153,7 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
         )
         .map_err(|e| GpsBenchError::Estimate(e.to_string()))?;
         let secs = t0.elapsed().as_secs_f64();
+        let cpu = cpu_time() - c0;
         // The cleaned ride keeps the fixes in order; match them to rows by time.
         let t_first = t[rows[0]];
         let idx: Vec<usize> = est
@@ -154,6 +173,46 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
         // Truth at the instant each fix describes.
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
+        if dump.is_some() {
+            if cols.is_empty() {
+                cols.push(("t".into(), est.t.clone()));
+                cols.push(("s".into(), est.s.clone()));
+                cols.push(("curvature".into(), est.curvature.clone()));
+                for c in [
+                    "roll_ref",
+                    "acc_long_ref",
+                    "acc_lat_ref",
+                    "speed_ref",
+                    "curvature_ref",
+                    "distance_ref",
+                ] {
+                    cols.push((c.into(), pick(col(c)?)));
+                }
+            }
+            cols.push((format!("roll_{name}"), est.roll.clone()));
+            cols.push((format!("acc_long_{name}"), est.acc_long.clone()));
+            cols.push((format!("acc_lat_{name}"), est.acc_lat.clone()));
+            cols.push((format!("speed_{name}"), est.speed.clone()));
+            if let (Some(dir), Some(sol)) = (dump, &est.solution) {
+                let mesh = [
+                    ("s", &sol.s),
+                    ("t", &sol.t),
+                    ("n", &sol.n),
+                    ("alpha", &sol.alpha),
+                    ("speed", &sol.speed),
+                    ("roll", &sol.roll),
+                    ("steer", &sol.steer),
+                    ("power", &sol.power),
+                    ("acc_long", &sol.acc_long),
+                    ("acc_lat", &sol.acc_lat),
+                ];
+                let named: Vec<(String, Vec<f64>)> = mesh
+                    .iter()
+                    .map(|(n, c)| (n.to_string(), c.to_vec()))
+                    .collect();
+                write_csv(&dir.join(format!("{scenario}-{seed}-mesh.csv")), &named)?;
+            }
+        }
         out.push(GpsScore {
             scenario: scenario.into(),
             seed,
@@ -162,21 +221,42 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
             acc_long_rmse_g: rmse(&est.acc_long, &pick(ax_ref)) / g,
             acc_lat_rmse_g: rmse(&est.acc_lat, &pick(ay_ref)) / g,
             seconds_per_km: secs / km.max(1e-9),
+            cpu_seconds_per_km: cpu / km.max(1e-9),
             iterations: est.convergence.map_or(0, |c| c.iterations),
             converged: est.convergence.is_none_or(|c| c.converged),
         });
     }
+    if let Some(dir) = dump {
+        write_csv(&dir.join(format!("{scenario}-{seed}-fix.csv")), &cols)?;
+    }
     Ok(out)
+}
+
+/// Write named equal-length columns as CSV.
+fn write_csv(path: &std::path::Path, cols: &[(String, Vec<f64>)]) -> Result<(), GpsBenchError> {
+    use std::fmt::Write as _;
+    let rows = cols.iter().map(|c| c.1.len()).min().unwrap_or(0);
+    let mut text = cols
+        .iter()
+        .map(|c| c.0.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    text.push('\n');
+    for r in 0..rows {
+        let line: Vec<String> = cols.iter().map(|c| format!("{:.6e}", c.1[r])).collect();
+        let _ = writeln!(text, "{}", line.join(","));
+    }
+    std::fs::write(path, text).map_err(|e| GpsBenchError::Io(format!("{}: {e}", path.display())))
 }
 
 /// Markdown table of `scores`.
 pub fn table(scores: &[GpsScore]) -> String {
     let mut s = String::from(
-        "| scenario | seed | method | roll RMSE deg | acc_long RMSE g | acc_lat RMSE g | s/km | iterations |\n|---|---:|---|---:|---:|---:|---:|---:|\n",
+        "| scenario | seed | method | roll RMSE deg | acc_long RMSE g | acc_lat RMSE g | s/km | CPU s/km | iterations |\n|---|---:|---|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in scores {
         s.push_str(&format!(
-            "| {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.3} | {}{} |\n",
+            "| {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} | {}{} |\n",
             r.scenario,
             r.seed,
             r.method,
@@ -184,8 +264,96 @@ pub fn table(scores: &[GpsScore]) -> String {
             r.acc_long_rmse_g,
             r.acc_lat_rmse_g,
             r.seconds_per_km,
+            r.cpu_seconds_per_km,
             r.iterations,
             if r.converged { "" } else { " (not converged)" }
+        ));
+    }
+    s
+}
+
+/// One length of the solve-time curve ([`scaling`]).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ScalingRow {
+    /// Ride length, km.
+    pub km: f64,
+    /// Mesh nodes (0.5 m mesh).
+    pub nodes: usize,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Wall time of the solve, s.
+    pub seconds: f64,
+    /// CPU time of this process during the solve, s (the machine is
+    /// shared: wall time includes other jobs' share of the cores).
+    pub cpu_seconds: f64,
+    /// CPU seconds per km.
+    pub cpu_seconds_per_km: f64,
+    /// Whether the solve converged.
+    pub converged: bool,
+}
+
+/// CPU time used by this process so far, s (Linux `/proc/self/stat`
+/// utime + stime; NaN elsewhere).
+fn cpu_time() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the parenthesised command name; utime and stime are
+    // fields 14 and 15 of the whole line, in clock ticks (100 per second).
+    let Some(rest) = stat.rsplit(')').next() else {
+        return f64::NAN;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok());
+    match (tick(11), tick(12)) {
+        (Some(u), Some(s)) => (u + s) / 100.0,
+        _ => f64::NAN,
+    }
+}
+
+/// Solve the tracker on [`Track::synthetic`] roads of `kms` km at the
+/// 0.5 m mesh and time each solve (one thread).
+pub fn scaling(kms: &[f64], params: &Params) -> Result<Vec<ScalingRow>, GpsBenchError> {
+    let mut rows = Vec::new();
+    for &km in kms {
+        let track = Track::synthetic(km * 1000.0, 0.5)
+            .map_err(|e| GpsBenchError::Estimate(e.to_string()))?;
+        let (t0, c0) = (Instant::now(), cpu_time());
+        let conv = match solve(&track, params, &mut |_, _| {}) {
+            Ok(sol) => sol.convergence,
+            Err(OcpError::NotConverged(sol)) => sol.convergence,
+            Err(e) => return Err(GpsBenchError::Estimate(format!("{km} km: {e}"))),
+        };
+        let cpu = cpu_time() - c0;
+        rows.push(ScalingRow {
+            km,
+            nodes: track.curvature.len(),
+            iterations: conv.iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+            cpu_seconds: cpu,
+            cpu_seconds_per_km: cpu / km,
+            converged: conv.converged,
+        });
+    }
+    Ok(rows)
+}
+
+/// Markdown table of `rows`.
+pub fn scaling_table(rows: &[ScalingRow]) -> String {
+    let mut s = String::from(
+        "| km | nodes | iterations | wall s | CPU s | CPU s/km | CPU ms per iteration per km |\n|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {}{} | {:.2} | {:.2} | {:.3} | {:.2} |\n",
+            r.km,
+            r.nodes,
+            r.iterations,
+            if r.converged { "" } else { " (not converged)" },
+            r.seconds,
+            r.cpu_seconds,
+            r.cpu_seconds_per_km,
+            1e3 * r.cpu_seconds_per_km / r.iterations.max(1) as f64
         ));
     }
     s

@@ -3,7 +3,7 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest::bench::gps::{run_one, table};
+use leanest::bench::gps::{run_one_dump, scaling, scaling_table, table};
 use leanest_track::ocp::Params;
 
 /// Options of `leanest bench gps`.
@@ -18,6 +18,14 @@ pub struct Args {
     /// OCP parameter overrides (TOML).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
+    /// Write per-fix truth and estimates and the OCP mesh solution as CSV
+    /// files into this directory (for diagnosis).
+    #[arg(long)]
+    pub dump: Option<std::path::PathBuf>,
+    /// Instead of the scenarios, time the optimal control on synthetic
+    /// roads of these lengths (km, 0.5 m mesh) to check it is linear.
+    #[arg(long, value_delimiter = ',', num_args = 0.., default_missing_value = "1,3,10,30,100")]
+    pub scaling: Option<Vec<f64>>,
 }
 
 /// Run the benchmark.
@@ -28,13 +36,25 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         )?,
         None => Params::default(),
     };
+    if let Some(kms) = &args.scaling {
+        let rows = scaling(kms, &params)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", scaling_table(&rows));
+        }
+        return Ok(());
+    }
     let scenarios = ["bicycle-descent", "bicycle-criterium"];
     let bar = ui.bar("bench gps");
     let total = (scenarios.len() * args.seeds.len()).max(1);
     let mut scores = Vec::new();
     for (i, sc) in scenarios.iter().enumerate() {
         for (j, &seed) in args.seeds.iter().enumerate() {
-            scores.extend(run_one(sc, seed, &params).with_context(|| format!("{sc} seed {seed}"))?);
+            scores.extend(
+                run_one_dump(sc, seed, &params, args.dump.as_deref())
+                    .with_context(|| format!("{sc} seed {seed}"))?,
+            );
             bar.set_position((1000 * (i * args.seeds.len() + j + 1) / total) as u64);
         }
     }
