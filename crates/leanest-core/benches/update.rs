@@ -5,12 +5,12 @@
 //! turns at 12-40 degrees with noise and 1 deg/s gyro biases), replayed in a
 //! loop, so branch predictors see realistic variation rather than a constant.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
 use leanest_core::ahrs::{FusionAhrs, FusionConfig, Madgwick, Mahony, NaiveIntegration};
 use leanest_core::kinematics::{body_rates, to_45, Attitude, AttitudeRates, Body};
 use leanest_core::roll::{
-    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimator, SpeedRoll,
-    SplitConfig, WarpingFunction,
+    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimator,
+    SpeedRoll, SplitConfig, WarpingFunction,
 };
 use leanest_core::G;
 use std::hint::black_box;
@@ -90,6 +90,17 @@ fn bench(c: &mut Criterion) {
         "speed",
         &mut SpeedRoll::new(SplitConfig::default(), WarpingFunction::Ideal),
     );
+    // The plain steady balance (no lead correction), as before session 3.
+    run(
+        "speed-steady",
+        &mut SpeedRoll::new(
+            SplitConfig {
+                balance_lag: BalanceLag::Fixed(0.0),
+                ..SplitConfig::default()
+            },
+            WarpingFunction::Ideal,
+        ),
+    );
     run(
         "gyro",
         &mut GyroRoll::new(SplitConfig::default(), GyroLfMode::LeastSquares),
@@ -98,5 +109,50 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// Every estimator of the bench by name, for the fixed-count mode.
+fn by_name(name: &str) -> Option<Box<dyn RollEstimator>> {
+    Some(match name {
+        "madgwick" => Box::new(Madgwick::new(0.1)),
+        "speed" => Box::new(SpeedRoll::new(
+            SplitConfig::default(),
+            WarpingFunction::Ideal,
+        )),
+        "speed-steady" => Box::new(SpeedRoll::new(
+            SplitConfig {
+                balance_lag: BalanceLag::Fixed(0.0),
+                ..SplitConfig::default()
+            },
+            WarpingFunction::Ideal,
+        )),
+        "gyro" => Box::new(GyroRoll::new(
+            SplitConfig::default(),
+            GyroLfMode::LeastSquares,
+        )),
+        "blend" => Box::new(BlendedRoll::new(BlendConfig::default())),
+        _ => return None,
+    })
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+/// `UPDATE_ONLY=NAME UPDATE_N=N`: just `N` updates of one estimator, for an
+/// outside CPU-time measurement (`perf stat -e task-clock`) that a loaded,
+/// shared machine does not distort the way it distorts wall time.
+fn main() {
+    if let (Ok(name), Ok(n)) = (std::env::var("UPDATE_ONLY"), std::env::var("UPDATE_N")) {
+        let n: usize = n.parse().unwrap_or(0);
+        let samples = stream();
+        let Some(mut est) = by_name(&name) else {
+            eprintln!("unknown estimator {name}");
+            std::process::exit(2);
+        };
+        let mut acc = 0.0;
+        for k in 0..n {
+            acc += est.update(black_box(&samples[k % samples.len()])).roll;
+        }
+        println!("{name} {n} {acc}");
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

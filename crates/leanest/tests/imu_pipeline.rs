@@ -99,3 +99,39 @@ fn warping_fit_on_circles_round_trips() {
     .unwrap();
     assert!(est.iter().all(|e| e[1].is_finite()));
 }
+
+/// RMSE (rad) of `est` rows `(t, roll, _)` against `roll_ref` after 10 s.
+fn rmse_after_warmup(r: &Ride, est: &[[f64; 3]]) -> f64 {
+    let (t, truth) = (r.column("t").unwrap(), r.column("roll_ref").unwrap());
+    let t0 = t[0] + 10.0;
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (e, (&tk, &phi)) in est.iter().zip(t.iter().zip(truth)) {
+        assert_eq!(e[0], tk);
+        if tk >= t0 {
+            sum += (e[1] - phi).powi(2);
+            n += 1;
+        }
+    }
+    (sum / n as f64).sqrt()
+}
+
+#[test]
+fn learnt_balance_lead_beats_the_steady_balance_on_a_slalom() {
+    // The slalom is all lean-ins and lean-outs: the steady balance misses
+    // the lean's lead on every one (tau*A*phi' with phi' up to ~60 deg/s),
+    // which dominates its error; the learnt lead removes that first-order
+    // term, so it must at least halve the RMSE.
+    use leanest_core::roll::BalanceLag;
+    let r = ride("motorcycle-slalom", 7, 50.0);
+    let run = |lag: BalanceLag| {
+        let opts = EstimatorOptions {
+            method: Method::Speed,
+            balance_lag: lag,
+            ..EstimatorOptions::default()
+        };
+        rmse_after_warmup(&r, &run_on_ride(&r, opts).unwrap())
+    };
+    let steady = run(BalanceLag::Fixed(0.0));
+    let learnt = run(BalanceLag::default());
+    assert!(learnt < 0.5 * steady, "learnt {learnt} vs steady {steady}");
+}

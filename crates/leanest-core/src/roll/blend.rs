@@ -12,12 +12,10 @@
 //! ```text
 //! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b)
 //! F = [[1, -dt, 0], [0, 1, 0], [0, 0, 1]],   Q = diag(q_r, q_b, q_b)*dt
-//! P = F P F^T + Q   (written out: P00 += -2 dt P01 + dt^2 P11, P0j -= dt P1j)
 //! ```
 //!
-//! **Measurements**, each a scalar update `K = P h^T / s`,
-//! `s = h P h^T + R`, `x += K*nu`, `P -= K (P h^T)^T` (then symmetrised),
-//! with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
+//! **Measurements**, each a scalar update (written out for the structure of
+//! `F` and `h` in [`super::kalman`]), with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
 //! not change with the sample rate. Its bandwidth against a measurement is
 //! `sqrt(q_r/R_c)`: the defaults put it at 1 rad/s, Boniolo's 0.15 Hz.
 //!
@@ -66,11 +64,11 @@
 
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{ratio_roll, DEFAULT_EPS};
-use super::sample::{ImuSample, RollEstimate, RollEstimator};
+use super::kalman::Kalman3;
+use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
 use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
-use crate::G;
 use libm::{sqrt, tan};
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
@@ -144,8 +142,7 @@ impl Default for BlendConfig {
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    x: [f64; 3],
-    p: [[f64; 3]; 3],
+    kf: Kalman3,
     pitch: FrequencySplit,
     seen: bool,
     lean_limit: f64,
@@ -166,12 +163,7 @@ impl BlendedRoll {
         BlendedRoll {
             cfg,
             tracker: BiasTracker::new(cfg.zero, cfg.tracker),
-            x: [0.0; 3],
-            p: [
-                [sr * sr, 0.0, 0.0],
-                [0.0, sb * sb, 0.0],
-                [0.0, 0.0, sb * sb],
-            ],
+            kf: Kalman3::new(sr, sb),
             pitch: FrequencySplit::new(DEFAULT_FC_HZ, 0.0),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
@@ -187,24 +179,15 @@ impl BlendedRoll {
 
     /// State `[phi, b_x, b_z]` (biases relative to the calibrated zero).
     pub fn state(&self) -> [f64; 3] {
-        self.x
+        self.kf.x
     }
 
     /// Covariance of the state.
     pub fn covariance(&self) -> [[f64; 3]; 3] {
-        self.p
+        self.kf.p
     }
 
     fn predict(&mut self, wx: Option<f64>, dt: f64) {
-        if let Some(w) = wx {
-            self.x[0] += dt * (w - self.x[1]);
-        }
-        let p = &mut self.p;
-        p[0][0] += -2.0 * dt * p[0][1] + dt * dt * p[1][1];
-        p[0][1] -= dt * p[1][1];
-        p[0][2] -= dt * p[1][2];
-        p[1][0] = p[0][1];
-        p[2][0] = p[0][2];
         let c = &self.cfg;
         // Without a roll rate the roll is a pure random walk of the rate's size.
         let qr = if wx.is_some() {
@@ -212,70 +195,24 @@ impl BlendedRoll {
         } else {
             0.25
         };
-        p[0][0] += qr * dt;
-        p[1][1] += c.bias_walk * c.bias_walk * dt;
-        p[2][2] += c.bias_walk * c.bias_walk * dt;
-    }
-
-    /// `P h^T` and the innovation variance `s = h P h^T + r`.
-    fn innovation(&self, h: [f64; 3], r: f64) -> ([f64; 3], f64) {
-        let p = &self.p;
-        let ph: [f64; 3] =
-            core::array::from_fn(|i| p[i][0] * h[0] + p[i][1] * h[1] + p[i][2] * h[2]);
-        (ph, h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + r)
-    }
-
-    /// [`Self::correct`] unless the normalised innovation `nu^2/s` exceeds
-    /// `gate^2` (an outlier: a pitch transient the indicator missed).
-    fn correct_gated(&mut self, h: [f64; 3], nu: f64, r: f64, gate: f64) {
-        let (ph, s) = self.innovation(h, r);
-        if nu * nu <= gate * gate * s {
-            self.apply(ph, s, nu);
-        }
-    }
-
-    /// Scalar update with `h`, innovation `nu`, variance `r`.
-    fn correct(&mut self, h: [f64; 3], nu: f64, r: f64) {
-        let (ph, s) = self.innovation(h, r);
-        self.apply(ph, s, nu);
-    }
-
-    /// `x += K nu`, `P -= K (P h^T)^T` with `K = P h^T / s`. The update term
-    /// `ph_i ph_j / s` is symmetric, so only the upper triangle is computed
-    /// and mirrored: `P` stays exactly symmetric without a separate pass.
-    // Index loops mirror the matrix equations in the module docs.
-    #[allow(clippy::needless_range_loop)]
-    fn apply(&mut self, ph: [f64; 3], s: f64, nu: f64) {
-        if !(s.is_finite() && s > 0.0 && nu.is_finite()) {
-            return;
-        }
-        let inv = 1.0 / s;
-        let k = [ph[0] * inv, ph[1] * inv, ph[2] * inv];
-        let p = &mut self.p;
-        for i in 0..3 {
-            self.x[i] += k[i] * nu;
-            for j in i..3 {
-                let v = p[i][j] - k[i] * ph[j];
-                p[i][j] = v;
-                p[j][i] = v;
-            }
-            p[i][i] = p[i][i].max(1e-12);
-        }
+        self.kf.predict(wx, dt, qr, c.bias_walk * c.bias_walk);
     }
 
     fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
-        let cfg = self.cfg;
+        // Borrow, do not copy, the configuration: it is most of the struct.
+        let cfg = &self.cfg;
+        let kf = &mut self.kf;
         let dt = c.dt;
         // R = R_c/dt for every measurement of this sample: one division.
         let inv_dt = 1.0 / dt;
         let mut out = Meas::default();
-        let wz = c.gyro_z.map(|w| w - cfg.zero.z - self.x[2]);
+        let wz = c.gyro_z.map(|w| w - cfg.zero.z - kf.x[2]);
         if let (Some(wz), Some(v)) = (wz, c.speed) {
-            let w = cfg.warping.apply_measurement(v * wz / G, self.x[0]);
+            let w = cfg.warping.apply_measurement(v * wz * INV_G, kf.x[0]);
             if w.saturated
                 || w.sensitivity.is_nan()
                 || w.sensitivity > cfg.max_sensitivity
-                || self.x[0].abs() > self.lean_limit
+                || kf.x[0].abs() > self.lean_limit
             {
                 out.saturated = true;
             } else {
@@ -285,17 +222,16 @@ impl BlendedRoll {
                 // Unknown body pitch theta: wz carries sin(theta)*phi_dot, so
                 // m is off by v*sin(theta)*phi_dot/g (6 degrees of lean at
                 // 50 m/s, 70 deg/s and 3.5 degrees of braking dive).
-                let roll_rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - self.x[1]);
-                let ep = sm * v * cfg.pitch_std * roll_rate / G;
+                let rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - kf.x[1]);
+                let ep = sm * v * cfg.pitch_std * rate * INV_G;
                 let rc = en * en + er * er + ep * ep;
                 // The lean leads the balance of the path by `balance_lag`
                 // (countersteering): the measurement sees phi(t - tau) ~
                 // phi - tau*(wx - b_x).
                 let tau = cfg.balance_lag;
-                let rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - self.x[1]);
-                let pred = self.x[0] - tau * rate;
+                let pred = kf.x[0] - tau * rate;
                 let hx = if c.gyro_x.is_some() { tau } else { 0.0 };
-                self.correct([1.0, hx, sm * v / G], w.roll - pred, rc * inv_dt);
+                kf.correct([1.0, hx, sm * v * INV_G], w.roll - pred, rc * inv_dt);
             }
         }
         // Least squares with the inverse's z column, written out (see gyro_lf).
@@ -318,35 +254,40 @@ impl BlendedRoll {
         }
         let det = a11 * a22 - a12 * a12;
         if det > 0.25 && wz.is_some_and(|w| w.abs() >= 2.0 * cfg.eps) {
-            let (wy, wzl) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+            // One division for the whole 2x2 inverse.
+            let inv_det = 1.0 / det;
+            let (wy, wzl) = (
+                (a22 * b1 - a12 * b2) * inv_det,
+                (a11 * b2 - a12 * b1) * inv_det,
+            );
             let phi = ratio_roll(wy, wzl);
             out.gyro = Some(phi);
-            let tphi = tan(self.x[0].clamp(-1.4, 1.4));
+            let tphi = tan(kf.x[0].clamp(-1.4, 1.4));
             let pr = self.pitch.update(wy - tphi * wzl, dt).hf;
             // Conditioning at the filter's roll: the measured ratio itself is
             // meaningless exactly when it is ill-conditioned.
-            // cos^2(phi) = 1/(1 + tan^2(phi)): no second transcendental.
-            let cphi2 = 1.0 / (1.0 + tphi * tphi);
-            let rc = cphi2 * (cfg.gyro_noise * cfg.gyro_noise + cfg.pitch_weight * pr * pr)
-                / (wzl * wzl + cfg.eps * cfg.eps);
+            // cos^2(phi) = 1/(1 + tan^2(phi)): no second transcendental,
+            // and one division for both denominators.
+            let rc = (cfg.gyro_noise * cfg.gyro_noise + cfg.pitch_weight * pr * pr)
+                / ((1.0 + tphi * tphi) * (wzl * wzl + cfg.eps * cfg.eps));
             // The ratio's Jacobian in the yaw bias grows as 1/|w| where the
-            // linearisation is worst; the gate below keeps the ratio out of
-            // b_z and out of the roll when it disagrees by > gate sigma.
-            // Column z of A^-1 is (-a12, a11)/det; dphi/d(wy, wz) is
-            // (wz, -wy)/|w|^2, bounded here since |wz| >= 2 eps.
+            // linearisation is worst; the gate keeps the ratio out of b_z and
+            // out of the roll when it disagrees by > gate sigma. Column z of
+            // A^-1 is (-a12, a11)/det; dphi/d(wy, wz) is (wz, -wy)/|w|^2,
+            // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
-            let dphi = (wzl * (-a12 / det) - wy * (a11 / det)) / om2;
-            self.correct_gated([1.0, 0.0, dphi], phi - self.x[0], rc * inv_dt, cfg.gate);
+            let dphi = (wzl * (-a12 * inv_det) - wy * (a11 * inv_det)) / om2;
+            kf.correct_gated([1.0, 0.0, dphi], phi - kf.x[0], rc * inv_dt, cfg.gate);
         }
         if self.tracker.learning() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
-                let nu = wx - cfg.zero.x - self.x[1];
-                self.correct([0.0, 1.0, 0.0], nu, r);
+                let nu = wx - cfg.zero.x - kf.x[1];
+                kf.correct_axis(1, nu, r);
             }
             if let Some(gz) = c.gyro_z {
-                let nu = gz - cfg.zero.z - self.x[2];
-                self.correct([0.0, 0.0, 1.0], nu, r);
+                let nu = gz - cfg.zero.z - kf.x[2];
+                kf.correct_axis(2, nu, r);
             }
         }
         out
@@ -379,17 +320,17 @@ impl RollEstimator for BlendedRoll {
             m = self.measure(&c, z);
         }
         self.seen |= m.speed.is_some() || m.gyro.is_some();
-        if !self.x.iter().all(|v| v.is_finite()) {
+        if !self.kf.x.iter().all(|v| v.is_finite()) {
             // Unreachable by construction; a last line against a silent NaN.
             *self = BlendedRoll::new(self.cfg);
         }
         RollEstimate {
-            roll: self.x[0],
+            roll: self.kf.x[0],
             roll_lf_speed: m.speed,
             roll_lf_gyro: m.gyro,
-            bias_x: Some(self.cfg.zero.x + self.x[1]),
-            bias_z: Some(self.cfg.zero.z + self.x[2]),
-            roll_std: Some(sqrt(self.p[0][0])),
+            bias_x: Some(self.cfg.zero.x + self.kf.x[1]),
+            bias_z: Some(self.cfg.zero.z + self.kf.x[2]),
+            roll_std: Some(sqrt(self.kf.p[0][0])),
             valid: self.seen,
             saturated: m.saturated,
             ..Default::default()

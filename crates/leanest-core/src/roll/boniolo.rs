@@ -9,18 +9,16 @@
 //!
 //! **Balance lead.** A rider tips the machine before the path bends
 //! (countersteering), so the steady-turn balance that the speed method
-//! inverts describes the lean `tau` seconds ago: `m(t) = sin(phi(t - tau))`.
-//! Its LF is then `LF(phi) - tau*LF(phi_dot)` to first order, an error of
-//! `tau*d(phi_LF)/dt` that peaks on fast corner entries and exits (0.15 s
-//! times 29 deg/s = 4.3 degrees on the country road's braking entry into a
-//! 38-degree corner). [`SplitConfig::balance_lag`] adds the first-order
-//! correction back: `phi_LF = W(m_LF) + tau*LF(wx - b_x)`, with the roll-rate
-//! low-pass the HF integrator already keeps (`LF(wx) = LF(phi_dot)` without
-//! pitch), so it costs one multiply-add.
+//! inverts describes an earlier lean. [`SplitConfig::balance_lag`] corrects
+//! the LF roll by `tau*H(A*LF(wx - b_x))` (`H` a slow high-pass), with `tau` fixed or learnt on-line
+//! from the ride (derivation and estimator in [`super::lead`]); the
+//! roll-rate low-pass is the one the HF integrator already keeps
+//! (`LF(wx) = LF(phi_dot)` without pitch).
 
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{GyroBasedLf, GyroLfMode, DEFAULT_EPS};
 use super::hf::HfRoll;
+use super::lead::{BalanceLag, LeadEstimator};
 use super::sample::{ImuSample, RollEstimate, RollEstimator};
 use super::speed_lf::{SpeedBasedLf, DEFAULT_MAX_SENSITIVITY};
 use super::warping::WarpingFunction;
@@ -35,11 +33,10 @@ pub struct SplitConfig {
     pub zero: GyroZero,
     /// On-line zero tracking (`None`: calibration only).
     pub tracker: Option<TrackerConfig>,
-    /// Time `tau` by which the lean leads the steady-turn balance, s (see
-    /// module docs; used by [`SpeedRoll`]). It depends on rider and machine;
-    /// the default 0 assumes nothing, as [`super::BlendConfig::balance_lag`]
-    /// does.
-    pub balance_lag: f64,
+    /// How far the lean leads the steady-turn balance (used by
+    /// [`SpeedRoll`]; see [`super::lead`]). It depends on rider and machine,
+    /// so the default learns it from the ride rather than assume a value.
+    pub balance_lag: BalanceLag,
 }
 
 impl Default for SplitConfig {
@@ -48,7 +45,7 @@ impl Default for SplitConfig {
             fc_hz: DEFAULT_FC_HZ,
             zero: GyroZero::default(),
             tracker: Some(TrackerConfig::default()),
-            balance_lag: 0.0,
+            balance_lag: BalanceLag::default(),
         }
     }
 }
@@ -85,7 +82,7 @@ pub struct SpeedRoll {
     zero: Zero,
     hf: HfRoll,
     lf: SpeedBasedLf,
-    lag: f64,
+    lead: LeadEstimator,
 }
 
 impl SpeedRoll {
@@ -95,13 +92,13 @@ impl SpeedRoll {
             zero: Zero::new(&cfg),
             hf: HfRoll::new(cfg.fc_hz, 0.0),
             lf: SpeedBasedLf::new(cfg.fc_hz, warping, DEFAULT_MAX_SENSITIVITY),
-            // A non-finite or negative lead is no lead.
-            lag: if cfg.balance_lag.is_finite() && cfg.balance_lag > 0.0 {
-                cfg.balance_lag
-            } else {
-                0.0
-            },
+            lead: LeadEstimator::new(cfg.balance_lag),
         }
+    }
+
+    /// The balance lead applied at the last sample, s.
+    pub fn balance_lag(&self) -> f64 {
+        self.lead.tau()
     }
 }
 
@@ -111,9 +108,15 @@ impl RollEstimator for SpeedRoll {
         let z = self.zero.update(&c);
         let hf = self.hf.update(sub(c.gyro_x, z.x), c.dt);
         let lf = self.lf.update(sub(c.gyro_z, z.z), c.speed, c.dt);
-        // Balance lead (module docs): the HF integrator's roll-rate low-pass
-        // is LF(wx - b_x).
-        let roll_lf = lf.roll + self.lag * self.hf.wx_lf();
+        // Balance lead (super::lead): the HF integrator's roll-rate
+        // low-pass is LF(wx - b_x).
+        let mut roll_lf = lf.roll;
+        if self.lead.active() {
+            let r = self.hf.wx_lf();
+            let basis = LeadEstimator::amplification(lf.sensitivity, lf.measurement) * r;
+            let usable = lf.valid && !lf.saturated && c.gyro_x.is_some();
+            roll_lf += self.lead.update(lf.roll, basis, r, c.dt, usable);
+        }
         RollEstimate {
             roll: hf + roll_lf,
             roll_hf: Some(hf),

@@ -3,6 +3,10 @@
 
 use crate::kinematics::Body;
 
+/// `1/g`, so that the per-sample `v*wz/g` is a multiplication (a division
+/// costs several multiplications; the results differ by one rounding).
+pub(crate) const INV_G: f64 = 1.0 / crate::G;
+
 /// Largest rate accepted as a real gyro reading, rad/s (automotive MEMS
 /// gyros saturate near 35 rad/s); larger values are treated as missing.
 pub const MAX_RATE: f64 = 100.0;
@@ -63,38 +67,53 @@ pub struct CleanSample {
     pub speed: Option<f64>,
 }
 
+/// `Some(x)` when `|x| <= max`. NaN and the infinities fail that one
+/// comparison, so no separate finiteness test (and no branch for it).
+#[inline(always)]
 fn within(x: f64, max: f64) -> Option<f64> {
-    (x.is_finite() && x.abs() <= max).then_some(x)
+    (x.abs() <= max).then_some(x)
+}
+
+/// `within` for an optional channel.
+#[inline(always)]
+fn within_opt(x: Option<f64>, max: f64) -> Option<f64> {
+    match x {
+        Some(v) => within(v, max),
+        None => None,
+    }
 }
 
 impl ImuSample {
     /// The sanitised view of this sample (see [`CleanSample`]).
+    #[inline]
     pub fn clean(&self) -> CleanSample {
-        let dt = if self.dt.is_finite() && self.dt > 0.0 {
+        // `0 < dt <= f64::MAX` rejects NaN, negatives and +inf at once.
+        let dt = if self.dt > 0.0 && self.dt <= f64::MAX {
             self.dt.min(MAX_DT)
         } else {
             0.0
         };
-        let rate = |x: Option<f64>| x.and_then(|v| within(v, MAX_RATE));
-        let acc = self.acc.and_then(|a| {
-            Some(Body {
-                x: within(a.x, MAX_ACC)?,
-                y: within(a.y, MAX_ACC)?,
-                z: within(a.z, MAX_ACC)?,
-            })
-        });
+        let acc = match self.acc {
+            // One combined test: `&` of the three, no early exits.
+            Some(a) if (a.x.abs() <= MAX_ACC) & (a.y.abs() <= MAX_ACC) & (a.z.abs() <= MAX_ACC) => {
+                Some(a)
+            }
+            _ => None,
+        };
         CleanSample {
             dt,
             gyro_x: within(self.gyro_x, MAX_RATE),
-            gyro_y: rate(self.gyro_y),
-            gyro_z: rate(self.gyro_z),
-            gyro_y45: rate(self.gyro_y45),
-            gyro_z45: rate(self.gyro_z45),
+            gyro_y: within_opt(self.gyro_y, MAX_RATE),
+            gyro_z: within_opt(self.gyro_z, MAX_RATE),
+            gyro_y45: within_opt(self.gyro_y45, MAX_RATE),
+            gyro_z45: within_opt(self.gyro_z45, MAX_RATE),
             acc,
-            speed: self
-                .speed
-                .and_then(|v| within(v, MAX_SPEED))
-                .filter(|v| *v >= 0.0),
+            // A reversing encoder reads the magnitude: keep 0 <= v <= max
+            // (NaN fails both).
+            speed: match self.speed {
+                Some(v) if (0.0..=MAX_SPEED).contains(&v) => Some(v),
+                _ => None,
+            },
         }
     }
 }

@@ -24,9 +24,9 @@
 //! the warping saturates, the output is flagged `saturated` and the last good
 //! LF roll is held rather than following an ill-posed inverse.
 
+use super::sample::INV_G;
 use super::warping::{Warped, WarpingFunction};
 use crate::split::FrequencySplit;
-use crate::G;
 use libm::atan;
 
 /// Default sensitivity limit `|dphi/dm|`: beyond it an error of 0.01 in
@@ -110,7 +110,7 @@ impl SpeedBasedLf {
             self.wz_seen = true;
         }
         let valid = self.v_seen && self.wz_seen;
-        let measurement = self.v.lf() * self.wz.lf() / G;
+        let measurement = self.v.lf() * self.wz.lf() * INV_G;
         let w: Warped = self.warping.apply_measurement(measurement, self.last);
         let saturated =
             w.saturated || w.sensitivity.is_nan() || w.sensitivity > self.max_sensitivity;
@@ -131,6 +131,7 @@ impl SpeedBasedLf {
 mod tests {
     use super::*;
     use crate::roll::tyre::TyreGeometry;
+    use crate::G;
     use libm::{cos, tan};
 
     #[test]

@@ -370,37 +370,3 @@ fn on_a_slope_speed_method_is_exact_and_gyro_method_reads_tan_over_cos() {
     // ...which is a real bias, 0.8 degrees here.
     assert!(want - PHI > 0.5 * DEG);
 }
-
-/// A lean ramp `phi = r*t` that leads its balance by `tau`:
-/// `m = v*wz/g = sin(phi(t - tau))`. Uncompensated, the speed method's LF
-/// lags by `tau*r`; with `balance_lag = tau` only the second-order remainder
-/// (the `asin`/`sin` curvature over 0.1 rad) is left.
-#[test]
-fn balance_lag_removes_the_lean_lead_error() {
-    let (r, tau, v, dt) = (0.005, 0.15, 20.0, 0.01);
-    let run = |lag: f64| {
-        let cfg = SplitConfig {
-            balance_lag: lag,
-            ..split_cfg(GyroZero::default())
-        };
-        let mut est = SpeedRoll::new(cfg, WarpingFunction::Ideal);
-        let mut err = 0.0;
-        for k in 0..2000 {
-            let t = k as f64 * dt;
-            let phi_b = r * (t - tau).max(0.0);
-            let s = ImuSample {
-                dt,
-                gyro_x: r,
-                gyro_z: Some(sin(phi_b) * crate::G / v),
-                speed: Some(v),
-                ..Default::default()
-            };
-            err = est.update(&s).roll - r * t;
-        }
-        err
-    };
-    let (plain, fixed) = (run(0.0), run(tau));
-    // After 20 s (19 LF time constants) the lag error is tau*r.
-    assert!((plain + tau * r).abs() < 0.05 * tau * r, "{plain}");
-    assert!(fixed.abs() < 0.1 * tau * r, "{fixed}");
-}

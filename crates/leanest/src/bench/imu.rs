@@ -15,7 +15,8 @@
 //! * the speed method and the blend use a warping polynomial fitted on
 //!   `motorcycle-circles` with a seed outside the test set (the paper's
 //!   steering-pad identification); `speed-ideal` shows the ideal
-//!   `asin(tan(.))` for comparison;
+//!   `asin(tan(.))` for comparison, and `speed-steady` the fitted warping
+//!   without the balance-lead correction (`--balance-lag 0`);
 //! * per method x scenario: mean over seeds and worst seed of each metric;
 //!   the speed method is also scored against the road roll (`road_roll_ref`),
 //!   which differs from the absolute roll by the bank.
@@ -26,7 +27,7 @@ use std::sync::Mutex;
 use serde::Serialize;
 use thiserror::Error;
 
-use leanest_core::roll::WarpingFunction;
+use leanest_core::roll::{BalanceLag, WarpingFunction};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, Ride, SimError};
 use leanest_sim::scenario::{find, SCENARIOS};
@@ -133,6 +134,14 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
         Entry {
             label: "speed-ideal",
             options: with(Method::Speed, WarpingFunction::Ideal),
+        },
+        // The plain steady balance, to show what the learnt lead earns.
+        Entry {
+            label: "speed-steady",
+            options: EstimatorOptions {
+                balance_lag: BalanceLag::Fixed(0.0),
+                ..with(Method::Speed, fitted)
+            },
         },
     ];
     for m in Method::ALL.iter().copied().filter(|m| *m != Method::Speed) {

@@ -9,7 +9,7 @@ use leanest_core::ahrs::{
     FusionAhrs, FusionConfig, Inclinometer, Madgwick, Mahony, NaiveIntegration,
 };
 use leanest_core::roll::{
-    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, GyroZero, ImuSample, RollEstimate,
+    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, GyroZero, ImuSample, RollEstimate,
     RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
 };
 use leanest_core::split::DEFAULT_FC_HZ;
@@ -152,6 +152,8 @@ pub struct EstimatorOptions {
     pub warping: WarpingFunction,
     /// Gyro calibration window.
     pub calibration: CalibrationWindow,
+    /// Balance lead of the speed method (fixed, or learnt from the ride).
+    pub balance_lag: BalanceLag,
 }
 
 impl Default for EstimatorOptions {
@@ -161,6 +163,7 @@ impl Default for EstimatorOptions {
             fc_hz: DEFAULT_FC_HZ,
             warping: WarpingFunction::Ideal,
             calibration: CalibrationWindow::default(),
+            balance_lag: BalanceLag::default(),
         }
     }
 }
@@ -200,6 +203,7 @@ impl EstimatorOptions {
         let split = SplitConfig {
             fc_hz: self.fc_hz,
             zero,
+            balance_lag: self.balance_lag,
             ..SplitConfig::default()
         };
         match self.method {

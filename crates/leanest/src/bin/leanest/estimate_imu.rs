@@ -8,7 +8,7 @@ use leanest::imu_pipeline::{
 };
 use leanest::log::{ColumnMapping, LogReader, LogWriter, Metadata};
 use leanest::preset::{self, Mount, PresetOptions};
-use leanest_core::roll::{TyreGeometry, WarpingFunction};
+use leanest_core::roll::{BalanceLag, LeadConfig, TyreGeometry, WarpingFunction};
 use leanest_core::split::DEFAULT_FC_HZ;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -48,6 +48,10 @@ pub struct Args {
     /// straight); `none` for no calibration.
     #[arg(long, value_name = "START:END")]
     calibration: Option<String>,
+    /// Balance lead of the speed method: `auto` (learn it from the ride), or
+    /// a fixed lead in seconds (0: the plain steady-turn balance).
+    #[arg(long, value_name = "auto|SECONDS", default_value = "auto", value_parser = parse_lag)]
+    balance_lag: BalanceLag,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -86,6 +90,20 @@ pub fn parse_window(text: &str) -> Result<CalibrationWindow> {
         start: num(a)?,
         end: num(b)?,
     })
+}
+
+/// `auto` or a lead in seconds in `[0, 10]`.
+pub fn parse_lag(text: &str) -> Result<BalanceLag, String> {
+    let t = text.trim();
+    if t == "auto" {
+        return Ok(BalanceLag::Online(LeadConfig::default()));
+    }
+    match t.parse::<f64>() {
+        Ok(v) if (0.0..=10.0).contains(&v) => Ok(BalanceLag::Fixed(v)),
+        _ => Err(format!(
+            "'{text}': expected auto or a lead in seconds between 0 and 10, e.g. 0.1"
+        )),
+    }
 }
 
 /// The mapping from `--mapping` and `--map`.
@@ -147,6 +165,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         fc_hz: args.fc,
         warping,
         calibration,
+        balance_lag: args.balance_lag,
     };
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
     // What made these numbers travels with them (Parquet footer; CSV has no place for it).
@@ -156,7 +175,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             .method(args.method.name())
             .param("fc_hz", args.fc)
             .param("warping", format!("{:?}", opts.warping))
-            .param("calibration", format!("{:?}", opts.calibration)),
+            .param("calibration", format!("{:?}", opts.calibration))
+            .param("balance_lag", format!("{:?}", opts.balance_lag)),
     );
     let bar = ui.bar(args.method.name());
     let summary = if let Some(name) = &args.preset {
