@@ -6,8 +6,10 @@
 //! arc-length mesh (0.5 m by default) by RK4 multiple shooting
 //! ([`integrate`]), the cost is a sum of squares ([`cost`]), and a
 //! Gauss-Newton method whose step is a backward Riccati recursion over the
-//! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a whole ride
-//! in time linear in its length, warm-started from the steady state.
+//! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a ride
+//! warm-started from the steady state, in overlapping windows of about 1 km
+//! ([`window`]) so that the iterations, and the time per km, do not grow
+//! with the ride's length.
 //!
 //! ```no_run
 //! use leanest_track::ocp::{solve, Params, Track};
@@ -26,6 +28,7 @@ pub mod problem;
 pub mod riccati;
 pub mod solution;
 pub mod solver;
+pub mod window;
 
 pub use params::{Params, SolverSettings, Weights};
 pub use problem::Track;

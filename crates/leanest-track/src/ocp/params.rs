@@ -107,6 +107,17 @@ pub struct SolverSettings {
     pub tolerance: f64,
     /// Lowest speed a trial trajectory may reach, m/s (the model divides by v).
     pub min_speed: f64,
+    /// Length of ride each window keeps, m ([`super::window`]); 0 solves
+    /// the whole ride at once. 1 km: long enough that a window's
+    /// iterations are few (one hard corner shortens the shared line-search
+    /// step over only its own window), short enough that they do not grow
+    /// with the ride.
+    pub window: f64,
+    /// Length each window runs past the part it keeps, m: its solution there
+    /// is discarded, so the terminal condition's edge effect, which decays
+    /// over the pendulum's and the speed's settling length (tens of
+    /// metres), is not kept.
+    pub window_overlap: f64,
 }
 
 impl Default for Params {
@@ -154,6 +165,8 @@ impl Default for SolverSettings {
             max_iterations: 100,
             tolerance: 1e-3,
             min_speed: 0.5,
+            window: 1000.0,
+            window_overlap: 200.0,
         }
     }
 }
@@ -196,6 +209,8 @@ impl Params {
             ("rolling_resistance", self.rolling_resistance),
             ("drag", self.drag),
             ("weights.time", self.weights.time),
+            ("solver.window", self.solver.window),
+            ("solver.window_overlap", self.solver.window_overlap),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

@@ -64,7 +64,7 @@ fn reachable_speed(track: &Track, p: &Params) -> Vec<f64> {
 }
 
 /// The steady-state guess (module docs, step 1) on the reachable speed.
-fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>) {
+pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>) {
     let nk = track.intervals();
     let h = track.mesh;
     let vr = reachable_speed(track, p);
@@ -142,10 +142,37 @@ fn rollout(
 }
 
 /// A trajectory and how its solve ended.
-type Stage = (Vec<State>, Vec<Control>, Convergence);
+pub(super) type Stage = (Vec<State>, Vec<Control>, Convergence);
 
-/// Solve the tracking problem on `track`. `progress(iteration, cost)` is
-/// called after every accepted step.
+/// Solve the tracking problem on `track` (in windows, [`super::window`]).
+/// `progress(iteration, cost)` is called after every accepted step.
+///
+/// Returns the stitched solution if every window converged, otherwise
+/// [`OcpError::NotConverged`] carrying it.
+pub fn solve(
+    track: &Track,
+    p: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Solution, OcpError> {
+    super::window::solve_windowed(track, p, progress)?.into_result()
+}
+
+/// The exact cost J of the trajectory `(xs, us)` on `track` (stages and
+/// terminal, [`super::cost`]).
+pub(super) fn trajectory_cost(track: &Track, xs: &[State], us: &[Control], p: &Params) -> f64 {
+    let stages: f64 = us
+        .iter()
+        .enumerate()
+        .map(|(k, u)| {
+            let iv = track.interval(k);
+            stage(&xs[k], u, &iv.start, speed_ref(track, k, p), iv.h, p, false).cost
+        })
+        .sum();
+    stages + xs.last().map_or(0.0, |x| terminal(x, p).0)
+}
+
+/// The continuation over the no-pedalling cap on one track (or window)
+/// from `guess`, whose first state `guess.0[0]` is the fixed initial state.
 ///
 /// The no-pedalling cap makes the problem nonconvex (the power bound
 /// depends on the roll), and a Gauss-Newton start from the steady state
@@ -154,13 +181,16 @@ type Stage = (Vec<State>, Vec<Control>, Convergence);
 /// requested width, each stage warm-started from the last with its power
 /// projected under the stage's cap (`W_n <= cap(phi)`). Only the last
 /// stage's stopping test decides `converged`; iterations add up.
-pub fn solve(
+pub(super) fn solve_stages(
     track: &Track,
     p: &Params,
+    mut guess: (Vec<State>, Vec<Control>),
     progress: &mut dyn FnMut(usize, f64),
-) -> Result<Solution, OcpError> {
-    p.validate()?;
-    track.validate()?;
+) -> Result<Stage, OcpError> {
+    let x0 = *guess
+        .0
+        .first()
+        .ok_or_else(|| OcpError::Track("empty guess".into()))?;
     let mut stages = Vec::new();
     let mut free = *p;
     // A cap above any reachable lean (the model's lean is bounded by the
@@ -174,7 +204,6 @@ pub fn solve(
         stages.push(wide);
     }
     stages.push(*p);
-    let mut guess = warm_start(track, p);
     let mut done = 0;
     let mut last = None;
     let n_stages = stages.len();
@@ -191,6 +220,9 @@ pub fn solve(
         for x in guess.0.iter_mut() {
             x[POWER] = x[POWER].min(power_cap(x[PHI], sp).0);
         }
+        // The initial state is data, not a guess: a window starts where
+        // the previous one's solution is.
+        guess.0[0] = x0;
         let mut prog = |it: usize, j: f64| progress(done + it, j);
         let (xs, us, mut conv) = solve_stage(track, sp, guess, &mut prog)?;
         done += conv.iterations;
@@ -199,12 +231,7 @@ pub fn solve(
         last = Some(conv);
     }
     let last = last.ok_or_else(|| OcpError::Diverged("no solver stage ran".into()))?;
-    let solution = Solution::from_trajectory(track, &guess.0, &guess.1, p, last);
-    if last.converged {
-        Ok(solution)
-    } else {
-        Err(OcpError::NotConverged(Box::new(solution)))
-    }
+    Ok((guess.0, guess.1, last))
 }
 
 /// One Gauss-Newton solve from `guess` (module docs, steps 2-3).

@@ -1,0 +1,256 @@
+//! The ride solved in overlapping windows, so that the solve time is linear
+//! in the ride's length.
+//!
+//! One Gauss-Newton iteration costs time linear in the ride (one Riccati
+//! sweep), but the line-search step `alpha` is shared by every node, so one
+//! hard corner shortens the step over the whole ride and the iteration
+//! count grows with the length (1 km 28 iterations, 10 km 96). Windows cut
+//! that coupling:
+//!
+//! * Window `i` covers `[s_i, s_{i+1} + D]` with `s_i = i W` (`W =`
+//!   [`SolverSettings::window`], `D =` [`SolverSettings::window_overlap`]);
+//!   the last window runs to the end of the ride.
+//! * Window 1 starts from the warm start's initial state; window `i + 1`
+//!   from window `i`'s solution at `s_{i+1}`, fixed. The guess is the
+//!   steady-state warm start of the whole ride, over the previous window's
+//!   overlap that window's solution.
+//! * Each window keeps only `[s_i, s_{i+1})` of its solution; the overlap
+//!   `[s_{i+1}, s_{i+1} + D]` is discarded. The stitched trajectory is
+//!   dynamically exact: its state at `s_{i+1}` is the kept part's last step.
+//! * Each window runs the whole continuation over the no-pedalling cap
+//!   ([`super::solver`]); the ride is converged only if every window is.
+//!
+//! **Why the stitched solution is the whole-ride optimum up to
+//! `O(exp(-D / l))`.** About the optimum the Gauss-Newton problem is a
+//! time-varying LQ problem, `dx_{k+1} = A_k dx_k + B_k du_k`, whose
+//! Riccati recursion `P_k = Q_k + A_k' P_{k+1} A_k - (..)' (R_k + B_k'
+//! P_{k+1} B_k)^{-1} (..)` gives the cost-to-go `V_k(dx) = dx' P_k dx / 2 +
+//! p_k' dx` and the closed loop `A_k + B_k K_k`. The tracking problem is
+//! locally controllable (steering moves the pendulum's roll and the
+//! heading, power the speed) and every state is seen by the cost (speed,
+//! offset, and through the dynamics roll and heading), so the closed-loop
+//! transition `Phi(k, j) = prod_{k <= m < j} (A_m + B_m K_m)` decays,
+//! `|Phi(k, j)| <= c rho^{j - k}` with `rho < 1`: per metre
+//! `rho^{1/h} = exp(-1 / l)`, `l` the settling length of the closed loop,
+//! about `v / omega` (the pendulum's `omega ~ sqrt(g / h_cog) ~ 3 / s`
+//! stabilised by steering, the speed's by power) - a few tens of metres.
+//! A window replaces the true cost-to-go at its end `e` by the terminal
+//! cost; the error `(dP_e, dp_e)` reaches node `k < e` as
+//! `Phi(k, e)' dP_e Phi(k, e)` and `Phi(k, e)' dp_e`, so at the kept part's
+//! end (`e - k = D / h`) the window's feedforward, hence its optimal
+//! state, differs from the whole ride's by `O(exp(-D / l))`. The next window
+//! starts from that state; its initial error `e_0` decays forward through
+//! the same closed loop, `|dx_k| <= c |e_0| exp(-(s_k - s_{i+1}) / l)`, so
+//! the boundary errors do not pile up: at any node the error is at most
+//! `c exp(-D / l) / (1 - exp(-W / l))`. With `D = 200 m` against `l` of tens
+//! of metres the truncation error is far below the solver's own tolerance,
+//! which is what the windowed and whole-ride solutions differ by in
+//! practice (tests/ocp_window.rs).
+
+use super::model::{Control, State};
+use super::params::{Params, SolverSettings};
+use super::problem::Track;
+use super::solution::{Convergence, Solution};
+use super::solver::{solve_stages, trajectory_cost, warm_start};
+use super::OcpError;
+
+/// One window of a windowed solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowStats {
+    /// Arc length where the window starts, m.
+    pub start: f64,
+    /// Arc length up to which its solution is kept, m.
+    pub keep_end: f64,
+    /// Arc length where the window ends (its terminal cost), m.
+    pub end: f64,
+    /// How the window's solve ended (iterations of all its stages).
+    pub convergence: Convergence,
+}
+
+/// A windowed solve: the stitched solution and every window's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowedSolve {
+    /// The stitched ride; its `convergence` is converged only if every
+    /// window is, counts all windows' iterations, has the stitched cost, the
+    /// windows' summed predicted decrease and their largest KKT residual.
+    pub solution: Solution,
+    /// The windows in order along the ride.
+    pub windows: Vec<WindowStats>,
+}
+
+impl WindowedSolve {
+    /// The window that needed the most iterations, a non-converged one
+    /// first.
+    pub fn worst(&self) -> Option<&WindowStats> {
+        self.windows
+            .iter()
+            .max_by_key(|w| (!w.convergence.converged, w.convergence.iterations))
+    }
+
+    /// The solution if converged, else [`OcpError::NotConverged`] with it.
+    pub fn into_result(self) -> Result<Solution, OcpError> {
+        if self.solution.convergence.converged {
+            Ok(self.solution)
+        } else {
+            Err(OcpError::NotConverged(Box::new(self.solution)))
+        }
+    }
+}
+
+/// Node ranges `(start, keep_end, end)` of the windows on a ride of `nk`
+/// intervals of `mesh` m: window `i` is solved on nodes `start..=end` and
+/// keeps `start..keep_end`. The last window keeps through `end = nk`; it is
+/// at least two intervals long, so every window is a valid track.
+pub fn window_nodes(nk: usize, mesh: f64, s: &SolverSettings) -> Vec<(usize, usize, usize)> {
+    let stride = (s.window / mesh).round();
+    if !(stride.is_finite() && stride >= 2.0) {
+        return vec![(0, nk, nk)];
+    }
+    let stride = stride as usize;
+    let overlap = (s.window_overlap / mesh).round().max(0.0) as usize;
+    let mut out = Vec::new();
+    let mut a = 0;
+    loop {
+        // A window is the last one when what follows its kept part would
+        // leave the next window under two intervals past its own overlap.
+        if nk - a < stride + overlap + 2 {
+            out.push((a, nk, nk));
+            return out;
+        }
+        out.push((a, a + stride, a + stride + overlap));
+        a += stride;
+    }
+}
+
+/// Nodes `a..=e` of `track` as a track of their own.
+fn sub_track(track: &Track, a: usize, e: usize) -> Track {
+    Track {
+        mesh: track.mesh,
+        curvature: track.curvature[a..=e].to_vec(),
+        slope: track.slope[a..=e].to_vec(),
+        speed: track.speed[a..=e].to_vec(),
+    }
+}
+
+/// Solve `track` window by window (module docs). `progress(iteration,
+/// cost)` is called after every accepted step with the iterations counted
+/// over all windows so far and the current window's cost.
+///
+/// Errors only when the input is unusable or a window diverges; a window
+/// stopped by the iteration limit is recorded and the next one starts from
+/// its iterate, so the whole ride always has a trajectory.
+pub fn solve_windowed(
+    track: &Track,
+    p: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<WindowedSolve, OcpError> {
+    p.validate()?;
+    track.validate()?;
+    let nk = track.intervals();
+    // The warm start on the whole ride: its reachable speed looks ahead to
+    // the braking for the next corner, which a window's end would cut off.
+    let (guess_x, guess_u) = warm_start(track, p);
+    let mut xs: Vec<State> = Vec::with_capacity(nk + 1);
+    let mut us: Vec<Control> = Vec::with_capacity(nk);
+    let mut windows = Vec::new();
+    let mut x0 = guess_x[0];
+    let mut carry: (Vec<State>, Vec<Control>) = (Vec::new(), Vec::new());
+    let mut done = 0;
+    for (a, b, e) in window_nodes(nk, track.mesh, &p.solver) {
+        let sub = sub_track(track, a, e);
+        let mut gx = guess_x[a..=e].to_vec();
+        let mut gu = guess_u[a..e].to_vec();
+        gx[0] = x0;
+        let plain = (gx.clone(), gu.clone());
+        // Over the previous window's overlap its solution is a better guess
+        // than the steady state (it already rides the corner there; on 10
+        // km 415 iterations against 516).
+        let n = carry.0.len().min(gx.len());
+        gx[..n].copy_from_slice(&carry.0[..n]);
+        let n = carry.1.len().min(gu.len());
+        gu[..n].copy_from_slice(&carry.1[..n]);
+        let mut prog = |it: usize, j: f64| progress(done + it, j);
+        // The carried guess jumps to the steady state where the overlap
+        // ends; if its rollout fails, the plain steady state is retried.
+        let solved = match solve_stages(&sub, p, (gx, gu), &mut prog) {
+            Err(OcpError::Diverged(_)) if n > 0 => solve_stages(&sub, p, plain, &mut prog),
+            other => other,
+        };
+        let (wx, wu, conv) = solved.map_err(|err| match err {
+            OcpError::Diverged(m) => {
+                OcpError::Diverged(format!("window {:.0}-{:.0} m: {m}", track.s(a), track.s(e)))
+            }
+            other => other,
+        })?;
+        done += conv.iterations;
+        windows.push(WindowStats {
+            start: track.s(a),
+            keep_end: track.s(b),
+            end: track.s(e),
+            convergence: conv,
+        });
+        let keep = b - a;
+        xs.extend_from_slice(&wx[..keep]);
+        us.extend_from_slice(&wu[..keep]);
+        if b == nk {
+            xs.push(wx[keep]);
+        } else {
+            x0 = wx[keep];
+            carry = (wx[keep..].to_vec(), wu[keep..].to_vec());
+        }
+    }
+    let convergence = Convergence {
+        converged: windows.iter().all(|w| w.convergence.converged),
+        iterations: done,
+        cost: trajectory_cost(track, &xs, &us, p),
+        predicted_decrease: windows
+            .iter()
+            .map(|w| w.convergence.predicted_decrease)
+            .sum(),
+        kkt_residual: windows
+            .iter()
+            .map(|w| w.convergence.kkt_residual)
+            .fold(0.0, f64::max),
+    };
+    let solution = Solution::from_trajectory(track, &xs, &us, p, convergence);
+    Ok(WindowedSolve { solution, windows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(window: f64, window_overlap: f64) -> SolverSettings {
+        SolverSettings {
+            window,
+            window_overlap,
+            ..SolverSettings::default()
+        }
+    }
+
+    #[test]
+    fn windows_tile_the_ride() {
+        // 10 km at 0.5 m, 1 km kept, 200 m overlap.
+        let w = window_nodes(20_000, 0.5, &settings(1000.0, 200.0));
+        assert_eq!(w.len(), 10);
+        assert_eq!(w[0], (0, 2000, 2400));
+        assert_eq!(w[9], (18_000, 20_000, 20_000));
+        for pair in w.windows(2) {
+            assert_eq!(pair[0].1, pair[1].0);
+        }
+        // The last window is never shorter than two intervals.
+        for nk in 2..50 {
+            let w = window_nodes(nk, 1.0, &settings(5.0, 3.0));
+            let last = w[w.len() - 1];
+            assert!(last.2 - last.0 >= 2 && last.1 == nk, "{nk}: {w:?}");
+        }
+    }
+
+    #[test]
+    fn zero_window_is_the_whole_ride() {
+        assert_eq!(
+            window_nodes(1000, 0.5, &settings(0.0, 200.0)),
+            vec![(0, 1000, 1000)]
+        );
+    }
+}

@@ -1,0 +1,203 @@
+//! The windowed solve ([`leanest_track::ocp::window`]): it reproduces the
+//! whole-ride optimum, converges on long rides, and its time per km.
+
+use leanest_track::ocp::integrate::step;
+use leanest_track::ocp::model::{Control, State, ALPHA, DELTA, N, PHI, PHI_DOT, POWER, V};
+use leanest_track::ocp::window::{solve_windowed, WindowedSolve};
+use leanest_track::ocp::{solve, Params, Solution, Track};
+
+fn whole(track: &Track, p: &Params) -> Solution {
+    let mut p = *p;
+    p.solver.window = 0.0;
+    solve(track, &p, &mut |_, _| {}).unwrap_or_else(|e| panic!("whole ride: {e}"))
+}
+
+fn windowed(track: &Track, p: &Params) -> WindowedSolve {
+    solve_windowed(track, p, &mut |_, _| {}).unwrap_or_else(|e| panic!("windowed: {e}"))
+}
+
+fn rms_diff(a: &[f64], b: &[f64]) -> f64 {
+    let ss: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+    (ss / a.len() as f64).sqrt()
+}
+
+/// On 3 km of the synthetic road (three windows) the stitched solution is
+/// the whole-ride optimum up to the solvers' tolerance: the truncation
+/// error `exp(-D / l)` (module docs; D = 200 m, l tens of metres) is below
+/// 1e-3 of the signal, so what remains is that each solve stops when a
+/// further step would gain under 0.1 % of the cost. The roll is the
+/// estimate, 0.1 deg RMS is a tenth of the roll RMSE differences that
+/// matter on the simulated rides (METHODS.md), and the corners lean 10-40
+/// deg. The stitched trajectory is a feasible whole-ride trajectory, so its
+/// cost cannot be below the optimum, which the whole-ride iterate is within
+/// its tolerance (1e-3 J) of; and it is above by no more than that tolerance
+/// per window plus the truncation.
+///
+/// The no-pedalling rule is moved out of reach (80 deg): with it the
+/// problem is nonconvex (the power bound depends on the roll) and the two
+/// solves may settle in different local minima at a corner, which is no
+/// windowing error (measured: at ~1410 m the roll differs by up to 20 deg,
+/// and the windowed cost is the lower, 178.9 against 184.6).
+#[test]
+fn windowed_matches_the_whole_ride() {
+    let track = Track::synthetic(3000.0, 0.5).unwrap();
+    let p = Params {
+        no_pedal_roll: 80f64.to_radians(),
+        ..Params::default()
+    };
+    let w = windowed(&track, &p);
+    assert_eq!(w.windows.len(), 3);
+    let one = whole(&track, &p);
+    let win = &w.solution;
+    assert!(win.convergence.converged && one.convergence.converged);
+    assert_eq!(win.roll.len(), one.roll.len());
+    let roll = rms_diff(&win.roll, &one.roll).to_degrees();
+    let roll_max = win
+        .roll
+        .iter()
+        .zip(&one.roll)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        .to_degrees();
+    let speed = rms_diff(&win.speed, &one.speed);
+    let (jw, j1) = (win.convergence.cost, one.convergence.cost);
+    println!(
+        "roll diff RMS {roll:.4} deg, max {roll_max:.4} deg; speed diff RMS {speed:.4} m/s; \
+         J windowed {jw:.6} whole {j1:.6} (ratio {:.6}); iterations {} vs {}",
+        jw / j1,
+        win.convergence.iterations,
+        one.convergence.iterations
+    );
+    assert!(roll < 0.1, "roll differs by {roll} deg RMS");
+    let tol = p.solver.tolerance;
+    assert!(jw >= j1 * (1.0 - 2.0 * tol), "J {jw} < {j1}");
+    assert!(jw <= j1 * (1.0 + 4.0 * tol), "J {jw} >> {j1}");
+}
+
+/// 10 km converges window by window, each window in about the iterations
+/// of a 1 km ride (28 whole-ride iterations at 1 km, 96 at 10 km).
+#[test]
+fn ten_km_converges() {
+    let track = Track::synthetic(10_000.0, 0.5).unwrap();
+    let w = windowed(&track, &Params::default());
+    assert_eq!(w.windows.len(), 10);
+    assert!(w.solution.convergence.converged);
+    assert!(w.windows.iter().all(|x| x.convergence.converged));
+    let worst = w.worst().map_or(0, |x| x.convergence.iterations);
+    let total: usize = w.windows.iter().map(|x| x.convergence.iterations).sum();
+    assert_eq!(total, w.solution.convergence.iterations);
+    println!("10 km: {total} iterations, worst window {worst}");
+    assert!(worst < 96, "worst window {worst} iterations");
+    assert_eq!(w.solution.roll.len(), track.curvature.len());
+    // The stitched ride is dynamically exact across the window boundaries:
+    // the next window starts from the previous one's state there.
+    let state = |k: usize| {
+        let s = &w.solution;
+        let mut x = State::zeros();
+        x[N] = s.n[k];
+        x[ALPHA] = s.alpha[k];
+        x[V] = s.speed[k];
+        x[PHI] = s.roll[k];
+        x[PHI_DOT] = s.roll_rate[k];
+        x[DELTA] = s.steer[k];
+        x[POWER] = s.power[k];
+        x
+    };
+    for x in &w.windows[1..] {
+        let k = (x.start / track.mesh).round() as usize;
+        let u = Control::new(w.solution.steer_rate[k - 1], w.solution.power_rate[k - 1]);
+        let next = step(
+            &state(k - 1),
+            &u,
+            &track.interval(k - 1),
+            &Params::default(),
+        );
+        let gap = (next - state(k)).abs().max();
+        assert!(gap < 1e-9, "state jumps by {gap} at {} m", x.start);
+    }
+}
+
+/// CPU seconds this thread has run (Linux schedstat, ns), if available.
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// Timing table (`cargo test --release -p leanest-track --test ocp_window
+/// -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn scaling_table() {
+    let mut p = Params::default();
+    // OCP_WINDOW=W,D overrides the window and overlap (m) for comparisons.
+    let env = std::env::var("OCP_WINDOW").unwrap_or_default();
+    let wd: Vec<f64> = env.split(',').filter_map(|x| x.parse().ok()).collect();
+    if let [w, d] = wd[..] {
+        (p.solver.window, p.solver.window_overlap) = (w, d);
+    }
+    let kms: Vec<f64> = std::env::var("OCP_KMS")
+        .unwrap_or_default()
+        .split(',')
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    let kms = if kms.is_empty() {
+        vec![1.0, 3.0, 10.0, 30.0, 100.0]
+    } else {
+        kms
+    };
+    println!("| km | nodes | windows | iterations | worst window | converged | CPU s | s/km |");
+    println!("|---:|---:|---:|---:|---:|---|---:|---:|");
+    for km in kms {
+        let track = Track::synthetic(km * 1000.0, 0.5).unwrap();
+        let t0 = cpu_seconds();
+        let w = windowed(&track, &p);
+        let cpu = match (t0, cpu_seconds()) {
+            (Some(a), Some(b)) => b - a,
+            _ => f64::NAN,
+        };
+        let c = w.solution.convergence;
+        println!(
+            "| {km} | {} | {} | {} | {} | {} | {cpu:.2} | {:.3} |",
+            track.curvature.len(),
+            w.windows.len(),
+            c.iterations,
+            w.worst().map_or(0, |x| x.convergence.iterations),
+            c.converged,
+            cpu / km
+        );
+    }
+}
+
+/// The stitching error against the overlap D (module docs: it decays like
+/// `exp(-D / l)` until the solvers' tolerance floors it), printed
+/// (`-- --ignored --nocapture overlap_decay`).
+#[test]
+#[ignore]
+fn overlap_decay() {
+    let track = Track::synthetic(3000.0, 0.5).unwrap();
+    let mut p = Params {
+        no_pedal_roll: 80f64.to_radians(),
+        ..Params::default()
+    };
+    p.solver.tolerance = 1e-6;
+    let one = whole(&track, &p);
+    println!("| overlap m | roll diff RMS deg | roll diff max deg | speed diff RMS m/s |");
+    println!("|---:|---:|---:|---:|");
+    for d in [0.0, 10.0, 25.0, 50.0, 100.0, 200.0] {
+        p.solver.window_overlap = d;
+        let w = windowed(&track, &p).solution;
+        let max = w
+            .roll
+            .iter()
+            .zip(&one.roll)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "| {d} | {:.5} | {:.5} | {:.5} |",
+            rms_diff(&w.roll, &one.roll).to_degrees(),
+            max.to_degrees(),
+            rms_diff(&w.speed, &one.speed)
+        );
+    }
+}
