@@ -122,7 +122,11 @@ fn bench_car_sweep_scores_every_method_at_every_bound() {
         .args(["--rate", "50", "--bounds", "0.04,0.06", "--json"])
         .output()
         .expect("run leanest");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     let points = v["points"].as_array().expect("points");
     // smo, super-twisting, levant at two bounds each.

@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command as Process;
 
 use clap::{Arg, ArgAction, ArgMatches, Command};
-use leanest::config::{Config, ConfigError};
+use leanest::config::{Config, ConfigError, Skipped};
 
 /// A command shaped like leanest's: a global switch, nested subcommands,
 /// a typed option with a default, a switch, a repeatable option, a
-/// positional.
+/// positional, options that conflict with others or require them.
 fn cli() -> Command {
     Command::new("tool")
         .arg(Arg::new("config").long("config").global(true))
@@ -25,28 +25,49 @@ fn cli() -> Command {
                 .action(ArgAction::SetTrue),
         )
         .subcommand(
-            Command::new("estimate").subcommand(
-                Command::new("imu")
-                    .arg(
-                        Arg::new("fc")
-                            .long("fc")
-                            .value_parser(clap::value_parser!(f64))
-                            .default_value("0.15"),
-                    )
-                    .arg(
-                        Arg::new("method")
-                            .long("method")
-                            .value_parser(["speed", "gyro", "blend"])
-                            .default_value("speed"),
-                    )
-                    .arg(Arg::new("map").long("map").action(ArgAction::Append))
-                    .arg(
-                        Arg::new("dry_run")
-                            .long("dry-run")
-                            .action(ArgAction::SetTrue),
-                    )
-                    .arg(Arg::new("log").required(true)),
-            ),
+            Command::new("estimate")
+                .subcommand(
+                    Command::new("imu")
+                        .arg(
+                            Arg::new("fc")
+                                .long("fc")
+                                .value_parser(clap::value_parser!(f64))
+                                .default_value("0.15"),
+                        )
+                        .arg(
+                            Arg::new("method")
+                                .long("method")
+                                .value_parser(["speed", "gyro", "blend"])
+                                .default_value("speed"),
+                        )
+                        .arg(Arg::new("map").long("map").action(ArgAction::Append))
+                        .arg(Arg::new("mapping").long("mapping"))
+                        .arg(
+                            Arg::new("preset")
+                                .long("preset")
+                                .conflicts_with_all(["map", "mapping"]),
+                        )
+                        .arg(
+                            Arg::new("dry_run")
+                                .long("dry-run")
+                                .action(ArgAction::SetTrue),
+                        )
+                        .arg(Arg::new("log").required(true)),
+                )
+                .subcommand(
+                    Command::new("gps")
+                        .arg(Arg::new("reference").long("reference"))
+                        .arg(
+                            Arg::new("max_lag")
+                                .long("max-lag")
+                                .value_parser(clap::value_parser!(f64))
+                                .default_value("2")
+                                .requires("reference"),
+                        )
+                        .arg(Arg::new("tyre").long("tyre").requires("cog"))
+                        .arg(Arg::new("cog").long("cog").requires("tyre"))
+                        .arg(Arg::new("ride").required(true)),
+                ),
         )
         .subcommand(
             Command::new("bench").subcommand(
@@ -316,5 +337,169 @@ fn binary_no_file_local_file_xdg_file_and_flags() {
     // A missing --config file is an error, not silently ignored.
     let o = leanest(&dir, &["--config", "nope.toml", "eigen"]);
     assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- keys clap would refuse beside the command line ----
+
+/// `args` with `toml` underneath through `apply_noting`: the leaf matches
+/// and the keys left out.
+fn run_noting(toml: &str, args: &[&str]) -> (ArgMatches, Vec<Skipped>) {
+    let config = Config::parse(toml, "test.toml").expect("toml");
+    let cmd = cli();
+    let argv = argv(args);
+    let first = cmd.clone().try_get_matches_from(&argv).expect("valid argv");
+    let (spliced, skipped) = config
+        .apply_noting(&cmd, &first, &argv)
+        .expect("valid file");
+    let mut m = cmd
+        .try_get_matches_from(spliced)
+        .unwrap_or_else(|e| panic!("spliced argv parses: {e}"));
+    while let Some((_, sub)) = m.subcommand() {
+        m = sub.clone();
+    }
+    (m, skipped)
+}
+
+fn text<'a>(m: &'a ArgMatches, id: &str) -> Option<&'a str> {
+    m.get_one::<String>(id).map(String::as_str)
+}
+
+#[test]
+fn a_key_conflicting_with_a_flag_is_skipped_with_a_note() {
+    let file = "[estimate.imu]\nmapping = \"cols.toml\"\nfc = 0.2\n";
+    // Without --preset the key applies.
+    let (m, skipped) = run_noting(file, &["estimate", "imu", "x.csv"]);
+    assert_eq!(text(&m, "mapping"), Some("cols.toml"));
+    assert!(skipped.is_empty(), "{skipped:?}");
+    // With it, the flag wins: the key is left out, the others still apply.
+    let (m, skipped) = run_noting(file, &["estimate", "imu", "--preset", "sensorlog", "x.csv"]);
+    assert_eq!(text(&m, "preset"), Some("sensorlog"));
+    assert_eq!(text(&m, "mapping"), None);
+    assert_eq!(fc(&m), 0.2);
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+    let s = &skipped[0];
+    assert_eq!(
+        (s.table.as_str(), s.key.as_str()),
+        ("estimate.imu", "mapping")
+    );
+    let note = s.to_string();
+    for part in [
+        "test.toml",
+        "[estimate.imu] mapping",
+        "not applied",
+        "--preset",
+        "--mapping",
+    ] {
+        assert!(note.contains(part), "{part:?} missing from: {note}");
+    }
+    // A conflict with a repeatable option given on the command line too.
+    let (m, skipped) = run_noting(
+        "[estimate.imu]\npreset = \"phyphox\"\n",
+        &["estimate", "imu", "--map", "a=b", "x.csv"],
+    );
+    assert_eq!(text(&m, "preset"), None);
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+}
+
+#[test]
+fn keys_that_clash_with_each_other_are_still_an_error() {
+    // Both from the file: nothing on the command line to prefer, so the
+    // final parse refuses it (the binary then names the file).
+    let config = Config::parse(
+        "[estimate.imu]\nmapping = \"a.toml\"\npreset = \"sensorlog\"\n",
+        "test.toml",
+    )
+    .expect("toml");
+    let argv = argv(&["estimate", "imu", "x.csv"]);
+    let first = cli().try_get_matches_from(&argv).expect("argv");
+    let (spliced, skipped) = config.apply_noting(&cli(), &first, &argv).expect("file");
+    assert!(skipped.is_empty());
+    let e = cli().try_get_matches_from(spliced).expect_err("conflict");
+    assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict);
+}
+
+#[test]
+fn a_key_needing_an_option_nobody_gives_is_skipped() {
+    let lag = |m: &ArgMatches| m.get_one::<f64>("max_lag").copied().expect("max_lag");
+    // `max_lag` requires `reference`: alone in the file, it is left out
+    // (it would break every `estimate gps` without --reference).
+    let (m, skipped) = run_noting(
+        "[estimate.gps]\nmax_lag = 3.0\n",
+        &["estimate", "gps", "r.fit"],
+    );
+    assert_eq!(lag(&m), 2.0);
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+    let note = skipped[0].to_string();
+    assert!(
+        note.contains("max_lag") && note.contains("--reference"),
+        "{note}"
+    );
+    // Given on the command line, or by the file itself: applied.
+    let (m, skipped) = run_noting(
+        "[estimate.gps]\nmax_lag = 3.0\n",
+        &["estimate", "gps", "--reference", "imu", "r.fit"],
+    );
+    assert_eq!(lag(&m), 3.0);
+    assert!(skipped.is_empty(), "{skipped:?}");
+    let (m, skipped) = run_noting(
+        "[estimate.gps]\nmax_lag = 3.0\nreference = \"imu\"\n",
+        &["estimate", "gps", "r.fit"],
+    );
+    assert_eq!((lag(&m), text(&m, "reference")), (3.0, Some("imu")));
+    assert!(skipped.is_empty(), "{skipped:?}");
+    // Two keys that need each other come in together; one alone does not.
+    let (m, skipped) = run_noting(
+        "[estimate.gps]\ntyre = \"0.1\"\ncog = \"0.6\"\n",
+        &["estimate", "gps", "r"],
+    );
+    assert_eq!(
+        (text(&m, "tyre"), text(&m, "cog")),
+        (Some("0.1"), Some("0.6"))
+    );
+    assert!(skipped.is_empty(), "{skipped:?}");
+    let (m, skipped) = run_noting(
+        "[estimate.gps]\ntyre = \"0.1\"\n",
+        &["estimate", "gps", "r"],
+    );
+    assert_eq!(text(&m, "tyre"), None);
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+}
+
+#[test]
+fn binary_notes_a_skipped_key_on_stderr() {
+    let dir = tempdir("conflict");
+    std::fs::write(
+        dir.join("leanest.toml"),
+        "[estimate.imu]\nmapping = \"cols.toml\"\n",
+    )
+    .expect("w");
+    let args = [
+        "estimate",
+        "imu",
+        "--preset",
+        "sensorlog",
+        "missing.csv",
+        "-o",
+        "out.csv",
+    ];
+    let o = leanest(&dir, &args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    // The run goes on (and fails on the missing file: code 1, not clap's 2).
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("note:")
+            && err.contains("[estimate.imu] mapping")
+            && err.contains("not applied"),
+        "{err}"
+    );
+    assert!(err.contains("missing.csv"), "{err}");
+    // --quiet keeps the note back, not the error.
+    let mut quiet = vec!["--quiet"];
+    quiet.extend(args);
+    let o = leanest(&dir, &quiet);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("note:"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

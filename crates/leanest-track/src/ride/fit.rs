@@ -71,9 +71,10 @@ fn to_record(rec: &fitparser::FitDataRecord) -> (Option<RideRecord>, bool) {
 ///
 /// `fitparser` 0.10 panics on some corrupt inputs (an index out of range in
 /// its parser, found by fuzzing); a bad file must be an error, not a crash,
-/// so the decoder runs behind `catch_unwind`.
+/// so the decoder runs behind `catch_unwind`, with its panic message kept
+/// quiet (see [`quiet_panics`]).
 pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
-    std::panic::catch_unwind(|| decode(path, bytes)).unwrap_or_else(|_| {
+    quiet_panics(|| std::panic::catch_unwind(|| decode(path, bytes))).unwrap_or_else(|_| {
         Err(RideError::Fit {
             file: path.to_path_buf(),
             offset: 0,
@@ -81,6 +82,44 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
             reason: "the FIT decoder failed on corrupt data; the file is damaged".into(),
         })
     })
+}
+
+thread_local! {
+    /// Set while this thread runs the decoder: its panics are caught, so
+    /// the hook stays silent for them.
+    static IN_DECODER: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` with the panic hook silenced for this thread only, then put the
+/// previous hook back.
+///
+/// A panic hook runs before unwinding, caught or not: the default one
+/// prints "panicked at ..." for a panic the reader turns into an error, and
+/// libFuzzer's aborts the process on it. The hook installed for the call
+/// forwards every panic of other threads (and of this one outside the
+/// decoder) to the previous hook, so a failing test elsewhere still speaks.
+fn quiet_panics<T>(f: impl FnOnce() -> T) -> T {
+    // The hook's type is left to inference: naming `PanicHookInfo` would
+    // need a newer Rust than the workspace's minimum.
+    fn shared<H: ?Sized>(hook: Box<H>) -> std::sync::Arc<H> {
+        std::sync::Arc::from(hook)
+    }
+    let prev = shared(std::panic::take_hook());
+    let forward = std::sync::Arc::clone(&prev);
+    std::panic::set_hook(Box::new(move |info| {
+        if !IN_DECODER.with(std::cell::Cell::get) {
+            forward(info);
+        }
+    }));
+    let was = IN_DECODER.with(|c| c.replace(true));
+    let out = f();
+    IN_DECODER.with(|c| c.set(was));
+    // Another thread may have swapped hooks meanwhile; whatever is
+    // installed now forwards to `prev` for panics outside a decoder, so
+    // putting `prev` back loses nothing.
+    drop(std::panic::take_hook());
+    std::panic::set_hook(Box::new(move |info| prev(info)));
+    out
 }
 
 fn decode(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
@@ -176,4 +215,34 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), R
         repairs.push(Repair::NoFix { count: no_fix });
     }
     Ok((out, repairs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quiet_panics;
+    use std::cell::Cell;
+
+    thread_local! {
+        static SEEN: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// Inside `quiet_panics` a caught panic reaches no hook; outside, and
+    /// after it returns, the previous hook runs again.
+    #[test]
+    fn decoder_panics_are_silent_and_the_hook_comes_back() {
+        let before = std::panic::take_hook();
+        // Counts this thread's panics only: other tests run beside this one.
+        std::panic::set_hook(Box::new(|_| SEEN.with(|s| s.set(s.get() + 1))));
+        let caught = quiet_panics(|| std::panic::catch_unwind(|| panic!("decoder")));
+        assert!(caught.is_err());
+        assert_eq!(
+            SEEN.with(Cell::get),
+            0,
+            "the hook ran for a caught decoder panic"
+        );
+        let after = std::panic::catch_unwind(|| panic!("elsewhere"));
+        assert!(after.is_err());
+        assert_eq!(SEEN.with(Cell::get), 1, "the previous hook is back");
+        std::panic::set_hook(before);
+    }
 }

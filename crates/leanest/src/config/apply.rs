@@ -12,6 +12,7 @@ use clap::parser::ValueSource;
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use toml::{Table, Value};
 
+use super::conflicts::Skipped;
 use super::error::ConfigError;
 
 /// Where in the file we are: for error messages.
@@ -242,18 +243,33 @@ pub struct Additions {
     pub path: Vec<String>,
     /// Tokens per level; `levels.len() == path.len() + 1`.
     pub levels: Vec<Vec<OsString>>,
+    /// File keys left out because clap refuses them beside what the command
+    /// line gave (see [`Skipped`]); filled by `Config::apply_noting`.
+    pub skipped: Vec<Skipped>,
 }
 
-/// The tokens the file adds for the subcommand selected in `matches`: for
-/// each table along the path (top level, `[estimate]`, `[estimate.imu]`),
-/// every option the command line did not set; when a global option is set
-/// at several depths, the deepest table wins.
-pub(super) fn additions(
+/// One file key chosen for the command line.
+#[derive(Debug)]
+pub(super) struct Choice {
+    id: String,
+    depth: usize,
+    tokens: Vec<OsString>,
+    /// The key as written.
+    pub(super) key: String,
+    /// Its table, as shown in messages.
+    pub(super) table: String,
+}
+
+/// The subcommand path selected in `matches` and the file keys that would
+/// apply to it: for each table along the path (top level, `[estimate]`,
+/// `[estimate.imu]`), every option the command line did not set; when a
+/// global option is set at several depths, the deepest table wins.
+pub(super) fn choose(
     root: &Command,
     matches: &ArgMatches,
     table: &Table,
     file: &str,
-) -> Result<Additions, ConfigError> {
+) -> Result<(Vec<String>, Vec<Choice>), ConfigError> {
     let mut path = Vec::new();
     let mut levels: Vec<(&Command, &ArgMatches, Option<&Table>, Place<'_>)> = vec![(
         root,
@@ -282,7 +298,7 @@ pub(super) fn additions(
     }
     // Globals propagate down: the leaf's matches see them wherever given.
     let leaf_m = levels.last().map_or(matches, |l| l.1);
-    let mut chosen: Vec<(String, usize, Vec<OsString>)> = Vec::new();
+    let mut chosen: Vec<Choice> = Vec::new();
     for (depth, (cmd, m, t, place)) in levels.iter().enumerate() {
         let Some(t) = t else { continue };
         for (key, value) in t.iter() {
@@ -294,15 +310,46 @@ pub(super) fn additions(
                 continue;
             }
             let tokens = to_tokens(arg, key, value, place)?;
-            chosen.retain(|(i, _, _)| i != id);
-            chosen.push((id.to_string(), depth, tokens));
+            chosen.retain(|c| c.id != id);
+            chosen.push(Choice {
+                id: id.to_string(),
+                depth,
+                tokens,
+                key: key.clone(),
+                table: place.shown(),
+            });
         }
     }
-    let mut out = vec![Vec::new(); levels.len()];
-    for (_, depth, tokens) in chosen {
-        out[depth].extend(tokens);
+    Ok((path, chosen))
+}
+
+pub(super) fn collect(path: Vec<String>, chosen: &[&Choice], skipped: Vec<Skipped>) -> Additions {
+    let mut levels = vec![Vec::new(); path.len() + 1];
+    for c in chosen {
+        levels[c.depth].extend(c.tokens.iter().cloned());
     }
-    Ok(Additions { path, levels: out })
+    Additions {
+        path,
+        levels,
+        skipped,
+    }
+}
+
+/// The tokens the file adds for the subcommand selected in `matches`:
+/// every applicable key, whatever the command line says about its links
+/// to other options (see `conflicts::additions_for` for the filtered set).
+pub(super) fn additions(
+    root: &Command,
+    matches: &ArgMatches,
+    table: &Table,
+    file: &str,
+) -> Result<Additions, ConfigError> {
+    let (path, chosen) = choose(root, matches, table, file)?;
+    Ok(collect(
+        path,
+        &chosen.iter().collect::<Vec<_>>(),
+        Vec::new(),
+    ))
 }
 
 /// True when the command line (or an environment variable) gave `id`:

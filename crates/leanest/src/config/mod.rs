@@ -34,12 +34,14 @@
 //! reported the same way.
 
 mod apply;
+mod conflicts;
 mod error;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
 pub use apply::Additions;
+pub use conflicts::Skipped;
 pub use error::ConfigError;
 
 /// File name looked for in the working directory.
@@ -146,13 +148,41 @@ impl Config {
     /// by `cmd`. Errors when the file is invalid. When a selected
     /// subcommand cannot be found in `argv` by its name (it was given by an
     /// alias), `argv` comes back unchanged.
+    ///
+    /// A key clap would refuse beside the command line (its option
+    /// conflicts with a flag given, or requires one nobody gives) is left
+    /// out, and a `note:` line saying so goes to stderr unless the command
+    /// line has a `quiet` switch on; [`Config::apply_noting`] returns the
+    /// notes instead.
     pub fn apply(
         &self,
         cmd: &clap::Command,
         matches: &clap::ArgMatches,
         argv: &[OsString],
     ) -> Result<Vec<OsString>, ConfigError> {
-        let adds = self.additions(cmd, matches)?;
-        Ok(apply::splice(argv, &adds).unwrap_or_else(|| argv.to_vec()))
+        let (out, skipped) = self.apply_noting(cmd, matches, argv)?;
+        let quiet = matches!(matches.try_get_one::<bool>("quiet"), Ok(Some(true)));
+        if !quiet {
+            for s in &skipped {
+                eprintln!("note: {s}");
+            }
+        }
+        Ok(out)
+    }
+
+    /// [`Config::apply`], returning the keys it left out instead of
+    /// printing them.
+    pub fn apply_noting(
+        &self,
+        cmd: &clap::Command,
+        matches: &clap::ArgMatches,
+        argv: &[OsString],
+    ) -> Result<(Vec<OsString>, Vec<Skipped>), ConfigError> {
+        let mut cmd = cmd.clone();
+        cmd.build();
+        apply::validate(&cmd, &self.table, &self.file)?;
+        let adds = conflicts::additions_for(&cmd, matches, argv, &self.table, &self.file)?;
+        let out = apply::splice(argv, &adds).unwrap_or_else(|| argv.to_vec());
+        Ok((out, adds.skipped))
     }
 }

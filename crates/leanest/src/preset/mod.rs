@@ -10,7 +10,8 @@
 //!
 //! Presets: `sensorlog` (iOS SensorLog CSV export),
 //! `phyphox` (phyphox CSV export: a directory or the `Accelerometer.csv`,
-//! `Gyroscope.csv`, `Location.csv` files).
+//! `Gyroscope.csv`, `Location.csv` files), `racechrono` (RaceChrono CSV v3
+//! export: preamble, channel names, units and sources rows).
 
 mod assemble;
 mod describe;
@@ -18,6 +19,7 @@ mod error;
 mod join;
 mod mount;
 mod phyphox;
+mod racechrono;
 mod sensorlog;
 mod table;
 
@@ -30,7 +32,7 @@ use crate::log::Log;
 use std::path::PathBuf;
 
 /// The presets [`load`] knows, by name.
-pub const PRESETS: &[&str] = &["sensorlog", "phyphox"];
+pub const PRESETS: &[&str] = &["sensorlog", "phyphox", "racechrono"];
 
 /// Options for [`load`].
 #[derive(Debug, Clone, Default)]
@@ -117,6 +119,13 @@ pub fn load(
             }),
         },
         "phyphox" => phyphox::load(paths, opts.mount),
+        "racechrono" => match paths {
+            [one] => racechrono::load(one, opts.mount),
+            _ => Err(PresetError::Inputs {
+                preset: "racechrono",
+                reason: format!("expected one CSV v3 export, got {} paths", paths.len()),
+            }),
+        },
         _ => Err(PresetError::UnknownPreset {
             name: preset.to_string(),
             known: PRESETS.join(", "),

@@ -9,6 +9,8 @@ use std::path::Path;
 pub(crate) struct Table {
     /// File name, for errors.
     pub file: String,
+    /// Lines of the file before the header row (a preamble cut off).
+    line0: u64,
     headers: Vec<String>,
     rows: Vec<csv::StringRecord>,
 }
@@ -30,6 +32,17 @@ impl Table {
     /// Parse `bytes` (a whole CSV file with one header row). A `sep` of
     /// `None` sniffs comma, semicolon or tab from the header line.
     pub fn parse(file: &str, bytes: &[u8], sep: Option<u8>) -> Result<Self, PresetError> {
+        Self::parse_at(file, bytes, sep, 0)
+    }
+
+    /// [`Table::parse`] of the part of a file after its first `line0` lines
+    /// (a preamble), line numbers in errors counted in the whole file.
+    pub fn parse_at(
+        file: &str,
+        bytes: &[u8],
+        sep: Option<u8>,
+        line0: u64,
+    ) -> Result<Self, PresetError> {
         let sep = sep.unwrap_or_else(|| sniff(bytes));
         let mut rd = csv::ReaderBuilder::new()
             .delimiter(sep)
@@ -38,7 +51,7 @@ impl Table {
             .from_reader(bytes);
         let err = |e: csv::Error| PresetError::Csv {
             file: file.to_string(),
-            line: e.position().map_or(1, |p| p.line()),
+            line: line0 + e.position().map_or(1, |p| p.line()),
             message: e.to_string(),
         };
         let headers = rd
@@ -53,6 +66,7 @@ impl Table {
         }
         Ok(Self {
             file: file.to_string(),
+            line0,
             headers,
             rows,
         })
@@ -66,6 +80,25 @@ impl Table {
             error,
         })?;
         Self::parse(&file, &bytes, sep)
+    }
+
+    /// Text of column `col` at data row `row`, trimmed ("" when missing).
+    pub fn cell(&self, row: usize, col: usize) -> &str {
+        self.rows
+            .get(row)
+            .and_then(|r| r.get(col))
+            .map_or("", str::trim)
+    }
+
+    /// Drop the first `n` data rows (rows of a header block that come
+    /// after the names: units, sources).
+    pub fn skip_rows(&mut self, n: usize) {
+        self.rows.drain(..n.min(self.rows.len()));
+    }
+
+    /// Number of columns in the header.
+    pub fn width(&self) -> usize {
+        self.headers.len()
     }
 
     /// Number of data rows.
@@ -103,9 +136,10 @@ impl Table {
             Ok(v) if v.is_nan() => Ok(None),
             _ => Err(PresetError::Number {
                 file: self.file.clone(),
-                line: self.rows[row]
-                    .position()
-                    .map_or(row as u64 + 2, |p| p.line()),
+                line: self.line0
+                    + self.rows[row]
+                        .position()
+                        .map_or(row as u64 + 2, |p| p.line()),
                 column: self.header(col).to_string(),
                 text: cell.to_string(),
             }),

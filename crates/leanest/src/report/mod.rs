@@ -89,13 +89,25 @@ fn series<'a>(label: &'a str, colour: &'a str, t: &[f64], y: &[f64], scale: f64)
     }
 }
 
+/// A log's time axis in this report: with a truth log, the input log's own
+/// clock (`t_log`, so an estimate whose `t` counts from its first fix meets
+/// the truth); alone, its `t` (a FIT file's clock is UNIX seconds, no axis
+/// to read).
+fn axis<'a>(input: &ReportInput, log: &'a Log) -> &'a [f64] {
+    if input.truth.is_some() {
+        log.time_axis()
+    } else {
+        log.t()
+    }
+}
+
 /// The reference column for `name`: from the truth log if given, else from
 /// the estimate itself (a simulated ride carries its own `_ref` columns).
 fn reference<'a>(input: &ReportInput<'a>, name: &str) -> Option<(&'a [f64], &'a [f64])> {
     let key = format!("{name}_ref");
     for log in [input.truth, input.est].into_iter().flatten() {
         if let Some(c) = log.column(&key) {
-            return Some((log.t(), c));
+            return Some((axis(input, log), c));
         }
     }
     None
@@ -106,7 +118,7 @@ fn roll_section(input: &ReportInput, out: &mut String) {
     let deg = 1f64.to_degrees();
     let mut lines = Vec::new();
     if let Some(roll) = est.column("roll") {
-        lines.push(series("estimate", "#1f5fbf", est.t(), roll, deg));
+        lines.push(series("estimate", "#1f5fbf", axis(input, est), roll, deg));
     }
     let reference = reference(input, "roll");
     if let Some((t, r)) = reference {
@@ -129,7 +141,7 @@ fn roll_section(input: &ReportInput, out: &mut String) {
     );
     if let (Some(roll), Some((rt, r))) = (est.column("roll"), reference) {
         let a = align(
-            est.t(),
+            axis(input, est),
             roll,
             rt,
             r,
@@ -159,7 +171,7 @@ fn roll_section(input: &ReportInput, out: &mut String) {
 fn track(input: &ReportInput) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     for log in [input.est, input.truth].into_iter().flatten() {
         if let (Some(n), Some(e)) = (log.column("pos_n_ref"), log.column("pos_e_ref")) {
-            return Some((log.t().to_vec(), e.to_vec(), n.to_vec()));
+            return Some((axis(input, log).to_vec(), e.to_vec(), n.to_vec()));
         }
         if let (Some(lat), Some(lon)) = (log.column("lat"), log.column("lon")) {
             let first = lat
@@ -179,7 +191,7 @@ fn track(input: &ReportInput) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
                         lon_deg: lon[i],
                         alt: 0.0,
                     });
-                    t.push(log.t()[i]);
+                    t.push(axis(input, log)[i]);
                     x.push(p.e);
                     y.push(p.n);
                 }
@@ -220,7 +232,7 @@ fn map_section(input: &ReportInput, out: &mut String) {
     };
     let lean: Option<Vec<f64>> = input
         .est
-        .and_then(|e| e.column("roll").map(|r| resample(e.t(), r, &t)))
+        .and_then(|e| e.column("roll").map(|r| resample(axis(input, e), r, &t)))
         .or_else(|| reference(input, "roll").map(|(rt, r)| resample(rt, r, &t)));
     let outline = Series {
         label: "",
@@ -272,7 +284,7 @@ fn gg_section(input: &ReportInput, out: &mut String) {
         for log in [input.est, input.truth].into_iter().flatten() {
             for key in [name.to_string(), format!("{name}_ref")] {
                 if let Some(c) = log.column(&key) {
-                    return Some((log.t(), c));
+                    return Some((axis(input, log), c));
                 }
             }
         }
@@ -449,9 +461,9 @@ h1{font-size:1.4em;margin:.2em 0}h2{font-size:1.1em;margin:1.2em 0 .3em;border-b
 table{border-collapse:collapse;font-size:.85em}td,th{border:1px solid #ddd;padding:3px 6px;text-align:right}th{background:#f4f4f4}\
 .scroll{overflow-x:auto}.meta td{text-align:left}.note{font-size:.85em;color:#555;margin:0}";
 
-/// The whole report as one HTML document.
-pub fn render(input: &ReportInput) -> String {
-    let mut body = String::new();
+/// The sections of one report: header, scores, plots, tables.
+fn body(input: &ReportInput, out: &mut String) {
+    let body = out;
     let _ = write!(body, "<h1>{}</h1><table class=\"meta\">", esc(&input.title));
     let mut meta: Vec<(String, String)> = Vec::new();
     if let Some(e) = input.est {
@@ -483,20 +495,43 @@ pub fn render(input: &ReportInput) -> String {
                 warmup: input.warmup,
             },
         ) {
-            scores_section(&eval, &mut body);
+            scores_section(&eval, body);
         }
     }
-    roll_section(input, &mut body);
-    map_section(input, &mut body);
-    gg_section(input, &mut body);
-    histogram_section(input, &mut body);
-    corner_section(input, &mut body);
+    roll_section(input, body);
+    map_section(input, body);
+    gg_section(input, body);
+    histogram_section(input, body);
+    corner_section(input, body);
     if let Some(md) = &input.bench_markdown {
         let _ = write!(body, "<h2>Benchmark</h2>{}", markdown_table(md));
     }
+}
+
+fn document(title: &str, body: &str) -> String {
     format!(
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
 <title>{}</title><style>{STYLE}</style></head><body>{body}</body></html>\n",
-        esc(&input.title)
+        esc(title)
     )
+}
+
+/// The whole report as one HTML document.
+pub fn render(input: &ReportInput) -> String {
+    let mut out = String::new();
+    body(input, &mut out);
+    document(&input.title, &out)
+}
+
+/// Several reports in one HTML document titled `title`, one after the
+/// other, each with its own header (the demo's motorcycle and bicycle).
+pub fn render_all(title: &str, inputs: &[ReportInput]) -> String {
+    let mut out = String::new();
+    for (i, input) in inputs.iter().enumerate() {
+        if i > 0 {
+            out.push_str("<hr>");
+        }
+        body(input, &mut out);
+    }
+    document(title, &out)
 }

@@ -1,5 +1,7 @@
 //! `leanest demo`: the README's main command, a tour on built-in defaults.
 
+mod gps;
+
 use crate::progress::Ui;
 use crate::simulate::{config_for, ride_log, scenario_named, simulate_with_bar};
 use anyhow::{Context, Result};
@@ -18,6 +20,40 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    /// Skip the optimal-control GPS estimate of the bicycle ride (about
+    /// 2 s per km); the steady baseline still runs.
+    #[arg(long)]
+    no_ocp: bool,
+}
+
+/// The GPS scores of the bicycle ride, one row per method.
+fn gps_table(scenario: &str, runs: &[gps::GpsRun]) -> String {
+    let g = leanest_core::G;
+    let metric = |r: &gps::GpsRun, c: &str| r.eval.get(c).and_then(|p| p.metrics);
+    let mut s = String::from(
+        "| scenario | method | roll RMSE deg | roll peak deg | acc_long RMSE g | acc_lat RMSE g | fixes | time s | iterations |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in runs {
+        let roll = metric(r, "roll");
+        let f =
+            |m: Option<f64>, k: f64, p: usize| m.map_or("-".into(), |v| format!("{:.*}", p, v * k));
+        s.push_str(&format!(
+            "| {scenario} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
+            r.method,
+            f(roll.as_ref().map(|m| m.rmse), 1.0, 2),
+            f(roll.as_ref().map(|m| m.peak), 1.0, 1),
+            f(metric(r, "acc_long").map(|m| m.rmse), 1.0 / g, 3),
+            f(metric(r, "acc_lat").map(|m| m.rmse), 1.0 / g, 3),
+            r.est.len(),
+            r.seconds,
+            match r.solver {
+                Some((n, true)) => n.to_string(),
+                Some((n, false)) => format!("{n} (not converged)"),
+                None => "-".into(),
+            }
+        ));
+    }
+    s
 }
 
 /// What a ride was like, from its truth columns.
@@ -210,10 +246,46 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         },
     )?;
 
+    // The bicycle: roll and accelerations from its GNSS fixes alone.
+    let bicycle = &rides[1];
+    let bike_cfg = config_for(scenario_named(&bicycle.scenario)?, None)?;
+    let bike_truth = ride_log(bicycle, &format!("{}.csv", bicycle.scenario))?;
+    let methods: &[leanest_track::ocp::pipeline::Method] = if args.no_ocp {
+        &[leanest_track::ocp::pipeline::Method::Steady]
+    } else {
+        &[
+            leanest_track::ocp::pipeline::Method::Steady,
+            leanest_track::ocp::pipeline::Method::Ocp,
+        ]
+    };
+    let bar = ui.bar("estimate gps");
+    let gps_runs = gps::run(bicycle, &bike_cfg, &bike_truth, methods, 0.0, &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    for r in &gps_runs {
+        for w in &r.warnings {
+            ui.warn(&format!("{} ({}): {w}", bicycle.scenario, r.method));
+        }
+        let path = args
+            .out_dir
+            .join(format!("{}-gps-{}.csv", bicycle.scenario, r.method));
+        r.est
+            .write_path(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let gps_md = gps_table(&bicycle.scenario, &gps_runs);
+    // The report shows the paper's method when it ran, the baseline else.
+    let shown = gps_runs
+        .iter()
+        .find(|r| r.method == "ocp")
+        .or_else(|| gps_runs.first())
+        .context("no GPS estimate")?;
+
     let report = args.out_dir.join("report.html");
     let bench_md = format!("{}\n\n{}", headline(&imu_md), car_md);
-    let html = leanest::report::render(&leanest::report::ReportInput {
-        title: "leanest demo: roll on motorcycle-country (blend)".to_string(),
+    let motorcycle = leanest::report::ReportInput {
+        title: "Motorcycle: roll on motorcycle-country (blend, IMU and wheel speed)".to_string(),
         est: Some(&est),
         truth: Some(&truth),
         method: Some(
@@ -233,10 +305,49 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         bench_markdown: Some(bench_md),
         mu: (1.0, 1.0),
         warmup: imu_opts.warmup_s,
-    });
+    };
+    let bike = leanest::report::ReportInput {
+        title: format!(
+            "Bicycle: roll on {} from GPS alone ({})",
+            bicycle.scenario, shown.method
+        ),
+        est: Some(&shown.est),
+        truth: Some(&bike_truth),
+        method: Some(match shown.method {
+            "ocp" => "ocp (Zignoli: optimal-control tracker of the GNSS track)".to_string(),
+            _ => "steady (balance in a steady turn, atan(v^2 k / g))".to_string(),
+        }),
+        params: vec![
+            ("seed".to_string(), args.seed.to_string()),
+            ("mesh".to_string(), "0.5 m".to_string()),
+            (
+                "time base".to_string(),
+                format!(
+                    "each fix placed at the instant it describes ({} s GNSS latency)",
+                    bike_cfg.sensors.gnss.latency
+                ),
+            ),
+        ],
+        bench_markdown: Some(gps_md.clone()),
+        mu: (0.8, 0.8),
+        warmup: 0.0,
+    };
+    let html = leanest::report::render_all("leanest demo", &[motorcycle, bike]);
     std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;
     if args.json {
-        let out = serde_json::json!({ "rides": summaries, "imu": imu, "car": bench::car::summarise(&car), "country_blend": eval });
+        let gps_json: Vec<_> = gps_runs
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "method": r.method,
+                    "seconds": r.seconds,
+                    "iterations": r.solver.map(|s| s.0),
+                    "converged": r.solver.is_none_or(|s| s.1),
+                    "eval": r.eval,
+                })
+            })
+            .collect();
+        let out = serde_json::json!({ "rides": summaries, "imu": imu, "car": bench::car::summarise(&car), "country_blend": eval, "bicycle_gps": gps_json });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
@@ -246,6 +357,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         );
         println!("\nCar slope and bank, seed 1:\n\n{car_md}");
         println!("blend on motorcycle-country:\n{}", eval.to_table());
+        println!(
+            "GPS only on {} (1 Hz fixes, scored at the instant each fix describes), seed {}:\n\n{gps_md}",
+            bicycle.scenario, args.seed
+        );
         println!("report: {}", report.display());
     }
     Ok(())

@@ -58,7 +58,7 @@ pub struct Args {
     /// Column mapping file (TOML); --map entries override it.
     #[arg(long, value_name = "FILE.toml")]
     mapping: Option<PathBuf>,
-    /// Read a foreign export through a preset (sensorlog, phyphox) instead
+    /// Read a foreign export through a preset (sensorlog, phyphox, racechrono) instead
     /// of a canonical log; GNSS speed stands in for a missing wheel speed.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["map", "mapping"])]
     preset: Option<String>,

@@ -17,7 +17,7 @@ pub struct Args {
     /// a foreign export (phyphox: a directory or its CSV files).
     #[arg(required = true)]
     files: Vec<PathBuf>,
-    /// Read a foreign export through a preset: sensorlog, phyphox.
+    /// Read a foreign export through a preset: sensorlog, phyphox, racechrono.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["mapping", "maps"])]
     preset: Option<String>,
     /// With --preset: phone axes for body x (forward), y (right), z (down),
