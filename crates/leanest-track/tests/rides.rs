@@ -215,3 +215,26 @@ fn csv_log_reads_fixes_only() {
     assert_eq!(ride.records[2].alt, Some(102.0));
     assert!(ride.repairs.contains(&Repair::ZeroFix { count: 1 }));
 }
+
+/// The golden parse read as a ride in its own right: the same fixes as the
+/// FIT file it was dumped from, on the same clock (the dump's local time
+/// with its zone, the FIT's UTC), to the semicircle.
+#[test]
+fn fit_record_dump_is_a_ride_equal_to_its_fit() {
+    if rides_dir().is_none() {
+        return;
+    }
+    let csv = check_plausible("garmin-edge-500-activity-records.csv");
+    let fit = check_plausible("garmin-edge-500-activity.fit");
+    assert_eq!(csv.time_origin, fit.time_origin);
+    // The dump forward-fills the position of the 9 records that have none in
+    // the FIT file (see `fit_matches_golden_csv`): 9 fixes more, the rest equal.
+    assert_eq!(csv.records.len(), fit.records.len() + 9);
+    let by_t: std::collections::HashMap<i64, _> =
+        csv.records.iter().map(|r| (r.t as i64, r)).collect();
+    for b in &fit.records {
+        let a = by_t[&(b.t as i64)];
+        assert_eq!(a.t, b.t);
+        assert!((a.lat_deg - b.lat_deg).abs() < 1e-12 && (a.lon_deg - b.lon_deg).abs() < 1e-12);
+    }
+}

@@ -23,7 +23,12 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
         .clone();
     let col = |name: &str| head.iter().position(|h| h == name);
     let (Some(it), Some(ilat), Some(ilon)) = (col("t"), col("lat"), col("lon")) else {
-        return Err(perr("CSV needs columns t, lat and lon".into()));
+        if super::record_csv::matches(&head) {
+            return super::record_csv::read(path, bytes);
+        }
+        return Err(perr(
+            "CSV needs columns t, lat and lon (a leanest log), or timestamp, position_lat and position_long (a FIT record dump)".into(),
+        ));
     };
     let ialt = col("alt");
     let icourse = col("course");

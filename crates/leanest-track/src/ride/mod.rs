@@ -8,6 +8,7 @@ mod clean;
 mod csv_log;
 mod fit;
 mod gpx_file;
+mod record_csv;
 mod tcx;
 
 pub use clean::{clean, clean_with_origin, CleanConfig};

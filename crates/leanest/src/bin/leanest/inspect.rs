@@ -137,13 +137,35 @@ fn gaps(t: &[f64], factor: f64) -> (f64, Vec<Gap>) {
 }
 
 fn is_ride_file(path: &Path) -> bool {
-    matches!(
-        path.extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref(),
-        Some("fit" | "gpx" | "tcx")
-    )
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("fit" | "gpx" | "tcx") => true,
+        Some("csv") => is_fit_record_dump(path),
+        _ => false,
+    }
+}
+
+/// A CSV of FIT record messages (`timestamp`, `position_lat`,
+/// `position_long`), which the ride reader takes, rather than a canonical
+/// log. Only the header line is read; an unreadable file is left for the
+/// log reader to report.
+fn is_fit_record_dump(path: &Path) -> bool {
+    use std::io::BufRead;
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut line = String::new();
+    if std::io::BufReader::new(f).read_line(&mut line).is_err() {
+        return false;
+    }
+    let names: Vec<&str> = line.trim().split(',').map(str::trim).collect();
+    ["timestamp", "position_lat", "position_long"]
+        .iter()
+        .all(|n| names.contains(n))
 }
 
 #[derive(Debug, Serialize)]

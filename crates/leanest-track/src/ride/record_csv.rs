@@ -1,0 +1,187 @@
+//! A FIT file's record messages exported as CSV (python-fitparse and FIT
+//! SDK style dumps): `timestamp`, `position_lat`, `position_long`, and
+//! optionally `altitude` (or `enhanced_altitude`), `speed` (or
+//! `enhanced_speed`), `distance`, `power`, `cadence`, `heart_rate`.
+//!
+//! Positions are FIT semicircles (`deg = sc * 180 / 2^31`) unless every
+//! value fits in degrees: a semicircle count within +-180 would be a point
+//! within 1e-5 deg of (0, 0), which the cleaner drops as a zero fix anyway.
+//! Times are seconds (a number), ISO 8601, or the `Date.toString()` form
+//! such dumps print (`Sun Sep 25 06:00:22 PDT 2011`) with a zone
+//! abbreviation from a short table; any other zone is an error naming the
+//! row, never a guess.
+
+use super::{parse_iso_time, Repair, RideError, RideRecord};
+use std::path::Path;
+
+/// FIT semicircles to degrees.
+const SEMI: f64 = 180.0 / 2_147_483_648.0;
+
+/// True when `header` names this layout (and not the canonical one).
+pub(super) fn matches(header: &csv::StringRecord) -> bool {
+    let has = |n: &str| header.iter().any(|h| h == n);
+    has("timestamp") && has("position_lat") && has("position_long")
+}
+
+/// UTC offset, hours, of the zone abbreviations such dumps print.
+fn zone_offset(abbr: &str) -> Option<f64> {
+    Some(match abbr {
+        "UTC" | "GMT" | "Z" | "WET" => 0.0,
+        "BST" | "CET" | "WEST" => 1.0,
+        "CEST" | "EET" => 2.0,
+        "EEST" | "MSK" => 3.0,
+        "EDT" => -4.0,
+        "EST" | "CDT" => -5.0,
+        "CST" | "MDT" => -6.0,
+        "MST" | "PDT" => -7.0,
+        "PST" => -8.0,
+        "JST" => 9.0,
+        "AEST" => 10.0,
+        "AEDT" => 11.0,
+        _ => return None,
+    })
+}
+
+/// Seconds since the Unix epoch of `Sun Sep 25 06:00:22 PDT 2011`.
+fn parse_date_string(text: &str) -> Option<f64> {
+    let f: Vec<&str> = text.split_whitespace().collect();
+    let [_, month, day, hms, zone, year] = f.as_slice() else {
+        return None;
+    };
+    const MONTHS: [&str; 12] = [
+        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
+    ];
+    let mo = MONTHS.iter().position(|m| m == month)? + 1;
+    let day: u32 = day.parse().ok()?;
+    let year: i32 = year.parse().ok()?;
+    let iso = format!("{year:04}-{mo:02}-{day:02}T{hms}Z");
+    let offset = zone_offset(zone)?;
+    Some(parse_iso_time(&iso)? - offset * 3600.0)
+}
+
+fn parse_time(cell: &str) -> Option<f64> {
+    cell.parse::<f64>()
+        .ok()
+        .or_else(|| parse_iso_time(cell))
+        .or_else(|| parse_date_string(cell))
+}
+
+/// Parse a record-message CSV into raw records. Rows without a position
+/// are counted and reported as [`Repair::NoFix`].
+pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
+    let perr = |reason: String| RideError::Parse {
+        file: path.to_path_buf(),
+        reason,
+    };
+    let mut rd = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(bytes);
+    let head = rd
+        .headers()
+        .map_err(|e| perr(format!("CSV header: {e}")))?
+        .clone();
+    let col = |name: &str| head.iter().position(|h| h == name);
+    let (Some(it), Some(ilat), Some(ilon)) =
+        (col("timestamp"), col("position_lat"), col("position_long"))
+    else {
+        return Err(perr(
+            "CSV needs columns timestamp, position_lat and position_long".into(),
+        ));
+    };
+    let ialt = col("enhanced_altitude").or(col("altitude"));
+    let ispeed = col("enhanced_speed").or(col("speed"));
+    let (idist, ipow, icad, ihr) = (
+        col("distance"),
+        col("power"),
+        col("cadence"),
+        col("heart_rate"),
+    );
+    let mut rows = Vec::new();
+    let mut no_fix = 0;
+    for (row, rec) in rd.records().enumerate() {
+        let line = row + 2;
+        let rec = rec.map_err(|e| perr(format!("CSV row {line}: {e}")))?;
+        let get = |i: Option<usize>, name: &str| -> Result<Option<f64>, RideError> {
+            let Some(cell) = i.and_then(|i| rec.get(i)).filter(|c| !c.is_empty()) else {
+                return Ok(None);
+            };
+            let x: f64 = cell.parse().map_err(|_| {
+                perr(format!(
+                    "CSV row {line}, column {name}: '{cell}' is not a number"
+                ))
+            })?;
+            Ok(x.is_finite().then_some(x))
+        };
+        let cell = rec.get(it).unwrap_or("");
+        let t = parse_time(cell).ok_or_else(|| {
+            perr(format!(
+                "CSV row {line}, column timestamp: '{cell}' is not a time (seconds, ISO 8601, or 'Sun Sep 25 06:00:22 PDT 2011' with a known zone)"
+            ))
+        })?;
+        let (Some(lat), Some(lon)) = (
+            get(Some(ilat), "position_lat")?,
+            get(Some(ilon), "position_long")?,
+        ) else {
+            no_fix += 1;
+            continue;
+        };
+        let mut r = RideRecord::at(t, lat, lon);
+        r.alt = get(ialt, "altitude")?;
+        r.speed = get(ispeed, "speed")?;
+        r.distance = get(idist, "distance")?;
+        r.power = get(ipow, "power")?;
+        r.cadence = get(icad, "cadence")?;
+        r.heart_rate = get(ihr, "heart_rate")?;
+        rows.push(r);
+    }
+    let degrees = rows
+        .iter()
+        .all(|r| r.lat_deg.abs() <= 180.0 && r.lon_deg.abs() <= 180.0);
+    if !degrees {
+        for r in &mut rows {
+            r.lat_deg *= SEMI;
+            r.lon_deg *= SEMI;
+        }
+    }
+    let repairs = if no_fix > 0 {
+        vec![Repair::NoFix { count: no_fix }]
+    } else {
+        Vec::new()
+    };
+    Ok((rows, repairs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn java_date_strings() {
+        // 2011-09-25 06:00:22 PDT = 13:00:22 UTC = 1316955622 (date -d ... +%s).
+        assert_eq!(
+            parse_date_string("Sun Sep 25 06:00:22 PDT 2011"),
+            Some(1_316_955_622.0)
+        );
+        assert_eq!(
+            parse_date_string("Sun Sep 25 13:00:22 UTC 2011"),
+            Some(1_316_955_622.0)
+        );
+        assert_eq!(parse_date_string("Sun Sep 25 06:00:22 XYZ 2011"), None);
+        assert_eq!(parse_time("12.5"), Some(12.5));
+    }
+
+    #[test]
+    fn semicircles_and_missing_fixes() {
+        let text = "timestamp,position_lat,position_long,speed\n\
+                    0,521521093,-946874053,5.9\n\
+                    1,,,6.0\n\
+                    2,521520850,-946875435,6.1\n";
+        let (rows, rep) = read(Path::new("x.csv"), text.as_bytes()).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert!((rows[0].lat_deg - 521_521_093.0 * SEMI).abs() < 1e-12);
+        assert_eq!(rep, vec![Repair::NoFix { count: 1 }]);
+        let bad = "timestamp,position_lat,position_long\nyesterday,1,2\n";
+        let e = read(Path::new("x.csv"), bad.as_bytes()).unwrap_err();
+        assert!(e.to_string().contains("row 2, column timestamp"), "{e}");
+    }
+}
