@@ -134,6 +134,8 @@ pub struct LeadEstimator {
     hu: FrequencySplit,
     /// Previous `(phi_s, H(c))`, while the chain of usable samples lasts.
     prev: Option<(f64, f64)>,
+    /// The last usable basis, held while `phi_s` is held.
+    last_c: f64,
 }
 
 /// `x` if in `[0, max]`, else the nearest bound (NaN: 0).
@@ -172,6 +174,7 @@ impl LeadEstimator {
             hc: FrequencySplit::new(fc_dc, 0.0),
             hu: FrequencySplit::new(fc_dc, 0.0),
             prev: None,
+            last_c: 0.0,
         }
     }
 
@@ -201,11 +204,18 @@ impl LeadEstimator {
     /// One sample: the uncorrected LF roll `phi_s`, the correction basis
     /// `c = A*LF(wx - b_x)` and the roll-rate LF `r` (rad/s) over `dt`.
     /// `usable` is false where `phi_s` is held (saturated, no speed): the
-    /// pair is then skipped and the difference chain restarts. Returns the
-    /// correction `tau*H(c)` to add to `phi_s`, rad.
+    /// basis is then held too (near saturation `A` grows without bound, and
+    /// a held roll must not move), the pair is skipped and the difference
+    /// chain restarts. Returns the correction `tau*H(c)` to add to `phi_s`,
+    /// rad.
     #[inline]
     pub fn update(&mut self, phi_s: f64, c: f64, r: f64, dt: f64, usable: bool) -> f64 {
-        let c = if c.is_finite() { c } else { 0.0 };
+        let c = if usable && c.is_finite() {
+            self.last_c = c;
+            c
+        } else {
+            self.last_c
+        };
         let hc = self.hc.update(c, dt).hf;
         if let Some(cfg) = self.cfg {
             if usable && dt > 0.0 && phi_s.is_finite() && r.is_finite() {
@@ -219,7 +229,9 @@ impl LeadEstimator {
                     self.tau = bounded(-self.sxy / (self.sxx + cfg.ridge), cfg.max);
                 }
                 self.prev = Some((phi_s, hc));
-            } else if !usable {
+            } else {
+                // Any skipped sample breaks the chain: a difference across it
+                // would divide two steps by one dt.
                 self.prev = None;
             }
         }

@@ -106,14 +106,16 @@ pub fn window_nodes(nk: usize, mesh: f64, s: &SolverSettings) -> Vec<(usize, usi
     if !(stride.is_finite() && stride >= 2.0) {
         return vec![(0, nk, nk)];
     }
-    let stride = stride as usize;
-    let overlap = (s.window_overlap / mesh).round().max(0.0) as usize;
+    // Clamped to the ride: a huge window means "do not split", and the
+    // sums below must not overflow.
+    let stride = (stride as usize).min(nk.max(1));
+    let overlap = ((s.window_overlap / mesh).round().max(0.0) as usize).min(nk);
     let mut out = Vec::new();
     let mut a = 0;
     loop {
         // A window is the last one when what follows its kept part would
         // leave the next window under two intervals past its own overlap.
-        if nk - a < stride + overlap + 2 {
+        if nk - a < stride.saturating_add(overlap).saturating_add(2) {
             out.push((a, nk, nk));
             return out;
         }
@@ -250,6 +252,14 @@ mod tests {
     fn zero_window_is_the_whole_ride() {
         assert_eq!(
             window_nodes(1000, 0.5, &settings(0.0, 200.0)),
+            vec![(0, 1000, 1000)]
+        );
+    }
+
+    #[test]
+    fn huge_window_is_the_whole_ride() {
+        assert_eq!(
+            window_nodes(1000, 0.5, &settings(1e30, 1e30)),
             vec![(0, 1000, 1000)]
         );
     }

@@ -90,35 +90,41 @@ thread_local! {
     static IN_DECODER: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
-/// Run `f` with the panic hook silenced for this thread only, then put the
-/// previous hook back.
+#[cfg(test)]
+thread_local! {
+    /// Panics of this thread the hook silenced / passed on (tests only).
+    static SILENCED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    static FORWARDED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// Run `f` with the panic hook silenced for this thread's panics only.
 ///
 /// A panic hook runs before unwinding, caught or not: the default one
 /// prints "panicked at ..." for a panic the reader turns into an error, and
-/// libFuzzer's aborts the process on it. The hook installed for the call
-/// forwards every panic of other threads (and of this one outside the
-/// decoder) to the previous hook, so a failing test elsewhere still speaks.
+/// libFuzzer's aborts the process on it. So once per process a hook is put
+/// on top of the one installed then, which passes every panic on except
+/// those of a thread inside the decoder (a thread-local flag). It is never
+/// taken down: swapping hooks per call races between threads. A hook set
+/// later by someone else replaces it, and decoder panics then reach that
+/// hook again (still caught, never a crash).
 fn quiet_panics<T>(f: impl FnOnce() -> T) -> T {
-    // The hook's type is left to inference: naming `PanicHookInfo` would
-    // need a newer Rust than the workspace's minimum.
-    fn shared<H: ?Sized>(hook: Box<H>) -> std::sync::Arc<H> {
-        std::sync::Arc::from(hook)
-    }
-    let prev = shared(std::panic::take_hook());
-    let forward = std::sync::Arc::clone(&prev);
-    std::panic::set_hook(Box::new(move |info| {
-        if !IN_DECODER.with(std::cell::Cell::get) {
-            forward(info);
-        }
-    }));
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        let prev = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if IN_DECODER.with(std::cell::Cell::get) {
+                #[cfg(test)]
+                SILENCED.with(|c| c.set(c.get() + 1));
+            } else {
+                #[cfg(test)]
+                FORWARDED.with(|c| c.set(c.get() + 1));
+                prev(info);
+            }
+        }));
+    });
     let was = IN_DECODER.with(|c| c.replace(true));
     let out = f();
     IN_DECODER.with(|c| c.set(was));
-    // Another thread may have swapped hooks meanwhile; whatever is
-    // installed now forwards to `prev` for panics outside a decoder, so
-    // putting `prev` back loses nothing.
-    drop(std::panic::take_hook());
-    std::panic::set_hook(Box::new(move |info| prev(info)));
     out
 }
 
@@ -219,30 +225,25 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), R
 
 #[cfg(test)]
 mod tests {
-    use super::quiet_panics;
+    use super::{quiet_panics, FORWARDED, SILENCED};
     use std::cell::Cell;
 
-    thread_local! {
-        static SEEN: Cell<usize> = const { Cell::new(0) };
-    }
-
-    /// Inside `quiet_panics` a caught panic reaches no hook; outside, and
-    /// after it returns, the previous hook runs again.
+    /// Inside `quiet_panics` a caught panic is silenced; outside it, the
+    /// hook below gets it (the counters are this thread's own, so tests
+    /// running beside this one cannot disturb them).
     #[test]
-    fn decoder_panics_are_silent_and_the_hook_comes_back() {
-        let before = std::panic::take_hook();
-        // Counts this thread's panics only: other tests run beside this one.
-        std::panic::set_hook(Box::new(|_| SEEN.with(|s| s.set(s.get() + 1))));
+    fn decoder_panics_are_silent_and_others_pass_on() {
         let caught = quiet_panics(|| std::panic::catch_unwind(|| panic!("decoder")));
         assert!(caught.is_err());
         assert_eq!(
-            SEEN.with(Cell::get),
-            0,
-            "the hook ran for a caught decoder panic"
+            (SILENCED.with(Cell::get), FORWARDED.with(Cell::get)),
+            (1, 0)
         );
-        let after = std::panic::catch_unwind(|| panic!("elsewhere"));
+        let after = std::panic::catch_unwind(|| panic!("elsewhere (expected in this test)"));
         assert!(after.is_err());
-        assert_eq!(SEEN.with(Cell::get), 1, "the previous hook is back");
-        std::panic::set_hook(before);
+        assert_eq!(
+            (SILENCED.with(Cell::get), FORWARDED.with(Cell::get)),
+            (1, 1)
+        );
     }
 }

@@ -3,13 +3,16 @@
 //! optionally `altitude` (or `enhanced_altitude`), `speed` (or
 //! `enhanced_speed`), `distance`, `power`, `cadence`, `heart_rate`.
 //!
-//! Positions are FIT semicircles (`deg = sc * 180 / 2^31`) unless every
-//! value fits in degrees: a semicircle count within +-180 would be a point
-//! within 1e-5 deg of (0, 0), which the cleaner drops as a zero fix anyway.
-//! Times are seconds (a number), ISO 8601, or the `Date.toString()` form
-//! such dumps print (`Sun Sep 25 06:00:22 PDT 2011`) with a zone
-//! abbreviation from a short table; any other zone is an error naming the
-//! row, never a guess.
+//! Positions are FIT semicircles (`deg = sc * 180 / 2^31`) when the median
+//! magnitude of the latitudes is above 90 (degrees cannot be), else
+//! degrees: a semicircle count under 90 is a point within 4e-6 deg of the
+//! equator, and one corrupt row cannot flip the whole file (it fails the
+//! cleaner's range check instead). Times are UNIX seconds (a plain number;
+//! FIT's own 1989 epoch is not assumed), ISO 8601, or the
+//! `Date.toString()` form such dumps print (`Sun Sep 25 06:00:22 PDT
+//! 2011`) with an unambiguous zone abbreviation from a short table (`CST`
+//! and `BST`, which name two zones each, are refused); any other zone is an
+//! error naming the row, never a guess.
 
 use super::{parse_iso_time, Repair, RideError, RideRecord};
 use std::path::Path;
@@ -27,12 +30,12 @@ pub(super) fn matches(header: &csv::StringRecord) -> bool {
 fn zone_offset(abbr: &str) -> Option<f64> {
     Some(match abbr {
         "UTC" | "GMT" | "Z" | "WET" => 0.0,
-        "BST" | "CET" | "WEST" => 1.0,
+        "CET" | "WEST" => 1.0,
         "CEST" | "EET" => 2.0,
         "EEST" | "MSK" => 3.0,
         "EDT" => -4.0,
         "EST" | "CDT" => -5.0,
-        "CST" | "MDT" => -6.0,
+        "MDT" => -6.0,
         "MST" | "PDT" => -7.0,
         "PST" => -8.0,
         "JST" => 9.0,
@@ -88,8 +91,8 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
             "CSV needs columns timestamp, position_lat and position_long".into(),
         ));
     };
-    let ialt = col("enhanced_altitude").or(col("altitude"));
-    let ispeed = col("enhanced_speed").or(col("speed"));
+    let (ialt_e, ialt) = (col("enhanced_altitude"), col("altitude"));
+    let (ispeed_e, ispeed) = (col("enhanced_speed"), col("speed"));
     let (idist, ipow, icad, ihr) = (
         col("distance"),
         col("power"),
@@ -126,18 +129,20 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
             continue;
         };
         let mut r = RideRecord::at(t, lat, lon);
-        r.alt = get(ialt, "altitude")?;
-        r.speed = get(ispeed, "speed")?;
+        // Per row, as the FIT reader does: an enhanced field left blank
+        // falls back to the plain one.
+        r.alt = get(ialt_e, "enhanced_altitude")?.or(get(ialt, "altitude")?);
+        r.speed = get(ispeed_e, "enhanced_speed")?.or(get(ispeed, "speed")?);
         r.distance = get(idist, "distance")?;
         r.power = get(ipow, "power")?;
         r.cadence = get(icad, "cadence")?;
         r.heart_rate = get(ihr, "heart_rate")?;
         rows.push(r);
     }
-    let degrees = rows
-        .iter()
-        .all(|r| r.lat_deg.abs() <= 180.0 && r.lon_deg.abs() <= 180.0);
-    if !degrees {
+    let mut lat_mag: Vec<f64> = rows.iter().map(|r| r.lat_deg.abs()).collect();
+    lat_mag.sort_by(f64::total_cmp);
+    let semicircles = lat_mag.get(lat_mag.len() / 2).is_some_and(|m| *m > 90.0);
+    if semicircles {
         for r in &mut rows {
             r.lat_deg *= SEMI;
             r.lon_deg *= SEMI;
@@ -167,6 +172,8 @@ mod tests {
             Some(1_316_955_622.0)
         );
         assert_eq!(parse_date_string("Sun Sep 25 06:00:22 XYZ 2011"), None);
+        // Two zones each: refused, not guessed.
+        assert_eq!(parse_date_string("Sun Sep 25 06:00:22 CST 2011"), None);
         assert_eq!(parse_time("12.5"), Some(12.5));
     }
 
@@ -180,6 +187,10 @@ mod tests {
         assert_eq!(rows.len(), 2);
         assert!((rows[0].lat_deg - 521_521_093.0 * SEMI).abs() < 1e-12);
         assert_eq!(rep, vec![Repair::NoFix { count: 1 }]);
+        // One corrupt row does not turn a degree file into semicircles.
+        let deg = "timestamp,position_lat,position_long\n0,52.1,-94.6\n1,52.2,-94.7\n2,1e9,-94.8\n";
+        let (rows, _) = read(Path::new("x.csv"), deg.as_bytes()).unwrap();
+        assert_eq!(rows[0].lat_deg, 52.1);
         let bad = "timestamp,position_lat,position_long\nyesterday,1,2\n";
         let e = read(Path::new("x.csv"), bad.as_bytes()).unwrap_err();
         assert!(e.to_string().contains("row 2, column timestamp"), "{e}");

@@ -142,9 +142,12 @@ impl Log {
     /// The times to line this log up with another by: the input log's own
     /// clock [`T_LOG`](leanest_core::columns::T_LOG) when the log carries
     /// it (an estimate whose `t` counts from its first fix), else `t`.
+    ///
+    /// `t_log` is used only when every value is finite and strictly
+    /// increasing, as `t` is checked to be on reading; otherwise `t`.
     pub fn time_axis(&self) -> &[f64] {
         self.column(leanest_core::columns::T_LOG)
-            .filter(|c| c.iter().any(|x| x.is_finite()))
+            .filter(|c| c.iter().all(|x| x.is_finite()) && c.windows(2).all(|w| w[1] > w[0]))
             .unwrap_or_else(|| self.t())
     }
 
