@@ -19,7 +19,7 @@ use super::kalman::{KalmanSlope, KalmanTuning};
 use super::levant3::Levant3;
 use super::model::{CarModel, CarSample};
 use super::roll_source::{AbsoluteRoll, StraightZero};
-use super::slope::SlopeCascade;
+use super::slope::{SlopeCascade, SlopeEstimate};
 use super::super_twisting::SuperTwisting;
 use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
 
@@ -240,105 +240,64 @@ impl CarObserver {
     pub fn update(&mut self, s: &CarSample, dt: f64) -> CarEstimate {
         let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
         let re = self.model.wheel_radius;
-        let (slope, speed, accel, fx, valid, status, bank_fn): (_, _, _, _, _, _, BankKind) =
-            match &mut self.inner {
-                Inner::Smo(c, _) => {
-                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
-                    (
-                        e.slope,
-                        e.speed,
-                        e.accel,
-                        e.fx,
-                        e.valid,
-                        e.status,
-                        BankKind::Smo,
-                    )
+        let (w, tq) = (s.wheel_speed, s.drive_torque);
+        let sliding = |e: SlopeEstimate| (e.slope, e.speed, e.accel, e.fx, e.valid, e.status);
+        let (slope, speed, accel, fx, valid, status) = match &mut self.inner {
+            Inner::Smo(c, _) => sliding(c.update(w, tq, dt)),
+            Inner::St(c, _) => sliding(c.update(w, tq, dt)),
+            Inner::L3(c, _) => sliding(c.update(w, tq, dt)),
+            Inner::Accel(a, mon) => {
+                let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
+                let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
+                if chk.recovered {
+                    a.restart();
                 }
-                Inner::St(c, _) => {
-                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
-                    (
-                        e.slope,
-                        e.speed,
-                        e.accel,
-                        e.fx,
-                        e.valid,
-                        e.status,
-                        BankKind::St,
-                    )
+                let v = re * chk.omega;
+                let (sl, dv) = if usable {
+                    a.update(v, ax, dt)
+                } else {
+                    (self.slope, 0.0)
+                };
+                (sl, v, dv, f64::NAN, chk.valid, chk.status)
+            }
+            Inner::Kalman(k, mon, level) => {
+                let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
+                let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
+                // Outside its model (lock, spin, lost wheels) the filter
+                // is frozen, not run on the torque alone: a locked car's
+                // brake torque says nothing about its deceleration.
+                let v = re * chk.omega;
+                if chk.recovered {
+                    k.resync_speed(v);
                 }
-                Inner::L3(c, _) => {
-                    let e = c.update(s.wheel_speed, s.drive_torque, dt);
-                    (
-                        e.slope,
-                        e.speed,
-                        e.accel,
-                        e.fx,
-                        e.valid,
-                        e.status,
-                        BankKind::L3,
-                    )
+                let sl = if usable {
+                    k.update(v, s.drive_torque, dt)
+                } else {
+                    k.hold(dt);
+                    k.slope()
+                };
+                // Trusted again once its own slope uncertainty is back
+                // within 20 % of where it was before the fault (`level`
+                // follows it while settled, freezes through a fault and
+                // is forgotten at 10 %/s after it, in case the new
+                // operating point's steady uncertainty is larger).
+                let sig = k.slope_sigma();
+                let settled = usable && chk.valid && sig <= 1.2 * *level;
+                if settled || !level.is_finite() {
+                    *level = sig;
+                } else if usable && dt.is_finite() && dt > 0.0 {
+                    *level *= 1.0 + 0.1 * dt.min(0.1);
                 }
-                Inner::Accel(a, mon) => {
-                    let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
-                    let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
-                    if chk.recovered {
-                        a.restart();
-                    }
-                    let v = re * chk.omega;
-                    let (sl, dv) = if usable {
-                        a.update(v, ax, dt)
-                    } else {
-                        (self.slope, 0.0)
-                    };
-                    (sl, v, dv, f64::NAN, chk.valid, chk.status, BankKind::Static)
-                }
-                Inner::Kalman(k, mon, level) => {
-                    let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
-                    let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
-                    // Outside its model (lock, spin, lost wheels) the filter
-                    // is frozen, not run on the torque alone: a locked car's
-                    // brake torque says nothing about its deceleration.
-                    let v = re * chk.omega;
-                    if chk.recovered {
-                        k.resync_speed(v);
-                    }
-                    let sl = if usable {
-                        k.update(v, s.drive_torque, dt)
-                    } else {
-                        k.hold(dt);
-                        k.slope()
-                    };
-                    // Trusted again once its own slope uncertainty is back
-                    // within 20 % of where it was before the fault (`level`
-                    // follows it while settled, freezes through a fault and
-                    // is forgotten at 10 %/s after it, in case the new
-                    // operating point's steady uncertainty is larger).
-                    let sig = k.slope_sigma();
-                    let settled = usable && chk.valid && sig <= 1.2 * *level;
-                    if settled || !level.is_finite() {
-                        *level = sig;
-                    } else if usable && dt.is_finite() && dt > 0.0 {
-                        *level *= 1.0 + 0.1 * dt.min(0.1);
-                    }
-                    let acc = k.accel(s.drive_torque);
-                    (
-                        sl,
-                        k.speed(),
-                        acc,
-                        f64::NAN,
-                        settled,
-                        chk.status,
-                        BankKind::Static,
-                    )
-                }
-            };
+                let acc = k.accel(s.drive_torque);
+                (sl, k.speed(), acc, f64::NAN, settled, chk.status)
+            }
+        };
         self.slope = slope;
         let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
-        let bank = match (bank_fn, &mut self.inner) {
-            (BankKind::Smo, Inner::Smo(_, b)) => b.update(phi, ay, dt).bank,
-            (BankKind::St, Inner::St(_, b)) => b.update(phi, ay, dt).bank,
-            (BankKind::L3, Inner::L3(_, b)) => b.update(phi, ay, dt).bank,
-            _ => {
+        let bank = match &mut self.inner {
+            Inner::Smo(_, b) => b.update(phi, ay, dt).bank,
+            Inner::St(_, b) | Inner::L3(_, b) => b.update(phi, ay, dt).bank,
+            Inner::Accel(..) | Inner::Kalman(..) => {
                 let b = static_bank(&self.model, phi, ay);
                 if b.is_finite() {
                     b
@@ -358,12 +317,4 @@ impl CarObserver {
             status,
         }
     }
-}
-
-#[derive(Debug, Clone, Copy)]
-enum BankKind {
-    Smo,
-    St,
-    L3,
-    Static,
 }

@@ -6,8 +6,35 @@
 use super::{Repair, RideError, RideRecord};
 use std::path::Path;
 
-/// Parse `bytes` into raw records and repairs. Rows without a fix are the
-/// normal case in a high-rate log and are skipped without a repair.
+/// The number in column `i` of `rec` (file line `line`), `None` when the
+/// column is absent, the cell empty or not finite; an error naming file,
+/// line and column when the cell is not a number.
+pub(super) fn number(
+    path: &Path,
+    head: &csv::StringRecord,
+    rec: &csv::StringRecord,
+    i: Option<usize>,
+    line: usize,
+) -> Result<Option<f64>, RideError> {
+    let Some((i, cell)) = i.and_then(|i| Some((i, rec.get(i)?))) else {
+        return Ok(None);
+    };
+    if cell.is_empty() {
+        return Ok(None);
+    }
+    let x: f64 = cell.parse().map_err(|_| RideError::Parse {
+        file: path.to_path_buf(),
+        reason: format!(
+            "CSV row {line}, column {}: '{cell}' is not a number",
+            head.get(i).unwrap_or("?")
+        ),
+    })?;
+    Ok(x.is_finite().then_some(x))
+}
+
+/// Parse `bytes` into raw records. Rows without a fix are the normal case
+/// in a high-rate log and are skipped without a repair. A FIT record dump
+/// (see [`super::record_csv`]) is handed on with the header already read.
 pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
     let perr = |reason: String| RideError::Parse {
         file: path.to_path_buf(),
@@ -24,7 +51,7 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
     let col = |name: &str| head.iter().position(|h| h == name);
     let (Some(it), Some(ilat), Some(ilon)) = (col("t"), col("lat"), col("lon")) else {
         if super::record_csv::matches(&head) {
-            return super::record_csv::read(path, bytes);
+            return super::record_csv::read(path, rd, &head);
         }
         return Err(perr(
             "CSV needs columns t, lat and lon (a leanest log), or timestamp, position_lat and position_long (a FIT record dump)".into(),
@@ -41,19 +68,9 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
     );
     let mut out = Vec::new();
     for (row, rec) in rd.records().enumerate() {
-        let rec = rec.map_err(|e| perr(format!("CSV row {}: {e}", row + 2)))?;
-        let get = |i: Option<usize>| -> Result<Option<f64>, RideError> {
-            let Some(cell) = i.and_then(|i| rec.get(i)) else {
-                return Ok(None);
-            };
-            if cell.is_empty() {
-                return Ok(None);
-            }
-            let x: f64 = cell
-                .parse()
-                .map_err(|_| perr(format!("CSV row {}: '{cell}' is not a number", row + 2)))?;
-            Ok(x.is_finite().then_some(x))
-        };
+        let line = row + 2;
+        let rec = rec.map_err(|e| perr(format!("CSV row {line}: {e}")))?;
+        let get = |i: Option<usize>| number(path, &head, &rec, i, line);
         let (Some(t), Some(lat), Some(lon)) = (get(Some(it))?, get(Some(ilat))?, get(Some(ilon))?)
         else {
             continue;

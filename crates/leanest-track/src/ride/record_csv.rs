@@ -14,6 +14,7 @@
 //! and `BST`, which name two zones each, are refused); any other zone is an
 //! error naming the row, never a guess.
 
+use super::csv_log::number;
 use super::{parse_iso_time, Repair, RideError, RideRecord};
 use std::path::Path;
 
@@ -69,20 +70,18 @@ fn parse_time(cell: &str) -> Option<f64> {
         .or_else(|| parse_date_string(cell))
 }
 
-/// Parse a record-message CSV into raw records. Rows without a position
-/// are counted and reported as [`Repair::NoFix`].
-pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
+/// Parse the rows of a record-message CSV whose header `head` the caller
+/// has read from `rd`. Rows without a position are counted and reported as
+/// [`Repair::NoFix`].
+pub(super) fn read(
+    path: &Path,
+    mut rd: csv::Reader<&[u8]>,
+    head: &csv::StringRecord,
+) -> Result<(Vec<RideRecord>, Vec<Repair>), RideError> {
     let perr = |reason: String| RideError::Parse {
         file: path.to_path_buf(),
         reason,
     };
-    let mut rd = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(bytes);
-    let head = rd
-        .headers()
-        .map_err(|e| perr(format!("CSV header: {e}")))?
-        .clone();
     let col = |name: &str| head.iter().position(|h| h == name);
     let (Some(it), Some(ilat), Some(ilon)) =
         (col("timestamp"), col("position_lat"), col("position_long"))
@@ -104,39 +103,26 @@ pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<(Vec<RideRecord>, Vec<Re
     for (row, rec) in rd.records().enumerate() {
         let line = row + 2;
         let rec = rec.map_err(|e| perr(format!("CSV row {line}: {e}")))?;
-        let get = |i: Option<usize>, name: &str| -> Result<Option<f64>, RideError> {
-            let Some(cell) = i.and_then(|i| rec.get(i)).filter(|c| !c.is_empty()) else {
-                return Ok(None);
-            };
-            let x: f64 = cell.parse().map_err(|_| {
-                perr(format!(
-                    "CSV row {line}, column {name}: '{cell}' is not a number"
-                ))
-            })?;
-            Ok(x.is_finite().then_some(x))
-        };
+        let get = |i: Option<usize>| number(path, head, &rec, i, line);
         let cell = rec.get(it).unwrap_or("");
         let t = parse_time(cell).ok_or_else(|| {
             perr(format!(
                 "CSV row {line}, column timestamp: '{cell}' is not a time (seconds, ISO 8601, or 'Sun Sep 25 06:00:22 PDT 2011' with a known zone)"
             ))
         })?;
-        let (Some(lat), Some(lon)) = (
-            get(Some(ilat), "position_lat")?,
-            get(Some(ilon), "position_long")?,
-        ) else {
+        let (Some(lat), Some(lon)) = (get(Some(ilat))?, get(Some(ilon))?) else {
             no_fix += 1;
             continue;
         };
         let mut r = RideRecord::at(t, lat, lon);
         // Per row, as the FIT reader does: an enhanced field left blank
         // falls back to the plain one.
-        r.alt = get(ialt_e, "enhanced_altitude")?.or(get(ialt, "altitude")?);
-        r.speed = get(ispeed_e, "enhanced_speed")?.or(get(ispeed, "speed")?);
-        r.distance = get(idist, "distance")?;
-        r.power = get(ipow, "power")?;
-        r.cadence = get(icad, "cadence")?;
-        r.heart_rate = get(ihr, "heart_rate")?;
+        r.alt = get(ialt_e)?.or(get(ialt)?);
+        r.speed = get(ispeed_e)?.or(get(ispeed)?);
+        r.distance = get(idist)?;
+        r.power = get(ipow)?;
+        r.cadence = get(icad)?;
+        r.heart_rate = get(ihr)?;
         rows.push(r);
     }
     let mut lat_mag: Vec<f64> = rows.iter().map(|r| r.lat_deg.abs()).collect();
@@ -183,16 +169,16 @@ mod tests {
                     0,521521093,-946874053,5.9\n\
                     1,,,6.0\n\
                     2,521520850,-946875435,6.1\n";
-        let (rows, rep) = read(Path::new("x.csv"), text.as_bytes()).unwrap();
+        let (rows, rep) = super::super::csv_log::read(Path::new("x.csv"), text.as_bytes()).unwrap();
         assert_eq!(rows.len(), 2);
         assert!((rows[0].lat_deg - 521_521_093.0 * SEMI).abs() < 1e-12);
         assert_eq!(rep, vec![Repair::NoFix { count: 1 }]);
         // One corrupt row does not turn a degree file into semicircles.
         let deg = "timestamp,position_lat,position_long\n0,52.1,-94.6\n1,52.2,-94.7\n2,1e9,-94.8\n";
-        let (rows, _) = read(Path::new("x.csv"), deg.as_bytes()).unwrap();
+        let (rows, _) = super::super::csv_log::read(Path::new("x.csv"), deg.as_bytes()).unwrap();
         assert_eq!(rows[0].lat_deg, 52.1);
         let bad = "timestamp,position_lat,position_long\nyesterday,1,2\n";
-        let e = read(Path::new("x.csv"), bad.as_bytes()).unwrap_err();
+        let e = super::super::csv_log::read(Path::new("x.csv"), bad.as_bytes()).unwrap_err();
         assert!(e.to_string().contains("row 2, column timestamp"), "{e}");
     }
 }
