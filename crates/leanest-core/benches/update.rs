@@ -9,8 +9,8 @@ use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
 use leanest_core::ahrs::{FusionAhrs, FusionConfig, Madgwick, Mahony, NaiveIntegration};
 use leanest_core::kinematics::{body_rates, to_45, Attitude, AttitudeRates, Body};
 use leanest_core::roll::{
-    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimator,
-    SpeedRoll, SplitConfig, WarpingFunction,
+    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimate,
+    RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
 };
 use leanest_core::G;
 use std::hint::black_box;
@@ -82,6 +82,10 @@ fn bench(c: &mut Criterion) {
             })
         });
     };
+    // The yardstick: the `ahrs` crate's Madgwick, with and without the
+    // roll out of its quaternion.
+    run("ahrs-crate-madgwick", &mut AhrsCrate::new(true));
+    run("ahrs-crate-madgwick-no-euler", &mut AhrsCrate::new(false));
     run("madgwick", &mut Madgwick::new(0.1));
     run("mahony", &mut Mahony::new(0.5, 0.0));
     run("fusion", &mut FusionAhrs::new(FusionConfig::default()));
@@ -109,9 +113,51 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// The `ahrs` crate's Madgwick (f64, sample period 0.01 s, its usual beta
+/// 0.1) behind the same streaming trait, so it is timed the same way.
+/// `euler: false` skips the roll out of the quaternion (`euler_angles`) and
+/// returns a quaternion component instead, to time the filter step alone.
+struct AhrsCrate {
+    m: ahrs::Madgwick<f64>,
+    euler: bool,
+}
+
+impl AhrsCrate {
+    fn new(euler: bool) -> Self {
+        AhrsCrate {
+            m: ahrs::Madgwick::new(0.01, 0.1),
+            euler,
+        }
+    }
+}
+
+impl RollEstimator for AhrsCrate {
+    fn update(&mut self, s: &ImuSample) -> RollEstimate {
+        use ahrs::Ahrs;
+        let acc = s.acc.unwrap_or_default();
+        let g =
+            nalgebra_ahrs::Vector3::new(s.gyro_x, s.gyro_y.unwrap_or(0.0), s.gyro_z.unwrap_or(0.0));
+        let a = nalgebra_ahrs::Vector3::new(acc.x, acc.y, acc.z);
+        let roll = match self.m.update_imu(&g, &a) {
+            Ok(q) if self.euler => q.euler_angles().0,
+            Ok(q) => q.i,
+            Err(_) => f64::NAN,
+        };
+        RollEstimate {
+            roll,
+            ..Default::default()
+        }
+    }
+    fn name(&self) -> &'static str {
+        "ahrs-crate-madgwick"
+    }
+}
+
 /// Every estimator of the bench by name, for the fixed-count mode.
 fn by_name(name: &str) -> Option<Box<dyn RollEstimator>> {
     Some(match name {
+        "ahrs-crate-madgwick" => Box::new(AhrsCrate::new(true)),
+        "ahrs-crate-madgwick-no-euler" => Box::new(AhrsCrate::new(false)),
         "madgwick" => Box::new(Madgwick::new(0.1)),
         "speed" => Box::new(SpeedRoll::new(
             SplitConfig::default(),

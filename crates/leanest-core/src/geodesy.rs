@@ -44,7 +44,7 @@
 //! `~ s^2 / (2 R)` below it (`d > 0`), 784 m at 100 km.
 
 use crate::kinematics::Ned;
-use libm::{atan2, cos, sin, sqrt};
+use crate::math::{atan2, cos, sin, sqrt};
 
 /// WGS84 semi-major axis, m.
 pub const WGS84_A: f64 = 6_378_137.0;
@@ -118,7 +118,7 @@ pub fn from_ecef(p: Ecef) -> Geodetic {
             p.z + ep2 * WGS84_B * sb * sb * sb,
             rho - WGS84_E2 * WGS84_A * cb * cb * cb,
         );
-        let done = libm::fabs(next - lat) < 1e-15;
+        let done = crate::math::fabs(next - lat) < 1e-15;
         lat = next;
         if done {
             break;

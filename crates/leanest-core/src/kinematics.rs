@@ -21,7 +21,7 @@
 //! The 45-degree gyros of Boniolo et al. sense along body y and z turned by
 //! +45 degrees about x: `w_y45 = (wy + wz)/sqrt(2)`, `w_z45 = (wz - wy)/sqrt(2)`.
 
-use libm::{cos, sin};
+use crate::math::{cos, sin};
 
 /// Attitude angles in radians, `R = Rz(yaw) * Rx(roll) * Ry(pitch)`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -178,7 +178,7 @@ pub fn from_45(w_y45: f64, w_z45: f64) -> (f64, f64) {
 /// Wrap an angle to `(-pi, pi]`.
 pub fn wrap_pi(a: f64) -> f64 {
     use core::f64::consts::PI;
-    let w = libm::remainder(a, 2.0 * PI);
+    let w = crate::math::remainder(a, 2.0 * PI);
     if w <= -PI {
         w + 2.0 * PI
     } else {

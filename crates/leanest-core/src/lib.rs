@@ -26,6 +26,7 @@ pub mod ahrs;
 pub mod columns;
 pub mod geodesy;
 pub mod kinematics;
+pub mod math;
 pub mod observer;
 pub mod roll;
 pub mod split;

@@ -21,7 +21,7 @@
 //! cached, keyed on the exact bit pattern of the last `dt`: the result is
 //! bit-identical to recomputing it, and `exp` runs only when `dt` changes.
 
-use libm::exp;
+use crate::math::exp;
 
 /// Default cut-off of Boniolo et al. (RMSE-optimal on their tests), Hz.
 pub const DEFAULT_FC_HZ: f64 = 0.15;
@@ -165,7 +165,7 @@ mod tests {
         let mut lf = 0.3;
         for k in 0..1000 {
             let dt = [0.01, 0.01, 0.01, 0.004, 0.0, -1.0, 0.01][k % 7];
-            let u = libm::sin(k as f64 * 0.01);
+            let u = crate::math::sin(k as f64 * 0.01);
             let a = s.pole(dt);
             lf = a * lf + (1.0 - a) * u;
             assert_eq!(s.update(u, dt).lf.to_bits(), lf.to_bits(), "k={k}");

@@ -18,8 +18,8 @@
 //! ones, once it recovers onto the apparent vertical.
 
 use super::quaternion::{cross, gravity_from_acc, Quaternion};
+use crate::math::{acos, sqrt};
 use crate::roll::{ImuSample, RollEstimate, RollEstimator};
-use libm::{acos, sqrt};
 
 /// Fusion-style settings.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -16,8 +16,8 @@
 //! i.e. towards upright.
 
 use super::quaternion::{gravity_from_acc, Quaternion};
+use crate::math::sqrt;
 use crate::roll::{ImuSample, RollEstimate, RollEstimator};
-use libm::sqrt;
 
 /// The library's default gain.
 pub const DEFAULT_BETA: f64 = 0.1;

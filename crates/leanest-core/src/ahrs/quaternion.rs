@@ -8,7 +8,7 @@
 //! `[-cos(phi) sin(theta), sin(phi), cos(phi) cos(theta)]`, so the roll is
 //! `phi = asin(R_21) = asin(2(yz + wx))`.
 
-use libm::{asin, sqrt};
+use crate::math::{asin, sqrt};
 
 /// A quaternion `[w, x, y, z]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,7 +102,7 @@ mod tests {
             roll: 0.7,
             pitch: -0.3,
         };
-        let h = |a: f64| (libm::cos(a / 2.0), libm::sin(a / 2.0));
+        let h = |a: f64| (crate::math::cos(a / 2.0), crate::math::sin(a / 2.0));
         let mul = |p: [f64; 4], q: [f64; 4]| {
             [
                 p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],

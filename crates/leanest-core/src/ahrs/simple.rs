@@ -2,8 +2,8 @@
 //! accelerometer inclinometer.
 
 use crate::kinematics::wrap_pi;
+use crate::math::{atan2, sqrt};
 use crate::roll::{ImuSample, RollEstimate, RollEstimator};
-use libm::{atan2, sqrt};
 
 /// `phi[k] = phi[k-1] + dt*(wx - b)`: what a user gets by integrating the
 /// roll gyro. Ignores the `sin(theta)*wz` term and drifts by `b*t` for any

@@ -8,7 +8,7 @@
 //! `vx = Re omega`; both it and `ax_s` go through the same first-order
 //! low-pass (`fc`, `a = exp(-2 pi fc dt)`) so their delays match.
 
-use libm::{asin, exp};
+use crate::math::{asin, exp};
 
 /// Accelerometer-minus-wheel-derivative slope (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]

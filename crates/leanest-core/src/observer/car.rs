@@ -128,7 +128,7 @@ impl Tuning {
     /// (Me Re)` bounds `|d''|` (see [`Tuning::slope_accel`]).
     pub fn levant(&self, model: &CarModel) -> Levant3 {
         let r = self.slope_rate;
-        Levant3::from_bound(model.wheel_grade_rate(libm::fabs(self.slope_accel) + r * r))
+        Levant3::from_bound(model.wheel_grade_rate(crate::math::fabs(self.slope_accel) + r * r))
     }
 }
 

@@ -35,7 +35,7 @@
 //! Discretised by explicit Euler with the sample's real `dt`: at sample rate
 //! the sliding band is `|e| <= L1 dt`.
 
-use libm::fabs;
+use crate::math::fabs;
 
 /// A value and its rate, as a differentiator estimates them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

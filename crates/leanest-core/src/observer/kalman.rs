@@ -25,7 +25,7 @@
 //! `x += K (y - v)`, `P -= K P[0][.]`. Three states, written out by hand.
 
 use super::model::CarModel;
-use libm::{cos, fabs, sin};
+use crate::math::{cos, fabs, sin};
 
 /// Process and measurement noise of the [`KalmanSlope`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,7 +124,7 @@ impl KalmanSlope {
 
     /// Standard deviation of the slope estimate, `sqrt(P11)`, rad.
     pub fn slope_sigma(&self) -> f64 {
-        libm::sqrt(self.p[1][1].max(0.0))
+        crate::math::sqrt(self.p[1][1].max(0.0))
     }
 
     /// Estimated slope, rad.

@@ -45,7 +45,7 @@
 //! as the two-state observers.
 
 use super::differentiator::{clean_gain, sign, usable, Derivative, Differentiator, MAX_STEP};
-use libm::{cbrt, fabs};
+use crate::math::{cbrt, fabs};
 
 /// Gain of the `|e|^(2/3)` term (module docs).
 pub const A0: f64 = 2.0;
@@ -156,10 +156,10 @@ mod tests {
         let (mut worst1, mut worst2) = (0.0f64, 0.0f64);
         for k in 1..=20_000 {
             let t = k as f64 * dt;
-            let z = d.update(libm::sin(t), dt);
+            let z = d.update(crate::math::sin(t), dt);
             if t > 10.0 {
-                worst1 = worst1.max(fabs(z.rate - libm::cos(t + dt)));
-                worst2 = worst2.max(fabs(d.rate2() + libm::sin(t + dt)));
+                worst1 = worst1.max(fabs(z.rate - crate::math::cos(t + dt)));
+                worst2 = worst2.max(fabs(d.rate2() + crate::math::sin(t + dt)));
             }
         }
         assert!(worst1 < 100.0 * dt * dt, "z1 error {worst1}");

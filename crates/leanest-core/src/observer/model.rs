@@ -48,7 +48,7 @@ pub struct CarModel {
 impl CarModel {
     /// Aerodynamic drag `0.5 rho Cx A v^2`, N (signed with `v`).
     pub fn drag(&self, v: f64) -> f64 {
-        0.5 * self.air_density * self.drag_area * v * libm::fabs(v)
+        0.5 * self.air_density * self.drag_area * v * crate::math::fabs(v)
     }
 
     /// Mass with the four wheels' spin inertia, `Me = M + 4 Jw / Re^2`, kg:
@@ -70,7 +70,7 @@ impl CarModel {
     /// The slope's share `d` of the wheel's acceleration (see
     /// [`CarModel::wheel_drive`]), rad/s^2.
     pub fn wheel_grade(&self, slope: f64) -> f64 {
-        let s = libm::sin(slope) + self.rolling_resistance * libm::cos(slope);
+        let s = crate::math::sin(slope) + self.rolling_resistance * crate::math::cos(slope);
         -self.mass * crate::G * s / (self.effective_mass() * self.wheel_radius)
     }
 
@@ -79,7 +79,7 @@ impl CarModel {
     /// <= M g sqrt(1 + Crr^2) |sigma'| / (Me Re)`, rad/s^3.
     pub fn wheel_grade_rate(&self, slope_rate: f64) -> f64 {
         let c = self.rolling_resistance;
-        self.mass * crate::G * libm::sqrt(1.0 + c * c) * libm::fabs(slope_rate)
+        self.mass * crate::G * crate::math::sqrt(1.0 + c * c) * crate::math::fabs(slope_rate)
             / (self.effective_mass() * self.wheel_radius)
     }
 
@@ -110,8 +110,8 @@ impl CarModel {
     /// solved exactly: `sigma = asin(clamp(s / sqrt(1 + Crr^2))) - atan(Crr)`.
     pub fn slope_from_ratio(&self, s: f64) -> f64 {
         let c = self.rolling_resistance;
-        let k = libm::sqrt(1.0 + c * c);
-        libm::asin((s / k).clamp(-1.0, 1.0)) - libm::atan(c)
+        let k = crate::math::sqrt(1.0 + c * c);
+        crate::math::asin((s / k).clamp(-1.0, 1.0)) - crate::math::atan(c)
     }
 }
 

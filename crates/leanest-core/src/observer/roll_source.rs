@@ -28,7 +28,7 @@
 //! their means over the opening straight, level, constant-speed stretch
 //! every scenario starts with (`cal_time` s), as Boniolo et al. did.
 
-use libm::{asin, cos, exp, tan};
+use crate::math::{asin, cos, exp, tan};
 
 /// Means of the zero-reading channels over the opening straight.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -17,7 +17,7 @@
 //! `O(sqrt(L eps))`: `L` trades noise against tracking.
 
 use super::differentiator::{clean_gain, sign, Derivative, Differentiator, Sliding};
-use libm::{fabs, sqrt};
+use crate::math::{fabs, sqrt};
 
 /// Super-twisting differentiator (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]

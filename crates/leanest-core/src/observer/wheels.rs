@@ -158,10 +158,10 @@ impl WheelMonitor {
         } else {
             let mismatch = axle[0].is_finite()
                 && axle[1].is_finite()
-                && libm::fabs(axle[0] - axle[1])
+                && crate::math::fabs(axle[0] - axle[1])
                     > lim.slip_tol * axle[0].max(axle[1]) + lim.slip_abs;
             let rate = if self.last_omega.is_finite() && dt.is_finite() && dt > 0.0 {
-                libm::fabs(omega - self.last_omega) / dt
+                crate::math::fabs(omega - self.last_omega) / dt
             } else {
                 0.0
             };

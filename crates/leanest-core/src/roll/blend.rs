@@ -68,8 +68,8 @@ use super::kalman::Kalman3;
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
+use crate::math::{sqrt, tan};
 use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
-use libm::{sqrt, tan};
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 

@@ -139,16 +139,75 @@ impl Default for TrackerConfig {
     }
 }
 
+/// The detector's four low-passes (`wx`, `wz`, `v`, `dv/dt`) share one
+/// cut-off, so they share one cached pole (and the `1/dt` of the
+/// acceleration's difference is cached with it): a lane whose input is
+/// absent holds its state, exactly as a skipped [`FrequencySplit::update`]
+/// would.
+#[derive(Debug, Clone, Copy)]
+struct Detector {
+    /// The pole formula and cut-off (its own state is unused).
+    proto: FrequencySplit,
+    lf: [f64; 4],
+    dt_bits: u64,
+    a: f64,
+    inv_dt: f64,
+}
+
+/// Equal detectors: same cut-off and state (the cache is not state).
+impl PartialEq for Detector {
+    fn eq(&self, other: &Self) -> bool {
+        self.proto == other.proto && self.lf == other.lf
+    }
+}
+
+const WX: usize = 0;
+const WZ: usize = 1;
+const V: usize = 2;
+const ACC: usize = 3;
+
+impl Detector {
+    fn new(fc_hz: f64) -> Self {
+        Detector {
+            proto: FrequencySplit::new(fc_hz, 0.0),
+            lf: [0.0; 4],
+            dt_bits: 0,
+            a: 1.0,
+            inv_dt: 0.0,
+        }
+    }
+
+    /// `(pole, 1/dt)` for this `dt` (`1/dt` is 0 for `dt <= 0`).
+    #[inline]
+    fn step(&mut self, dt: f64) -> (f64, f64) {
+        let bits = dt.to_bits();
+        if bits != self.dt_bits {
+            self.a = self.proto.pole(dt);
+            self.inv_dt = if dt > 0.0 { 1.0 / dt } else { 0.0 };
+            self.dt_bits = bits;
+        }
+        (self.a, self.inv_dt)
+    }
+
+    /// `lf = a*lf + (1 - a)*u` on the rate and speed lanes where `on` (the
+    /// acceleration lane needs the speed lane's output first).
+    #[inline]
+    fn update(&mut self, a: f64, u: [f64; 3], on: [bool; 3]) {
+        for i in 0..3 {
+            let next = a * self.lf[i] + (1.0 - a) * u[i];
+            self.lf[i] = if on[i] { next } else { self.lf[i] };
+        }
+    }
+}
+
 /// On-line zero-rate tracker (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BiasTracker {
     cfg: TrackerConfig,
     zero: GyroZero,
-    wx: FrequencySplit,
-    wz: FrequencySplit,
-    v: FrequencySplit,
+    detect: Detector,
+    /// The speed low-pass's previous value, once a speed was seen.
     v_prev: Option<f64>,
-    accel: FrequencySplit,
     straight_for: f64,
 }
 
@@ -158,11 +217,8 @@ impl BiasTracker {
         BiasTracker {
             cfg,
             zero: initial,
-            wx: FrequencySplit::new(cfg.fc_detect, 0.0),
-            wz: FrequencySplit::new(cfg.fc_detect, 0.0),
-            v: FrequencySplit::new(cfg.fc_detect, 0.0),
+            detect: Detector::new(cfg.fc_detect),
             v_prev: None,
-            accel: FrequencySplit::new(cfg.fc_detect, 0.0),
             straight_for: 0.0,
         }
     }
@@ -180,25 +236,39 @@ impl BiasTracker {
     /// Feed one sample; returns the (possibly updated) zero rates.
     pub fn update(&mut self, s: &CleanSample) -> GyroZero {
         let dt = s.dt;
-        let wx = s.gyro_x.map(|w| self.wx.update(w - self.zero.x, dt).lf);
-        let wz = s.gyro_z.map(|w| self.wz.update(w - self.zero.z, dt).lf);
-        let mut accel = None;
-        if let Some(v) = s.speed {
-            if self.v_prev.is_none() {
-                self.v.reset(v);
-            }
-            let vf = self.v.update(v, dt).lf;
+        let (a, inv_dt) = self.detect.step(dt);
+        let d = &mut self.detect;
+        let (wx, wz) = (s.gyro_x.unwrap_or(0.0), s.gyro_z.unwrap_or(0.0));
+        let v = s.speed.unwrap_or(0.0);
+        if s.speed.is_some() && self.v_prev.is_none() {
+            // Start the speed low-pass at the first speed, not at zero.
+            d.lf[V] = v;
+        }
+        d.update(
+            a,
+            [wx - self.zero.x, wz - self.zero.z, v],
+            [s.gyro_x.is_some(), s.gyro_z.is_some(), s.speed.is_some()],
+        );
+        let mut accel_on = false;
+        if s.speed.is_some() {
+            let vf = d.lf[V];
             if let Some(p) = self.v_prev {
                 if dt > 0.0 {
-                    accel = Some(self.accel.update((vf - p) / dt, dt).lf);
+                    accel_on = true;
+                    d.lf[ACC] = a * d.lf[ACC] + (1.0 - a) * ((vf - p) * inv_dt);
                 }
             }
             self.v_prev = Some(vf);
         }
         let c = &self.cfg;
-        let straight = matches!((wx, wz, accel, s.speed),
-            (Some(x), Some(z), Some(a), Some(v))
-                if x.abs() < c.wx_max && z.abs() < c.wz_max && a.abs() < c.accel_max && v >= c.speed_min);
+        let lf = &d.lf;
+        let straight = s.gyro_x.is_some()
+            && s.gyro_z.is_some()
+            && accel_on
+            && lf[WX].abs() < c.wx_max
+            && lf[WZ].abs() < c.wz_max
+            && lf[ACC].abs() < c.accel_max
+            && v >= c.speed_min;
         self.straight_for = if straight {
             self.straight_for + dt
         } else {
@@ -224,8 +294,8 @@ impl BiasTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::sin;
     use crate::roll::sample::ImuSample;
-    use libm::sin;
 
     fn straight(t: f64, b: [f64; 3], v: f64) -> CleanSample {
         // Upright straight with a small weave: rates average to zero.

@@ -32,8 +32,8 @@
 //! NaN or a jump in straight running, where the speed-based method is the one
 //! to trust.
 
+use crate::math::{atan, atan2, cos, sqrt};
 use crate::split::FrequencySplit;
-use libm::{atan2, cos, sqrt};
 
 const SQRT_2: f64 = core::f64::consts::SQRT_2;
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
@@ -52,8 +52,16 @@ pub const DEFAULT_EPS: f64 = 0.02;
 
 /// Roll from `(wy, wz)` as a ratio: `atan2(s*wy, |wz|)`, `s = sign(wz)`
 /// (`s = 1` at `wz = 0`). In `[-pi/2, pi/2]`.
+///
+/// For `wz != 0` that is `atan(wy/wz)` in both signs, which costs about half
+/// of the platform's `atan2`; `wz = 0` (or a quotient that is not finite)
+/// keeps `atan2`'s limits.
+#[inline]
 pub fn ratio_roll(wy: f64, wz: f64) -> f64 {
-    if wz < 0.0 {
+    let q = wy / wz;
+    if q.is_finite() {
+        atan(q)
+    } else if wz < 0.0 {
         atan2(-wy, -wz)
     } else {
         atan2(wy, wz)

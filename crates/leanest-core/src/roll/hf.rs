@@ -61,8 +61,8 @@ impl HfRoll {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::{cos, exp, sin};
     use core::f64::consts::PI;
-    use libm::{cos, exp, sin};
 
     #[test]
     fn constant_bias_error_is_the_leaky_integrator_dc_gain() {
@@ -121,7 +121,7 @@ mod tests {
         // Started at 0, the HF sees the offset as a step decaying as
         // b*exp(-wc t): its integral over 1 s is b*(1 - exp(-wc))/wc.
         let wc = 2.0 * core::f64::consts::PI * 0.15;
-        let want = b * (1.0 - libm::exp(-wc)) / wc;
+        let want = b * (1.0 - crate::math::exp(-wc)) / wc;
         assert!(
             (bad.roll_hf() - want).abs() < 0.01 * want,
             "{}",

@@ -134,6 +134,9 @@ pub struct LeadEstimator {
     hu: FrequencySplit,
     /// Previous `(phi_s, H(c))`, while the chain of usable samples lasts.
     prev: Option<(f64, f64)>,
+    /// `(dt bits, 1/dt, forgetting factor l)` of the last step: a logger's
+    /// `dt` rarely changes, and this saves a division per sample.
+    step: (u64, f64, f64),
     /// The last usable basis, held while `phi_s` is held.
     last_c: f64,
 }
@@ -175,6 +178,7 @@ impl LeadEstimator {
             hu: FrequencySplit::new(fc_dc, 0.0),
             prev: None,
             last_c: 0.0,
+            step: (0, 0.0, 1.0),
         }
     }
 
@@ -195,7 +199,7 @@ impl LeadEstimator {
     pub fn amplification(sensitivity: f64, m: f64) -> f64 {
         let c2 = 1.0 - m * m;
         if c2 > 0.0 && sensitivity.is_finite() {
-            sensitivity / libm::sqrt(c2)
+            sensitivity / crate::math::sqrt(c2)
         } else {
             0.0
         }
@@ -207,7 +211,7 @@ impl LeadEstimator {
     /// basis is then held too (near saturation `A` grows without bound, and
     /// a held roll must not move), the pair is skipped and the difference
     /// chain restarts. Returns the correction `tau*H(c)` to add to `phi_s`,
-    /// rad.
+    /// rad, with the `tau` learnt up to the previous sample.
     #[inline]
     pub fn update(&mut self, phi_s: f64, c: f64, r: f64, dt: f64, usable: bool) -> f64 {
         let c = if usable && c.is_finite() {
@@ -217,13 +221,20 @@ impl LeadEstimator {
             self.last_c
         };
         let hc = self.hc.update(c, dt).hf;
+        // The lead learnt before this sample: the sample is not used to fit
+        // its own correction, and the division below stays off the output's
+        // critical path (tau moves over minutes, not one sample).
+        let correction = self.tau * hc;
         if let Some(cfg) = self.cfg {
             if usable && dt > 0.0 && phi_s.is_finite() && r.is_finite() {
                 if let Some((p, pc)) = self.prev {
-                    let inv = 1.0 / dt;
+                    if self.step.0 != dt.to_bits() {
+                        let l = (1.0 - dt * self.inv_memory).max(0.0);
+                        self.step = (dt.to_bits(), 1.0 / dt, l);
+                    }
+                    let (_, inv, l) = self.step;
                     let x = (hc - pc) * inv;
                     let y = self.hu.update((phi_s - p) * inv - r, dt).hf;
-                    let l = (1.0 - dt * self.inv_memory).max(0.0);
                     self.sxx = l * self.sxx + x * x * dt;
                     self.sxy = l * self.sxy + x * y * dt;
                     self.tau = bounded(-self.sxy / (self.sxx + cfg.ridge), cfg.max);
@@ -235,14 +246,14 @@ impl LeadEstimator {
                 self.prev = None;
             }
         }
-        self.tau * hc
+        correction
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use libm::{asin, cos, sin, tan};
+    use crate::math::{asin, cos, sin, tan};
 
     /// A ride of lean-ins and lean-outs whose balance lags the lean by
     /// `tau`, fed as the speed method sees it with the ideal warping (no LF
@@ -258,7 +269,7 @@ mod tests {
             // lean, the path's balance at the old one.
             let m = cos(phi(t)) * tan(phi(t - tau));
             let phi_s = asin(m);
-            let a = LeadEstimator::amplification(1.0 / libm::sqrt(1.0 - m * m), m);
+            let a = LeadEstimator::amplification(1.0 / crate::math::sqrt(1.0 - m * m), m);
             est.update(phi_s, a * rate, rate, dt, true);
         }
         est.tau()
@@ -287,7 +298,7 @@ mod tests {
         let mut e = LeadEstimator::new(BalanceLag::Fixed(0.12));
         // The correction is tau*H(c): after one step of c = 2 from 0,
         // H(c) = 2*a with a = exp(-2 pi fc_dc dt).
-        let a = libm::exp(-2.0 * core::f64::consts::PI * DEFAULT_FC_DC_HZ * 0.01);
+        let a = crate::math::exp(-2.0 * core::f64::consts::PI * DEFAULT_FC_DC_HZ * 0.01);
         let got = e.update(1.0, 2.0, 3.0, 0.01, true);
         assert!((got - 0.12 * 2.0 * a).abs() < 1e-15, "{got}");
         assert!(e.active() && e.tau() == 0.12);

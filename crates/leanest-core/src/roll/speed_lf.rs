@@ -26,8 +26,8 @@
 
 use super::sample::INV_G;
 use super::warping::{Warped, WarpingFunction};
+use crate::math::atan;
 use crate::split::FrequencySplit;
-use libm::atan;
 
 /// Default sensitivity limit `|dphi/dm|`: beyond it an error of 0.01 in
 /// `v*wz/g` moves the lean by more than 2.3 degrees (ideal warping: 75 degrees
@@ -130,9 +130,9 @@ impl SpeedBasedLf {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::{cos, tan};
     use crate::roll::tyre::TyreGeometry;
     use crate::G;
-    use libm::{cos, tan};
 
     #[test]
     fn steady_turn_is_exact_with_the_ideal_warping() {

@@ -2,8 +2,8 @@
 
 use super::sample::ImuSample;
 use crate::kinematics::{body_rates, to_45, world_to_body, Attitude, AttitudeRates, Body, Ned};
+use crate::math::{cos, sin, tan};
 use crate::G;
-use libm::{cos, sin, tan};
 
 /// Attitude, attitude rates, speed and world acceleration at time `t`.
 pub type Motion = fn(f64) -> (Attitude, AttitudeRates, f64, Ned);

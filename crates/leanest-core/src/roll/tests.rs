@@ -2,8 +2,8 @@
 
 use super::synth::{self, run, Biases, PHI};
 use super::*;
+use crate::math::{cos, exp, sin};
 use core::f64::consts::PI;
-use libm::{cos, exp, sin};
 
 const DEG: f64 = PI / 180.0;
 const NONE: Biases = [0.0; 5];
@@ -114,7 +114,7 @@ fn hf_follows_a_fast_roll_sinusoid_with_the_predicted_gain() {
     let den = dr * dr + di * di;
     let (hr, hi) = (dt * a * dr / den, -dt * a * di / den);
     // jw*(hr + j hi) - 1 = (-w hi - 1) + j w hr
-    let want = 5.0 * DEG * libm::hypot(-w * hi - 1.0, w * hr);
+    let want = 5.0 * DEG * crate::math::hypot(-w * hi - 1.0, w * hr);
     assert!((e - want).abs() < 1e-3 * want, "{e} vs {want}");
 }
 
@@ -152,8 +152,8 @@ fn blend_survives_speed_saturation_at_extreme_lean() {
             (1.0, 0.0)
         };
         let phi0 = 55.0 * DEG * r;
-        let phi = phi0 + libm::asin(k * sin(phi0));
-        let dphi = (1.0 + k * cos(phi0) / libm::sqrt(1.0 - k * k * sin(phi0) * sin(phi0)))
+        let phi = phi0 + crate::math::asin(k * sin(phi0));
+        let dphi = (1.0 + k * cos(phi0) / crate::math::sqrt(1.0 - k * k * sin(phi0) * sin(phi0)))
             * 55.0
             * DEG
             * dr;
@@ -169,7 +169,7 @@ fn blend_survives_speed_saturation_at_extreme_lean() {
                 roll: dphi,
                 pitch: 0.0,
             },
-            crate::G * libm::tan(phi0) / om,
+            crate::G * crate::math::tan(phi0) / om,
             Default::default(),
         )
     }
@@ -323,8 +323,8 @@ fn helix(
     kinematics::Ned,
 ) {
     let beta = 10.0 * DEG;
-    let theta = libm::asin(sin(beta) / cos(PHI));
-    let om = crate::G * libm::tan(PHI) / (synth::V * cos(theta));
+    let theta = crate::math::asin(sin(beta) / cos(PHI));
+    let om = crate::G * crate::math::tan(PHI) / (synth::V * cos(theta));
     (
         kinematics::Attitude {
             yaw: om * t,
@@ -363,8 +363,8 @@ fn on_a_slope_speed_method_is_exact_and_gyro_method_reads_tan_over_cos() {
     assert!(hf_want.abs() > 4.0 * DEG);
     let mut g = GyroRoll::new(split_cfg(GyroZero::default()), GyroLfMode::LeastSquares);
     let (_, last) = run(&mut g, helix, 0.01, 20_000, 150.0, NONE);
-    let theta = libm::asin(sin(10.0 * DEG) / cos(PHI));
-    let want = libm::atan(libm::tan(PHI) / cos(theta));
+    let theta = crate::math::asin(sin(10.0 * DEG) / cos(PHI));
+    let want = crate::math::atan(crate::math::tan(PHI) / cos(theta));
     let lf = last.roll_lf.unwrap();
     assert!((lf - want).abs() < 1e-9, "{lf} vs {want}");
     // ...which is a real bias, 0.8 degrees here.

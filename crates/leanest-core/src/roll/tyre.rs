@@ -38,7 +38,7 @@
 //! inversion mistakes the bank for.
 
 use super::error::{check, RollError};
-use libm::{asin, cos, sin, sqrt, tan};
+use crate::math::{asin, cos, sin, sqrt, tan};
 
 /// Tyre cross-section and CoG height (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]

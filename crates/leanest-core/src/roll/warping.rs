@@ -24,7 +24,7 @@
 
 use super::error::RollError;
 use super::tyre::TyreGeometry;
-use libm::{asin, atan, cos, sqrt, tan};
+use crate::math::{asin, atan, cos, sqrt, tan};
 
 /// Most odd terms a polynomial warping may have (`x, x^3, ..., x^9`).
 pub const MAX_TERMS: usize = 5;
@@ -283,7 +283,7 @@ fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use libm::sin;
+    use crate::math::sin;
 
     #[test]
     fn measurement_form_matches_the_angle_form() {
