@@ -1,8 +1,9 @@
-//! Blended estimator: a three-state Kalman filter that fuses the roll-rate
+//! Blended estimator: a four-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
-//! **State** `x = [phi, b_x, b_z]`: roll, and the residual roll- and yaw-gyro
-//! biases left after calibration (rad, rad/s, rad/s).
+//! **State** `x = [phi, b_x, b_z, tau]`: roll, the residual roll- and
+//! yaw-gyro biases left after calibration (rad, rad/s, rad/s), and the
+//! rider's balance lead (s, see the speed measurement).
 //!
 //! **Process.** Exact kinematics `phi_dot = cos(theta)*wx + sin(theta)*wz`;
 //! with the pitch unknown on board it is taken as `phi_dot = wx - b_x` and the
@@ -10,8 +11,9 @@
 //! turn on a 8-degree climb) is covered by the roll-rate noise density `q_r`:
 //!
 //! ```text
-//! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b)
-//! F = [[1, -dt, 0], [0, 1, 0], [0, 0, 1]],   Q = diag(q_r, q_b, q_b)*dt
+//! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b),
+//! tau a random walk (density q_tau: a rider's lead changes over minutes)
+//! F = I - dt e_0 e_1^T,   Q = diag(q_r, q_b, q_b, q_tau)*dt
 //! ```
 //!
 //! **Measurements**, each a scalar update (written out for the structure of
@@ -35,11 +37,18 @@
 //!     70 deg/s, 3.5 degrees of dive: the corner entries of a track). With
 //!     `theta ~ N(0, sigma_theta^2)` this adds `(S_m*v*sigma_theta*phi_dot/g)^2`
 //!     to `R_c`: the filter coasts on the roll gyro through roll transients.
-//!   - *balance lag*: the rider leans before the path bends (countersteer),
-//!     so the balance describes the lean `tau` earlier:
-//!     `phi_s ~ phi(t - tau) ~ phi - tau*(wx - b_x)`, hence
-//!     `h = [1, tau, S_m*v/g]` and the predicted measurement
-//!     `phi - tau*(wx - b_x)`.
+//!   - *balance lead*: the rider leans before the path bends (countersteer),
+//!     so the path's balance describes the lean `tau` earlier while the yaw
+//!     gyro reads the present one: `m = cos(phi)*tan(phi(t - tau))`, and to
+//!     first order in `tau` (derivation in [`super::lead`])
+//!     `phi_s ~ phi - tau*A*(wx - b_x)`, `A = S_m/sqrt(1 - m^2)`
+//!     (`1/cos^2(phi)` for the ideal warping). The predicted measurement is
+//!     that, and `h = [1, tau*A, S_m*v/g, -A*(wx - b_x)]`: `tau` is a state,
+//!     observable because the roll gyro knows `phi'` while the speed
+//!     measurement sees `phi` late by `tau*A*phi'`. It is learnt
+//!     ([`BlendConfig::lead`] `Online`, the default; bounded to
+//!     `[0, max]`) or held fixed (`Fixed`, 0: the plain balance). What it
+//!     earns: the `blend-steady` rows of `leanest bench imu`.
 //! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
 //!   `h = [1, 0, dphi/dgyro_z]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
 //!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`. That Jacobian grows as
@@ -64,7 +73,8 @@
 
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{ratio_roll, DEFAULT_EPS};
-use super::kalman::Kalman3;
+use super::kalman::Kalman;
+use super::lead::{BalanceLag, LeadEstimator};
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
@@ -106,10 +116,15 @@ pub struct BlendConfig {
     pub gate: f64,
     /// Time by which the lean leads the steady-turn balance, s. Riders do
     /// lead (countersteering tips the machine before the path bends), but by
-    /// an amount that depends on rider and machine; the default 0 assumes
-    /// nothing. The simulator leads by 0.15 s, so setting 0.15 here would be
-    /// tuning to the referee: the benchmark runs with the default.
-    pub balance_lag: f64,
+    /// an amount that depends on rider and machine, so the default learns it
+    /// (prior 0 +- `lead_std`, bounded by [`super::LeadConfig::max`]; the
+    /// config's other fields belong to the speed method's estimator).
+    /// `Fixed(t)` holds it at `t`.
+    pub lead: BalanceLag,
+    /// Prior sigma of a learnt lead, s.
+    pub lead_std: f64,
+    /// Random-walk density `sqrt(q_tau)` of a learnt lead, s/sqrt(s).
+    pub lead_walk: f64,
     /// Typical body pitch (braking dive, slope), rad.
     pub pitch_std: f64,
 }
@@ -131,7 +146,10 @@ impl Default for BlendConfig {
             straight_noise: 0.02,
             initial_std: [0.3, 0.03],
             gate: 5.0,
-            balance_lag: 0.0,
+            lead: BalanceLag::default(),
+            lead_std: 0.1,
+            // 0.05 s of drift over the speed method's 300 s memory.
+            lead_walk: 0.003,
             pitch_std: 0.06,
         }
     }
@@ -142,7 +160,9 @@ impl Default for BlendConfig {
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman3,
+    kf: Kalman<4>,
+    /// Bound on a learnt lead, s (`None`: the lead is fixed).
+    lead_max: Option<f64>,
     pitch: FrequencySplit,
     seen: bool,
     lean_limit: f64,
@@ -160,10 +180,30 @@ impl BlendedRoll {
     /// A filter with the given tuning, roll 0 and biases 0 to start.
     pub fn new(cfg: BlendConfig) -> Self {
         let [sr, sb] = cfg.initial_std;
+        // The same sanitising as the speed method's lead.
+        let fixed = LeadEstimator::new(cfg.lead);
+        let (lead_max, st) = match cfg.lead {
+            BalanceLag::Fixed(_) => (None, 0.0),
+            BalanceLag::Online(c) => (
+                Some(if c.max.is_finite() && c.max > 0.0 {
+                    c.max.min(10.0)
+                } else {
+                    0.0
+                }),
+                if cfg.lead_std.is_finite() {
+                    cfg.lead_std.abs()
+                } else {
+                    0.0
+                },
+            ),
+        };
+        let mut kf = Kalman::new([sr, sb, sb, st]);
+        kf.x[3] = fixed.tau();
         BlendedRoll {
             cfg,
             tracker: BiasTracker::new(cfg.zero, cfg.tracker),
-            kf: Kalman3::new(sr, sb),
+            kf,
+            lead_max,
             pitch: FrequencySplit::new(DEFAULT_FC_HZ, 0.0),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
@@ -177,14 +217,20 @@ impl BlendedRoll {
         self.lean_limit
     }
 
-    /// State `[phi, b_x, b_z]` (biases relative to the calibrated zero).
-    pub fn state(&self) -> [f64; 3] {
+    /// State `[phi, b_x, b_z, tau]` (biases relative to the calibrated
+    /// zero).
+    pub fn state(&self) -> [f64; 4] {
         self.kf.x
     }
 
     /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 3]; 3] {
+    pub fn covariance(&self) -> [[f64; 4]; 4] {
         self.kf.p
+    }
+
+    /// The balance lead in use, s (learnt or fixed).
+    pub fn balance_lag(&self) -> f64 {
+        self.kf.x[3]
     }
 
     fn predict(&mut self, wx: Option<f64>, dt: f64) {
@@ -195,7 +241,13 @@ impl BlendedRoll {
         } else {
             0.25
         };
-        self.kf.predict(wx, dt, qr, c.bias_walk * c.bias_walk);
+        let qb = c.bias_walk * c.bias_walk;
+        let qt = if self.lead_max.is_some() {
+            c.lead_walk * c.lead_walk
+        } else {
+            0.0
+        };
+        self.kf.predict(wx, dt, [qr, qb, qb, qt]);
     }
 
     fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
@@ -225,13 +277,23 @@ impl BlendedRoll {
                 let rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - kf.x[1]);
                 let ep = sm * v * cfg.pitch_std * rate * INV_G;
                 let rc = en * en + er * er + ep * ep;
-                // The lean leads the balance of the path by `balance_lag`
-                // (countersteering): the measurement sees phi(t - tau) ~
-                // phi - tau*(wx - b_x).
-                let tau = cfg.balance_lag;
-                let pred = kf.x[0] - tau * rate;
-                let hx = if c.gyro_x.is_some() { tau } else { 0.0 };
-                kf.correct([1.0, hx, sm * v * INV_G], w.roll - pred, rc * inv_dt);
+                // The lean leads the balance of the path by tau
+                // (countersteering): phi_s ~ phi - tau*A*(wx - b_x).
+                let a = LeadEstimator::amplification(sm, v * wz * INV_G);
+                let tau = kf.x[3];
+                let pred = kf.x[0] - tau * a * rate;
+                let hx = if c.gyro_x.is_some() { tau * a } else { 0.0 };
+                let ht = if self.lead_max.is_some() {
+                    -a * rate
+                } else {
+                    0.0
+                };
+                kf.correct([1.0, hx, sm * v * INV_G, ht], w.roll - pred, rc * inv_dt);
+                if let Some(max) = self.lead_max {
+                    // The bound is a projection: a lead outside [0, max] is
+                    // not a rider's.
+                    kf.x[3] = kf.x[3].clamp(0.0, max);
+                }
             }
         }
         // Least squares with the inverse's z column, written out (see gyro_lf).
@@ -277,7 +339,7 @@ impl BlendedRoll {
             // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
             let dphi = (wzl * (-a12 * inv_det) - wy * (a11 * inv_det)) / om2;
-            kf.correct_gated([1.0, 0.0, dphi], phi - kf.x[0], rc * inv_dt, cfg.gate);
+            kf.correct_gated([1.0, 0.0, dphi, 0.0], phi - kf.x[0], rc * inv_dt, cfg.gate);
         }
         if self.tracker.learning() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;

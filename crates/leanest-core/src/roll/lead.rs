@@ -319,19 +319,11 @@ mod tests {
     }
 
     /// Lean-ins and lean-outs (a slow weave of 0.3 rad) whose balance lags
-    /// by `tau`, through the whole [`SpeedRoll`] with the ideal warping:
+    /// by `tau`, as the roll and yaw gyros and the wheel speed see it:
     /// `m = v*wz/g = cos(phi)*tan(phi(t - tau))` exactly. Returns the worst
-    /// total roll error after 60 s.
-    fn speed_roll_error(tau: f64, lag: BalanceLag) -> (f64, f64) {
-        use crate::roll::WarpingFunction;
-        use crate::roll::{GyroZero, ImuSample, RollEstimator, SpeedRoll, SplitConfig};
-        let cfg = SplitConfig {
-            zero: GyroZero::default(),
-            tracker: None,
-            balance_lag: lag,
-            ..Default::default()
-        };
-        let mut est = SpeedRoll::new(cfg, WarpingFunction::Ideal);
+    /// total roll error over the last minute of ten.
+    fn lead_ride_error(tau: f64, est: &mut dyn crate::roll::RollEstimator) -> f64 {
+        use crate::roll::ImuSample;
         let (v, dt, w1, w2) = (20.0, 0.01, 1.2, 0.7);
         let phi = |t: f64| 0.3 * sin(w1 * t) + 0.3 * sin(w2 * t);
         let rate = |t: f64| 0.3 * w1 * cos(w1 * t) + 0.3 * w2 * cos(w2 * t);
@@ -351,7 +343,50 @@ mod tests {
                 worst = worst.max(e.abs());
             }
         }
-        (worst, est.balance_lag())
+        worst
+    }
+
+    /// [`lead_ride_error`] through the whole [`SpeedRoll`] with the ideal
+    /// warping and no bias tracking; also returns the lead it ends with.
+    fn speed_roll_error(tau: f64, lag: BalanceLag) -> (f64, f64) {
+        use crate::roll::WarpingFunction;
+        use crate::roll::{GyroZero, SpeedRoll, SplitConfig};
+        let cfg = SplitConfig {
+            zero: GyroZero::default(),
+            tracker: None,
+            balance_lag: lag,
+            ..Default::default()
+        };
+        let mut est = SpeedRoll::new(cfg, WarpingFunction::Ideal);
+        (lead_ride_error(tau, &mut est), est.balance_lag())
+    }
+
+    #[test]
+    fn blend_learns_the_lead_as_a_state() {
+        use crate::roll::{BlendConfig, BlendedRoll};
+        let run = |tau: f64, lead: BalanceLag| {
+            let mut est = BlendedRoll::new(BlendConfig {
+                lead,
+                ..Default::default()
+            });
+            (lead_ride_error(tau, &mut est), est.balance_lag())
+        };
+        let tau = 0.15;
+        let (plain, _) = run(tau, BalanceLag::Fixed(0.0));
+        let (fixed, _) = run(tau, BalanceLag::Fixed(tau));
+        let (online, got) = run(tau, BalanceLag::default());
+        // Only the speed measurement and the roll gyro here: the lead is
+        // observable from the two alone. The first-order model leaves
+        // (tau*w)^2/2 < 2 % of the lag's effect, plus the speed
+        // measurement's noise model spread over the rest.
+        assert!((got - tau).abs() < 0.1 * tau, "learnt {got}");
+        assert!(fixed < 0.5 * plain, "fixed {fixed} vs plain {plain}");
+        assert!(online < 0.5 * plain, "online {online} vs plain {plain}");
+        // No lead in the data: next to nothing learnt, nothing lost.
+        let (none0, _) = run(0.0, BalanceLag::Fixed(0.0));
+        let (none, got0) = run(0.0, BalanceLag::default());
+        assert!(got0 < 0.1 * tau, "{got0}");
+        assert!(none < none0 + 0.1 * (plain - none0), "{none} vs {none0}");
     }
 
     #[test]

@@ -16,7 +16,8 @@
 //!   `motorcycle-circles` with a seed outside the test set (the paper's
 //!   steering-pad identification); `speed-ideal` shows the ideal
 //!   `asin(tan(.))` for comparison, and `speed-steady` the fitted warping
-//!   without the balance-lead correction (`--balance-lag 0`);
+//!   without the balance-lead correction (`--balance-lag 0`), `blend-steady`
+//!   the blend without it;
 //! * per method x scenario: mean over seeds and worst seed of each metric;
 //!   the speed method is also scored against the road roll (`road_roll_ref`),
 //!   which differs from the absolute roll by the bank.
@@ -144,6 +145,14 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
             },
         },
     ];
+    // The blend with the plain balance, likewise.
+    v.push(Entry {
+        label: "blend-steady",
+        options: EstimatorOptions {
+            balance_lag: BalanceLag::Fixed(0.0),
+            ..with(Method::Blend, fitted)
+        },
+    });
     for m in Method::ALL.iter().copied().filter(|m| *m != Method::Speed) {
         v.push(Entry {
             label: m.name(),

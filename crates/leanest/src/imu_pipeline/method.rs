@@ -152,7 +152,8 @@ pub struct EstimatorOptions {
     pub warping: WarpingFunction,
     /// Gyro calibration window.
     pub calibration: CalibrationWindow,
-    /// Balance lead of the speed method (fixed, or learnt from the ride).
+    /// Balance lead of the speed and blend methods (fixed, or learnt from
+    /// the ride).
     pub balance_lag: BalanceLag,
 }
 
@@ -212,6 +213,7 @@ impl EstimatorOptions {
             Method::Blend => Box::new(BlendedRoll::new(BlendConfig {
                 zero,
                 warping: self.warping,
+                lead: self.balance_lag,
                 ..BlendConfig::default()
             })),
             Method::Naive => Box::new(Corrected {

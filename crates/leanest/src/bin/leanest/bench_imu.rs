@@ -10,8 +10,8 @@ use std::path::PathBuf;
     after_help = "Each scenario x seed is simulated once (default sensor errors: gyro turn-on \
 biases uniform +-1 deg/s, ...), every method runs on the same ride with the detected opening-straight \
 calibration, the first 10 s are not scored. The speed method and the blend use a warping fitted on \
-motorcycle-circles with a seed outside the test set; the speed method learns its balance lead from each \
-ride (speed-steady: the same without that correction)."
+motorcycle-circles with a seed outside the test set; the speed method and the blend learn the rider's \
+balance lead from each ride (speed-steady, blend-steady: the same without that correction)."
 )]
 pub struct Args {
     /// Number of seeds (1..=N).

@@ -48,8 +48,8 @@ pub struct Args {
     /// straight); `none` for no calibration.
     #[arg(long, value_name = "START:END")]
     calibration: Option<String>,
-    /// Balance lead of the speed method: `auto` (learn it from the ride), or
-    /// a fixed lead in seconds (0: the plain steady-turn balance).
+    /// Balance lead of the speed and blend methods: `auto` (learn it from the
+    /// ride), or a fixed lead in seconds (0: the plain steady-turn balance).
     #[arg(long, value_name = "auto|SECONDS", default_value = "auto", value_parser = parse_lag)]
     balance_lag: BalanceLag,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
