@@ -501,5 +501,18 @@ fn binary_notes_a_skipped_key_on_stderr() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(!err.contains("note:"), "{err}");
+    // So does `quiet = true` in the file itself.
+    std::fs::write(
+        dir.join("leanest.toml"),
+        "quiet = true\n[estimate.imu]\nmapping = \"cols.toml\"\n",
+    )
+    .expect("w");
+    let o = leanest(&dir, &args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        !err.contains("note:") && err.contains("missing.csv"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

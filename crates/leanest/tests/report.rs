@@ -52,7 +52,7 @@ fn a_simulated_ride_reports_with_every_chart_drawn_and_nothing_external() {
 #[test]
 fn the_slalom_has_one_corner_per_swing() {
     let log = ride_log("motorcycle-slalom");
-    let corners = find_corners(&log, "roll_ref", 10f64.to_radians(), 0.3);
+    let corners = find_corners(&log, log.t(), "roll_ref", 10f64.to_radians(), 0.3);
     // two sets of 12 turns (half, ten full, half): the half turns at each end
     // merge with their neighbours, so 11 swings per set.
     assert_eq!(corners.len(), 22, "{corners:?}");
@@ -62,4 +62,43 @@ fn the_slalom_has_one_corner_per_swing() {
             "alternating sides"
         );
     }
+}
+
+#[test]
+fn with_a_truth_log_the_corner_table_counts_on_the_files_clock() {
+    // An estimate whose `t` starts at its first fix, 1000 s into the
+    // file's clock `t_log`: beside a truth log, the corners are timed on
+    // `t_log` like the plots, so a reader finds them in the truth.
+    let truth = ride_log("motorcycle-slalom");
+    let mut est = ride_log("motorcycle-slalom");
+    let t_log: Vec<f64> = est.t().iter().map(|t| t + 1000.0).collect();
+    est.push_column(leanest_core::columns::T_LOG, t_log)
+        .unwrap();
+    // The estimated roll (here the truth's own), which the table prefers.
+    let roll = est.column("roll_ref").unwrap().to_vec();
+    est.push_column("roll", roll).unwrap();
+    let first = find_corners(&est, est.t(), "roll_ref", 10f64.to_radians(), 1.0)[0].start;
+    let cell = |html: &str| {
+        // The first data row's start cell.
+        let row = html
+            .split("<tr><td>1</td><td>")
+            .nth(1)
+            .expect("a corner row");
+        row.split("</td>").next().unwrap().parse::<f64>().unwrap()
+    };
+    let alone = render(&ReportInput {
+        est: Some(&est),
+        ..Default::default()
+    });
+    assert!((cell(&alone) - first).abs() < 0.051, "{}", cell(&alone));
+    let with_truth = render(&ReportInput {
+        est: Some(&est),
+        truth: Some(&truth),
+        ..Default::default()
+    });
+    assert!(
+        (cell(&with_truth) - (first + 1000.0)).abs() < 0.051,
+        "{}",
+        cell(&with_truth)
+    );
 }

@@ -151,9 +151,9 @@ impl Config {
     ///
     /// A key clap would refuse beside the command line (its option
     /// conflicts with a flag given, or requires one nobody gives) is left
-    /// out, and a `note:` line saying so goes to stderr unless the command
-    /// line has a `quiet` switch on; [`Config::apply_noting`] returns the
-    /// notes instead.
+    /// out, and a `note:` line saying so goes to stderr unless a `quiet`
+    /// switch is on (on the command line or in the file);
+    /// [`Config::apply_noting`] returns the notes instead.
     pub fn apply(
         &self,
         cmd: &clap::Command,
@@ -161,7 +161,12 @@ impl Config {
         argv: &[OsString],
     ) -> Result<Vec<OsString>, ConfigError> {
         let (out, skipped) = self.apply_noting(cmd, matches, argv)?;
-        let quiet = matches!(matches.try_get_one::<bool>("quiet"), Ok(Some(true)));
+        let on = |m: &clap::ArgMatches| matches!(m.try_get_one::<bool>("quiet"), Ok(Some(true)));
+        // `quiet = true` in the file silences the notes too: ask the parse
+        // of the argv the file completed.
+        let quiet = on(matches)
+            || (!skipped.is_empty()
+                && cmd.clone().try_get_matches_from(&out).is_ok_and(|m| on(&m)));
         if !quiet {
             for s in &skipped {
                 eprintln!("note: {s}");

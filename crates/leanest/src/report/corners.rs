@@ -23,9 +23,17 @@ pub struct Corner {
 }
 
 /// Corners of `log` on its column `roll` (rad): |roll| above `threshold` for
-/// at least `min_duration` s.
-pub fn find_corners(log: &Log, roll: &str, threshold: f64, min_duration: f64) -> Vec<Corner> {
-    let (Some(r), t) = (log.column(roll), log.t()) else {
+/// at least `min_duration` s, timed on `t` (the log's `t`, or the axis the
+/// report plots it on, e.g. [`Log::time_axis`]); a `t` of another length
+/// than the log finds nothing.
+pub fn find_corners(
+    log: &Log,
+    t: &[f64],
+    roll: &str,
+    threshold: f64,
+    min_duration: f64,
+) -> Vec<Corner> {
+    let Some(r) = log.column(roll).filter(|r| r.len() == t.len()) else {
         return Vec::new();
     };
     let speed = ["speed", "speed_ref", "gnss_speed"]

@@ -368,7 +368,8 @@ fn corner_section(input: &ReportInput, out: &mut String) {
     let Some((log, roll_name)) = est.or(truth) else {
         return;
     };
-    let corners = find_corners(log, roll_name, 10f64.to_radians(), 1.0);
+    // On the plots' axis: with a truth log, the file's own clock.
+    let corners = find_corners(log, axis(input, log), roll_name, 10f64.to_radians(), 1.0);
     if corners.is_empty() {
         return;
     }
