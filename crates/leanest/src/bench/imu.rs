@@ -33,9 +33,12 @@ use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, Ride, SimError};
 use leanest_sim::scenario::{find, SCENARIOS};
 
-use crate::evaluate::{EvalError, Metrics};
+use crate::evaluate::EvalError;
 use crate::imu_pipeline::warping_fit::{FitOptions, WarpingFit, WarpingFitter};
 use crate::imu_pipeline::{EstimatorOptions, ImuError, Method, Pipeline};
+
+pub use super::imu_score::Cell;
+use super::imu_score::{score, summarise, Score};
 
 /// How to bench.
 #[derive(Debug, Clone, PartialEq)]
@@ -162,29 +165,6 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
     v
 }
 
-/// Metrics summarised over seeds, in degrees (ESR as a fraction).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Cell {
-    /// Scenario.
-    pub scenario: String,
-    /// Method label.
-    pub method: String,
-    /// Reference column scored against.
-    pub reference: String,
-    /// Mean and worst (max over seeds) RMSE, deg.
-    pub rmse: [f64; 2],
-    /// Mean and worst peak error, deg.
-    pub peak: [f64; 2],
-    /// Mean and worst ESR.
-    pub esr: [f64; 2],
-    /// Mean error averaged over seeds, deg.
-    pub bias: f64,
-    /// Any non-finite roll output in any seed.
-    pub nan: bool,
-    /// Fraction of scored samples flagged saturated.
-    pub saturated: f64,
-}
-
 /// The whole benchmark.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BenchReport {
@@ -213,14 +193,6 @@ pub struct WarpingSummary {
     pub max_deg: f64,
     /// Segments fitted.
     pub segments: usize,
-}
-
-/// Per-seed score of one (method, reference).
-#[derive(Debug, Clone, Copy)]
-struct Score {
-    m: Metrics,
-    nan: bool,
-    saturated: f64,
 }
 
 /// Fit the warping on a circles ride (every row of `ride` through a
@@ -254,55 +226,6 @@ pub fn run_on_ride(ride: &Ride, opts: EstimatorOptions) -> Result<Vec<[f64; 3]>,
     }
     p.finish(&mut sink)?;
     Ok(out)
-}
-
-fn score(ride: &Ride, est: &[[f64; 3]], reference: &str, warmup: f64) -> Result<Score, EvalError> {
-    let t = ride.column("t").unwrap_or(&[]);
-    let truth = ride.column(reference).ok_or(EvalError::NoSamples)?;
-    let t0 = t.first().copied().unwrap_or(0.0);
-    let (mut err, mut tr) = (Vec::new(), Vec::new());
-    let (mut nan, mut sat) = (false, 0usize);
-    // Estimates come at a subsequence of the ride's rows, in order.
-    let mut j = 0;
-    for e in est {
-        while j < t.len() && t[j] < e[0] {
-            j += 1;
-        }
-        if j >= t.len() || t[j] != e[0] || e[0] < t0 + warmup {
-            continue;
-        }
-        nan |= !e[1].is_finite();
-        sat += usize::from(e[2] == 1.0);
-        err.push(e[1] - truth[j]);
-        tr.push(truth[j]);
-    }
-    let m = Metrics::from_errors(&err, &tr)?.scaled(180.0 / std::f64::consts::PI);
-    Ok(Score {
-        m,
-        nan,
-        saturated: sat as f64 / err.len().max(1) as f64,
-    })
-}
-
-fn summarise(scenario: &str, method: &str, reference: &str, s: &[Score]) -> Cell {
-    let n = s.len().max(1) as f64;
-    let mm = |f: &dyn Fn(&Score) -> f64| {
-        [
-            s.iter().map(f).sum::<f64>() / n,
-            s.iter().map(f).fold(f64::NEG_INFINITY, f64::max),
-        ]
-    };
-    Cell {
-        scenario: scenario.to_string(),
-        method: method.to_string(),
-        reference: reference.to_string(),
-        rmse: mm(&|x| x.m.rmse),
-        peak: mm(&|x| x.m.peak),
-        esr: mm(&|x| x.m.esr.unwrap_or(f64::NAN)),
-        bias: mm(&|x| x.m.mean)[0],
-        nan: s.iter().any(|x| x.nan),
-        saturated: mm(&|x| x.saturated)[0],
-    }
 }
 
 /// Run the benchmark; `progress` gets a line per finished ride.
@@ -440,66 +363,4 @@ pub fn run_bench(
         },
         cells,
     })
-}
-
-impl BenchReport {
-    /// The markdown tables: RMSE per method x scenario (mean over seeds),
-    /// then every metric, mean and worst seed.
-    pub fn to_markdown(&self) -> String {
-        let mut scen: Vec<&str> = Vec::new();
-        let mut meth: Vec<&str> = Vec::new();
-        for c in &self.cells {
-            if !scen.contains(&c.scenario.as_str()) {
-                scen.push(&c.scenario);
-            }
-            if c.reference == "roll_ref" && !meth.contains(&c.method.as_str()) {
-                meth.push(&c.method);
-            }
-        }
-        let mut s = format!(
-            "Roll error, degrees, vs `roll_ref`; mean over seeds {:?} (worst seed in the second table); first {} s (calibration) not scored. \
-             Speed method and blend use the warping fitted on motorcycle-circles seed {} ({} segments, RMS {:.2} deg).\n\n",
-            self.seeds, self.warmup_s, self.warping.seed, self.warping.segments, self.warping.rms_deg
-        );
-        s += "RMSE / peak (mean over seeds):\n\n| method |";
-        for sc in &scen {
-            s += &format!(" {} |", sc.trim_start_matches("motorcycle-"));
-        }
-        s += "\n|---|";
-        s += &"---|".repeat(scen.len());
-        s += "\n";
-        for m in &meth {
-            s += &format!("| {m} |");
-            for sc in &scen {
-                match self
-                    .cells
-                    .iter()
-                    .find(|c| c.scenario == *sc && c.method == *m && c.reference == "roll_ref")
-                {
-                    Some(c) => s += &format!(" {:.2} / {:.1} |", c.rmse[0], c.peak[0]),
-                    None => s += " - |",
-                }
-            }
-            s += "\n";
-        }
-        s += "\nEvery metric (mean, worst seed):\n\n| scenario | method | reference | RMSE | RMSE worst | peak | peak worst | ESR % | ESR % worst | bias | saturated % | NaN |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-        for c in &self.cells {
-            s += &format!(
-                "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:+.2} | {:.1} | {} |\n",
-                c.scenario.trim_start_matches("motorcycle-"),
-                c.method,
-                c.reference,
-                c.rmse[0],
-                c.rmse[1],
-                c.peak[0],
-                c.peak[1],
-                100.0 * c.esr[0],
-                100.0 * c.esr[1],
-                c.bias,
-                100.0 * c.saturated,
-                if c.nan { "yes" } else { "no" }
-            );
-        }
-        s
-    }
 }

@@ -5,3 +5,5 @@ pub mod car;
 pub mod car_sweep;
 pub mod gps;
 pub mod imu;
+mod imu_markdown;
+mod imu_score;
