@@ -135,3 +135,44 @@ fn learnt_balance_lead_beats_the_steady_balance_on_a_slalom() {
     let learnt = run(BalanceLag::default());
     assert!(learnt < 0.5 * steady, "learnt {learnt} vs steady {steady}");
 }
+
+#[test]
+fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
+    // The simulated rider leans 0.15 s ahead of the balance, then the lean
+    // is smoothed, so the lead the data show is of that order but not
+    // exactly it: both methods must report it in `balance_lag` within a
+    // factor of two, and the fixed setting must come back unchanged.
+    use leanest::imu_pipeline::Pipeline;
+    use leanest_core::roll::BalanceLag;
+    let r = ride("motorcycle-city", 3, 50.0);
+    let last_lead = |method: Method, lag: BalanceLag| {
+        let opts = EstimatorOptions {
+            method,
+            balance_lag: lag,
+            ..EstimatorOptions::default()
+        };
+        let mut p = Pipeline::new(opts, &r.names, &r.scenario).unwrap();
+        let mut last = f64::NAN;
+        let mut sink = |row: &[f64; 12]| -> Result<(), ImuError> {
+            assert_eq!(OUTPUT_COLUMNS[11], "balance_lag");
+            last = row[11];
+            Ok(())
+        };
+        let mut row = vec![0.0; r.names.len()];
+        for i in 0..r.len() {
+            for (c, col) in row.iter_mut().zip(&r.columns) {
+                *c = col[i];
+            }
+            p.push(row[0], &row, &mut sink).unwrap();
+        }
+        p.finish(&mut sink).unwrap();
+        last
+    };
+    for m in [Method::Speed, Method::Blend] {
+        let tau = last_lead(m, BalanceLag::default());
+        assert!((0.075..=0.3).contains(&tau), "{m:?}: learnt {tau} s");
+        assert_eq!(last_lead(m, BalanceLag::Fixed(0.1)), 0.1, "{m:?}");
+    }
+    // A method without a lead leaves the cell empty.
+    assert!(last_lead(Method::Gyro, BalanceLag::default()).is_nan());
+}

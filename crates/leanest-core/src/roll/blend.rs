@@ -395,6 +395,7 @@ impl RollEstimator for BlendedRoll {
             roll_std: Some(sqrt(self.kf.p[0][0])),
             valid: self.seen,
             saturated: m.saturated,
+            balance_lag: Some(self.kf.x[3]),
             ..Default::default()
         }
     }

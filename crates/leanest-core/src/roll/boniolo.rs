@@ -126,6 +126,7 @@ impl RollEstimator for SpeedRoll {
             bias_z: Some(z.z),
             valid: lf.valid,
             saturated: lf.saturated,
+            balance_lag: Some(self.lead.tau()),
             ..Default::default()
         }
     }

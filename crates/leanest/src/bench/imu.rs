@@ -214,7 +214,7 @@ pub fn run_on_ride(ride: &Ride, opts: EstimatorOptions) -> Result<Vec<[f64; 3]>,
     let mut p = Pipeline::new(opts, &ride.names, &ride.scenario)?;
     let mut out = Vec::with_capacity(ride.len());
     let mut row = vec![0.0; ride.names.len()];
-    let mut sink = |r: &[f64; 11]| -> Result<(), ImuError> {
+    let mut sink = |r: &[f64; 12]| -> Result<(), ImuError> {
         out.push([r[0], r[1], r[10]]);
         Ok(())
     };

@@ -108,7 +108,7 @@ pub fn imu_roll(log: &Log, opts: EstimatorOptions) -> Result<ImuRoll, ReferenceE
     };
     let mut pipe = Pipeline::new(opts, log.names(), log.source())?;
     let (mut t, mut roll, mut bias_z, mut valid) = (vec![], vec![], vec![], vec![]);
-    let mut out = |r: &[f64; 11]| {
+    let mut out = |r: &[f64; 12]| {
         t.push(r[0]);
         roll.push(r[1]);
         bias_z.push(if r[7].is_nan() { 0.0 } else { r[7] });

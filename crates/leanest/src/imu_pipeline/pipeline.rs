@@ -15,9 +15,10 @@ use super::channels::ImuColumns;
 use super::error::ImuError;
 use super::method::EstimatorOptions;
 
-/// Columns of an IMU estimate log (`valid`, `saturated`: 1 or 0; an
-/// internal the method does not have is an empty cell).
-pub const OUTPUT_COLUMNS: [&str; 11] = [
+/// Columns of an IMU estimate log (`valid`, `saturated`: 1 or 0;
+/// `balance_lag`: the rider's lean lead in use, s; an internal the method
+/// does not have is an empty cell).
+pub const OUTPUT_COLUMNS: [&str; 12] = [
     "t",
     "roll",
     "roll_hf",
@@ -29,6 +30,7 @@ pub const OUTPUT_COLUMNS: [&str; 11] = [
     "roll_std",
     "valid",
     "saturated",
+    "balance_lag",
 ];
 
 /// Longest span buffered for a calibration window, s.
@@ -55,7 +57,7 @@ pub struct Pipeline {
 }
 
 /// One estimate as an output row in [`OUTPUT_COLUMNS`] order.
-pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 11] {
+pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 12] {
     let o = |v: Option<f64>| v.unwrap_or(f64::NAN);
     let b = |v: bool| if v { 1.0 } else { 0.0 };
     [
@@ -70,6 +72,7 @@ pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 11] {
         o(e.roll_std),
         b(e.valid),
         b(e.saturated),
+        o(e.balance_lag),
     ]
 }
 
@@ -132,7 +135,7 @@ impl Pipeline {
         &mut self,
         t: f64,
         values: &[f64],
-        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+        out: &mut dyn FnMut(&[f64; 12]) -> Result<(), ImuError>,
     ) -> Result<(), ImuError> {
         let t0 = *self.t0.get_or_insert(t);
         self.last_t = t;
@@ -188,7 +191,7 @@ impl Pipeline {
     /// lasted the whole log, if long enough) and flushes its estimates.
     pub fn finish(
         &mut self,
-        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+        out: &mut dyn FnMut(&[f64; 12]) -> Result<(), ImuError>,
     ) -> Result<(), ImuError> {
         if matches!(self.state, State::Running(_)) {
             return Ok(());
@@ -220,7 +223,7 @@ impl Pipeline {
         start: f64,
         end: f64,
         detected: bool,
-        out: &mut dyn FnMut(&[f64; 11]) -> Result<(), ImuError>,
+        out: &mut dyn FnMut(&[f64; 12]) -> Result<(), ImuError>,
     ) -> Result<(), ImuError> {
         let State::Calibrating { buf, .. } = &mut self.state else {
             return Ok(());

@@ -38,7 +38,7 @@ pub fn run_stream<R: Read, W: Write>(
     let mut pipe = Pipeline::new(opts, reader.names(), reader.file())?;
     let mut row = Row::new();
     let (mut saturated, mut invalid) = (0u64, 0u64);
-    let mut write = |r: &[f64; 11]| -> Result<(), ImuError> {
+    let mut write = |r: &[f64; 12]| -> Result<(), ImuError> {
         invalid += u64::from(r[9] == 0.0);
         saturated += u64::from(r[10] == 1.0);
         writer.write_row(r)?;

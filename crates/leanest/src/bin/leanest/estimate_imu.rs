@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
     after_help = "Methods: speed (gyro_x, gyro_z, speed), gyro (gyro_x + two of gyro_y/z/y45/z45), \
 blend (default: Kalman fusion of both), and the baselines naive, inclinometer, madgwick, mahony, fusion.\n\
 Output: t, roll (rad), roll_hf, roll_lf, roll_lf_speed, roll_lf_gyro, gyro_x_bias, gyro_z_bias (rad/s), \
-roll_std, valid, saturated.\n\
+roll_std, valid, saturated, balance_lag (s: the rider's lean lead in use, speed and blend).\n\
 Example:\n  leanest simulate motorcycle-country -o run.csv\n  leanest estimate imu run.csv -o est.csv\n  \
 leanest evaluate est.csv --truth run.csv --warmup 10"
 )]
