@@ -2,7 +2,7 @@
 //! roll lead, the no-pedalling rule, the Jacobians and the convergence flag.
 
 use leanest_track::ocp::integrate::{step, step_jac, Interval};
-use leanest_track::ocp::model::{rhs, rhs_jac, Control, Road, State, NX};
+use leanest_track::ocp::model::{rhs, rhs_jac, rhs_sens, Control, Road, Sens, State, NX};
 use leanest_track::ocp::{solve, OcpError, Params, Track};
 
 fn solved(track: &Track, p: &Params) -> leanest_track::ocp::Solution {
@@ -156,6 +156,37 @@ fn rhs_values_agree_with_rhs_jac() {
         let (a, b) = (rhs(&x, &u, &road, &p), rhs_jac(&x, &u, &road, &p).0);
         // Same operations in a different order: rounding only.
         assert!((a - b).amax() < 1e-12 * (1.0 + b.amax()), "{a} vs {b}");
+    }
+}
+
+/// The sparse chain rule of the sweep's Jacobians is the dense one:
+/// `rhs_sens(z, dz) = (rhs_jac_x dz + [0 | rhs_jac_u], rhs)` for any `dz`.
+#[test]
+fn rhs_sens_is_the_dense_chain_rule() {
+    let p = Params::default();
+    for (i, w) in [0.2, -0.4, 0.0].into_iter().enumerate() {
+        let z = State::from_column_slice(&[0.3, -0.05, 7.0 + i as f64, 0.1, -0.2, 0.08, w]);
+        let u = Control::new(0.1, -0.05);
+        let road = Road {
+            curvature: 0.02 * (i as f64 - 1.0),
+            slope: -0.04,
+        };
+        // A dense sensitivity with entries of either sign.
+        let dz = Sens::from_fn(|r, c| ((3 * r + 5 * c + i) % 7) as f64 * 0.3 - 0.9);
+        let (f, jx, ju) = rhs_jac(&z, &u, &road, &p);
+        let mut dense = jx * dz;
+        for c in 0..2 {
+            for r in 0..NX {
+                dense[(r, NX + c)] += ju[(r, c)];
+            }
+        }
+        let (fs, sparse) = rhs_sens(&z, &dz, &u, &road, &p);
+        // Same products summed in another order: rounding only.
+        assert!((fs - f).amax() < 1e-12 * (1.0 + f.amax()));
+        assert!(
+            (sparse - dense).amax() < 1e-12 * (1.0 + dense.amax()),
+            "{sparse} vs {dense}"
+        );
     }
 }
 

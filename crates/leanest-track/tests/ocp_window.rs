@@ -201,3 +201,49 @@ fn overlap_decay() {
         );
     }
 }
+
+/// The solution against a stored one (`OCP_REF=DIR`), or stored
+/// (`OCP_DUMP=DIR`): the final cost J and the roll on the 3 and 10 km
+/// synthetic roads (`-- --ignored --nocapture equivalence`), to check that a
+/// change to the solver keeps the optimum (J within 1e-3 relative, the roll
+/// within a few hundredths of a degree RMS: what the 1e-3 tolerance allows).
+#[test]
+#[ignore]
+fn equivalence() {
+    let dump = std::env::var("OCP_DUMP").ok();
+    let reference = std::env::var("OCP_REF").ok();
+    for km in [3.0, 10.0] {
+        let track = Track::synthetic(km * 1000.0, 0.5).unwrap();
+        let w = windowed(&track, &Params::default());
+        let s = &w.solution;
+        let name = format!("ocp-{km}km.txt");
+        if let Some(dir) = &dump {
+            let mut text = format!("{:.17e}\n", s.convergence.cost);
+            for r in &s.roll {
+                text.push_str(&format!("{r:.17e}\n"));
+            }
+            std::fs::write(std::path::Path::new(dir).join(&name), text).unwrap();
+        }
+        let Some(dir) = &reference else {
+            println!("{km} km: J {:.6}", s.convergence.cost);
+            continue;
+        };
+        let text = std::fs::read_to_string(std::path::Path::new(dir).join(&name)).unwrap();
+        let vals: Vec<f64> = text.lines().map(|l| l.parse().unwrap()).collect();
+        let (j_ref, roll_ref) = (vals[0], &vals[1..]);
+        let rms = rms_diff(&s.roll, roll_ref).to_degrees();
+        let max = s
+            .roll
+            .iter()
+            .zip(roll_ref)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            .to_degrees();
+        println!(
+            "{km} km: J {:.6} ref {j_ref:.6} (rel {:+.2e}); roll diff RMS {rms:.4} deg, max {max:.4} deg; iterations {}",
+            s.convergence.cost,
+            s.convergence.cost / j_ref - 1.0,
+            s.convergence.iterations
+        );
+    }
+}

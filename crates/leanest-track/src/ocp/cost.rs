@@ -51,11 +51,20 @@ impl Quadratic {
             h: SMatrix::zeros(),
         }
     }
-    fn add(&mut self, r: f64, j: &SVector<f64, NZ>, with_model: bool) {
+    /// Add the residual `r` with gradient `j`, whose nonzeros are among
+    /// the distinct indices `idx`: the outer product `j j^T` is taken over
+    /// those only (a residual here depends on at most four of the nine
+    /// stage variables, so this is 16 of 81 products; the rest are zeros).
+    fn add(&mut self, r: f64, j: &SVector<f64, NZ>, idx: &[usize], with_model: bool) {
         self.cost += r * r;
         if with_model {
-            self.g += j * (2.0 * r);
-            self.h += (j * j.transpose()) * 2.0;
+            for &a in idx {
+                self.g[a] += 2.0 * r * j[a];
+                let ja = 2.0 * j[a];
+                for &b in idx {
+                    self.h[(a, b)] += ja * j[b];
+                }
+            }
         }
     }
 }
@@ -97,14 +106,20 @@ pub fn stage(
         (u[0] / steer_scale, NX, 1.0 / steer_scale),
         (u[1] / power_scale, NX + 1, 1.0 / power_scale),
     ];
+    // dsq is nonzero at n, alpha and v only.
+    const SQ: [usize; 3] = [N, ALPHA, V];
     for (e, i, de) in terms {
         let mut j = dsq * e;
         j[i] += sq * de;
-        q.add(sq * e, &j, with_model);
+        if SQ.contains(&i) {
+            q.add(sq * e, &j, &SQ, with_model);
+        } else {
+            q.add(sq * e, &j, &[N, ALPHA, V, i], with_model);
+        }
     }
     if w.time > 0.0 {
         let c = w.time.sqrt();
-        q.add(sq * c, &(dsq * c), with_model);
+        q.add(sq * c, &(dsq * c), &SQ, with_model);
     }
     let pen = (w.penalty * h).sqrt();
     // Bounds |delta_n| <= 1 and |W_n| <= 1.
@@ -115,7 +130,7 @@ pub fn stage(
         }
         let mut j = SVector::<f64, NZ>::zeros();
         j[i] = pen * on * x[i].signum();
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[i], with_model);
     }
     // No pedalling above the roll limit: W_n <= cap(phi).
     let (cap, dcap) = power_cap(x[PHI], p);
@@ -124,7 +139,7 @@ pub fn stage(
         let mut j = SVector::<f64, NZ>::zeros();
         j[POWER] = pen * on;
         j[PHI] = -pen * on * dcap;
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[POWER, PHI], with_model);
     }
     // |ay| <= ay_max, ay = v^2 delta_n delta_max / L.
     let ay = acc_lat(x, p);
@@ -134,7 +149,7 @@ pub fn stage(
         let c = pen * on * ay.signum() / p.acc_lat_max;
         j[V] = c * 2.0 * ay / x[V];
         j[DELTA] = c * x[V] * x[V] * p.steer_max / p.wheelbase;
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[V, DELTA], with_model);
     }
     // |ax| <= ax_max.
     let ax = acc_long(x, road, p);
@@ -149,7 +164,7 @@ pub fn stage(
         };
         j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
         j[POWER] = c * pw / (p.mass * x[V]);
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[V, POWER], with_model);
     }
     q
 }

@@ -11,9 +11,7 @@
 //!
 //! `r0`, `rm`, `r1` are the road at the interval's start, middle and end.
 
-use nalgebra::SMatrix;
-
-use super::model::{rhs, rhs_jac, Control, JacU, JacX, Road, State, NU, NX};
+use super::model::{rhs, rhs_sens as stage, Control, JacU, JacX, Road, Sens, State, NU, NX};
 use super::params::Params;
 
 /// The road at one interval's start, middle and end.
@@ -39,29 +37,10 @@ pub fn step(x: &State, u: &Control, iv: &Interval, p: &Params) -> State {
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 
-/// Stage derivative and its sensitivity `d(stage)/d(x, u)` given the stage
-/// point's sensitivity `dz` (NX x (NX + NU)).
-fn stage(
-    z: &State,
-    dz: &SMatrix<f64, NX, { NX + NU }>,
-    u: &Control,
-    road: &Road,
-    p: &Params,
-) -> (State, SMatrix<f64, NX, { NX + NU }>) {
-    let (f, jx, ju): (State, JacX, JacU) = rhs_jac(z, u, road, p);
-    let mut dk = jx * dz;
-    for c in 0..NU {
-        for r in 0..NX {
-            dk[(r, NX + c)] += ju[(r, c)];
-        }
-    }
-    (f, dk)
-}
-
 /// `x+` and its Jacobians `A = dx+/dx`, `B = dx+/du`.
 pub fn step_jac(x: &State, u: &Control, iv: &Interval, p: &Params) -> (State, JacX, JacU) {
     let h = iv.h;
-    let mut d0 = SMatrix::<f64, NX, { NX + NU }>::zeros();
+    let mut d0 = Sens::zeros();
     for i in 0..NX {
         d0[(i, i)] = 1.0;
     }

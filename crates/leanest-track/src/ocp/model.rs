@@ -175,6 +175,74 @@ pub fn rhs_jac(x: &State, u: &Control, road: &Road, p: &Params) -> (State, JacX,
     (f, jx, ju)
 }
 
+/// Sensitivity of a point on the RK4 step to the step's start and control,
+/// `dz / d(x_k, u_k)` (NX x (NX + NU)).
+pub type Sens = SMatrix<f64, NX, { NX + NU }>;
+
+/// `f = dx/ds` at `z` and the chain rule `df/d(x_k, u_k) = (df/dz) dz +
+/// [0 | df/du]` for the sensitivity `dz` of `z`: the same derivative as
+/// [`rhs_jac`] times `dz`, but taken through the sparsity of
+/// `df/dz = Jq / S - (q / S) (grad S)^T / S`, where `Jq` (the time form's
+/// Jacobian) has ten nonzeros and `grad S` three (n, alpha, v): per column
+/// `t` of `dz`, `(df/dz) t = (Jq t - (q / S) (grad S . t)) / S`, about 30
+/// flops against the dense product's 98.
+pub fn rhs_sens(z: &State, dz: &Sens, u: &Control, road: &Road, p: &Params) -> (State, Sens) {
+    let (n, v, phi, dn, w) = (z[N], z[V], z[PHI], z[DELTA], z[POWER]);
+    let (sa, ca) = z[ALPHA].sin_cos();
+    let k = road.curvature;
+    let cd = p.steer_max / p.wheelbase;
+    let cr = p.mass * p.cog_height / p.roll_inertia;
+    let pw = power_scale(w, p);
+    let e = 1.0 - n * k;
+    let sd = v * ca / e;
+    let inv = 1.0 / sd;
+    // grad S at (n, alpha, v), as in s_dot_sc.
+    let (gn, ga, gv) = (sd * k / e, -v * sa / e, ca / e);
+    // q / S: the time derivatives over s_dot (alpha's `- k` is added last).
+    let fq = State::from([
+        v * sa * inv,
+        v * dn * cd * inv,
+        acc_long(z, road, p) * inv,
+        z[PHI_DOT] * inv,
+        cr * (p.gravity * phi - v * v * dn * cd) * inv,
+        u[0] * inv,
+        u[1] * inv,
+    ]);
+    // Nonzeros of Jq (time_rhs).
+    let (j_na, j_nv) = (v * ca, sa);
+    let (j_av, j_ad) = (dn * cd, v * cd);
+    let (j_vv, j_vw) = (
+        -w * pw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass,
+        pw / (p.mass * v),
+    );
+    let (j_pp, j_pv, j_pd) = (cr * p.gravity, -2.0 * cr * v * dn * cd, -cr * v * v * cd);
+    let mut dk = Sens::zeros();
+    for c in 0..NX + NU {
+        let t = dz.column(c);
+        let ws = (gn * t[N] + ga * t[ALPHA] + gv * t[V]) * inv;
+        let mut col = State::from([
+            (j_na * t[ALPHA] + j_nv * t[V]) * inv,
+            (j_av * t[V] + j_ad * t[DELTA]) * inv,
+            (j_vv * t[V] + j_vw * t[POWER]) * inv,
+            t[PHI_DOT] * inv,
+            (j_pp * t[PHI] + j_pv * t[V] + j_pd * t[DELTA]) * inv,
+            0.0,
+            0.0,
+        ]);
+        col -= fq * ws;
+        // df/du: u_delta and u_W enter delta_n' and W_n' as u / S.
+        if c == NX {
+            col[DELTA] += inv;
+        } else if c == NX + 1 {
+            col[POWER] += inv;
+        }
+        dk.set_column(c, &col);
+    }
+    let mut f = fq;
+    f[ALPHA] -= k;
+    (f, dk)
+}
+
 /// Power cap from the no-pedalling rule: 1 below `no_pedal_roll - width`,
 /// 0 above `no_pedal_roll`, a C1 smooth step `1 - (3 z^2 - 2 z^3)` between.
 /// Returns the cap and its derivative in phi.

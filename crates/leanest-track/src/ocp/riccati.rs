@@ -34,6 +34,7 @@ use super::integrate::step_jac;
 use super::model::{Control, State, NU, NX};
 use super::params::Params;
 use super::problem::Track;
+use super::solver::speed_ref;
 
 /// Feedback law of one stage: `du = alpha * ff + fb * dx`.
 #[derive(Debug, Clone, Copy)]
@@ -76,7 +77,16 @@ pub fn sweep(
     for k in (0..nk).rev() {
         let iv = track.interval(k);
         let (_, a, b) = step_jac(&xs[k], &us[k], &iv, p);
-        let q = stage(&xs[k], &us[k], &iv.start, track.speed[k], iv.h, p, true);
+        // The reference speed of the exact cost the rollouts evaluate.
+        let q = stage(
+            &xs[k],
+            &us[k],
+            &iv.start,
+            speed_ref(track, k, p),
+            iv.h,
+            p,
+            true,
+        );
         let hxx = q.h.fixed_view::<NX, NX>(0, 0);
         let hux = q.h.fixed_view::<NU, NX>(NX, 0);
         let huu = q.h.fixed_view::<NU, NU>(NX, NX);
@@ -86,24 +96,26 @@ pub fn sweep(
         let pb = pm * b;
         let qxx = hxx + a.transpose() * pa;
         let qux = hux + b.transpose() * pa;
-        let mut quu = huu + b.transpose() * pb;
+        let quu0 = huu + b.transpose() * pb;
+        let mut quu = quu0;
         for i in 0..NU {
             quu[(i, i)] += mu;
         }
         let qx = gx + a.transpose() * pv;
         let qu = gu + b.transpose() * pv;
         gradient = gradient.max(qu.amax());
-        let quu0 = huu + b.transpose() * pb;
         let chol = quu.cholesky().ok_or(Indefinite)?;
         let ff = -chol.solve(&qu);
         let fb = -chol.solve(&qux);
+        let quu_ff = quu0 * ff;
         d1 += ff.dot(&qu);
-        d2 += ff.dot(&(quu0 * ff));
-        // Valid for any gains (also with mu > 0): P = Qxx + K^T Quu K + K^T Qux + Qux^T K.
-        let mut pn =
-            qxx + fb.transpose() * (quu0 * fb) + fb.transpose() * qux + qux.transpose() * fb;
+        d2 += ff.dot(&quu_ff);
+        // Valid for any gains (also with mu > 0): P = Qxx + K^T Quu K +
+        // K^T Qux + Qux^T K = Qxx + K^T (Quu K + Qux) + Qux^T K, and
+        // p = qx + K^T (Quu k + qu) + Qux^T k.
+        let mut pn = qxx + fb.transpose() * (quu0 * fb + qux) + qux.transpose() * fb;
         pn = (pn + pn.transpose()) * 0.5;
-        pv = qx + fb.transpose() * (quu0 * ff) + fb.transpose() * qu + qux.transpose() * ff;
+        pv = qx + fb.transpose() * (quu_ff + qu) + qux.transpose() * ff;
         pm = pn;
         if !pm.iter().all(|v| v.is_finite()) {
             return Err(Indefinite);

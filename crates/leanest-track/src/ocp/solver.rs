@@ -26,7 +26,7 @@ use super::OcpError;
 
 /// Reference speed the model can follow: the model divides by v, so GPS
 /// speeds below `2 * min_speed` (stops, dropouts) are raised to it.
-fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
+pub(super) fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
     track.speed[k].max(2.0 * p.solver.min_speed)
 }
 
@@ -110,13 +110,20 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
 }
 
 /// Roll out `u_k + alpha ff_k + K_k (x_new - x_k)` from `xs[0]`; `None` when
-/// the trial leaves the model's domain.
+/// the trial leaves the model's domain or its cost exceeds `bound`.
+///
+/// Every stage cost and the terminal cost is a sum of squares, so the
+/// cost summed over the first nodes is a lower bound of the whole: once it
+/// passes `bound` (the line search's acceptance level) the trial is
+/// rejected without rolling out the rest, with the same outcome as the
+/// full rollout.
 fn rollout(
     track: &Track,
     xs: &[State],
     us: &[Control],
     gains: &[Gain],
     alpha: f64,
+    bound: f64,
     p: &Params,
 ) -> Option<(Vec<State>, Vec<Control>, f64)> {
     let nk = us.len();
@@ -131,7 +138,7 @@ fn rollout(
         let iv = track.interval(k);
         j += stage(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, false).cost;
         x = step(&x, &u, &iv, p);
-        if !admissible(&x, iv.end.curvature, p) {
+        if !admissible(&x, iv.end.curvature, p) || j > bound {
             return None;
         }
         nx.push(x);
@@ -254,7 +261,7 @@ fn solve_stage(
     // Feedback-only rollout about the (dynamically inexact) guess.
     let (mut xs, mut us, mut j) = loop {
         if sweep(track, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
-            if let Some(r) = rollout(track, &guess_x, &guess_u, &gains, 0.0, p) {
+            if let Some(r) = rollout(track, &guess_x, &guess_u, &gains, 0.0, f64::INFINITY, p) {
                 break r;
             }
         }
@@ -301,8 +308,9 @@ fn solve_stage(
         let mut alpha = 1.0;
         let mut accepted = false;
         while alpha > 1e-4 {
-            if let Some((nx, nu, nj)) = rollout(track, &xs, &us, &gains, alpha, p) {
-                let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
+            let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
+            let bound = j - 0.1 * expect;
+            if let Some((nx, nu, nj)) = rollout(track, &xs, &us, &gains, alpha, bound, p) {
                 if j - nj >= 0.1 * expect {
                     (xs, us, j) = (nx, nu, nj);
                     accepted = true;
