@@ -2,7 +2,7 @@
 //! roll lead, the no-pedalling rule, the Jacobians and the convergence flag.
 
 use leanest_track::ocp::integrate::{step, step_jac, Interval};
-use leanest_track::ocp::model::{rhs, rhs_jac, rhs_sens, Control, Road, Sens, State, NX};
+use leanest_track::ocp::model::{rhs, rhs_jac, rhs_sens, rotate, Control, Road, Sens, State, NX};
 use leanest_track::ocp::{solve, OcpError, Params, Track};
 
 fn solved(track: &Track, p: &Params) -> leanest_track::ocp::Solution {
@@ -113,10 +113,7 @@ fn step_jacobian_matches_finite_differences() {
     let p = Params::default();
     let x = State::from_column_slice(&[0.3, 0.05, 9.0, 0.1, -0.2, 0.08, 0.2]);
     let u = Control::new(0.1, -0.05);
-    let r = |c| Road {
-        curvature: c,
-        slope: -0.03,
-    };
+    let r = |c| Road::new(c, -0.03);
     let iv = Interval {
         start: r(0.02),
         mid: r(0.021),
@@ -149,13 +146,30 @@ fn rhs_values_agree_with_rhs_jac() {
     for (i, w) in [0.2, -0.4, 0.0].into_iter().enumerate() {
         let x = State::from_column_slice(&[0.3, -0.05, 7.0 + i as f64, 0.1, -0.2, 0.08, w]);
         let u = Control::new(0.1, -0.05);
-        let road = Road {
-            curvature: 0.02 * (i as f64 - 1.0),
-            slope: -0.04,
-        };
+        let road = Road::new(0.02 * (i as f64 - 1.0), -0.04);
         let (a, b) = (rhs(&x, &u, &road, &p), rhs_jac(&x, &u, &road, &p).0);
         // Same operations in a different order: rounding only.
         assert!((a - b).amax() < 1e-12 * (1.0 + b.amax()), "{a} vs {b}");
+    }
+}
+
+/// The stage points' heading rotated from the step's start is `sin_cos`
+/// of the sum to rounding (the Taylor remainder is below 1e-19 for
+/// `|d| <= 0.03`; beyond, `rotate` calls `sin_cos` itself).
+#[test]
+fn rotated_heading_is_sin_cos() {
+    for i in -20..=20 {
+        let alpha = 0.07 * i as f64;
+        for j in -40..=40 {
+            let d = 0.001 * j as f64;
+            let (s, c) = rotate(alpha.sin_cos(), d, alpha + d);
+            let (s0, c0) = (alpha + d).sin_cos();
+            // A few ulps of the angle addition plus the rounding of alpha + d.
+            assert!(
+                (s - s0).abs() < 4e-16 && (c - c0).abs() < 4e-16,
+                "{alpha} {d}"
+            );
+        }
     }
 }
 
@@ -167,10 +181,7 @@ fn rhs_sens_is_the_dense_chain_rule() {
     for (i, w) in [0.2, -0.4, 0.0].into_iter().enumerate() {
         let z = State::from_column_slice(&[0.3, -0.05, 7.0 + i as f64, 0.1, -0.2, 0.08, w]);
         let u = Control::new(0.1, -0.05);
-        let road = Road {
-            curvature: 0.02 * (i as f64 - 1.0),
-            slope: -0.04,
-        };
+        let road = Road::new(0.02 * (i as f64 - 1.0), -0.04);
         // A dense sensitivity with entries of either sign.
         let dz = Sens::from_fn(|r, c| ((3 * r + 5 * c + i) % 7) as f64 * 0.3 - 0.9);
         let (f, jx, ju) = rhs_jac(&z, &u, &road, &p);

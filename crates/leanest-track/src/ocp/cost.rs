@@ -23,7 +23,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::model::{
-    acc_lat, acc_long, power_cap, s_dot, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
+    acc_lat, acc_long, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
     PHI_DOT, POWER, V,
 };
 use super::params::Params;
@@ -88,9 +88,24 @@ pub fn stage(
     p: &Params,
     with_model: bool,
 ) -> Quadratic {
+    stage_sc(x, u, road, v_ref, h, p, with_model, x[ALPHA].sin_cos())
+}
+
+/// [`stage`] with `sc = (sin, cos)` of `x`'s heading known.
+#[allow(clippy::too_many_arguments)]
+pub fn stage_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+    sc: (f64, f64),
+) -> Quadratic {
     let w = &p.weights;
     let mut q = Quadratic::new();
-    let (sd, gs) = s_dot(x, road.curvature);
+    let (sd, gs) = s_dot_sc(x, road.curvature, sc);
     // sqrt(dt) and its gradient: d sqrt(h/S) = -sqrt(h/S) dS / (2 S).
     let sq = (h / sd).sqrt();
     let mut dsq = SVector::<f64, NZ>::zeros();

@@ -52,13 +52,28 @@ pub const DELTA: usize = 5;
 /// Index of the normalised power W_n.
 pub const POWER: usize = 6;
 
-/// The road under the rider at one arc length: curvature and slope.
+/// The road under the rider at one arc length: curvature and slope (with
+/// the slope's sine and cosine, which every model evaluation needs: they
+/// are computed once, in [`Road::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Road {
     /// Path curvature k, 1/m (positive turning right).
     pub curvature: f64,
     /// Road slope beta, rad (positive uphill).
     pub slope: f64,
+    /// `(sin beta, cos beta)`.
+    slope_sc: (f64, f64),
+}
+
+impl Road {
+    /// The road of curvature `curvature` (1/m) and slope `slope` (rad).
+    pub fn new(curvature: f64, slope: f64) -> Road {
+        Road {
+            curvature,
+            slope,
+            slope_sc: slope.sin_cos(),
+        }
+    }
 }
 
 /// Force scale of the normalised power at this sign: `P` of the module docs.
@@ -77,7 +92,7 @@ pub fn s_dot(x: &State, k: f64) -> (f64, SVector<f64, NX>) {
 
 /// [`s_dot`] with `(sin alpha, cos alpha)` already known (one `sin_cos` per
 /// model evaluation: it is a large share of the solver's time).
-fn s_dot_sc(x: &State, k: f64, (sa, ca): (f64, f64)) -> (f64, SVector<f64, NX>) {
+pub fn s_dot_sc(x: &State, k: f64, (sa, ca): (f64, f64)) -> (f64, SVector<f64, NX>) {
     let (n, v) = (x[N], x[V]);
     let e = 1.0 - n * k;
     let sd = v * ca / e;
@@ -92,7 +107,7 @@ fn s_dot_sc(x: &State, k: f64, (sa, ca): (f64, f64)) -> (f64, SVector<f64, NX>) 
 pub fn acc_long(x: &State, road: &Road, p: &Params) -> f64 {
     let (v, w) = (x[V], x[POWER]);
     let m = p.mass;
-    let (sb, cb) = road.slope.sin_cos();
+    let (sb, cb) = road.slope_sc;
     (w * power_scale(w, p) / v - m * p.gravity * (p.rolling_resistance * cb + sb) - p.drag * v * v)
         / m
 }
@@ -144,8 +159,12 @@ fn time_rhs(
 /// `- k s_dot` term becomes the constant `- k`). The values of
 /// [`rhs_jac`] without its Jacobians, for the rollouts.
 pub fn rhs(x: &State, u: &Control, road: &Road, p: &Params) -> State {
-    let (n, a, v, phi, dn) = (x[N], x[ALPHA], x[V], x[PHI], x[DELTA]);
-    let (sa, ca) = a.sin_cos();
+    rhs_sc(x, u, road, p, x[ALPHA].sin_cos())
+}
+
+/// [`rhs`] with `(sin alpha, cos alpha)` of `x` already known.
+pub fn rhs_sc(x: &State, u: &Control, road: &Road, p: &Params, (sa, ca): (f64, f64)) -> State {
+    let (n, v, phi, dn) = (x[N], x[V], x[PHI], x[DELTA]);
     let k = road.curvature;
     let cd = p.steer_max / p.wheelbase;
     let cr = p.mass * p.cog_height / p.roll_inertia;
@@ -187,8 +206,19 @@ pub type Sens = SMatrix<f64, NX, { NX + NU }>;
 /// `t` of `dz`, `(df/dz) t = (Jq t - (q / S) (grad S . t)) / S`, about 30
 /// flops against the dense product's 98.
 pub fn rhs_sens(z: &State, dz: &Sens, u: &Control, road: &Road, p: &Params) -> (State, Sens) {
+    rhs_sens_sc(z, dz, u, road, p, z[ALPHA].sin_cos())
+}
+
+/// [`rhs_sens`] with `(sin alpha, cos alpha)` of `z` already known.
+pub fn rhs_sens_sc(
+    z: &State,
+    dz: &Sens,
+    u: &Control,
+    road: &Road,
+    p: &Params,
+    (sa, ca): (f64, f64),
+) -> (State, Sens) {
     let (n, v, phi, dn, w) = (z[N], z[V], z[PHI], z[DELTA], z[POWER]);
-    let (sa, ca) = z[ALPHA].sin_cos();
     let k = road.curvature;
     let cd = p.steer_max / p.wheelbase;
     let cr = p.mass * p.cog_height / p.roll_inertia;
@@ -243,6 +273,24 @@ pub fn rhs_sens(z: &State, dz: &Sens, u: &Control, road: &Road, p: &Params) -> (
     (f, dk)
 }
 
+/// `(sin, cos)` of `alpha + d` from `sc = (sin alpha, cos alpha)`, for the
+/// RK4 stage points, which lie a small heading step `d` from the step's
+/// start: `sin(alpha + d) = sin alpha cos d + cos alpha sin d`, `cos(alpha +
+/// d) = cos alpha cos d - sin alpha sin d`, with `sin d`, `cos d` by their
+/// Taylor series through `d^7`, `d^8`. For `|d| <= 0.03` rad the first
+/// omitted terms, `d^9 / 9!` and `d^10 / 10!`, are below 1e-19, under the
+/// rounding of the result; larger steps call `sin_cos` on `alpha_d`, the
+/// stage point's heading (`alpha + d` as rounded).
+pub fn rotate((s, c): (f64, f64), d: f64, alpha_d: f64) -> (f64, f64) {
+    if d.abs() > 0.03 {
+        return alpha_d.sin_cos();
+    }
+    let d2 = d * d;
+    let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    (s * cd + c * sd, c * cd - s * sd)
+}
+
 /// Power cap from the no-pedalling rule: 1 below `no_pedal_roll - width`,
 /// 0 above `no_pedal_roll`, a C1 smooth step `1 - (3 z^2 - 2 z^3)` between.
 /// Returns the cap and its derivative in phi.
@@ -261,8 +309,13 @@ pub fn power_cap(phi: f64, p: &Params) -> (f64, f64) {
 /// Whether `x` is inside the model's domain (positive speed above `min_speed`,
 /// forward heading, inside the path's centre of curvature).
 pub fn admissible(x: &State, k: f64, p: &Params) -> bool {
+    admissible_cos(x, x[ALPHA].cos(), k, p)
+}
+
+/// [`admissible`] with `cos alpha` of `x` already known.
+pub fn admissible_cos(x: &State, cos_alpha: f64, k: f64, p: &Params) -> bool {
     x.iter().all(|v| v.is_finite())
         && x[V] >= p.solver.min_speed
-        && x[ALPHA].cos() > 0.1
+        && cos_alpha > 0.1
         && 1.0 - x[N] * k > 0.05
 }

@@ -92,10 +92,7 @@ impl Track {
 
     /// Road at node k.
     pub fn road(&self, k: usize) -> Road {
-        Road {
-            curvature: self.curvature[k],
-            slope: self.slope[k],
-        }
+        Road::new(self.curvature[k], self.slope[k])
     }
 
     /// Interval k (nodes k and k + 1; the middle is their mean, exact for
@@ -104,10 +101,7 @@ impl Track {
         let (a, b) = (self.road(k), self.road(k + 1));
         Interval {
             start: a,
-            mid: Road {
-                curvature: 0.5 * (a.curvature + b.curvature),
-                slope: 0.5 * (a.slope + b.slope),
-            },
+            mid: Road::new(0.5 * (a.curvature + b.curvature), 0.5 * (a.slope + b.slope)),
             end: b,
             h: self.mesh,
         }

@@ -29,9 +29,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::cost::{stage, terminal};
-use super::integrate::step_jac;
-use super::model::{Control, State, NU, NX};
+use super::cost::{stage_sc, terminal};
+use super::integrate::{step_jac_sc, Interval};
+use super::model::{Control, State, ALPHA, NU, NX};
 use super::params::Params;
 use super::problem::Track;
 use super::solver::speed_ref;
@@ -60,9 +60,11 @@ pub struct Sweep {
 #[derive(Debug, Clone, Copy)]
 pub struct Indefinite;
 
-/// Backward sweep about `(xs, us)`, writing the gains into `gains`.
+/// Backward sweep about `(xs, us)` on `track`, whose intervals are `ivs`,
+/// writing the gains into `gains`.
 pub fn sweep(
     track: &Track,
+    ivs: &[Interval],
     xs: &[State],
     us: &[Control],
     p: &Params,
@@ -75,10 +77,11 @@ pub fn sweep(
     let mut pv = gt;
     let (mut d1, mut d2, mut gradient) = (0.0, 0.0, 0.0f64);
     for k in (0..nk).rev() {
-        let iv = track.interval(k);
-        let (_, a, b) = step_jac(&xs[k], &us[k], &iv, p);
+        let iv = &ivs[k];
+        let sc = xs[k][ALPHA].sin_cos();
+        let (_, a, b) = step_jac_sc(&xs[k], &us[k], iv, p, sc);
         // The reference speed of the exact cost the rollouts evaluate.
-        let q = stage(
+        let q = stage_sc(
             &xs[k],
             &us[k],
             &iv.start,
@@ -86,6 +89,7 @@ pub fn sweep(
             iv.h,
             p,
             true,
+            sc,
         );
         let hxx = q.h.fixed_view::<NX, NX>(0, 0);
         let hux = q.h.fixed_view::<NU, NX>(NX, 0);

@@ -15,9 +15,9 @@
 //!    `tolerance * max(J, 1)`; otherwise, after `max_iterations`, return
 //!    [`OcpError::NotConverged`] carrying the last iterate.
 
-use super::cost::{stage, terminal};
-use super::integrate::step;
-use super::model::{admissible, power_cap, Control, State, DELTA, PHI, POWER, V};
+use super::cost::{stage, stage_sc, terminal};
+use super::integrate::{step_sc, Interval};
+use super::model::{admissible_cos, power_cap, Control, State, ALPHA, DELTA, PHI, POWER, V};
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain};
@@ -117,8 +117,10 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
 /// passes `bound` (the line search's acceptance level) the trial is
 /// rejected without rolling out the rest, with the same outcome as the
 /// full rollout.
+#[allow(clippy::too_many_arguments)]
 fn rollout(
     track: &Track,
+    ivs: &[Interval],
     xs: &[State],
     us: &[Control],
     gains: &[Gain],
@@ -130,15 +132,27 @@ fn rollout(
     let mut nx = Vec::with_capacity(nk + 1);
     let mut nu = Vec::with_capacity(nk);
     let mut x = xs[0];
+    let mut sc = x[ALPHA].sin_cos();
     let mut j = 0.0;
     nx.push(x);
     for k in 0..nk {
         let g = &gains[k];
         let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
-        let iv = track.interval(k);
-        j += stage(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, false).cost;
-        x = step(&x, &u, &iv, p);
-        if !admissible(&x, iv.end.curvature, p) || j > bound {
+        let iv = &ivs[k];
+        j += stage_sc(
+            &x,
+            &u,
+            &iv.start,
+            speed_ref(track, k, p),
+            iv.h,
+            p,
+            false,
+            sc,
+        )
+        .cost;
+        x = step_sc(&x, &u, iv, p, sc);
+        sc = x[ALPHA].sin_cos();
+        if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
             return None;
         }
         nx.push(x);
@@ -249,6 +263,9 @@ fn solve_stage(
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Stage, OcpError> {
     let nk = track.intervals();
+    // The intervals' roads once (their slopes' sines and cosines), not in
+    // every rollout and sweep.
+    let ivs: Vec<Interval> = (0..nk).map(|k| track.interval(k)).collect();
     let (guess_x, guess_u) = guess;
     let mut gains = vec![
         Gain {
@@ -260,8 +277,17 @@ fn solve_stage(
     let mut mu = 1e-9;
     // Feedback-only rollout about the (dynamically inexact) guess.
     let (mut xs, mut us, mut j) = loop {
-        if sweep(track, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
-            if let Some(r) = rollout(track, &guess_x, &guess_u, &gains, 0.0, f64::INFINITY, p) {
+        if sweep(track, &ivs, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
+            if let Some(r) = rollout(
+                track,
+                &ivs,
+                &guess_x,
+                &guess_u,
+                &gains,
+                0.0,
+                f64::INFINITY,
+                p,
+            ) {
                 break r;
             }
         }
@@ -281,7 +307,7 @@ fn solve_stage(
         kkt_residual: f64::INFINITY,
     };
     for it in 1..=p.solver.max_iterations {
-        let sw = match sweep(track, &xs, &us, p, mu, &mut gains) {
+        let sw = match sweep(track, &ivs, &xs, &us, p, mu, &mut gains) {
             Ok(s) => s,
             Err(_) => {
                 mu = (mu * 10.0).max(1e-6);
@@ -310,7 +336,7 @@ fn solve_stage(
         while alpha > 1e-4 {
             let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
             let bound = j - 0.1 * expect;
-            if let Some((nx, nu, nj)) = rollout(track, &xs, &us, &gains, alpha, bound, p) {
+            if let Some((nx, nu, nj)) = rollout(track, &ivs, &xs, &us, &gains, alpha, bound, p) {
                 if j - nj >= 0.1 * expect {
                     (xs, us, j) = (nx, nu, nj);
                     accepted = true;
