@@ -60,6 +60,52 @@ pub struct Sweep {
 #[derive(Debug, Clone, Copy)]
 pub struct Indefinite;
 
+/// Cholesky factor `L L^T` of a symmetric 2 x 2 matrix (the controls'
+/// `Quu`), written out: nalgebra's general factorisation and triangular
+/// solves cost more than the whole 2 x 2 arithmetic.
+struct Chol2 {
+    l11: f64,
+    l21: f64,
+    l22: f64,
+}
+
+// The sweep's control block is 2 x 2 (steering rate and power rate).
+const _: () = assert!(NU == 2);
+
+impl Chol2 {
+    /// `None` unless the matrix is positive definite (both pivots > 0).
+    fn new(m: &SMatrix<f64, NU, NU>) -> Option<Chol2> {
+        let d1 = m[(0, 0)];
+        if !(d1 > 0.0) {
+            return None;
+        }
+        let l11 = d1.sqrt();
+        let l21 = m[(1, 0)] / l11;
+        let d2 = m[(1, 1)] - l21 * l21;
+        if !(d2 > 0.0) {
+            return None;
+        }
+        Some(Chol2 {
+            l11,
+            l21,
+            l22: d2.sqrt(),
+        })
+    }
+
+    /// `M^{-1} b` column by column: `L y = b`, then `L^T x = y`.
+    fn solve<const C: usize>(&self, b: &SMatrix<f64, NU, C>) -> SMatrix<f64, NU, C> {
+        let mut x = *b;
+        for c in 0..C {
+            let y1 = b[(0, c)] / self.l11;
+            let y2 = (b[(1, c)] - self.l21 * y1) / self.l22;
+            let x2 = y2 / self.l22;
+            x[(0, c)] = (y1 - self.l21 * x2) / self.l11;
+            x[(1, c)] = x2;
+        }
+        x
+    }
+}
+
 /// Backward sweep about `(xs, us)` on `track`, whose intervals are `ivs`,
 /// writing the gains into `gains`.
 pub fn sweep(
@@ -108,7 +154,7 @@ pub fn sweep(
         let qx = gx + a.transpose() * pv;
         let qu = gu + b.transpose() * pv;
         gradient = gradient.max(qu.amax());
-        let chol = quu.cholesky().ok_or(Indefinite)?;
+        let chol = Chol2::new(&quu).ok_or(Indefinite)?;
         let ff = -chol.solve(&qu);
         let fb = -chol.solve(&qux);
         let quu_ff = quu0 * ff;
