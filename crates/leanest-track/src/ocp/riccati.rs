@@ -76,13 +76,14 @@ impl Chol2 {
     /// `None` unless the matrix is positive definite (both pivots > 0).
     fn new(m: &SMatrix<f64, NU, NU>) -> Option<Chol2> {
         let d1 = m[(0, 0)];
-        if !(d1 > 0.0) {
+        // A NaN pivot fails too.
+        if d1.is_nan() || d1 <= 0.0 {
             return None;
         }
         let l11 = d1.sqrt();
         let l21 = m[(1, 0)] / l11;
         let d2 = m[(1, 1)] - l21 * l21;
-        if !(d2 > 0.0) {
+        if d2.is_nan() || d2 <= 0.0 {
             return None;
         }
         Some(Chol2 {
