@@ -247,3 +247,29 @@ fn equivalence() {
         );
     }
 }
+
+/// A stalled direct solve falls back to the continuation from the same
+/// guess: with one direct iteration allowed (too few on 1 km of the
+/// synthetic road, which needs about a dozen) the answer is the
+/// continuation's alone (`direct_iterations = 0`), node for node, and
+/// costs that one iteration more.
+#[test]
+fn stalled_direct_solve_falls_back_to_the_continuation() {
+    let track = Track::synthetic(1000.0, 0.5).unwrap();
+    let with = |direct_iterations: usize| {
+        let mut p = Params::default();
+        p.solver.direct_iterations = direct_iterations;
+        windowed(&track, &p).solution
+    };
+    let (cont, stalled, direct) = (with(0), with(1), with(40));
+    assert!(cont.convergence.converged && stalled.convergence.converged);
+    assert_eq!(stalled.roll, cont.roll);
+    assert_eq!(stalled.power, cont.power);
+    assert_eq!(
+        stalled.convergence.iterations,
+        cont.convergence.iterations + 1
+    );
+    // The direct solve converges here, in fewer iterations.
+    assert!(direct.convergence.converged);
+    assert!(direct.convergence.iterations < cont.convergence.iterations);
+}

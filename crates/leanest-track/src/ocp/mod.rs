@@ -7,7 +7,9 @@
 //! ([`integrate`]), the cost is a sum of squares ([`cost`]), and a
 //! Gauss-Newton method whose step is a backward Riccati recursion over the
 //! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a ride
-//! warm-started from the steady state, in overlapping windows of about 1 km
+//! warm-started from the steady state, at the no-pedalling cap directly or,
+//! where that stalls, by a continuation over it ([`continuation`]), in
+//! overlapping windows of about 1 km
 //! ([`window`]) so that the iterations, and the time per km, do not grow
 //! with the ride's length.
 //!
@@ -19,6 +21,7 @@
 //! # Ok::<(), leanest_track::ocp::OcpError>(())
 //! ```
 
+pub mod continuation;
 pub mod cost;
 pub mod integrate;
 pub mod model;

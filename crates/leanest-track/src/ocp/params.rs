@@ -113,6 +113,12 @@ pub struct SolverSettings {
     /// step over only its own window), short enough that they do not grow
     /// with the ride.
     pub window: f64,
+    /// Iterations the direct solve at the no-pedalling cap may take before
+    /// the continuation over the cap is run instead
+    /// ([`super::continuation`]); 0 always runs the continuation. 40: on
+    /// the synthetic road 95 % of the windows converge directly in fewer
+    /// (median 17), the rest stall at any limit (4 of 100 at 100).
+    pub direct_iterations: usize,
     /// Length each window runs past the part it keeps, m: its solution there
     /// is discarded, so the terminal condition's edge effect, which decays
     /// over the pendulum's and the speed's settling length (tens of
@@ -166,6 +172,7 @@ impl Default for SolverSettings {
             tolerance: 1e-3,
             min_speed: 0.5,
             window: 1000.0,
+            direct_iterations: 40,
             window_overlap: 200.0,
         }
     }

@@ -17,7 +17,7 @@
 
 use super::cost::{stage, stage_sc, terminal};
 use super::integrate::{step_sc, Interval};
-use super::model::{admissible_cos, power_cap, Control, State, ALPHA, DELTA, PHI, POWER, V};
+use super::model::{admissible_cos, Control, State, ALPHA, DELTA, PHI, POWER, V};
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain};
@@ -192,71 +192,8 @@ pub(super) fn trajectory_cost(track: &Track, xs: &[State], us: &[Control], p: &P
     stages + xs.last().map_or(0.0, |x| terminal(x, p).0)
 }
 
-/// The continuation over the no-pedalling cap on one track (or window)
-/// from `guess`, whose first state `guess.0[0]` is the fixed initial state.
-///
-/// The no-pedalling cap makes the problem nonconvex (the power bound
-/// depends on the roll), and a Gauss-Newton start from the steady state
-/// stalls on it. So the solve is a continuation: first without the cap,
-/// then with the cap's smooth step at twice its width, then at the
-/// requested width, each stage warm-started from the last with its power
-/// projected under the stage's cap (`W_n <= cap(phi)`). Only the last
-/// stage's stopping test decides `converged`; iterations add up.
-pub(super) fn solve_stages(
-    track: &Track,
-    p: &Params,
-    mut guess: (Vec<State>, Vec<Control>),
-    progress: &mut dyn FnMut(usize, f64),
-) -> Result<Stage, OcpError> {
-    let x0 = *guess
-        .0
-        .first()
-        .ok_or_else(|| OcpError::Track("empty guess".into()))?;
-    let mut stages = Vec::new();
-    let mut free = *p;
-    // A cap above any reachable lean (the model's lean is bounded by the
-    // lateral-acceleration bound, atan(ay_max / g) < 45 degrees).
-    free.no_pedal_roll = std::f64::consts::FRAC_PI_2;
-    free.no_pedal_width = p.no_pedal_width.min(0.5);
-    stages.push(free);
-    if 2.0 * p.no_pedal_width < p.no_pedal_roll {
-        let mut wide = *p;
-        wide.no_pedal_width = 2.0 * p.no_pedal_width;
-        stages.push(wide);
-    }
-    stages.push(*p);
-    let mut done = 0;
-    let mut last = None;
-    let n_stages = stages.len();
-    for (i, sp) in stages.iter_mut().enumerate() {
-        // Intermediate stages only make a guess: a looser stop saves
-        // iterations that the next stage would undo anyway.
-        if i + 1 < n_stages {
-            sp.solver.tolerance *= 100.0;
-        }
-        // Start each stage under its own cap: the last stage's rider
-        // pedalled while leaning where this cap forbids it, and paying that
-        // violation's penalty first costs tens of short Gauss-Newton steps
-        // (on the simulated descent 64 iterations against 25 in all).
-        for x in guess.0.iter_mut() {
-            x[POWER] = x[POWER].min(power_cap(x[PHI], sp).0);
-        }
-        // The initial state is data, not a guess: a window starts where
-        // the previous one's solution is.
-        guess.0[0] = x0;
-        let mut prog = |it: usize, j: f64| progress(done + it, j);
-        let (xs, us, mut conv) = solve_stage(track, sp, guess, &mut prog)?;
-        done += conv.iterations;
-        conv.iterations = done;
-        guess = (xs, us);
-        last = Some(conv);
-    }
-    let last = last.ok_or_else(|| OcpError::Diverged("no solver stage ran".into()))?;
-    Ok((guess.0, guess.1, last))
-}
-
 /// One Gauss-Newton solve from `guess` (module docs, steps 2-3).
-fn solve_stage(
+pub(super) fn solve_stage(
     track: &Track,
     p: &Params,
     guess: (Vec<State>, Vec<Control>),

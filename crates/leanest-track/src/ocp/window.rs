@@ -17,8 +17,9 @@
 //! * Each window keeps only `[s_i, s_{i+1})` of its solution; the overlap
 //!   `[s_{i+1}, s_{i+1} + D]` is discarded. The stitched trajectory is
 //!   dynamically exact: its state at `s_{i+1}` is the kept part's last step.
-//! * Each window runs the whole continuation over the no-pedalling cap
-//!   ([`super::solver`]); the ride is converged only if every window is.
+//! * Each window is solved at the no-pedalling cap directly or, if that
+//!   stalls, by the continuation over the cap ([`super::continuation`]);
+//!   the ride is converged only if every window is.
 //!
 //! **Why the stitched solution is the whole-ride optimum up to
 //! `O(exp(-D / l))`.** About the optimum the Gauss-Newton problem is a
@@ -47,11 +48,12 @@
 //! which is what the windowed and whole-ride solutions differ by in
 //! practice (tests/ocp_window.rs).
 
+use super::continuation::solve_stages;
 use super::model::{Control, State};
 use super::params::{Params, SolverSettings};
 use super::problem::Track;
 use super::solution::{Convergence, Solution};
-use super::solver::{solve_stages, trajectory_cost, warm_start};
+use super::solver::{trajectory_cost, warm_start};
 use super::OcpError;
 
 /// One window of a windowed solve.
