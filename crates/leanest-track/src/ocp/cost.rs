@@ -55,6 +55,7 @@ impl Quadratic {
     /// the distinct indices `idx`: the outer product `j j^T` is taken over
     /// those only (a residual here depends on at most four of the nine
     /// stage variables, so this is 16 of 81 products; the rest are zeros).
+    #[inline(always)]
     fn add(&mut self, r: f64, j: &SVector<f64, NZ>, idx: &[usize], with_model: bool) {
         self.cost += r * r;
         if with_model {
@@ -94,6 +95,37 @@ pub fn stage(
 /// [`stage`] with `sc = (sin, cos)` of `x`'s heading known.
 #[allow(clippy::too_many_arguments)]
 pub fn stage_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+    sc: (f64, f64),
+) -> Quadratic {
+    stage_body(x, u, road, v_ref, h, p, with_model, sc)
+}
+
+/// The stage cost alone (the rollouts' value), [`stage_sc`]'s `cost`
+/// without its model: inlined with `with_model = false`, the gradient and
+/// Hessian are never built.
+#[allow(clippy::too_many_arguments)]
+pub fn stage_cost_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    sc: (f64, f64),
+) -> f64 {
+    stage_body(x, u, road, v_ref, h, p, false, sc).cost
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stage_body(
     x: &State,
     u: &Control,
     road: &Road,

@@ -15,7 +15,7 @@
 //!    `tolerance * max(J, 1)`; otherwise, after `max_iterations`, return
 //!    [`OcpError::NotConverged`] carrying the last iterate.
 
-use super::cost::{stage, stage_sc, terminal};
+use super::cost::{stage, stage_cost_sc, terminal};
 use super::integrate::{step_sc, Interval};
 use super::model::{admissible_cos, Control, State, ALPHA, DELTA, PHI, POWER, V};
 use super::params::Params;
@@ -139,17 +139,7 @@ fn rollout(
         let g = &gains[k];
         let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
         let iv = &ivs[k];
-        j += stage_sc(
-            &x,
-            &u,
-            &iv.start,
-            speed_ref(track, k, p),
-            iv.h,
-            p,
-            false,
-            sc,
-        )
-        .cost;
+        j += stage_cost_sc(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, sc);
         x = step_sc(&x, &u, iv, p, sc);
         sc = x[ALPHA].sin_cos();
         if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
