@@ -94,6 +94,7 @@ pub fn stage(
 
 /// [`stage`] with `sc = (sin, cos)` of `x`'s heading known.
 #[allow(clippy::too_many_arguments)]
+#[inline]
 pub fn stage_sc(
     x: &State,
     u: &Control,

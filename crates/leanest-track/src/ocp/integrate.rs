@@ -37,6 +37,7 @@ pub fn step(x: &State, u: &Control, iv: &Interval, p: &Params) -> State {
 /// [`step`] with `sc = (sin, cos)` of `x`'s heading known; the stage
 /// points' are rotated from it ([`rotate`]), one `sin_cos` per step instead
 /// of four.
+#[inline]
 pub fn step_sc(x: &State, u: &Control, iv: &Interval, p: &Params, sc: (f64, f64)) -> State {
     let h = iv.h;
     let k1 = rhs_sc(x, u, &iv.start, p, sc);
@@ -68,6 +69,7 @@ pub fn step_jac(x: &State, u: &Control, iv: &Interval, p: &Params) -> (State, Ja
 
 /// [`step_jac`] with `sc = (sin, cos)` of `x`'s heading known (as in
 /// [`step_sc`]).
+#[inline]
 pub fn step_jac_sc(
     x: &State,
     u: &Control,

@@ -163,6 +163,7 @@ pub fn rhs(x: &State, u: &Control, road: &Road, p: &Params) -> State {
 }
 
 /// [`rhs`] with `(sin alpha, cos alpha)` of `x` already known.
+#[inline]
 pub fn rhs_sc(x: &State, u: &Control, road: &Road, p: &Params, (sa, ca): (f64, f64)) -> State {
     let (n, v, phi, dn) = (x[N], x[V], x[PHI], x[DELTA]);
     let k = road.curvature;
@@ -210,6 +211,7 @@ pub fn rhs_sens(z: &State, dz: &Sens, u: &Control, road: &Road, p: &Params) -> (
 }
 
 /// [`rhs_sens`] with `(sin alpha, cos alpha)` of `z` already known.
+#[inline]
 pub fn rhs_sens_sc(
     z: &State,
     dz: &Sens,
