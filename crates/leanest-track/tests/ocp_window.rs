@@ -75,7 +75,8 @@ fn windowed_matches_the_whole_ride() {
 }
 
 /// 10 km converges window by window, each window in about the iterations
-/// of a 1 km ride (28 whole-ride iterations at 1 km, 96 at 10 km).
+/// of a 1 km ride (by the continuation over the cap 28 whole-ride
+/// iterations at 1 km, 96 at 10 km).
 #[test]
 fn ten_km_converges() {
     let track = Track::synthetic(10_000.0, 0.5).unwrap();
@@ -125,7 +126,8 @@ fn cpu_seconds() -> Option<f64> {
 }
 
 /// Timing table (`cargo test --release -p leanest-track --test ocp_window
-/// -- --ignored --nocapture`).
+/// -- --ignored --nocapture scaling_table`; `OCP_KMS=1,3,10` picks the
+/// lengths): CPU seconds and the stitched cost J per length.
 #[test]
 #[ignore]
 fn scaling_table() {
@@ -135,6 +137,14 @@ fn scaling_table() {
     let wd: Vec<f64> = env.split(',').filter_map(|x| x.parse().ok()).collect();
     if let [w, d] = wd[..] {
         (p.solver.window, p.solver.window_overlap) = (w, d);
+    }
+    // OCP_DIRECT=N sets the direct solve's iteration budget (0: the
+    // continuation only, the solver before it).
+    if let Some(n) = std::env::var("OCP_DIRECT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        p.solver.direct_iterations = n;
     }
     let kms: Vec<f64> = std::env::var("OCP_KMS")
         .unwrap_or_default()
@@ -146,8 +156,8 @@ fn scaling_table() {
     } else {
         kms
     };
-    println!("| km | nodes | windows | iterations | worst window | converged | CPU s | s/km |");
-    println!("|---:|---:|---:|---:|---:|---|---:|---:|");
+    println!("| km | nodes | windows | iterations | worst window | converged | CPU s | s/km | J |");
+    println!("|---:|---:|---:|---:|---:|---|---:|---:|---:|");
     for km in kms {
         let track = Track::synthetic(km * 1000.0, 0.5).unwrap();
         let t0 = cpu_seconds();
@@ -158,13 +168,14 @@ fn scaling_table() {
         };
         let c = w.solution.convergence;
         println!(
-            "| {km} | {} | {} | {} | {} | {} | {cpu:.2} | {:.3} |",
+            "| {km} | {} | {} | {} | {} | {} | {cpu:.2} | {:.3} | {:.2} |",
             track.curvature.len(),
             w.windows.len(),
             c.iterations,
             w.worst().map_or(0, |x| x.convergence.iterations),
             c.converged,
-            cpu / km
+            cpu / km,
+            c.cost
         );
     }
 }
@@ -181,10 +192,17 @@ fn overlap_decay() {
         ..Params::default()
     };
     p.solver.tolerance = 1e-6;
+    // OCP_WINDOW=W sets the window (m).
+    if let Some(w) = std::env::var("OCP_WINDOW")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        p.solver.window = w;
+    }
     let one = whole(&track, &p);
     println!("| overlap m | roll diff RMS deg | roll diff max deg | speed diff RMS m/s |");
     println!("|---:|---:|---:|---:|");
-    for d in [0.0, 10.0, 25.0, 50.0, 100.0, 200.0] {
+    for d in [0.0, 10.0, 25.0, 50.0, 100.0, 150.0, 200.0] {
         p.solver.window_overlap = d;
         let w = windowed(&track, &p).solution;
         let max = w

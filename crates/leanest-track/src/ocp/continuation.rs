@@ -7,7 +7,7 @@
 //! 1. **Direct**: Gauss-Newton at the requested cap from the guess with
 //!    its power projected under the cap, for at most
 //!    [`SolverSettings::direct_iterations`]. On the synthetic road 95 % of
-//!    the 1 km windows converge so, in 5-40 iterations (median 17).
+//!    the 1 km windows converge so, in 5-40 iterations (median 16).
 //! 2. **Continuation**, if the direct solve stalls (iteration limit) or
 //!    cannot roll its start out: first without the cap, then with the
 //!    cap's smooth step at twice its width, then at the requested width,

@@ -117,7 +117,7 @@ pub struct SolverSettings {
     /// the continuation over the cap is run instead
     /// ([`super::continuation`]); 0 always runs the continuation. 40: on
     /// the synthetic road 95 % of the windows converge directly in fewer
-    /// (median 17), the rest stall at any limit (4 of 100 at 100).
+    /// (median 16), the rest stall at any limit (4 of 100 at 100).
     pub direct_iterations: usize,
     /// Length each window runs past the part it keeps, m: its solution there
     /// is discarded, so the terminal condition's edge effect, which decays
