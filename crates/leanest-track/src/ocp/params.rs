@@ -116,8 +116,9 @@ pub struct SolverSettings {
     /// Iterations the direct solve at the no-pedalling cap may take before
     /// the continuation over the cap is run instead
     /// ([`super::continuation`]); 0 always runs the continuation. 40: on
-    /// the synthetic road 95 % of the windows converge directly in fewer
-    /// (median 16), the rest stall at any limit (4 of 100 at 100).
+    /// 100 km of the synthetic road 95 of the 100 windows converge directly
+    /// in fewer (median 16), and 4 still stall at 100; 25 or 60 cost 34 % or
+    /// 3 % more iterations in all.
     pub direct_iterations: usize,
     /// Length each window runs past the part it keeps, m: its solution there
     /// is discarded, so the terminal condition's edge effect, which decays
