@@ -1,13 +1,14 @@
-//! The continuation over the no-pedalling cap that solves one track (or
-//! window) from a guess.
+//! One track (or window) solved from a guess at the no-pedalling cap:
+//! directly, or by a continuation over the cap.
 //!
 //! The no-pedalling cap `W_n <= cap(phi)` makes the problem nonconvex (the
 //! power bound depends on the roll), so the solve is tried in two ways:
 //!
 //! 1. **Direct**: Gauss-Newton at the requested cap from the guess with
 //!    its power projected under the cap, for at most
-//!    [`SolverSettings::direct_iterations`]. On the synthetic road 95 % of
-//!    the 1 km windows converge so, in 5-40 iterations (median 16).
+//!    [`SolverSettings::direct_iterations`]. On 100 km of the synthetic
+//!    road 95 of the 100 windows converge so, in 5-40 iterations (median
+//!    16).
 //! 2. **Continuation**, if the direct solve stalls (iteration limit) or
 //!    cannot roll its start out: first without the cap, then with the
 //!    cap's smooth step at twice its width, then at the requested width,
@@ -22,8 +23,13 @@
 //! the cap's step and pedalling), and which one a path ends in is a matter
 //! of the path: the continuation's own answer moves between them when the
 //! window overlap changes by 10 m (10 km of the synthetic road: J 535.7 at
-//! 200 m, 537.0 at 190 m, 548.8 at 210 m). The direct path's minima have
-//! the lower cost there (J 531.1, 531.0, 530.0).
+//! 200 m, 537.0 at 190 m, 548.8 at 210 m). Neither path's minima are the
+//! lower throughout: on the synthetic road the direct solve's J against
+//! the continuation's is 77.9 / 73.1 at 1 km, 175.1 / 178.9 at 3 km,
+//! 531.1 / 535.7 at 10 km, 1531.3 / 1513.6 at 30 km and 5073 / 5111 at
+//! 100 km; on the simulated bicycle rides (tests/ocp.rs) the roll RMSE
+//! against the truth is 2.75 / 2.67 deg on the descent and 4.31 / 4.23 deg
+//! on the criterium. The direct solve takes 2-2.6 times fewer iterations.
 //!
 //! Only the last stage's stopping test decides `converged`; the iterations
 //! of every attempt and stage add up.
