@@ -75,7 +75,8 @@ fn windowed_matches_the_whole_ride() {
 }
 
 /// 10 km converges window by window, each window in about the iterations
-/// of a 1 km ride (28 whole-ride iterations at 1 km, 96 at 10 km).
+/// of a 1 km ride (by the continuation over the cap 28 whole-ride
+/// iterations at 1 km, 96 at 10 km).
 #[test]
 fn ten_km_converges() {
     let track = Track::synthetic(10_000.0, 0.5).unwrap();
@@ -125,7 +126,8 @@ fn cpu_seconds() -> Option<f64> {
 }
 
 /// Timing table (`cargo test --release -p leanest-track --test ocp_window
-/// -- --ignored --nocapture`).
+/// -- --ignored --nocapture scaling_table`; `OCP_KMS=1,3,10` picks the
+/// lengths): CPU seconds and the stitched cost J per length.
 #[test]
 #[ignore]
 fn scaling_table() {
@@ -135,6 +137,14 @@ fn scaling_table() {
     let wd: Vec<f64> = env.split(',').filter_map(|x| x.parse().ok()).collect();
     if let [w, d] = wd[..] {
         (p.solver.window, p.solver.window_overlap) = (w, d);
+    }
+    // OCP_DIRECT=N sets the direct solve's iteration budget (0: the
+    // continuation only, the solver before it).
+    if let Some(n) = std::env::var("OCP_DIRECT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        p.solver.direct_iterations = n;
     }
     let kms: Vec<f64> = std::env::var("OCP_KMS")
         .unwrap_or_default()
@@ -146,8 +156,8 @@ fn scaling_table() {
     } else {
         kms
     };
-    println!("| km | nodes | windows | iterations | worst window | converged | CPU s | s/km |");
-    println!("|---:|---:|---:|---:|---:|---|---:|---:|");
+    println!("| km | nodes | windows | iterations | worst window | converged | CPU s | s/km | J |");
+    println!("|---:|---:|---:|---:|---:|---|---:|---:|---:|");
     for km in kms {
         let track = Track::synthetic(km * 1000.0, 0.5).unwrap();
         let t0 = cpu_seconds();
@@ -158,13 +168,14 @@ fn scaling_table() {
         };
         let c = w.solution.convergence;
         println!(
-            "| {km} | {} | {} | {} | {} | {} | {cpu:.2} | {:.3} |",
+            "| {km} | {} | {} | {} | {} | {} | {cpu:.2} | {:.3} | {:.2} |",
             track.curvature.len(),
             w.windows.len(),
             c.iterations,
             w.worst().map_or(0, |x| x.convergence.iterations),
             c.converged,
-            cpu / km
+            cpu / km,
+            c.cost
         );
     }
 }
@@ -181,10 +192,17 @@ fn overlap_decay() {
         ..Params::default()
     };
     p.solver.tolerance = 1e-6;
+    // OCP_WINDOW=W sets the window (m).
+    if let Some(w) = std::env::var("OCP_WINDOW")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        p.solver.window = w;
+    }
     let one = whole(&track, &p);
     println!("| overlap m | roll diff RMS deg | roll diff max deg | speed diff RMS m/s |");
     println!("|---:|---:|---:|---:|");
-    for d in [0.0, 10.0, 25.0, 50.0, 100.0, 200.0] {
+    for d in [0.0, 10.0, 25.0, 50.0, 100.0, 150.0, 200.0] {
         p.solver.window_overlap = d;
         let w = windowed(&track, &p).solution;
         let max = w
@@ -200,4 +218,76 @@ fn overlap_decay() {
             rms_diff(&w.speed, &one.speed)
         );
     }
+}
+
+/// The solution against a stored one (`OCP_REF=DIR`), or stored
+/// (`OCP_DUMP=DIR`): the final cost J and the roll on the 3 and 10 km
+/// synthetic roads (`-- --ignored --nocapture equivalence`), to check that a
+/// change to the solver keeps the optimum (J within 1e-3 relative, the roll
+/// within a few hundredths of a degree RMS: what the 1e-3 tolerance allows).
+#[test]
+#[ignore]
+fn equivalence() {
+    let dump = std::env::var("OCP_DUMP").ok();
+    let reference = std::env::var("OCP_REF").ok();
+    for km in [3.0, 10.0] {
+        let track = Track::synthetic(km * 1000.0, 0.5).unwrap();
+        let w = windowed(&track, &Params::default());
+        let s = &w.solution;
+        let name = format!("ocp-{km}km.txt");
+        if let Some(dir) = &dump {
+            let mut text = format!("{:.17e}\n", s.convergence.cost);
+            for r in &s.roll {
+                text.push_str(&format!("{r:.17e}\n"));
+            }
+            std::fs::write(std::path::Path::new(dir).join(&name), text).unwrap();
+        }
+        let Some(dir) = &reference else {
+            println!("{km} km: J {:.6}", s.convergence.cost);
+            continue;
+        };
+        let text = std::fs::read_to_string(std::path::Path::new(dir).join(&name)).unwrap();
+        let vals: Vec<f64> = text.lines().map(|l| l.parse().unwrap()).collect();
+        let (j_ref, roll_ref) = (vals[0], &vals[1..]);
+        let rms = rms_diff(&s.roll, roll_ref).to_degrees();
+        let max = s
+            .roll
+            .iter()
+            .zip(roll_ref)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            .to_degrees();
+        println!(
+            "{km} km: J {:.6} ref {j_ref:.6} (rel {:+.2e}); roll diff RMS {rms:.4} deg, max {max:.4} deg; iterations {}",
+            s.convergence.cost,
+            s.convergence.cost / j_ref - 1.0,
+            s.convergence.iterations
+        );
+    }
+}
+
+/// A stalled direct solve falls back to the continuation from the same
+/// guess: with one direct iteration allowed (too few on 1 km of the
+/// synthetic road, which needs about a dozen) the answer is the
+/// continuation's alone (`direct_iterations = 0`), node for node, and
+/// costs that one iteration more.
+#[test]
+fn stalled_direct_solve_falls_back_to_the_continuation() {
+    let track = Track::synthetic(1000.0, 0.5).unwrap();
+    let with = |direct_iterations: usize| {
+        let mut p = Params::default();
+        p.solver.direct_iterations = direct_iterations;
+        windowed(&track, &p).solution
+    };
+    let (cont, stalled, direct) = (with(0), with(1), with(40));
+    assert!(cont.convergence.converged && stalled.convergence.converged);
+    assert_eq!(stalled.roll, cont.roll);
+    assert_eq!(stalled.power, cont.power);
+    assert_eq!(
+        stalled.convergence.iterations,
+        cont.convergence.iterations + 1
+    );
+    // The direct solve converges here, in fewer iterations.
+    assert!(direct.convergence.converged);
+    assert!(direct.convergence.iterations < cont.convergence.iterations);
 }

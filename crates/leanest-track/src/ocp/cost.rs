@@ -23,7 +23,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::model::{
-    acc_lat, acc_long, power_cap, s_dot, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
+    acc_lat, acc_long, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
     PHI_DOT, POWER, V,
 };
 use super::params::Params;
@@ -51,11 +51,21 @@ impl Quadratic {
             h: SMatrix::zeros(),
         }
     }
-    fn add(&mut self, r: f64, j: &SVector<f64, NZ>, with_model: bool) {
+    /// Add the residual `r` with gradient `j`, whose nonzeros are among
+    /// the distinct indices `idx`: the outer product `j j^T` is taken over
+    /// those only (a residual here depends on at most four of the nine
+    /// stage variables, so this is 16 of 81 products; the rest are zeros).
+    #[inline(always)]
+    fn add(&mut self, r: f64, j: &SVector<f64, NZ>, idx: &[usize], with_model: bool) {
         self.cost += r * r;
         if with_model {
-            self.g += j * (2.0 * r);
-            self.h += (j * j.transpose()) * 2.0;
+            for &a in idx {
+                self.g[a] += 2.0 * r * j[a];
+                let ja = 2.0 * j[a];
+                for &b in idx {
+                    self.h[(a, b)] += ja * j[b];
+                }
+            }
         }
     }
 }
@@ -79,9 +89,56 @@ pub fn stage(
     p: &Params,
     with_model: bool,
 ) -> Quadratic {
+    stage_sc(x, u, road, v_ref, h, p, with_model, x[ALPHA].sin_cos())
+}
+
+/// [`stage`] with `sc = (sin, cos)` of `x`'s heading known.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn stage_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+    sc: (f64, f64),
+) -> Quadratic {
+    stage_body(x, u, road, v_ref, h, p, with_model, sc)
+}
+
+/// The stage cost alone (the rollouts' value), [`stage_sc`]'s `cost`
+/// without its model: inlined with `with_model = false`, the gradient and
+/// Hessian are never built.
+#[allow(clippy::too_many_arguments)]
+pub fn stage_cost_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    sc: (f64, f64),
+) -> f64 {
+    stage_body(x, u, road, v_ref, h, p, false, sc).cost
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stage_body(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+    sc: (f64, f64),
+) -> Quadratic {
     let w = &p.weights;
     let mut q = Quadratic::new();
-    let (sd, gs) = s_dot(x, road.curvature);
+    let (sd, gs) = s_dot_sc(x, road.curvature, sc);
     // sqrt(dt) and its gradient: d sqrt(h/S) = -sqrt(h/S) dS / (2 S).
     let sq = (h / sd).sqrt();
     let mut dsq = SVector::<f64, NZ>::zeros();
@@ -97,14 +154,20 @@ pub fn stage(
         (u[0] / steer_scale, NX, 1.0 / steer_scale),
         (u[1] / power_scale, NX + 1, 1.0 / power_scale),
     ];
+    // dsq is nonzero at n, alpha and v only.
+    const SQ: [usize; 3] = [N, ALPHA, V];
     for (e, i, de) in terms {
         let mut j = dsq * e;
         j[i] += sq * de;
-        q.add(sq * e, &j, with_model);
+        if SQ.contains(&i) {
+            q.add(sq * e, &j, &SQ, with_model);
+        } else {
+            q.add(sq * e, &j, &[N, ALPHA, V, i], with_model);
+        }
     }
     if w.time > 0.0 {
         let c = w.time.sqrt();
-        q.add(sq * c, &(dsq * c), with_model);
+        q.add(sq * c, &(dsq * c), &SQ, with_model);
     }
     let pen = (w.penalty * h).sqrt();
     // Bounds |delta_n| <= 1 and |W_n| <= 1.
@@ -115,7 +178,7 @@ pub fn stage(
         }
         let mut j = SVector::<f64, NZ>::zeros();
         j[i] = pen * on * x[i].signum();
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[i], with_model);
     }
     // No pedalling above the roll limit: W_n <= cap(phi).
     let (cap, dcap) = power_cap(x[PHI], p);
@@ -124,7 +187,7 @@ pub fn stage(
         let mut j = SVector::<f64, NZ>::zeros();
         j[POWER] = pen * on;
         j[PHI] = -pen * on * dcap;
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[POWER, PHI], with_model);
     }
     // |ay| <= ay_max, ay = v^2 delta_n delta_max / L.
     let ay = acc_lat(x, p);
@@ -134,7 +197,7 @@ pub fn stage(
         let c = pen * on * ay.signum() / p.acc_lat_max;
         j[V] = c * 2.0 * ay / x[V];
         j[DELTA] = c * x[V] * x[V] * p.steer_max / p.wheelbase;
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[V, DELTA], with_model);
     }
     // |ax| <= ax_max.
     let ax = acc_long(x, road, p);
@@ -149,7 +212,7 @@ pub fn stage(
         };
         j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
         j[POWER] = c * pw / (p.mass * x[V]);
-        q.add(pen * z, &j, with_model);
+        q.add(pen * z, &j, &[V, POWER], with_model);
     }
     q
 }

@@ -113,6 +113,13 @@ pub struct SolverSettings {
     /// step over only its own window), short enough that they do not grow
     /// with the ride.
     pub window: f64,
+    /// Iterations the direct solve at the no-pedalling cap may take before
+    /// the continuation over the cap is run instead
+    /// ([`super::continuation`]); 0 always runs the continuation. 40: on
+    /// 100 km of the synthetic road 95 of the 100 windows converge directly
+    /// in fewer (median 16), and 4 still stall at 100; 25 or 60 cost 34 % or
+    /// 3 % more iterations in all.
+    pub direct_iterations: usize,
     /// Length each window runs past the part it keeps, m: its solution there
     /// is discarded, so the terminal condition's edge effect, which decays
     /// over the pendulum's and the speed's settling length (tens of
@@ -166,6 +173,7 @@ impl Default for SolverSettings {
             tolerance: 1e-3,
             min_speed: 0.5,
             window: 1000.0,
+            direct_iterations: 40,
             window_overlap: 200.0,
         }
     }

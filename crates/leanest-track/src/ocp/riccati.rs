@@ -29,11 +29,12 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::cost::{stage, terminal};
-use super::integrate::step_jac;
-use super::model::{Control, State, NU, NX};
+use super::cost::{stage_sc, terminal};
+use super::integrate::{step_jac_sc, Interval};
+use super::model::{Control, State, ALPHA, NU, NX};
 use super::params::Params;
 use super::problem::Track;
+use super::solver::speed_ref;
 
 /// Feedback law of one stage: `du = alpha * ff + fb * dx`.
 #[derive(Debug, Clone, Copy)]
@@ -59,9 +60,58 @@ pub struct Sweep {
 #[derive(Debug, Clone, Copy)]
 pub struct Indefinite;
 
-/// Backward sweep about `(xs, us)`, writing the gains into `gains`.
+/// Cholesky factor `L L^T` of a symmetric 2 x 2 matrix (the controls'
+/// `Quu`), written out: nalgebra's general factorisation and triangular
+/// solves cost more than the whole 2 x 2 arithmetic.
+struct Chol2 {
+    l11: f64,
+    l21: f64,
+    l22: f64,
+}
+
+// The sweep's control block is 2 x 2 (steering rate and power rate).
+const _: () = assert!(NU == 2);
+
+impl Chol2 {
+    /// `None` unless the matrix is positive definite (both pivots > 0).
+    fn new(m: &SMatrix<f64, NU, NU>) -> Option<Chol2> {
+        let d1 = m[(0, 0)];
+        // A NaN pivot fails too.
+        if d1.is_nan() || d1 <= 0.0 {
+            return None;
+        }
+        let l11 = d1.sqrt();
+        let l21 = m[(1, 0)] / l11;
+        let d2 = m[(1, 1)] - l21 * l21;
+        if d2.is_nan() || d2 <= 0.0 {
+            return None;
+        }
+        Some(Chol2 {
+            l11,
+            l21,
+            l22: d2.sqrt(),
+        })
+    }
+
+    /// `M^{-1} b` column by column: `L y = b`, then `L^T x = y`.
+    fn solve<const C: usize>(&self, b: &SMatrix<f64, NU, C>) -> SMatrix<f64, NU, C> {
+        let mut x = *b;
+        for c in 0..C {
+            let y1 = b[(0, c)] / self.l11;
+            let y2 = (b[(1, c)] - self.l21 * y1) / self.l22;
+            let x2 = y2 / self.l22;
+            x[(0, c)] = (y1 - self.l21 * x2) / self.l11;
+            x[(1, c)] = x2;
+        }
+        x
+    }
+}
+
+/// Backward sweep about `(xs, us)` on `track`, whose intervals are `ivs`,
+/// writing the gains into `gains`.
 pub fn sweep(
     track: &Track,
+    ivs: &[Interval],
     xs: &[State],
     us: &[Control],
     p: &Params,
@@ -74,9 +124,20 @@ pub fn sweep(
     let mut pv = gt;
     let (mut d1, mut d2, mut gradient) = (0.0, 0.0, 0.0f64);
     for k in (0..nk).rev() {
-        let iv = track.interval(k);
-        let (_, a, b) = step_jac(&xs[k], &us[k], &iv, p);
-        let q = stage(&xs[k], &us[k], &iv.start, track.speed[k], iv.h, p, true);
+        let iv = &ivs[k];
+        let sc = xs[k][ALPHA].sin_cos();
+        let (_, a, b) = step_jac_sc(&xs[k], &us[k], iv, p, sc);
+        // The reference speed of the exact cost the rollouts evaluate.
+        let q = stage_sc(
+            &xs[k],
+            &us[k],
+            &iv.start,
+            speed_ref(track, k, p),
+            iv.h,
+            p,
+            true,
+            sc,
+        );
         let hxx = q.h.fixed_view::<NX, NX>(0, 0);
         let hux = q.h.fixed_view::<NU, NX>(NX, 0);
         let huu = q.h.fixed_view::<NU, NU>(NX, NX);
@@ -86,24 +147,26 @@ pub fn sweep(
         let pb = pm * b;
         let qxx = hxx + a.transpose() * pa;
         let qux = hux + b.transpose() * pa;
-        let mut quu = huu + b.transpose() * pb;
+        let quu0 = huu + b.transpose() * pb;
+        let mut quu = quu0;
         for i in 0..NU {
             quu[(i, i)] += mu;
         }
         let qx = gx + a.transpose() * pv;
         let qu = gu + b.transpose() * pv;
         gradient = gradient.max(qu.amax());
-        let quu0 = huu + b.transpose() * pb;
-        let chol = quu.cholesky().ok_or(Indefinite)?;
+        let chol = Chol2::new(&quu).ok_or(Indefinite)?;
         let ff = -chol.solve(&qu);
         let fb = -chol.solve(&qux);
+        let quu_ff = quu0 * ff;
         d1 += ff.dot(&qu);
-        d2 += ff.dot(&(quu0 * ff));
-        // Valid for any gains (also with mu > 0): P = Qxx + K^T Quu K + K^T Qux + Qux^T K.
-        let mut pn =
-            qxx + fb.transpose() * (quu0 * fb) + fb.transpose() * qux + qux.transpose() * fb;
+        d2 += ff.dot(&quu_ff);
+        // Valid for any gains (also with mu > 0): P = Qxx + K^T Quu K +
+        // K^T Qux + Qux^T K = Qxx + K^T (Quu K + Qux) + Qux^T K, and
+        // p = qx + K^T (Quu k + qu) + Qux^T k.
+        let mut pn = qxx + fb.transpose() * (quu0 * fb + qux) + qux.transpose() * fb;
         pn = (pn + pn.transpose()) * 0.5;
-        pv = qx + fb.transpose() * (quu0 * ff) + fb.transpose() * qu + qux.transpose() * ff;
+        pv = qx + fb.transpose() * (quu_ff + qu) + qux.transpose() * ff;
         pm = pn;
         if !pm.iter().all(|v| v.is_finite()) {
             return Err(Indefinite);

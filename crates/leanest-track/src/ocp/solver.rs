@@ -15,9 +15,9 @@
 //!    `tolerance * max(J, 1)`; otherwise, after `max_iterations`, return
 //!    [`OcpError::NotConverged`] carrying the last iterate.
 
-use super::cost::{stage, terminal};
-use super::integrate::step;
-use super::model::{admissible, power_cap, Control, State, DELTA, PHI, POWER, V};
+use super::cost::{stage, stage_cost_sc, terminal};
+use super::integrate::{step_sc, Interval};
+use super::model::{admissible_cos, Control, State, ALPHA, DELTA, PHI, POWER, V};
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain};
@@ -26,7 +26,7 @@ use super::OcpError;
 
 /// Reference speed the model can follow: the model divides by v, so GPS
 /// speeds below `2 * min_speed` (stops, dropouts) are raised to it.
-fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
+pub(super) fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
     track.speed[k].max(2.0 * p.solver.min_speed)
 }
 
@@ -110,28 +110,39 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
 }
 
 /// Roll out `u_k + alpha ff_k + K_k (x_new - x_k)` from `xs[0]`; `None` when
-/// the trial leaves the model's domain.
+/// the trial leaves the model's domain or its cost exceeds `bound`.
+///
+/// Every stage cost and the terminal cost is a sum of squares, so the
+/// cost summed over the first nodes is a lower bound of the whole: once it
+/// passes `bound` (the line search's acceptance level) the trial is
+/// rejected without rolling out the rest, with the same outcome as the
+/// full rollout.
+#[allow(clippy::too_many_arguments)]
 fn rollout(
     track: &Track,
+    ivs: &[Interval],
     xs: &[State],
     us: &[Control],
     gains: &[Gain],
     alpha: f64,
+    bound: f64,
     p: &Params,
 ) -> Option<(Vec<State>, Vec<Control>, f64)> {
     let nk = us.len();
     let mut nx = Vec::with_capacity(nk + 1);
     let mut nu = Vec::with_capacity(nk);
     let mut x = xs[0];
+    let mut sc = x[ALPHA].sin_cos();
     let mut j = 0.0;
     nx.push(x);
     for k in 0..nk {
         let g = &gains[k];
         let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
-        let iv = track.interval(k);
-        j += stage(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, false).cost;
-        x = step(&x, &u, &iv, p);
-        if !admissible(&x, iv.end.curvature, p) {
+        let iv = &ivs[k];
+        j += stage_cost_sc(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, sc);
+        x = step_sc(&x, &u, iv, p, sc);
+        sc = x[ALPHA].sin_cos();
+        if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
             return None;
         }
         nx.push(x);
@@ -171,77 +182,17 @@ pub(super) fn trajectory_cost(track: &Track, xs: &[State], us: &[Control], p: &P
     stages + xs.last().map_or(0.0, |x| terminal(x, p).0)
 }
 
-/// The continuation over the no-pedalling cap on one track (or window)
-/// from `guess`, whose first state `guess.0[0]` is the fixed initial state.
-///
-/// The no-pedalling cap makes the problem nonconvex (the power bound
-/// depends on the roll), and a Gauss-Newton start from the steady state
-/// stalls on it. So the solve is a continuation: first without the cap,
-/// then with the cap's smooth step at twice its width, then at the
-/// requested width, each stage warm-started from the last with its power
-/// projected under the stage's cap (`W_n <= cap(phi)`). Only the last
-/// stage's stopping test decides `converged`; iterations add up.
-pub(super) fn solve_stages(
-    track: &Track,
-    p: &Params,
-    mut guess: (Vec<State>, Vec<Control>),
-    progress: &mut dyn FnMut(usize, f64),
-) -> Result<Stage, OcpError> {
-    let x0 = *guess
-        .0
-        .first()
-        .ok_or_else(|| OcpError::Track("empty guess".into()))?;
-    let mut stages = Vec::new();
-    let mut free = *p;
-    // A cap above any reachable lean (the model's lean is bounded by the
-    // lateral-acceleration bound, atan(ay_max / g) < 45 degrees).
-    free.no_pedal_roll = std::f64::consts::FRAC_PI_2;
-    free.no_pedal_width = p.no_pedal_width.min(0.5);
-    stages.push(free);
-    if 2.0 * p.no_pedal_width < p.no_pedal_roll {
-        let mut wide = *p;
-        wide.no_pedal_width = 2.0 * p.no_pedal_width;
-        stages.push(wide);
-    }
-    stages.push(*p);
-    let mut done = 0;
-    let mut last = None;
-    let n_stages = stages.len();
-    for (i, sp) in stages.iter_mut().enumerate() {
-        // Intermediate stages only make a guess: a looser stop saves
-        // iterations that the next stage would undo anyway.
-        if i + 1 < n_stages {
-            sp.solver.tolerance *= 100.0;
-        }
-        // Start each stage under its own cap: the last stage's rider
-        // pedalled while leaning where this cap forbids it, and paying that
-        // violation's penalty first costs tens of short Gauss-Newton steps
-        // (on the simulated descent 64 iterations against 25 in all).
-        for x in guess.0.iter_mut() {
-            x[POWER] = x[POWER].min(power_cap(x[PHI], sp).0);
-        }
-        // The initial state is data, not a guess: a window starts where
-        // the previous one's solution is.
-        guess.0[0] = x0;
-        let mut prog = |it: usize, j: f64| progress(done + it, j);
-        let (xs, us, mut conv) = solve_stage(track, sp, guess, &mut prog)?;
-        done += conv.iterations;
-        conv.iterations = done;
-        guess = (xs, us);
-        last = Some(conv);
-    }
-    let last = last.ok_or_else(|| OcpError::Diverged("no solver stage ran".into()))?;
-    Ok((guess.0, guess.1, last))
-}
-
 /// One Gauss-Newton solve from `guess` (module docs, steps 2-3).
-fn solve_stage(
+pub(super) fn solve_stage(
     track: &Track,
     p: &Params,
     guess: (Vec<State>, Vec<Control>),
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Stage, OcpError> {
     let nk = track.intervals();
+    // The intervals' roads once (their slopes' sines and cosines), not in
+    // every rollout and sweep.
+    let ivs: Vec<Interval> = (0..nk).map(|k| track.interval(k)).collect();
     let (guess_x, guess_u) = guess;
     let mut gains = vec![
         Gain {
@@ -253,8 +204,17 @@ fn solve_stage(
     let mut mu = 1e-9;
     // Feedback-only rollout about the (dynamically inexact) guess.
     let (mut xs, mut us, mut j) = loop {
-        if sweep(track, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
-            if let Some(r) = rollout(track, &guess_x, &guess_u, &gains, 0.0, p) {
+        if sweep(track, &ivs, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
+            if let Some(r) = rollout(
+                track,
+                &ivs,
+                &guess_x,
+                &guess_u,
+                &gains,
+                0.0,
+                f64::INFINITY,
+                p,
+            ) {
                 break r;
             }
         }
@@ -274,7 +234,7 @@ fn solve_stage(
         kkt_residual: f64::INFINITY,
     };
     for it in 1..=p.solver.max_iterations {
-        let sw = match sweep(track, &xs, &us, p, mu, &mut gains) {
+        let sw = match sweep(track, &ivs, &xs, &us, p, mu, &mut gains) {
             Ok(s) => s,
             Err(_) => {
                 mu = (mu * 10.0).max(1e-6);
@@ -301,8 +261,9 @@ fn solve_stage(
         let mut alpha = 1.0;
         let mut accepted = false;
         while alpha > 1e-4 {
-            if let Some((nx, nu, nj)) = rollout(track, &xs, &us, &gains, alpha, p) {
-                let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
+            let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
+            let bound = j - 0.1 * expect;
+            if let Some((nx, nu, nj)) = rollout(track, &ivs, &xs, &us, &gains, alpha, bound, p) {
                 if j - nj >= 0.1 * expect {
                     (xs, us, j) = (nx, nu, nj);
                     accepted = true;

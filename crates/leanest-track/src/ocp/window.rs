@@ -4,8 +4,10 @@
 //! One Gauss-Newton iteration costs time linear in the ride (one Riccati
 //! sweep), but the line-search step `alpha` is shared by every node, so one
 //! hard corner shortens the step over the whole ride and the iteration
-//! count grows with the length (1 km 28 iterations, 10 km 96). Windows cut
-//! that coupling:
+//! count grows with the length (by the continuation over the no-pedalling
+//! cap 1 km 28 iterations, 10 km 96; solved directly 12 and 31, still 1.6
+//! times the node-iterations of the windowed 10 km). Windows cut that
+//! coupling:
 //!
 //! * Window `i` covers `[s_i, s_{i+1} + D]` with `s_i = i W` (`W =`
 //!   [`SolverSettings::window`], `D =` [`SolverSettings::window_overlap`]);
@@ -17,8 +19,9 @@
 //! * Each window keeps only `[s_i, s_{i+1})` of its solution; the overlap
 //!   `[s_{i+1}, s_{i+1} + D]` is discarded. The stitched trajectory is
 //!   dynamically exact: its state at `s_{i+1}` is the kept part's last step.
-//! * Each window runs the whole continuation over the no-pedalling cap
-//!   ([`super::solver`]); the ride is converged only if every window is.
+//! * Each window is solved at the no-pedalling cap directly or, if that
+//!   stalls, by the continuation over the cap ([`super::continuation`]);
+//!   the ride is converged only if every window is.
 //!
 //! **Why the stitched solution is the whole-ride optimum up to
 //! `O(exp(-D / l))`.** About the optimum the Gauss-Newton problem is a
@@ -47,11 +50,12 @@
 //! which is what the windowed and whole-ride solutions differ by in
 //! practice (tests/ocp_window.rs).
 
+use super::continuation::solve_stages;
 use super::model::{Control, State};
 use super::params::{Params, SolverSettings};
 use super::problem::Track;
 use super::solution::{Convergence, Solution};
-use super::solver::{solve_stages, trajectory_cost, warm_start};
+use super::solver::{trajectory_cost, warm_start};
 use super::OcpError;
 
 /// One window of a windowed solve.
