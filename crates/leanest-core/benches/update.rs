@@ -149,7 +149,11 @@ impl RollEstimator for AhrsCrate {
         }
     }
     fn name(&self) -> &'static str {
-        "ahrs-crate-madgwick"
+        if self.euler {
+            "ahrs-crate-madgwick"
+        } else {
+            "ahrs-crate-madgwick-no-euler"
+        }
     }
 }
 

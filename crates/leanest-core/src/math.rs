@@ -1,14 +1,16 @@
 //! The elementary functions every estimator uses, from one place.
 //!
 //! With the `std` feature (the default) they are the platform's own (`f64`
-//! methods, which call the system's vectorised, FMA-aware C library); without
-//! it, the pure-Rust [`libm`] port, so the crate still builds for a bare-metal
-//! target. The two agree to an ulp or two; nothing in the estimators depends
-//! on the last bit.
+//! methods, which call the system's C library, FMA-aware where the CPU has
+//! it); without it, the pure-Rust [`libm`] port, so the crate still builds for
+//! a bare-metal target. The two agree to two ulps (the test checks it);
+//! nothing in the estimators depends on the last bit.
 //!
-//! Why it matters: in the one-sample updates an `asin` or `atan` is a large
-//! share of the cost, and `libm`'s portable versions take about twice as long
-//! as glibc's on x86-64 (the `update` bench shows it per estimator).
+//! Why: in the one-sample updates an `asin` or `atan` is a large share of
+//! the cost, and the platform's versions are the ones a host build should
+//! use; on this project's x86-64 machine the two cost about the same per
+//! call (about 20 ns for `asin`), so the gain is in the functions `libm`
+//! does not inline well, not a rule.
 
 macro_rules! unary {
     ($($(#[$doc:meta])* $name:ident => $method:ident;)*) => {$(
@@ -83,24 +85,45 @@ pub fn remainder(x: f64, y: f64) -> f64 {
     libm::remainder(x, y)
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "std"))]
 mod tests {
     use super::*;
 
-    /// The platform and portable versions agree to a few ulp.
+    /// Distance in representable doubles between two finite values of the
+    /// same sign region.
+    fn ulps(a: f64, b: f64) -> u64 {
+        let key = |x: f64| {
+            let i = x.to_bits() as i64;
+            if i < 0 {
+                i64::MIN - i
+            } else {
+                i
+            }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    /// The platform and portable versions agree to two ulps.
     #[test]
     fn agrees_with_libm() {
         let mut x = -0.999;
         while x < 1.0 {
-            let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(1.0);
-            assert!(close(asin(x), libm::asin(x)), "asin {x}");
-            assert!(close(acos(x), libm::acos(x)), "acos {x}");
-            assert!(close(atan(5.0 * x), libm::atan(5.0 * x)), "atan {x}");
-            assert!(close(tan(x), libm::tan(x)), "tan {x}");
-            assert!(close(sin(7.0 * x), libm::sin(7.0 * x)), "sin {x}");
-            assert!(close(cos(7.0 * x), libm::cos(7.0 * x)), "cos {x}");
-            assert!(close(exp(3.0 * x), libm::exp(3.0 * x)), "exp {x}");
-            assert!(close(atan2(x, 0.3), libm::atan2(x, 0.3)), "atan2 {x}");
+            let pairs = [
+                (asin(x), libm::asin(x), "asin"),
+                (acos(x), libm::acos(x), "acos"),
+                (atan(5.0 * x), libm::atan(5.0 * x), "atan"),
+                (tan(x), libm::tan(x), "tan"),
+                (sin(7.0 * x), libm::sin(7.0 * x), "sin"),
+                (cos(7.0 * x), libm::cos(7.0 * x), "cos"),
+                (exp(3.0 * x), libm::exp(3.0 * x), "exp"),
+                (atan2(x, 0.3), libm::atan2(x, 0.3), "atan2"),
+                (cbrt(9.0 * x), libm::cbrt(9.0 * x), "cbrt"),
+                (hypot(x, 0.3), libm::hypot(x, 0.3), "hypot"),
+                (sqrt(x + 1.0), libm::sqrt(x + 1.0), "sqrt"),
+            ];
+            for (a, b, name) in pairs {
+                assert!(ulps(a, b) <= 2, "{name}({x}): {a} vs {b}");
+            }
             x += 0.0137;
         }
     }

@@ -23,7 +23,7 @@
 //!
 //! * Speed: `phi_s = W(atan(v*(wz - b_z)/g))`. With `m = v*wz/g` and the
 //!   warping slope `S_m = |dphi/dm|`, a yaw-bias error `db_z` moves it by
-//!   `S_m*(v/g)*db_z`, so `h = [1, 0, S_m*v/g]` and
+//!   `S_m*(v/g)*db_z`, so `h = [1, 0, S_m*v/g, 0]` and
 //!   `R_c = (S_m*sigma_m)^2 + (rel*phi_s)^2`: the first term grows with lean
 //!   through `S_m` (`1/cos(phi)` ideal, unbounded at the fat-tyre peak), the
 //!   second covers warping, tyre and bank model error (proportional to lean).
@@ -50,7 +50,7 @@
 //!     `[0, max]`) or held fixed (`Fixed`, 0: the plain balance). What it
 //!     earns: the `blend-steady` rows of `leanest bench imu`.
 //! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
-//!   `h = [1, 0, dphi/dgyro_z]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
+//!   `h = [1, 0, dphi/dgyro_z, 0]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
 //!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`. That Jacobian grows as
 //!   `1/|w|` exactly where the linearisation fails (straight running):
 //!   used there, it corrupted the yaw bias by 0.3 deg/s on every straight of
@@ -180,25 +180,16 @@ impl BlendedRoll {
     /// A filter with the given tuning, roll 0 and biases 0 to start.
     pub fn new(cfg: BlendConfig) -> Self {
         let [sr, sb] = cfg.initial_std;
-        // The same sanitising as the speed method's lead.
-        let fixed = LeadEstimator::new(cfg.lead);
-        let (lead_max, st) = match cfg.lead {
-            BalanceLag::Fixed(_) => (None, 0.0),
-            BalanceLag::Online(c) => (
-                Some(if c.max.is_finite() && c.max > 0.0 {
-                    c.max.min(10.0)
-                } else {
-                    0.0
-                }),
-                if cfg.lead_std.is_finite() {
-                    cfg.lead_std.abs()
-                } else {
-                    0.0
-                },
-            ),
+        // The speed method's sanitising of the setting: a fixed lead's
+        // value, a learnt one's bound (none: nothing to learn).
+        let lead = LeadEstimator::new(cfg.lead);
+        let lead_max = lead.learning_bound();
+        let st = match lead_max {
+            Some(_) if cfg.lead_std.is_finite() => cfg.lead_std.abs(),
+            _ => 0.0,
         };
         let mut kf = Kalman::new([sr, sb, sb, st]);
-        kf.x[3] = fixed.tau();
+        kf.x[3] = lead.tau();
         BlendedRoll {
             cfg,
             tracker: BiasTracker::new(cfg.zero, cfg.tracker),
@@ -242,10 +233,9 @@ impl BlendedRoll {
             0.25
         };
         let qb = c.bias_walk * c.bias_walk;
-        let qt = if self.lead_max.is_some() {
-            c.lead_walk * c.lead_walk
-        } else {
-            0.0
+        let qt = match self.lead_max {
+            Some(_) if c.lead_walk.is_finite() => c.lead_walk * c.lead_walk,
+            _ => 0.0,
         };
         self.kf.predict(wx, dt, [qr, qb, qb, qt]);
     }
@@ -290,8 +280,10 @@ impl BlendedRoll {
                 };
                 kf.correct([1.0, hx, sm * v * INV_G, ht], w.roll - pred, rc * inv_dt);
                 if let Some(max) = self.lead_max {
-                    // The bound is a projection: a lead outside [0, max] is
-                    // not a rider's.
+                    // The bound is a plain projection of tau alone (a
+                    // heuristic: the states correlated with it keep the
+                    // update that assumed the unclamped value); a lead
+                    // outside [0, max] is not a rider's.
                     kf.x[3] = kf.x[3].clamp(0.0, max);
                 }
             }
@@ -376,6 +368,8 @@ impl RollEstimator for BlendedRoll {
         let c = s.clean();
         let z = self.tracker.update(&c);
         let wx = c.gyro_x.map(|w| w - self.cfg.zero.x);
+        // The lead this sample's speed measurement is predicted with.
+        let lead = self.kf.x[3];
         let mut m = Meas::default();
         if c.dt > 0.0 {
             self.predict(wx, c.dt);
@@ -395,7 +389,7 @@ impl RollEstimator for BlendedRoll {
             roll_std: Some(sqrt(self.kf.p[0][0])),
             valid: self.seen,
             saturated: m.saturated,
-            balance_lag: Some(self.kf.x[3]),
+            balance_lag: Some(lead),
             ..Default::default()
         }
     }

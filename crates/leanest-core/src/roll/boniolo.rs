@@ -111,6 +111,8 @@ impl RollEstimator for SpeedRoll {
         // Balance lead (super::lead): the HF integrator's roll-rate
         // low-pass is LF(wx - b_x).
         let mut roll_lf = lf.roll;
+        // The lead this sample's correction uses (the update learns the next).
+        let lead = self.lead.tau();
         if self.lead.active() {
             let r = self.hf.wx_lf();
             let basis = LeadEstimator::amplification(lf.sensitivity, lf.measurement) * r;
@@ -126,7 +128,7 @@ impl RollEstimator for SpeedRoll {
             bias_z: Some(z.z),
             valid: lf.valid,
             saturated: lf.saturated,
-            balance_lag: Some(self.lead.tau()),
+            balance_lag: Some(lead),
             ..Default::default()
         }
     }

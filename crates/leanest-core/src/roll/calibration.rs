@@ -17,7 +17,7 @@
 //! moves the bias by at most `(T/tau)*e`.
 
 use super::error::RollError;
-use super::sample::CleanSample;
+use super::sample::{CleanSample, MIN_DT};
 use crate::split::FrequencySplit;
 
 /// Zero rates of every gyro, rad/s (0 for an absent channel).
@@ -177,13 +177,15 @@ impl Detector {
         }
     }
 
-    /// `(pole, 1/dt)` for this `dt` (`1/dt` is 0 for `dt <= 0`).
+    /// `(pole, 1/dt)` for this `dt` (`1/dt` is 0 for `dt <` [`MIN_DT`]).
     #[inline]
     fn step(&mut self, dt: f64) -> (f64, f64) {
         let bits = dt.to_bits();
         if bits != self.dt_bits {
             self.a = self.proto.pole(dt);
-            self.inv_dt = if dt > 0.0 { 1.0 / dt } else { 0.0 };
+            // `1/dt` only where it cannot overflow (CleanSample's own
+            // fields are public, so do not rely on `clean()` alone).
+            self.inv_dt = if dt >= MIN_DT { 1.0 / dt } else { 0.0 };
             self.dt_bits = bits;
         }
         (self.a, self.inv_dt)
@@ -253,7 +255,7 @@ impl BiasTracker {
         if s.speed.is_some() {
             let vf = d.lf[V];
             if let Some(p) = self.v_prev {
-                if dt > 0.0 {
+                if inv_dt > 0.0 {
                     accel_on = true;
                     d.lf[ACC] = a * d.lf[ACC] + (1.0 - a) * ((vf - p) * inv_dt);
                 }

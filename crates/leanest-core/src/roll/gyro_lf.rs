@@ -32,7 +32,7 @@
 //! NaN or a jump in straight running, where the speed-based method is the one
 //! to trust.
 
-use crate::math::{atan, atan2, cos, sqrt};
+use crate::math::{atan, atan2, cos, fabs, sqrt};
 use crate::split::FrequencySplit;
 
 const SQRT_2: f64 = core::f64::consts::SQRT_2;
@@ -54,8 +54,9 @@ pub const DEFAULT_EPS: f64 = 0.02;
 /// (`s = 1` at `wz = 0`). In `[-pi/2, pi/2]`.
 ///
 /// For `wz != 0` that is `atan(wy/wz)` in both signs, which costs about half
-/// of the platform's `atan2`; `wz = 0` (or a quotient that is not finite)
-/// keeps `atan2`'s limits.
+/// of the platform's `atan2`; `wz = ±0` (or a quotient that is not finite)
+/// keeps `atan2`'s limits, `±pi/2` or 0 (a negative zero `wz` counts as
+/// positive, so the result stays in range).
 #[inline]
 pub fn ratio_roll(wy: f64, wz: f64) -> f64 {
     let q = wy / wz;
@@ -64,7 +65,7 @@ pub fn ratio_roll(wy: f64, wz: f64) -> f64 {
     } else if wz < 0.0 {
         atan2(-wy, -wz)
     } else {
-        atan2(wy, wz)
+        atan2(wy, fabs(wz))
     }
 }
 

@@ -92,6 +92,10 @@ impl<const N: usize> Kalman<N> {
         self.apply(ph, s, nu);
     }
 
+    /// `x += K nu`, `P -= ph ph^T / s` (module docs); skipped when `s` or
+    /// `nu` is not finite or `s <= 0` (the sample carries nothing usable).
+    /// Each variance is floored at 1e-12, so a state held fixed (zero
+    /// process noise, zero cross-covariances) shows a 1e-6 sigma, not 0.
     // Index loops mirror the matrix equations in the module docs.
     #[allow(clippy::needless_range_loop)]
     #[inline(always)]
@@ -151,6 +155,65 @@ mod tests {
             for j in 0..3 {
                 let want = if i == j { d[i] } else { 0.0 } - d[i] * h[i] * d[j] * h[j] / s;
                 assert!((k.p[i][j] - want).abs() < 1e-15, "{i}{j}");
+            }
+        }
+    }
+
+    /// The four-state filter the blend uses: `predict` is `F P F^T + Q dt`
+    /// with `F = I - dt e_0 e_1^T`, written out as matrix products here.
+    // Index loops mirror the matrix product.
+    #[allow(clippy::needless_range_loop)]
+    #[test]
+    fn four_state_predict_is_the_matrix_product() {
+        let mut k = Kalman::new([0.3, 0.03, 0.02, 0.1]);
+        k.correct([1.0, 0.1, 2.0, -0.5], 0.05, 0.4);
+        let (p0, dt, q) = (k.p, 0.01, [4e-4, 4e-8, 3e-8, 9e-6]);
+        let mut f = [[0.0; 4]; 4];
+        for (i, row) in f.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        f[0][1] = -dt;
+        let mut want = [[0.0; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                let mut v = 0.0;
+                for a in 0..4 {
+                    for b in 0..4 {
+                        v += f[i][a] * p0[a][b] * f[j][b];
+                    }
+                }
+                want[i][j] = v + if i == j { q[i] * dt } else { 0.0 };
+            }
+        }
+        k.predict(Some(0.2), dt, q);
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!((k.p[i][j] - want[i][j]).abs() < 1e-16, "{i}{j}");
+            }
+        }
+    }
+
+    /// Every update keeps `P` exactly symmetric (the product `ph_i ph_j`
+    /// commutes in floating point), gated or not.
+    #[test]
+    fn four_state_updates_keep_p_exactly_symmetric() {
+        let mut k = Kalman::new([0.3, 0.03, 0.02, 0.1]);
+        for n in 0..200 {
+            let x = n as f64 * 0.37;
+            k.predict(Some(0.1 * x.sin()), 0.01, [4e-4, 4e-8, 4e-8, 9e-6]);
+            k.correct(
+                [1.0, 0.15 * x.cos(), 2.0, -0.3 * x.sin()],
+                0.01 * x.sin(),
+                0.04,
+            );
+            k.correct_gated([1.0, 0.0, 0.7, 0.0], 0.02, 0.01, 5.0);
+            if n % 7 == 0 {
+                k.correct_axis(2, 0.001, 0.04);
+            }
+            for i in 0..4 {
+                for j in 0..4 {
+                    assert_eq!(k.p[i][j].to_bits(), k.p[j][i].to_bits(), "{n}: {i}{j}");
+                }
             }
         }
     }

@@ -75,6 +75,7 @@
 //! `theta` during the roll (`wz` carries `sin(theta)*phi'`, a lead of
 //! `v*sin(theta)/g`), on average.
 
+use super::sample::MIN_DT;
 use crate::split::FrequencySplit;
 
 /// How the speed method handles the balance lead (see module docs).
@@ -121,7 +122,7 @@ impl Default for LeadConfig {
 }
 
 /// The lead in use: fixed, or the on-line estimator's state.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct LeadEstimator {
     cfg: Option<LeadConfig>,
     /// `1/T`, 1/s.
@@ -139,6 +140,21 @@ pub struct LeadEstimator {
     step: (u64, f64, f64),
     /// The last usable basis, held while `phi_s` is held.
     last_c: f64,
+}
+
+/// Equal estimators: same setting and state (the step cache is not state).
+impl PartialEq for LeadEstimator {
+    fn eq(&self, o: &Self) -> bool {
+        self.cfg == o.cfg
+            && self.inv_memory == o.inv_memory
+            && self.tau == o.tau
+            && self.sxx == o.sxx
+            && self.sxy == o.sxy
+            && self.hc == o.hc
+            && self.hu == o.hu
+            && self.prev == o.prev
+            && self.last_c == o.last_c
+    }
 }
 
 /// `x` if in `[0, max]`, else the nearest bound (NaN: 0).
@@ -187,6 +203,12 @@ impl LeadEstimator {
         self.tau
     }
 
+    /// The bound of a lead that is learnt (`None`: a fixed lead, or an
+    /// on-line one whose bound leaves nothing to learn).
+    pub fn learning_bound(&self) -> Option<f64> {
+        self.cfg.map(|c| c.max).filter(|&m| m > 0.0)
+    }
+
     /// `false` for a fixed lead of 0: nothing to do per sample.
     pub fn active(&self) -> bool {
         self.cfg.is_some() || self.tau > 0.0
@@ -226,7 +248,7 @@ impl LeadEstimator {
         // critical path (tau moves over minutes, not one sample).
         let correction = self.tau * hc;
         if let Some(cfg) = self.cfg {
-            if usable && dt > 0.0 && phi_s.is_finite() && r.is_finite() {
+            if usable && dt >= MIN_DT && phi_s.is_finite() && r.is_finite() {
                 if let Some((p, pc)) = self.prev {
                     if self.step.0 != dt.to_bits() {
                         let l = (1.0 - dt * self.inv_memory).max(0.0);

@@ -18,6 +18,10 @@ pub const MAX_ACC: f64 = 300.0;
 /// integrated as this long: the rate over a gap is unknown, and integrating
 /// a stale rate over seconds would be worse than losing the gap.
 pub const MAX_DT: f64 = 0.1;
+/// Shortest step taken as time passing, s: a shorter positive `dt` (a
+/// sub-normal from a corrupt time stamp) counts as 0, since `1/dt` would
+/// overflow in the filters that difference their input.
+pub const MIN_DT: f64 = 1e-9;
 
 /// One IMU / wheel-speed sample, SI units, body frame FRD.
 ///
@@ -44,7 +48,7 @@ pub struct ImuSample {
 }
 
 /// A sample with every implausible value removed: non-finite or out-of-range
-/// readings become `None`, and `dt` is clamped to `[0, MAX_DT]` (a non-finite
+/// readings become `None`, and `dt` is clamped to `[0, MAX_DT]` (below [`MIN_DT`] it is 0; a non-finite
 /// or negative step counts as no time passing).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CleanSample {
@@ -87,8 +91,9 @@ impl ImuSample {
     /// The sanitised view of this sample (see [`CleanSample`]).
     #[inline]
     pub fn clean(&self) -> CleanSample {
-        // `0 < dt <= f64::MAX` rejects NaN, negatives and +inf at once.
-        let dt = if self.dt > 0.0 && self.dt <= f64::MAX {
+        // `MIN_DT <= dt <= f64::MAX` rejects NaN, negatives, +inf and
+        // sub-normals at once.
+        let dt = if self.dt >= MIN_DT && self.dt <= f64::MAX {
             self.dt.min(MAX_DT)
         } else {
             0.0
@@ -193,5 +198,14 @@ mod tests {
         }
         .clean();
         assert_eq!(gap.dt, MAX_DT);
+        // A sub-normal step is no time at all (1/dt would be infinite).
+        for tiny in [1e-310, 5e-324, 0.5 * MIN_DT] {
+            let c = ImuSample {
+                dt: tiny,
+                ..Default::default()
+            }
+            .clean();
+            assert_eq!(c.dt, 0.0, "{tiny}");
+        }
     }
 }

@@ -341,7 +341,7 @@ pub fn scaling(kms: &[f64], params: &Params) -> Result<Vec<ScalingRow>, GpsBench
 /// Markdown table of `rows`.
 pub fn scaling_table(rows: &[ScalingRow]) -> String {
     let mut s = String::from(
-        "| km | nodes | iterations | wall s | CPU s | CPU s/km | CPU ms per iteration per km |\n|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| km | nodes | iterations | wall s | CPU s | CPU s/km | CPU ms per window iteration |\n|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         s.push_str(&format!(
@@ -353,7 +353,8 @@ pub fn scaling_table(rows: &[ScalingRow]) -> String {
             r.seconds,
             r.cpu_seconds,
             r.cpu_seconds_per_km,
-            1e3 * r.cpu_seconds_per_km / r.iterations.max(1) as f64
+            // Iterations add up over the windows, each about 1 km long.
+            1e3 * r.cpu_seconds / r.iterations.max(1) as f64
         ));
     }
     s
