@@ -92,22 +92,6 @@ pub fn stage(
     stage_sc(x, u, road, v_ref, h, p, with_model, x[ALPHA].sin_cos())
 }
 
-/// [`stage`] with `sc = (sin, cos)` of `x`'s heading known.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn stage_sc(
-    x: &State,
-    u: &Control,
-    road: &Road,
-    v_ref: f64,
-    h: f64,
-    p: &Params,
-    with_model: bool,
-    sc: (f64, f64),
-) -> Quadratic {
-    stage_body(x, u, road, v_ref, h, p, with_model, sc)
-}
-
 /// The stage cost alone (the rollouts' value), [`stage_sc`]'s `cost`
 /// without its model: inlined with `with_model = false`, the gradient and
 /// Hessian are never built.
@@ -121,12 +105,14 @@ pub fn stage_cost_sc(
     p: &Params,
     sc: (f64, f64),
 ) -> f64 {
-    stage_body(x, u, road, v_ref, h, p, false, sc).cost
+    stage_sc(x, u, road, v_ref, h, p, false, sc).cost
 }
 
+/// [`stage`] with `sc = (sin, cos)` of `x`'s heading known. Always inlined,
+/// so each caller's constant `with_model` prunes the model it does not use.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn stage_body(
+pub fn stage_sc(
     x: &State,
     u: &Control,
     road: &Road,
