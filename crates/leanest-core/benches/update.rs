@@ -163,6 +163,9 @@ fn by_name(name: &str) -> Option<Box<dyn RollEstimator>> {
         "ahrs-crate-madgwick" => Box::new(AhrsCrate::new(true)),
         "ahrs-crate-madgwick-no-euler" => Box::new(AhrsCrate::new(false)),
         "madgwick" => Box::new(Madgwick::new(0.1)),
+        "mahony" => Box::new(Mahony::new(0.5, 0.0)),
+        "fusion" => Box::new(FusionAhrs::new(FusionConfig::default())),
+        "naive" => Box::new(NaiveIntegration::new(0.0)),
         "speed" => Box::new(SpeedRoll::new(
             SplitConfig::default(),
             WarpingFunction::Ideal,

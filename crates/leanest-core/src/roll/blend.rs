@@ -269,7 +269,7 @@ impl BlendedRoll {
                 let rc = en * en + er * er + ep * ep;
                 // The lean leads the balance of the path by tau
                 // (countersteering): phi_s ~ phi - tau*A*(wx - b_x).
-                let a = LeadEstimator::amplification(sm, v * wz * INV_G);
+                let a = cfg.warping.lead_amplification(sm, v * wz * INV_G);
                 let tau = kf.x[3];
                 let pred = kf.x[0] - tau * a * rate;
                 let hx = if c.gyro_x.is_some() { tau * a } else { 0.0 };

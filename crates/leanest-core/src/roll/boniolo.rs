@@ -115,7 +115,11 @@ impl RollEstimator for SpeedRoll {
         let lead = self.lead.tau();
         if self.lead.active() {
             let r = self.hf.wx_lf();
-            let basis = LeadEstimator::amplification(lf.sensitivity, lf.measurement) * r;
+            let a = self
+                .lf
+                .warping()
+                .lead_amplification(lf.sensitivity, lf.measurement);
+            let basis = a * r;
             let usable = lf.valid && !lf.saturated && c.gyro_x.is_some();
             roll_lf += self.lead.update(lf.roll, basis, r, c.dt, usable);
         }

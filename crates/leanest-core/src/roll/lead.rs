@@ -157,13 +157,12 @@ impl PartialEq for LeadEstimator {
     }
 }
 
-/// `x` if in `[0, max]`, else the nearest bound (NaN: 0).
+/// `x` if in `[0, max]`, else the nearest bound (NaN: 0, as `f64::max`
+/// returns the other operand). Branch-free: the per-sample division that
+/// feeds it is then off every branch.
+#[inline]
 fn bounded(x: f64, max: f64) -> f64 {
-    if x > 0.0 {
-        x.min(max)
-    } else {
-        0.0
-    }
+    x.max(0.0).min(max)
 }
 
 impl LeadEstimator {

@@ -107,6 +107,22 @@ impl WarpingFunction {
 }
 
 impl WarpingFunction {
+    /// The amplification `A = S_m/sqrt(1 - m^2)` of a balance lead in this
+    /// warping's LF roll, for its sensitivity `S_m` at the measurement `m`
+    /// (derivation in [`super::lead`]); 0 where it is undefined (saturated,
+    /// `|m| >= 1`). For the ideal warping `S_m = 1/sqrt(1 - m^2)` already,
+    /// so `A = S_m^2` without a second square root and division.
+    #[inline]
+    pub fn lead_amplification(&self, sensitivity: f64, m: f64) -> f64 {
+        match self {
+            WarpingFunction::Ideal if sensitivity.is_finite() => sensitivity * sensitivity,
+            WarpingFunction::Ideal => 0.0,
+            _ => super::lead::LeadEstimator::amplification(sensitivity, m),
+        }
+    }
+}
+
+impl WarpingFunction {
     /// Evaluate at the measurement `m = v*wz/g = tan(phi_tilde)` (see module
     /// docs); equal to `apply(atan(m), guess)` up to rounding.
     pub fn apply_measurement(&self, m: f64, guess: f64) -> Warped {
@@ -375,5 +391,21 @@ mod tests {
         ));
         // Two distinct |x| cannot fix three coefficients.
         assert!(fit_odd_polynomial(&[0.1, -0.1, 0.2], &[0.1, -0.1, 0.2], 3).is_err());
+    }
+
+    #[test]
+    fn ideal_lead_amplification_is_the_general_formula() {
+        // S_m^2 against S_m/sqrt(1 - m^2): equal up to a few ulps.
+        for m in [0.0, 0.1, -0.4, 0.8, 0.99] {
+            let w = WarpingFunction::Ideal.apply_measurement(m, 0.0);
+            let got = WarpingFunction::Ideal.lead_amplification(w.sensitivity, m);
+            let want = crate::roll::LeadEstimator::amplification(w.sensitivity, m);
+            assert!((got - want).abs() <= 8.0 * f64::EPSILON * want, "{m}");
+        }
+        let sat = WarpingFunction::Ideal.apply_measurement(1.5, 0.0);
+        assert_eq!(
+            WarpingFunction::Ideal.lead_amplification(sat.sensitivity, 1.5),
+            0.0
+        );
     }
 }
