@@ -12,12 +12,23 @@
 //! θ(s_j + u) = θ_j + κ_j u + (κ_{j+1} - κ_j) u² / (2h)
 //! minimise  Σ_i ((θ(s_i) - c_i) / σ_i)²                       (courses)
 //!         + W² Σ_j (θ_{j+1} - θ_j - h (κ_j + κ_{j+1}) / 2)²   (continuity)
-//!         + λ Σ_j (κ_{j+1} - κ_j)² / h                        (≈ λ ∫ κ'² ds)
+//!         + λ Σ_j h ρ_δ((κ_{j+1} - κ_j) / h)                  (≈ λ ∫ ρ_δ(κ') ds)
 //! ```
 //!
-//! Every residual is linear in the unknowns, so one banded Cholesky solve
-//! (half-bandwidth 3) gives the exact minimiser, in time linear in the
-//! ride's length: no iteration, nothing to converge. The stations `s_i` come
+//! with `ρ_δ` the Huber function: `r²` for `|r| <= δ`, `2δ|r| - δ²` beyond
+//! (`δ = 0` gives the plain quadratic `λ ∫ κ'² ds`). Roads are straights,
+//! arcs and clothoids: the curvature rate is zero almost everywhere and
+//! large over a corner's short transitions. A quadratic penalty spreads
+//! those transitions over the 12 m between 1 Hz fixes and so rounds every
+//! corner off; the Huber penalty grows only linearly with the rate, so a
+//! sharp entry costs what a gentle one does per unit of curvature gained,
+//! while small, noise-sized rates are still smoothed quadratically. It is
+//! minimised by iteratively reweighted least squares: each pass weighs an
+//! interval's quadratic penalty by `min(1, δ/|r_j|)` from the previous
+//! pass's rate `r_j` ([`HUBER_PASSES`] passes).
+//!
+//! Every residual is linear in the unknowns, so each pass is one banded
+//! Cholesky solve (half-bandwidth 3), in time linear in the ride's length. The stations `s_i` come
 //! from the position fit ([`super::ClothoidSpline::fix_s`]).
 
 use super::banded::Banded;
@@ -37,6 +48,10 @@ pub struct CourseFitConfig {
     pub speed_sigma: f64,
     /// Below this speed a fix's course is ignored, m/s (noise dominates).
     pub min_speed: f64,
+    /// Huber threshold δ on the curvature rate, 1/m² (0: the plain
+    /// quadratic penalty). Rates beyond it are penalised linearly, so a
+    /// corner's entry may be as sharp as the courses say.
+    pub huber_rate: f64,
 }
 
 impl Default for CourseFitConfig {
@@ -47,6 +62,27 @@ impl Default for CourseFitConfig {
             lambda: 30.0,
             speed_sigma: 0.2,
             min_speed: 2.0,
+            // A road clothoid's rate 1/A^2 at A = 31.6 m: gentler
+            // transitions are smoothed as before, sharper corner entries
+            // keep their sharpness (session 5, tuned on seeds 11-13 of
+            // the simulated bicycle rides, outside the bench's seeds).
+            huber_rate: 1e-3,
+        }
+    }
+}
+
+/// Reweighting passes of the Huber penalty (each one banded solve).
+const HUBER_PASSES: usize = 8;
+
+/// Add the residual `sum_e a x - r0` to the normal equations:
+/// `N += a a^T`, `b += a r0` (`b` untouched when `r0` is 0).
+fn add(nm: &mut Banded, rhs: &mut [f64], e: &[(usize, f64)], r0: f64) {
+    for (a, &(ia, va)) in e.iter().enumerate() {
+        if r0 != 0.0 {
+            rhs[ia] += va * r0;
+        }
+        for &(ib, vb) in &e[..=a] {
+            nm.add(ia, ib, va * vb);
         }
     }
 }
@@ -74,7 +110,9 @@ impl CourseCurvature {
             && pos(cfg.speed_sigma)
             && cfg.lambda.is_finite()
             && cfg.lambda >= 0.0
-            && cfg.min_speed.is_finite())
+            && cfg.min_speed.is_finite()
+            && cfg.huber_rate.is_finite()
+            && cfg.huber_rate >= 0.0)
         {
             return Err(ClothoidError::Config(format!("{cfg:?}")));
         }
@@ -110,48 +148,64 @@ impl CourseCurvature {
         let k = ((total / cfg.knot_spacing).ceil() as usize).max(1);
         let h = total / k as f64;
         let n = 2 * (k + 1);
-        let mut nm = Banded::zeros(n, 3);
+        let mut data_nm = Banded::zeros(n, 3);
         let mut rhs = vec![0.0; n];
-        let mut add = |e: &[(usize, f64)], r0: f64| {
-            // Residual sum_e a x - r0: normal equations N += a a^T, b += a r0.
-            for (a, &(ia, va)) in e.iter().enumerate() {
-                rhs[ia] += va * r0;
-                for &(ib, vb) in &e[..=a] {
-                    nm.add(ia, ib, va * vb);
-                }
-            }
-        };
         let wmax = data.iter().fold(0.0f64, |a, d| a.max(d.2));
         for &(si, c, w) in &data {
             let j = (((si - s0) / h).floor().max(0.0) as usize).min(k - 1);
             let u = si - s0 - j as f64 * h;
             let q = u * u / (2.0 * h);
             add(
+                &mut data_nm,
+                &mut rhs,
                 &[(2 * j, w), (2 * j + 1, w * (u - q)), (2 * j + 3, w * q)],
                 w * c,
             );
         }
         // Continuity stiff against the best course weight (gaps ~ 1e-4 σ).
         let wc = 1e4 * wmax;
-        let pen = (cfg.lambda / h).sqrt();
         for j in 0..k {
             let b = 2 * j;
-            add(
-                &[
-                    (b, -wc),
-                    (b + 1, -wc * 0.5 * h),
-                    (b + 2, wc),
-                    (b + 3, -wc * 0.5 * h),
-                ],
-                0.0,
-            );
-            if pen > 0.0 {
-                add(&[(b + 1, -pen), (b + 3, pen)], 0.0);
-            }
+            let e = [
+                (b, -wc),
+                (b + 1, -wc * 0.5 * h),
+                (b + 2, wc),
+                (b + 3, -wc * 0.5 * h),
+            ];
+            add(&mut data_nm, &mut rhs, &e, 0.0);
         }
-        let x = nm.solve(&rhs).ok_or(ClothoidError::Singular)?;
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(ClothoidError::Singular);
+        // The curvature-rate penalty, reweighted for the Huber form.
+        let mut weight = vec![1.0; k];
+        let mut x = Vec::new();
+        let passes = if cfg.huber_rate > 0.0 {
+            HUBER_PASSES
+        } else {
+            1
+        };
+        for _ in 0..passes {
+            let mut nm = data_nm.clone();
+            for (j, &wj) in weight.iter().enumerate() {
+                let pen = (cfg.lambda * wj / h).sqrt();
+                if pen > 0.0 {
+                    let b = 2 * j;
+                    add(&mut nm, &mut [], &[(b + 1, -pen), (b + 3, pen)], 0.0);
+                }
+            }
+            x = nm.solve(&rhs).ok_or(ClothoidError::Singular)?;
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(ClothoidError::Singular);
+            }
+            // IRLS for the Huber penalty: a rate r beyond δ weighs δ/|r|,
+            // so the quadratic's minimiser is the Huber one's at the fixed
+            // point.
+            for (j, wj) in weight.iter_mut().enumerate() {
+                let r = (x[2 * j + 3] - x[2 * j + 1]).abs() / h;
+                *wj = if r > cfg.huber_rate {
+                    cfg.huber_rate / r
+                } else {
+                    1.0
+                };
+            }
         }
         Ok(CourseCurvature {
             s0,
@@ -214,5 +268,59 @@ mod tests {
             assert!((f.curvature(x) - (k0 + c * (x - 3.0))).abs() < 1e-7, "{x}");
         }
         assert!(CourseCurvature::fit(&s[..2], &course[..2], &v[..2], &cfg).is_err());
+    }
+
+    /// A criterium corner (straight, 6 m clothoid into a 14 m radius, 16 m
+    /// of arc, 6 m out, straight) seen by courses 12.5 m apart with 0.016
+    /// rad of noise, at four phases of the fixes against the corner: the
+    /// Huber penalty keeps the corner sharper than the quadratic one.
+    #[test]
+    fn huber_penalty_keeps_a_sharp_corner() {
+        let kmax = 1.0 / 14.0;
+        let kappa = |x: f64| {
+            let u = x - 100.0;
+            if !(0.0..=28.0).contains(&u) {
+                0.0
+            } else if u < 6.0 {
+                kmax * u / 6.0
+            } else if u <= 22.0 {
+                kmax
+            } else {
+                kmax * (28.0 - u) / 6.0
+            }
+        };
+        // Heading by fine trapezoid integration of the curvature.
+        let heading = |x: f64| {
+            let n = 4000;
+            let d = x / n as f64;
+            (0..n)
+                .map(|i| 0.5 * d * (kappa(i as f64 * d) + kappa((i + 1) as f64 * d)))
+                .sum::<f64>()
+        };
+        let mut noise = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            noise ^= noise << 13;
+            noise ^= noise >> 7;
+            noise ^= noise << 17;
+            (noise as f64 / u64::MAX as f64 - 0.5) * 2.0 * 0.016 * 3f64.sqrt()
+        };
+        let (mut err_l2, mut err_huber) = (0.0, 0.0);
+        for phase in [0.0, 3.1, 6.2, 9.4] {
+            let s: Vec<f64> = (0..18).map(|i| phase + 12.5 * i as f64).collect();
+            let course: Vec<f64> = s.iter().map(|&x| heading(x) + rnd()).collect();
+            let v = vec![12.5; s.len()];
+            let l2 = CourseFitConfig {
+                huber_rate: 0.0,
+                ..CourseFitConfig::default()
+            };
+            let fit_l2 = CourseCurvature::fit(&s, &course, &v, &l2).unwrap();
+            let fit_h = CourseCurvature::fit(&s, &course, &v, &CourseFitConfig::default()).unwrap();
+            for j in 0..=400 {
+                let x = 80.0 + 0.17 * j as f64;
+                err_l2 += (fit_l2.curvature(x) - kappa(x)).powi(2);
+                err_huber += (fit_h.curvature(x) - kappa(x)).powi(2);
+            }
+        }
+        assert!(err_huber < 0.8 * err_l2, "huber {err_huber} vs l2 {err_l2}");
     }
 }
