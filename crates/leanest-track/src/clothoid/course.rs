@@ -52,6 +52,11 @@ pub struct CourseFitConfig {
     /// quadratic penalty). Rates beyond it are penalised linearly, so a
     /// corner's entry may be as sharp as the courses say.
     pub huber_rate: f64,
+    /// Local station error of the position fit σ_p, m: the fixes' arc
+    /// lengths are refined with the receiver's speeds
+    /// ([`super::refine_stations`], weights `σ_p` against `speed_sigma`)
+    /// before the course fit (0: the position fit's stations as they are).
+    pub station_sigma: f64,
 }
 
 impl Default for CourseFitConfig {
@@ -67,6 +72,7 @@ impl Default for CourseFitConfig {
             // keep their sharpness (session 5, tuned on seeds 11-13 of
             // the simulated bicycle rides, outside the bench's seeds).
             huber_rate: 1e-3,
+            station_sigma: 1.0,
         }
     }
 }

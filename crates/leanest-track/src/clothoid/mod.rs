@@ -13,12 +13,14 @@ pub mod g1;
 mod interpolate;
 mod smooth;
 mod spline;
+pub mod stations;
 
 pub use course::{CourseCurvature, CourseFitConfig};
 pub use curve::Clothoid;
 pub use g1::g1_hermite;
 pub use smooth::SmoothConfig;
 pub use spline::{ClothoidSpline, FitMethod};
+pub use stations::refine_stations;
 
 /// Why a clothoid or a clothoid spline could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -4,7 +4,9 @@
 //! tracker (or only the steady baseline) on the arc-length mesh, read back
 //! at each fix's arc length.
 
-use crate::clothoid::{ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod};
+use crate::clothoid::{
+    refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod,
+};
 use crate::handling::RoadSlope;
 use crate::plane::local_track;
 use crate::ride::Ride;
@@ -161,6 +163,18 @@ fn run(
     }
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
     let n = s.len();
+    // With a Doppler receiver (courses logged), its speeds also know the
+    // distance between fixes better than the position fit does.
+    if let Some(c) = &courses {
+        if c.config.station_sigma > 0.0 {
+            let v: Vec<f64> = ride
+                .records
+                .iter()
+                .map(|r| r.speed.unwrap_or(f64::NAN))
+                .collect();
+            s = refine_stations(&s, &t, &v, c.config.speed_sigma, c.config.station_sigma);
+        }
+    }
     // GPS speed: the device's where logged, else ds/dt of the fixes.
     let speed_gps: Vec<f64> = (0..n)
         .map(|i| {
