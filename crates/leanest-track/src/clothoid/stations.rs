@@ -98,7 +98,7 @@ mod tests {
         let n = 200;
         let t: Vec<f64> = (0..n).map(|i| i as f64).collect();
         let truth: Vec<f64> = t.iter().map(|&x| 5.0 + 12.5 * x).collect();
-        let scatter = |i: usize| 0.8 * if i % 3 == 0 { 1.0 } else { -0.5 };
+        let scatter = |i: usize| 0.8 * if i.is_multiple_of(3) { 1.0 } else { -0.5 };
         let s: Vec<f64> = (0..n).map(|i| truth[i] + scatter(i)).collect();
         let v = vec![12.5; n];
         let r = refine_stations(&s, &t, &v, 0.2, 0.7);
