@@ -75,3 +75,58 @@ fn estimate_gps_keeps_the_log_clock_and_evaluate_uses_it() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `--course-fit FILE` reaches the course fit: switching the Huber penalty
+/// and the station refinement off changes the curvature, and an unknown key
+/// is refused with the file's name rather than ignored.
+#[test]
+fn course_fit_settings_are_read_and_checked() {
+    let d = dir("course-fit");
+    let sc = find("bicycle-criterium").expect("scenario");
+    let sim = simulate(sc, &SimConfig::for_scenario(sc), 2, 10.0, &mut |_| {}).expect("simulate");
+    let truth = Log::from_columns("truth", sim.names.clone(), sim.columns.clone()).expect("log");
+    let ride = d.join("ride.csv");
+    truth.write_path(&ride).expect("write");
+    let run = |out: &PathBuf, fit: Option<&PathBuf>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_leanest"));
+        cmd.args(["--quiet", "--no-config", "estimate", "gps"])
+            .arg(&ride)
+            .arg("-o")
+            .arg(out)
+            .args(["--method", "steady"]);
+        if let Some(f) = fit {
+            cmd.arg("--course-fit").arg(f);
+        }
+        cmd.output().expect("run leanest")
+    };
+    let curvature = |p: &PathBuf| {
+        let est = Log::read_path(p, &ColumnMapping::identity()).expect("read");
+        est.column("curvature").expect("curvature").to_vec()
+    };
+    let default_out = d.join("default.csv");
+    assert!(run(&default_out, None).status.success());
+    let plain = d.join("plain.toml");
+    std::fs::write(&plain, "huber_rate = 0.0\nstation_sigma = 0.0\n").expect("write");
+    let plain_out = d.join("plain.csv");
+    assert!(run(&plain_out, Some(&plain)).status.success());
+    let (a, b) = (curvature(&default_out), curvature(&plain_out));
+    assert_eq!(a.len(), b.len());
+    let moved = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| (*x - *y).abs() > 1e-4)
+        .count();
+    assert!(
+        moved > a.len() / 10,
+        "only {moved} of {} fixes moved",
+        a.len()
+    );
+
+    let typo = d.join("typo.toml");
+    std::fs::write(&typo, "huber = 0.0\n").expect("write");
+    let bad = run(&d.join("typo.csv"), Some(&typo));
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("typo.toml") && err.contains("huber"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

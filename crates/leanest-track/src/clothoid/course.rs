@@ -37,7 +37,7 @@ use leanest_core::kinematics::wrap_pi;
 
 /// Settings of the course fit.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct CourseFitConfig {
     /// Knot spacing h, m.
     pub knot_spacing: f64,

@@ -47,6 +47,11 @@ pub struct Args {
     /// OCP parameter overrides (TOML).
     #[arg(long)]
     pub params: Option<PathBuf>,
+    /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
+    /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`), used when
+    /// the ride logs the receiver's course; unset keys keep their defaults.
+    #[arg(long, value_name = "FILE")]
+    pub course_fit: Option<PathBuf>,
     /// Write the corner table here.
     #[arg(long)]
     pub corners: Option<PathBuf>,
@@ -134,6 +139,14 @@ fn say_score(say: &dyn Fn(&str), what: &str, s: Option<&RollScore>) {
     }
 }
 
+/// The course-fit settings of `path` (unset keys keep their defaults,
+/// unknown ones are an error: a typo must not silently keep a default).
+fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    toml::from_str(&text).with_context(|| format!("{}", path.display()))
+}
+
 /// Run the estimate.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let params = match &args.params {
@@ -141,6 +154,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
         )?,
         None => Params::default(),
+    };
+    let course_fit = match &args.course_fit {
+        Some(p) => read_course_fit(p)?,
+        None => CourseFitConfig::default(),
     };
     let method = match args.method {
         MethodArg::Ocp => Method::Ocp,
@@ -166,7 +183,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         if course.iter().any(|c| c.is_finite()) {
             let courses = Courses {
                 course: &course,
-                config: CourseFitConfig::default(),
+                config: course_fit,
             };
             estimate_with_courses(
                 ride,
