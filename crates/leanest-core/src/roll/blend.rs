@@ -127,6 +127,30 @@ pub struct BlendConfig {
     pub lead_walk: f64,
     /// Typical body pitch (braking dive, slope), rad.
     pub pitch_std: f64,
+    /// Group delay `d` of the gyros' own low-pass (the IMU's digital filter,
+    /// from its datasheet; see [`lowpass_delay`]), s. The filter integrates
+    /// the gyro, so its roll is the roll `d` ago; the output is advanced by
+    /// `d*(wx - b_x)`, the first-order Taylor step. The state is left in the
+    /// gyro's time frame: the learnt lead absorbs the speed measurement's
+    /// share of `d`. The delay cannot be learnt from the ride (gyro-ratio and
+    /// speed only see `tau - d`), so it is given. 0: no compensation.
+    pub gyro_delay: f64,
+}
+
+/// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
+/// and order 1 or 2, s: `1/(2 pi fc)` and `sqrt(2)/(2 pi fc)` (the slope of
+/// the phase at 0, `-sum(1/p_k)` over the poles `p_k`). 0 for any other
+/// order or a cut-off that is not positive and finite.
+pub fn lowpass_delay(fc_hz: f64, order: u32) -> f64 {
+    if !(fc_hz.is_finite() && fc_hz > 0.0) {
+        return 0.0;
+    }
+    let wc = 2.0 * core::f64::consts::PI * fc_hz;
+    match order {
+        1 => 1.0 / wc,
+        2 => core::f64::consts::SQRT_2 / wc,
+        _ => 0.0,
+    }
 }
 
 impl Default for BlendConfig {
@@ -151,6 +175,7 @@ impl Default for BlendConfig {
             // 0.05 s of drift over the speed method's 300 s memory.
             lead_walk: 0.003,
             pitch_std: 0.06,
+            gyro_delay: 0.0,
         }
     }
 }
@@ -380,8 +405,14 @@ impl RollEstimator for BlendedRoll {
             // Unreachable by construction; a last line against a silent NaN.
             *self = BlendedRoll::new(self.cfg);
         }
+        // The roll now, from the state's roll `gyro_delay` ago.
+        let d = self.cfg.gyro_delay;
+        let advance = match wx {
+            Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1]),
+            _ => 0.0,
+        };
         RollEstimate {
-            roll: self.kf.x[0],
+            roll: self.kf.x[0] + advance,
             roll_lf_speed: m.speed,
             roll_lf_gyro: m.gyro,
             bias_x: Some(self.cfg.zero.x + self.kf.x[1]),

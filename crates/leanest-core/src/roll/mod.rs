@@ -30,7 +30,7 @@ pub(crate) mod synth;
 #[cfg(test)]
 pub(crate) mod tests;
 
-pub use blend::{BlendConfig, BlendedRoll};
+pub use blend::{lowpass_delay, BlendConfig, BlendedRoll};
 pub use boniolo::{GyroRoll, SpeedRoll, SplitConfig};
 pub use calibration::{BiasTracker, GyroZero, StraightCalibration, TrackerConfig};
 pub use error::RollError;

@@ -28,7 +28,7 @@ use std::sync::Mutex;
 use serde::Serialize;
 use thiserror::Error;
 
-use leanest_core::roll::{BalanceLag, WarpingFunction};
+use leanest_core::roll::{lowpass_delay, BalanceLag, WarpingFunction};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, Ride, SimError};
 use leanest_sim::scenario::{find, SCENARIOS};
@@ -121,6 +121,10 @@ pub struct Entry {
     pub label: &'static str,
     /// Estimator options.
     pub options: EstimatorOptions,
+    /// Give the estimator the simulated gyros' filter delay (their
+    /// second-order Butterworth's `sqrt(2)/(2 pi B)`), as a user would read
+    /// it off the IMU's datasheet.
+    pub datasheet_delay: bool,
 }
 
 /// The methods benched, given the fitted warping.
@@ -134,10 +138,12 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
         Entry {
             label: "speed",
             options: with(Method::Speed, fitted),
+            datasheet_delay: false,
         },
         Entry {
             label: "speed-ideal",
             options: with(Method::Speed, WarpingFunction::Ideal),
+            datasheet_delay: false,
         },
         // The plain steady balance, to show what the learnt lead earns.
         Entry {
@@ -146,6 +152,7 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
                 balance_lag: BalanceLag::Fixed(0.0),
                 ..with(Method::Speed, fitted)
             },
+            datasheet_delay: false,
         },
     ];
     // The blend with the plain balance, likewise.
@@ -155,11 +162,19 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
             balance_lag: BalanceLag::Fixed(0.0),
             ..with(Method::Blend, fitted)
         },
+        datasheet_delay: false,
+    });
+    // The blend told the simulated gyros' filter delay.
+    v.push(Entry {
+        label: "blend-delay",
+        options: with(Method::Blend, fitted),
+        datasheet_delay: true,
     });
     for m in Method::ALL.iter().copied().filter(|m| *m != Method::Speed) {
         v.push(Entry {
             label: m.name(),
             options: with(m, fitted),
+            datasheet_delay: false,
         });
     }
     v
@@ -285,9 +300,16 @@ pub fn run_bench(
         let r = (|| -> Result<JobOut, BenchError> {
             let ride = sim(name, seed)?;
             let what = |l: &str| format!("{l} on {name} seed {seed}");
+            let delay = find(name).map_or(0.0, |sc| {
+                lowpass_delay(SimConfig::for_scenario(sc).sensors.gyro.bandwidth, 2)
+            });
             let mut out = Vec::new();
             for e in &list {
-                let est = run_on_ride(&ride, e.options).map_err(|source| BenchError::Imu {
+                let options = EstimatorOptions {
+                    gyro_delay: if e.datasheet_delay { delay } else { 0.0 },
+                    ..e.options
+                };
+                let est = run_on_ride(&ride, options).map_err(|source| BenchError::Imu {
                     what: what(e.label),
                     source: Box::new(source),
                 })?;

@@ -155,6 +155,9 @@ pub struct EstimatorOptions {
     /// Balance lead of the speed and blend methods (fixed, or learnt from
     /// the ride).
     pub balance_lag: BalanceLag,
+    /// Group delay of the gyros' own low-pass, s, which the blend
+    /// compensates ([`leanest_core::roll::BlendConfig::gyro_delay`]; 0: none).
+    pub gyro_delay: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -165,6 +168,7 @@ impl Default for EstimatorOptions {
             warping: WarpingFunction::Ideal,
             calibration: CalibrationWindow::default(),
             balance_lag: BalanceLag::default(),
+            gyro_delay: 0.0,
         }
     }
 }
@@ -214,6 +218,7 @@ impl EstimatorOptions {
                 zero,
                 warping: self.warping,
                 lead: self.balance_lag,
+                gyro_delay: self.gyro_delay,
                 ..BlendConfig::default()
             })),
             Method::Naive => Box::new(Corrected {

@@ -52,6 +52,11 @@ pub struct Args {
     /// ride), or a fixed lead in seconds (0: the plain steady-turn balance).
     #[arg(long, value_name = "auto|SECONDS", default_value = "auto", value_parser = parse_lag)]
     balance_lag: BalanceLag,
+    /// Group delay of the gyros' own low-pass, s, from the IMU's datasheet
+    /// (a second-order Butterworth of bandwidth B delays sqrt(2)/(2 pi B),
+    /// 22.5 ms at 10 Hz); the blend advances its roll by it (0: none).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
+    gyro_delay: f64,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -156,6 +161,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             args.fc
         );
     }
+    if !(args.gyro_delay.is_finite() && (0.0..=0.5).contains(&args.gyro_delay)) {
+        bail!(
+            "--gyro-delay {}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)",
+            args.gyro_delay
+        );
+    }
     let calibration = match &args.calibration {
         Some(w) => parse_window(w)?,
         None => CalibrationWindow::default(),
@@ -166,6 +177,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         warping,
         calibration,
         balance_lag: args.balance_lag,
+        gyro_delay: args.gyro_delay,
     };
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
     // What made these numbers travels with them (Parquet footer; CSV has no place for it).
@@ -176,7 +188,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             .param("fc_hz", args.fc)
             .param("warping", format!("{:?}", opts.warping))
             .param("calibration", format!("{:?}", opts.calibration))
-            .param("balance_lag", format!("{:?}", opts.balance_lag)),
+            .param("balance_lag", format!("{:?}", opts.balance_lag))
+            .param("gyro_delay", opts.gyro_delay),
     );
     let bar = ui.bar(args.method.name());
     let summary = if let Some(name) = &args.preset {
