@@ -127,6 +127,9 @@ fn course_fit_settings_are_read_and_checked() {
     let bad = run(&d.join("typo.csv"), Some(&typo));
     assert!(!bad.status.success());
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("typo.toml") && err.contains("huber"), "{err}");
+    assert!(
+        err.contains("typo.toml") && err.contains("unknown field `huber`"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }

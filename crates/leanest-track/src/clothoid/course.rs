@@ -28,8 +28,10 @@
 //! pass's rate `r_j` ([`HUBER_PASSES`] passes).
 //!
 //! Every residual is linear in the unknowns, so each pass is one banded
-//! Cholesky solve (half-bandwidth 3), in time linear in the ride's length. The stations `s_i` come
-//! from the position fit ([`super::ClothoidSpline::fix_s`]).
+//! Cholesky solve (half-bandwidth 3), in time linear in the ride's length.
+//! The stations `s_i` come from the position fit
+//! ([`super::ClothoidSpline::fix_s`]), refined with the receiver's speeds
+//! by the pipeline ([`super::refine_stations`], `station_sigma`).
 
 use super::banded::Banded;
 use super::ClothoidError;
@@ -52,10 +54,12 @@ pub struct CourseFitConfig {
     /// quadratic penalty). Rates beyond it are penalised linearly, so a
     /// corner's entry may be as sharp as the courses say.
     pub huber_rate: f64,
-    /// Local station error of the position fit σ_p, m: the fixes' arc
-    /// lengths are refined with the receiver's speeds
-    /// ([`super::refine_stations`], weights `σ_p` against `speed_sigma`)
-    /// before the course fit (0: the position fit's stations as they are).
+    /// Local station error of the position fit σ_p, m: the pipeline
+    /// refines every fix's arc length with the receiver's speeds
+    /// ([`super::refine_stations`], weighing `σ_p` against `speed_sigma`)
+    /// before this fit, and uses the refined ones everywhere after it (0:
+    /// the position fit's stations as they are). [`CourseCurvature::fit`]
+    /// itself takes the stations it is given.
     pub station_sigma: f64,
 }
 
@@ -118,7 +122,9 @@ impl CourseCurvature {
             && cfg.lambda >= 0.0
             && cfg.min_speed.is_finite()
             && cfg.huber_rate.is_finite()
-            && cfg.huber_rate >= 0.0)
+            && cfg.huber_rate >= 0.0
+            && cfg.station_sigma.is_finite()
+            && cfg.station_sigma >= 0.0)
         {
             return Err(ClothoidError::Config(format!("{cfg:?}")));
         }
@@ -183,7 +189,8 @@ impl CourseCurvature {
         // The curvature-rate penalty, reweighted for the Huber form.
         let mut weight = vec![1.0; k];
         let mut x = Vec::new();
-        let passes = if cfg.huber_rate > 0.0 {
+        // Without a penalty there is nothing to reweigh.
+        let passes = if cfg.huber_rate > 0.0 && cfg.lambda > 0.0 {
             HUBER_PASSES
         } else {
             1

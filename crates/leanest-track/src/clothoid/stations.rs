@@ -4,8 +4,8 @@
 //! The position fit places a fix on the fitted path with a local error of
 //! about a metre (the fix's own scatter, and the smoothing's), but that error
 //! does not grow along the ride. The receiver's Doppler speed knows the
-//! distance between two fixes to about `σ_v Δt` (0.2 m at 1 Hz), but its
-//! sum wanders. Near a corner a metre matters: its entry clothoid is a few
+//! distance between two fixes to about `σ_v Δt` (0.2 m RMS at 1 Hz on the
+//! simulated rides, the antenna's sway included), but its sum wanders. Near a corner a metre matters: its entry clothoid is a few
 //! metres long, so a station off by 0.7 m moves the curvature at the
 //! neighbouring fixes by a tenth of the corner's. The least-squares blend
 //!
@@ -36,7 +36,13 @@ pub const MAX_LINK_GAP: f64 = 5.0;
 pub fn refine_stations(s: &[f64], t: &[f64], v: &[f64], sigma_v: f64, sigma_p: f64) -> Vec<f64> {
     let n = s.len();
     let ok = |x: f64| x.is_finite() && x > 0.0;
-    if n < 2 || t.len() != n || v.len() != n || !ok(sigma_v) || !ok(sigma_p) {
+    if n < 2
+        || t.len() != n
+        || v.len() != n
+        || !ok(sigma_v)
+        || !ok(sigma_p)
+        || s.iter().any(|x| !x.is_finite())
+    {
         return s.to_vec();
     }
     let wp = 1.0 / (sigma_p * sigma_p);
@@ -70,7 +76,7 @@ pub fn refine_stations(s: &[f64], t: &[f64], v: &[f64], sigma_v: f64, sigma_p: f
         rhs[i + 1] += w * d;
         links += 1;
     }
-    if links == 0 || s.iter().any(|x| !x.is_finite()) {
+    if links == 0 {
         return s.to_vec();
     }
     let Some(mut out) = nm.solve(&rhs) else {
@@ -112,6 +118,15 @@ mod tests {
         };
         assert!(rms(&r) < 0.2 * rms(&s), "{} vs {}", rms(&r), rms(&s));
         assert!(r.windows(2).all(|w| w[1] >= w[0]));
+        // Speeds with 0.2 m/s of error and a 1 % scale error (the weights
+        // the call states): the increments carry 0.14 m each, the scale
+        // 0.125 m per fix of drift that the level holds; most of the
+        // scatter still goes.
+        let noisy: Vec<f64> = (0..n)
+            .map(|i| 1.01 * 12.5 + 0.2 * if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let r = refine_stations(&s, &t, &noisy, 0.2, 0.7);
+        assert!(rms(&r) < 0.5 * rms(&s), "{} vs {}", rms(&r), rms(&s));
     }
 
     #[test]

@@ -115,9 +115,10 @@ pub fn estimate(
 }
 
 /// [`estimate`] with the receiver's Doppler course: the curvature then
-/// comes from [`CourseCurvature`] on the position fit's stations, which on
-/// the simulated rides halves the curvature error (the position fit still
-/// gives the arc length of each fix).
+/// comes from [`CourseCurvature`], which on the simulated rides halves the
+/// curvature error, and each fix's arc length from the position fit
+/// refined with the receiver's speeds ([`refine_stations`], unless the
+/// config's `station_sigma` is 0), which every later step then uses.
 pub fn estimate_with_courses(
     ride: &Ride,
     courses: Courses<'_>,
@@ -164,7 +165,9 @@ fn run(
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
     let n = s.len();
     // With a Doppler receiver (courses logged), its speeds also know the
-    // distance between fixes better than the position fit does.
+    // distance between fixes better than the position fit does. The
+    // refined stations stay on the fitted path, whose length the OCP's
+    // mesh covers. (A bad `station_sigma` fails in the course fit below.)
     if let Some(c) = &courses {
         if c.config.station_sigma > 0.0 {
             let v: Vec<f64> = ride
@@ -172,7 +175,11 @@ fn run(
                 .iter()
                 .map(|r| r.speed.unwrap_or(f64::NAN))
                 .collect();
-            s = refine_stations(&s, &t, &v, c.config.speed_sigma, c.config.station_sigma);
+            let length = spline.length();
+            s = refine_stations(&s, &t, &v, c.config.speed_sigma, c.config.station_sigma)
+                .into_iter()
+                .map(|x| x.clamp(0.0, length))
+                .collect();
         }
     }
     // GPS speed: the device's where logged, else ds/dt of the fixes.

@@ -246,6 +246,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .source(args.ride.display().to_string())
         .method(format!("{:?}", args.method).to_lowercase())
         .param("mesh", args.mesh)
+        .param("course_fit", format!("{course_fit:?}"))
         .params_of(&params);
     write_estimate(&args.output, &est, time_origin.get(), check.as_ref(), &meta)?;
     for w in &est.warnings {

@@ -179,6 +179,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         balance_lag: args.balance_lag,
         gyro_delay: args.gyro_delay,
     };
+    if args.gyro_delay > 0.0 && !matches!(args.method, Method::Blend) {
+        ui.warn(&format!(
+            "--gyro-delay is used by the blend only; {} ignores it",
+            args.method.name()
+        ));
+    }
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
     // What made these numbers travels with them (Parquet footer; CSV has no place for it).
     writer.add_metadata(
