@@ -20,14 +20,22 @@ fn dir(tag: &str) -> PathBuf {
     d
 }
 
+/// The simulated criterium (seed `seed`, 10 Hz) as a canonical log, and
+/// the file it was written to in `d`.
+fn criterium_log(d: &std::path::Path, seed: u64) -> (Log, PathBuf) {
+    let sc = find("bicycle-criterium").expect("scenario");
+    let sim =
+        simulate(sc, &SimConfig::for_scenario(sc), seed, 10.0, &mut |_| {}).expect("simulate");
+    let truth = Log::from_columns("truth", sim.names, sim.columns).expect("log");
+    let ride = d.join("ride.csv");
+    truth.write_path(&ride).expect("write");
+    (truth, ride)
+}
+
 #[test]
 fn estimate_gps_keeps_the_log_clock_and_evaluate_uses_it() {
     let d = dir("t-log");
-    let sc = find("bicycle-criterium").expect("scenario");
-    let sim = simulate(sc, &SimConfig::for_scenario(sc), 1, 10.0, &mut |_| {}).expect("simulate");
-    let truth = Log::from_columns("truth", sim.names.clone(), sim.columns.clone()).expect("log");
-    let ride = d.join("ride.csv");
-    truth.write_path(&ride).expect("write");
+    let (truth, ride) = criterium_log(&d, 1);
     let first_fix = {
         let lat = truth.column("lat").expect("lat");
         let i = lat.iter().position(|x| x.is_finite()).expect("a fix");
@@ -82,11 +90,7 @@ fn estimate_gps_keeps_the_log_clock_and_evaluate_uses_it() {
 #[test]
 fn course_fit_settings_are_read_and_checked() {
     let d = dir("course-fit");
-    let sc = find("bicycle-criterium").expect("scenario");
-    let sim = simulate(sc, &SimConfig::for_scenario(sc), 2, 10.0, &mut |_| {}).expect("simulate");
-    let truth = Log::from_columns("truth", sim.names.clone(), sim.columns.clone()).expect("log");
-    let ride = d.join("ride.csv");
-    truth.write_path(&ride).expect("write");
+    let (_, ride) = criterium_log(&d, 2);
     let run = |out: &PathBuf, fit: Option<&PathBuf>| {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_leanest"));
         cmd.args(["--quiet", "--no-config", "estimate", "gps"])

@@ -127,6 +127,17 @@ pub struct Entry {
     pub datasheet_delay: bool,
 }
 
+impl Entry {
+    /// An entry run as its options say (no datasheet delay).
+    fn new(label: &'static str, options: EstimatorOptions) -> Self {
+        Entry {
+            label,
+            options,
+            datasheet_delay: false,
+        }
+    }
+}
+
 /// The methods benched, given the fitted warping.
 pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
     let with = |m: Method, w: WarpingFunction| EstimatorOptions {
@@ -135,47 +146,32 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
         ..EstimatorOptions::default()
     };
     let mut v = vec![
-        Entry {
-            label: "speed",
-            options: with(Method::Speed, fitted),
-            datasheet_delay: false,
-        },
-        Entry {
-            label: "speed-ideal",
-            options: with(Method::Speed, WarpingFunction::Ideal),
-            datasheet_delay: false,
-        },
+        Entry::new("speed", with(Method::Speed, fitted)),
+        Entry::new("speed-ideal", with(Method::Speed, WarpingFunction::Ideal)),
         // The plain steady balance, to show what the learnt lead earns.
-        Entry {
-            label: "speed-steady",
-            options: EstimatorOptions {
+        Entry::new(
+            "speed-steady",
+            EstimatorOptions {
                 balance_lag: BalanceLag::Fixed(0.0),
                 ..with(Method::Speed, fitted)
             },
-            datasheet_delay: false,
+        ),
+        // The blend with the plain balance, likewise.
+        Entry::new(
+            "blend-steady",
+            EstimatorOptions {
+                balance_lag: BalanceLag::Fixed(0.0),
+                ..with(Method::Blend, fitted)
+            },
+        ),
+        // The blend told the simulated gyros' filter delay.
+        Entry {
+            datasheet_delay: true,
+            ..Entry::new("blend-delay", with(Method::Blend, fitted))
         },
     ];
-    // The blend with the plain balance, likewise.
-    v.push(Entry {
-        label: "blend-steady",
-        options: EstimatorOptions {
-            balance_lag: BalanceLag::Fixed(0.0),
-            ..with(Method::Blend, fitted)
-        },
-        datasheet_delay: false,
-    });
-    // The blend told the simulated gyros' filter delay.
-    v.push(Entry {
-        label: "blend-delay",
-        options: with(Method::Blend, fitted),
-        datasheet_delay: true,
-    });
     for m in Method::ALL.iter().copied().filter(|m| *m != Method::Speed) {
-        v.push(Entry {
-            label: m.name(),
-            options: with(m, fitted),
-            datasheet_delay: false,
-        });
+        v.push(Entry::new(m.name(), with(m, fitted)));
     }
     v
 }
@@ -251,25 +247,24 @@ pub fn run_bench(
     if opts.seeds == 0 || opts.rate_hz.is_nan() || opts.rate_hz <= 0.0 {
         return Err(BenchError::Empty);
     }
-    let sim = |name: &str, seed: u64| -> Result<Ride, BenchError> {
+    // The ride, and its gyros' filter delay (their second-order
+    // Butterworth's) for the entries told it.
+    let sim = |name: &str, seed: u64| -> Result<(Ride, f64), BenchError> {
         let sc = find(name).ok_or_else(|| BenchError::UnknownScenario(name.to_string()))?;
-        simulate(
-            sc,
-            &SimConfig::for_scenario(sc),
-            seed,
-            opts.rate_hz,
-            &mut |_| (),
-        )
-        .map_err(|source| BenchError::Sim {
-            scenario: name.to_string(),
-            seed,
-            source,
-        })
+        let cfg = SimConfig::for_scenario(sc);
+        let ride = simulate(sc, &cfg, seed, opts.rate_hz, &mut |_| ()).map_err(|source| {
+            BenchError::Sim {
+                scenario: name.to_string(),
+                seed,
+                source,
+            }
+        })?;
+        Ok((ride, lowpass_delay(cfg.sensors.gyro.bandwidth, 2)))
     };
     for s in &opts.scenarios {
         find(s).ok_or_else(|| BenchError::UnknownScenario(s.clone()))?;
     }
-    let circles = sim("motorcycle-circles", opts.warping_seed)?;
+    let (circles, _) = sim("motorcycle-circles", opts.warping_seed)?;
     let fit = fit_on_ride(&circles, FitOptions::default()).map_err(|source| BenchError::Imu {
         what: format!(
             "warping fit on motorcycle-circles seed {}",
@@ -298,11 +293,8 @@ pub fn run_bench(
         let Some(&(i, seed)) = jobs.get(k) else { break };
         let name = &opts.scenarios[i];
         let r = (|| -> Result<JobOut, BenchError> {
-            let ride = sim(name, seed)?;
+            let (ride, delay) = sim(name, seed)?;
             let what = |l: &str| format!("{l} on {name} seed {seed}");
-            let delay = find(name).map_or(0.0, |sc| {
-                lowpass_delay(SimConfig::for_scenario(sc).sensors.gyro.bandwidth, 2)
-            });
             let mut out = Vec::new();
             for e in &list {
                 let options = EstimatorOptions {
