@@ -208,7 +208,18 @@ fn without_wheel_speed_the_split_runs_on_gnss_speed() {
 }
 
 fn steady(log: &Log, opts: &ReferenceOptions) -> leanest::gps_reference::Validation {
-    let params = Params::default();
+    steady_led(log, opts, 0.0)
+}
+
+fn steady_led(
+    log: &Log,
+    opts: &ReferenceOptions,
+    lean_lead: f64,
+) -> leanest::gps_reference::Validation {
+    let params = Params {
+        lean_lead,
+        ..Params::default()
+    };
     validate(log, opts, &mut |ride| {
         estimate(
             ride,
@@ -247,6 +258,39 @@ fn correcting_the_latency_brings_the_gps_roll_closer_to_the_imu() {
     assert!(fixed.n * 10 >= n * 9, "{} of {n}", fixed.n);
     assert!(fixed.rmse_deg < late.rmse_deg);
     assert!(fixed.corr > late.corr);
+}
+
+/// The simulated rider leans `lean_lead` = 0.15 s ahead of the balance.
+/// The IMU roll and the yaw rate whose balance it is compared with pass
+/// the same gyro filter, so its delay cancels. What is left: the blend's
+/// own roll error and the rider's 0.4 deg roll oscillation, which the
+/// balance does not share; on criterium seeds 1-5 they put the lead at
+/// 0.152-0.177 s, so 0.04 s is allowed. Passing the measured lead must
+/// bring the GPS roll closer to the truth.
+#[test]
+fn the_riders_lean_lead_is_measured_from_the_imu_and_helps_the_gps_roll() {
+    let log = criterium();
+    let sc = find("bicycle-criterium").unwrap_or_else(|| panic!("scenario"));
+    let rider = SimConfig::for_scenario(sc).rider.lean_lead;
+    let v = steady(log, &sim_opts());
+    let lead = v
+        .report
+        .lean_lead
+        .unwrap_or_else(|| panic!("no lead measured"));
+    eprintln!("lean lead: {lead:?} (rider {rider} s)");
+    assert!((lead.lead_s - rider).abs() < 0.04, "{lead:?}");
+    assert!(lead.rmse_led_deg < 0.5 * lead.rmse_no_lead_deg, "{lead:?}");
+    let led = steady_led(log, &sim_opts(), lead.lead_s);
+    let (before, after) = (
+        v.report
+            .gps_vs_truth
+            .unwrap_or_else(|| panic!("no truth score")),
+        led.report
+            .gps_vs_truth
+            .unwrap_or_else(|| panic!("no truth score")),
+    );
+    eprintln!("GPS roll vs truth: {before:?}\n  with the lead: {after:?}");
+    assert!(after.rmse_deg < before.rmse_deg);
 }
 
 #[test]

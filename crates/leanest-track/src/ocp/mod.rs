@@ -33,7 +33,7 @@ pub mod solution;
 pub mod solver;
 pub mod window;
 
-pub use params::{Params, SolverSettings, Weights};
+pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD};
 pub use problem::Track;
 pub use solution::{Convergence, Solution};
 pub use solver::solve;

@@ -16,6 +16,10 @@ use serde::{Deserialize, Serialize};
 
 use super::OcpError;
 
+/// Largest `|lean_lead|` accepted, s: a lean that leads the path by more
+/// than a second is no longer the same corner at cycling speeds (10 m).
+pub const MAX_LEAN_LEAD: f64 = 1.0;
+
 /// Physical parameters of the point-mass inverted-pendulum bike-rider.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -65,6 +69,18 @@ pub struct Params {
     /// Width of the smooth step that takes the power cap from 1 to 0 just
     /// below `no_pedal_roll`, rad.
     pub no_pedal_width: f64,
+    /// Time by which the rider's lean leads the path, s (0, the paper's
+    /// model, by default).
+    ///
+    /// Not part of the optimal control: a rider leans before the path bends
+    /// (countersteering tips the machine first), which neither the steady
+    /// balance nor the paper's pendulum, both driven by the path's own
+    /// curvature, can show. Both methods' roll is read `lean_lead` ahead
+    /// along the path: `phi(t) = phi_model(s + v lean_lead)`. GPS alone
+    /// cannot observe it; `estimate gps --reference imu` measures it for a
+    /// rider from a ride logged with an IMU (the lag of the steady roll
+    /// behind the IMU roll once the GNSS latency is removed).
+    pub lean_lead: f64,
     /// Cost weights.
     pub weights: Weights,
     /// Solver settings.
@@ -146,6 +162,7 @@ impl Default for Params {
             gravity: 9.81,
             no_pedal_roll: 15f64.to_radians(),
             no_pedal_width: 3f64.to_radians(),
+            lean_lead: 0.0,
             weights: Weights::default(),
             solver: SolverSettings::default(),
         }
@@ -233,6 +250,12 @@ impl Params {
                     "{name} must be a non-negative number, got {v}"
                 )));
             }
+        }
+        if !(self.lean_lead.is_finite() && self.lean_lead.abs() <= MAX_LEAN_LEAD) {
+            return Err(OcpError::Params(format!(
+                "lean_lead must be a time in seconds between -{MAX_LEAN_LEAD} and {MAX_LEAN_LEAD}, got {}",
+                self.lean_lead
+            )));
         }
         if self.no_pedal_width >= self.no_pedal_roll {
             return Err(OcpError::Params(

@@ -147,6 +147,7 @@ fn run(
     params: &Params,
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Estimate, PipelineError> {
+    params.validate()?;
     let local = local_track(ride);
     let spline = ClothoidSpline::fit(&local.points, fit)
         .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
@@ -219,8 +220,14 @@ fn run(
     };
     let curvature: Vec<f64> = s.iter().map(|&x| kappa_at(x)).collect();
     let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
+    // The rider leads the path by `lean_lead` s: read the lean that far
+    // ahead along it (`s + v lean_lead`).
+    let lead = |i: usize| s[i] + speed_gps[i] * params.lean_lead;
     let roll_steady: Vec<f64> = (0..n)
-        .map(|i| steady_roll(speed_gps[i], curvature[i]))
+        .map(|i| match params.lean_lead == 0.0 {
+            true => steady_roll(speed_gps[i], curvature[i]),
+            false => steady_roll(speed_gps[i], kappa_at(lead(i))),
+        })
         .collect();
     let base = Estimate {
         t,
@@ -271,7 +278,7 @@ fn run(
         // The linearised pendulum balances at phi = ay / g, which is the
         // exact balance's tan(roll): report atan(phi), the lean itself
         // (on the simulated rides this is 1 degree RMS closer to the truth).
-        roll: s.iter().map(|&x| at(&sol.roll, x).atan()).collect(),
+        roll: (0..n).map(|i| at(&sol.roll, lead(i)).atan()).collect(),
         acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),
         acc_lat: s.iter().map(|&x| at(&sol.acc_lat, x)).collect(),
         convergence: Some(sol.convergence),

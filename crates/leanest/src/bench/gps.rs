@@ -2,6 +2,10 @@
 //! on the simulated bicycle scenarios, optimal control against the steady
 //! baseline, scored at every 1 Hz fix against the simulator's truth.
 //!
+//! The `-lead` rows read both methods' roll a lean lead ahead along the
+//! path ([`Params::lean_lead`]), the lead measured with the IMU of a
+//! separate calibration ride ([`super::gps_lead`]).
+//!
 //! Both use the receiver's Doppler course for the curvature
 //! ([`estimate_with_courses`]). A fix describes the antenna `latency` s
 //! before its time stamp (0.2 s for the simulated bicycle receiver, as
@@ -10,6 +14,7 @@
 
 use std::time::Instant;
 
+use super::gps_floor::band_floor;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;
@@ -34,6 +39,14 @@ pub struct GpsScore {
     pub acc_long_rmse_g: f64,
     /// acc_lat RMSE against `acc_lat_ref`, g.
     pub acc_lat_rmse_g: f64,
+    /// Lean lead of this row's roll, s (0 but for the `-lead` rows).
+    pub lean_lead_s: f64,
+    /// The acc_lat truth's own part above the fixes' Nyquist frequency, at
+    /// the fixes, g ([`super::gps_floor`]): what a reconstruction exact
+    /// below it and blind above it misses.
+    pub acc_lat_floor_g: f64,
+    /// The same for roll, deg.
+    pub roll_floor_deg: f64,
     /// Wall time of the estimate per km of ride, s/km.
     pub seconds_per_km: f64,
     /// CPU time of the estimate per km of ride, s/km (the machine is shared).
@@ -71,16 +84,28 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
 
 /// Simulate `scenario` with `seed` at 10 Hz and score both methods.
 pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScore>, GpsBenchError> {
-    run_one_dump(scenario, seed, params, None)
+    run_one_dump(
+        scenario,
+        seed,
+        params,
+        &CourseFitConfig::default(),
+        0.0,
+        None,
+    )
 }
 
-/// [`run_one`], also writing per-fix truth and estimates
+/// [`run_one`] with the course-fit settings `fit` (its `speed_sigma` is
+/// replaced by the simulated receiver's) and `lean_lead` s for the `-lead`
+/// rows (measured by [`super::gps_lead::calibrate_lean_lead`]; `run_one`
+/// gives 0), also writing per-fix truth and estimates
 /// (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
 /// (`DIR/SCENARIO-SEED-mesh.csv`) when `dump` names a directory.
 pub fn run_one_dump(
     scenario: &str,
     seed: u64,
     params: &Params,
+    fit: &CourseFitConfig,
+    lean_lead: f64,
     dump: Option<&std::path::Path>,
 ) -> Result<Vec<GpsScore>, GpsBenchError> {
     let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
@@ -133,13 +158,24 @@ pub fn run_one_dump(
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
     let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
-    for (method, name) in [(Method::Ocp, "ocp"), (Method::Steady, "steady")] {
+    // The `-lead` rows are given the lead measured with an IMU on another
+    // ride, as a user would pass it after `--reference imu`.
+    let told = Params {
+        lean_lead,
+        ..*params
+    };
+    for (method, name, params) in [
+        (Method::Ocp, "ocp", params),
+        (Method::Steady, "steady", params),
+        (Method::Ocp, "ocp-lead", &told),
+        (Method::Steady, "steady-lead", &told),
+    ] {
         let (t0, c0) = (Instant::now(), cpu_time());
         let courses = Courses {
             course: &course_fix,
             config: CourseFitConfig {
                 speed_sigma: cfg.sensors.gnss.speed_sigma,
-                ..CourseFitConfig::default()
+                ..*fit
             },
         };
         let est = estimate_with_courses(
@@ -173,6 +209,9 @@ pub fn run_one_dump(
         // Truth at the instant each fix describes.
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
+        let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
+        let nyquist = cfg.sensors.gnss.rate / 2.0;
+        let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
         if dump.is_some() {
             if cols.is_empty() {
                 cols.push(("t".into(), est.t.clone()));
@@ -220,6 +259,9 @@ pub fn run_one_dump(
             roll_rmse_deg: rmse(&est.roll, &pick(roll_ref)).to_degrees(),
             acc_long_rmse_g: rmse(&est.acc_long, &pick(ax_ref)) / g,
             acc_lat_rmse_g: rmse(&est.acc_lat, &pick(ay_ref)) / g,
+            lean_lead_s: params.lean_lead,
+            acc_lat_floor_g: floor(ay_ref) / g,
+            roll_floor_deg: floor(roll_ref).to_degrees(),
             seconds_per_km: secs / km.max(1e-9),
             cpu_seconds_per_km: cpu / km.max(1e-9),
             iterations: est.convergence.map_or(0, |c| c.iterations),
@@ -267,6 +309,26 @@ pub fn table(scores: &[GpsScore]) -> String {
             r.cpu_seconds_per_km,
             r.iterations,
             if r.converged { "" } else { " (not converged)" }
+        ));
+    }
+    s
+}
+
+/// Markdown table of each ride's band-limit floor ([`super::gps_floor`]),
+/// one row per scenario and seed.
+pub fn floor_table(scores: &[GpsScore]) -> String {
+    let mut s = String::from(
+        "| scenario | seed | roll floor deg | acc_lat floor g |\n|---|---:|---:|---:|\n",
+    );
+    let mut seen: Vec<(&str, u64)> = Vec::new();
+    for r in scores {
+        if seen.contains(&(r.scenario.as_str(), r.seed)) {
+            continue;
+        }
+        seen.push((r.scenario.as_str(), r.seed));
+        s.push_str(&format!(
+            "| {} | {} | {:.2} | {:.3} |\n",
+            r.scenario, r.seed, r.roll_floor_deg, r.acc_lat_floor_g
         ));
     }
     s

@@ -4,6 +4,8 @@
 pub mod car;
 pub mod car_sweep;
 pub mod gps;
+pub mod gps_floor;
+pub mod gps_lead;
 pub mod imu;
 mod imu_markdown;
 mod imu_score;

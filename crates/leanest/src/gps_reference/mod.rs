@@ -15,10 +15,13 @@
 //! 4. [`validate`]: the GPS estimator on those fixes, scored ([`RollScore`])
 //!    against the IMU roll, and against the truth `roll_ref` of a simulated
 //!    log.
+//! 5. [`estimate_lean_lead`]: how far the rider's lean runs ahead of the
+//!    steady balance, for `estimate gps --lean-lead` on GPS-only rides.
 
 mod error;
 mod imu_roll;
 mod latency;
+mod lean_lead;
 mod score;
 mod series;
 mod validate;
@@ -26,6 +29,7 @@ mod validate;
 pub use error::ReferenceError;
 pub use imu_roll::{imu_roll, ImuRoll, SpeedSource};
 pub use latency::{estimate_latency, LatencyConfig, LatencyEstimate};
+pub use lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};
 pub use score::RollScore;
 pub use series::{integrate, interp, median_step, pearson};
 pub use validate::{

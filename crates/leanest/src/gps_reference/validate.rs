@@ -7,6 +7,7 @@ use leanest_track::ride::{Ride, RideRecord};
 use super::error::ReferenceError;
 use super::imu_roll::{imu_roll, ImuRoll, SpeedSource};
 use super::latency::{estimate_latency, LatencyConfig, LatencyEstimate};
+use super::lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};
 use super::score::RollScore;
 use super::series::interp;
 use crate::imu_pipeline::EstimatorOptions;
@@ -24,6 +25,8 @@ pub struct ReferenceOptions {
     pub latency: LatencyConfig,
     /// Use this GNSS latency (s) instead of searching for it.
     pub fixed_latency: Option<f64>,
+    /// The lean-lead search.
+    pub lean_lead: LeanLeadConfig,
 }
 
 /// The fixes of a canonical log: rows with a finite `lat` and `lon`.
@@ -171,6 +174,10 @@ pub struct ValidationReport {
     pub imu_vs_truth: Option<RollScore>,
     /// GPS roll against `roll_ref` at the fixes (simulated logs only).
     pub gps_vs_truth: Option<RollScore>,
+    /// How far the rider's lean (the IMU roll) leads the balance of the
+    /// IMU's yaw rate and speed: the `lean_lead` to give GPS-only rides;
+    /// `None` when the search found no minimum inside its range.
+    pub lean_lead: Option<LeanLead>,
 }
 
 /// A finished validation.
@@ -212,16 +219,24 @@ pub fn validate(
         .zip(&roll_imu)
         .map(|(a, b)| a - b)
         .collect();
+    let imu_valid: Vec<f64> = imu
+        .roll
+        .iter()
+        .zip(&imu.valid)
+        .map(|(x, v)| if *v { *x } else { f64::NAN })
+        .collect();
+    // The balance the IMU's own yaw rate and speed imply, at its rate.
+    let balance: Vec<f64> = imu
+        .speed
+        .iter()
+        .zip(&imu.yaw_rate)
+        .map(|(v, r)| (v * r / leanest_core::G).atan())
+        .collect();
+    let lean_lead = estimate_lean_lead(&imu.t, &balance, &imu.t, &imu_valid, &opts.lean_lead);
     let truth = log.column("roll_ref");
     let (imu_vs_truth, gps_vs_truth) = match truth {
         Some(r) => {
             let at = |t: f64| interp(log.t(), r, t).unwrap_or(f64::NAN);
-            let imu_valid: Vec<f64> = imu
-                .roll
-                .iter()
-                .zip(&imu.valid)
-                .map(|(x, v)| if *v { *x } else { f64::NAN })
-                .collect();
             let ref_imu: Vec<f64> = imu.t.iter().map(|&t| at(t)).collect();
             let ref_gps: Vec<f64> = t_log.iter().map(|&t| at(t)).collect();
             (
@@ -240,6 +255,7 @@ pub fn validate(
         steady_vs_imu: RollScore::of(&estimate.roll_steady, &roll_imu),
         imu_vs_truth,
         gps_vs_truth,
+        lean_lead,
     };
     Ok(Validation {
         estimate,

@@ -3,7 +3,9 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest::bench::gps::{run_one_dump, scaling, scaling_table, table};
+use leanest::bench::gps::{floor_table, run_one_dump, scaling, scaling_table, table};
+use leanest::bench::gps_lead::calibrate_lean_lead;
+use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::ocp::Params;
 
 /// Options of `leanest bench gps`.
@@ -18,6 +20,10 @@ pub struct Args {
     /// OCP parameter overrides (TOML).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
+    /// Course-fit settings (TOML, the keys of `estimate gps --course-fit`;
+    /// `speed_sigma` is always the simulated receiver's).
+    #[arg(long, value_name = "FILE")]
+    pub course_fit: Option<std::path::PathBuf>,
     /// Write per-fix truth and estimates and the OCP mesh solution as CSV
     /// files into this directory (for diagnosis).
     #[arg(long)]
@@ -28,6 +34,10 @@ pub struct Args {
     pub scaling: Option<Vec<f64>>,
 }
 
+/// Seed of the ride the `-lead` rows' lean lead is measured on, once per
+/// scenario, with its IMU (outside the seeds a user would score).
+const CALIBRATION_SEED: u64 = 1000;
+
 /// Run the benchmark.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let params = match &args.params {
@@ -35,6 +45,13 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
         )?,
         None => Params::default(),
+    };
+    let fit: CourseFitConfig = match &args.course_fit {
+        Some(p) => toml::from_str(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )
+        .with_context(|| format!("{}", p.display()))?,
+        None => CourseFitConfig::default(),
     };
     if let Some(kms) = &args.scaling {
         let rows = scaling(kms, &params)?;
@@ -50,9 +67,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let total = (scenarios.len() * args.seeds.len()).max(1);
     let mut scores = Vec::new();
     for (i, sc) in scenarios.iter().enumerate() {
+        let lead = calibrate_lean_lead(sc, CALIBRATION_SEED, &fit)
+            .with_context(|| format!("{sc}: measuring the lean lead"))?;
+        ui.say(&format!(
+            "{sc}: lean lead {:.3} s, measured with the IMU of seed {CALIBRATION_SEED} (IMU roll against its yaw rate's balance {:.2} -> {:.2} deg RMS over {} samples)",
+            lead.lead_s, lead.rmse_no_lead_deg, lead.rmse_led_deg, lead.samples
+        ));
         for (j, &seed) in args.seeds.iter().enumerate() {
             scores.extend(
-                run_one_dump(sc, seed, &params, args.dump.as_deref())
+                run_one_dump(sc, seed, &params, &fit, lead.lead_s, args.dump.as_deref())
                     .with_context(|| format!("{sc} seed {seed}"))?,
             );
             bar.set_position((1000 * (i * args.seeds.len() + j + 1) / total) as u64);
@@ -63,6 +86,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&scores)?);
     } else {
         print!("{}", table(&scores));
+        println!(
+            "\nWhat the fixes cannot see: the truth's part above their Nyquist frequency, at the fixes (an estimate exact below it and blind above it errs by this):\n"
+        );
+        print!("{}", floor_table(&scores));
     }
     Ok(())
 }

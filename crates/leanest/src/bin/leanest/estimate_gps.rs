@@ -47,6 +47,12 @@ pub struct Args {
     /// OCP parameter overrides (TOML).
     #[arg(long)]
     pub params: Option<PathBuf>,
+    /// Time the rider's lean leads the path, s (overrides the params
+    /// file's `lean_lead`; 0 by default, the paper's model). GPS alone
+    /// cannot see it: `--reference imu` on a ride logged with an IMU
+    /// measures it for a rider.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub lean_lead: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
     /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`), used when
     /// the ride logs the receiver's course; unset keys keep their defaults.
@@ -149,12 +155,18 @@ fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
 
 /// Run the estimate.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
-    let params = match &args.params {
+    let mut params = match &args.params {
         Some(p) => Params::from_toml(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
         )?,
         None => Params::default(),
     };
+    if let Some(lead) = args.lean_lead {
+        params.lean_lead = lead;
+        params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--lean-lead {lead}: {e}"))?;
+    }
     let course_fit = match &args.course_fit {
         Some(p) => read_course_fit(p)?,
         None => CourseFitConfig::default(),
@@ -275,6 +287,13 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ));
         say_score(&say, "GPS roll vs IMU", r.gps_vs_imu.as_ref());
         say_score(&say, "steady roll vs IMU", r.steady_vs_imu.as_ref());
+        match &r.lean_lead {
+            Some(l) => say(&format!(
+                "lean lead {:.3} s (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS over {} samples): pass --lean-lead {:.3} on GPS-only rides of this rider",
+                l.lead_s, l.rmse_no_lead_deg, l.rmse_led_deg, l.samples, l.lead_s
+            )),
+            None => say("lean lead: no minimum inside +-0.6 s (or too few samples); not measured"),
+        }
         if r.imu_vs_truth.is_some() {
             say_score(&say, "IMU roll vs truth", r.imu_vs_truth.as_ref());
             say_score(&say, "GPS roll vs truth", r.gps_vs_truth.as_ref());
