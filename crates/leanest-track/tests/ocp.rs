@@ -377,3 +377,60 @@ fn converges_on_the_bicycle_scenarios() {
     }
     assert!(failed.is_empty(), "{failed:?}");
 }
+
+/// `lean_lead` is checked like every parameter: finite, within a second.
+#[test]
+fn lean_lead_is_validated() {
+    assert_eq!(
+        Params::from_toml("lean_lead = -0.2").unwrap().lean_lead,
+        -0.2
+    );
+    for bad in ["lean_lead = 1.5", "lean_lead = nan", "lean_lead = -inf"] {
+        let e = Params::from_toml(bad).unwrap_err().to_string();
+        assert!(e.contains("lean_lead"), "{bad}: {e}");
+    }
+}
+
+/// The simulated rider leans 0.15 s ahead of the balance. Told that lead,
+/// the steady method reads its roll that far ahead along the path and
+/// comes closer to the truth; nothing but the roll changes.
+#[test]
+fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
+    use leanest_track::clothoid::{CourseFitConfig, FitMethod};
+    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+    let sr = sim_ride("bicycle-criterium", 2);
+    let courses = Courses {
+        course: &sr.course,
+        config: CourseFitConfig {
+            speed_sigma: sr.speed_sigma,
+            ..CourseFitConfig::default()
+        },
+    };
+    let run = |lean_lead: f64| {
+        let p = Params {
+            lean_lead,
+            ..Params::default()
+        };
+        estimate_with_courses(
+            &sr.ride,
+            courses,
+            Method::Steady,
+            FitMethod::default(),
+            0.5,
+            &p,
+            &mut |_, _| {},
+        )
+        .expect("estimate")
+    };
+    let (plain, led) = (run(0.0), run(0.15));
+    assert_eq!(plain.curvature, led.curvature);
+    assert_eq!(plain.acc_lat, led.acc_lat);
+    assert_eq!(plain.acc_long, led.acc_long);
+    assert_eq!(led.roll, led.roll_steady);
+    let (a, b) = (
+        rmse(&plain.roll, &sr.roll).to_degrees(),
+        rmse(&led.roll, &sr.roll).to_degrees(),
+    );
+    eprintln!("criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2} deg");
+    assert!(b < a, "{a} -> {b}");
+}

@@ -137,3 +137,36 @@ fn course_fit_settings_are_read_and_checked() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `--lean-lead S` reaches the estimate (the roll moves, the curvature
+/// does not) and an out-of-range lead is refused with the option named.
+#[test]
+fn lean_lead_reaches_the_roll_and_is_checked() {
+    let d = dir("lean-lead");
+    let (_, ride) = criterium_log(&d, 3);
+    let run = |out: &PathBuf, lead: &str| {
+        Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .args(["--quiet", "--no-config", "estimate", "gps"])
+            .arg(&ride)
+            .arg("-o")
+            .arg(out)
+            .args(["--method", "steady", "--lean-lead", lead])
+            .output()
+            .expect("run leanest")
+    };
+    let read = |p: &PathBuf| Log::read_path(p, &ColumnMapping::identity()).expect("read");
+    let (plain, led) = (d.join("plain.csv"), d.join("led.csv"));
+    assert!(run(&plain, "0").status.success());
+    assert!(run(&led, "0.15").status.success());
+    let (a, b) = (read(&plain), read(&led));
+    assert_eq!(a.column("curvature"), b.column("curvature"));
+    assert_ne!(a.column("roll"), b.column("roll"));
+    let bad = run(&d.join("bad.csv"), "-2");
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("--lean-lead") && err.contains("lean_lead"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
