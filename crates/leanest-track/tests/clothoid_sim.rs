@@ -187,6 +187,13 @@ fn roll_error_budget() {
             "  truth roll vs pendulum-smoothed atan(ay/g) {:.2} deg",
             rms(&|_, i| roll[i] - pend(i)).to_degrees()
         );
+        // Both read the rider's 0.15 s lead ahead (1.5 rows at 10 Hz).
+        let led = |f: &dyn Fn(usize) -> f64, i: usize| 0.5 * (f(i + 1) + f(i + 2));
+        eprintln!(
+            "  led 0.15 s: truth roll vs atan(ay/g) {:.2} deg, vs pendulum {:.2} deg",
+            rms(&|_, i| roll[i] - led(&|q| (ay[q] / g).atan(), i)).to_degrees(),
+            rms(&|_, i| roll[i] - led(&pend, i)).to_degrees()
+        );
         eprintln!(
             "  truth ay vs v^2 k (truth) {:.3} g",
             rms(&|_, i| ay[i] - v[i] * v[i] * k[i]) / g

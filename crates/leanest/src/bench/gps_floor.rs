@@ -26,7 +26,7 @@ use rustfft::FftPlanner;
 /// ends on a straight). Empty or non-finite input gives NaNs.
 pub fn band_limited(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
     let n = x.len();
-    if n == 0 || !(dt > 0.0) || x.iter().any(|v| !v.is_finite()) {
+    if n == 0 || !(dt.is_finite() && dt > 0.0) || x.iter().any(|v| !v.is_finite()) {
         return vec![f64::NAN; n];
     }
     let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v, 0.0)).collect();

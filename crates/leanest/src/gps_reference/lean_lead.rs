@@ -181,7 +181,7 @@ mod tests {
         assert!(estimate_lean_lead(&t, &s, &imu_t, &imu, &cfg).is_none());
         // A steady ramp: the mismatch falls all the way to the search's edge.
         let t: Vec<f64> = (1..9).map(|i| i as f64).collect();
-        let ramp: Vec<f64> = imu_t.iter().map(|&t| t).collect();
+        let ramp: Vec<f64> = imu_t.clone();
         let s: Vec<f64> = t.iter().map(|&t| t - 5.0).collect();
         let few = LeanLeadConfig {
             min_samples: 3,
