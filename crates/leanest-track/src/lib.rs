@@ -8,6 +8,7 @@
 
 pub use leanest_core::geodesy;
 
+pub mod antenna;
 pub mod clothoid;
 pub mod handling;
 pub mod ocp;

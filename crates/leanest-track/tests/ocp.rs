@@ -434,3 +434,71 @@ fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
     eprintln!("criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2} deg");
     assert!(b < a, "{a} -> {b}");
 }
+
+/// The simulated receiver sits 0.3 m ahead of the rear contact point and
+/// 0.9 m up: in a corner it runs on the inside and its course leads the
+/// road's by `ahead k`. Told the mount, the pipeline takes that out of the
+/// courses and speeds, and the steady lateral acceleration (the road's
+/// `v^2 k`) comes closer to the truth on the descent.
+#[test]
+fn the_antenna_mount_is_taken_out_of_the_courses() {
+    use leanest_track::antenna::AntennaMount;
+    use leanest_track::clothoid::{CourseFitConfig, FitMethod};
+    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+    let sr = sim_ride("bicycle-descent", 4);
+    let run = |antenna: AntennaMount| {
+        let courses = Courses {
+            course: &sr.course,
+            config: CourseFitConfig {
+                speed_sigma: sr.speed_sigma,
+                antenna,
+                ..CourseFitConfig::default()
+            },
+        };
+        estimate_with_courses(
+            &sr.ride,
+            courses,
+            Method::Steady,
+            FitMethod::default(),
+            0.5,
+            &Params::default(),
+            &mut |_, _| {},
+        )
+        .expect("estimate")
+    };
+    let plain = run(AntennaMount::default());
+    let told = run(AntennaMount {
+        ahead: 0.3,
+        height: 0.9,
+    });
+    let g = leanest_core::G;
+    let (a, b) = (
+        rmse(&plain.acc_lat, &sr.acc_lat) / g,
+        rmse(&told.acc_lat, &sr.acc_lat) / g,
+    );
+    eprintln!("descent seed 4 steady acc_lat RMSE: {a:.4} g, antenna told {b:.4} g");
+    assert!(b < a, "{a} -> {b}");
+    // A mount off the bike is refused, naming the antenna.
+    let courses = Courses {
+        course: &sr.course,
+        config: CourseFitConfig {
+            antenna: AntennaMount {
+                ahead: 0.0,
+                height: -1.0,
+            },
+            ..CourseFitConfig::default()
+        },
+    };
+    let err = estimate_with_courses(
+        &sr.ride,
+        courses,
+        Method::Steady,
+        FitMethod::default(),
+        0.5,
+        &Params::default(),
+        &mut |_, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("antenna height"), "{err}");
+}

@@ -35,6 +35,7 @@
 
 use super::banded::Banded;
 use super::ClothoidError;
+use crate::antenna::AntennaMount;
 use leanest_core::kinematics::wrap_pi;
 
 /// Settings of the course fit.
@@ -61,6 +62,11 @@ pub struct CourseFitConfig {
     /// the position fit's stations as they are). [`CourseCurvature::fit`]
     /// itself takes the stations it is given.
     pub station_sigma: f64,
+    /// Where the receiver's antenna sits on the bike (`[antenna]` with
+    /// `ahead` and `height`, m; zero: on the path, the paper's model). The
+    /// pipeline then takes the antenna's own motion out of each fix's
+    /// course and speed before this fit ([`crate::antenna`]).
+    pub antenna: AntennaMount,
 }
 
 impl Default for CourseFitConfig {
@@ -77,6 +83,7 @@ impl Default for CourseFitConfig {
             // the simulated bicycle rides, outside the bench's seeds).
             huber_rate: 1e-3,
             station_sigma: 1.0,
+            antenna: AntennaMount::default(),
         }
     }
 }

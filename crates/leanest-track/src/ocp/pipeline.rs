@@ -4,6 +4,7 @@
 //! tracker (or only the steady baseline) on the arc-length mesh, read back
 //! at each fix's arc length.
 
+use crate::antenna::path_velocity;
 use crate::clothoid::{
     refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod,
 };
@@ -100,6 +101,31 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     ys[i - 1] + (x - xs[i - 1]) / d * (ys[i] - ys[i - 1])
 }
 
+/// Passes of the antenna correction ([`crate::antenna`]), each with the
+/// lean and curvature of the previous fit (one: on seeds 11-13 of the
+/// simulated rides it takes the steady acc_lat from 0.046-0.050 to
+/// 0.041-0.046 g on the descent).
+const ANTENNA_PASSES: usize = 1;
+
+/// Speed at every fix: the device's where logged (`logged`, NaN where
+/// not), else `ds/dt` of the neighbouring fixes' stations `s`.
+fn gps_speeds(logged: &[f64], s: &[f64], t: &[f64]) -> Vec<f64> {
+    let n = s.len();
+    (0..n)
+        .map(|i| match logged.get(i) {
+            Some(v) if v.is_finite() => *v,
+            _ => {
+                let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+                if t[b] > t[a] {
+                    (s[b] - s[a]) / (t[b] - t[a])
+                } else {
+                    0.0
+                }
+            }
+        })
+        .collect()
+}
+
 /// Run the pipeline on `ride`. A solve that hits the iteration limit is
 /// returned with `convergence.converged == false` and a warning: callers
 /// must report it.
@@ -159,58 +185,78 @@ fn run(
         ));
     }
     // Arc length of each fix, forced non-decreasing (projections can step back).
-    let mut s: Vec<f64> = spline.fix_s().to_vec();
-    for i in 1..s.len() {
-        s[i] = s[i].max(s[i - 1]);
+    let mut s_fit: Vec<f64> = spline.fix_s().to_vec();
+    for i in 1..s_fit.len() {
+        s_fit[i] = s_fit[i].max(s_fit[i - 1]);
     }
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
-    let n = s.len();
+    let n = s_fit.len();
+    let logged: Vec<f64> = ride
+        .records
+        .iter()
+        .map(|r| r.speed.filter(|v| v.is_finite()).unwrap_or(f64::NAN))
+        .collect();
     // With a Doppler receiver (courses logged), its speeds also know the
     // distance between fixes better than the position fit does. The
     // refined stations stay on the fitted path, whose length the OCP's
     // mesh covers. (A bad `station_sigma` fails in the course fit below.)
-    if let Some(c) = &courses {
-        if c.config.station_sigma > 0.0 {
-            let v: Vec<f64> = ride
-                .records
-                .iter()
-                .map(|r| r.speed.unwrap_or(f64::NAN))
-                .collect();
-            let length = spline.length();
-            s = refine_stations(&s, &t, &v, c.config.speed_sigma, c.config.station_sigma)
-                .into_iter()
-                .map(|x| x.clamp(0.0, length))
-                .collect();
+    let stations = |v: &[f64]| -> Vec<f64> {
+        match &courses {
+            Some(c) if c.config.station_sigma > 0.0 => {
+                let length = spline.length();
+                refine_stations(&s_fit, &t, v, c.config.speed_sigma, c.config.station_sigma)
+                    .into_iter()
+                    .map(|x| x.clamp(0.0, length))
+                    .collect()
+            }
+            _ => s_fit.clone(),
         }
-    }
-    // GPS speed: the device's where logged, else ds/dt of the fixes.
-    let speed_gps: Vec<f64> = (0..n)
-        .map(|i| {
-            ride.records[i]
-                .speed
-                .filter(|v| v.is_finite())
-                .unwrap_or_else(|| {
-                    let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-                    if t[b] > t[a] {
-                        (s[b] - s[a]) / (t[b] - t[a])
-                    } else {
-                        0.0
-                    }
-                })
-        })
-        .collect();
-    let down: Vec<f64> = local
-        .down
-        .iter()
-        .map(|d| d.map_or(f64::NAN, |d| -d))
-        .collect();
-    let road_slope = RoadSlope::fit(&s, &down, 100.0).ok();
-    let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
+    };
+    let mut s = stations(&logged);
+    let mut speed_gps = gps_speeds(&logged, &s, &t);
     let from_course = match courses {
-        Some(c) => Some(
-            CourseCurvature::fit(&s, c.course, &speed_gps, &c.config)
-                .map_err(|e| PipelineError::Clothoid(e.to_string()))?,
-        ),
+        Some(c) => {
+            c.config
+                .antenna
+                .validate()
+                .map_err(PipelineError::Clothoid)?;
+            let fit = |s: &[f64], course: &[f64], v: &[f64]| {
+                CourseCurvature::fit(s, course, v, &c.config)
+                    .map_err(|e| PipelineError::Clothoid(e.to_string()))
+            };
+            let mut cc = fit(&s, c.course, &speed_gps)?;
+            // The antenna's own motion out of the courses and speeds, with
+            // the lean and curvature of the first fit. Its swing while the
+            // rider tips in (`height cos(phi) phi'`) is left in: the lean
+            // rate of a curvature fitted to 1 Hz fixes is the derivative
+            // of a smeared signal, and correcting with it made the steady
+            // roll worse (descent 2.4 -> 3.2 deg, seeds 11-13).
+            let passes = if c.config.antenna.is_zero() {
+                0
+            } else {
+                ANTENNA_PASSES
+            };
+            for _ in 0..passes {
+                let (course, v): (Vec<f64>, Vec<f64>) = (0..n)
+                    .map(|i| {
+                        let (vi, x) = (speed_gps[i], s[i]);
+                        let lean = steady_roll(vi, cc.curvature(x + vi * params.lean_lead));
+                        path_velocity(
+                            c.course[i],
+                            logged[i],
+                            cc.curvature(x),
+                            lean,
+                            0.0,
+                            &c.config.antenna,
+                        )
+                    })
+                    .unzip();
+                s = stations(&v);
+                speed_gps = gps_speeds(&v, &s, &t);
+                cc = fit(&s, &course, &speed_gps)?;
+            }
+            Some(cc)
+        }
         None => None,
     };
     let kappa_at = |x: f64| {
@@ -218,6 +264,13 @@ fn run(
             .as_ref()
             .map_or_else(|| spline.curvature(x), |c| c.curvature(x))
     };
+    let down: Vec<f64> = local
+        .down
+        .iter()
+        .map(|d| d.map_or(f64::NAN, |d| -d))
+        .collect();
+    let road_slope = RoadSlope::fit(&s, &down, 100.0).ok();
+    let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
     let curvature: Vec<f64> = s.iter().map(|&x| kappa_at(x)).collect();
     let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
     // The rider leads the path by `lean_lead` s: read the lean that far

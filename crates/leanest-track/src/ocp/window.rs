@@ -129,6 +129,47 @@ pub fn window_nodes(nk: usize, mesh: f64, s: &SolverSettings) -> Vec<(usize, usi
 }
 
 /// Nodes `a..=e` of `track` as a track of their own.
+/// Curvature scales of [`curvature_homotopy`]; the last is the track itself.
+const CURVATURE_HOMOTOPY: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
+
+/// Solve `track` from the initial state `x0` through a homotopy in its
+/// curvature: the steady warm start of the track with its curvature scaled
+/// by [`CURVATURE_HOMOTOPY`]'s first factor, then each solution as the
+/// guess for the next factor, ending on the track itself (so the result
+/// solves the actual problem; only its starting point differs). The
+/// iterations of every stage are counted.
+fn curvature_homotopy(
+    track: &Track,
+    p: &Params,
+    x0: State,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<super::solver::Stage, OcpError> {
+    let mut guess: Option<(Vec<State>, Vec<Control>)> = None;
+    let mut done = 0;
+    let mut last = None;
+    for c in CURVATURE_HOMOTOPY {
+        let scaled = Track {
+            curvature: track.curvature.iter().map(|k| k * c).collect(),
+            ..track.clone()
+        };
+        let g = guess.take().unwrap_or_else(|| {
+            let (mut gx, gu) = warm_start(&scaled, p);
+            gx[0] = x0;
+            (gx, gu)
+        });
+        let mut prog = |it: usize, j: f64| progress(done + it, j);
+        let (xs, us, mut conv) = solve_stages(&scaled, p, g, &mut prog)?;
+        done += conv.iterations;
+        conv.iterations = done;
+        guess = Some((xs, us));
+        last = Some(conv);
+    }
+    match (guess, last) {
+        (Some((xs, us)), Some(conv)) => Ok((xs, us, conv)),
+        _ => Err(OcpError::Diverged("no homotopy stage ran".into())),
+    }
+}
+
 fn sub_track(track: &Track, a: usize, e: usize) -> Track {
     Track {
         mesh: track.mesh,
@@ -180,6 +221,13 @@ pub fn solve_windowed(
         // ends; if its rollout fails, the plain steady state is retried.
         let solved = match solve_stages(&sub, p, (gx, gu), &mut prog) {
             Err(OcpError::Diverged(_)) if n > 0 => solve_stages(&sub, p, plain, &mut prog),
+            other => other,
+        };
+        // Neither guess could be rolled out (a hairpin the steady state
+        // enters too abruptly for the feedback to hold the pendulum):
+        // approach the window's curvature from a gentler copy of it.
+        let solved = match solved {
+            Err(OcpError::Diverged(_)) => curvature_homotopy(&sub, p, x0, &mut prog),
             other => other,
         };
         let (wx, wu, conv) = solved.map_err(|err| match err {

@@ -18,6 +18,7 @@ use super::gps_floor::band_floor;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;
+use leanest_track::antenna::AntennaMount;
 use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::clothoid::FitMethod;
 use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
@@ -77,6 +78,17 @@ pub enum GpsBenchError {
     Io(String),
 }
 
+/// The simulated receiver's mount as the course fit takes it: its lever
+/// arm (body FRD from the rear contact point) `[x, y, z]` is `x` ahead and
+/// `-z` up.
+pub fn simulated_antenna(cfg: &SimConfig) -> AntennaMount {
+    let arm = cfg.sensors.mount.gnss_lever_arm;
+    AntennaMount {
+        ahead: arm[0],
+        height: -arm[2],
+    }
+}
+
 fn rmse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len()).max(1);
     (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n as f64).sqrt()
@@ -94,8 +106,8 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
     )
 }
 
-/// [`run_one`] with the course-fit settings `fit` (its `speed_sigma` is
-/// replaced by the simulated receiver's) and `lean_lead` s for the `-lead`
+/// [`run_one`] with the course-fit settings `fit` (its `speed_sigma` and
+/// `antenna` are replaced by the simulated receiver's) and `lean_lead` s for the `-lead`
 /// rows (measured by [`super::gps_lead::calibrate_lean_lead`]; `run_one`
 /// gives 0), also writing per-fix truth and estimates
 /// (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
@@ -175,6 +187,7 @@ pub fn run_one_dump(
             course: &course_fix,
             config: CourseFitConfig {
                 speed_sigma: cfg.sensors.gnss.speed_sigma,
+                antenna: simulated_antenna(&cfg),
                 ..*fit
             },
         };

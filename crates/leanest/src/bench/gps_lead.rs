@@ -44,6 +44,7 @@ pub fn calibrate_lean_lead(
     opts.latency.antenna_ahead = cfg.sensors.mount.gnss_lever_arm[0];
     let config = CourseFitConfig {
         speed_sigma: cfg.sensors.gnss.speed_sigma,
+        antenna: super::gps::simulated_antenna(&cfg),
         ..*fit
     };
     let params = Params::default();
