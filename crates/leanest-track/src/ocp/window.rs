@@ -315,4 +315,40 @@ mod tests {
             vec![(0, 1000, 1000)]
         );
     }
+
+    /// A switchback entered without a transition (radius 3.3 m at 5 m/s,
+    /// 0.76 g, the curvature stepping from 0 to 0.3 1/m for 10 m): the
+    /// steady warm start asks for the full lean at once and its feedback
+    /// rollout loses the pendulum, so the direct solve diverges; the
+    /// homotopy in curvature reaches the same problem's solution.
+    #[test]
+    fn an_abrupt_switchback_is_reached_through_the_homotopy() {
+        let (k, v) = (0.3, 5.0);
+        let track = Track::sample(200.0, 0.5, |s| {
+            let kk = if (60.0..70.0).contains(&s) { k } else { 0.0 };
+            (kk, 0.0, v)
+        })
+        .expect("track");
+        let p = Params::default();
+        let direct = solve_stages(&track, &p, warm_start(&track, &p), &mut |_, _| {});
+        assert!(matches!(direct, Err(OcpError::Diverged(_))), "{direct:?}");
+        let x0 = warm_start(&track, &p).0[0];
+        let (xs, _, conv) = curvature_homotopy(&track, &p, x0, &mut |_, _| {}).expect("homotopy");
+        assert!(conv.converged, "{conv:?}");
+        // The windowed solve falls back to it by itself.
+        let w = solve_windowed(&track, &p, &mut |_, _| {}).expect("windowed");
+        assert!(w.windows.iter().all(|s| s.convergence.converged));
+        // It rides the switchback: the 10 m arc lasts 2 s, six of the
+        // pendulum's 1/omega = 0.3 s, so its lean settles on the balance
+        // v^2 k / g of the linear model (10 % for the corner it may cut).
+        let lean = xs
+            .iter()
+            .map(|x| x[crate::ocp::model::PHI])
+            .fold(0.0, f64::max);
+        let balance = v * v * k / p.gravity;
+        assert!(
+            (lean - balance).abs() < 0.1 * balance,
+            "peak lean {lean} vs {balance}"
+        );
+    }
 }
