@@ -393,9 +393,11 @@ fn lean_lead_is_validated() {
 
 /// The simulated rider leans 0.15 s ahead of the balance. Told that lead,
 /// the steady method reads its roll that far ahead along the path and
-/// comes closer to the truth; nothing but the roll changes.
+/// comes closer to the truth; nothing but the roll changes, also with the
+/// antenna correction on (which uses the balance lean, not the led one).
 #[test]
 fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
+    use leanest_track::antenna::AntennaMount;
     use leanest_track::clothoid::{CourseFitConfig, FitMethod};
     use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
     let sr = sim_ride("bicycle-criterium", 2);
@@ -403,6 +405,10 @@ fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
         course: &sr.course,
         config: CourseFitConfig {
             speed_sigma: sr.speed_sigma,
+            antenna: AntennaMount {
+                ahead: 0.3,
+                height: 0.9,
+            },
             ..CourseFitConfig::default()
         },
     };

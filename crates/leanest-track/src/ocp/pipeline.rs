@@ -102,9 +102,9 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 }
 
 /// Passes of the antenna correction ([`crate::antenna`]), each with the
-/// lean and curvature of the previous fit (one: on seeds 11-13 of the
-/// simulated rides it takes the steady acc_lat from 0.046-0.050 to
-/// 0.041-0.046 g on the descent).
+/// lean and curvature of the previous fit (one: `bench gps --seeds
+/// 11,12,13` takes the descent's steady acc_lat from 0.046-0.050 to
+/// 0.041-0.046 g with it).
 const ANTENNA_PASSES: usize = 1;
 
 /// Speed at every fix: the device's where logged (`logged`, NaN where
@@ -226,11 +226,16 @@ fn run(
             };
             let mut cc = fit(&s, c.course, &speed_gps)?;
             // The antenna's own motion out of the courses and speeds, with
-            // the lean and curvature of the first fit. Its swing while the
-            // rider tips in (`height cos(phi) phi'`) is left in: the lean
-            // rate of a curvature fitted to 1 Hz fixes is the derivative
-            // of a smeared signal, and correcting with it made the steady
-            // roll worse (descent 2.4 -> 3.2 deg, seeds 11-13).
+            // the balance lean and curvature of the first fit (the balance,
+            // not the led lean, so that `lean_lead` changes only the roll;
+            // with the swing left out the lean enters only through
+            // `height k sin(phi)`, where a lead matters little). The swing
+            // while the rider tips in (`height cos(phi) phi'`) is left in:
+            // the lean rate of a curvature fitted to 1 Hz fixes is the
+            // derivative of a smeared signal, and correcting with it made
+            // the steady roll worse (descent 2.4 -> 3.2 deg, `bench gps
+            // --seeds 11,12,13`). A fix with a course but no logged speed
+            // is corrected at the stations' speed and keeps no speed.
             let passes = if c.config.antenna.is_zero() {
                 0
             } else {
@@ -239,16 +244,16 @@ fn run(
             for _ in 0..passes {
                 let (course, v): (Vec<f64>, Vec<f64>) = (0..n)
                     .map(|i| {
-                        let (vi, x) = (speed_gps[i], s[i]);
-                        let lean = steady_roll(vi, cc.curvature(x + vi * params.lean_lead));
-                        path_velocity(
+                        let (vi, k) = (speed_gps[i], cc.curvature(s[i]));
+                        let (course, v) = path_velocity(
                             c.course[i],
-                            logged[i],
-                            cc.curvature(x),
-                            lean,
+                            vi,
+                            k,
+                            steady_roll(vi, k),
                             0.0,
                             &c.config.antenna,
-                        )
+                        );
+                        (course, if logged[i].is_finite() { v } else { f64::NAN })
                     })
                     .unzip();
                 s = stations(&v);

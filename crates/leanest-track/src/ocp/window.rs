@@ -128,7 +128,6 @@ pub fn window_nodes(nk: usize, mesh: f64, s: &SolverSettings) -> Vec<(usize, usi
     }
 }
 
-/// Nodes `a..=e` of `track` as a track of their own.
 /// Curvature scales of [`curvature_homotopy`]; the last is the track itself.
 const CURVATURE_HOMOTOPY: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
 
@@ -137,7 +136,9 @@ const CURVATURE_HOMOTOPY: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
 /// by [`CURVATURE_HOMOTOPY`]'s first factor, then each solution as the
 /// guess for the next factor, ending on the track itself (so the result
 /// solves the actual problem; only its starting point differs). The
-/// iterations of every stage are counted.
+/// iterations of every stage are counted (each stage may use the full
+/// iteration budget, so a window solved this way can take up to four
+/// times `max_iterations`; the failed attempts before it are not counted).
 fn curvature_homotopy(
     track: &Track,
     p: &Params,
@@ -170,6 +171,7 @@ fn curvature_homotopy(
     }
 }
 
+/// Nodes `a..=e` of `track` as a track of their own.
 fn sub_track(track: &Track, a: usize, e: usize) -> Track {
     Track {
         mesh: track.mesh,
@@ -223,9 +225,9 @@ pub fn solve_windowed(
             Err(OcpError::Diverged(_)) if n > 0 => solve_stages(&sub, p, plain, &mut prog),
             other => other,
         };
-        // Neither guess could be rolled out (a hairpin the steady state
-        // enters too abruptly for the feedback to hold the pendulum):
-        // approach the window's curvature from a gentler copy of it.
+        // Both guesses diverged (typically their rollout: a hairpin the
+        // steady state enters too abruptly for the feedback to hold the
+        // pendulum): approach the window's curvature from a gentler copy.
         let solved = match solved {
             Err(OcpError::Diverged(_)) => curvature_homotopy(&sub, p, x0, &mut prog),
             other => other,

@@ -13,9 +13,11 @@
 //! ```
 //!
 //! computed here from the simulator's densely sampled truth (an FFT, bins
-//! above `f_N` set to zero, inverse FFT). It bounds linear estimators;
-//! a prior on the road's shape (straights, arcs and clothoids, which the
-//! course fit's Huber penalty leans on) could in principle beat it.
+//! above `f_N` set to zero, inverse FFT). It is the error of one
+//! estimate, the exact in-band reconstruction, not a bound on every
+//! estimate: at the fixes' instants the out-of-band part is not orthogonal
+//! to the in-band one, and a prior on the road's shape (straights, arcs and
+//! clothoids, which the course fit's Huber penalty leans on) could beat it.
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;

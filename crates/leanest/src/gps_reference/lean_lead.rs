@@ -22,8 +22,14 @@
 //! from a ride with an IMU, it is passed to GPS-only rides of the same
 //! rider (`estimate gps --lean-lead`).
 //!
-//! The IMU roll carries its own lag (a gyro's low-pass filter delays it
-//! unless `gyro_delay` is given), which the measured lead then lacks.
+//! A gyro's low-pass filter delays the IMU roll and the yaw rate alike, so
+//! its delay cancels. The IMU roll's slow part is itself built from
+//! `v w_z / g` by the speed-based and blended estimators, which pulls the
+//! measured lead towards zero; the lead lives in the fast part, which
+//! comes from the integrated roll rate. On a slope the body's yaw rate is
+//! not the path's heading rate (their difference, `asin(tan(phi)
+//! tan(sigma))`, moves with the roll rate), which shortens the measured
+//! lead: 0.12 s on the simulated descent for a rider who leads by 0.15 s.
 
 use super::series::interp;
 
@@ -80,14 +86,25 @@ pub fn estimate_lean_lead(
     if !(cfg.step > 0.0 && cfg.max_lead > cfg.step) {
         return None;
     }
-    // Samples whose IMU roll is finite at every lead searched, so every
+    // Samples whose IMU roll is finite over the whole span of leads
+    // searched (no NaN between the IMU samples bracketing it), so every
     // candidate is scored on the same samples.
+    let m = imu_t.len().min(imu_roll.len());
+    let mut bad = vec![0usize; m + 1];
+    for k in 0..m {
+        bad[k + 1] = bad[k] + usize::from(!imu_roll[k].is_finite());
+    }
+    let finite_over = |lo: f64, hi: f64| {
+        if m == 0 || !(lo >= imu_t[0] && hi <= imu_t[m - 1]) {
+            return false;
+        }
+        let a = imu_t[..m].partition_point(|&x| x < lo).saturating_sub(1);
+        let b = imu_t[..m].partition_point(|&x| x <= hi).min(m - 1);
+        bad[b + 1] == bad[a]
+    };
     let all: Vec<usize> = (0..t.len().min(balance.len()))
         .filter(|&i| {
-            balance[i].is_finite()
-                && [-cfg.max_lead, 0.0, cfg.max_lead]
-                    .iter()
-                    .all(|&d| interp(imu_t, imu_roll, t[i] - d).is_some_and(|r| r.is_finite()))
+            balance[i].is_finite() && finite_over(t[i] - cfg.max_lead, t[i] + cfg.max_lead)
         })
         .collect();
     let stride = all.len().div_ceil(cfg.max_samples.max(1)).max(1);
@@ -169,6 +186,16 @@ mod tests {
         };
         let m = estimate_lean_lead(&t, &balance, &imu_t, &imu, &thin).expect("a lead");
         assert!(m.samples <= 200 && (m.lead_s - 0.17).abs() < 1e-3, "{m:?}");
+        // A hole in the IMU roll: every sample within a search span of it
+        // (0.6 s each side: 12 of the 0.1 s samples, 13 with the bracketing
+        // IMU samples) is left out, and the lead is the same.
+        let mut holed = imu.clone();
+        holed[5000] = f64::NAN;
+        let h = estimate_lean_lead(&t, &balance, &imu_t, &holed, &LeanLeadConfig::default())
+            .expect("a lead");
+        let gone = l.samples - h.samples;
+        assert!((11..=13).contains(&gone), "{gone} samples left out");
+        assert!((h.lead_s - 0.17).abs() < 1e-3, "{h:?}");
     }
 
     #[test]

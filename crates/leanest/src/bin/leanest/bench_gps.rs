@@ -21,7 +21,7 @@ pub struct Args {
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
     /// Course-fit settings (TOML, the keys of `estimate gps --course-fit`;
-    /// `speed_sigma` is always the simulated receiver's).
+    /// `speed_sigma` and `[antenna]` are always the simulated receiver's).
     #[arg(long, value_name = "FILE")]
     pub course_fit: Option<std::path::PathBuf>,
     /// Write per-fix truth and estimates and the OCP mesh solution as CSV

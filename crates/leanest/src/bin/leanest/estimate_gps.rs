@@ -54,8 +54,10 @@ pub struct Args {
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub lean_lead: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
-    /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`), used when
-    /// the ride logs the receiver's course; unset keys keep their defaults.
+    /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`, and an
+    /// `[antenna]` table with `ahead` and `height` in m, where the receiver
+    /// sits from the rear contact point), used when the ride logs the
+    /// receiver's course; unset keys keep their defaults.
     #[arg(long, value_name = "FILE")]
     pub course_fit: Option<PathBuf>,
     /// Write the corner table here.
@@ -292,7 +294,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
                 "lean lead {:.3} s (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS over {} samples): pass --lean-lead {:.3} on GPS-only rides of this rider",
                 l.lead_s, l.rmse_no_lead_deg, l.rmse_led_deg, l.samples, l.lead_s
             )),
-            None => say("lean lead: no minimum inside +-0.6 s (or too few samples); not measured"),
+            None => say(&format!(
+                "lean lead: no minimum inside +-{} s (or too few samples); not measured",
+                leanest::gps_reference::LeanLeadConfig::default().max_lead
+            )),
         }
         if r.imu_vs_truth.is_some() {
             say_score(&say, "IMU roll vs truth", r.imu_vs_truth.as_ref());
