@@ -264,7 +264,7 @@ fn correcting_the_latency_brings_the_gps_roll_closer_to_the_imu() {
 /// The IMU roll and the yaw rate whose balance it is compared with pass
 /// the same gyro filter, so its delay cancels. What is left: the blend's
 /// own roll error and the rider's 0.4 deg roll oscillation, which the
-/// balance does not share; on criterium seeds 1-5 they put the lead at
+/// balance does not share; on criterium seeds 2-5 and 1000 they put the lead at
 /// 0.152-0.177 s, so 0.04 s is allowed. Passing the measured lead must
 /// bring the GPS roll closer to the truth.
 #[test]
