@@ -326,6 +326,42 @@ fn sim_ride(name: &str, seed: u64) -> SimRide {
     }
 }
 
+/// The steady method on `sr` with the simulated receiver's noise, the
+/// antenna `mount` (ahead, height, m) and the rider's `lean_lead`.
+fn steady_on(
+    sr: &SimRide,
+    mount: (f64, f64),
+    lean_lead: f64,
+) -> Result<leanest_track::ocp::pipeline::Estimate, leanest_track::ocp::pipeline::PipelineError> {
+    use leanest_track::antenna::AntennaMount;
+    use leanest_track::clothoid::{CourseFitConfig, FitMethod};
+    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+    let courses = Courses {
+        course: &sr.course,
+        config: CourseFitConfig {
+            speed_sigma: sr.speed_sigma,
+            antenna: AntennaMount {
+                ahead: mount.0,
+                height: mount.1,
+            },
+            ..CourseFitConfig::default()
+        },
+    };
+    let p = Params {
+        lean_lead,
+        ..Params::default()
+    };
+    estimate_with_courses(
+        &sr.ride,
+        courses,
+        Method::Steady,
+        FitMethod::default(),
+        0.5,
+        &p,
+        &mut |_, _| {},
+    )
+}
+
 fn rmse(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len().max(1) as f64).sqrt()
 }
@@ -397,37 +433,8 @@ fn lean_lead_is_validated() {
 /// antenna correction on (which uses the balance lean, not the led one).
 #[test]
 fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
-    use leanest_track::antenna::AntennaMount;
-    use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
     let sr = sim_ride("bicycle-criterium", 2);
-    let courses = Courses {
-        course: &sr.course,
-        config: CourseFitConfig {
-            speed_sigma: sr.speed_sigma,
-            antenna: AntennaMount {
-                ahead: 0.3,
-                height: 0.9,
-            },
-            ..CourseFitConfig::default()
-        },
-    };
-    let run = |lean_lead: f64| {
-        let p = Params {
-            lean_lead,
-            ..Params::default()
-        };
-        estimate_with_courses(
-            &sr.ride,
-            courses,
-            Method::Steady,
-            FitMethod::default(),
-            0.5,
-            &p,
-            &mut |_, _| {},
-        )
-        .expect("estimate")
-    };
+    let run = |lead: f64| steady_on(&sr, (0.3, 0.9), lead).expect("estimate");
     let (plain, led) = (run(0.0), run(0.15));
     assert_eq!(plain.curvature, led.curvature);
     assert_eq!(plain.acc_lat, led.acc_lat);
@@ -448,35 +455,9 @@ fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
 /// `v^2 k`) comes closer to the truth on the descent.
 #[test]
 fn the_antenna_mount_is_taken_out_of_the_courses() {
-    use leanest_track::antenna::AntennaMount;
-    use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
     let sr = sim_ride("bicycle-descent", 4);
-    let run = |antenna: AntennaMount| {
-        let courses = Courses {
-            course: &sr.course,
-            config: CourseFitConfig {
-                speed_sigma: sr.speed_sigma,
-                antenna,
-                ..CourseFitConfig::default()
-            },
-        };
-        estimate_with_courses(
-            &sr.ride,
-            courses,
-            Method::Steady,
-            FitMethod::default(),
-            0.5,
-            &Params::default(),
-            &mut |_, _| {},
-        )
-        .expect("estimate")
-    };
-    let plain = run(AntennaMount::default());
-    let told = run(AntennaMount {
-        ahead: 0.3,
-        height: 0.9,
-    });
+    let plain = steady_on(&sr, (0.0, 0.0), 0.0).expect("estimate");
+    let told = steady_on(&sr, (0.3, 0.9), 0.0).expect("estimate");
     let g = leanest_core::G;
     let (a, b) = (
         rmse(&plain.acc_lat, &sr.acc_lat) / g,
@@ -485,26 +466,6 @@ fn the_antenna_mount_is_taken_out_of_the_courses() {
     eprintln!("descent seed 4 steady acc_lat RMSE: {a:.4} g, antenna told {b:.4} g");
     assert!(b < a, "{a} -> {b}");
     // A mount off the bike is refused, naming the antenna.
-    let courses = Courses {
-        course: &sr.course,
-        config: CourseFitConfig {
-            antenna: AntennaMount {
-                ahead: 0.0,
-                height: -1.0,
-            },
-            ..CourseFitConfig::default()
-        },
-    };
-    let err = estimate_with_courses(
-        &sr.ride,
-        courses,
-        Method::Steady,
-        FitMethod::default(),
-        0.5,
-        &Params::default(),
-        &mut |_, _| {},
-    )
-    .unwrap_err()
-    .to_string();
+    let err = steady_on(&sr, (0.0, -1.0), 0.0).unwrap_err().to_string();
     assert!(err.contains("antenna height"), "{err}");
 }

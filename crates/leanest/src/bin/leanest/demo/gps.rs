@@ -104,8 +104,10 @@ pub fn run(
         let started = Instant::now();
         let courses = Courses {
             course: &course,
+            // The receiver as simulated: its noise and where it sits.
             config: CourseFitConfig {
                 speed_sigma: cfg.sensors.gnss.speed_sigma,
+                antenna: leanest::bench::gps::simulated_antenna(cfg),
                 ..CourseFitConfig::default()
             },
         };
