@@ -230,7 +230,8 @@ fn run(
             // not the led lean, so that `lean_lead` changes only the roll;
             // with the swing left out the lean enters only through
             // `height k sin(phi)`, where a lead matters little). The swing
-            // while the rider tips in (`height cos(phi) phi'`) is left in:
+            // while the rider tips in (`height cos(phi) phi'`) stays in the
+            // courses:
             // the lean rate of a curvature fitted to 1 Hz fixes is the
             // derivative of a smeared signal, and correcting with it made
             // the steady roll worse (descent 2.4 -> 3.2 deg, `bench gps
@@ -282,9 +283,13 @@ fn run(
     // ahead along it (`s + v lean_lead`).
     let lead = |i: usize| s[i] + speed_gps[i] * params.lean_lead;
     let roll_steady: Vec<f64> = (0..n)
-        .map(|i| match params.lean_lead == 0.0 {
-            true => steady_roll(speed_gps[i], curvature[i]),
-            false => steady_roll(speed_gps[i], kappa_at(lead(i))),
+        .map(|i| {
+            let k = if params.lean_lead == 0.0 {
+                curvature[i]
+            } else {
+                kappa_at(lead(i))
+            };
+            steady_roll(speed_gps[i], k)
         })
         .collect();
     let base = Estimate {
