@@ -283,14 +283,7 @@ fn run(
     // ahead along it (`s + v lean_lead`).
     let lead = |i: usize| s[i] + speed_gps[i] * params.lean_lead;
     let roll_steady: Vec<f64> = (0..n)
-        .map(|i| {
-            let k = if params.lean_lead == 0.0 {
-                curvature[i]
-            } else {
-                kappa_at(lead(i))
-            };
-            steady_roll(speed_gps[i], k)
-        })
+        .map(|i| steady_roll(speed_gps[i], kappa_at(lead(i))))
         .collect();
     let base = Estimate {
         t,

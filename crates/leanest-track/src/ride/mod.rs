@@ -179,6 +179,15 @@ pub struct Ride {
 }
 
 impl Ride {
+    /// The receiver's course at every record, rad (NaN where not logged),
+    /// as [`crate::ocp::pipeline::Courses`] takes it.
+    pub fn courses(&self) -> Vec<f64> {
+        self.records
+            .iter()
+            .map(|r| r.course.unwrap_or(f64::NAN))
+            .collect()
+    }
+
     /// Clean raw records (any time origin) with the default [`CleanConfig`]
     /// into a ride; `repairs` are those the reader already made.
     pub fn from_records(

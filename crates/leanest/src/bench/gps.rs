@@ -89,6 +89,15 @@ pub fn simulated_antenna(cfg: &SimConfig) -> AntennaMount {
     }
 }
 
+/// `fit` with the simulated receiver's `speed_sigma` and antenna mount.
+pub fn simulated_course_fit(cfg: &SimConfig, fit: &CourseFitConfig) -> CourseFitConfig {
+    CourseFitConfig {
+        speed_sigma: cfg.sensors.gnss.speed_sigma,
+        antenna: simulated_antenna(cfg),
+        ..*fit
+    }
+}
+
 fn rmse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len()).max(1);
     (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n as f64).sqrt()
@@ -170,6 +179,7 @@ pub fn run_one_dump(
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
     let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut floors: Option<(f64, f64)> = None;
     // The `-lead` rows are given the lead measured with an IMU on another
     // ride, as a user would pass it after `--reference imu`.
     let told = Params {
@@ -185,11 +195,7 @@ pub fn run_one_dump(
         let (t0, c0) = (Instant::now(), cpu_time());
         let courses = Courses {
             course: &course_fix,
-            config: CourseFitConfig {
-                speed_sigma: cfg.sensors.gnss.speed_sigma,
-                antenna: simulated_antenna(&cfg),
-                ..*fit
-            },
+            config: simulated_course_fit(&cfg, fit),
         };
         let est = estimate_with_courses(
             &ride,
@@ -222,9 +228,13 @@ pub fn run_one_dump(
         // Truth at the instant each fix describes.
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
-        let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
-        let nyquist = cfg.sensors.gnss.rate / 2.0;
-        let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
+        // The floors depend on the fixes only: computed at the first method.
+        let (acc_lat_floor_g, roll_floor_deg) = *floors.get_or_insert_with(|| {
+            let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
+            let nyquist = cfg.sensors.gnss.rate / 2.0;
+            let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
+            (floor(ay_ref) / g, floor(roll_ref).to_degrees())
+        });
         if dump.is_some() {
             if cols.is_empty() {
                 cols.push(("t".into(), est.t.clone()));
@@ -273,8 +283,8 @@ pub fn run_one_dump(
             acc_long_rmse_g: rmse(&est.acc_long, &pick(ax_ref)) / g,
             acc_lat_rmse_g: rmse(&est.acc_lat, &pick(ay_ref)) / g,
             lean_lead_s: params.lean_lead,
-            acc_lat_floor_g: floor(ay_ref) / g,
-            roll_floor_deg: floor(roll_ref).to_degrees(),
+            acc_lat_floor_g,
+            roll_floor_deg,
             seconds_per_km: secs / km.max(1e-9),
             cpu_seconds_per_km: cpu / km.max(1e-9),
             iterations: est.convergence.map_or(0, |c| c.iterations),

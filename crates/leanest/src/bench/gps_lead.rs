@@ -42,18 +42,10 @@ pub fn calibrate_lean_lead(
     // The latency search compares headings at the antenna, which sits this
     // far ahead of the rear contact point.
     opts.latency.antenna_ahead = cfg.sensors.mount.gnss_lever_arm[0];
-    let config = CourseFitConfig {
-        speed_sigma: cfg.sensors.gnss.speed_sigma,
-        antenna: super::gps::simulated_antenna(&cfg),
-        ..*fit
-    };
+    let config = super::gps::simulated_course_fit(&cfg, fit);
     let params = Params::default();
     let v = validate(&log, &opts, &mut |ride| {
-        let course: Vec<f64> = ride
-            .records
-            .iter()
-            .map(|r| r.course.unwrap_or(f64::NAN))
-            .collect();
+        let course = ride.courses();
         let courses = Courses {
             course: &course,
             config,

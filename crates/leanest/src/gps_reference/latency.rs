@@ -41,7 +41,7 @@
 use leanest_core::kinematics::wrap_pi;
 
 use super::error::ReferenceError;
-use super::series::{integrate, interp, median_step, pearson};
+use super::series::{integrate, interp, median_step, parabola_vertex, pearson};
 
 /// Settings of the latency search.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -222,13 +222,7 @@ pub fn estimate_latency(
         });
     }
     let (rm, rp) = (rho[j0 - 1], rho[j0 + 1]);
-    let den = rm - 2.0 * peak + rp;
-    let frac = if den < 0.0 {
-        (0.5 * (rm - rp) / den).clamp(-0.5, 0.5)
-    } else {
-        0.0
-    };
-    let latency = lags[j0] + frac * h;
+    let latency = lags[j0] + parabola_vertex(rm, peak, rp) * h;
     Ok(LatencyEstimate {
         latency,
         peak_corr: peak,

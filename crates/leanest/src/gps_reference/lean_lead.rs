@@ -31,7 +31,7 @@
 //! tan(sigma))`, moves with the roll rate), which shortens the measured
 //! lead: 0.12 s on the simulated descent for a rider who leads by 0.15 s.
 
-use super::series::interp;
+use super::series::{interp, parabola_vertex};
 
 /// Grid of the lead search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,13 +135,7 @@ pub fn estimate_lean_lead(
         return None;
     }
     // Vertex of the parabola through the best point and its neighbours.
-    let (y0, y1, y2) = (grid[best - 1].1, grid[best].1, grid[best + 1].1);
-    let curv = y0 - 2.0 * y1 + y2;
-    let shift = if curv > 0.0 {
-        (0.5 * (y0 - y2) / curv).clamp(-0.5, 0.5)
-    } else {
-        0.0
-    };
+    let shift = parabola_vertex(grid[best - 1].1, grid[best].1, grid[best + 1].1);
     let lead = grid[best].0 + shift * cfg.step;
     let n = fixes.len() as f64;
     Some(LeanLead {

@@ -46,11 +46,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         )?,
         None => Params::default(),
     };
-    let fit: CourseFitConfig = match &args.course_fit {
-        Some(p) => toml::from_str(
-            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-        )
-        .with_context(|| format!("{}", p.display()))?,
+    let fit = match &args.course_fit {
+        Some(p) => crate::estimate_gps::read_course_fit(p)?,
         None => CourseFitConfig::default(),
     };
     if let Some(kms) = &args.scaling {

@@ -149,7 +149,7 @@ fn say_score(say: &dyn Fn(&str), what: &str, s: Option<&RollScore>) {
 
 /// The course-fit settings of `path` (unset keys keep their defaults,
 /// unknown ones are an error: a typo must not silently keep a default).
-fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
+pub fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     toml::from_str(&text).with_context(|| format!("{}", path.display()))
@@ -189,11 +189,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         };
         // The Doppler course, where the receiver logged it, gives about half
         // the curvature error of the position fit (README, GPS status).
-        let course: Vec<f64> = ride
-            .records
-            .iter()
-            .map(|r| r.course.unwrap_or(f64::NAN))
-            .collect();
+        let course = ride.courses();
         if course.iter().any(|c| c.is_finite()) {
             let courses = Courses {
                 course: &course,
