@@ -23,8 +23,9 @@
 //! ahead, 0.9 m up) the relation with the true `k`, `phi`, `phi'` explains
 //! the course error: 1.58 deg RMS at the fixes, 0.97 deg once corrected,
 //! the receiver's own noise (0.2 m/s at 12 m/s). The pipeline corrects
-//! with `phi' = 0`: a lean rate taken from a curvature fitted to 1 Hz
-//! fixes does more harm than good.
+//! the offset terms with `phi' = 0` and leaves the swing to the course
+//! fit, which models it ([`crate::clothoid::CourseCurvature`]): subtracting
+//! a lean rate taken from a curvature fitted to 1 Hz fixes diverges.
 
 /// Where the antenna sits on the bike, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]

@@ -240,7 +240,7 @@ fn roll_error_budget() {
                     speed_sigma: sv,
                     ..CourseFitConfig::default()
                 };
-                let kf = CourseCurvature::fit(sfix, &cs, &vs, &cc).expect("course fit");
+                let kf = CourseCurvature::fit(sfix, &cs, &vs, &cc, 0.0).expect("course fit");
                 let k2 = |j: usize| kf.curvature(sfix[j]);
                 eprintln!("  course fit h {h} lambda {lambda:e}: kappa RMSE {:.5}, roll (gnss v, described) {:.2} deg, (true v) {:.2}",
                     rms(&|j, i| k2(j) - k[d(j, i)]),

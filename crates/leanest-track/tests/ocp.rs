@@ -429,23 +429,28 @@ fn lean_lead_is_validated() {
 
 /// The simulated rider leans 0.15 s ahead of the balance. Told that lead,
 /// the steady method reads its roll that far ahead along the path and
-/// comes closer to the truth; nothing but the roll changes, also with the
-/// antenna correction on (which uses the balance lean, not the led one).
+/// comes closer to the truth. Without an antenna mount nothing but the
+/// roll changes; with one, the course fit also places the antenna's swing
+/// at the led lean, which moves the curvature and brings the roll closer
+/// still.
 #[test]
-fn a_lean_lead_moves_only_the_roll_and_brings_it_closer() {
+fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
     let sr = sim_ride("bicycle-criterium", 2);
-    let run = |lead: f64| steady_on(&sr, (0.3, 0.9), lead).expect("estimate");
-    let (plain, led) = (run(0.0), run(0.15));
+    let run = |mount: (f64, f64), lead: f64| steady_on(&sr, mount, lead).expect("estimate");
+    let (plain, led) = (run((0.0, 0.0), 0.0), run((0.0, 0.0), 0.15));
     assert_eq!(plain.curvature, led.curvature);
     assert_eq!(plain.acc_lat, led.acc_lat);
     assert_eq!(plain.acc_long, led.acc_long);
     assert_eq!(led.roll, led.roll_steady);
-    let (a, b) = (
-        rmse(&plain.roll, &sr.roll).to_degrees(),
-        rmse(&led.roll, &sr.roll).to_degrees(),
+    let told = run((0.3, 0.9), 0.15);
+    assert_ne!(told.curvature, led.curvature);
+    let err = |e: &leanest_track::ocp::pipeline::Estimate| rmse(&e.roll, &sr.roll).to_degrees();
+    let (a, b, c) = (err(&plain), err(&led), err(&told));
+    eprintln!(
+        "criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2} deg, led with the mount {c:.2} deg"
     );
-    eprintln!("criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2} deg");
     assert!(b < a, "{a} -> {b}");
+    assert!(c < b, "{b} -> {c}");
 }
 
 /// The simulated receiver sits 0.3 m ahead of the rear contact point and

@@ -27,8 +27,48 @@
 //! interval's quadratic penalty by `min(1, δ/|r_j|)` from the previous
 //! pass's rate `r_j` ([`HUBER_PASSES`] passes).
 //!
+//! **The antenna's swing.** An antenna `H` m up the bike moves sideways at
+//! `H cos(φ) φ'` while the rider tips in ([`crate::antenna`]), which turns
+//! its course by `H cos(φ) φ' / v`. With the rider in balance with the
+//! path `lean_lead` s ahead, `tan φ = v² κ(s + v lean_lead) / g`, so
+//! `φ' = v (v²/g) cos²φ κ'` and the course a fix measures is
+//!
+//! ```text
+//! c_i = θ(s_i) + β_i <κ'>_i,   β_i = H v_i² cos³φ_i / g,
+//! <κ'>_i = (κ(x_i + a_i) - κ(x_i - a_i)) / (2 a_i),   x_i = s_i + v_i lean_lead
+//! ```
+//!
+//! with `φ_i` from the previous pass (the first pass has `β = 0`) and
+//! `<κ'>` the curvature rate averaged over one fix interval around the
+//! rider's lean (`a_i` half the distance to the neighbouring fixes). With
+//! the true curvature and lead the point form explains the simulated
+//! swing (0.022 rad RMS at 10 Hz on the criterium) to 0.005 rad.
+//!
+//! Why averaged, and why modelled inside the fit rather than subtracted:
+//! a weave `κ = A sin(ω s)` is seen, with the point rate, as
+//! `c = -A cos(ω s) (1/ω - β ω)`, blind at `ω² = 1/β`, which is
+//! `f0 = sqrt(g/H) / 2π` in time whatever the speed: 0.53 Hz for `H` =
+//! 0.9 m, at a 1 Hz receiver's Nyquist frequency. Below `f0` the courses
+//! see curvature changes only by `1 - (f/f0)²`, so an unmodelled swing
+//! rounds every corner; subtracting a swing estimated from a previous fit
+//! and refitting divides by that factor and diverges (measured: three
+//! passes doubled the roll error), and modelling the point rate inside the
+//! fit lets course noise into the near-blind band (a criterium seed's
+//! roundabout came out as a +25/-13 degree zigzag). Averaged over one fix
+//! interval (`a = v T / 2`, fixes every `T` s) the weave is seen as
+//! `-A cos(ω s) (1/ω - β sin(ω a) / a)`, which vanishes only where
+//! `(4 H / (g T²)) x sin x = 1` with `x = ω a`: never below the fix rate
+//! (`x < π`, where `x sin x <= 1.82`) while `H < g T² / 7.3` (1.3 m at
+//! 1 Hz). The swing below the fixes' Nyquist frequency keeps at least
+//! `sin(π/2) / (π/2) = 64 %` of its gain; what the fixes cannot resolve
+//! stays noise. The penalty then smooths what the courses see weakly: the
+//! defaults are a nearly pure total-variation penalty (λ large, δ small,
+//! `2 λ δ = 200` per unit of curvature jump), which favours straights and
+//! arcs joined by short transitions, as roads are.
+//!
 //! Every residual is linear in the unknowns, so each pass is one banded
-//! Cholesky solve (half-bandwidth 3), in time linear in the ride's length.
+//! Cholesky solve (half-bandwidth 3, wider by the knots one fix interval
+//! spans when the swing is modelled), in time linear in the ride's length.
 //! The stations `s_i` come from the position fit
 //! ([`super::ClothoidSpline::fix_s`]), refined with the receiver's speeds
 //! by the pipeline ([`super::refine_stations`], `station_sigma`).
@@ -37,6 +77,7 @@ use super::banded::Banded;
 use super::ClothoidError;
 use crate::antenna::AntennaMount;
 use leanest_core::kinematics::wrap_pi;
+use leanest_core::G;
 
 /// Settings of the course fit.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -67,6 +108,10 @@ pub struct CourseFitConfig {
     /// pipeline then takes the antenna's own motion out of each fix's
     /// course and speed before this fit ([`crate::antenna`]).
     pub antenna: AntennaMount,
+    /// Model the antenna's swing while the rider tips in (the module's
+    /// `β <κ'>` term; only with `antenna.height > 0`). Off, the swing stays
+    /// in the courses as noise (for comparisons).
+    pub swing: bool,
 }
 
 impl Default for CourseFitConfig {
@@ -74,21 +119,35 @@ impl Default for CourseFitConfig {
         // Chosen on the simulated bicycle rides (tests/clothoid_sim.rs).
         CourseFitConfig {
             knot_spacing: 4.0,
-            lambda: 30.0,
+            // With δ below, a nearly pure total-variation penalty of
+            // 2 λ δ = 200 per unit of curvature jump (module docs), chosen
+            // with `bench gps` on seeds 11-13 and 21-28 (2 λ δ = 60 and
+            // 600 were worse on one ride each), outside the bench's seeds
+            // 1-3. Against session 5's λ = 30, δ = 1e-3, the led steady roll
+            // went 3.29 -> 2.93 deg (criterium) and 2.15 -> 1.94 deg
+            // (descent), the steady acc_lat 0.080 -> 0.068 and 0.046 ->
+            // 0.038 g (means over the 8 seeds, swing modelled); without
+            // the swing it still helps the descent (1.93 deg).
+            lambda: 1e6,
             speed_sigma: 0.2,
             min_speed: 2.0,
-            // A road clothoid's rate 1/A^2 at A = 31.6 m: gentler
-            // transitions are smoothed as before, sharper corner entries
-            // keep their sharpness (session 5, tuned on seeds 11-13 of
-            // the simulated bicycle rides, outside the bench's seeds).
-            huber_rate: 1e-3,
+            // Curvature rates below 1/A^2 at A = 100 m are smoothed
+            // quadratically (hard, with this λ); sharper corner entries
+            // cost only linearly and keep their sharpness.
+            huber_rate: 1e-4,
             station_sigma: 1.0,
             antenna: AntennaMount::default(),
+            swing: true,
         }
     }
 }
 
-/// Reweighting passes of the Huber penalty (each one banded solve).
+/// Longest window of the swing's averaged lean rate, s of travel (one
+/// side): bounds the band across a gap in the fixes.
+const MAX_SWING_WINDOW: f64 = 1.0;
+
+/// Reweighting passes of the Huber penalty and of the swing's `β` (each
+/// one banded solve).
 const HUBER_PASSES: usize = 8;
 
 /// Add the residual `sum_e a x - r0` to the normal equations:
@@ -113,14 +172,27 @@ pub struct CourseCurvature {
     kappa: Vec<f64>,
 }
 
+/// One fix's place in the fit: its knot interval `j` and offset `u`, and
+/// for the swing the curvature (`kappa`) and the curvature rate (`rate`)
+/// at the rider's lean as combinations `Σ c x[i]` of the unknowns.
+struct Row {
+    j: usize,
+    u: f64,
+    kappa: [(usize, f64); 2],
+    rate: Vec<(usize, f64)>,
+}
+
 impl CourseCurvature {
     /// Fit from stations `s` (non-decreasing, m), courses `course` (rad
-    /// from north towards east, NaN where missing) and speeds `speed` (m/s).
+    /// from north towards east, NaN where missing) and speeds `speed` (m/s),
+    /// for a rider whose lean leads the path by `lean_lead` s (where the
+    /// antenna's swing is modelled, `cfg.antenna.height > 0`).
     pub fn fit(
         s: &[f64],
         course: &[f64],
         speed: &[f64],
         cfg: &CourseFitConfig,
+        lean_lead: f64,
     ) -> Result<CourseCurvature, ClothoidError> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if !(pos(cfg.knot_spacing)
@@ -131,9 +203,13 @@ impl CourseCurvature {
             && cfg.huber_rate.is_finite()
             && cfg.huber_rate >= 0.0
             && cfg.station_sigma.is_finite()
-            && cfg.station_sigma >= 0.0)
+            && cfg.station_sigma >= 0.0
+            && cfg.antenna.height.is_finite()
+            && lean_lead.is_finite())
         {
-            return Err(ClothoidError::Config(format!("{cfg:?}")));
+            return Err(ClothoidError::Config(format!(
+                "{cfg:?}, lean_lead {lean_lead}"
+            )));
         }
         if s.len() != course.len() || s.len() != speed.len() {
             return Err(ClothoidError::Config(format!(
@@ -143,7 +219,7 @@ impl CourseCurvature {
                 speed.len()
             )));
         }
-        // Usable fixes, with the course unwrapped along the ride.
+        // Usable fixes (station, unwrapped course, speed), in ride order.
         let mut data: Vec<(f64, f64, f64)> = Vec::with_capacity(s.len());
         for i in 0..s.len() {
             let (si, c, v) = (s[i], course[i], speed[i]);
@@ -151,7 +227,7 @@ impl CourseCurvature {
                 continue;
             }
             let c = data.last().map_or(c, |&(_, p, _)| p + wrap_pi(c - p));
-            data.push((si, c, v / cfg.speed_sigma));
+            data.push((si, c, v));
         }
         if data.len() < 3 {
             return Err(ClothoidError::TooFewPoints {
@@ -167,22 +243,61 @@ impl CourseCurvature {
         let k = ((total / cfg.knot_spacing).ceil() as usize).max(1);
         let h = total / k as f64;
         let n = 2 * (k + 1);
-        let mut data_nm = Banded::zeros(n, 3);
-        let mut rhs = vec![0.0; n];
-        let wmax = data.iter().fold(0.0f64, |a, d| a.max(d.2));
-        for &(si, c, w) in &data {
-            let j = (((si - s0) / h).floor().max(0.0) as usize).min(k - 1);
-            let u = si - s0 - j as f64 * h;
-            let q = u * u / (2.0 * h);
-            add(
-                &mut data_nm,
-                &mut rhs,
-                &[(2 * j, w), (2 * j + 1, w * (u - q)), (2 * j + 3, w * q)],
-                w * c,
-            );
-        }
+        let interval = |x: f64| (((x - s0) / h).floor().max(0.0) as usize).min(k - 1);
+        let swing = cfg.swing && cfg.antenna.height > 0.0;
+        // The curvature at station `y` as a combination of knot unknowns.
+        let kappa_at = |y: f64| -> [(usize, f64); 2] {
+            let m = interval(y);
+            let um = (y - s0 - m as f64 * h).clamp(0.0, h) / h;
+            [(2 * m + 1, 1.0 - um), (2 * m + 3, um)]
+        };
+        // Each fix's interval j and its offset u in it, and for its swing
+        // the curvature at the swing's station and the lean rate's
+        // curvature rate there, as combinations of unknowns.
+        let rows: Vec<Row> = (0..data.len())
+            .map(|i| {
+                let (si, _, v) = data[i];
+                let j = interval(si);
+                let xs = si + v * lean_lead;
+                // Half a fix interval on either side (module docs), at
+                // most a second's travel across a gap in the fixes.
+                let last = data.len() - 1;
+                let (prev, next) = (data[i.saturating_sub(1)].0, data[(i + 1).min(last)].0);
+                let sides = if 0 < i && i < last { 2.0 } else { 1.0 };
+                let a = (0.5 * (next - prev) / sides)
+                    .min(v * MAX_SWING_WINDOW)
+                    .max(1e-3 * h);
+                let (lo, hi) = ((xs - a).max(s0), (xs + a).min(s0 + total));
+                let mut rate = Vec::with_capacity(4);
+                if swing && hi - lo > 1e-6 * h {
+                    for (sign, y) in [(-1.0, lo), (1.0, hi)] {
+                        for (i, c) in kappa_at(y) {
+                            rate.push((i, sign * c / (hi - lo)));
+                        }
+                    }
+                }
+                Row {
+                    j,
+                    u: si - s0 - j as f64 * h,
+                    kappa: kappa_at(xs),
+                    rate,
+                }
+            })
+            .collect();
+        let p = rows
+            .iter()
+            .map(|r| {
+                let idx = r.rate.iter().map(|e| e.0).chain([2 * r.j, 2 * r.j + 3]);
+                let (lo, hi) = idx.fold((usize::MAX, 0), |(a, b), i| (a.min(i), b.max(i)));
+                hi - lo
+            })
+            .max()
+            .unwrap_or(3)
+            .max(3);
         // Continuity stiff against the best course weight (gaps ~ 1e-4 σ).
+        let wmax = data.iter().fold(0.0f64, |a, d| a.max(d.2)) / cfg.speed_sigma;
         let wc = 1e4 * wmax;
+        let mut continuity = Banded::zeros(n, p);
         for j in 0..k {
             let b = 2 * j;
             let e = [
@@ -191,19 +306,40 @@ impl CourseCurvature {
                 (b + 2, wc),
                 (b + 3, -wc * 0.5 * h),
             ];
-            add(&mut data_nm, &mut rhs, &e, 0.0);
+            add(&mut continuity, &mut [], &e, 0.0);
         }
         // The curvature-rate penalty, reweighted for the Huber form.
         let mut weight = vec![1.0; k];
-        let mut x = Vec::new();
-        // Without a penalty there is nothing to reweigh.
-        let passes = if cfg.huber_rate > 0.0 && cfg.lambda > 0.0 {
+        let mut x: Vec<f64> = Vec::new();
+        // Without a penalty or a swing there is nothing to iterate.
+        let passes = if (cfg.huber_rate > 0.0 && cfg.lambda > 0.0) || swing {
             HUBER_PASSES
         } else {
             1
         };
-        for _ in 0..passes {
-            let mut nm = data_nm.clone();
+        let mut e: Vec<(usize, f64)> = Vec::with_capacity(5);
+        for pass in 0..passes {
+            let mut nm = continuity.clone();
+            let mut rhs = vec![0.0; n];
+            for (&(_, c, v), r) in data.iter().zip(&rows) {
+                let (j, u) = (r.j, r.u);
+                let w = v / cfg.speed_sigma;
+                let q = u * u / (2.0 * h);
+                e.clear();
+                e.extend([(2 * j, w), (2 * j + 1, w * (u - q)), (2 * j + 3, w * q)]);
+                if swing && pass > 0 {
+                    let kappa: f64 = r.kappa.iter().map(|&(i, c)| c * x[i]).sum();
+                    let cos_phi = 1.0 / (v * v * kappa / G).hypot(1.0);
+                    let beta = cfg.antenna.height * v * v * cos_phi.powi(3) / G;
+                    for &(idx, c) in &r.rate {
+                        match e.iter_mut().find(|(i, _)| *i == idx) {
+                            Some(slot) => slot.1 += w * beta * c,
+                            None => e.push((idx, w * beta * c)),
+                        }
+                    }
+                }
+                add(&mut nm, &mut rhs, &e, w * c);
+            }
             for (j, &wj) in weight.iter().enumerate() {
                 let pen = (cfg.lambda * wj / h).sqrt();
                 if pen > 0.0 {
@@ -218,13 +354,15 @@ impl CourseCurvature {
             // IRLS for the Huber penalty: a rate r beyond δ weighs δ/|r|,
             // so the quadratic's minimiser is the Huber one's at the fixed
             // point.
-            for (j, wj) in weight.iter_mut().enumerate() {
-                let r = (x[2 * j + 3] - x[2 * j + 1]).abs() / h;
-                *wj = if r > cfg.huber_rate {
-                    cfg.huber_rate / r
-                } else {
-                    1.0
-                };
+            if cfg.huber_rate > 0.0 {
+                for (j, wj) in weight.iter_mut().enumerate() {
+                    let r = (x[2 * j + 3] - x[2 * j + 1]).abs() / h;
+                    *wj = if r > cfg.huber_rate {
+                        cfg.huber_rate / r
+                    } else {
+                        1.0
+                    };
+                }
             }
         }
         Ok(CourseCurvature {
@@ -283,11 +421,11 @@ mod tests {
             knot_spacing: 10.0,
             ..CourseFitConfig::default()
         };
-        let f = CourseCurvature::fit(&s, &course, &v, &cfg).unwrap();
+        let f = CourseCurvature::fit(&s, &course, &v, &cfg, 0.0).unwrap();
         for &x in &[3.0, 50.0, 200.0, 400.0] {
             assert!((f.curvature(x) - (k0 + c * (x - 3.0))).abs() < 1e-7, "{x}");
         }
-        assert!(CourseCurvature::fit(&s[..2], &course[..2], &v[..2], &cfg).is_err());
+        assert!(CourseCurvature::fit(&s[..2], &course[..2], &v[..2], &cfg, 0.0).is_err());
     }
 
     /// A criterium corner (straight, 6 m clothoid into a 14 m radius, 16 m
@@ -333,8 +471,9 @@ mod tests {
                 huber_rate: 0.0,
                 ..CourseFitConfig::default()
             };
-            let fit_l2 = CourseCurvature::fit(&s, &course, &v, &l2).unwrap();
-            let fit_h = CourseCurvature::fit(&s, &course, &v, &CourseFitConfig::default()).unwrap();
+            let fit_l2 = CourseCurvature::fit(&s, &course, &v, &l2, 0.0).unwrap();
+            let fit_h =
+                CourseCurvature::fit(&s, &course, &v, &CourseFitConfig::default(), 0.0).unwrap();
             for j in 0..=400 {
                 let x = 80.0 + 0.17 * j as f64;
                 err_l2 += (fit_l2.curvature(x) - kappa(x)).powi(2);
@@ -342,5 +481,80 @@ mod tests {
             }
         }
         assert!(err_huber < 0.8 * err_l2, "huber {err_huber} vs l2 {err_l2}");
+    }
+
+    /// A chicane (6 m clothoids into a 14 m right-hand arc of 16 m, then
+    /// the same to the left) at 12 m/s, fixes 12 m apart at four phases,
+    /// the courses those of an antenna 0.9 m up a bike whose rider leans
+    /// in balance 0.15 s ahead of the path, plus 0.01 rad of noise. Fitted
+    /// with the swing modelled, the curvature comes out closer to the road's
+    /// than with the swing left in the courses.
+    #[test]
+    fn modelling_the_swing_recovers_a_chicane() {
+        let (v, lead, height) = (12.0, 0.15, 0.9);
+        let kmax = 1.0 / 14.0;
+        let corner = |u: f64| {
+            if !(0.0..=28.0).contains(&u) {
+                0.0
+            } else if u < 6.0 {
+                kmax * u / 6.0
+            } else if u <= 22.0 {
+                kmax
+            } else {
+                kmax * (28.0 - u) / 6.0
+            }
+        };
+        let kappa = |x: f64| corner(x - 100.0) - corner(x - 128.0);
+        let heading = |x: f64| {
+            let n = 4000;
+            let d = x / n as f64;
+            (0..n)
+                .map(|i| 0.5 * d * (kappa(i as f64 * d) + kappa((i + 1) as f64 * d)))
+                .sum::<f64>()
+        };
+        // The antenna's swing `height cos(phi) phi' / v`, with the lean
+        // rate by central difference of the led balance along the path.
+        let lean = |x: f64| (v * v * kappa(x + v * lead) / G).atan();
+        let swing = |x: f64| {
+            let d = 0.05;
+            height * lean(x).cos() * (lean(x + d) - lean(x - d)) / (2.0 * d)
+        };
+        let mut noise = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            noise ^= noise << 13;
+            noise ^= noise >> 7;
+            noise ^= noise << 17;
+            (noise as f64 / u64::MAX as f64 - 0.5) * 2.0 * 0.01 * 3f64.sqrt()
+        };
+        let cfg = CourseFitConfig {
+            antenna: AntennaMount { ahead: 0.0, height },
+            ..CourseFitConfig::default()
+        };
+        let off = CourseFitConfig {
+            swing: false,
+            ..cfg
+        };
+        let (mut err_on, mut err_off, mut swing_rms) = (0.0, 0.0, 0.0);
+        for phase in [0.0, 3.1, 6.2, 9.4] {
+            let s: Vec<f64> = (0..22).map(|i| phase + 12.0 * i as f64).collect();
+            let course: Vec<f64> = s.iter().map(|&x| heading(x) + swing(x) + rnd()).collect();
+            swing_rms += s.iter().map(|&x| swing(x).powi(2)).sum::<f64>();
+            let sp = vec![v; s.len()];
+            let on = CourseCurvature::fit(&s, &course, &sp, &cfg, lead).unwrap();
+            let no = CourseCurvature::fit(&s, &course, &sp, &off, lead).unwrap();
+            for j in 0..=500 {
+                let x = 90.0 + 0.15 * j as f64;
+                err_on += (on.curvature(x) - kappa(x)).powi(2);
+                err_off += (no.curvature(x) - kappa(x)).powi(2);
+            }
+        }
+        let rms = |e: f64| (e / 2004.0).sqrt();
+        eprintln!(
+            "swing at the fixes {:.3} rad RMS; curvature RMSE with the swing modelled {:.4}, left in {:.4} 1/m",
+            (swing_rms / 88.0).sqrt(),
+            rms(err_on),
+            rms(err_off)
+        );
+        assert!(err_on < 0.7 * err_off, "on {err_on} vs off {err_off}");
     }
 }

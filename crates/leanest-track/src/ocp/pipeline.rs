@@ -221,22 +221,20 @@ fn run(
                 .validate()
                 .map_err(PipelineError::Clothoid)?;
             let fit = |s: &[f64], course: &[f64], v: &[f64]| {
-                CourseCurvature::fit(s, course, v, &c.config)
+                CourseCurvature::fit(s, course, v, &c.config, params.lean_lead)
                     .map_err(|e| PipelineError::Clothoid(e.to_string()))
             };
             let mut cc = fit(&s, c.course, &speed_gps)?;
-            // The antenna's own motion out of the courses and speeds, with
-            // the balance lean and curvature of the first fit (the balance,
-            // not the led lean, so that `lean_lead` changes only the roll;
-            // with the swing left out the lean enters only through
-            // `height k sin(phi)`, where a lead matters little). The swing
-            // while the rider tips in (`height cos(phi) phi'`) stays in the
-            // courses:
-            // the lean rate of a curvature fitted to 1 Hz fixes is the
-            // derivative of a smeared signal, and correcting with it made
-            // the steady roll worse (descent 2.4 -> 3.2 deg, `bench gps
-            // --seeds 11,12,13`). A fix with a course but no logged speed
-            // is corrected at the stations' speed and keeps no speed.
+            // The antenna's offset out of the courses and speeds (`ahead k`
+            // and `height k sin(phi)`), with the curvature and the rider's
+            // (led) lean of the first fit. The swing while the rider tips
+            // in (`height cos(phi) phi'`) is not corrected here but
+            // modelled inside the course fit ([`CourseCurvature`]):
+            // subtracting a swing estimated from a previous fit and
+            // refitting amplifies the curvature near the antenna's
+            // pendulum frequency and diverges. A fix with a course but no
+            // logged speed is corrected at the stations' speed and keeps
+            // no speed.
             let passes = if c.config.antenna.is_zero() {
                 0
             } else {
@@ -246,14 +244,9 @@ fn run(
                 let (course, v): (Vec<f64>, Vec<f64>) = (0..n)
                     .map(|i| {
                         let (vi, k) = (speed_gps[i], cc.curvature(s[i]));
-                        let (course, v) = path_velocity(
-                            c.course[i],
-                            vi,
-                            k,
-                            steady_roll(vi, k),
-                            0.0,
-                            &c.config.antenna,
-                        );
+                        let lean = steady_roll(vi, cc.curvature(s[i] + vi * params.lean_lead));
+                        let (course, v) =
+                            path_velocity(c.course[i], vi, k, lean, 0.0, &c.config.antenna);
                         (course, if logged[i].is_finite() { v } else { f64::NAN })
                     })
                     .unzip();
