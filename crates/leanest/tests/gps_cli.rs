@@ -125,6 +125,32 @@ fn course_fit_settings_are_read_and_checked() {
         "only {moved} of {} fixes moved",
         a.len()
     );
+    // With a mount the swing is modelled; `swing = false` leaves it in the
+    // courses, which moves the curvature.
+    let curvature_with = |name: &str, text: &str| {
+        let (toml, out) = (
+            d.join(format!("{name}.toml")),
+            d.join(format!("{name}.csv")),
+        );
+        std::fs::write(&toml, text).expect("write");
+        assert!(run(&out, Some(&toml)).status.success(), "{name}");
+        curvature(&out)
+    };
+    let mount = "[antenna]\nahead = 0.3\nheight = 0.9\n";
+    let (on, off) = (
+        curvature_with("swing", mount),
+        curvature_with("no-swing", &format!("swing = false\n{mount}")),
+    );
+    let moved = on
+        .iter()
+        .zip(&off)
+        .filter(|(x, y)| (*x - *y).abs() > 1e-4)
+        .count();
+    assert!(
+        moved > on.len() / 10,
+        "swing moved only {moved} of {} fixes",
+        on.len()
+    );
 
     let typo = d.join("typo.toml");
     std::fs::write(&typo, "huber = 0.0\n").expect("write");

@@ -54,10 +54,12 @@ pub struct Args {
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub lean_lead: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
-    /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`, and an
-    /// `[antenna]` table with `ahead` and `height` in m, where the receiver
-    /// sits from the rear contact point), used when the ride logs the
-    /// receiver's course; unset keys keep their defaults.
+    /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`, `swing`,
+    /// and an `[antenna]` table with `ahead` and `height` in m, where the
+    /// receiver sits from the rear contact point; with a height the fit
+    /// models the antenna's swing as the rider tips in, placed by
+    /// `--lean-lead`), used when the ride logs the receiver's course; unset
+    /// keys keep their defaults.
     #[arg(long, value_name = "FILE")]
     pub course_fit: Option<PathBuf>,
     /// Write the corner table here.
