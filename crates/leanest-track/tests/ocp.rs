@@ -327,10 +327,12 @@ fn sim_ride(name: &str, seed: u64) -> SimRide {
 }
 
 /// The steady method on `sr` with the simulated receiver's noise, the
-/// antenna `mount` (ahead, height, m) and the rider's `lean_lead`.
+/// antenna `mount` (ahead, height, m), its swing modelled or not, and the
+/// rider's `lean_lead`.
 fn steady_on(
     sr: &SimRide,
     mount: (f64, f64),
+    swing: bool,
     lean_lead: f64,
 ) -> Result<leanest_track::ocp::pipeline::Estimate, leanest_track::ocp::pipeline::PipelineError> {
     use leanest_track::antenna::AntennaMount;
@@ -344,6 +346,7 @@ fn steady_on(
                 ahead: mount.0,
                 height: mount.1,
             },
+            swing,
             ..CourseFitConfig::default()
         },
     };
@@ -430,27 +433,34 @@ fn lean_lead_is_validated() {
 /// The simulated rider leans 0.15 s ahead of the balance. Told that lead,
 /// the steady method reads its roll that far ahead along the path and
 /// comes closer to the truth. Without an antenna mount nothing but the
-/// roll changes; with one, the course fit also places the antenna's swing
-/// at the led lean, which moves the curvature and brings the roll closer
-/// still.
+/// roll changes. With the simulated mount the lead also places the
+/// antenna's swing in the course fit, so the curvature moves; and the
+/// swing modelled beats the swing left in the courses.
 #[test]
 fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
     let sr = sim_ride("bicycle-criterium", 2);
-    let run = |mount: (f64, f64), lead: f64| steady_on(&sr, mount, lead).expect("estimate");
-    let (plain, led) = (run((0.0, 0.0), 0.0), run((0.0, 0.0), 0.15));
-    assert_eq!(plain.curvature, led.curvature);
-    assert_eq!(plain.acc_lat, led.acc_lat);
-    assert_eq!(plain.acc_long, led.acc_long);
-    assert_eq!(led.roll, led.roll_steady);
-    let told = run((0.3, 0.9), 0.15);
-    assert_ne!(told.curvature, led.curvature);
+    let run = |mount: (f64, f64), swing: bool, lead: f64| {
+        steady_on(&sr, mount, swing, lead).expect("estimate")
+    };
+    let (bare, bare_led) = (run((0.0, 0.0), true, 0.0), run((0.0, 0.0), true, 0.15));
+    assert_eq!(bare.curvature, bare_led.curvature);
+    assert_eq!(bare.acc_lat, bare_led.acc_lat);
+    assert_eq!(bare.acc_long, bare_led.acc_long);
+    assert_eq!(bare_led.roll, bare_led.roll_steady);
+    let mount = (0.3, 0.9);
+    let (plain, led, unmodelled) = (
+        run(mount, true, 0.0),
+        run(mount, true, 0.15),
+        run(mount, false, 0.15),
+    );
+    assert_ne!(plain.curvature, led.curvature);
     let err = |e: &leanest_track::ocp::pipeline::Estimate| rmse(&e.roll, &sr.roll).to_degrees();
-    let (a, b, c) = (err(&plain), err(&led), err(&told));
+    let (a, b, c, d) = (err(&bare), err(&bare_led), err(&unmodelled), err(&led));
     eprintln!(
-        "criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2} deg, led with the mount {c:.2} deg"
+        "criterium seed 2 steady roll RMSE: {a:.2} deg, led 0.15 s {b:.2}; with the mount, led, swing left in {c:.2}, modelled {d:.2}"
     );
     assert!(b < a, "{a} -> {b}");
-    assert!(c < b, "{b} -> {c}");
+    assert!(d < c, "swing modelled {d} vs left in {c}");
 }
 
 /// The simulated receiver sits 0.3 m ahead of the rear contact point and
@@ -461,8 +471,8 @@ fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
 #[test]
 fn the_antenna_mount_is_taken_out_of_the_courses() {
     let sr = sim_ride("bicycle-descent", 4);
-    let plain = steady_on(&sr, (0.0, 0.0), 0.0).expect("estimate");
-    let told = steady_on(&sr, (0.3, 0.9), 0.0).expect("estimate");
+    let plain = steady_on(&sr, (0.0, 0.0), true, 0.0).expect("estimate");
+    let told = steady_on(&sr, (0.3, 0.9), true, 0.0).expect("estimate");
     let g = leanest_core::G;
     let (a, b) = (
         rmse(&plain.acc_lat, &sr.acc_lat) / g,
@@ -471,6 +481,8 @@ fn the_antenna_mount_is_taken_out_of_the_courses() {
     eprintln!("descent seed 4 steady acc_lat RMSE: {a:.4} g, antenna told {b:.4} g");
     assert!(b < a, "{a} -> {b}");
     // A mount off the bike is refused, naming the antenna.
-    let err = steady_on(&sr, (0.0, -1.0), 0.0).unwrap_err().to_string();
+    let err = steady_on(&sr, (0.0, -1.0), true, 0.0)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("antenna height"), "{err}");
 }

@@ -40,12 +40,16 @@
 //!
 //! with `φ_i` from the previous pass (the first pass has `β = 0`) and
 //! `<κ'>` the curvature rate averaged over one fix interval around the
-//! rider's lean (`a_i` half the distance to the neighbouring fixes). With
+//! rider's lean (`a_i` half the mean spacing of the neighbouring fixes; the
+//! window is clamped to the fitted span, and the lead's reach and the
+//! window to [`MAX_SWING_REACH`] knot spacings). With
 //! the true curvature and lead the point form explains the simulated
 //! swing (0.022 rad RMS at 10 Hz on the criterium) to 0.005 rad.
 //!
 //! Why averaged, and why modelled inside the fit rather than subtracted:
-//! a weave `κ = A sin(ω s)` is seen, with the point rate, as
+//! a weave `κ = A sin(ω s)` is seen, with the point rate (and taking
+//! `cos³φ ≈ 1`, the small-lean case, where `β` is largest; a lead only
+//! shifts the swing's phase), as
 //! `c = -A cos(ω s) (1/ω - β ω)`, blind at `ω² = 1/β`, which is
 //! `f0 = sqrt(g/H) / 2π` in time whatever the speed: 0.53 Hz for `H` =
 //! 0.9 m, at a 1 Hz receiver's Nyquist frequency. Below `f0` the courses
@@ -67,8 +71,9 @@
 //! arcs joined by short transitions, as roads are.
 //!
 //! Every residual is linear in the unknowns, so each pass is one banded
-//! Cholesky solve (half-bandwidth 3, wider by the knots one fix interval
-//! spans when the swing is modelled), in time linear in the ride's length.
+//! Cholesky solve (half-bandwidth 3, wider by the knots the lead's reach
+//! and one fix interval span when the swing is modelled), in time linear
+//! in the ride's length.
 //! The stations `s_i` come from the position fit
 //! ([`super::ClothoidSpline::fix_s`]), refined with the receiver's speeds
 //! by the pipeline ([`super::refine_stations`], `station_sigma`).
@@ -105,8 +110,9 @@ pub struct CourseFitConfig {
     pub station_sigma: f64,
     /// Where the receiver's antenna sits on the bike (`[antenna]` with
     /// `ahead` and `height`, m; zero: on the path, the paper's model). The
-    /// pipeline then takes the antenna's own motion out of each fix's
-    /// course and speed before this fit ([`crate::antenna`]).
+    /// pipeline then takes the antenna's offset (`ahead k`, `height k
+    /// sin(phi)`) out of each fix's course and speed before this fit
+    /// ([`crate::antenna`]), and this fit models its swing (`swing`).
     pub antenna: AntennaMount,
     /// Model the antenna's swing while the rider tips in (the module's
     /// `β <κ'>` term; only with `antenna.height > 0`). Off, the swing stays
@@ -143,8 +149,13 @@ impl Default for CourseFitConfig {
 }
 
 /// Longest window of the swing's averaged lean rate, s of travel (one
-/// side): bounds the band across a gap in the fixes.
+/// side): a gap in the fixes is no fix interval.
 const MAX_SWING_WINDOW: f64 = 1.0;
+
+/// Farthest the swing's lean station and its window reach from a fix, in
+/// knot spacings (32 m at the default 4 m: 1 s at 115 km/h). Bounds the
+/// band (memory and time) against a long lead or an absurd logged speed.
+const MAX_SWING_REACH: f64 = 8.0;
 
 /// Reweighting passes of the Huber penalty and of the swing's `β` (each
 /// one banded solve).
@@ -258,7 +269,8 @@ impl CourseCurvature {
             .map(|i| {
                 let (si, _, v) = data[i];
                 let j = interval(si);
-                let xs = si + v * lean_lead;
+                let reach = MAX_SWING_REACH * h;
+                let xs = si + (v * lean_lead).clamp(-reach, reach);
                 // Half a fix interval on either side (module docs), at
                 // most a second's travel across a gap in the fixes.
                 let last = data.len() - 1;
@@ -266,6 +278,7 @@ impl CourseCurvature {
                 let sides = if 0 < i && i < last { 2.0 } else { 1.0 };
                 let a = (0.5 * (next - prev) / sides)
                     .min(v * MAX_SWING_WINDOW)
+                    .min(reach)
                     .max(1e-3 * h);
                 let (lo, hi) = ((xs - a).max(s0), (xs + a).min(s0 + total));
                 let mut rate = Vec::with_capacity(4);
@@ -467,8 +480,11 @@ mod tests {
             let s: Vec<f64> = (0..18).map(|i| phase + 12.5 * i as f64).collect();
             let course: Vec<f64> = s.iter().map(|&x| heading(x) + rnd()).collect();
             let v = vec![12.5; s.len()];
+            // The quadratic penalty at its own best weight (session 5),
+            // not at the total-variation defaults' λ.
             let l2 = CourseFitConfig {
                 huber_rate: 0.0,
+                lambda: 30.0,
                 ..CourseFitConfig::default()
             };
             let fit_l2 = CourseCurvature::fit(&s, &course, &v, &l2, 0.0).unwrap();
@@ -556,5 +572,28 @@ mod tests {
             rms(err_off)
         );
         assert!(err_on < 0.7 * err_off, "on {err_on} vs off {err_off}");
+    }
+
+    /// A lead or a speed far beyond a bicycle's only reaches
+    /// [`MAX_SWING_REACH`] knots: the band stays narrow and the fit
+    /// finishes, finite; a NaN lead is refused.
+    #[test]
+    fn an_absurd_lead_stays_bounded() {
+        let s: Vec<f64> = (0..2000).map(|i| 12.0 * i as f64).collect();
+        let course: Vec<f64> = s.iter().map(|&x| (x / 500.0).sin()).collect();
+        let mut v = vec![12.0; s.len()];
+        v[700] = 200.0;
+        let cfg = CourseFitConfig {
+            antenna: AntennaMount {
+                ahead: 0.0,
+                height: 0.9,
+            },
+            ..CourseFitConfig::default()
+        };
+        for lead in [1e9, -1e9, 0.15] {
+            let f = CourseCurvature::fit(&s, &course, &v, &cfg, lead).unwrap();
+            assert!(f.kappa.iter().all(|k| k.is_finite()), "{lead}");
+        }
+        assert!(CourseCurvature::fit(&s, &course, &v, &cfg, f64::NAN).is_err());
     }
 }

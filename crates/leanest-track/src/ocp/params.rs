@@ -77,9 +77,10 @@ pub struct Params {
     /// balance nor the paper's pendulum, both driven by the path's own
     /// curvature, can show. Both methods' roll is read `lean_lead` ahead
     /// along the path: `phi(t) = phi_model(s + v lean_lead)`. With an
-    /// antenna mount the course fit also places the antenna's swing at
-    /// the led lean ([`crate::clothoid::CourseCurvature`]); nothing else
-    /// changes. GPS alone cannot observe it; `estimate gps --reference imu`
+    /// antenna mount the led lean also places the antenna: its offset
+    /// correction and the swing the course fit models
+    /// ([`crate::clothoid::CourseCurvature`]), so the curvature moves too;
+    /// nothing else changes. GPS alone cannot observe it; `estimate gps --reference imu`
     /// measures it for a rider from a ride logged with an IMU (the lag of
     /// the balance of the IMU's own yaw rate and speed behind its roll).
     pub lean_lead: f64,

@@ -48,9 +48,11 @@ pub struct Args {
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Time the rider's lean leads the path, s (overrides the params
-    /// file's `lean_lead`; 0 by default, the paper's model). GPS alone
-    /// cannot see it: `--reference imu` on a ride logged with an IMU
-    /// measures it for a rider.
+    /// file's `lean_lead`; 0 by default, the paper's model): the roll is
+    /// read that far ahead, and with an `[antenna]` mount in
+    /// `--course-fit` the antenna's lean and swing are placed by it too.
+    /// GPS alone cannot see it: `--reference imu` on a ride logged with an
+    /// IMU measures it for a rider.
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub lean_lead: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
