@@ -416,6 +416,41 @@ impl CourseCurvature {
 mod tests {
     use super::*;
 
+    /// A criterium corner's curvature at `u` m from its start: a 6 m
+    /// clothoid into a 14 m radius, 16 m of arc, 6 m out.
+    fn corner(u: f64) -> f64 {
+        let kmax = 1.0 / 14.0;
+        if !(0.0..=28.0).contains(&u) {
+            0.0
+        } else if u < 6.0 {
+            kmax * u / 6.0
+        } else if u <= 22.0 {
+            kmax
+        } else {
+            kmax * (28.0 - u) / 6.0
+        }
+    }
+
+    /// Heading at `x` by fine trapezoid integration of `kappa` from 0.
+    fn heading(kappa: impl Fn(f64) -> f64, x: f64) -> f64 {
+        let n = 4000;
+        let d = x / n as f64;
+        (0..n)
+            .map(|i| 0.5 * d * (kappa(i as f64 * d) + kappa((i + 1) as f64 * d)))
+            .sum()
+    }
+
+    /// Uniform noise of standard deviation `sigma` (xorshift from `seed`).
+    fn noise(seed: u64, sigma: f64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x as f64 / u64::MAX as f64 - 0.5) * 2.0 * sigma * 3f64.sqrt()
+        }
+    }
+
     /// A clothoid's exact headings are reproduced: the model holds
     /// `θ = θ0 + κ0 s + c s² / 2` exactly, so without the penalty (every
     /// segment holding a fix keeps the system regular) the fit is exact
@@ -447,38 +482,12 @@ mod tests {
     /// Huber penalty keeps the corner sharper than the quadratic one.
     #[test]
     fn huber_penalty_keeps_a_sharp_corner() {
-        let kmax = 1.0 / 14.0;
-        let kappa = |x: f64| {
-            let u = x - 100.0;
-            if !(0.0..=28.0).contains(&u) {
-                0.0
-            } else if u < 6.0 {
-                kmax * u / 6.0
-            } else if u <= 22.0 {
-                kmax
-            } else {
-                kmax * (28.0 - u) / 6.0
-            }
-        };
-        // Heading by fine trapezoid integration of the curvature.
-        let heading = |x: f64| {
-            let n = 4000;
-            let d = x / n as f64;
-            (0..n)
-                .map(|i| 0.5 * d * (kappa(i as f64 * d) + kappa((i + 1) as f64 * d)))
-                .sum::<f64>()
-        };
-        let mut noise = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = move || {
-            noise ^= noise << 13;
-            noise ^= noise >> 7;
-            noise ^= noise << 17;
-            (noise as f64 / u64::MAX as f64 - 0.5) * 2.0 * 0.016 * 3f64.sqrt()
-        };
+        let kappa = |x: f64| corner(x - 100.0);
+        let mut rnd = noise(0x9e37_79b9_7f4a_7c15u64, 0.016);
         let (mut err_l2, mut err_huber) = (0.0, 0.0);
         for phase in [0.0, 3.1, 6.2, 9.4] {
             let s: Vec<f64> = (0..18).map(|i| phase + 12.5 * i as f64).collect();
-            let course: Vec<f64> = s.iter().map(|&x| heading(x) + rnd()).collect();
+            let course: Vec<f64> = s.iter().map(|&x| heading(kappa, x) + rnd()).collect();
             let v = vec![12.5; s.len()];
             // The quadratic penalty at its own best weight (session 5),
             // not at the total-variation defaults' λ.
@@ -508,26 +517,7 @@ mod tests {
     #[test]
     fn modelling_the_swing_recovers_a_chicane() {
         let (v, lead, height) = (12.0, 0.15, 0.9);
-        let kmax = 1.0 / 14.0;
-        let corner = |u: f64| {
-            if !(0.0..=28.0).contains(&u) {
-                0.0
-            } else if u < 6.0 {
-                kmax * u / 6.0
-            } else if u <= 22.0 {
-                kmax
-            } else {
-                kmax * (28.0 - u) / 6.0
-            }
-        };
         let kappa = |x: f64| corner(x - 100.0) - corner(x - 128.0);
-        let heading = |x: f64| {
-            let n = 4000;
-            let d = x / n as f64;
-            (0..n)
-                .map(|i| 0.5 * d * (kappa(i as f64 * d) + kappa((i + 1) as f64 * d)))
-                .sum::<f64>()
-        };
         // The antenna's swing `height cos(phi) phi' / v`, with the lean
         // rate by central difference of the led balance along the path.
         let lean = |x: f64| (v * v * kappa(x + v * lead) / G).atan();
@@ -535,13 +525,7 @@ mod tests {
             let d = 0.05;
             height * lean(x).cos() * (lean(x + d) - lean(x - d)) / (2.0 * d)
         };
-        let mut noise = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            noise ^= noise << 13;
-            noise ^= noise >> 7;
-            noise ^= noise << 17;
-            (noise as f64 / u64::MAX as f64 - 0.5) * 2.0 * 0.01 * 3f64.sqrt()
-        };
+        let mut rnd = noise(0x2545_f491_4f6c_dd1du64, 0.01);
         let cfg = CourseFitConfig {
             antenna: AntennaMount { ahead: 0.0, height },
             ..CourseFitConfig::default()
@@ -553,7 +537,10 @@ mod tests {
         let (mut err_on, mut err_off, mut swing_rms) = (0.0, 0.0, 0.0);
         for phase in [0.0, 3.1, 6.2, 9.4] {
             let s: Vec<f64> = (0..22).map(|i| phase + 12.0 * i as f64).collect();
-            let course: Vec<f64> = s.iter().map(|&x| heading(x) + swing(x) + rnd()).collect();
+            let course: Vec<f64> = s
+                .iter()
+                .map(|&x| heading(kappa, x) + swing(x) + rnd())
+                .collect();
             swing_rms += s.iter().map(|&x| swing(x).powi(2)).sum::<f64>();
             let sp = vec![v; s.len()];
             let on = CourseCurvature::fit(&s, &course, &sp, &cfg, lead).unwrap();
