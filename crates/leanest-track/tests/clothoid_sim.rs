@@ -233,7 +233,7 @@ fn roll_error_budget() {
         let cs: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
         let vs: Vec<f64> = rows.iter().map(|&i| gs[i]).collect();
         for h in [2.0, 4.0, 8.0] {
-            for lambda in [1e1, 3e1, 1e2] {
+            for lambda in [1e1, 3e1, 1e2, CourseFitConfig::default().lambda] {
                 let cc = CourseFitConfig {
                     knot_spacing: h,
                     lambda,

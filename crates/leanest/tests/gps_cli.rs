@@ -113,18 +113,23 @@ fn course_fit_settings_are_read_and_checked() {
     std::fs::write(&plain, "huber_rate = 0.0\nstation_sigma = 0.0\n").expect("write");
     let plain_out = d.join("plain.csv");
     assert!(run(&plain_out, Some(&plain)).status.success());
+    // Fixes whose curvature moved by more than 1e-4 1/m, asserted to be
+    // over a tenth of them.
+    let assert_moved = |a: &[f64], b: &[f64], what: &str| {
+        assert_eq!(a.len(), b.len());
+        let moved = a
+            .iter()
+            .zip(b)
+            .filter(|(x, y)| (*x - *y).abs() > 1e-4)
+            .count();
+        assert!(
+            moved > a.len() / 10,
+            "{what} moved only {moved} of {} fixes",
+            a.len()
+        );
+    };
     let (a, b) = (curvature(&default_out), curvature(&plain_out));
-    assert_eq!(a.len(), b.len());
-    let moved = a
-        .iter()
-        .zip(&b)
-        .filter(|(x, y)| (*x - *y).abs() > 1e-4)
-        .count();
-    assert!(
-        moved > a.len() / 10,
-        "only {moved} of {} fixes moved",
-        a.len()
-    );
+    assert_moved(&a, &b, "the penalty and stations");
     // With a mount the swing is modelled; `swing = false` leaves it in the
     // courses, which moves the curvature.
     let curvature_with = |name: &str, text: &str| {
@@ -141,16 +146,7 @@ fn course_fit_settings_are_read_and_checked() {
         curvature_with("swing", mount),
         curvature_with("no-swing", &format!("swing = false\n{mount}")),
     );
-    let moved = on
-        .iter()
-        .zip(&off)
-        .filter(|(x, y)| (*x - *y).abs() > 1e-4)
-        .count();
-    assert!(
-        moved > on.len() / 10,
-        "swing moved only {moved} of {} fixes",
-        on.len()
-    );
+    assert_moved(&on, &off, "the swing");
 
     let typo = d.join("typo.toml");
     std::fs::write(&typo, "huber = 0.0\n").expect("write");
@@ -164,8 +160,9 @@ fn course_fit_settings_are_read_and_checked() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// `--lean-lead S` reaches the estimate (the roll moves, the curvature
-/// does not) and an out-of-range lead is refused with the option named.
+/// `--lean-lead S` reaches the estimate (without an antenna mount the
+/// roll moves, the curvature does not) and an out-of-range lead is
+/// refused with the option named.
 #[test]
 fn lean_lead_reaches_the_roll_and_is_checked() {
     let d = dir("lean-lead");

@@ -196,8 +196,9 @@ struct Row {
 impl CourseCurvature {
     /// Fit from stations `s` (non-decreasing, m), courses `course` (rad
     /// from north towards east, NaN where missing) and speeds `speed` (m/s),
-    /// for a rider whose lean leads the path by `lean_lead` s (where the
-    /// antenna's swing is modelled, `cfg.antenna.height > 0`).
+    /// for a rider whose lean leads the path by `lean_lead` s (used where
+    /// the antenna's swing is modelled: `cfg.swing` and
+    /// `cfg.antenna.height > 0`).
     pub fn fit(
         s: &[f64],
         course: &[f64],
@@ -284,8 +285,8 @@ impl CourseCurvature {
                 let mut rate = Vec::with_capacity(4);
                 if swing && hi - lo > 1e-6 * h {
                     for (sign, y) in [(-1.0, lo), (1.0, hi)] {
-                        for (i, c) in kappa_at(y) {
-                            rate.push((i, sign * c / (hi - lo)));
+                        for (idx, c) in kappa_at(y) {
+                            rate.push((idx, sign * c / (hi - lo)));
                         }
                     }
                 }
