@@ -335,6 +335,16 @@ fn steady_on(
     swing: bool,
     lean_lead: f64,
 ) -> Result<leanest_track::ocp::pipeline::Estimate, leanest_track::ocp::pipeline::PipelineError> {
+    steady_rider(sr, mount, swing, (lean_lead, 0.0))
+}
+
+/// [`steady_on`] for a rider with a lean (lead, smoothing), s.
+fn steady_rider(
+    sr: &SimRide,
+    mount: (f64, f64),
+    swing: bool,
+    (lean_lead, lean_smoothing): (f64, f64),
+) -> Result<leanest_track::ocp::pipeline::Estimate, leanest_track::ocp::pipeline::PipelineError> {
     use leanest_track::antenna::AntennaMount;
     use leanest_track::clothoid::{CourseFitConfig, FitMethod};
     use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
@@ -352,6 +362,7 @@ fn steady_on(
     };
     let p = Params {
         lean_lead,
+        lean_smoothing,
         ..Params::default()
     };
     estimate_with_courses(
@@ -461,6 +472,46 @@ fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
     );
     assert!(b < a, "{a} -> {b}");
     assert!(d < c, "swing modelled {d} vs left in {c}");
+}
+
+/// The simulated rider also smooths the lean over 0.12 s (a Gaussian's
+/// standard deviation). Told it with the lead, the steady method averages
+/// its led balance so and comes closer to the truth still; without an
+/// antenna mount only the roll changes. `lean_smoothing` is checked: at
+/// least 0, at most a second.
+#[test]
+fn a_lean_smoothing_moves_only_the_roll_and_brings_it_closer() {
+    let sr = sim_ride("bicycle-criterium", 2);
+    let run = |mount: (f64, f64), sigma: f64| {
+        steady_rider(&sr, mount, true, (0.15, sigma)).expect("estimate")
+    };
+    let (led, smoothed) = (run((0.0, 0.0), 0.0), run((0.0, 0.0), 0.12));
+    assert_eq!(led.curvature, smoothed.curvature);
+    assert_eq!(led.acc_lat, smoothed.acc_lat);
+    assert_ne!(led.roll, smoothed.roll);
+    let err = |e: &leanest_track::ocp::pipeline::Estimate| rmse(&e.roll, &sr.roll).to_degrees();
+    let (a, b) = (err(&led), err(&smoothed));
+    let mount = (0.3, 0.9);
+    let (c, d) = (err(&run(mount, 0.0)), err(&run(mount, 0.12)));
+    eprintln!(
+        "criterium seed 2 steady roll RMSE led 0.15 s: {a:.2} deg, smoothed 0.12 s {b:.2}; with the mount {c:.2} -> {d:.2}"
+    );
+    assert!(b < a, "{a} -> {b}");
+    assert!(d < c, "{c} -> {d}");
+    assert_eq!(
+        Params::from_toml("lean_smoothing = 0.2")
+            .unwrap()
+            .lean_smoothing,
+        0.2
+    );
+    for bad in [
+        "lean_smoothing = -0.1",
+        "lean_smoothing = 2.0",
+        "lean_smoothing = nan",
+    ] {
+        let e = Params::from_toml(bad).unwrap_err().to_string();
+        assert!(e.contains("lean_smoothing"), "{bad}: {e}");
+    }
 }
 
 /// The simulated receiver sits 0.3 m ahead of the rear contact point and

@@ -160,11 +160,11 @@ fn course_fit_settings_are_read_and_checked() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// `--lean-lead S` reaches the estimate (without an antenna mount the
-/// roll moves, the curvature does not) and an out-of-range lead is
-/// refused with the option named.
+/// `--lean-lead S` and `--lean-smoothing S` reach the estimate (without
+/// an antenna mount the roll moves, the curvature does not) and
+/// out-of-range values are refused with the option named.
 #[test]
-fn lean_lead_reaches_the_roll_and_is_checked() {
+fn lean_lead_and_smoothing_reach_the_roll_and_are_checked() {
     let d = dir("lean-lead");
     let (_, ride) = criterium_log(&d, 3);
     let run = |out: &PathBuf, lead: &str| {
@@ -189,6 +189,31 @@ fn lean_lead_reaches_the_roll_and_is_checked() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
         err.contains("--lean-lead") && err.contains("lean_lead"),
+        "{err}"
+    );
+    // `--lean-smoothing S` smooths that roll (the curvature stays), and a
+    // negative smoothing is refused with the option named.
+    let smooth = |out: &PathBuf, sigma: &str| {
+        Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .args(["--quiet", "--no-config", "estimate", "gps"])
+            .arg(&ride)
+            .arg("-o")
+            .arg(out)
+            .args(["--method", "steady", "--lean-lead", "0.15"])
+            .args(["--lean-smoothing", sigma])
+            .output()
+            .expect("run leanest")
+    };
+    let smoothed = d.join("smoothed.csv");
+    assert!(smooth(&smoothed, "0.12").status.success());
+    let c = read(&smoothed);
+    assert_eq!(b.column("curvature"), c.column("curvature"));
+    assert_ne!(b.column("roll"), c.column("roll"));
+    let bad = smooth(&d.join("bad.csv"), "-0.1");
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("--lean-smoothing") && err.contains("lean_smoothing"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&d);

@@ -208,16 +208,18 @@ fn without_wheel_speed_the_split_runs_on_gnss_speed() {
 }
 
 fn steady(log: &Log, opts: &ReferenceOptions) -> leanest::gps_reference::Validation {
-    steady_led(log, opts, 0.0)
+    steady_led(log, opts, 0.0, 0.0)
 }
 
 fn steady_led(
     log: &Log,
     opts: &ReferenceOptions,
     lean_lead: f64,
+    lean_smoothing: f64,
 ) -> leanest::gps_reference::Validation {
     let params = Params {
         lean_lead,
+        lean_smoothing,
         ..Params::default()
     };
     validate(log, opts, &mut |ride| {
@@ -265,13 +267,18 @@ fn correcting_the_latency_brings_the_gps_roll_closer_to_the_imu() {
 /// the same gyro filter, so its delay cancels. What is left: the blend's
 /// own roll error and the rider's 0.4 deg roll oscillation, which the
 /// balance does not share; on criterium seeds 2-5 and 1000 they put the lead at
-/// 0.152-0.177 s, so 0.04 s is allowed. Passing the measured lead must
-/// bring the GPS roll closer to the truth.
+/// 0.152-0.177 s, so 0.04 s is allowed. The rider also smooths the lean
+/// over 0.12 s (a Gaussian's standard deviation); the gyro's noise rewards
+/// smoothing too, and the calibration rides of `bench gps` read 0.109 and
+/// 0.129 s, so 0.04 s is allowed there too. Passing the measured lead
+/// must bring the GPS roll closer to the truth, and the smoothing closer
+/// still.
 #[test]
 fn the_riders_lean_lead_is_measured_from_the_imu_and_helps_the_gps_roll() {
     let log = criterium();
     let sc = find("bicycle-criterium").unwrap_or_else(|| panic!("scenario"));
     let rider = SimConfig::for_scenario(sc).rider.lean_lead;
+    let smoothing = SimConfig::for_scenario(sc).rider.lean_smoothing;
     let v = steady(log, &sim_opts());
     let lead = v
         .report
@@ -280,17 +287,21 @@ fn the_riders_lean_lead_is_measured_from_the_imu_and_helps_the_gps_roll() {
     eprintln!("lean lead: {lead:?} (rider {rider} s)");
     assert!((lead.lead_s - rider).abs() < 0.04, "{lead:?}");
     assert!(lead.rmse_led_deg < 0.5 * lead.rmse_no_lead_deg, "{lead:?}");
-    let led = steady_led(log, &sim_opts(), lead.lead_s);
-    let (before, after) = (
+    assert!((lead.smoothing_s - smoothing).abs() < 0.04, "{lead:?}");
+    assert!(lead.rmse_smoothed_deg < lead.rmse_led_deg, "{lead:?}");
+    let score = |v: &leanest::gps_reference::Validation| {
         v.report
             .gps_vs_truth
-            .unwrap_or_else(|| panic!("no truth score")),
-        led.report
-            .gps_vs_truth
-            .unwrap_or_else(|| panic!("no truth score")),
+            .unwrap_or_else(|| panic!("no truth score"))
+    };
+    let led = steady_led(log, &sim_opts(), lead.lead_s, 0.0);
+    let smoothed = steady_led(log, &sim_opts(), lead.lead_s, lead.smoothing_s);
+    let (before, after, both) = (score(&v), score(&led), score(&smoothed));
+    eprintln!(
+        "GPS roll vs truth: {before:?}\n  with the lead: {after:?}\n  and the smoothing: {both:?}"
     );
-    eprintln!("GPS roll vs truth: {before:?}\n  with the lead: {after:?}");
     assert!(after.rmse_deg < before.rmse_deg);
+    assert!(both.rmse_deg < after.rmse_deg);
 }
 
 #[test]

@@ -29,28 +29,34 @@
 //!
 //! **The antenna's swing.** An antenna `H` m up the bike moves sideways at
 //! `H cos(φ) φ'` while the rider tips in ([`crate::antenna`]), which turns
-//! its course by `H cos(φ) φ' / v`. With the rider in balance with the
-//! path `lean_lead` s ahead, `tan φ = v² κ(s + v lean_lead) / g`, so
-//! `φ' = v (v²/g) cos²φ κ'` and the course a fix measures is
+//! its course by `H cos(φ) φ' / v_i` at a fix of speed `v_i`. With the
+//! rider in balance with the path `lean_lead` s ahead, at the station
+//! `x = s + v lean_lead` and the speed `v(x)` there, `tan φ = v(x)² κ(x) /
+//! g`, so `φ' = v(x) cos²φ (v² κ)'(x) / g` and the course a fix measures is
 //!
 //! ```text
-//! c_i = θ(s_i) + β_i <κ'>_i,   β_i = H v_i² cos³φ_i / g,
-//! <κ'>_i = (κ(x_i + a_i) - κ(x_i - a_i)) / (2 a_i),   x_i = s_i + v_i lean_lead
+//! c_i = θ(s_i) + β_i <(v² κ)'>_i,   β_i = H cos³φ_i v(x_i) / (g v_i),
+//! <(v² κ)'>_i = (v² κ (x_i + a_i) - v² κ (x_i - a_i)) / (2 a_i),   x_i = s_i + v_i lean_lead
 //! ```
 //!
-//! with `φ_i` from the previous pass (the first pass has `β = 0`) and
-//! `<κ'>` the curvature rate averaged over one fix interval around the
-//! rider's lean (`a_i` half the mean spacing of the neighbouring fixes; the
-//! window is clamped to the fitted span, and the lead's reach and the
-//! window to [`MAX_SWING_REACH`] knot spacings). With
-//! the true curvature and lead the point form explains the simulated
+//! (at a constant speed `B <κ'>` with `B = H v² cos³φ / g`, the form
+//! analysed below; riders brake into corners, and the speed's own change
+//! then tips them too: on the simulated criterium modelling it takes the
+//! led roll from 2.79 to 2.73 deg, mean of seeds 21-28, no lean
+//! smoothing), with
+//! `v` the fixes' speeds linear between them, `φ_i` from the previous pass
+//! (the first pass has `β = 0`) and `<(v² κ)'>` the rate averaged over one
+//! fix interval around the rider's lean (`a_i` half the mean spacing of
+//! the neighbouring fixes; the window is clamped to the fitted span, and
+//! the lead's reach and the window to [`MAX_SWING_REACH`] knot spacings).
+//! With the true curvature and lead the point form explains the simulated
 //! swing (0.022 rad RMS at 10 Hz on the criterium) to 0.005 rad.
 //!
 //! Why averaged, and why modelled inside the fit rather than subtracted:
 //! a weave `κ = A sin(ω s)` is seen, with the point rate (and taking
-//! `cos³φ ≈ 1`, the small-lean case, where `β` is largest; a lead only
+//! `cos³φ ≈ 1`, the small-lean case, where `B` is largest; a lead only
 //! shifts the swing's phase), as
-//! `c = -A cos(ω s) (1/ω - β ω)`, blind at `ω² = 1/β`, which is
+//! `c = -A cos(ω s) (1/ω - B ω)`, blind at `ω² = 1/B`, which is
 //! `f0 = sqrt(g/H) / 2π` in time whatever the speed: 0.53 Hz for `H` =
 //! 0.9 m, at a 1 Hz receiver's Nyquist frequency. Below `f0` the courses
 //! see curvature changes only by `1 - (f/f0)²`, so an unmodelled swing
@@ -60,7 +66,7 @@
 //! fit lets course noise into the near-blind band (a criterium seed's
 //! roundabout came out as a +25/-13 degree zigzag). Averaged over one fix
 //! interval (`a = v T / 2`, fixes every `T` s) the weave is seen as
-//! `-A cos(ω s) (1/ω - β sin(ω a) / a)`, which vanishes only where
+//! `-A cos(ω s) (1/ω - B sin(ω a) / a)`, which vanishes only where
 //! `(4 H / (g T²)) x sin x = 1` with `x = ω a`: never below the fix rate
 //! (`x < π`, where `x sin x <= 1.82`) while `H < g T² / 7.3` (1.3 m at
 //! 1 Hz). The swing below the fixes' Nyquist frequency keeps at least
@@ -184,13 +190,15 @@ pub struct CourseCurvature {
 }
 
 /// One fix's place in the fit: its knot interval `j` and offset `u`, and
-/// for the swing the curvature (`kappa`) and the curvature rate (`rate`)
-/// at the rider's lean as combinations `Σ c x[i]` of the unknowns.
+/// for the swing the curvature (`kappa`) and the rate of `v² κ` (`rate`)
+/// at the rider's lean as combinations `Σ c x[i]` of the unknowns, and the
+/// speed there (`led_speed`).
 struct Row {
     j: usize,
     u: f64,
     kappa: [(usize, f64); 2],
     rate: Vec<(usize, f64)>,
+    led_speed: f64,
 }
 
 impl CourseCurvature {
@@ -263,6 +271,16 @@ impl CourseCurvature {
             let um = (y - s0 - m as f64 * h).clamp(0.0, h) / h;
             [(2 * m + 1, 1.0 - um), (2 * m + 3, um)]
         };
+        // The fixes' speed at station `y`, linear between them (clamped).
+        let speed_at = |y: f64| -> f64 {
+            let i = data.partition_point(|d| d.0 <= y).clamp(1, data.len() - 1);
+            let (a, b) = (data[i - 1], data[i]);
+            if b.0 - a.0 <= 0.0 {
+                return b.2;
+            }
+            let f = ((y - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
+            a.2 + f * (b.2 - a.2)
+        };
         // Each fix's interval j and its offset u in it, and for its swing
         // the curvature at the swing's station and the lean rate's
         // curvature rate there, as combinations of unknowns.
@@ -285,8 +303,9 @@ impl CourseCurvature {
                 let mut rate = Vec::with_capacity(4);
                 if swing && hi - lo > 1e-6 * h {
                     for (sign, y) in [(-1.0, lo), (1.0, hi)] {
+                        let vy = speed_at(y);
                         for (idx, c) in kappa_at(y) {
-                            rate.push((idx, sign * c / (hi - lo)));
+                            rate.push((idx, sign * c * vy * vy / (hi - lo)));
                         }
                     }
                 }
@@ -295,6 +314,7 @@ impl CourseCurvature {
                     u: si - s0 - j as f64 * h,
                     kappa: kappa_at(xs),
                     rate,
+                    led_speed: speed_at(xs),
                 }
             })
             .collect();
@@ -343,8 +363,9 @@ impl CourseCurvature {
                 e.extend([(2 * j, w), (2 * j + 1, w * (u - q)), (2 * j + 3, w * q)]);
                 if swing && pass > 0 {
                     let kappa: f64 = r.kappa.iter().map(|&(i, c)| c * x[i]).sum();
-                    let cos_phi = 1.0 / (v * v * kappa / G).hypot(1.0);
-                    let beta = cfg.antenna.height * v * v * cos_phi.powi(3) / G;
+                    let vx = r.led_speed;
+                    let cos_phi = 1.0 / (vx * vx * kappa / G).hypot(1.0);
+                    let beta = cfg.antenna.height * vx * cos_phi.powi(3) / (G * v);
                     for &(idx, c) in &r.rate {
                         match e.iter_mut().find(|(i, _)| *i == idx) {
                             Some(slot) => slot.1 += w * beta * c,

@@ -29,12 +29,14 @@ pub mod params;
 pub mod pipeline;
 pub mod problem;
 pub mod riccati;
+pub mod rider;
 pub mod solution;
 pub mod solver;
 pub mod window;
 
-pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD};
+pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD, MAX_LEAN_SMOOTHING};
 pub use problem::Track;
+pub use rider::rider_lean;
 pub use solution::{Convergence, Solution};
 pub use solver::solve;
 

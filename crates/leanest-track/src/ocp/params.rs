@@ -20,6 +20,10 @@ use super::OcpError;
 /// than a second is no longer the same corner at cycling speeds (10 m).
 pub const MAX_LEAN_LEAD: f64 = 1.0;
 
+/// Largest `lean_smoothing` accepted, s: a lean smoothed over more than a
+/// second no longer follows a corner's entry at all.
+pub const MAX_LEAN_SMOOTHING: f64 = 1.0;
+
 /// Physical parameters of the point-mass inverted-pendulum bike-rider.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -76,7 +80,8 @@ pub struct Params {
     /// (countersteering tips the machine first), which neither the steady
     /// balance nor the paper's pendulum, both driven by the path's own
     /// curvature, can show. Both methods' roll is read `lean_lead` ahead
-    /// along the path: `phi(t) = phi_model(s + v lean_lead)`. With an
+    /// along the path: `phi(t) = phi_model(s + v lean_lead)` (the steady
+    /// one smoothed over `lean_smoothing`, [`super::rider`]). With an
     /// antenna mount the led lean also places the antenna: its offset
     /// correction and the swing the course fit models
     /// ([`crate::clothoid::CourseCurvature`]), so the curvature moves too;
@@ -84,6 +89,18 @@ pub struct Params {
     /// measures it for a rider from a ride logged with an IMU (the lag of
     /// the balance of the IMU's own yaw rate and speed behind its roll).
     pub lean_lead: f64,
+    /// Standard deviation of the Gaussian over which the rider's lean
+    /// smooths the model's, s (0, the paper's model, by default).
+    ///
+    /// Like `lean_lead`, not part of the optimal control: a body does not
+    /// snap from one lean to the next. The steady method's roll is its
+    /// balance averaged with a Gaussian weight in time around the led
+    /// station ([`super::rider`]). The OCP's is only led: its pendulum's
+    /// own response already smooths the balance, over `1/omega` = 0.30 s
+    /// each side (on seeds 21-28 smoothing it as well moved ocp-lead's roll
+    /// by +0.05 deg on the criterium, nothing on the descent).
+    /// `estimate gps --reference imu` measures it with the lead.
+    pub lean_smoothing: f64,
     /// Cost weights.
     pub weights: Weights,
     /// Solver settings.
@@ -166,6 +183,7 @@ impl Default for Params {
             no_pedal_roll: 15f64.to_radians(),
             no_pedal_width: 3f64.to_radians(),
             lean_lead: 0.0,
+            lean_smoothing: 0.0,
             weights: Weights::default(),
             solver: SolverSettings::default(),
         }
@@ -258,6 +276,14 @@ impl Params {
             return Err(OcpError::Params(format!(
                 "lean_lead must be a time in seconds between -{MAX_LEAN_LEAD} and {MAX_LEAN_LEAD}, got {}",
                 self.lean_lead
+            )));
+        }
+        if !(self.lean_smoothing.is_finite()
+            && (0.0..=MAX_LEAN_SMOOTHING).contains(&self.lean_smoothing))
+        {
+            return Err(OcpError::Params(format!(
+                "lean_smoothing must be a time in seconds between 0 and {MAX_LEAN_SMOOTHING}, got {}",
+                self.lean_smoothing
             )));
         }
         if self.no_pedal_width >= self.no_pedal_roll {

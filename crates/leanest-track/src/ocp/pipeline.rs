@@ -13,7 +13,7 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::steady_roll;
 
-use super::{solve, Convergence, OcpError, Params, Solution, Track};
+use super::{rider_lean, solve, Convergence, OcpError, Params, Solution, Track};
 
 /// Which estimator gives `roll`, `acc_long`, `acc_lat`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -244,7 +244,10 @@ fn run(
                 let (course, v): (Vec<f64>, Vec<f64>) = (0..n)
                     .map(|i| {
                         let (vi, k) = (speed_gps[i], cc.curvature(s[i]));
-                        let lean = steady_roll(vi, cc.curvature(s[i] + vi * params.lean_lead));
+                        let balance =
+                            |x: f64| steady_roll(interp(&s, &speed_gps, x), cc.curvature(x));
+                        let lean =
+                            rider_lean(balance, s[i], vi, params.lean_lead, params.lean_smoothing);
                         let (course, v) =
                             path_velocity(c.course[i], vi, k, lean, 0.0, &c.config.antenna);
                         (course, if logged[i].is_finite() { v } else { f64::NAN })
@@ -272,11 +275,18 @@ fn run(
     let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
     let curvature: Vec<f64> = s.iter().map(|&x| kappa_at(x)).collect();
     let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
-    // The rider leads the path by `lean_lead` s: read the lean that far
-    // ahead along it (`s + v lean_lead`).
-    let lead = |i: usize| s[i] + speed_gps[i] * params.lean_lead;
+    // The rider leads the path by `lean_lead` s and smooths over
+    // `lean_smoothing` s ([`rider_lean`]): the balance around `x = s + v
+    // lean_lead`, at the speed there as well as the curvature, as the OCP's
+    // roll at `x` is. (Riders brake into corners: on the criterium the
+    // speed drops 2 m/s in the second the curvature rises, and the fix's
+    // own speed over-leans every entry.)
+    let balance = |x: f64| steady_roll(interp(&s, &speed_gps, x), kappa_at(x));
     let roll_steady: Vec<f64> = (0..n)
-        .map(|i| steady_roll(speed_gps[i], kappa_at(lead(i))))
+        .map(|i| {
+            let (si, vi) = (s[i], speed_gps[i]);
+            rider_lean(balance, si, vi, params.lean_lead, params.lean_smoothing)
+        })
         .collect();
     let base = Estimate {
         t,
@@ -327,7 +337,15 @@ fn run(
         // The linearised pendulum balances at phi = ay / g, which is the
         // exact balance's tan(roll): report atan(phi), the lean itself
         // (on the simulated rides this is 1 degree RMS closer to the truth).
-        roll: (0..n).map(|i| at(&sol.roll, lead(i)).atan()).collect(),
+        roll: (0..n)
+            .map(|i| {
+                // Led, not smoothed: the pendulum's own response already
+                // smooths the balance, over 1/omega = 0.30 s each side
+                // (README), wider than a rider's 0.12 s.
+                let model = |x: f64| at(&sol.roll, x).atan();
+                rider_lean(model, s[i], speed_gps[i], params.lean_lead, 0.0)
+            })
+            .collect(),
         acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),
         acc_lat: s.iter().map(|&x| at(&sol.acc_lat, x)).collect(),
         convergence: Some(sol.convergence),

@@ -3,8 +3,9 @@
 //! baseline, scored at every 1 Hz fix against the simulator's truth.
 //!
 //! The `-lead` rows read both methods' roll a lean lead ahead along the
-//! path ([`Params::lean_lead`]), the lead measured with the IMU of a
-//! separate calibration ride ([`super::gps_lead`]).
+//! path ([`Params::lean_lead`]) and smooth it as the rider does
+//! ([`Params::lean_smoothing`]), both measured with the IMU of a separate
+//! calibration ride ([`super::gps_lead`]).
 //!
 //! Both use the receiver's Doppler course for the curvature
 //! ([`estimate_with_courses`]). A fix describes the antenna `latency` s
@@ -42,10 +43,14 @@ pub struct GpsScore {
     pub acc_lat_rmse_g: f64,
     /// Lean lead of this row's roll, s (0 but for the `-lead` rows).
     pub lean_lead_s: f64,
+    /// Lean smoothing of this row's roll, s (0 but for the `-lead` rows).
+    pub lean_smoothing_s: f64,
     /// The acc_lat truth's own part above the fixes' Nyquist frequency, at
     /// the fixes, g ([`super::gps_floor`]): what a reconstruction exact
     /// below it and blind above it misses.
     pub acc_lat_floor_g: f64,
+    /// The same for acc_long, g.
+    pub acc_long_floor_g: f64,
     /// The same for roll, deg.
     pub roll_floor_deg: f64,
     /// Wall time of the estimate per km of ride, s/km.
@@ -111,14 +116,15 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
         params,
         &CourseFitConfig::default(),
         0.0,
+        0.0,
         None,
     )
 }
 
 /// [`run_one`] with the course-fit settings `fit` (its `speed_sigma` and
-/// `antenna` are replaced by the simulated receiver's) and `lean_lead` s for the `-lead`
-/// rows (measured by [`super::gps_lead::calibrate_lean_lead`]; `run_one`
-/// gives 0), also writing per-fix truth and estimates
+/// `antenna` are replaced by the simulated receiver's) and the rider's
+/// `lean_lead` and `lean_smoothing` s for the `-lead` rows (measured by
+/// [`super::gps_lead::calibrate_lean_lead`]; `run_one` gives 0), also writing per-fix truth and estimates
 /// (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
 /// (`DIR/SCENARIO-SEED-mesh.csv`) when `dump` names a directory.
 pub fn run_one_dump(
@@ -127,6 +133,7 @@ pub fn run_one_dump(
     params: &Params,
     fit: &CourseFitConfig,
     lean_lead: f64,
+    lean_smoothing: f64,
     dump: Option<&std::path::Path>,
 ) -> Result<Vec<GpsScore>, GpsBenchError> {
     let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
@@ -179,11 +186,12 @@ pub fn run_one_dump(
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
     let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
-    let mut floors: Option<(f64, f64)> = None;
+    let mut floors: Option<(f64, f64, f64)> = None;
     // The `-lead` rows are given the lead measured with an IMU on another
     // ride, as a user would pass it after `--reference imu`.
     let told = Params {
         lean_lead,
+        lean_smoothing,
         ..*params
     };
     for (method, name, params) in [
@@ -229,11 +237,15 @@ pub fn run_one_dump(
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
         // The floors depend on the fixes only: computed at the first method.
-        let (acc_lat_floor_g, roll_floor_deg) = *floors.get_or_insert_with(|| {
+        let (acc_lat_floor_g, acc_long_floor_g, roll_floor_deg) = *floors.get_or_insert_with(|| {
             let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
             let nyquist = cfg.sensors.gnss.rate / 2.0;
             let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
-            (floor(ay_ref) / g, floor(roll_ref).to_degrees())
+            (
+                floor(ay_ref) / g,
+                floor(ax_ref) / g,
+                floor(roll_ref).to_degrees(),
+            )
         });
         if dump.is_some() {
             if cols.is_empty() {
@@ -283,7 +295,9 @@ pub fn run_one_dump(
             acc_long_rmse_g: rmse(&est.acc_long, &pick(ax_ref)) / g,
             acc_lat_rmse_g: rmse(&est.acc_lat, &pick(ay_ref)) / g,
             lean_lead_s: params.lean_lead,
+            lean_smoothing_s: params.lean_smoothing,
             acc_lat_floor_g,
+            acc_long_floor_g,
             roll_floor_deg,
             seconds_per_km: secs / km.max(1e-9),
             cpu_seconds_per_km: cpu / km.max(1e-9),
@@ -341,7 +355,7 @@ pub fn table(scores: &[GpsScore]) -> String {
 /// one row per scenario and seed.
 pub fn floor_table(scores: &[GpsScore]) -> String {
     let mut s = String::from(
-        "| scenario | seed | roll floor deg | acc_lat floor g |\n|---|---:|---:|---:|\n",
+        "| scenario | seed | roll floor deg | acc_long floor g | acc_lat floor g |\n|---|---:|---:|---:|---:|\n",
     );
     let mut seen: Vec<(&str, u64)> = Vec::new();
     for r in scores {
@@ -350,8 +364,8 @@ pub fn floor_table(scores: &[GpsScore]) -> String {
         }
         seen.push((r.scenario.as_str(), r.seed));
         s.push_str(&format!(
-            "| {} | {} | {:.2} | {:.3} |\n",
-            r.scenario, r.seed, r.roll_floor_deg, r.acc_lat_floor_g
+            "| {} | {} | {:.2} | {:.3} | {:.3} |\n",
+            r.scenario, r.seed, r.roll_floor_deg, r.acc_long_floor_g, r.acc_lat_floor_g
         ));
     }
     s

@@ -22,6 +22,17 @@
 //! from a ride with an IMU, it is passed to GPS-only rides of the same
 //! rider (`estimate gps --lean-lead`).
 //!
+//! **Smoothing.** A body does not snap from one lean to the next either:
+//! the lean may be the balance smoothed by a Gaussian of `sigma` s,
+//! `phi(t) = (N_sigma * phi_bal)(t + tau)`. Each `sigma` on a grid of
+//! `smoothing_step` up to `max_smoothing` smooths the balance series with
+//! it (the samples within 3 `sigma`) and searches its own `tau`; the
+//! `sigma` with the least mismatch, refined by a parabola, is the rider's
+//! (`leanest_track::ocp::rider`). White noise in the yaw rate rewards
+//! smoothing too, so the measured `sigma` is an upper bound, tight when
+//! that noise is small against the corners: on the simulated criterium,
+//! 0.13 s for a rider who smooths over 0.12 s.
+//!
 //! A gyro's low-pass filter delays the IMU roll and the yaw rate alike, so
 //! its delay cancels. The IMU roll's slow part is itself built from
 //! `v w_z / g` by the speed-based and blended estimators, which pulls the
@@ -44,17 +55,24 @@ pub struct LeanLeadConfig {
     pub min_samples: usize,
     /// Most samples scored (evenly thinned beyond it, to bound the cost).
     pub max_samples: usize,
+    /// Largest smoothing searched, s (0: the lead alone).
+    pub max_smoothing: f64,
+    /// Grid step of the smoothing, s.
+    pub smoothing_step: f64,
 }
 
 impl Default for LeanLeadConfig {
     /// +-0.6 s in 5 ms steps (a lean 0.6 s ahead at 12 m/s is 7 m ahead),
-    /// at least 100 samples, at most 20 000.
+    /// at least 100 samples, at most 20 000; smoothing up to 0.3 s in
+    /// 0.02 s steps.
     fn default() -> Self {
         LeanLeadConfig {
             max_lead: 0.6,
             step: 0.005,
             min_samples: 100,
             max_samples: 20_000,
+            max_smoothing: 0.3,
+            smoothing_step: 0.02,
         }
     }
 }
@@ -62,12 +80,18 @@ impl Default for LeanLeadConfig {
 /// A measured lean lead.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LeanLead {
-    /// The lead, s (positive: the lean runs ahead of the balance).
+    /// The lead, s (positive: the lean runs ahead of the balance), with
+    /// the smoothing.
     pub lead_s: f64,
+    /// The smoothing, s (the Gaussian's standard deviation; 0 when none
+    /// helps, `max_smoothing` when the best is at the grid's top).
+    pub smoothing_s: f64,
     /// RMS of balance minus IMU roll with no lead, deg.
     pub rmse_no_lead_deg: f64,
-    /// The same with the lead, deg.
+    /// The same with the best lead and no smoothing, deg.
     pub rmse_led_deg: f64,
+    /// The same with the lead and the smoothing, deg.
+    pub rmse_smoothed_deg: f64,
     /// Samples scored.
     pub samples: usize,
 }
@@ -83,28 +107,34 @@ pub fn estimate_lean_lead(
     imu_roll: &[f64],
     cfg: &LeanLeadConfig,
 ) -> Option<LeanLead> {
-    if !(cfg.step > 0.0 && cfg.max_lead > cfg.step) {
+    let smoothing_ok = cfg.max_smoothing == 0.0
+        || (cfg.max_smoothing > 0.0 && cfg.smoothing_step > 0.0 && cfg.max_smoothing.is_finite());
+    if !(cfg.step > 0.0 && cfg.max_lead > cfg.step && smoothing_ok) {
         return None;
     }
     // Samples whose IMU roll is finite over the whole span of leads
-    // searched (no NaN between the IMU samples bracketing it), so every
+    // searched (no NaN between the IMU samples bracketing it), and whose
+    // balance is finite over the widest smoothing's reach, so every
     // candidate is scored on the same samples.
     let m = imu_t.len().min(imu_roll.len());
-    let mut bad = vec![0usize; m + 1];
-    for k in 0..m {
-        bad[k + 1] = bad[k] + usize::from(!imu_roll[k].is_finite());
-    }
+    let bad_imu = nan_prefix(&imu_roll[..m]);
     let finite_over = |lo: f64, hi: f64| {
         if m == 0 || !(lo >= imu_t[0] && hi <= imu_t[m - 1]) {
             return false;
         }
         let a = imu_t[..m].partition_point(|&x| x < lo).saturating_sub(1);
         let b = imu_t[..m].partition_point(|&x| x <= hi).min(m - 1);
-        bad[b + 1] == bad[a]
+        bad_imu[b + 1] == bad_imu[a]
     };
-    let all: Vec<usize> = (0..t.len().min(balance.len()))
+    let nb = t.len().min(balance.len());
+    let (t, balance) = (&t[..nb], &balance[..nb]);
+    let bad_balance = nan_prefix(balance);
+    let reach = 3.0 * cfg.max_smoothing;
+    let all: Vec<usize> = (0..nb)
         .filter(|&i| {
-            balance[i].is_finite() && finite_over(t[i] - cfg.max_lead, t[i] + cfg.max_lead)
+            let (a, b) = window(t, t[i], reach);
+            bad_balance[b] == bad_balance[a]
+                && finite_over(t[i] - cfg.max_lead, t[i] + cfg.max_lead)
         })
         .collect();
     let stride = all.len().div_ceil(cfg.max_samples.max(1)).max(1);
@@ -112,38 +142,143 @@ pub fn estimate_lean_lead(
     if fixes.len() < cfg.min_samples.max(3) {
         return None;
     }
-    let sse = |tau: f64| -> f64 {
+    let k = (cfg.max_lead / cfg.step).floor() as i64;
+    let steps = if cfg.max_smoothing > 0.0 {
+        (cfg.max_smoothing / cfg.smoothing_step + 1e-9).floor() as usize
+    } else {
+        0
+    };
+    // Per smoothing on the grid: the lead's grid index, the least
+    // mismatch, and the lead refined by the parabola.
+    let mut fits: Vec<Option<(i64, f64, f64)>> = Vec::with_capacity(steps + 1);
+    let mut centre = 0i64;
+    let n = fixes.len() as f64;
+    for js in 0..=steps {
+        let sigma = js as f64 * cfg.smoothing_step;
+        let b: Vec<f64> = fixes
+            .iter()
+            .map(|&i| smoothed(t, balance, i, sigma))
+            .collect();
+        let sse = |tau: f64| -> f64 {
+            fixes
+                .iter()
+                .zip(&b)
+                .map(|(&i, &bi)| {
+                    let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
+                    (bi - r).powi(2)
+                })
+                .sum()
+        };
+        // The whole grid without smoothing; then a walk from the previous
+        // smoothing's lead (a symmetric smoothing barely moves it).
+        let half = if js == 0 { 2 * k } else { 10 };
+        let fit = grid_min(|j| sse(j as f64 * cfg.step), -k, k, centre, half);
+        if let Some((j, ..)) = fit {
+            centre = j;
+        }
+        fits.push(fit.map(|(j, best, shift)| (j, best, (j as f64 + shift) * cfg.step)));
+        if js == 0 && fit.is_none() {
+            return None;
+        }
+    }
+    let (js, &(_, best, lead)) = fits
+        .iter()
+        .enumerate()
+        .filter_map(|(js, f)| f.as_ref().map(|f| (js, f)))
+        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
+    let at = |j: usize| fits.get(j).copied().flatten().map(|f| f.1);
+    let shift = match (js.checked_sub(1).and_then(at), at(js + 1)) {
+        (Some(lo), Some(hi)) => parabola_vertex(lo, best, hi),
+        _ => 0.0,
+    };
+    let smoothing = ((js as f64 + shift) * cfg.smoothing_step).clamp(0.0, cfg.max_smoothing);
+    let unsmoothed = fits[0]?;
+    let sse_with = |sigma: f64, tau: f64| -> f64 {
         fixes
             .iter()
             .map(|&i| {
                 let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
-                (balance[i] - r).powi(2)
+                (smoothed(t, balance, i, sigma) - r).powi(2)
             })
             .sum()
     };
-    let k = (cfg.max_lead / cfg.step).floor() as i64;
-    let grid: Vec<(f64, f64)> = (-k..=k)
-        .map(|j| {
-            let tau = j as f64 * cfg.step;
-            (tau, sse(tau))
-        })
-        .collect();
-    let best = (0..grid.len())
-        .filter(|&j| grid[j].1.is_finite())
-        .min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1))?;
-    if best == 0 || best == grid.len() - 1 {
-        return None;
-    }
-    // Vertex of the parabola through the best point and its neighbours.
-    let shift = parabola_vertex(grid[best - 1].1, grid[best].1, grid[best + 1].1);
-    let lead = grid[best].0 + shift * cfg.step;
-    let n = fixes.len() as f64;
+    let rmse = |sse: f64| (sse / n).sqrt().to_degrees();
     Some(LeanLead {
         lead_s: lead,
-        rmse_no_lead_deg: (sse(0.0) / n).sqrt().to_degrees(),
-        rmse_led_deg: (sse(lead) / n).sqrt().to_degrees(),
+        smoothing_s: smoothing,
+        rmse_no_lead_deg: rmse(sse_with(0.0, 0.0)),
+        rmse_led_deg: rmse(sse_with(0.0, unsmoothed.2)),
+        rmse_smoothed_deg: rmse(sse_with(smoothing, lead)),
         samples: fixes.len(),
     })
+}
+
+/// Running count of NaN: `out[k]` NaN among `x[..k]`.
+fn nan_prefix(x: &[f64]) -> Vec<usize> {
+    let mut out = vec![0usize; x.len() + 1];
+    for (k, v) in x.iter().enumerate() {
+        out[k + 1] = out[k] + usize::from(!v.is_finite());
+    }
+    out
+}
+
+/// The index range `a..b` of the samples of `t` within `reach` of `centre`.
+fn window(t: &[f64], centre: f64, reach: f64) -> (usize, usize) {
+    (
+        t.partition_point(|&x| x < centre - reach),
+        t.partition_point(|&x| x <= centre + reach),
+    )
+}
+
+/// `balance` at sample `i` smoothed by a Gaussian of `sigma` s over the
+/// samples within 3 `sigma` (its own value for `sigma` = 0).
+fn smoothed(t: &[f64], balance: &[f64], i: usize, sigma: f64) -> f64 {
+    if sigma <= 0.0 {
+        return balance[i];
+    }
+    let (a, b) = window(t, t[i], 3.0 * sigma);
+    let (mut sum, mut weights) = (0.0, 0.0);
+    for k in a..b {
+        let w = (-0.5 * ((t[k] - t[i]) / sigma).powi(2)).exp();
+        sum += w * balance[k];
+        weights += w;
+    }
+    sum / weights
+}
+
+/// The least of `f` over the integers `lo..=hi`, searched from a window
+/// of `half` either side of `start` that moves on while the least sits at
+/// its edge: its index, value and the parabola's sub-step shift. `None`
+/// when the least is at `lo` or `hi` (no minimum inside).
+fn grid_min(
+    f: impl Fn(i64) -> f64,
+    lo: i64,
+    hi: i64,
+    start: i64,
+    half: i64,
+) -> Option<(i64, f64, f64)> {
+    let mut memo: std::collections::BTreeMap<i64, f64> = std::collections::BTreeMap::new();
+    let (mut a, mut b) = ((start - half).max(lo), (start + half).min(hi));
+    loop {
+        for j in a..=b {
+            memo.entry(j).or_insert_with(|| f(j));
+        }
+        let (&j, &v) = memo
+            .range(a..=b)
+            .filter(|(_, v)| v.is_finite())
+            .min_by(|x, y| x.1.total_cmp(y.1))?;
+        if j == lo || j == hi {
+            return None;
+        }
+        if j == a {
+            a = (a - half).max(lo);
+        } else if j == b {
+            b = (b + half).min(hi);
+        } else {
+            let shift = parabola_vertex(memo[&(j - 1)], v, memo[&(j + 1)]);
+            return Some((j, v, shift));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -190,6 +325,57 @@ mod tests {
         let gone = l.samples - h.samples;
         assert!((11..=13).contains(&gone), "{gone} samples left out");
         assert!((h.lead_s - 0.17).abs() < 1e-3, "{h:?}");
+    }
+
+    /// The IMU roll is the balance smoothed over 0.12 s and 0.17 s ahead:
+    /// both come back, and each takes away its part of the mismatch.
+    #[test]
+    fn finds_a_known_smoothing_with_the_lead() {
+        // Corners entered over 0.4 s: sharp enough for a 0.12 s smoothing
+        // to show.
+        let bal = |t: f64| {
+            (0..8)
+                .map(|c| {
+                    let tc = 10.0 + 12.0 * c as f64;
+                    let sign = if c % 2 == 0 { 1.0 } else { -1.0 };
+                    let rise = |x: f64| 0.5 * (1.0 + (x / 0.2).tanh());
+                    sign * 0.6 * rise(t - tc + 2.0) * rise(tc + 2.0 - t)
+                })
+                .sum::<f64>()
+        };
+        let dt = 0.01;
+        let fine: Vec<f64> = (-100..11_100).map(|i| i as f64 * dt).collect();
+        let sigma = 0.12;
+        let smooth = |t: f64| {
+            let (mut s, mut w) = (0.0, 0.0);
+            for k in -60..=60 {
+                let x = k as f64 * 0.005;
+                let wk = (-0.5 * (x / sigma).powi(2)).exp();
+                s += wk * bal(t + x);
+                w += wk;
+            }
+            s / w
+        };
+        let imu_t: Vec<f64> = fine.iter().copied().filter(|&t| t >= 0.0).collect();
+        let imu: Vec<f64> = imu_t.iter().map(|&t| smooth(t + 0.17)).collect();
+        let balance: Vec<f64> = fine.iter().map(|&t| bal(t)).collect();
+        let l = estimate_lean_lead(&fine, &balance, &imu_t, &imu, &LeanLeadConfig::default())
+            .expect("a lead");
+        assert!((l.lead_s - 0.17).abs() < 2e-3, "{l:?}");
+        assert!((l.smoothing_s - sigma).abs() < 5e-3, "{l:?}");
+        assert!(l.rmse_led_deg < 0.5 * l.rmse_no_lead_deg, "{l:?}");
+        assert!(l.rmse_smoothed_deg < 0.1 * l.rmse_led_deg, "{l:?}");
+        // Without the smoothing search: the same lead, no smoothing.
+        let lead_only = LeanLeadConfig {
+            max_smoothing: 0.0,
+            ..LeanLeadConfig::default()
+        };
+        let m = estimate_lean_lead(&fine, &balance, &imu_t, &imu, &lead_only).expect("a lead");
+        assert!(
+            (m.lead_s - 0.17).abs() < 2e-3 && m.smoothing_s == 0.0,
+            "{m:?}"
+        );
+        assert_eq!(m.rmse_smoothed_deg, m.rmse_led_deg);
     }
 
     #[test]

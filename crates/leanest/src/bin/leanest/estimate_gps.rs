@@ -55,6 +55,12 @@ pub struct Args {
     /// IMU measures it for a rider.
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub lean_lead: Option<f64>,
+    /// Standard deviation of the Gaussian over which the rider's lean
+    /// smooths the model's, s (overrides the params file's
+    /// `lean_smoothing`; 0 by default): `--reference imu` measures it with
+    /// the lead.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub lean_smoothing: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
     /// `speed_sigma`, `min_speed`, `huber_rate`, `station_sigma`, `swing`,
     /// and an `[antenna]` table with `ahead` and `height` in m, where the
@@ -173,6 +179,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             .validate()
             .map_err(|e| anyhow::anyhow!("--lean-lead {lead}: {e}"))?;
     }
+    if let Some(sigma) = args.lean_smoothing {
+        params.lean_smoothing = sigma;
+        params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--lean-smoothing {sigma}: {e}"))?;
+    }
     let course_fit = match &args.course_fit {
         Some(p) => read_course_fit(p)?,
         None => CourseFitConfig::default(),
@@ -267,13 +279,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ui.warn(w);
     }
     // With --json, stdout carries only the JSON: the words go to stderr.
-    let say = |text: &str| {
-        if !args.json {
-            ui.say(text)
-        } else if !ui.quiet {
-            eprintln!("{text}")
-        }
-    };
+    let say = |text: &str| ui.tell(text, args.json);
     if let Some(v) = &check {
         let r = &v.report;
         match &r.latency_search {
@@ -291,8 +297,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         say_score(&say, "steady roll vs IMU", r.steady_vs_imu.as_ref());
         match &r.lean_lead {
             Some(l) => say(&format!(
-                "lean lead {:.3} s (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS over {} samples): pass --lean-lead {:.3} on GPS-only rides of this rider",
-                l.lead_s, l.rmse_no_lead_deg, l.rmse_led_deg, l.samples, l.lead_s
+                "lean lead {:.3} s, smoothing {:.3} s (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples): pass --lean-lead {:.3} --lean-smoothing {:.3} on GPS-only rides of this rider",
+                l.lead_s, l.smoothing_s, l.rmse_no_lead_deg, l.rmse_led_deg, l.rmse_smoothed_deg, l.samples, l.lead_s, l.smoothing_s
             )),
             None => say(&format!(
                 "lean lead: no minimum inside +-{} s (or too few samples); not measured",

@@ -35,6 +35,16 @@ impl Ui {
         }
     }
 
+    /// A line for the user: on stdout, or on stderr when stdout carries
+    /// `--json` output (so it stays parseable); muted by `--quiet`.
+    pub fn tell(&self, text: &str, json: bool) {
+        if !json {
+            self.say(text)
+        } else if !self.quiet {
+            eprintln!("{text}")
+        }
+    }
+
     /// A warning: the work went on but its result deserves a look. On
     /// stderr, so `--json` output on stdout stays clean; muted by `--quiet`.
     pub fn warn(&self, text: &str) {
