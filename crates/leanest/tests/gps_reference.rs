@@ -269,8 +269,8 @@ fn correcting_the_latency_brings_the_gps_roll_closer_to_the_imu() {
 /// balance does not share; on criterium seeds 2-5 and 1000 they put the lead at
 /// 0.152-0.177 s, so 0.04 s is allowed. The rider also smooths the lean
 /// over 0.12 s (a Gaussian's standard deviation); the gyro's noise rewards
-/// smoothing too, and the calibration rides of `bench gps` read 0.109 and
-/// 0.129 s, so 0.04 s is allowed there too. Passing the measured lead
+/// smoothing too: the calibration rides of `bench gps` read 0.109 and
+/// 0.129 s, this ride 0.137 s, so 0.04 s is allowed there too. Passing the measured lead
 /// must bring the GPS roll closer to the truth, and the smoothing closer
 /// still.
 #[test]

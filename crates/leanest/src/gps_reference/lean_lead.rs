@@ -376,6 +376,16 @@ mod tests {
             "{m:?}"
         );
         assert_eq!(m.rmse_smoothed_deg, m.rmse_led_deg);
+        // A hole in the balance: every sample within the widest
+        // smoothing's reach of it (3 x 0.3 s each side: 181 samples at
+        // 100 Hz) is left out, and both come back the same.
+        let mut holed = balance.clone();
+        holed[5000] = f64::NAN;
+        let h = estimate_lean_lead(&fine, &holed, &imu_t, &imu, &LeanLeadConfig::default())
+            .expect("a lead");
+        assert_eq!(l.samples - h.samples, 181, "{h:?}");
+        assert!((h.lead_s - l.lead_s).abs() < 1e-3, "{h:?}");
+        assert!((h.smoothing_s - l.smoothing_s).abs() < 1e-3, "{h:?}");
     }
 
     #[test]
