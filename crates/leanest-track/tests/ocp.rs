@@ -477,7 +477,8 @@ fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
 /// The simulated rider also smooths the lean over 0.12 s (a Gaussian's
 /// standard deviation). Told it with the lead, the steady method averages
 /// its led balance so and comes closer to the truth still; without an
-/// antenna mount only the roll changes. `lean_smoothing` is checked: at
+/// antenna mount only the roll changes, with one the antenna's offset
+/// correction (and so the curvature) too. `lean_smoothing` is checked: at
 /// least 0, at most a second.
 #[test]
 fn a_lean_smoothing_moves_only_the_roll_and_brings_it_closer() {
@@ -492,7 +493,10 @@ fn a_lean_smoothing_moves_only_the_roll_and_brings_it_closer() {
     let err = |e: &leanest_track::ocp::pipeline::Estimate| rmse(&e.roll, &sr.roll).to_degrees();
     let (a, b) = (err(&led), err(&smoothed));
     let mount = (0.3, 0.9);
-    let (c, d) = (err(&run(mount, 0.0)), err(&run(mount, 0.12)));
+    let (with, smoothed_with) = (run(mount, 0.0), run(mount, 0.12));
+    // With a mount the smoothed lean places the antenna's offset.
+    assert_ne!(with.curvature, smoothed_with.curvature);
+    let (c, d) = (err(&with), err(&smoothed_with));
     eprintln!(
         "criterium seed 2 steady roll RMSE led 0.15 s: {a:.2} deg, smoothed 0.12 s {b:.2}; with the mount {c:.2} -> {d:.2}"
     );

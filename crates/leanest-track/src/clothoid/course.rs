@@ -583,6 +583,70 @@ mod tests {
         assert!(err_on < 0.7 * err_off, "on {err_on} vs off {err_off}");
     }
 
+    /// Courses that are exactly the module's model, `θ + β <(v² κ)'>`, for
+    /// a corner whose speed drops 2 m/s as it turns in (a knot-aligned
+    /// 8 m ramp to 0.05 1/m and back, fixes every 2 m, a nearly free
+    /// penalty): the fit gives the curvature back, to 2e-4 1/m, and the
+    /// same courses read with a constant speed do not, 3e-3 (the `v²` the
+    /// rider's braking puts in the lean rate). Not to rounding: fixes 2 m
+    /// apart are far inside the band where the swing model is nearly
+    /// blind (`H > g T² / 7.3`, module docs), and the 8 passes leave a
+    /// small weave there, largest at the corner's exit.
+    #[test]
+    fn the_swing_follows_the_speed_change() {
+        let kappa = |x: f64| {
+            let up = ((x - 100.0) / 8.0).clamp(0.0, 1.0);
+            let down = ((x - 200.0) / 8.0).clamp(0.0, 1.0);
+            0.05 * (up - down)
+        };
+        let speed = |x: f64| {
+            let slow = ((x - 90.0) / 20.0).clamp(0.0, 1.0);
+            let fast = ((x - 195.0) / 20.0).clamp(0.0, 1.0);
+            12.5 - 2.0 * (slow - fast)
+        };
+        let (height, lead) = (0.9, 0.15);
+        let s: Vec<f64> = (0..=150).map(|i| 2.0 * i as f64).collect();
+        let v: Vec<f64> = s.iter().map(|&x| speed(x)).collect();
+        let theta = |x: f64| {
+            let n = (x / 0.01).round() as usize;
+            (0..n)
+                .map(|j| 0.01 * kappa((j as f64 + 0.5) * 0.01))
+                .sum::<f64>()
+        };
+        let u = |x: f64| speed(x).powi(2) * kappa(x);
+        let course: Vec<f64> = s
+            .iter()
+            .zip(&v)
+            .map(|(&si, &vi)| {
+                // Half the fix spacing either side of the lean.
+                let x = si + vi * lead;
+                let (lo, hi) = ((x - 1.0).max(0.0), (x + 1.0).min(300.0));
+                let cos_phi = 1.0 / (u(x) / G).hypot(1.0);
+                let beta = height * cos_phi.powi(3) * speed(x) / (G * vi);
+                theta(si) + beta * (u(hi) - u(lo)) / (hi - lo)
+            })
+            .collect();
+        let cfg = CourseFitConfig {
+            lambda: 1e-6,
+            huber_rate: 0.0,
+            antenna: AntennaMount { ahead: 0.0, height },
+            ..CourseFitConfig::default()
+        };
+        let err = |f: &CourseCurvature| {
+            (0..=2600)
+                .map(|j| 20.0 + 0.1 * j as f64)
+                .map(|x| (f.curvature(x) - kappa(x)).abs())
+                .fold(0.0f64, f64::max)
+        };
+        let fit = CourseCurvature::fit(&s, &course, &v, &cfg, lead).unwrap();
+        let flat = vec![11.5; s.len()];
+        let constant = CourseCurvature::fit(&s, &course, &flat, &cfg, lead).unwrap();
+        let (a, b) = (err(&fit), err(&constant));
+        eprintln!("largest curvature error: speeds given {a:.2e}, constant speed {b:.2e} 1/m");
+        assert!(a < 5e-4, "{a}");
+        assert!(b > 10.0 * a, "{a} vs {b}");
+    }
+
     /// A lead or a speed far beyond a bicycle's only reaches
     /// [`MAX_SWING_REACH`] knots: the band stays narrow and the fit
     /// finishes, finite; a NaN lead is refused.

@@ -83,7 +83,9 @@ pub struct Params {
     /// along the path: `phi(t) = phi_model(s + v lean_lead)` (the steady
     /// one smoothed over `lean_smoothing`, [`super::rider`]). With an
     /// antenna mount the led lean also places the antenna: its offset
-    /// correction and the swing the course fit models
+    /// correction (with the smoothing) and the swing the course fit models
+    /// (by the lead alone: its rate is averaged over a fix interval, wider
+    /// than a rider's smoothing)
     /// ([`crate::clothoid::CourseCurvature`]), so the curvature moves too;
     /// nothing else changes. GPS alone cannot observe it; `estimate gps --reference imu`
     /// measures it for a rider from a ride logged with an IMU (the lag of

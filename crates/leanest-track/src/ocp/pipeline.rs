@@ -101,6 +101,27 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     ys[i - 1] + (x - xs[i - 1]) / d * (ys[i] - ys[i - 1])
 }
 
+/// The steady lean of the rider at fix `i` (stations `s`, times `t`,
+/// speeds `v`, curvature `kappa` at a station), led by `lean_lead` and
+/// smoothed over `lean_smoothing` ([`rider_lean`]): the balance `d` s
+/// after the fix, at the station `s_i + v_i d` and at the speed logged
+/// then, `v(t_i + d)`, as the OCP's roll at that station is at its own
+/// speed there. (Riders brake into corners: on the criterium the speed
+/// drops 2 m/s in the second the curvature rises, and the fix's own speed
+/// over-leaned every entry.) With neither, the paper's
+/// `atan(v_i^2 k(s_i) / g)`.
+fn steady_lean(
+    s: &[f64],
+    t: &[f64],
+    v: &[f64],
+    kappa: impl Fn(f64) -> f64,
+    i: usize,
+    params: &Params,
+) -> f64 {
+    let balance = |d: f64| steady_roll(interp(t, v, t[i] + d), kappa(s[i] + v[i] * d));
+    rider_lean(balance, params.lean_lead, params.lean_smoothing)
+}
+
 /// Passes of the antenna correction ([`crate::antenna`]), each with the
 /// lean and curvature of the previous fit (one: `bench gps --seeds
 /// 11,12,13` takes the descent's steady acc_lat from 0.046-0.050 to
@@ -244,10 +265,7 @@ fn run(
                 let (course, v): (Vec<f64>, Vec<f64>) = (0..n)
                     .map(|i| {
                         let (vi, k) = (speed_gps[i], cc.curvature(s[i]));
-                        let balance =
-                            |x: f64| steady_roll(interp(&s, &speed_gps, x), cc.curvature(x));
-                        let lean =
-                            rider_lean(balance, s[i], vi, params.lean_lead, params.lean_smoothing);
+                        let lean = steady_lean(&s, &t, &speed_gps, |x| cc.curvature(x), i, params);
                         let (course, v) =
                             path_velocity(c.course[i], vi, k, lean, 0.0, &c.config.antenna);
                         (course, if logged[i].is_finite() { v } else { f64::NAN })
@@ -275,18 +293,8 @@ fn run(
     let slope_at = |x: f64| road_slope.as_ref().map_or(0.0, |r| r.slope(x));
     let curvature: Vec<f64> = s.iter().map(|&x| kappa_at(x)).collect();
     let slope: Vec<f64> = s.iter().map(|&x| slope_at(x)).collect();
-    // The rider leads the path by `lean_lead` s and smooths over
-    // `lean_smoothing` s ([`rider_lean`]): the balance around `x = s + v
-    // lean_lead`, at the speed there as well as the curvature, as the OCP's
-    // roll at `x` is. (Riders brake into corners: on the criterium the
-    // speed drops 2 m/s in the second the curvature rises, and the fix's
-    // own speed over-leans every entry.)
-    let balance = |x: f64| steady_roll(interp(&s, &speed_gps, x), kappa_at(x));
     let roll_steady: Vec<f64> = (0..n)
-        .map(|i| {
-            let (si, vi) = (s[i], speed_gps[i]);
-            rider_lean(balance, si, vi, params.lean_lead, params.lean_smoothing)
-        })
+        .map(|i| steady_lean(&s, &t, &speed_gps, kappa_at, i, params))
         .collect();
     let base = Estimate {
         t,
@@ -342,8 +350,8 @@ fn run(
                 // Led, not smoothed: the pendulum's own response already
                 // smooths the balance, over 1/omega = 0.30 s each side
                 // (README), wider than a rider's 0.12 s.
-                let model = |x: f64| at(&sol.roll, x).atan();
-                rider_lean(model, s[i], speed_gps[i], params.lean_lead, 0.0)
+                let model = |d: f64| at(&sol.roll, s[i] + speed_gps[i] * d).atan();
+                rider_lean(model, params.lean_lead, 0.0)
             })
             .collect(),
         acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),

@@ -1,48 +1,48 @@
 //! The rider's lean against the model's: a lead and a smoothing.
 //!
-//! Both GPS methods give a lean as a function of arc length,
-//! `phi_model(x)`: the balance `atan(v(x)^2 k(x) / g)` of the steady
-//! method, or the optimal control's roll. A rider does not follow it
-//! exactly. Countersteering tips the machine before the path bends (a lead
-//! `tau`), and a body does not snap from one lean to the next (a smoothing
-//! over `sigma` s). With both, the lean at a fix at station `s` and speed
-//! `v` is
+//! Both GPS methods give a lean along the ride, `phi_model`: the balance
+//! `atan(v^2 k / g)` of the steady method, or the optimal control's roll.
+//! A rider does not follow it exactly. Countersteering tips the machine
+//! before the path bends (a lead `tau`), and a body does not snap from one
+//! lean to the next (a smoothing over `sigma` s). With both, the lean at a
+//! fix is
 //!
 //! ```text
-//! phi(t) = integral N(z) phi_model(s + v (tau + sigma z)) dz,   N = exp(-z^2/2) / sqrt(2 pi)
+//! phi = integral N(z) phi_model(tau + sigma z) dz,   N = exp(-z^2/2) / sqrt(2 pi)
 //! ```
 //!
-//! a Gaussian average of the model's lean around the led station, the
-//! model read at its own speed there. It is computed by a rule on
-//! `z = -3, -2.5, .., 3` with weights `N(z)` normalised to sum to one: its
-//! nodes sit `v sigma / 2` apart, under a metre for `sigma` up to
-//! 0.15 s at 12 m/s, closer than the 4 m between the curvature's knots,
-//! and the tails beyond 3 sigma hold 0.3 % of the weight. The pipeline
-//! smooths the steady balance so; the optimal control's roll it only
-//! leads, since its pendulum already responds smoothly
-//! ([`super::Params::lean_smoothing`]). Both `tau` and
-//! `sigma` are measured for a rider from a ride with an IMU
+//! with `phi_model(d)` the model's lean `d` s after the fix: at the
+//! station `s + v d` the fix's speed `v` carries it to, and for the steady
+//! balance at the speed logged then, `v(t + d)` (the speed where the rider
+//! leans, not the fix's own: riders brake into corners). It is computed by
+//! a rule on `z = -3, -2.75, .., 3` with weights `N(z)` normalised to sum
+//! to one: its nodes sit `v sigma / 4` apart, 3 m for the largest
+//! smoothing accepted ([`super::MAX_LEAN_SMOOTHING`], 1 s) at 12 m/s and
+//! under half a metre for a rider's 0.12 s, against the 4 m between the
+//! curvature's knots; the tails beyond 3 sigma hold 0.3 % of the weight.
+//! The pipeline smooths the steady balance so; the optimal control's roll
+//! it only leads, since its pendulum already responds smoothly
+//! ([`super::Params::lean_smoothing`]). Both `tau` and `sigma` are
+//! measured for a rider from a ride with an IMU
 //! (`leanest::gps_reference::estimate_lean_lead`); GPS alone observes
 //! neither.
 
-/// Nodes of the smoothing rule, in standard deviations.
-const NODES: [f64; 13] = [
-    -3.0, -2.5, -2.0, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0,
-];
+/// Nodes of the smoothing rule, in standard deviations: -3 to 3 in
+/// quarters.
+const NODES: usize = 25;
 
-/// The rider's lean at a fix at station `s` with speed `v`, from the
-/// model's lean `model(x)` at stations `x`, for a lean leading by `lead` s
-/// and smoothed over `smoothing` s (module docs; `smoothing = 0` reads the
-/// model once, at `s + v lead`).
-pub fn rider_lean(model: impl Fn(f64) -> f64, s: f64, v: f64, lead: f64, smoothing: f64) -> f64 {
-    let x = s + v * lead;
+/// The rider's lean at a fix from the model's lean `model(d)` `d` s after
+/// it, for a lean leading by `lead` s and smoothed over `smoothing` s
+/// (module docs; `smoothing = 0` reads the model once, at `lead`).
+pub fn rider_lean(model: impl Fn(f64) -> f64, lead: f64, smoothing: f64) -> f64 {
     if smoothing <= 0.0 {
-        return model(x);
+        return model(lead);
     }
     let (mut sum, mut weights) = (0.0, 0.0);
-    for z in NODES {
+    for k in 0..NODES {
+        let z = -3.0 + 0.25 * k as f64;
         let w = (-0.5 * z * z).exp();
-        sum += w * model(x + v * smoothing * z);
+        sum += w * model(lead + smoothing * z);
         weights += w;
     }
     sum / weights
@@ -52,28 +52,28 @@ pub fn rider_lean(model: impl Fn(f64) -> f64, s: f64, v: f64, lead: f64, smoothi
 mod tests {
     use super::*;
 
-    /// A lean linear in arc length is unchanged by a symmetric smoothing,
-    /// and read at the led station.
+    /// A lean linear in time is unchanged by a symmetric smoothing, and
+    /// read at the lead.
     #[test]
     fn a_ramp_is_only_shifted() {
-        let model = |x: f64| 0.01 * x - 0.3;
+        let model = |d: f64| 0.1 * d - 0.3;
         for sigma in [0.0, 0.05, 0.3] {
-            let phi = rider_lean(model, 40.0, 12.0, 0.15, sigma);
-            assert!((phi - model(40.0 + 1.8)).abs() < 1e-12, "{sigma}: {phi}");
+            let phi = rider_lean(model, 0.15, sigma);
+            assert!((phi - model(0.15)).abs() < 1e-12, "{sigma}: {phi}");
         }
     }
 
-    /// A step in the lean becomes the normal cumulative: three quarters of
-    /// a standard deviation past it, `Phi(0.75)` = 0.7734 (the rule, whose
-    /// nodes past the step are those from -0.5 up, gives 0.7761).
+    /// A step in the lean becomes the normal cumulative: 0.625 standard
+    /// deviations past it, `Phi(0.625)` = 0.7340 (the rule, whose nodes
+    /// past the step are those from -0.5 up, gives 0.7350).
     #[test]
     fn a_step_becomes_the_gaussian_cumulative() {
-        let step = |x: f64| if x >= 100.0 { 1.0 } else { 0.0 };
-        let (v, sigma) = (10.0, 0.2);
-        let phi = rider_lean(step, 100.0 + v * sigma * 0.75, v, 0.0, sigma);
-        assert!((phi - 0.7734).abs() < 0.005, "{phi}");
+        let step = |d: f64| if d >= 0.0 { 1.0 } else { 0.0 };
+        let sigma = 0.2;
+        let phi = rider_lean(step, 0.625 * sigma, sigma);
+        assert!((phi - 0.7340).abs() < 0.002, "{phi}");
         // Far from the step the smoothing changes nothing.
-        assert_eq!(rider_lean(step, 200.0, v, 0.0, sigma), 1.0);
-        assert_eq!(rider_lean(step, 0.0, v, 0.0, sigma), 0.0);
+        assert_eq!(rider_lean(step, 1.0, sigma), 1.0);
+        assert_eq!(rider_lean(step, -1.0, sigma), 0.0);
     }
 }

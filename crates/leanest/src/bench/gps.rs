@@ -237,16 +237,17 @@ pub fn run_one_dump(
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
         let g = leanest_core::G;
         // The floors depend on the fixes only: computed at the first method.
-        let (acc_lat_floor_g, acc_long_floor_g, roll_floor_deg) = *floors.get_or_insert_with(|| {
-            let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
-            let nyquist = cfg.sensors.gnss.rate / 2.0;
-            let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
-            (
-                floor(ay_ref) / g,
-                floor(ax_ref) / g,
-                floor(roll_ref).to_degrees(),
-            )
-        });
+        let (acc_lat_floor_g, acc_long_floor_g, roll_floor_deg) =
+            *floors.get_or_insert_with(|| {
+                let described: Vec<usize> = idx.iter().map(|&i| i - lag).collect();
+                let nyquist = cfg.sensors.gnss.rate / 2.0;
+                let floor = |c: &[f64]| band_floor(c, 1.0 / rate, nyquist, &described);
+                (
+                    floor(ay_ref) / g,
+                    floor(ax_ref) / g,
+                    floor(roll_ref).to_degrees(),
+                )
+            });
         if dump.is_some() {
             if cols.is_empty() {
                 cols.push(("t".into(), est.t.clone()));

@@ -28,10 +28,13 @@
 //! `smoothing_step` up to `max_smoothing` smooths the balance series with
 //! it (the samples within 3 `sigma`) and searches its own `tau`; the
 //! `sigma` with the least mismatch, refined by a parabola, is the rider's
-//! (`leanest_track::ocp::rider`). White noise in the yaw rate rewards
-//! smoothing too, so the measured `sigma` is an upper bound, tight when
-//! that noise is small against the corners: on the simulated criterium,
-//! 0.13 s for a rider who smooths over 0.12 s.
+//! (`leanest_track::ocp::rider`), and the lead is searched again at it.
+//! It is a noisy estimate: white noise in the yaw rate rewards smoothing,
+//! and the IMU roll's own estimator pulls either way. For a simulated
+//! rider who smooths over 0.12 s it reads 0.109-0.137 s (criterium seeds
+//! 1000, 5 and the `gps_reference` test's; the descent's seed 1000:
+//! 0.129 s). A best smoothing at the grid's top is reported, flagged
+//! (`smoothing_at_limit`): the rider may smooth more.
 //!
 //! A gyro's low-pass filter delays the IMU roll and the yaw rate alike, so
 //! its delay cancels. The IMU roll's slow part is itself built from
@@ -84,8 +87,11 @@ pub struct LeanLead {
     /// the smoothing.
     pub lead_s: f64,
     /// The smoothing, s (the Gaussian's standard deviation; 0 when none
-    /// helps, `max_smoothing` when the best is at the grid's top).
+    /// helps).
     pub smoothing_s: f64,
+    /// The best smoothing is the grid's top (`max_smoothing`, to a step):
+    /// the rider may smooth more than was searched.
+    pub smoothing_at_limit: bool,
     /// RMS of balance minus IMU roll with no lead, deg.
     pub rmse_no_lead_deg: f64,
     /// The same with the best lead and no smoothing, deg.
@@ -126,10 +132,20 @@ pub fn estimate_lean_lead(
         let b = imu_t[..m].partition_point(|&x| x <= hi).min(m - 1);
         bad_imu[b + 1] == bad_imu[a]
     };
+    let steps = if cfg.max_smoothing > 0.0 {
+        (cfg.max_smoothing / cfg.smoothing_step + 1e-9).floor()
+    } else {
+        0.0
+    };
+    if steps > MAX_SMOOTHING_STEPS {
+        return None;
+    }
+    let steps = steps as usize;
     let nb = t.len().min(balance.len());
     let (t, balance) = (&t[..nb], &balance[..nb]);
     let bad_balance = nan_prefix(balance);
-    let reach = 3.0 * cfg.max_smoothing;
+    // The widest smoothing's window, as `smoothed` computes it.
+    let reach = 3.0 * (steps as f64 * cfg.smoothing_step);
     let all: Vec<usize> = (0..nb)
         .filter(|&i| {
             let (a, b) = window(t, t[i], reach);
@@ -143,18 +159,10 @@ pub fn estimate_lean_lead(
         return None;
     }
     let k = (cfg.max_lead / cfg.step).floor() as i64;
-    let steps = if cfg.max_smoothing > 0.0 {
-        (cfg.max_smoothing / cfg.smoothing_step + 1e-9).floor() as usize
-    } else {
-        0
-    };
-    // Per smoothing on the grid: the lead's grid index, the least
-    // mismatch, and the lead refined by the parabola.
-    let mut fits: Vec<Option<(i64, f64, f64)>> = Vec::with_capacity(steps + 1);
-    let mut centre = 0i64;
-    let n = fixes.len() as f64;
-    for js in 0..=steps {
-        let sigma = js as f64 * cfg.smoothing_step;
+    // The lead for a smoothing `sigma`, searched from the grid index
+    // `start` with a window of `half`: its grid index, the least mismatch
+    // and the lead refined by the parabola.
+    let lead_for = |sigma: f64, start: i64, half: i64| -> Option<(i64, f64, f64)> {
         let b: Vec<f64> = fixes
             .iter()
             .map(|&i| smoothed(t, balance, i, sigma))
@@ -169,19 +177,27 @@ pub fn estimate_lean_lead(
                 })
                 .sum()
         };
-        // The whole grid without smoothing; then a walk from the previous
-        // smoothing's lead (a symmetric smoothing barely moves it).
+        grid_min(|j| sse(j as f64 * cfg.step), -k, k, start, half)
+            .map(|(j, best, shift)| (j, best, (j as f64 + shift) * cfg.step))
+    };
+    // Per smoothing on the grid: the whole lead grid without smoothing,
+    // then a walk from the previous smoothing's lead (a symmetric
+    // smoothing barely moves it).
+    let mut fits: Vec<Option<(i64, f64, f64)>> = Vec::with_capacity(steps + 1);
+    let mut centre = 0i64;
+    let n = fixes.len() as f64;
+    for js in 0..=steps {
         let half = if js == 0 { 2 * k } else { 10 };
-        let fit = grid_min(|j| sse(j as f64 * cfg.step), -k, k, centre, half);
+        let fit = lead_for(js as f64 * cfg.smoothing_step, centre, half);
         if let Some((j, ..)) = fit {
             centre = j;
         }
-        fits.push(fit.map(|(j, best, shift)| (j, best, (j as f64 + shift) * cfg.step)));
+        fits.push(fit);
         if js == 0 && fit.is_none() {
             return None;
         }
     }
-    let (js, &(_, best, lead)) = fits
+    let (js, &(j_best, best, _)) = fits
         .iter()
         .enumerate()
         .filter_map(|(js, f)| f.as_ref().map(|f| (js, f)))
@@ -192,6 +208,13 @@ pub fn estimate_lean_lead(
         _ => 0.0,
     };
     let smoothing = ((js as f64 + shift) * cfg.smoothing_step).clamp(0.0, cfg.max_smoothing);
+    // The lead again at the refined smoothing, so the two reported belong
+    // together.
+    let (_, _, lead) = if smoothing > 0.0 {
+        lead_for(smoothing, j_best, 10).or(fits[js])?
+    } else {
+        fits[0]?
+    };
     let unsmoothed = fits[0]?;
     let sse_with = |sigma: f64, tau: f64| -> f64 {
         fixes
@@ -206,12 +229,17 @@ pub fn estimate_lean_lead(
     Some(LeanLead {
         lead_s: lead,
         smoothing_s: smoothing,
+        smoothing_at_limit: steps > 0 && js == steps,
         rmse_no_lead_deg: rmse(sse_with(0.0, 0.0)),
         rmse_led_deg: rmse(sse_with(0.0, unsmoothed.2)),
         rmse_smoothed_deg: rmse(sse_with(smoothing, lead)),
         samples: fixes.len(),
     })
 }
+
+/// Most smoothings searched (`max_smoothing / smoothing_step`): each costs
+/// a smoothing of every sample and a lead search.
+const MAX_SMOOTHING_STEPS: f64 = 1000.0;
 
 /// Running count of NaN: `out[k]` NaN among `x[..k]`.
 fn nan_prefix(x: &[f64]) -> Vec<usize> {
@@ -388,6 +416,25 @@ mod tests {
         assert!((h.smoothing_s - l.smoothing_s).abs() < 1e-3, "{h:?}");
     }
 
+    /// The walking window finds a minimum far from where it starts, on
+    /// either side, to the parabola's sub-step; a minimum at the grid's
+    /// edge is refused.
+    #[test]
+    fn the_walking_search_moves_to_the_minimum() {
+        for (target, start) in [(37.3, 0), (-62.6, 5), (0.2, 0)] {
+            let f = |j: i64| (j as f64 - target).powi(2);
+            let (j, v, shift) = grid_min(f, -100, 100, start, 10).expect("a minimum");
+            assert_eq!(j, target.round() as i64, "{target}");
+            assert!(
+                (j as f64 + shift - target).abs() < 1e-12,
+                "{target}: {shift}"
+            );
+            assert_eq!(v, f(j));
+        }
+        assert!(grid_min(|j| -(j as f64), -100, 100, 0, 10).is_none());
+        assert!(grid_min(|j| j as f64, -100, 100, 90, 10).is_none());
+    }
+
     #[test]
     fn refuses_too_few_fixes_and_edge_minima() {
         let imu_t: Vec<f64> = (0..1000).map(|i| i as f64 * 0.01).collect();
@@ -407,5 +454,11 @@ mod tests {
         assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &few).is_none());
         let bad = LeanLeadConfig { step: 0.0, ..cfg };
         assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &bad).is_none());
+        // A smoothing grid too fine to search is refused, not allocated.
+        let fine = LeanLeadConfig {
+            smoothing_step: 1e-12,
+            ..few
+        };
+        assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &fine).is_none());
     }
 }

@@ -66,13 +66,13 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     for (i, sc) in scenarios.iter().enumerate() {
         let lead = calibrate_lean_lead(sc, CALIBRATION_SEED, &fit)
             .with_context(|| format!("{sc}: measuring the lean lead"))?;
-        ui.tell(
+        bar.suspend(|| ui.tell(
             &format!(
             "{sc}: lean lead {:.3} s and smoothing {:.3} s, measured with the IMU of seed {CALIBRATION_SEED} (IMU roll against its yaw rate's balance {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples)",
             lead.lead_s, lead.smoothing_s, lead.rmse_no_lead_deg, lead.rmse_led_deg, lead.rmse_smoothed_deg, lead.samples
         ),
             args.json,
-        );
+        ));
         for (j, &seed) in args.seeds.iter().enumerate() {
             scores.extend(
                 run_one_dump(

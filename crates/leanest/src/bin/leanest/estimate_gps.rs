@@ -297,8 +297,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         say_score(&say, "steady roll vs IMU", r.steady_vs_imu.as_ref());
         match &r.lean_lead {
             Some(l) => say(&format!(
-                "lean lead {:.3} s, smoothing {:.3} s (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples): pass --lean-lead {:.3} --lean-smoothing {:.3} on GPS-only rides of this rider",
-                l.lead_s, l.smoothing_s, l.rmse_no_lead_deg, l.rmse_led_deg, l.rmse_smoothed_deg, l.samples, l.lead_s, l.smoothing_s
+                "lean lead {:.3} s, smoothing {:.3} s{} (IMU roll against the IMU yaw rate's balance: {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples): pass --lean-lead {:.3} --lean-smoothing {:.3} on GPS-only rides of this rider",
+                l.lead_s, l.smoothing_s, if l.smoothing_at_limit { " (the search's limit: the rider may smooth more)" } else { "" }, l.rmse_no_lead_deg, l.rmse_led_deg, l.rmse_smoothed_deg, l.samples, l.lead_s, l.smoothing_s
             )),
             None => say(&format!(
                 "lean lead: no minimum inside +-{} s (or too few samples); not measured",
