@@ -481,7 +481,7 @@ fn a_lean_lead_moves_the_roll_and_with_a_mount_the_swing() {
 /// correction (and so the curvature) too. `lean_smoothing` is checked: at
 /// least 0, at most a second.
 #[test]
-fn a_lean_smoothing_moves_only_the_roll_and_brings_it_closer() {
+fn a_lean_smoothing_moves_the_roll_and_with_a_mount_the_offset() {
     let sr = sim_ride("bicycle-criterium", 2);
     let run = |mount: (f64, f64), sigma: f64| {
         steady_rider(&sr, mount, true, (0.15, sigma)).expect("estimate")

@@ -586,12 +586,11 @@ mod tests {
     /// Courses that are exactly the module's model, `θ + β <(v² κ)'>`, for
     /// a corner whose speed drops 2 m/s as it turns in (a knot-aligned
     /// 8 m ramp to 0.05 1/m and back, fixes every 2 m, a nearly free
-    /// penalty): the fit gives the curvature back, to 2e-4 1/m, and the
-    /// same courses read with a constant speed do not, 3e-3 (the `v²` the
-    /// rider's braking puts in the lean rate). Not to rounding: fixes 2 m
-    /// apart are far inside the band where the swing model is nearly
-    /// blind (`H > g T² / 7.3`, module docs), and the 8 passes leave a
-    /// small weave there, largest at the corner's exit.
+    /// penalty; the speed's kinks on fixes, as the fit's speeds are linear
+    /// between them): the fit gives the curvature back (to 1e-7 1/m), and
+    /// the same courses read with a constant speed (which changes the
+    /// swing's `v²`, its `v(x) / v_i` and the led station) miss it by
+    /// 3e-3 1/m.
     #[test]
     fn the_swing_follows_the_speed_change() {
         let kappa = |x: f64| {
@@ -601,7 +600,7 @@ mod tests {
         };
         let speed = |x: f64| {
             let slow = ((x - 90.0) / 20.0).clamp(0.0, 1.0);
-            let fast = ((x - 195.0) / 20.0).clamp(0.0, 1.0);
+            let fast = ((x - 196.0) / 20.0).clamp(0.0, 1.0);
             12.5 - 2.0 * (slow - fast)
         };
         let (height, lead) = (0.9, 0.15);
@@ -643,8 +642,8 @@ mod tests {
         let constant = CourseCurvature::fit(&s, &course, &flat, &cfg, lead).unwrap();
         let (a, b) = (err(&fit), err(&constant));
         eprintln!("largest curvature error: speeds given {a:.2e}, constant speed {b:.2e} 1/m");
-        assert!(a < 5e-4, "{a}");
-        assert!(b > 10.0 * a, "{a} vs {b}");
+        assert!(a < 1e-6, "{a}");
+        assert!(b > 1e-3, "{a} vs {b}");
     }
 
     /// A lead or a speed far beyond a bicycle's only reaches

@@ -454,11 +454,22 @@ mod tests {
         assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &few).is_none());
         let bad = LeanLeadConfig { step: 0.0, ..cfg };
         assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &bad).is_none());
-        // A smoothing grid too fine to search is refused, not allocated.
+        // A smoothing grid too fine to search is refused, not allocated,
+        // on a ride whose lead the default grid finds.
+        let bumps: Vec<f64> = imu_t
+            .iter()
+            .map(|&t| (-((t - 5.0) / 1.2).powi(2)).exp())
+            .collect();
+        let led: Vec<f64> = imu_t
+            .iter()
+            .map(|&t| (-((t + 0.1 - 5.0) / 1.2).powi(2)).exp())
+            .collect();
+        let ok = estimate_lean_lead(&imu_t, &bumps, &imu_t, &led, &cfg);
+        assert!(ok.is_some_and(|l| (l.lead_s - 0.1).abs() < 1e-3), "{ok:?}");
         let fine = LeanLeadConfig {
             smoothing_step: 1e-12,
-            ..few
+            ..cfg
         };
-        assert!(estimate_lean_lead(&t, &s, &imu_t, &ramp, &fine).is_none());
+        assert!(estimate_lean_lead(&imu_t, &bumps, &imu_t, &led, &fine).is_none());
     }
 }
