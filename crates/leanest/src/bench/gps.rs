@@ -3,9 +3,10 @@
 //! baseline, scored at every 1 Hz fix against the simulator's truth.
 //!
 //! The `-lead` rows read both methods' roll a lean lead ahead along the
-//! path ([`Params::lean_lead`]) and smooth it as the rider does
-//! ([`Params::lean_smoothing`]), both measured with the IMU of a separate
-//! calibration ride ([`super::gps_lead`]).
+//! path ([`Params::lean_lead`]) and smooth the steady one as the rider does
+//! ([`Params::lean_smoothing`]; the OCP's pendulum smooths its own), both
+//! measured with the IMU of a separate calibration ride
+//! ([`super::gps_lead`]).
 //!
 //! Both use the receiver's Doppler course for the curvature
 //! ([`estimate_with_courses`]). A fix describes the antenna `latency` s
@@ -43,7 +44,9 @@ pub struct GpsScore {
     pub acc_lat_rmse_g: f64,
     /// Lean lead of this row's roll, s (0 but for the `-lead` rows).
     pub lean_lead_s: f64,
-    /// Lean smoothing of this row's roll, s (0 but for the `-lead` rows).
+    /// Lean smoothing given to this row, s (0 but for the `-lead` rows;
+    /// it smooths the steady roll, and for both methods the lean that
+    /// places the antenna).
     pub lean_smoothing_s: f64,
     /// The acc_lat truth's own part above the fixes' Nyquist frequency, at
     /// the fixes, g ([`super::gps_floor`]): what a reconstruction exact
@@ -124,8 +127,8 @@ pub fn run_one(scenario: &str, seed: u64, params: &Params) -> Result<Vec<GpsScor
 /// [`run_one`] with the course-fit settings `fit` (its `speed_sigma` and
 /// `antenna` are replaced by the simulated receiver's) and the rider's
 /// `lean_lead` and `lean_smoothing` s for the `-lead` rows (measured by
-/// [`super::gps_lead::calibrate_lean_lead`]; `run_one` gives 0), also writing per-fix truth and estimates
-/// (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
+/// [`super::gps_lead::calibrate_lean_lead`]; `run_one` gives 0), also
+/// writing per-fix truth and estimates (`DIR/SCENARIO-SEED-fix.csv`) and the OCP's mesh solution
 /// (`DIR/SCENARIO-SEED-mesh.csv`) when `dump` names a directory.
 pub fn run_one_dump(
     scenario: &str,

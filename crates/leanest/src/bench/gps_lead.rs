@@ -1,14 +1,17 @@
-//! The lean lead of the benchmark's `-lead` rows, measured as a user would:
+//! The lean lead (and smoothing) of the benchmark's `-lead` rows, measured
+//! as a user would:
 //! once, on a separate ride of the same rider logged with an IMU
 //! (`estimate gps --reference imu`, [`crate::gps_reference`]), then passed
 //! to the GPS-only rides.
 //!
 //! The simulated rider leans 0.15 s ahead of the balance. The IMU reads
-//! 0.15-0.18 s on the flat criterium and 0.12 s on the descent, where the
+//! 0.15-0.18 s on the flat criterium and 0.11-0.12 s on the descent, where the
 //! body's yaw rate, which the IMU's balance uses, is not the path's
 //! heading rate: on a slope `sigma` a leaning body's yaw differs from the
 //! heading by `asin(tan(phi) tan(sigma))`, whose rate follows the roll rate
-//! and so looks like a shorter lead.
+//! and so looks like a shorter lead. The rider also smooths the lean over
+//! 0.12 s; the calibration rides read 0.109 s (criterium) and 0.129 s
+//! (descent).
 
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
@@ -26,7 +29,7 @@ const IMU_RATE: f64 = 100.0;
 
 /// Simulate `scenario` with `seed` at the IMU rate, run the phone
 /// validation path (the steady method, no lead) and return the lean lead
-/// it measures. `fit` as in [`super::gps::run_one_dump`].
+/// and smoothing it measures. `fit` as in [`super::gps::run_one_dump`].
 pub fn calibrate_lean_lead(
     scenario: &str,
     seed: u64,
