@@ -167,54 +167,45 @@ fn course_fit_settings_are_read_and_checked() {
 fn lean_lead_and_smoothing_reach_the_roll_and_are_checked() {
     let d = dir("lean-lead");
     let (_, ride) = criterium_log(&d, 3);
-    let run = |out: &PathBuf, lead: &str| {
+    // The steady estimate with the rider options `rider`.
+    let run = |out: &PathBuf, rider: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_leanest"))
             .args(["--quiet", "--no-config", "estimate", "gps"])
             .arg(&ride)
             .arg("-o")
             .arg(out)
-            .args(["--method", "steady", "--lean-lead", lead])
+            .args(["--method", "steady"])
+            .args(rider)
             .output()
             .expect("run leanest")
+    };
+    // A bad value is refused, naming the option and the parameter.
+    let refused = |rider: &[&str], option: &str, param: &str| {
+        let bad = run(&d.join("bad.csv"), rider);
+        assert!(!bad.status.success(), "{rider:?}");
+        let err = String::from_utf8_lossy(&bad.stderr);
+        assert!(err.contains(option) && err.contains(param), "{err}");
     };
     let read = |p: &PathBuf| Log::read_path(p, &ColumnMapping::identity()).expect("read");
     let (plain, led) = (d.join("plain.csv"), d.join("led.csv"));
-    assert!(run(&plain, "0").status.success());
-    assert!(run(&led, "0.15").status.success());
+    assert!(run(&plain, &["--lean-lead", "0"]).status.success());
+    assert!(run(&led, &["--lean-lead", "0.15"]).status.success());
     let (a, b) = (read(&plain), read(&led));
     assert_eq!(a.column("curvature"), b.column("curvature"));
     assert_ne!(a.column("roll"), b.column("roll"));
-    let bad = run(&d.join("bad.csv"), "-2");
-    assert!(!bad.status.success());
-    let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(
-        err.contains("--lean-lead") && err.contains("lean_lead"),
-        "{err}"
-    );
+    refused(&["--lean-lead", "-2"], "--lean-lead", "lean_lead");
     // `--lean-smoothing S` smooths that roll (the curvature stays), and a
-    // negative smoothing is refused with the option named.
-    let smooth = |out: &PathBuf, sigma: &str| {
-        Command::new(env!("CARGO_BIN_EXE_leanest"))
-            .args(["--quiet", "--no-config", "estimate", "gps"])
-            .arg(&ride)
-            .arg("-o")
-            .arg(out)
-            .args(["--method", "steady", "--lean-lead", "0.15"])
-            .args(["--lean-smoothing", sigma])
-            .output()
-            .expect("run leanest")
-    };
+    // negative smoothing is refused.
     let smoothed = d.join("smoothed.csv");
-    assert!(smooth(&smoothed, "0.12").status.success());
+    let smooth = ["--lean-lead", "0.15", "--lean-smoothing", "0.12"];
+    assert!(run(&smoothed, &smooth).status.success());
     let c = read(&smoothed);
     assert_eq!(b.column("curvature"), c.column("curvature"));
     assert_ne!(b.column("roll"), c.column("roll"));
-    let bad = smooth(&d.join("bad.csv"), "-0.1");
-    assert!(!bad.status.success());
-    let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(
-        err.contains("--lean-smoothing") && err.contains("lean_smoothing"),
-        "{err}"
+    refused(
+        &["--lean-lead", "0.15", "--lean-smoothing", "-0.1"],
+        "--lean-smoothing",
+        "lean_smoothing",
     );
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -162,22 +162,27 @@ pub fn estimate_lean_lead(
     // The lead for a smoothing `sigma`, searched from the grid index
     // `start` with a window of `half`: its grid index, the least mismatch
     // and the lead refined by the parabola.
-    let lead_for = |sigma: f64, start: i64, half: i64| -> Option<(i64, f64, f64)> {
-        let b: Vec<f64> = fixes
+    // The balance at every scored sample, smoothed over `sigma`, and its
+    // mismatch with the IMU roll `tau` earlier.
+    let smoothed_at = |sigma: f64| -> Vec<f64> {
+        fixes
             .iter()
             .map(|&i| smoothed(t, balance, i, sigma))
-            .collect();
-        let sse = |tau: f64| -> f64 {
-            fixes
-                .iter()
-                .zip(&b)
-                .map(|(&i, &bi)| {
-                    let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
-                    (bi - r).powi(2)
-                })
-                .sum()
-        };
-        grid_min(|j| sse(j as f64 * cfg.step), -k, k, start, half)
+            .collect()
+    };
+    let mismatch = |b: &[f64], tau: f64| -> f64 {
+        fixes
+            .iter()
+            .zip(b)
+            .map(|(&i, &bi)| {
+                let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
+                (bi - r).powi(2)
+            })
+            .sum()
+    };
+    let lead_for = |sigma: f64, start: i64, half: i64| -> Option<(i64, f64, f64)> {
+        let b = smoothed_at(sigma);
+        grid_min(|j| mismatch(&b, j as f64 * cfg.step), -k, k, start, half)
             .map(|(j, best, shift)| (j, best, (j as f64 + shift) * cfg.step))
     };
     // Per smoothing on the grid: the whole lead grid without smoothing,
@@ -216,23 +221,15 @@ pub fn estimate_lean_lead(
         fits[0]?
     };
     let unsmoothed = fits[0]?;
-    let sse_with = |sigma: f64, tau: f64| -> f64 {
-        fixes
-            .iter()
-            .map(|&i| {
-                let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
-                (smoothed(t, balance, i, sigma) - r).powi(2)
-            })
-            .sum()
-    };
+    let raw = smoothed_at(0.0);
     let rmse = |sse: f64| (sse / n).sqrt().to_degrees();
     Some(LeanLead {
         lead_s: lead,
         smoothing_s: smoothing,
         smoothing_at_limit: steps > 0 && js == steps,
-        rmse_no_lead_deg: rmse(sse_with(0.0, 0.0)),
-        rmse_led_deg: rmse(sse_with(0.0, unsmoothed.2)),
-        rmse_smoothed_deg: rmse(sse_with(smoothing, lead)),
+        rmse_no_lead_deg: rmse(mismatch(&raw, 0.0)),
+        rmse_led_deg: rmse(mismatch(&raw, unsmoothed.2)),
+        rmse_smoothed_deg: rmse(mismatch(&smoothed_at(smoothing), lead)),
         samples: fixes.len(),
     })
 }
@@ -313,20 +310,23 @@ fn grid_min(
 mod tests {
     use super::*;
 
+    /// Eight corners of alternating sign every 12 s from t = 10 s, each
+    /// `shape(t - centre)`.
+    fn corners(t: f64, shape: impl Fn(f64) -> f64) -> f64 {
+        (0..8)
+            .map(|c| {
+                let sign = if c % 2 == 0 { 1.0 } else { -1.0 };
+                sign * shape(t - (10.0 + 12.0 * c as f64))
+            })
+            .sum()
+    }
+
     /// Corners as smooth bumps; the IMU roll is the balance 0.17 s ahead,
     /// scored at instants off the IMU's grid: the lead comes back to well
     /// under the search's step, and leading removes the mismatch.
     #[test]
     fn finds_a_known_lead() {
-        let bal = |t: f64| {
-            (0..8)
-                .map(|c| {
-                    let tc = 10.0 + 12.0 * c as f64;
-                    let sign = if c % 2 == 0 { 1.0 } else { -1.0 };
-                    sign * 0.5 * (-((t - tc) / 1.2).powi(2)).exp()
-                })
-                .sum::<f64>()
-        };
+        let bal = |t: f64| corners(t, |x| 0.5 * (-(x / 1.2).powi(2)).exp());
         let imu_t: Vec<f64> = (0..11_000).map(|i| i as f64 * 0.01).collect();
         let imu: Vec<f64> = imu_t.iter().map(|&t| bal(t + 0.17)).collect();
         let t: Vec<f64> = (20..1050).map(|i| i as f64 * 0.1 + 0.037).collect();
@@ -361,16 +361,8 @@ mod tests {
     fn finds_a_known_smoothing_with_the_lead() {
         // Corners entered over 0.4 s: sharp enough for a 0.12 s smoothing
         // to show.
-        let bal = |t: f64| {
-            (0..8)
-                .map(|c| {
-                    let tc = 10.0 + 12.0 * c as f64;
-                    let sign = if c % 2 == 0 { 1.0 } else { -1.0 };
-                    let rise = |x: f64| 0.5 * (1.0 + (x / 0.2).tanh());
-                    sign * 0.6 * rise(t - tc + 2.0) * rise(tc + 2.0 - t)
-                })
-                .sum::<f64>()
-        };
+        let rise = |x: f64| 0.5 * (1.0 + (x / 0.2).tanh());
+        let bal = |t: f64| corners(t, |x| 0.6 * rise(x + 2.0) * rise(2.0 - x));
         let dt = 0.01;
         let fine: Vec<f64> = (-100..11_100).map(|i| i as f64 * dt).collect();
         let sigma = 0.12;
