@@ -15,3 +15,4 @@ pub mod ocp;
 pub mod plane;
 pub mod ride;
 pub mod steady;
+pub mod vehicle;

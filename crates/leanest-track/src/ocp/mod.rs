@@ -30,8 +30,10 @@ pub mod pipeline;
 pub mod problem;
 pub mod riccati;
 pub mod rider;
+pub mod segments;
 pub mod solution;
 pub mod solver;
+pub mod summary;
 pub mod window;
 
 pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD, MAX_LEAN_SMOOTHING};

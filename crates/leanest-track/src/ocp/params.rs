@@ -14,6 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::segments::SegmentSettings;
 use super::OcpError;
 
 /// Largest `|lean_lead|` accepted, s: a lean that leads the path by more
@@ -103,6 +104,20 @@ pub struct Params {
     /// by +0.05 deg on the criterium, nothing on the descent).
     /// `estimate gps --reference imu` measures it with the lead.
     pub lean_smoothing: f64,
+    /// Tyre cross-section radius ct, m (0: a thin disc).
+    ///
+    /// The model's roll is the lean of the line from the contact point to
+    /// the centre of mass, the balance `tan(phi0) = a_y / g`. A toroidal tyre
+    /// touches the road beside its crown, so the machine's symmetry plane
+    /// leans further (METHODS.md section 1, `leanest_core::roll::tyre`):
+    /// `phi = phi0 + asin(k sin(phi0))`, `k = ct / (h - ct)` with `h =
+    /// cog_height`. Every reported roll gets this correction; it is under
+    /// 0.4 deg on a road bike (ct 12 mm, h 1 m, 40 deg) and about 4 deg on a
+    /// sport motorcycle at 45 deg (ct 90 mm, h 0.6 m).
+    pub tyre_radius: f64,
+    /// Where the ride is split into segments solved on their own
+    /// ([`super::segments`]).
+    pub segments: SegmentSettings,
     /// Cost weights.
     pub weights: Weights,
     /// Solver settings.
@@ -186,6 +201,8 @@ impl Default for Params {
             no_pedal_width: 3f64.to_radians(),
             lean_lead: 0.0,
             lean_smoothing: 0.0,
+            tyre_radius: 0.0,
+            segments: SegmentSettings::default(),
             weights: Weights::default(),
             solver: SolverSettings::default(),
         }
@@ -220,6 +237,17 @@ impl Default for SolverSettings {
 }
 
 impl Params {
+    /// The machine's lean for the balance lean `phi0` of the centre of
+    /// mass, rad: `phi0 + asin(k sin(phi0))`, `k = ct / (h - ct)`
+    /// ([`Params::tyre_radius`]); `phi0` itself for a thin disc.
+    pub fn machine_lean(&self, phi0: f64) -> f64 {
+        if self.tyre_radius <= 0.0 {
+            return phi0;
+        }
+        let k = self.tyre_radius / (self.cog_height - self.tyre_radius);
+        phi0 + (k * phi0.sin()).clamp(-1.0, 1.0).asin()
+    }
+
     /// The defaults with the overrides in the TOML text `text`.
     pub fn from_toml(text: &str) -> Result<Params, OcpError> {
         let p: Params = toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
@@ -288,6 +316,17 @@ impl Params {
                 self.lean_smoothing
             )));
         }
+        if !(self.tyre_radius.is_finite()
+            && self.tyre_radius >= 0.0
+            && self.tyre_radius < 0.5 * self.cog_height)
+        {
+            return Err(OcpError::Params(format!(
+                "tyre_radius must be between 0 and half the cog_height ({} m), got {}",
+                0.5 * self.cog_height,
+                self.tyre_radius
+            )));
+        }
+        self.segments.validate().map_err(OcpError::Params)?;
         if self.no_pedal_width >= self.no_pedal_roll {
             return Err(OcpError::Params(
                 "no_pedal_width must be smaller than no_pedal_roll".into(),

@@ -13,7 +13,18 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::steady_roll;
 
-use super::{rider_lean, solve, Convergence, OcpError, Params, Solution, Track};
+use super::segments::split;
+use super::summary::{FallbackReport, SegmentReport, Summary};
+use super::window::solve_windowed;
+use super::{rider_lean, Convergence, OcpError, Params, Solution, Track};
+
+/// [`Estimate::source`]: the optimal control gave the fix's roll.
+pub const SOURCE_OCP: u8 = 2;
+/// [`Estimate::source`]: the steady balance gave it (method `steady`, a
+/// segment too short for the tracker, or a window it could not solve).
+pub const SOURCE_STEADY: u8 = 1;
+/// [`Estimate::source`]: standing or too slow to balance by leaning.
+pub const SOURCE_STANDING: u8 = 0;
 
 /// Which estimator gives `roll`, `acc_long`, `acc_lat`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,9 +60,18 @@ pub struct Estimate {
     pub acc_lat: Vec<f64>,
     /// Road slope, rad.
     pub slope: Vec<f64>,
-    /// The solver's report (`None` for the steady method).
+    /// Where each fix's roll and accelerations came from: [`SOURCE_OCP`],
+    /// [`SOURCE_STEADY`] (the steady method, or the OCP's fallback) or
+    /// [`SOURCE_STANDING`] (slower than the vehicle's `min_speed`: roll 0,
+    /// accelerations from the speed alone).
+    pub source: Vec<u8>,
+    /// The segments, windows and fallbacks behind `source`.
+    pub summary: Summary,
+    /// The solver's report (`None` for the steady method, or when no
+    /// segment was long enough to solve).
     pub convergence: Option<Convergence>,
-    /// Whole OCP solution on the mesh (`None` for the steady method).
+    /// The OCP solution on the mesh, the solved segments one after the
+    /// other (`None` for the steady method).
     pub solution: Option<Solution>,
     /// Things the caller should print: a smoothing fit or an OCP solve
     /// that stopped before its convergence test passed.
@@ -296,7 +316,25 @@ fn run(
     let roll_steady: Vec<f64> = (0..n)
         .map(|i| steady_lean(&s, &t, &speed_gps, kappa_at, i, params))
         .collect();
-    let base = Estimate {
+    let segments = split(&t, &local.points, &speed_gps, &params.segments);
+    let mut source = vec![SOURCE_STANDING; n];
+    for seg in &segments {
+        source[seg.first..=seg.last].fill(SOURCE_STEADY);
+    }
+    let acc_long_steady =
+        crate::handling::acc_long(&s, &speed_gps).unwrap_or_else(|_| vec![0.0; n]);
+    let acc_long_time = speed_rate(&t, &speed_gps);
+    let standing = |i: usize| source[i] == SOURCE_STANDING;
+    let roll_steady: Vec<f64> = (0..n)
+        .map(|i| {
+            if standing(i) {
+                0.0
+            } else {
+                params.machine_lean(roll_steady[i])
+            }
+        })
+        .collect();
+    let mut base = Estimate {
         t,
         lat: ride.records.iter().map(|r| r.lat_deg).collect(),
         lon: ride.records.iter().map(|r| r.lon_deg).collect(),
@@ -305,60 +343,173 @@ fn run(
         curvature: curvature.clone(),
         roll: roll_steady.clone(),
         roll_steady,
-        acc_long: crate::handling::acc_long(&s, &speed_gps).unwrap_or_else(|_| vec![0.0; n]),
+        acc_long: (0..n)
+            .map(|i| {
+                if standing(i) {
+                    acc_long_time[i]
+                } else {
+                    acc_long_steady[i]
+                }
+            })
+            .collect(),
         acc_lat: (0..n)
-            .map(|i| speed_gps[i] * speed_gps[i] * curvature[i])
+            .map(|i| {
+                if standing(i) {
+                    0.0
+                } else {
+                    speed_gps[i] * speed_gps[i] * curvature[i]
+                }
+            })
             .collect(),
         slope,
+        source,
+        summary: Summary::default(),
         convergence: None,
         solution: None,
         warnings,
     };
     if method == Method::Steady {
+        base.summary = Summary::new(&base, &segments, Vec::new());
         return Ok(base);
     }
-    let track = Track::sample(spline.length(), mesh, |x| {
-        (
-            kappa_at(x).clamp(-0.9, 0.9),
-            slope_at(x).clamp(-0.45, 0.45),
-            interp(&s, &speed_gps, x).max(0.0),
-        )
-    })?;
-    // A non-converged solve is kept but flagged (`convergence.converged`).
-    let mut warnings = base.warnings.clone();
-    let sol = match solve(&track, params, progress) {
-        Ok(sol) => sol,
-        Err(OcpError::NotConverged(sol)) => {
-            warnings.push(format!(
-                "OCP not converged after {} iterations (predicted decrease {:.3e}, KKT residual {:.3e})",
-                sol.convergence.iterations,
-                sol.convergence.predicted_decrease,
-                sol.convergence.kkt_residual
+    let mut reports = Vec::with_capacity(segments.len());
+    let mut solutions: Vec<Solution> = Vec::new();
+    let mut done = 0;
+    for seg in &segments {
+        let (s0, s1) = (s[seg.first], s[seg.last]);
+        let mut report = SegmentReport::new(seg, &base);
+        if seg.fixes() < 3 || s1 - s0 < params.segments.min_length.max(2.0 * mesh) {
+            report.skipped = Some(format!(
+                "{} fixes over {:.0} m: too short for the tracker",
+                seg.fixes(),
+                s1 - s0
             ));
-            *sol
+            reports.push(report);
+            continue;
         }
-        Err(e) => return Err(e.into()),
-    };
-    let at = |col: &[f64], x: f64| interp(&sol.s, col, x);
-    Ok(Estimate {
-        speed: s.iter().map(|&x| at(&sol.speed, x)).collect(),
-        // The linearised pendulum balances at phi = ay / g, which is the
-        // exact balance's tan(roll): report atan(phi), the lean itself
-        // (on the simulated rides this is 1 degree RMS closer to the truth).
-        roll: (0..n)
-            .map(|i| {
-                // Led, not smoothed: the pendulum's own response already
-                // smooths the balance, over 1/omega = 0.30 s each side
-                // (README), wider than a rider's 0.12 s.
-                let model = |d: f64| at(&sol.roll, s[i] + speed_gps[i] * d).atan();
-                rider_lean(model, params.lean_lead, 0.0)
-            })
-            .collect(),
-        acc_long: s.iter().map(|&x| at(&sol.acc_long, x)).collect(),
-        acc_lat: s.iter().map(|&x| at(&sol.acc_lat, x)).collect(),
-        convergence: Some(sol.convergence),
-        solution: Some(sol),
-        warnings,
-        ..base
-    })
+        let track = Track::sample(s1 - s0, mesh, |x| {
+            let x = x + s0;
+            (
+                kappa_at(x).clamp(-0.9, 0.9),
+                slope_at(x).clamp(-0.45, 0.45),
+                interp(&s, &speed_gps, x).max(0.0),
+            )
+        })?;
+        let base_it = done;
+        let mut prog = |it: usize, j: f64| progress(base_it + it, j);
+        let w = solve_windowed(&track, params, &mut prog)?;
+        done += w.solution.convergence.iterations;
+        report.windows = w.windows.len();
+        report.converged = w
+            .windows
+            .iter()
+            .all(|x| x.convergence.converged || x.fallback.is_some());
+        for f in w.fallbacks() {
+            report.fallbacks.push(FallbackReport {
+                s_start: s0 + f.start,
+                s_end: s0 + f.keep_end,
+                reason: f.fallback.clone().unwrap_or_default(),
+            });
+        }
+        let mut sol = w.solution;
+        for x in sol.s.iter_mut() {
+            *x += s0;
+        }
+        // A fix takes the OCP's values when both mesh nodes around its
+        // station were solved.
+        let ocp_at = |x: f64| {
+            let k = ((x - s0) / track.mesh).floor().max(0.0) as usize;
+            let k = k.min(w.ocp.len().saturating_sub(1));
+            w.ocp[k] && w.ocp[(k + 1).min(w.ocp.len() - 1)]
+        };
+        for i in seg.first..=seg.last {
+            if !ocp_at(s[i]) {
+                continue;
+            }
+            let at = |col: &[f64], x: f64| interp(&sol.s, col, x);
+            base.source[i] = SOURCE_OCP;
+            base.speed[i] = at(&sol.speed, s[i]);
+            // The linearised pendulum balances at phi = ay / g, which is the
+            // exact balance's tan(roll): report atan(phi), the lean itself
+            // (on the simulated rides this is 1 degree RMS closer to the
+            // truth). Led, not smoothed: the pendulum's own response already
+            // smooths the balance, over 1/omega = 0.30 s each side (README),
+            // wider than a rider's 0.12 s.
+            let model = |d: f64| at(&sol.roll, s[i] + speed_gps[i] * d).atan();
+            base.roll[i] = params.machine_lean(rider_lean(model, params.lean_lead, 0.0));
+            base.acc_long[i] = at(&sol.acc_long, s[i]);
+            base.acc_lat[i] = at(&sol.acc_lat, s[i]);
+        }
+        if !report.converged {
+            base.warnings.push(format!(
+                "OCP not converged on the segment {:.0}-{:.0} s (predicted decrease {:.3e}, KKT residual {:.3e})",
+                report.t_start, report.t_end,
+                sol.convergence.predicted_decrease, sol.convergence.kkt_residual
+            ));
+        }
+        reports.push(report);
+        solutions.push(sol);
+    }
+    let solution = concat_solutions(solutions);
+    base.convergence = solution.as_ref().map(|s| s.convergence);
+    base.solution = solution;
+    base.summary = Summary::new(&base, &segments, reports);
+    if let Some(w) = base.summary.warning() {
+        base.warnings.push(w);
+    }
+    Ok(base)
+}
+
+/// `dv/dt` at every fix by central differences (one-sided at the ends and
+/// across a repeated time), m/s^2: the acceleration of a fix too slow for
+/// the path's curvature to mean anything.
+fn speed_rate(t: &[f64], v: &[f64]) -> Vec<f64> {
+    let n = t.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n.saturating_sub(1)));
+            let dt = t[b] - t[a];
+            if dt > 0.0 && v[a].is_finite() && v[b].is_finite() {
+                (v[b] - v[a]) / dt
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// The segments' solutions one after the other (their `s` already the
+/// ride's), with one convergence report: converged if every one is, the
+/// iterations, costs and predicted decreases summed, the largest KKT
+/// residual.
+fn concat_solutions(parts: Vec<Solution>) -> Option<Solution> {
+    let mut it = parts.into_iter();
+    let mut all = it.next()?;
+    for p in it {
+        let t0 = all.t.last().copied().unwrap_or(0.0);
+        all.t.extend(p.t.iter().map(|t| t + t0));
+        for (dst, src) in [
+            (&mut all.s, &p.s),
+            (&mut all.n, &p.n),
+            (&mut all.alpha, &p.alpha),
+            (&mut all.speed, &p.speed),
+            (&mut all.roll, &p.roll),
+            (&mut all.roll_rate, &p.roll_rate),
+            (&mut all.steer, &p.steer),
+            (&mut all.power, &p.power),
+            (&mut all.steer_rate, &p.steer_rate),
+            (&mut all.power_rate, &p.power_rate),
+            (&mut all.acc_long, &p.acc_long),
+            (&mut all.acc_lat, &p.acc_lat),
+        ] {
+            dst.extend_from_slice(src);
+        }
+        let (a, b) = (&mut all.convergence, p.convergence);
+        a.converged &= b.converged;
+        a.iterations += b.iterations;
+        a.cost += b.cost;
+        a.predicted_decrease += b.predicted_decrease;
+        a.kkt_residual = a.kkt_residual.max(b.kkt_residual);
+    }
+    Some(all)
 }

@@ -59,7 +59,7 @@ use super::solver::{trajectory_cost, warm_start};
 use super::OcpError;
 
 /// One window of a windowed solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct WindowStats {
     /// Arc length where the window starts, m.
     pub start: f64,
@@ -69,6 +69,12 @@ pub struct WindowStats {
     pub end: f64,
     /// How the window's solve ended (iterations of all its stages).
     pub convergence: Convergence,
+    /// How many times the window was halved before this solve (0: a
+    /// window of the requested length).
+    pub retries: usize,
+    /// Why no solve reached this window, when it took the steady-state
+    /// warm start instead (`None`: the OCP gave it).
+    pub fallback: Option<String>,
 }
 
 /// A windowed solve: the stitched solution and every window's outcome.
@@ -77,9 +83,14 @@ pub struct WindowedSolve {
     /// The stitched ride; its `convergence` is converged only if every
     /// window is, counts all windows' iterations, has the stitched cost, the
     /// windows' summed predicted decrease and their largest KKT residual.
+    /// Over a fallback window it holds the steady-state warm start.
     pub solution: Solution,
-    /// The windows in order along the ride.
+    /// The windows in order along the ride (a window that had to be
+    /// halved is listed as the halves that were solved or fell back).
     pub windows: Vec<WindowStats>,
+    /// Per mesh node, whether the OCP gave it (`false`: a fallback window's
+    /// steady state).
+    pub ocp: Vec<bool>,
 }
 
 impl WindowedSolve {
@@ -91,8 +102,23 @@ impl WindowedSolve {
             .max_by_key(|w| (!w.convergence.converged, w.convergence.iterations))
     }
 
-    /// The solution if converged, else [`OcpError::NotConverged`] with it.
+    /// The windows that fell back to the steady state.
+    pub fn fallbacks(&self) -> impl Iterator<Item = &WindowStats> {
+        self.windows.iter().filter(|w| w.fallback.is_some())
+    }
+
+    /// The solution if every window was solved and converged; else
+    /// [`OcpError::Diverged`] naming the first fallback window, or
+    /// [`OcpError::NotConverged`] with the solution.
     pub fn into_result(self) -> Result<Solution, OcpError> {
+        if let Some(w) = self.fallbacks().next() {
+            return Err(OcpError::Diverged(format!(
+                "window {:.0}-{:.0} m: {}",
+                w.start,
+                w.end,
+                w.fallback.as_deref().unwrap_or("")
+            )));
+        }
         if self.solution.convergence.converged {
             Ok(self.solution)
         } else {
@@ -181,13 +207,24 @@ fn sub_track(track: &Track, a: usize, e: usize) -> Track {
     }
 }
 
+/// Shortest window a failed window is halved down to, m: below a few
+/// hundred metres the window is not what fails (the pendulum settles in
+/// tens of metres), the stretch itself is beyond the model.
+pub const MIN_RETRY_WINDOW: f64 = 100.0;
+
 /// Solve `track` window by window (module docs). `progress(iteration,
 /// cost)` is called after every accepted step with the iterations counted
 /// over all windows so far and the current window's cost.
 ///
-/// Errors only when the input is unusable or a window diverges; a window
-/// stopped by the iteration limit is recorded and the next one starts from
-/// its iterate, so the whole ride always has a trajectory.
+/// Errors only when the input is unusable. A window stopped by the
+/// iteration limit is recorded and the next one starts from its iterate. A
+/// window that diverges every way (carried guess, plain steady guess,
+/// curvature homotopy) is retried as two windows of half the length, down
+/// to [`MIN_RETRY_WINDOW`]; one that still diverges takes the steady-state
+/// warm start over its kept part, flagged in [`WindowStats::fallback`] and
+/// [`WindowedSolve::ocp`], and the next window starts from the steady state
+/// at its end. So the whole ride always has a trajectory, and one hard
+/// stretch costs only itself.
 pub fn solve_windowed(
     track: &Track,
     p: &Params,
@@ -195,81 +232,218 @@ pub fn solve_windowed(
 ) -> Result<WindowedSolve, OcpError> {
     p.validate()?;
     track.validate()?;
-    let nk = track.intervals();
     // The warm start on the whole ride: its reachable speed looks ahead to
     // the braking for the next corner, which a window's end would cut off.
     let (guess_x, guess_u) = warm_start(track, p);
-    let mut xs: Vec<State> = Vec::with_capacity(nk + 1);
-    let mut us: Vec<Control> = Vec::with_capacity(nk);
-    let mut windows = Vec::new();
-    let mut x0 = guess_x[0];
-    let mut carry: (Vec<State>, Vec<Control>) = (Vec::new(), Vec::new());
     let mut done = 0;
-    for (a, b, e) in window_nodes(nk, track.mesh, &p.solver) {
-        let sub = sub_track(track, a, e);
-        let mut gx = guess_x[a..=e].to_vec();
-        let mut gu = guess_u[a..e].to_vec();
-        gx[0] = x0;
-        let plain = (gx.clone(), gu.clone());
-        // Over the previous window's overlap its solution is a better guess
-        // than the steady state (it already rides the corner there; on 10
-        // km 415 iterations against 516).
-        let n = carry.0.len().min(gx.len());
-        gx[..n].copy_from_slice(&carry.0[..n]);
-        let n = carry.1.len().min(gu.len());
-        gu[..n].copy_from_slice(&carry.1[..n]);
-        let mut prog = |it: usize, j: f64| progress(done + it, j);
-        // The carried guess jumps to the steady state where the overlap
-        // ends; if its rollout fails, the plain steady state is retried.
-        let solved = match solve_stages(&sub, p, (gx, gu), &mut prog) {
-            Err(OcpError::Diverged(_)) if n > 0 => solve_stages(&sub, p, plain, &mut prog),
-            other => other,
-        };
-        // Both guesses diverged (typically their rollout: a hairpin the
-        // steady state enters too abruptly for the feedback to hold the
-        // pendulum): approach the window's curvature from a gentler copy.
-        let solved = match solved {
-            Err(OcpError::Diverged(_)) => curvature_homotopy(&sub, p, x0, &mut prog),
-            other => other,
-        };
-        let (wx, wu, conv) = solved.map_err(|err| match err {
-            OcpError::Diverged(m) => {
-                OcpError::Diverged(format!("window {:.0}-{:.0} m: {m}", track.s(a), track.s(e)))
-            }
-            other => other,
-        })?;
-        done += conv.iterations;
-        windows.push(WindowStats {
-            start: track.s(a),
-            keep_end: track.s(b),
-            end: track.s(e),
-            convergence: conv,
-        });
-        let keep = b - a;
-        xs.extend_from_slice(&wx[..keep]);
-        us.extend_from_slice(&wu[..keep]);
-        if b == nk {
-            xs.push(wx[keep]);
-        } else {
-            x0 = wx[keep];
-            carry = (wx[keep..].to_vec(), wu[keep..].to_vec());
-        }
-    }
+    let span = solve_span(
+        track,
+        p,
+        &p.solver,
+        (&guess_x, &guess_u),
+        guess_x[0],
+        (0.0, 0),
+        &mut done,
+        progress,
+    );
+    let Span {
+        xs,
+        us,
+        windows,
+        ocp,
+    } = span;
+    // The fallback windows have no solve to report (NaN): they are counted
+    // in `windows`, and `converged` is false with them.
+    let solved = || windows.iter().filter(|w| w.fallback.is_none());
     let convergence = Convergence {
         converged: windows.iter().all(|w| w.convergence.converged),
         iterations: done,
         cost: trajectory_cost(track, &xs, &us, p),
-        predicted_decrease: windows
-            .iter()
-            .map(|w| w.convergence.predicted_decrease)
-            .sum(),
-        kkt_residual: windows
-            .iter()
+        predicted_decrease: solved().map(|w| w.convergence.predicted_decrease).sum(),
+        kkt_residual: solved()
             .map(|w| w.convergence.kkt_residual)
             .fold(0.0, f64::max),
     };
     let solution = Solution::from_trajectory(track, &xs, &us, p, convergence);
-    Ok(WindowedSolve { solution, windows })
+    Ok(WindowedSolve {
+        solution,
+        windows,
+        ocp,
+    })
+}
+
+/// A stretch solved window by window: states on all its nodes, controls on
+/// its intervals, its windows and which nodes the OCP gave.
+struct Span {
+    xs: Vec<State>,
+    us: Vec<Control>,
+    windows: Vec<WindowStats>,
+    ocp: Vec<bool>,
+}
+
+/// One window's solve from the carried guess, else the plain steady guess,
+/// else through the curvature homotopy.
+fn solve_window(
+    sub: &Track,
+    p: &Params,
+    plain: (Vec<State>, Vec<Control>),
+    carry: &(Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<super::solver::Stage, OcpError> {
+    let x0 = plain.0[0];
+    let (mut gx, mut gu) = plain.clone();
+    // Over the previous window's overlap its solution is a better guess
+    // than the steady state (it already rides the corner there; on 10
+    // km 415 iterations against 516).
+    let n = carry.0.len().min(gx.len());
+    gx[..n].copy_from_slice(&carry.0[..n]);
+    let n = carry.1.len().min(gu.len());
+    gu[..n].copy_from_slice(&carry.1[..n]);
+    // The carried guess jumps to the steady state where the overlap
+    // ends; if its rollout fails, the plain steady state is retried.
+    let solved = match solve_stages(sub, p, (gx, gu), progress) {
+        Err(OcpError::Diverged(_)) if n > 0 => solve_stages(sub, p, plain, progress),
+        other => other,
+    };
+    // Both guesses diverged (typically their rollout: a hairpin the
+    // steady state enters too abruptly for the feedback to hold the
+    // pendulum): approach the window's curvature from a gentler copy.
+    match solved {
+        Err(OcpError::Diverged(_)) => curvature_homotopy(sub, p, x0, progress),
+        other => other,
+    }
+}
+
+/// Solve `track` (whose node 0 is at arc length `origin.0` of the ride and
+/// node `origin.1` of its mesh, for the reports) from the initial state
+/// `x0` in windows of `settings`, over the guess `guess` (the ride's warm
+/// start on these nodes), halving a window that diverges and falling back
+/// to the guess where even the shortest diverges ([`solve_windowed`]).
+#[allow(clippy::too_many_arguments)]
+fn solve_span(
+    track: &Track,
+    p: &Params,
+    settings: &SolverSettings,
+    guess: (&[State], &[Control]),
+    x0: State,
+    origin: (f64, usize),
+    done: &mut usize,
+    progress: &mut dyn FnMut(usize, f64),
+) -> Span {
+    let nk = track.intervals();
+    let (guess_x, guess_u) = guess;
+    let mut out = Span {
+        xs: Vec::with_capacity(nk + 1),
+        us: Vec::with_capacity(nk),
+        windows: Vec::new(),
+        ocp: Vec::with_capacity(nk + 1),
+    };
+    let mut x0 = x0;
+    let mut carry: (Vec<State>, Vec<Control>) = (Vec::new(), Vec::new());
+    let retries = |s: &SolverSettings| {
+        (p.solver.window / s.window.max(f64::MIN_POSITIVE))
+            .log2()
+            .round()
+            .max(0.0) as usize
+    };
+    for (a, b, e) in window_nodes(nk, track.mesh, settings) {
+        let sub = sub_track(track, a, e);
+        let mut gx = guess_x[a..=e].to_vec();
+        let gu = guess_u[a..e].to_vec();
+        gx[0] = x0;
+        let base = *done;
+        let mut prog = |it: usize, j: f64| progress(base + it, j);
+        let solved = solve_window(&sub, p, (gx.clone(), gu.clone()), &carry, &mut prog);
+        let at = |k: usize| origin.0 + track.s(k);
+        let keep = b - a;
+        let (wx, wu, fell_back) = match solved {
+            Ok((wx, wu, conv)) => {
+                *done += conv.iterations;
+                out.windows.push(WindowStats {
+                    start: at(a),
+                    keep_end: at(b),
+                    end: at(e),
+                    convergence: conv,
+                    retries: retries(settings),
+                    fallback: None,
+                });
+                out.ocp.extend(std::iter::repeat_n(true, keep));
+                (wx, wu, false)
+            }
+            Err(err) => {
+                let len = track.s(e - a);
+                let whole = if settings.window > 0.0 {
+                    settings.window.min(len)
+                } else {
+                    len
+                };
+                let half = whole / 2.0;
+                if half >= MIN_RETRY_WINDOW && e - a >= 4 {
+                    // Halve: the half windows solve this window's nodes
+                    // from the same start and guess; its tail past the
+                    // kept part is the next window's carried guess, as a
+                    // solved window's is.
+                    let finer = SolverSettings {
+                        window: half,
+                        window_overlap: settings.window_overlap.min(half),
+                        ..*settings
+                    };
+                    let inner = solve_span(
+                        &sub,
+                        p,
+                        &finer,
+                        (&gx, &gu),
+                        x0,
+                        (at(a), origin.1 + a),
+                        done,
+                        progress,
+                    );
+                    out.windows
+                        .extend(inner.windows.into_iter().filter(|w| w.start < at(b)));
+                    out.ocp.extend_from_slice(&inner.ocp[..keep]);
+                    (inner.xs, inner.us, false)
+                } else {
+                    let reason = match err {
+                        OcpError::Diverged(m) => m,
+                        other => other.to_string(),
+                    };
+                    out.windows.push(WindowStats {
+                        start: at(a),
+                        keep_end: at(b),
+                        end: at(e),
+                        convergence: Convergence {
+                            converged: false,
+                            iterations: 0,
+                            cost: f64::NAN,
+                            predicted_decrease: f64::NAN,
+                            kkt_residual: f64::NAN,
+                        },
+                        retries: retries(settings),
+                        fallback: Some(reason),
+                    });
+                    out.ocp.extend(std::iter::repeat_n(false, keep));
+                    // The next window starts from the steady state where
+                    // this one's kept part ends: the stitched trajectory
+                    // jumps there, which is why the stretch is flagged.
+                    (guess_x[a..=e].to_vec(), guess_u[a..e].to_vec(), true)
+                }
+            }
+        };
+        out.xs.extend_from_slice(&wx[..keep]);
+        out.us.extend_from_slice(&wu[..keep]);
+        if b == nk {
+            out.xs.push(wx[keep]);
+            out.ocp.push(out.ocp.last().copied().unwrap_or(false));
+        } else {
+            x0 = wx[keep];
+            carry = if fell_back {
+                (Vec::new(), Vec::new())
+            } else {
+                (wx[keep..].to_vec(), wu[keep..].to_vec())
+            };
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use leanest_track::handling::{corners, CornerConfig};
 use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Estimate, Method};
 use leanest_track::ocp::Params;
 use leanest_track::ride::{detect_format, read_ride, Format, Ride};
+use leanest_track::vehicle::{from_file_text, preset, with_overrides, VEHICLES};
 
 /// Estimator choice on the command line.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -44,7 +45,22 @@ pub struct Args {
     /// OCP mesh spacing, m.
     #[arg(long, default_value_t = 0.5)]
     pub mesh: f64,
-    /// OCP parameter overrides (TOML).
+    /// The vehicle: a preset (road-bike, mtb, city-bike, motorcycle) or a
+    /// TOML file of model parameters with an optional `base = "PRESET"`.
+    /// A preset is the model's mass, CoG height, inertia, power, limits,
+    /// tyre cross-section and the speed below which it is standing.
+    #[arg(long, value_name = "NAME|FILE", default_value = "road-bike")]
+    pub vehicle: String,
+    /// Tyre cross-section radius, m (overrides the vehicle's): the reported
+    /// roll is the machine's, `phi0 + asin(ct sin(phi0) / (h - ct))` of
+    /// the balance lean phi0.
+    #[arg(long, value_name = "M")]
+    pub tyre_radius: Option<f64>,
+    /// Height of the centre of mass of vehicle and rider, m (overrides the
+    /// vehicle's; the pendulum's length and the tyre correction's h).
+    #[arg(long, value_name = "M")]
+    pub cog_height: Option<f64>,
+    /// OCP parameter overrides (TOML), applied over the vehicle.
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Time the rider's lean leads the path, s (overrides the params
@@ -90,8 +106,10 @@ pub struct Args {
     /// leads the heading by this over the speed (see the library docs).
     #[arg(long, value_name = "M", default_value_t = 0.0, requires = "reference")]
     pub antenna_ahead: f64,
-    /// Print the validation scores as JSON on stdout.
-    #[arg(long, requires = "reference")]
+    /// Print the run's account as JSON on stdout: the repairs, the segments,
+    /// windows and fallbacks (`summary`), and with `--reference` the
+    /// validation scores (`validation`).
+    #[arg(long)]
     pub json: bool,
 }
 
@@ -115,6 +133,7 @@ fn write_estimate(
         "acc_long",
         "acc_lat",
         "slope",
+        "source",
     ];
     if check.is_some() {
         names.extend(["roll_imu", "roll_err"]);
@@ -137,6 +156,7 @@ fn write_estimate(
             est.acc_long[i],
             est.acc_lat[i],
             est.slope[i],
+            f64::from(est.source[i]),
         ]);
         if let Some(v) = check {
             row.extend([v.roll_imu[i], v.roll_err[i]]);
@@ -165,14 +185,42 @@ pub fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
     toml::from_str(&text).with_context(|| format!("{}", path.display()))
 }
 
+/// The parameters of `--vehicle`: a preset's name or a vehicle file.
+pub fn vehicle_params(spec: &str) -> Result<Params> {
+    if let Some(p) = preset(spec) {
+        return Ok(p);
+    }
+    let path = Path::new(spec);
+    if !path.exists() {
+        bail!(
+            "--vehicle {spec}: no such preset ({}) and no such file",
+            VEHICLES.join(", ")
+        );
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {spec}"))?;
+    from_file_text(&text).with_context(|| format!("--vehicle {spec}"))
+}
+
 /// Run the estimate.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
-    let mut params = match &args.params {
-        Some(p) => Params::from_toml(
-            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-        )?,
-        None => Params::default(),
-    };
+    let mut params = vehicle_params(&args.vehicle)?;
+    if let Some(p) = &args.params {
+        let text =
+            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+        params = with_overrides(&params, &text).with_context(|| format!("{}", p.display()))?;
+    }
+    if let Some(ct) = args.tyre_radius {
+        params.tyre_radius = ct;
+        params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--tyre-radius {ct}: {e}"))?;
+    }
+    if let Some(h) = args.cog_height {
+        params.cog_height = h;
+        params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--cog-height {h}: {e}"))?;
+    }
     if let Some(lead) = args.lean_lead {
         params.lean_lead = lead;
         params
@@ -231,12 +279,14 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             )
         }
     };
+    let mut repairs = Vec::new();
     let (est, check) = match args.reference {
         None => {
             let ride = read_ride(&args.ride)?;
             for r in &ride.repairs {
-                ui.say(&format!("repair: {r}"));
+                ui.tell(&format!("repair: {r}"), args.json);
             }
+            repairs = ride.repairs.iter().map(|r| r.to_string()).collect();
             (run_on(&ride)?, None)
         }
         Some(ReferenceArg::Imu) => {
@@ -271,6 +321,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let meta = Metadata::new()
         .source(args.ride.display().to_string())
         .method(format!("{:?}", args.method).to_lowercase())
+        .param("vehicle", &args.vehicle)
         .param("mesh", args.mesh)
         .param("course_fit", format!("{course_fit:?}"))
         .params_of(&params);
@@ -309,9 +360,6 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             say_score(&say, "IMU roll vs truth", r.imu_vs_truth.as_ref());
             say_score(&say, "GPS roll vs truth", r.gps_vs_truth.as_ref());
         }
-        if args.json {
-            println!("{}", serde_json::to_string_pretty(r)?);
-        }
     }
     if let Some(path) = &args.corners {
         let list = corners(
@@ -333,13 +381,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             "OCP: {} iterations, cost {:.6e}, predicted decrease {:.2e}, KKT residual {:.2e}",
             c.iterations, c.cost, c.predicted_decrease, c.kkt_residual
         ));
-        if !c.converged {
-            bail!(
-                "OCP did not converge in {} iterations; {} was written but is NOT a converged estimate",
-                c.iterations,
-                args.output.display()
-            );
-        }
+    }
+    ui.tell(&est.summary.line(), true);
+    if args.json {
+        let out = serde_json::json!({
+            "file": args.ride.display().to_string(),
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "vehicle": args.vehicle,
+            "repairs": repairs,
+            "summary": est.summary,
+            "warnings": est.warnings,
+            "validation": check.as_ref().map(|v| &v.report),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
     }
     Ok(())
 }

@@ -1,0 +1,271 @@
+//! A ride split into the stretches that can be one trajectory.
+//!
+//! The tracker models a rider in motion: it divides by the speed, its
+//! pendulum is unstable below walking pace, and its state is carried from
+//! one fix to the next. Real ride files hold what breaks that: stops at
+//! traffic lights, walking a bike, auto-pause gaps, receivers that lose the
+//! fix in a tunnel and pick it up 500 m on. One such stretch inside an OCP
+//! window makes the warm start impossible to roll out, and the window's
+//! failure used to abort the ride.
+//!
+//! So the fixes are split first, and each moving segment is solved on its
+//! own, starting upright (the warm start's initial state has no lean and
+//! no lateral offset):
+//!
+//! * **Slow**: a fix whose speed is below [`SegmentSettings::min_speed`]
+//!   (about 2 m/s for a bicycle: walking pace, where nobody balances by
+//!   leaning) is standing; its roll is 0.
+//! * **Gap**: a time step longer than [`SegmentSettings::gap_intervals`]
+//!   median fix intervals, and at least [`SegmentSettings::min_gap`], ends a
+//!   segment: the path between the fixes is unknown (1 Hz: 5 s; a 3 s
+//!   smart-recording log: 15 s; 10 Hz: 3 s).
+//! * **Jump**: two fixes farther apart than the distance the vehicle could
+//!   cover between them, `d > dt (2 max(v_i, v_{i+1}) + 5 m/s)` with the
+//!   logged speeds, end a segment: one of them is not where the rider was.
+//!
+//! A moving run shorter than [`SegmentSettings::min_length`] (or of fewer
+//! than three fixes) is too short for the tracker's mesh and windows; its
+//! fixes take the steady estimate and are reported as such.
+
+use serde::{Deserialize, Serialize};
+
+/// Where a ride is split ([module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SegmentSettings {
+    /// Slowest speed ridden as a moving vehicle, m/s: slower fixes are
+    /// standing (roll 0). 2 m/s for a bicycle, walking pace.
+    pub min_speed: f64,
+    /// A time step longer than this many median fix intervals is a gap.
+    pub gap_intervals: f64,
+    /// Shortest time step that counts as a gap, s (whatever the fix rate:
+    /// a 10 Hz logger's missed fix or two is no gap).
+    pub min_gap: f64,
+    /// Shortest moving run solved by the tracker, m.
+    pub min_length: f64,
+}
+
+impl Default for SegmentSettings {
+    fn default() -> Self {
+        SegmentSettings {
+            min_speed: 2.0,
+            gap_intervals: 5.0,
+            min_gap: 3.0,
+            min_length: 20.0,
+        }
+    }
+}
+
+impl SegmentSettings {
+    /// Check every value is usable.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("segments.min_speed", self.min_speed),
+            ("segments.gap_intervals", self.gap_intervals),
+            ("segments.min_gap", self.min_gap),
+            ("segments.min_length", self.min_length),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} must be a non-negative number, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Why a segment ended where it did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SegmentEnd {
+    /// The ride's last fix.
+    RideEnd,
+    /// The next fix is slower than `min_speed`.
+    Slow,
+    /// No fix for longer than the gap threshold.
+    Gap,
+    /// The next fix is farther than the vehicle could have gone.
+    Jump,
+}
+
+/// A run of consecutive moving fixes, `first..=last`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Segment {
+    /// Index of its first fix.
+    pub first: usize,
+    /// Index of its last fix.
+    pub last: usize,
+    /// Why it ended.
+    pub end: SegmentEnd,
+}
+
+impl Segment {
+    /// Number of fixes.
+    pub fn fixes(&self) -> usize {
+        self.last + 1 - self.first
+    }
+}
+
+/// Median of the positive time steps of `t`, s (1 for fewer than two fixes).
+pub fn median_interval(t: &[f64]) -> f64 {
+    let mut dt: Vec<f64> = t
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    if dt.is_empty() {
+        return 1.0;
+    }
+    let mid = dt.len() / 2;
+    *dt.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// The time step beyond which fixes `t` are split ([`SegmentSettings`]).
+pub fn gap_threshold(t: &[f64], cfg: &SegmentSettings) -> f64 {
+    (cfg.gap_intervals * median_interval(t)).max(cfg.min_gap)
+}
+
+/// Split fixes at times `t`, positions `xy` (local plane, m) and speeds `v`
+/// (m/s) into moving segments ([module docs](self)), in order. Fixes in no
+/// segment are standing.
+pub fn split(t: &[f64], xy: &[[f64; 2]], v: &[f64], cfg: &SegmentSettings) -> Vec<Segment> {
+    let n = t.len().min(xy.len()).min(v.len());
+    let gap = gap_threshold(&t[..n], cfg);
+    let moving = |i: usize| v[i].is_finite() && v[i] >= cfg.min_speed;
+    // Why the step from fix i to i + 1 cannot be ridden through, if it
+    // cannot.
+    let broken = |i: usize| -> Option<SegmentEnd> {
+        let dt = t[i + 1] - t[i];
+        if dt > gap {
+            return Some(SegmentEnd::Gap);
+        }
+        let d = (xy[i + 1][0] - xy[i][0]).hypot(xy[i + 1][1] - xy[i][1]);
+        let vmax = v[i].max(v[i + 1]);
+        if d > dt * (2.0 * vmax + 5.0) {
+            return Some(SegmentEnd::Jump);
+        }
+        None
+    };
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    for i in 0..n {
+        if !moving(i) {
+            if let Some(a) = start.take() {
+                out.push(Segment {
+                    first: a,
+                    last: i - 1,
+                    end: SegmentEnd::Slow,
+                });
+            }
+            continue;
+        }
+        if start.is_none() {
+            start = Some(i);
+        }
+        if i + 1 == n {
+            break;
+        }
+        if let Some(end) = broken(i) {
+            if let Some(a) = start.take() {
+                out.push(Segment {
+                    first: a,
+                    last: i,
+                    end,
+                });
+            }
+        }
+    }
+    if let Some(a) = start {
+        out.push(Segment {
+            first: a,
+            last: n - 1,
+            end: SegmentEnd::RideEnd,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A straight ride along north at speeds `v`, one fix a second.
+    fn ride(v: &[f64]) -> (Vec<f64>, Vec<[f64; 2]>) {
+        let t: Vec<f64> = (0..v.len()).map(|i| i as f64).collect();
+        let mut x = 0.0;
+        let xy = v
+            .iter()
+            .map(|vi| {
+                x += vi;
+                [x, 0.0]
+            })
+            .collect();
+        (t, xy)
+    }
+
+    #[test]
+    fn a_stop_splits_the_ride() {
+        let v = [5.0, 5.0, 5.0, 1.0, 0.0, 0.0, 3.0, 6.0, 6.0];
+        let (t, xy) = ride(&v);
+        let s = split(&t, &xy, &v, &SegmentSettings::default());
+        assert_eq!(
+            s,
+            vec![
+                Segment {
+                    first: 0,
+                    last: 2,
+                    end: SegmentEnd::Slow
+                },
+                Segment {
+                    first: 6,
+                    last: 8,
+                    end: SegmentEnd::RideEnd
+                },
+            ]
+        );
+    }
+
+    #[test]
+    fn a_gap_splits_the_ride() {
+        let v = [5.0; 8];
+        let (mut t, xy) = ride(&v);
+        // 59 s without a fix after the fourth (an auto-pause): 5 median
+        // intervals is 5 s.
+        for ti in t.iter_mut().skip(4) {
+            *ti += 59.0;
+        }
+        let s = split(&t, &xy, &v, &SegmentSettings::default());
+        assert_eq!(s.len(), 2);
+        assert_eq!((s[0].last, s[0].end), (3, SegmentEnd::Gap));
+        assert_eq!(s[1].first, 4);
+        // 4.9 s is no gap at 1 Hz, nor is 0.5 s at 10 Hz (3 s floor).
+        let mut t2 = t.clone();
+        for (i, ti) in t2.iter_mut().enumerate() {
+            *ti = i as f64 + if i >= 4 { 3.9 } else { 0.0 };
+        }
+        assert_eq!(split(&t2, &xy, &v, &SegmentSettings::default()).len(), 1);
+    }
+
+    #[test]
+    fn a_position_jump_splits_the_ride() {
+        let v = [5.0; 6];
+        let (t, mut xy) = ride(&v);
+        // 500 m in one second at 5 m/s.
+        for p in xy.iter_mut().skip(3) {
+            p[1] += 500.0;
+        }
+        let s = split(&t, &xy, &v, &SegmentSettings::default());
+        assert_eq!(s.len(), 2);
+        assert_eq!((s[0].last, s[0].end), (2, SegmentEnd::Jump));
+    }
+
+    #[test]
+    fn slow_start_and_nan_speeds_are_standing() {
+        let v = [0.0, f64::NAN, 4.0, 4.0, 4.0];
+        let (t, xy) = ride(&v);
+        let s = split(&t, &xy, &v, &SegmentSettings::default());
+        assert_eq!(s.len(), 1);
+        assert_eq!((s[0].first, s[0].last), (2, 4));
+        assert!(split(&t, &xy, &[0.0; 5], &SegmentSettings::default()).is_empty());
+        assert!(split(&[], &[], &[], &SegmentSettings::default()).is_empty());
+    }
+}

@@ -1,0 +1,228 @@
+//! Vehicle presets for the GPS pipeline: the bike-rider model's physical
+//! parameters, its limits and the speed below which the vehicle is
+//! standing, for the machines people log.
+//!
+//! A preset is a full [`Params`]; a vehicle file is TOML with the keys of
+//! [`Params`] and an optional `base = "NAME"` naming the preset it
+//! overrides (the road bike when absent):
+//!
+//! ```toml
+//! base = "motorcycle"
+//! mass = 300.0        # a tourer with luggage
+//! tyre_radius = 0.07
+//! ```
+//!
+//! Where the numbers come from (each preset's doc says more):
+//!
+//! | | road bike | MTB | city bike | motorcycle |
+//! |---|---|---|---|---|
+//! | mass, kg | 85 (paper) | 89 | 94 | 270 |
+//! | CoG height, m | 1.0 (paper) | 1.0 | 1.05 | 0.60 |
+//! | roll inertia, kg m^2 | 77 (paper) | 80 | 93 | 130 |
+//! | wheelbase, m | 1.4 (paper) | 1.15 | 1.1 | 1.40 |
+//! | power, W | 1200 (paper) | 1200 | 600 | 100 000 |
+//! | lateral limit | 1 g | 1 g | 0.8 g | 1.75 g (60 deg) |
+//! | tyre radius ct, m | 0 | 0.03 | 0.02 | 0.08 |
+//! | `min_speed`, m/s | 2 | 1.5 | 2 | 3 |
+
+use serde::Deserialize;
+
+use crate::ocp::{OcpError, Params};
+
+/// The preset names, the default first.
+pub const VEHICLES: &[&str] = &["road-bike", "mtb", "city-bike", "motorcycle"];
+
+/// The road bike of Zignoli 2025: every parameter the paper's
+/// ([`Params::default`]), thin-disc tyres (a 25 mm tyre's 12.5 mm
+/// cross-section adds under 0.4 deg at 40 deg of lean, a tenth of the
+/// method's error) and a 2 m/s walking pace.
+pub fn road_bike() -> Params {
+    Params::default()
+}
+
+/// A mountain bike: 76 kg rider and a 13 kg full-suspension bike; the
+/// paper's roll inertia ratio `Ix = 0.9 m h^2`; a 1.15 m wheelbase (29er
+/// trail geometry); upright posture CdA 0.5 m^2 (`kv = 0.5 rho CdA` =
+/// 0.31 kg/m); knobbly tyres on dirt Crr 0.012; a 2.4" tyre's 30 mm
+/// cross-section radius; riders climb technical trails at 1.5 m/s.
+pub fn mtb() -> Params {
+    let mut p = Params::default();
+    p.mass = 89.0;
+    p.roll_inertia = 80.0;
+    p.wheelbase = 1.15;
+    p.drag = 0.31;
+    p.rolling_resistance = 0.012;
+    p.tyre_radius = 0.03;
+    p.segments.min_speed = 1.5;
+    p
+}
+
+/// A city bike: 76 kg rider and an 18 kg steel bike, sitting upright
+/// (CoG 1.05 m, CdA 0.6 m^2, `kv` 0.37 kg/m), Crr 0.006 on 35 mm tyres
+/// (cross-section radius 20 mm), a commuter's 600 W sprint, 1.1 m
+/// wheelbase, and the grip of a rider who does not race corners: 0.8 g.
+pub fn city_bike() -> Params {
+    let mut p = Params::default();
+    p.mass = 94.0;
+    p.cog_height = 1.05;
+    p.roll_inertia = 93.0;
+    p.wheelbase = 1.1;
+    p.drag = 0.37;
+    p.rolling_resistance = 0.006;
+    p.power_max = 600.0;
+    p.acc_lat_max = 0.8 * 9.81;
+    p.tyre_radius = 0.02;
+    p
+}
+
+/// A sport motorcycle with its rider.
+///
+/// * Mass 270 kg: a 190 kg litre-class bike wet and an 80 kg rider.
+/// * CoG height 0.60 m and roll inertia about the contact line 130 kg m^2:
+///   Cossalter, *Motorcycle Dynamics* (2006), gives 0.55-0.65 m for the
+///   combined centre of mass of sport bikes and about 35 kg m^2 about it,
+///   plus `m h^2` = 97 kg m^2 to the ground.
+/// * Wheelbase 1.40 m (sport bikes 1.38-1.43 m).
+/// * Engine 100 kW at the wheel; brakes limited by grip (250 kW, 1.2 g
+///   with `acc_long_max`); the power-rate scale grows with the engine, in
+///   the paper's proportion (50 W/s for 1200 W), to 5000 W/s.
+/// * Tucked CdA 0.35 m^2 (`kv` = 0.21 kg/m), Crr 0.015 of road tyres.
+/// * Lateral limit 1.75 g: lean up to 60 deg, the most a sport tyre gives.
+/// * No "no-pedalling" rule: a rider holds the throttle at full lean, so
+///   the cap is moved to 80 deg, beyond the lateral limit.
+/// * Tyre cross-section radius 0.08 m: half the width of the 190/55 rear
+///   (95 mm) and the 120/70 front (60 mm), averaged; with the 0.6 m CoG
+///   the machine leans 4 deg beyond the balance at 45 deg.
+/// * Standing below 3 m/s, where riders put a foot down.
+pub fn motorcycle() -> Params {
+    let mut p = Params::default();
+    p.mass = 270.0;
+    p.cog_height = 0.6;
+    p.roll_inertia = 130.0;
+    p.wheelbase = 1.4;
+    p.rolling_resistance = 0.015;
+    p.drag = 0.21;
+    p.power_max = 100_000.0;
+    p.brake_power_max = 250_000.0;
+    p.power_rate_max = 5000.0;
+    p.acc_long_max = 1.2 * 9.81;
+    p.acc_lat_max = 1.75 * 9.81;
+    p.no_pedal_roll = 80f64.to_radians();
+    p.tyre_radius = 0.08;
+    p.segments.min_speed = 3.0;
+    p
+}
+
+/// The preset called `name`, if there is one.
+pub fn preset(name: &str) -> Option<Params> {
+    match name {
+        "road-bike" => Some(road_bike()),
+        "mtb" => Some(mtb()),
+        "city-bike" => Some(city_bike()),
+        "motorcycle" => Some(motorcycle()),
+        _ => None,
+    }
+}
+
+/// `base` with the keys of the TOML text `text` over it (nested tables
+/// merged key by key). Unknown keys are errors, as in
+/// [`Params::from_toml`].
+pub fn with_overrides(base: &Params, text: &str) -> Result<Params, OcpError> {
+    let over: toml::Table = toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+    merged(base, over)
+}
+
+fn merged(base: &Params, over: toml::Table) -> Result<Params, OcpError> {
+    let mut table = toml::Table::try_from(base).map_err(|e| OcpError::Params(e.to_string()))?;
+    merge(&mut table, over);
+    let p = Params::deserialize(toml::Value::Table(table))
+        .map_err(|e| OcpError::Params(e.to_string()))?;
+    p.validate()?;
+    Ok(p)
+}
+
+fn merge(into: &mut toml::Table, from: toml::Table) {
+    for (k, v) in from {
+        match (into.get_mut(&k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (_, v) => {
+                into.insert(k, v);
+            }
+        }
+    }
+}
+
+/// A vehicle file's parameters ([module docs](self)): `base` picks the
+/// preset (the road bike without it), every other key overrides it.
+pub fn from_file_text(text: &str) -> Result<Params, OcpError> {
+    let mut over: toml::Table =
+        toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+    let base = match over.remove("base") {
+        None => road_bike(),
+        Some(toml::Value::String(name)) => preset(&name).ok_or_else(|| {
+            OcpError::Params(format!(
+                "base = {name:?} is no vehicle preset (expected one of {})",
+                VEHICLES.join(", ")
+            ))
+        })?,
+        Some(other) => {
+            return Err(OcpError::Params(format!(
+                "base must be a preset name, got {other}"
+            )))
+        }
+    };
+    merged(&base, over)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_is_valid_and_named() {
+        for name in VEHICLES {
+            let p = preset(name).expect(name);
+            p.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        assert_eq!(preset("road-bike"), Some(Params::default()));
+        assert!(preset("tricycle").is_none());
+    }
+
+    #[test]
+    fn the_motorcycle_leans_to_60_degrees() {
+        let p = motorcycle();
+        let lean = (p.acc_lat_max / p.gravity).atan().to_degrees();
+        assert!((lean - 60.3).abs() < 0.1, "{lean}");
+        // METHODS.md section 1: dphi = asin(ct sin(phi0) / (h - ct)),
+        // 0.08 sin 45 / 0.52 = 0.1088, asin = 6.24 deg.
+        let phi0 = 45f64.to_radians();
+        let extra = (p.machine_lean(phi0) - phi0).to_degrees();
+        assert!((extra - 6.245).abs() < 0.01, "{extra}");
+        // The machine leans into the turn on either side.
+        assert!((p.machine_lean(-phi0) + p.machine_lean(phi0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_file_overrides_its_base() {
+        let p =
+            from_file_text("base = \"motorcycle\"\nmass = 300.0\n[segments]\nmin_speed = 4.0\n")
+                .unwrap();
+        assert_eq!(p.mass, 300.0);
+        assert_eq!(p.segments.min_speed, 4.0);
+        assert_eq!(p.cog_height, motorcycle().cog_height);
+        assert_eq!(
+            p.segments.gap_intervals,
+            motorcycle().segments.gap_intervals
+        );
+        let bike = from_file_text("mass = 90.0").unwrap();
+        assert_eq!(bike.power_max, road_bike().power_max);
+        let e = from_file_text("base = \"unicycle\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unicycle") && e.contains("motorcycle"), "{e}");
+        let e = from_file_text("masss = 1.0").unwrap_err().to_string();
+        assert!(e.contains("masss"), "{e}");
+        let e = from_file_text("tyre_radius = 0.5").unwrap_err().to_string();
+        assert!(e.contains("tyre_radius"), "{e}");
+    }
+}
