@@ -291,3 +291,66 @@ fn stalled_direct_solve_falls_back_to_the_continuation() {
     assert!(direct.convergence.converged);
     assert!(direct.convergence.iterations < cont.convergence.iterations);
 }
+
+/// A stretch no rider can take (a 1.1 m radius at 20 m/s, 36 g, entered
+/// without a transition) makes every attempt at its window diverge; the
+/// windowed solve halves that window down to `MIN_RETRY_WINDOW`, gives the
+/// failing half the steady state, flags it, and solves the rest of the
+/// ride, whose roll away from the stretch matches a solve of a ride
+/// without it.
+#[test]
+fn an_impossible_stretch_falls_back_and_the_rest_is_solved() {
+    use leanest_track::ocp::window::MIN_RETRY_WINDOW;
+    let bad = 1450.0..1460.0;
+    let ride = |with_bad: bool| {
+        let mut t = Track::synthetic(3000.0, 0.5).unwrap();
+        for k in 0..t.curvature.len() {
+            if with_bad && bad.contains(&t.s(k)) {
+                t.curvature[k] = 0.9;
+                t.speed[k] = 20.0;
+            }
+        }
+        t
+    };
+    let p = Params::default();
+    let w = windowed(&ride(true), &p);
+    let falls: Vec<_> = w.fallbacks().collect();
+    assert!(!falls.is_empty(), "{:?}", w.windows);
+    for f in &falls {
+        assert!(
+            f.keep_end - f.start <= 2.0 * MIN_RETRY_WINDOW + 1.0 && f.retries > 0,
+            "{f:?}"
+        );
+        assert!(f.start <= bad.end && f.end >= bad.start, "{f:?}");
+    }
+    // The nodes flagged are those of the fallback windows, nothing else.
+    let track = ride(true);
+    for (k, &ok) in w.ocp.iter().enumerate() {
+        let s = track.s(k);
+        let in_fall = falls.iter().any(|f| s >= f.start && s < f.keep_end);
+        assert_eq!(ok, !in_fall, "node {k} at {s} m");
+    }
+    assert!(w.into_result().is_err(), "a fallback is no full solve");
+    // Away from the stretch (the windows before it, and 300 m after the
+    // fallback ends, beyond the pendulum's settling length) the roll is
+    // that of the ride without it.
+    let w = windowed(&ride(true), &p);
+    let clean = windowed(&ride(false), &p);
+    let fall_end = w.fallbacks().map(|f| f.keep_end).fold(0.0, f64::max);
+    let first_window_end = w.windows[0].keep_end;
+    let (mut before, mut after) = (0.0f64, 0.0f64);
+    for k in 0..track.curvature.len() {
+        let s = track.s(k);
+        let d = (w.solution.roll[k] - clean.solution.roll[k])
+            .abs()
+            .to_degrees();
+        if s < first_window_end.min(bad.start - 300.0) {
+            before = before.max(d);
+        } else if s > fall_end + 300.0 && s < 2800.0 {
+            after = after.max(d);
+        }
+    }
+    println!("max roll difference: before {before:.3} deg, after {after:.3} deg");
+    assert!(before < 0.1, "{before}");
+    assert!(after < 0.5, "{after}");
+}
