@@ -84,6 +84,7 @@ pub fn clean_with_origin(
             &mut r.cadence,
             &mut r.heart_rate,
             &mut r.course,
+            &mut r.roll_ref,
         ] {
             if v.is_some_and(|x| !x.is_finite()) {
                 *v = None;

@@ -1,4 +1,5 @@
-//! Ride files: FIT, GPX, TCX and canonical CSV read into one record type,
+//! Ride files: FIT, GPX, TCX, canonical CSV and the motorsport loggers'
+//! SpeedAngle `.sa` and Racelogic `.vbo` read into one record type,
 //! then cleaned ([`clean`]) with every repair reported, never silent.
 //!
 //! Time `t` is seconds from the first record that has a position fix; the
@@ -9,7 +10,10 @@ mod csv_log;
 mod fit;
 mod gpx_file;
 mod record_csv;
+mod sa;
 mod tcx;
+mod text;
+mod vbo;
 
 pub use clean::{clean, clean_with_origin, CleanConfig};
 
@@ -40,6 +44,10 @@ pub struct RideRecord {
     /// north towards east; when a ride has it, the curvature comes from it
     /// rather than from the positions (see `clothoid::CourseCurvature`).
     pub course: Option<f64>,
+    /// Roll the file itself logs, rad, > 0 leaning right: the logger's own
+    /// estimate (its IMU and GNSS), not ground truth; motorsport loggers
+    /// (SpeedAngle, VBO `lean-angle`) carry one at integer-degree resolution.
+    pub roll_ref: Option<f64>,
 }
 
 impl RideRecord {
@@ -56,6 +64,7 @@ impl RideRecord {
             cadence: None,
             heart_rate: None,
             course: None,
+            roll_ref: None,
         }
     }
 }
@@ -240,7 +249,7 @@ pub enum RideError {
         source: std::io::Error,
     },
     /// Neither the extension nor the first bytes name a known format.
-    #[error("{}: unknown ride format (expected .fit, .gpx, .tcx or .csv)", file.display())]
+    #[error("{}: unknown ride format (expected .fit, .gpx, .tcx, .csv, .sa or .vbo)", file.display())]
     UnknownFormat {
         /// The file.
         file: PathBuf,
@@ -257,7 +266,7 @@ pub enum RideError {
         /// What the decoder said.
         reason: String,
     },
-    /// A GPX, TCX or CSV file that does not parse.
+    /// A GPX, TCX, CSV, SA or VBO file that does not parse.
     #[error("{}: {reason}", file.display())]
     Parse {
         /// The file.
@@ -297,6 +306,10 @@ pub enum Format {
     Tcx,
     /// Canonical leanest CSV log with `lat`/`lon` columns.
     Csv,
+    /// SpeedAngle logger trace (`.sa`).
+    Sa,
+    /// Racelogic VBOX text (`.vbo`, also written by RaceChrono).
+    Vbo,
 }
 
 /// The format of `bytes` from its magic bytes, else from the extension of `path`.
@@ -311,6 +324,13 @@ pub fn detect_format(path: &Path, bytes: &[u8]) -> Option<Format> {
     if head.contains("<TrainingCenterDatabase") {
         return Some(Format::Tcx);
     }
+    if head.starts_with("; GMOS Trace") || head.contains("<trace") {
+        return Some(Format::Sa);
+    }
+    // The [data] section may start past the first 4 kB (long headers).
+    if head.contains("[header]") && bytes.windows(6).any(|w| w == b"[data]") {
+        return Some(Format::Vbo);
+    }
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -320,6 +340,8 @@ pub fn detect_format(path: &Path, bytes: &[u8]) -> Option<Format> {
         Some("gpx") => Some(Format::Gpx),
         Some("tcx") => Some(Format::Tcx),
         Some("csv") => Some(Format::Csv),
+        Some("sa") => Some(Format::Sa),
+        Some("vbo") => Some(Format::Vbo),
         _ => None,
     }
 }
@@ -343,6 +365,8 @@ pub fn read_ride_bytes(path: impl AsRef<Path>, bytes: &[u8]) -> Result<Ride, Rid
         Some(Format::Gpx) => gpx_file::read(path, bytes)?,
         Some(Format::Tcx) => tcx::read(path, bytes)?,
         Some(Format::Csv) => csv_log::read(path, bytes)?,
+        Some(Format::Sa) => sa::read(path, bytes)?,
+        Some(Format::Vbo) => vbo::read(path, bytes)?,
         None => {
             return Err(RideError::UnknownFormat {
                 file: path.to_path_buf(),
