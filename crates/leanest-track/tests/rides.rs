@@ -228,8 +228,16 @@ fn fit_record_dump_is_a_ride_equal_to_its_fit() {
     let fit = check_plausible("garmin-edge-500-activity.fit");
     assert_eq!(csv.time_origin, fit.time_origin);
     // The dump forward-fills the position of the 9 records that have none in
-    // the FIT file (see `fit_matches_golden_csv`): 9 fixes more, the rest equal.
-    assert_eq!(csv.records.len(), fit.records.len() + 9);
+    // the FIT file (see `fit_matches_golden_csv`): repeats of a position
+    // while the logged speed moves, which the cleaner drops as stale.
+    assert_eq!(csv.records.len(), fit.records.len());
+    assert!(
+        csv.repairs
+            .iter()
+            .any(|r| matches!(r, Repair::StaleFix { count: 9, .. })),
+        "{:?}",
+        csv.repairs
+    );
     let by_t: std::collections::HashMap<i64, _> =
         csv.records.iter().map(|r| (r.t as i64, r)).collect();
     for b in &fit.records {

@@ -1,7 +1,9 @@
 //! Cleaning raw records: drop what cannot be a fix, keep time strictly
-//! increasing, and report gaps. Each rule reports a [`Repair`].
+//! increasing, remove receiver faults (stale fixes, position jumps,
+//! altitude spikes: [`super::faults`]), and report gaps. Each rule reports
+//! a [`Repair`].
 
-use super::{Repair, RideRecord};
+use super::{faults, Repair, RideRecord};
 use leanest_core::geodesy::{Geodetic, LocalNed};
 
 /// Thresholds of [`clean`].
@@ -11,6 +13,25 @@ pub struct CleanConfig {
     pub gap: f64,
     /// A gap over which the rider moved less than this (m) is a pause, else a dropout.
     pub pause_distance: f64,
+    /// Fastest a vehicle can go, m/s: a fix farther from the last one than
+    /// this speed covers is not where the vehicle was.
+    pub max_speed: f64,
+    /// Strongest acceleration a vehicle can have, m/s^2: only a stronger one
+    /// puts a fix this far off its neighbours' chord.
+    pub max_accel: f64,
+    /// A fix within this distance (m) of where the vehicle could be is
+    /// never a jump: receiver noise, which the estimator copes with.
+    pub jump_tolerance: f64,
+    /// Fixes off the track are outliers when the track comes back within
+    /// this time (s); if it does not, the track moved (a jump, kept).
+    pub outlier_window: f64,
+    /// Repeats of one position are stale when the logged speed over them
+    /// adds up to more than this distance, m.
+    pub stale_distance: f64,
+    /// Fastest climb or descent, m/s.
+    pub max_vertical_speed: f64,
+    /// An altitude change within this (m) is never a spike: receiver noise.
+    pub altitude_tolerance: f64,
 }
 
 impl Default for CleanConfig {
@@ -20,13 +41,34 @@ impl Default for CleanConfig {
         CleanConfig {
             gap: 10.0,
             pause_distance: 10.0,
+            // 360 km/h: road motorcycles top out near 90 m/s, the real
+            // track session in the shared data at 61 m/s, cyclists at 25.
+            max_speed: 100.0,
+            // 3 g: no road tyre grips past about 1.5 g (a motorcycle's 47
+            // degrees of lean is 1.07 g), so twice that is never riding.
+            max_accel: 30.0,
+            // Consumer receivers stray a few metres (sigma 2-5 m), slowly;
+            // 20 m is 4 sigma of a poor one, and a 200 m spike is far past it.
+            jump_tolerance: 20.0,
+            // At 1 Hz, five fixes: a multipath excursion; a "jump" longer
+            // than this is where the track is.
+            outlier_window: 5.0,
+            // Ten times the 0.1-1 m coordinate resolution of ride files, so
+            // a slow vehicle whose fix rounds to the same value is moving.
+            stale_distance: 2.0,
+            // 30 m/s up a 30 % grade is 9 m/s; steeper is not a road.
+            max_vertical_speed: 10.0,
+            // GNSS height noise is about twice the horizontal (sigma 3-10 m)
+            // but slow: 10 m from one fix to the next is a fault.
+            altitude_tolerance: 10.0,
         }
     }
 }
 
 /// Clean `raw` (times in any origin, records in file order): drop invalid and
 /// zero fixes, drop records repeating a timestamp or going back in time,
-/// shift time so the first kept fix is `t = 0`, and report gaps. Records are
+/// shift time so the first kept fix is `t = 0`, drop stale fixes and
+/// position outliers, clear spiked altitudes, and report gaps. Records are
 /// never reordered: a device clock that jumps back is a fault, and sorting
 /// would splice two parts of the ride together.
 pub fn clean(raw: Vec<RideRecord>, cfg: &CleanConfig) -> (Vec<RideRecord>, Vec<Repair>) {
@@ -114,6 +156,8 @@ pub fn clean_with_origin(
             first_t: back.1 - t0,
         });
     }
+    let (mut out, stale) = faults::drop_stale(out, cfg);
+    repairs.extend(stale);
     if let Some(first) = out.first() {
         let plane = LocalNed::new(Geodetic {
             lat_deg: first.lat_deg,
@@ -128,6 +172,11 @@ pub fn clean_with_origin(
             });
             (p.n, p.e)
         };
+        let ne: Vec<(f64, f64)> = out.iter().map(xy).collect();
+        let (kept, jumps) = faults::drop_jumps(out, &ne, cfg);
+        out = kept;
+        repairs.extend(jumps);
+        repairs.extend(faults::clear_altitude_spikes(&mut out, cfg));
         for w in out.windows(2) {
             let dt = w[1].t - w[0].t;
             if dt > cfg.gap {

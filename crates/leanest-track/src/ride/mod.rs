@@ -7,6 +7,7 @@
 
 mod clean;
 mod csv_log;
+mod faults;
 mod fit;
 mod gpx_file;
 mod record_csv;
@@ -101,7 +102,8 @@ pub enum Repair {
         /// Time of the first such record, s.
         first_t: f64,
     },
-    /// A gap in the fixes while the rider moved (GPS dropout).
+    /// A gap in the fixes while the rider moved (GPS dropout), or a jump
+    /// of the position after which the track goes on from the new place.
     Dropout {
         /// Time of the last fix before the gap, s.
         t: f64,
@@ -116,6 +118,29 @@ pub enum Repair {
         t: f64,
         /// Pause length, s.
         duration: f64,
+    },
+    /// A receiver holding its last fix: repeats of one position while the
+    /// logged speed says the vehicle moved were dropped.
+    StaleFix {
+        /// How many.
+        count: usize,
+        /// Time of the first, s.
+        first_t: f64,
+    },
+    /// Fixes off the track and back (faster than any vehicle, or off the
+    /// neighbours' chord by more than any acceleration explains) were dropped.
+    PositionJump {
+        /// How many.
+        count: usize,
+        /// Time of the first, s.
+        first_t: f64,
+    },
+    /// Altitudes jumping faster than any climb and back were set to none.
+    AltitudeSpike {
+        /// How many.
+        count: usize,
+        /// Time of the first, s.
+        first_t: f64,
     },
     /// The file broke off; the records before the break were kept.
     Truncated {
@@ -156,6 +181,18 @@ impl std::fmt::Display for Repair {
                 "GPS dropout at t = {t} s: no fix for {duration} s while moving {distance:.0} m"
             ),
             Repair::Pause { t, duration } => write!(f, "pause at t = {t} s for {duration} s"),
+            Repair::StaleFix { count, first_t } => write!(
+                f,
+                "dropped {count} repeats of a held fix while the logged speed said moving (first at t = {first_t} s)"
+            ),
+            Repair::PositionJump { count, first_t } => write!(
+                f,
+                "dropped {count} fixes off the track and back (first at t = {first_t} s)"
+            ),
+            Repair::AltitudeSpike { count, first_t } => write!(
+                f,
+                "cleared {count} altitude spikes (first at t = {first_t} s)"
+            ),
             Repair::Truncated { offset, records_kept, reason } => write!(
                 f,
                 "file breaks off at byte {offset} ({reason}); kept the {records_kept} records before it"
