@@ -224,8 +224,9 @@ fn an_altitude_spike_is_cleared_and_the_slope_stays() {
     }
 }
 
-/// The fault counts of every real ride file (printed for the record), and
-/// none of the fault rules fires on the motorcycle session.
+/// The fault counts of every real ride file (printed for the record): none
+/// of the fault rules fires on the motorcycle session, the stale rule does
+/// on two files.
 #[test]
 fn fault_counts_of_the_real_files() {
     let data = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
@@ -273,6 +274,15 @@ fn fault_counts_of_the_real_files() {
         );
         if name.ends_with(".sa") || name.ends_with(".vbo") {
             assert_eq!((stale, jumps, alt), (0, 0, 0), "{name}: {:?}", ride.repairs);
+        }
+        // The Wahoo holds its fix for up to 40 s at a time while its speed
+        // reads 1-4 m/s (slow riding with stops in town), and the record
+        // dump forward-fills 9 positions the FIT file lacks.
+        if name.starts_with("2019-02-17") {
+            assert!(stale > 100, "{name}: {stale}");
+        }
+        if name == "garmin-edge-500-activity-records.csv" {
+            assert_eq!(stale, 9, "{name}");
         }
     }
 }

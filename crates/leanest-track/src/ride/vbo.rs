@@ -9,8 +9,9 @@
 //! (`lean-angle`, `lean_angle`, `leanangle` or `lean`, degrees, kept as
 //! [`RideRecord::roll_ref`] with the file's sign) are read when present.
 //! `heading` is not read as [`RideRecord::course`]: a converted file's
-//! heading is computed from the positions (the Grattan file's is, and
-//! wrongly), not the receiver's Doppler course that field promises.
+//! heading may be computed from the positions (the Grattan file's is, by
+//! its converter, feeding degrees to sin and cos), not the receiver's
+//! Doppler course that field promises.
 //!
 //! - Time of day wraps at midnight: a step back of more than 12 h is the
 //!   next day (a real clock fault steps back by seconds, and is left to the
