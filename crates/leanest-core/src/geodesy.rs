@@ -160,6 +160,13 @@ impl LocalNed {
         }
     }
 
+    /// The rotation ECEF -> NED: rows are the north, east and down unit
+    /// vectors in ECEF, so `v_ned = R v_ecef` for any vector (velocity,
+    /// attitude axes), not only for positions.
+    pub fn rotation(&self) -> [[f64; 3]; 3] {
+        self.rot
+    }
+
     /// The plane's origin.
     pub fn origin(&self) -> Geodetic {
         self.origin

@@ -42,7 +42,7 @@ pub(crate) struct Gnss {
 /// A gap is a step longer than this many median steps of its sensor.
 pub(crate) const GAP_FACTOR: f64 = 5.0;
 
-fn sensor_report(name: &str, t: &[f64], dropped: usize, invalid: usize) -> SensorReport {
+pub(crate) fn sensor_report(name: &str, t: &[f64], dropped: usize, invalid: usize) -> SensorReport {
     let step = join::median_step(t);
     SensorReport {
         sensor: name.to_string(),
@@ -54,7 +54,7 @@ fn sensor_report(name: &str, t: &[f64], dropped: usize, invalid: usize) -> Senso
 }
 
 /// `y(dst)` interpolated from the fixes where `y` is valid (not NaN).
-fn valid_interp(t: &[f64], y: &[f64], dst: &[f64], max_gap: f64) -> Vec<f64> {
+pub(crate) fn valid_interp(t: &[f64], y: &[f64], dst: &[f64], max_gap: f64) -> Vec<f64> {
     let (tt, yy): (Vec<f64>, Vec<f64>) = t
         .iter()
         .zip(y)

@@ -65,6 +65,14 @@ pub enum PresetError {
         /// The cell's text.
         text: String,
     },
+    /// A NumPy array file that is cut off, corrupt or of a kind not read.
+    #[error("{file}: not a readable .npy array: {reason}")]
+    Npy {
+        /// File name.
+        file: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A sensor the estimators need has no samples at all.
     #[error("{file}: no {sensor} samples; {hint}")]
     NoSamples {

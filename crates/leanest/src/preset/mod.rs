@@ -11,18 +11,24 @@
 //! Presets: `sensorlog` (iOS SensorLog CSV export),
 //! `phyphox` (phyphox CSV export: a directory or the `Accelerometer.csv`,
 //! `Gyroscope.csv`, `Location.csv` files), `racechrono` (RaceChrono CSV v3
-//! export: preamble, channel names, units and sources rows).
+//! export: preamble, channel names, units and sources rows), `comma2k19`
+//! (a comma2k19 segment folder of `.npy` arrays: IMU, CAN, GNSS, and the
+//! localizer's pose, which becomes the `slope_ref`, `bank_ref` reference).
 
 mod assemble;
+mod comma2k19;
 mod describe;
 mod error;
 mod join;
 mod mount;
+pub mod npy;
 mod phyphox;
+pub mod pose_reference;
 mod racechrono;
 mod sensorlog;
 mod table;
 
+pub use comma2k19::{MEAN_BANK, PITCH_GRADIENT, ROLL_GRADIENT, WHEEL_RADIUS};
 pub use describe::gnss_speed_as_wheel_speed;
 pub use error::PresetError;
 pub use join::{interpolate, median_step, Gap};
@@ -32,7 +38,7 @@ use crate::log::Log;
 use std::path::PathBuf;
 
 /// The presets [`load`] knows, by name.
-pub const PRESETS: &[&str] = &["sensorlog", "phyphox", "racechrono"];
+pub const PRESETS: &[&str] = &["sensorlog", "phyphox", "racechrono", "comma2k19"];
 
 /// Options for [`load`].
 #[derive(Debug, Clone, Default)]
@@ -124,6 +130,13 @@ pub fn load(
             _ => Err(PresetError::Inputs {
                 preset: "racechrono",
                 reason: format!("expected one CSV v3 export, got {} paths", paths.len()),
+            }),
+        },
+        "comma2k19" => match paths {
+            [one] => comma2k19::load(one, opts.mount),
+            _ => Err(PresetError::Inputs {
+                preset: "comma2k19",
+                reason: format!("expected one segment folder, got {} paths", paths.len()),
             }),
         },
         _ => Err(PresetError::UnknownPreset {

@@ -297,9 +297,178 @@ pub(crate) fn estimate(
     ))
 }
 
+/// Rotation taking unit vector `a` onto unit vector `b` about `a x b`
+/// (Rodrigues: `R = I + [k]x + [k]x^2 / (1 + a.b)`, `k = a x b`).
+fn align(a: V3, b: V3) -> [[f64; 3]; 3] {
+    let k = cross(a, b);
+    let c = dot(a, b);
+    let kx = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let kk: f64 = (0..3).map(|m| kx[i][m] * kx[m][j]).sum();
+            r[i][j] = f64::from(u8::from(i == j)) + kx[i][j] + kk / (1.0 + c);
+        }
+    }
+    r
+}
+
+/// Estimate the mounting of an IMU in a car from specific force `f` and
+/// angular rate `w` (device axes) at times `t`, the car's own speed `speed`
+/// (m/s, CAN or wheels), the GNSS altitude `alt` (m) on the same times (NaN
+/// where none) and the mean road bank assumed over the drive, `bank` (rad).
+///
+/// A car is not a two-wheeler: it pitches on hills more than it rolls, so
+/// the roll-axis step of [`estimate`] would find the pitch axis. And its
+/// mean specific force is not along its `-z`: over a drive it is tilted by
+/// the drive's mean slope and by the mean acceleration. Both are measured:
+///
+/// 1. forward: the horizontal part of `sum f dv/dt` (the specific force
+///    grows along `+x_b` when the speed does);
+/// 2. the speed-weighted mean specific force over the span with altitude,
+///    `F = sum v f dt / sum v dt`, has in the body frame exactly
+///    `F_x = (d(v^2/2) + g d(alt)) / ds` (`v f_x = v v' + g v sin(sigma)`,
+///    and `v sin(sigma) = alt'`), `F_y = sum v (v r) dt / ds - g sin(chi)`
+///    (`f_y = v r - g cos(sigma) sin(phi)`, phi ~ chi on average, its
+///    suspension share being proportional to the mean lateral acceleration),
+///    `F_z = -sqrt(|F|^2 - F_x^2 - F_y^2)`;
+/// 3. the frame of steps 1 and 4 of [`estimate`] is turned by the smallest
+///    rotation that takes its `F` onto that target.
+///
+/// The mean bank is NOT observable from these sensors (a rolled device and a
+/// banked road read the same); the caller states its assumption.
+pub(crate) fn estimate_car(
+    file: &str,
+    t: &[f64],
+    f: &[V3],
+    w: &[V3],
+    speed: &[f64],
+    alt: &[f64],
+    bank: f64,
+) -> Result<(Mount, MountEstimate), PresetError> {
+    let fail = |reason: String| PresetError::Mount {
+        file: file.to_string(),
+        reason,
+    };
+    let n = f.len() as f64;
+    let mean_f = f.iter().fold([0.0; 3], |s, &v| add(s, scale(v, 1.0 / n)));
+    let g_norm = dot(mean_f, mean_f).sqrt();
+    if !(0.5 * leanest_core::G..=1.5 * leanest_core::G).contains(&g_norm) {
+        return Err(fail(format!(
+            "the mean specific force is {g_norm:.2} m/s^2, not about 1 g: the accelerometer units are wrong"
+        )));
+    }
+    let down0 = scale(mean_f, -1.0 / g_norm);
+    let f_lp = low_pass(t, f, 0.5);
+    let dv = derivative(t, speed);
+    let mut push = [0.0; 3];
+    for (fk, &a) in f_lp.iter().zip(&dv) {
+        if a.is_finite() {
+            push = add(push, scale(add(*fk, scale(down0, -dot(*fk, down0))), a));
+        }
+    }
+    let fwd0 = unit(push).ok_or_else(|| fail("no speed changes to find forward by".into()))?;
+    let m0 = [fwd0, cross(down0, fwd0), down0];
+    let body = |r: &[[f64; 3]; 3], v: V3| [dot(r[0], v), dot(r[1], v), dot(r[2], v)];
+
+    let with_alt: Vec<usize> = (0..t.len()).filter(|&k| alt[k].is_finite()).collect();
+    let (Some(&i0), Some(&i1)) = (with_alt.first(), with_alt.last()) else {
+        return Err(fail(
+            "no GNSS altitude to level the drive's mean slope by".into(),
+        ));
+    };
+    let (mut sf, mut ds, mut svr) = ([0.0; 3], 0.0, 0.0);
+    for k in i0..=i1 {
+        let dt = 0.5 * (t[(k + 1).min(i1)] - t[k.max(i0 + 1) - 1]);
+        let v = speed[k];
+        if !(v.is_finite() && dt > 0.0) || !f[k].iter().all(|x| x.is_finite()) {
+            continue;
+        }
+        sf = add(sf, scale(f[k], v * dt));
+        ds += v * dt;
+        svr += v * v * dot(w[k], down0) * dt;
+    }
+    let (v0, v1) = (speed[i0], speed[i1]);
+    if !(ds > 1.0 && v0.is_finite() && v1.is_finite()) {
+        return Err(fail(format!(
+            "the car moved {ds:.1} m while GNSS altitude was logged: too little to level by"
+        )));
+    }
+    let big_f = body(&m0, scale(sf, 1.0 / ds));
+    let g = leanest_core::G;
+    let fx = (0.5 * (v1 * v1 - v0 * v0) + g * (alt[i1] - alt[i0])) / ds;
+    let fy = svr / ds - g * bank.sin();
+    let norm2 = dot(big_f, big_f);
+    let fz2 = norm2 - fx * fx - fy * fy;
+    if fz2 <= 0.0 {
+        return Err(fail(
+            "the mean acceleration is not consistent with gravity".into(),
+        ));
+    }
+    let target = scale([fx, fy, -fz2.sqrt()], 1.0 / norm2.sqrt());
+    let turn = align(scale(big_f, 1.0 / norm2.sqrt()), target);
+    // Rows of `turn * m0`: the new body axes in device coordinates.
+    let mut rows = [[0.0; 3]; 3];
+    for (i, row) in rows.iter_mut().enumerate() {
+        for j in 0..3 {
+            *row = add(*row, scale(m0[j], turn[i][j]));
+        }
+    }
+    let mount = Mount { rows };
+    let check = dot(rows[0], fwd0).clamp(-1.0, 1.0).acos().to_degrees();
+    let (nearest_axes, off_axis_deg) = mount.nearest_axes();
+    Ok((
+        mount,
+        MountEstimate {
+            nearest_axes,
+            off_axis_deg,
+            roll_axis_ratio: None,
+            forward_check_deg: Some(check),
+            yaw_course_correlation: None,
+            given: false,
+        },
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn car_mount_levels_a_pitched_device_on_a_known_climb() {
+        // Device pitched 4 deg nose down on a steady 3 % climb at constant
+        // speed, straight, no bank: the drive's mean slope must not end up
+        // in the mounting.
+        let (slope, pitch): (f64, f64) = (0.03f64.atan(), -4f64.to_radians());
+        let g = leanest_core::G;
+        let theta = slope - pitch; // device nose-up angle above the car's x, seen from the car
+        let n = 2000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.01).collect();
+        let v: Vec<f64> = t.iter().map(|&x| 10.0 + 0.5 * (x * 1.3).sin()).collect();
+        let dv = derivative(&t, &v);
+        let alt: Vec<f64> = (0..n)
+            .map(|k| {
+                let s: f64 = (0..k).map(|i| v[i] * 0.01).sum();
+                s * slope.sin()
+            })
+            .collect();
+        // Body specific force, then into a device frame rotated by `pitch`
+        // about body y: v_dev = Ry(-pitch) v_body... with x_dev tilted down.
+        let (c, sn) = (pitch.cos(), pitch.sin());
+        let f: Vec<V3> = dv
+            .iter()
+            .map(|&a| {
+                let a = if a.is_finite() { a } else { 0.0 };
+                let fb = [a + g * slope.sin(), 0.0, -g * slope.cos()];
+                [c * fb[0] + sn * fb[2], fb[1], -sn * fb[0] + c * fb[2]]
+            })
+            .collect();
+        let w = vec![[0.0; 3]; n];
+        let (m, _) = estimate_car("synthetic", &t, &f, &w, &v, &alt, 0.0).expect("mount");
+        let x_dev = [c, 0.0, -sn];
+        let err = dot(m.rows[0], x_dev).clamp(-1.0, 1.0).acos().to_degrees();
+        assert!(err < 0.05, "forward off by {err} deg (theta {theta})");
+    }
 
     #[test]
     fn axes_text_round_trips_and_rejects_mirrors() {
