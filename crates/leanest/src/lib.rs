@@ -13,3 +13,4 @@ pub mod imu_pipeline;
 pub mod log;
 pub mod preset;
 pub mod report;
+pub mod virtual_torque;

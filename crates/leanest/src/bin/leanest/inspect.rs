@@ -17,7 +17,7 @@ pub struct Args {
     /// a foreign export (phyphox: a directory or its CSV files).
     #[arg(required = true)]
     files: Vec<PathBuf>,
-    /// Read a foreign export through a preset: sensorlog, phyphox, racechrono.
+    /// Read a foreign export through a preset: sensorlog, phyphox, racechrono, comma2k19.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["mapping", "maps"])]
     preset: Option<String>,
     /// With --preset: phone axes for body x (forward), y (right), z (down),
@@ -41,6 +41,10 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// With --preset: also write the canonical log it made (CSV or
+    /// .parquet), e.g. as the --truth of `evaluate` when it has `_ref` columns.
+    #[arg(long, value_name = "FILE", requires = "preset")]
+    write_log: Option<PathBuf>,
 }
 
 /// Whether an estimator can run, and why not.
@@ -74,14 +78,25 @@ const NEEDS: &[(&str, &[&[&str]])] = &[
     ),
     (
         "estimate car",
-        &[&[
-            "wheel_speed_fl",
-            "wheel_speed_fr",
-            "wheel_speed_rl",
-            "wheel_speed_rr",
-            "drive_torque",
-            "acc_y",
-        ]],
+        &[
+            &[
+                "wheel_speed_fl",
+                "wheel_speed_fr",
+                "wheel_speed_rl",
+                "wheel_speed_rr",
+                "drive_torque",
+                "acc_y",
+            ],
+            &[
+                // Without the torque, estimate car substitutes it from acc_x.
+                "wheel_speed_fl",
+                "wheel_speed_fr",
+                "wheel_speed_rl",
+                "wheel_speed_rr",
+                "acc_x",
+                "acc_y",
+            ],
+        ],
     ),
     ("estimate gps", &[&["lat", "lon"]]),
 ];
@@ -229,6 +244,10 @@ fn inspect_preset(name: &str, args: &Args) -> Result<()> {
     let opts = leanest::preset::PresetOptions { mount };
     let (log, report) = leanest::preset::load(name, &args.files, &opts)
         .with_context(|| format!("inspecting through preset {name}"))?;
+    if let Some(path) = &args.write_log {
+        log.write_path(path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     let (median_step, gaps) = gaps(log.t(), args.gap_factor);
     // `estimate imu --preset` lets GNSS speed stand in for wheel speed.
     let speed_from_gnss = !log.has("speed") && log.has("gnss_speed");
