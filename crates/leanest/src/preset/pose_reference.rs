@@ -79,7 +79,8 @@ pub struct RoadReference {
     pub slope_alt: Vec<f64>,
     /// Device-to-body rotation found, rows = body axes in device axes.
     pub mount: M3,
-    /// The device's pitch, yaw and roll relative to the body, rad.
+    /// The device's pitch, yaw and roll relative to the body, rad: `M`
+    /// as `Rz(yaw) Rx(roll) Ry(pitch)`.
     pub mount_pitch_yaw_roll: V3,
 }
 
@@ -305,17 +306,18 @@ pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadRef
             }
         })
         .collect();
-    // The device relative to the body: body forward seen up from the
-    // device's (negative z) means the device points down.
-    let pitch = mount[0][2].clamp(-1.0, 1.0).asin();
-    let yaw = -mount[0][1].atan2(mount[0][0]);
+    // The device's attitude relative to the body is `M` itself
+    // (`v_body = M v_dev`), decomposed in the project's order.
+    let pitch = (-mount[2][0]).atan2(mount[2][2]);
+    let yaw = (-mount[0][1]).atan2(mount[1][1]);
+    let roll = mount[2][1].clamp(-1.0, 1.0).asin();
     Ok(RoadReference {
         t,
         slope,
         bank,
         slope_alt,
         mount,
-        mount_pitch_yaw_roll: [pitch, yaw, -gamma],
+        mount_pitch_yaw_roll: [pitch, yaw, roll],
     })
 }
 
