@@ -127,7 +127,7 @@ fn estimate_car_runs_every_method_on_the_segment() {
 
 fn write_npy(path: &Path, header: &str, values: &[f64]) {
     let mut h = header.to_string();
-    while (10 + h.len() + 1) % 16 != 0 {
+    while !(10 + h.len() + 1).is_multiple_of(16) {
         h.push(' ');
     }
     h.push('\n');

@@ -381,7 +381,7 @@ pub(crate) fn estimate_car(
     for k in i0..=i1 {
         let dt = 0.5 * (t[(k + 1).min(i1)] - t[k.max(i0 + 1) - 1]);
         let v = speed[k];
-        if !(v.is_finite() && dt > 0.0) || !f[k].iter().all(|x| x.is_finite()) {
+        if !(v.is_finite() && dt > 0.0 && f[k].iter().all(|x| x.is_finite())) {
             continue;
         }
         sf = add(sf, scale(f[k], v * dt));

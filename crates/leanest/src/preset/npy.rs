@@ -152,7 +152,7 @@ mod tests {
 
     fn npy(header: &str, values: &[f64]) -> Vec<u8> {
         let mut h = header.to_string();
-        while (10 + h.len() + 1) % 16 != 0 {
+        while !(10 + h.len() + 1).is_multiple_of(16) {
             h.push(' ');
         }
         h.push('\n');
