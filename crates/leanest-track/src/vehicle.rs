@@ -14,23 +14,30 @@
 //!
 //! Where the numbers come from (each preset's doc says more):
 //!
-//! | | road bike | MTB | city bike | motorcycle |
-//! |---|---|---|---|---|
-//! | mass, kg | 85 (paper) | 89 | 94 | 270 |
-//! | CoG height, m | 1.0 (paper) | 1.0 | 1.05 | 0.60 |
-//! | roll inertia, kg m^2 | 77 (paper) | 80 | 93 | 130 |
-//! | wheelbase, m | 1.4 (paper) | 1.15 | 1.1 | 1.40 |
-//! | power, W | 1200 (paper) | 1200 | 600 | 100 000 |
-//! | lateral limit | 1 g | 1 g | 0.8 g | 1.75 g (60 deg) |
-//! | tyre radius ct, m | 0 | 0.03 | 0.02 | 0.08 |
-//! | `min_speed`, m/s | 2 | 1.5 | 2 | 3 |
+//! | | road bike | MTB | city bike | motorcycle | motorcycle-track |
+//! |---|---|---|---|---|---|
+//! | mass, kg | 85 (paper) | 89 | 94 | 270 | 270 |
+//! | CoG height, m | 1.0 (paper) | 1.0 | 1.05 | 0.60 | 0.60 |
+//! | roll inertia, kg m^2 | 77 (paper) | 80 | 93 | 130 | 130 |
+//! | wheelbase, m | 1.4 (paper) | 1.15 | 1.1 | 1.40 | 1.40 |
+//! | power, W | 1200 (paper) | 1200 | 600 | 100 000 | 100 000 |
+//! | lateral limit | 1 g | 1 g | 0.8 g | 1.75 g (60 deg) | 1.75 g |
+//! | tyre radius ct, m | 0 | 0.03 | 0.02 | 0.08 | 0.08 |
+//! | rider | with | with | with | leans with | hangs off 0.09 m |
+//! | `min_speed`, m/s | 2 | 1.5 | 2 | 3 | 3 |
 
 use serde::Deserialize;
 
 use crate::ocp::{OcpError, Params};
 
 /// The preset names, the default first.
-pub const VEHICLES: &[&str] = &["road-bike", "mtb", "city-bike", "motorcycle"];
+pub const VEHICLES: &[&str] = &[
+    "road-bike",
+    "mtb",
+    "city-bike",
+    "motorcycle",
+    "motorcycle-track",
+];
 
 /// The road bike of Zignoli 2025: every parameter the paper's
 /// ([`Params::default`]), thin-disc tyres (a 25 mm tyre's 12.5 mm
@@ -113,6 +120,18 @@ pub fn motorcycle() -> Params {
     p
 }
 
+/// [`motorcycle`] ridden on a track: the rider hangs off, the body's
+/// centre about 0.3 m inside the machine's plane in corners (knee on the
+/// kerb), which moves the combined centre of mass by `80 / 270 * 0.3` =
+/// 0.09 m ([`Params::hang_off`]). The machine then leans 9.7 deg less than
+/// it would with the rider leaning with it: 3.5 deg less than the balance
+/// at 45 deg, where the tyre alone adds 6.2 deg.
+pub fn motorcycle_track() -> Params {
+    let mut p = motorcycle();
+    p.hang_off = 0.09;
+    p
+}
+
 /// The preset called `name`, if there is one.
 pub fn preset(name: &str) -> Option<Params> {
     match name {
@@ -120,6 +139,7 @@ pub fn preset(name: &str) -> Option<Params> {
         "mtb" => Some(mtb()),
         "city-bike" => Some(city_bike()),
         "motorcycle" => Some(motorcycle()),
+        "motorcycle-track" => Some(motorcycle_track()),
         _ => None,
     }
 }
@@ -200,6 +220,15 @@ mod tests {
         assert!((extra - 6.245).abs() < 0.01, "{extra}");
         // The machine leans into the turn on either side.
         assert!((p.machine_lean(-phi0) + p.machine_lean(phi0)).abs() < 1e-12);
+        // Hanging off 0.09 m at 45 deg: psi = atan(0.09 / 0.52) = 9.82 deg
+        // (tanh(9) = 1), rho = 0.5277, asin(0.08 sin 45 / 0.5277) = 6.15.
+        let t = motorcycle_track();
+        let extra = (t.machine_lean(phi0) - phi0).to_degrees();
+        assert!((extra - (6.155 - 9.819)).abs() < 0.01, "{extra}");
+        assert!((t.machine_lean(-phi0) + t.machine_lean(phi0)).abs() < 1e-12);
+        // Upright is upright, and a straight stays nearly so.
+        assert_eq!(t.machine_lean(0.0), 0.0);
+        assert!(t.machine_lean(0.01).abs() < 0.02);
     }
 
     #[test]

@@ -107,14 +107,28 @@ pub struct Params {
     /// Tyre cross-section radius ct, m (0: a thin disc).
     ///
     /// The model's roll is the lean of the line from the contact point to
-    /// the centre of mass, the balance `tan(phi0) = a_y / g`. A toroidal tyre
-    /// touches the road beside its crown, so the machine's symmetry plane
-    /// leans further (METHODS.md section 1, `leanest_core::roll::tyre`):
-    /// `phi = phi0 + asin(k sin(phi0))`, `k = ct / (h - ct)` with `h =
-    /// cog_height`. Every reported roll gets this correction; it is under
-    /// 0.4 deg on a road bike (ct 12 mm, h 1 m, 40 deg) and about 4 deg on a
-    /// sport motorcycle at 45 deg (ct 90 mm, h 0.6 m).
+    /// the combined centre of mass of machine and rider, the balance
+    /// `tan(phi0) = a_y / g`: that is what GPS observes. The machine's
+    /// symmetry plane leans differently ([`Params::machine_lean`]): further
+    /// on a toroidal tyre, which touches the road beside its crown
+    /// (METHODS.md section 1, `leanest_core::roll::tyre`), and less when
+    /// the rider hangs off ([`Params::hang_off`]). Every reported roll is
+    /// the machine's. The tyre alone adds under 0.4 deg on a road bike
+    /// (ct 12 mm, h 1 m, 40 deg) and 6 deg on a sport motorcycle at 45 deg
+    /// (ct 80 mm, h 0.6 m).
     pub tyre_radius: f64,
+    /// How far the rider moves the combined centre of mass off the
+    /// machine's symmetry plane towards the inside of a corner, m (0: the
+    /// rider leans with the machine).
+    ///
+    /// Road riders lean with the machine; on a track they hang off, the
+    /// body's centre 0.2-0.35 m inside the machine's plane, which with an
+    /// 80 kg rider on a 270 kg total moves the combined centre by
+    /// `80 / 270 * 0.3` = 0.09 m. The machine then leans less than the
+    /// balance by `psi = atan(d / (h - ct))` ([`Params::machine_lean`]). The
+    /// offset is taken in proportion to `tanh(|phi0| / 5 deg)`: riders
+    /// move onto the inside as they tip in, and sit upright on straights.
+    pub hang_off: f64,
     /// Where the ride is split into segments solved on their own
     /// ([`super::segments`]).
     pub segments: SegmentSettings,
@@ -202,6 +216,7 @@ impl Default for Params {
             lean_lead: 0.0,
             lean_smoothing: 0.0,
             tyre_radius: 0.0,
+            hang_off: 0.0,
             segments: SegmentSettings::default(),
             weights: Weights::default(),
             solver: SolverSettings::default(),
@@ -237,15 +252,32 @@ impl Default for SolverSettings {
 }
 
 impl Params {
-    /// The machine's lean for the balance lean `phi0` of the centre of
-    /// mass, rad: `phi0 + asin(k sin(phi0))`, `k = ct / (h - ct)`
-    /// ([`Params::tyre_radius`]); `phi0` itself for a thin disc.
+    /// The machine's lean for the balance lean `phi0` of the combined
+    /// centre of mass G, rad.
+    ///
+    /// In the plane normal to the path, with the road level, the contact
+    /// point P, the crown centre C = P + ct (road normal) and G = C + a u +
+    /// d n (u the machine's plane, n its normal towards the inside, a = h -
+    /// ct, d = [`Params::hang_off`]). With `rho = sqrt(a^2 + d^2)` and `psi =
+    /// atan(d / a)`, G = C + rho (sin(phi + psi), cos(phi + psi)), so the
+    /// sine rule in triangle P-C-G gives, for the balance `tan(phi0) =
+    /// G_x / G_y`:
+    ///
+    /// ```text
+    /// phi = phi0 + asin(ct sin(phi0) / rho) - psi
+    /// ```
+    ///
+    /// (the tyre correction of METHODS.md section 1 for d = 0), with psi
+    /// taking the turn's side and ramped in by `tanh(|phi0| / 5 deg)`.
     pub fn machine_lean(&self, phi0: f64) -> f64 {
-        if self.tyre_radius <= 0.0 {
+        if self.tyre_radius <= 0.0 && self.hang_off <= 0.0 {
             return phi0;
         }
-        let k = self.tyre_radius / (self.cog_height - self.tyre_radius);
-        phi0 + (k * phi0.sin()).clamp(-1.0, 1.0).asin()
+        let a = self.cog_height - self.tyre_radius;
+        let d = self.hang_off * (phi0.abs() / 5f64.to_radians()).tanh();
+        let rho = a.hypot(d);
+        let psi = d.atan2(a);
+        phi0 + (self.tyre_radius * phi0.sin() / rho).clamp(-1.0, 1.0).asin() - psi * phi0.signum()
     }
 
     /// The defaults with the overrides in the TOML text `text`.
@@ -324,6 +356,13 @@ impl Params {
                 "tyre_radius must be between 0 and half the cog_height ({} m), got {}",
                 0.5 * self.cog_height,
                 self.tyre_radius
+            )));
+        }
+        if !(self.hang_off.is_finite() && (0.0..=0.5 * self.cog_height).contains(&self.hang_off)) {
+            return Err(OcpError::Params(format!(
+                "hang_off must be between 0 and half the cog_height ({} m), got {}",
+                0.5 * self.cog_height,
+                self.hang_off
             )));
         }
         self.segments.validate().map_err(OcpError::Params)?;

@@ -13,7 +13,7 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::steady_roll;
 
-use super::segments::split;
+use super::segments::{median_interval, split};
 use super::summary::{FallbackReport, SegmentReport, Summary};
 use super::window::solve_windowed;
 use super::{rider_lean, Convergence, OcpError, Params, Solution, Track};
@@ -167,6 +167,31 @@ fn gps_speeds(logged: &[f64], s: &[f64], t: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The fix interval at which a fix's position error is independent of the
+/// next one's, s. The smoothing fit's `sigma` and `lambda` were chosen for
+/// 1 Hz loggers ([`crate::clothoid::SmoothConfig`]); GNSS position errors
+/// (multipath, the atmosphere, the receiver's own filter) are correlated
+/// over seconds, so ten fixes a second are not ten times the information
+/// of one. Read at face value they weigh the positions ten times against
+/// the curvature penalty and the fit follows the receiver's wander.
+const INDEPENDENT_FIX_INTERVAL: f64 = 1.0;
+
+/// `fit` for fixes `dt` s apart: a fix closer than
+/// [`INDEPENDENT_FIX_INTERVAL`] to the next carries a share `dt / T` of an
+/// independent fix's information, i.e. its error is
+/// `sigma sqrt(T / dt)`. This keeps the fit's balance of positions against
+/// the curvature penalty per second of ride, so a 10 Hz log is smoothed
+/// over the same time as a 1 Hz one; at 1 Hz and slower nothing changes.
+pub fn per_second(fit: FitMethod, dt: f64) -> FitMethod {
+    match fit {
+        FitMethod::Smooth(mut cfg) if dt > 0.0 && dt < INDEPENDENT_FIX_INTERVAL => {
+            cfg.sigma *= (INDEPENDENT_FIX_INTERVAL / dt).sqrt();
+            FitMethod::Smooth(cfg)
+        }
+        other => other,
+    }
+}
+
 /// Run the pipeline on `ride`. A solve that hits the iteration limit is
 /// returned with `convergence.converged == false` and a warning: callers
 /// must report it.
@@ -216,6 +241,9 @@ fn run(
 ) -> Result<Estimate, PipelineError> {
     params.validate()?;
     let local = local_track(ride);
+    let t_fix: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
+    let fit = per_second(fit, median_interval(&t_fix));
+
     let spline = ClothoidSpline::fit(&local.points, fit)
         .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
     let mut warnings = Vec::new();

@@ -45,7 +45,8 @@ pub struct Args {
     /// OCP mesh spacing, m.
     #[arg(long, default_value_t = 0.5)]
     pub mesh: f64,
-    /// The vehicle: a preset (road-bike, mtb, city-bike, motorcycle) or a
+    /// The vehicle: a preset (road-bike, mtb, city-bike, motorcycle,
+    /// motorcycle-track) or a
     /// TOML file of model parameters with an optional `base = "PRESET"`.
     /// A preset is the model's mass, CoG height, inertia, power, limits,
     /// tyre cross-section and the speed below which it is standing.
@@ -56,6 +57,11 @@ pub struct Args {
     /// the balance lean phi0.
     #[arg(long, value_name = "M")]
     pub tyre_radius: Option<f64>,
+    /// How far the rider moves the combined centre of mass inside the
+    /// machine's plane in corners, m (overrides the vehicle's: 0 leaning
+    /// with the machine, 0.09 for `motorcycle-track`'s hanging off).
+    #[arg(long, value_name = "M")]
+    pub hang_off: Option<f64>,
     /// Height of the centre of mass of vehicle and rider, m (overrides the
     /// vehicle's; the pendulum's length and the tyre correction's h).
     #[arg(long, value_name = "M")]
@@ -117,6 +123,7 @@ fn write_estimate(
     path: &Path,
     est: &Estimate,
     time_origin: f64,
+    roll_ref: Option<&[f64]>,
     check: Option<&Validation>,
     meta: &Metadata,
 ) -> Result<()> {
@@ -135,6 +142,9 @@ fn write_estimate(
         "slope",
         "source",
     ];
+    if roll_ref.is_some() {
+        names.push("roll_ref");
+    }
     if check.is_some() {
         names.extend(["roll_imu", "roll_err"]);
     }
@@ -158,6 +168,9 @@ fn write_estimate(
             est.slope[i],
             f64::from(est.source[i]),
         ]);
+        if let Some(r) = roll_ref {
+            row.push(r[i]);
+        }
         if let Some(v) = check {
             row.extend([v.roll_imu[i], v.roll_err[i]]);
         }
@@ -214,6 +227,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         params
             .validate()
             .map_err(|e| anyhow::anyhow!("--tyre-radius {ct}: {e}"))?;
+    }
+    if let Some(d) = args.hang_off {
+        params.hang_off = d;
+        params
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--hang-off {d}: {e}"))?;
     }
     if let Some(h) = args.cog_height {
         params.cog_height = h;
@@ -280,6 +299,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
     };
     let mut repairs = Vec::new();
+    let mut roll_ref = None;
     let (est, check) = match args.reference {
         None => {
             let ride = read_ride(&args.ride)?;
@@ -287,6 +307,16 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
                 ui.tell(&format!("repair: {r}"), args.json);
             }
             repairs = ride.repairs.iter().map(|r| r.to_string()).collect();
+            // A logger's own lean comes along as `roll_ref`, so `evaluate`
+            // and `report --truth` score against it directly.
+            if ride.records.iter().any(|r| r.roll_ref.is_some()) {
+                roll_ref = Some(
+                    ride.records
+                        .iter()
+                        .map(|r| r.roll_ref.unwrap_or(f64::NAN))
+                        .collect::<Vec<f64>>(),
+                );
+            }
             (run_on(&ride)?, None)
         }
         Some(ReferenceArg::Imu) => {
@@ -325,7 +355,14 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .param("mesh", args.mesh)
         .param("course_fit", format!("{course_fit:?}"))
         .params_of(&params);
-    write_estimate(&args.output, &est, time_origin.get(), check.as_ref(), &meta)?;
+    write_estimate(
+        &args.output,
+        &est,
+        time_origin.get(),
+        roll_ref.as_deref(),
+        check.as_ref(),
+        &meta,
+    )?;
     for w in &est.warnings {
         ui.warn(w);
     }
