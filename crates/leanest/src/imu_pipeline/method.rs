@@ -202,7 +202,53 @@ impl<E: RollEstimator> RollEstimator for Corrected<E> {
     }
 }
 
+/// Prior sigma of an uncalibrated gyro's zero rate, rad/s: 3 deg/s, the
+/// zero-rate offset a consumer MEMS gyro's datasheet gives (Bosch BMI160
+/// +-3 deg/s, InvenSense MPU-6500 +-5 deg/s) and three times the
+/// simulator's +-1 deg/s.
+pub const UNCALIBRATED_BIAS_STD: f64 = 3.0 * std::f64::consts::PI / 180.0;
+
 impl EstimatorOptions {
+    /// The estimator for a log with no calibration found: every zero rate
+    /// starts at 0 and is learnt on-line from the physics.
+    ///
+    /// * **Blend**: the roll- and yaw-gyro biases are states of its Kalman
+    ///   filter ([`leanest_core::roll::blend`]), started at 0 with the
+    ///   prior sigma [`UNCALIBRATED_BIAS_STD`] instead of the calibrated
+    ///   default. What makes them observable is the physics: the roll is the
+    ///   integral `phi = int (wx - b_x) dt` while the balance measures it
+    ///   with no integral, `phi_s = W(atan(v (wz - b_z)/g))`, so a roll-bias
+    ///   error `db_x` shows as a ramp `-db_x t` in the innovation
+    ///   `phi_s - phi`, and a yaw-bias error `db_z` as an offset
+    ///   `S_m v db_z / g` that scales with the speed (which a lean does
+    ///   not); on straights, `wx = b_x` and `wz = b_z`. The filter's
+    ///   `roll_std` carries the prior: while the biases are uncertain the
+    ///   predicted roll variance grows by `dt^2 P_bx` per step, so roll_std
+    ///   stays larger (about `sigma_bx / omega` with the filter's 1 rad/s
+    ///   bandwidth `omega`) until they settle.
+    /// * **Speed and gyro methods**: their straight-running tracker learns
+    ///   every zero rate where the vehicle runs straight at a steady speed
+    ///   (`b += (dt/tau)(w - b)`, [`leanest_core::roll::BiasTracker`]); until
+    ///   then a roll-bias error `b` leaves a bounded roll error
+    ///   `b/(2 pi fc)` (the HF path is a leaky integrator), a yaw-bias error
+    ///   `asin(v b / g)` in the LF roll.
+    /// * **Baselines**: zero rates 0 (Mahony's integral term learns its own).
+    pub fn build_online(&self) -> Box<dyn RollEstimator + Send> {
+        match self.method {
+            Method::Blend => {
+                let base = BlendConfig::default();
+                Box::new(BlendedRoll::new(BlendConfig {
+                    warping: self.warping,
+                    lead: self.balance_lag,
+                    gyro_delay: self.gyro_delay,
+                    initial_std: [base.initial_std[0], UNCALIBRATED_BIAS_STD],
+                    ..base
+                }))
+            }
+            _ => self.build(GyroZero::default()),
+        }
+    }
+
     /// The estimator, started from the calibrated zero rates `zero`.
     pub fn build(&self, zero: GyroZero) -> Box<dyn RollEstimator + Send> {
         let split = SplitConfig {

@@ -5,8 +5,9 @@
 //! * [`Method`] names every estimator and says which columns it needs.
 //! * [`ImuColumns`] finds those columns in a header and builds one
 //!   [`ImuSample`](leanest_core::roll::ImuSample) per row with the real `dt`.
-//! * [`Pipeline`] is the streaming core: calibration window (explicit or the
-//!   detected opening straight), then one `update` per sample. Memory is
+//! * [`Pipeline`] is the streaming core: calibration (a given window, else
+//!   the standstills found, else the detected opening straight, else
+//!   on-line learning), then one `update` per sample. Memory is
 //!   bounded by the calibration window, never by the log's length.
 //! * [`run_stream`] drives a [`Pipeline`] from a
 //!   [`LogReader`](crate::log::LogReader) into a
@@ -19,11 +20,15 @@ mod error;
 mod method;
 mod pipeline;
 mod runner;
+mod standstill;
 pub mod warping_fit;
 
-pub use calibration::{CalibrationWindow, StraightDetector, WindowReport};
+pub use calibration::{
+    CalibrationSource, CalibrationWindow, StraightDetector, WindowReport, DEFAULT_SEARCH_S,
+};
 pub use channels::ImuColumns;
 pub use error::ImuError;
-pub use method::{EstimatorOptions, Method};
+pub use method::{EstimatorOptions, Method, UNCALIBRATED_BIAS_STD};
 pub use pipeline::{Pipeline, OUTPUT_COLUMNS};
 pub use runner::{run_stream, RunSummary};
+pub use standstill::{StandstillConfig, StandstillDetector, StandstillWindow};

@@ -1,19 +1,22 @@
 //! The streaming core: calibrate on the window, then one estimator `update`
 //! per sample with the real `dt`.
 //!
-//! Samples are buffered only until the calibration window closes (the zero
+//! Samples are buffered only until the calibration is chosen (the zero
 //! rates must be known before the first `update`, or the HF integral and the
-//! LF ratio start from a biased state); they are then replayed through the
-//! estimator, so the output still starts at the first sample, and the
+//! LF ratio start from a biased state): a given window's end, or, when the
+//! calibration is found in the log, `search_s` seconds (the standstills
+//! may come at any stop) or the log's end. They are then replayed through
+//! the estimator, so the output still starts at the first sample, and the
 //! buffer is dropped. After that, memory is constant whatever the log's
 //! length.
 
 use leanest_core::roll::{GyroZero, ImuSample, RollEstimate, RollEstimator};
 
-use super::calibration::{CalibrationWindow, StraightDetector, WindowReport};
+use super::calibration::{CalibrationSource, CalibrationWindow, StraightDetector, WindowReport};
 use super::channels::ImuColumns;
 use super::error::ImuError;
 use super::method::EstimatorOptions;
+use super::standstill::{StandstillConfig, StandstillDetector, StandstillWindow};
 
 /// Columns of an IMU estimate log (`valid`, `saturated`: 1 or 0;
 /// `balance_lag`: the rider's lean lead in use, s; an internal the method
@@ -40,8 +43,28 @@ enum State {
     Calibrating {
         buf: Vec<(f64, ImuSample)>,
         det: StraightDetector,
+        /// The opening straight's end once the detector has decided
+        /// (`Some(None)`: shorter than `min_s`).
+        straight: Option<Option<f64>>,
+        stand: StandstillDetector,
     },
     Running(Box<dyn RollEstimator + Send>),
+}
+
+/// How the buffered samples calibrate, once chosen.
+enum Choice {
+    /// The mean over `start..=end` (a given window or the opening straight).
+    Window {
+        start: f64,
+        end: f64,
+        source: CalibrationSource,
+    },
+    /// The pooled mean over these standstills.
+    Standstill(Vec<StandstillWindow>),
+    /// Zero rates 0, learnt on-line.
+    Online,
+    /// `--calibration none`.
+    None,
 }
 
 /// The streaming estimator over rows of a log (see module docs).
@@ -98,7 +121,11 @@ impl Pipeline {
                     return Err(ImuError::BadWindow { start, end, why });
                 }
             }
-            CalibrationWindow::Auto { min_s, max_s } => {
+            CalibrationWindow::Auto {
+                min_s,
+                max_s,
+                search_s,
+            } => {
                 if !(min_s.is_finite() && max_s.is_finite() && min_s > 0.0 && max_s >= min_s) {
                     return Err(ImuError::BadWindow {
                         start: min_s,
@@ -106,16 +133,26 @@ impl Pipeline {
                         why: "the detected window needs 0 < min <= max seconds",
                     });
                 }
+                if !(search_s.is_finite() && search_s > 0.0 && search_s <= MAX_WINDOW_SPAN) {
+                    return Err(ImuError::BadWindow {
+                        start: 0.0,
+                        end: search_s,
+                        why: "standstills are searched for over 0 to 600 s",
+                    });
+                }
             }
             CalibrationWindow::None => {}
         }
+        let cols = ImuColumns::from_names(names);
         Ok(Pipeline {
             opts,
             file: file.to_string(),
-            cols: ImuColumns::from_names(names),
+            cols,
             state: State::Calibrating {
                 buf: Vec::new(),
                 det: StraightDetector::default(),
+                straight: None,
+                stand: StandstillDetector::new(StandstillConfig::default(), cols.speed.is_some()),
             },
             t0: None,
             last_imu_t: None,
@@ -124,9 +161,9 @@ impl Pipeline {
         })
     }
 
-    /// The calibration used, once the window has closed.
-    pub fn window(&self) -> Option<WindowReport> {
-        self.report
+    /// The calibration used, once chosen.
+    pub fn window(&self) -> Option<&WindowReport> {
+        self.report.as_ref()
     }
 
     /// Feed one row (`t` and the values in header order); every estimate
@@ -147,10 +184,15 @@ impl Pipeline {
         self.last_imu_t = Some(t);
         let close = match &mut self.state {
             State::Running(e) => return out(&output_row(t, &e.update(&s))),
-            State::Calibrating { buf, det } => {
+            State::Calibrating {
+                buf,
+                det,
+                straight,
+                stand,
+            } => {
                 buf.push((t, s));
                 match self.opts.calibration {
-                    CalibrationWindow::None => Some((t0, t0, false)),
+                    CalibrationWindow::None => Some(Choice::None),
                     CalibrationWindow::Fixed { start, end } => {
                         if t - t0 > MAX_WINDOW_SPAN && t <= end {
                             return Err(ImuError::BadWindow {
@@ -159,31 +201,71 @@ impl Pipeline {
                                 why: "it ends more than 600 s into the log (the samples before it are buffered)",
                             });
                         }
-                        (t > end).then_some((start, end, false))
+                        (t > end).then_some(Choice::Window {
+                            start,
+                            end,
+                            source: CalibrationSource::Given,
+                        })
                     }
-                    CalibrationWindow::Auto { min_s, max_s } => {
-                        if t - t0 >= max_s {
-                            Some((t0, t0 + max_s, true))
-                        } else if !det.push(&s) {
-                            let end = t - det.margin;
-                            if end - t0 < min_s {
-                                return Err(ImuError::NoStraight {
-                                    file: self.file.clone(),
-                                    min_s,
-                                    found_s: t - t0,
-                                });
+                    CalibrationWindow::Auto {
+                        min_s,
+                        max_s,
+                        search_s,
+                    } => {
+                        if straight.is_none() {
+                            if t - t0 >= max_s {
+                                *straight = Some(Some(t0 + max_s));
+                            } else if !det.push(&s) {
+                                let end = t - det.margin;
+                                *straight = Some((end - t0 >= min_s).then_some(end));
                             }
-                            Some((t0, end, true))
-                        } else {
-                            None
                         }
+                        let c = s.clean();
+                        stand.push(
+                            t,
+                            [c.gyro_x, c.gyro_y, c.gyro_z, c.gyro_y45, c.gyro_z45],
+                            c.speed,
+                        );
+                        (t - t0 >= search_s).then(|| self.choose(t0, t))
                     }
                 }
             }
         };
         match close {
-            Some((a, b, detected)) => self.close_window(a, b, detected, out),
+            Some(choice) => self.close_window(t0, choice, out),
             None => Ok(()),
+        }
+    }
+
+    /// The found calibration, in order of preference (see
+    /// [`super::calibration`]), over a buffer whose last sample is at `t`.
+    fn choose(&mut self, t0: f64, t: f64) -> Choice {
+        let State::Calibrating {
+            straight, stand, ..
+        } = &mut self.state
+        else {
+            return Choice::Online;
+        };
+        let CalibrationWindow::Auto { min_s, .. } = self.opts.calibration else {
+            return Choice::Online;
+        };
+        let stand = std::mem::replace(
+            stand,
+            StandstillDetector::new(StandstillConfig::default(), false),
+        );
+        let windows = stand.finish();
+        if !windows.is_empty() {
+            return Choice::Standstill(windows);
+        }
+        // A straight still open at the end of the buffer lasted all of it.
+        let end = straight.unwrap_or_else(|| (t - t0 >= min_s).then_some(t));
+        match end {
+            Some(end) => Choice::Window {
+                start: t0,
+                end,
+                source: CalibrationSource::OpeningStraight,
+            },
+            None => Choice::Online,
         }
     }
 
@@ -198,74 +280,107 @@ impl Pipeline {
         }
         let Some(t0) = self.t0 else { return Ok(()) };
         let t_end = self.last_t;
-        match self.opts.calibration {
-            CalibrationWindow::None => self.close_window(t0, t0, false, out),
-            CalibrationWindow::Fixed { end, .. } => Err(ImuError::EndedInWindow {
-                file: self.file.clone(),
-                t_end,
-                window_end: end,
-            }),
-            CalibrationWindow::Auto { min_s, .. } => {
-                if t_end - t0 < min_s {
-                    return Err(ImuError::NoStraight {
-                        file: self.file.clone(),
-                        min_s,
-                        found_s: t_end - t0,
-                    });
-                }
-                self.close_window(t0, t_end, true, out)
+        let choice = match self.opts.calibration {
+            CalibrationWindow::None => Choice::None,
+            CalibrationWindow::Fixed { end, .. } => {
+                return Err(ImuError::EndedInWindow {
+                    file: self.file.clone(),
+                    t_end,
+                    window_end: end,
+                })
             }
-        }
+            CalibrationWindow::Auto { .. } => self.choose(t0, t_end),
+        };
+        self.close_window(t0, choice, out)
     }
 
     fn close_window(
         &mut self,
-        start: f64,
-        end: f64,
-        detected: bool,
+        t0: f64,
+        choice: Choice,
         out: &mut dyn FnMut(&[f64; 12]) -> Result<(), ImuError>,
     ) -> Result<(), ImuError> {
         let State::Calibrating { buf, .. } = &mut self.state else {
             return Ok(());
         };
         let buf = std::mem::take(buf);
+        let in_choice = |t: f64| match &choice {
+            Choice::Window { start, end, .. } => t >= *start && t <= *end,
+            Choice::Standstill(ws) => ws.iter().any(|w| t >= w.start && t <= w.end),
+            Choice::Online | Choice::None => false,
+        };
         let mut sum = [0.0; 5];
         let mut n = [0usize; 5];
-        if !matches!(self.opts.calibration, CalibrationWindow::None) {
-            for (_, s) in buf.iter().filter(|(t, _)| *t >= start && *t <= end) {
-                let c = s.clean();
-                let ch = [c.gyro_x, c.gyro_y, c.gyro_z, c.gyro_y45, c.gyro_z45];
-                for (i, v) in ch.into_iter().enumerate() {
-                    if let Some(v) = v {
-                        sum[i] += v;
-                        n[i] += 1;
-                    }
+        for (_, s) in buf.iter().filter(|(t, _)| in_choice(*t)) {
+            let c = s.clean();
+            let ch = [c.gyro_x, c.gyro_y, c.gyro_z, c.gyro_y45, c.gyro_z45];
+            for (i, v) in ch.into_iter().enumerate() {
+                if let Some(v) = v {
+                    sum[i] += v;
+                    n[i] += 1;
                 }
-            }
-            if n[0] == 0 {
-                return Err(ImuError::EmptyWindow {
-                    file: self.file.clone(),
-                    start,
-                    end,
-                });
             }
         }
         let zero: [f64; 5] =
             std::array::from_fn(|i| if n[i] > 0 { sum[i] / n[i] as f64 } else { 0.0 });
+        let t_last = buf.last().map_or(t0, |(t, _)| *t);
+        let (start, end, detected, source) = match choice {
+            Choice::Window { start, end, source } => {
+                if n[0] == 0 {
+                    return Err(ImuError::EmptyWindow {
+                        file: self.file.clone(),
+                        start,
+                        end,
+                    });
+                }
+                let detected = source != CalibrationSource::Given;
+                (start, end, detected, source)
+            }
+            Choice::Standstill(windows) => {
+                let spread = |i: usize| {
+                    let m = windows.iter().map(|w| w.mean[i]).filter(|v| v.is_finite());
+                    let (lo, hi) = m.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                        (a.min(v), b.max(v))
+                    });
+                    if hi >= lo {
+                        hi - lo
+                    } else {
+                        0.0
+                    }
+                };
+                let spread = [spread(0), spread(2)];
+                let (a, b) = (windows[0].start, windows[windows.len() - 1].end);
+                (
+                    a,
+                    b,
+                    true,
+                    CalibrationSource::Standstill { windows, spread },
+                )
+            }
+            Choice::Online => (t0, t_last, true, CalibrationSource::Online),
+            Choice::None => (t0, t0, false, CalibrationSource::None),
+        };
+        let online = source == CalibrationSource::Online;
         self.report = Some(WindowReport {
             start,
             end,
             samples: n[0],
             detected,
             zero,
+            source,
         });
-        let mut est = self.opts.build(GyroZero {
+        let zero = GyroZero {
             x: zero[0],
             y: zero[1],
             z: zero[2],
             y45: zero[3],
             z45: zero[4],
-        });
+        };
+        let mut est = if online {
+            self.opts.build_online()
+        } else {
+            self.opts.build(zero)
+        };
         for (t, s) in &buf {
             out(&output_row(*t, &est.update(s)))?;
         }

@@ -3,7 +3,7 @@
 
 use std::io::{Read, Write};
 
-use crate::log::{LogReader, LogWriter, Row};
+use crate::log::{LogReader, LogWriter, Metadata, Row};
 
 use super::calibration::WindowReport;
 use super::error::ImuError;
@@ -11,7 +11,7 @@ use super::method::EstimatorOptions;
 use super::pipeline::{Pipeline, OUTPUT_COLUMNS};
 
 /// What a run did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
     /// Rows read.
     pub rows_in: u64,
@@ -51,12 +51,17 @@ pub fn run_stream<R: Read, W: Write>(
         }
     }
     pipe.finish(&mut write)?;
+    if let Some(w) = pipe.window() {
+        // The footer is written at the flush, so what was chosen only once
+        // the rows were seen still travels with them.
+        writer.add_metadata(&Metadata::new().param("calibration_used", w));
+    }
     writer.flush()?;
     Ok(RunSummary {
         rows_in: reader.rows_read(),
         rows_out: writer.rows_written(),
         saturated,
         invalid,
-        window: pipe.window(),
+        window: pipe.window().cloned(),
     })
 }

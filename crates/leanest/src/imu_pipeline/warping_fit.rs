@@ -163,7 +163,7 @@ impl WarpingFitter {
         let (start, end) = match self.opts.calibration {
             CalibrationWindow::None => return Ok(0.0),
             CalibrationWindow::Fixed { start, end } => (start, end),
-            CalibrationWindow::Auto { min_s, max_s } => {
+            CalibrationWindow::Auto { min_s, max_s, .. } => {
                 let mut det = StraightDetector::default();
                 let mut end = t0 + max_s;
                 let mut prev = t0;

@@ -4,7 +4,7 @@ use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest::imu_pipeline::warping_fit::load_warping;
 use leanest::imu_pipeline::{
-    run_stream, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
+    run_stream, CalibrationSource, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
 };
 use leanest::log::{ColumnMapping, LogReader, LogWriter, Metadata};
 use leanest::preset::{self, Mount, PresetOptions};
@@ -44,8 +44,10 @@ pub struct Args {
     /// CoG height along the symmetry plane for the tyre warping, m.
     #[arg(long, value_name = "M", requires = "tyre_radius")]
     cog_height: Option<f64>,
-    /// Gyro calibration window in log seconds (default: detect the opening
-    /// straight); `none` for no calibration.
+    /// Gyro calibration window in log seconds; `none` for no calibration.
+    /// Default: every standstill in the first 600 s (speed about 0, gyros
+    /// quiet), else the opening straight, else learn the zero rates while
+    /// riding (roll_std is larger until they settle); stderr says which.
     #[arg(long, value_name = "START:END")]
     calibration: Option<String>,
     /// Balance lead of the speed and blend methods: `auto` (learn it from the
@@ -218,21 +220,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     }
     .with_context(|| format!("estimating roll over {}", args.log.display()))?;
     bar.finish_and_clear();
-    if !ui.quiet {
-        if let Some(w) = summary.window {
-            let d = |v: f64| v.to_degrees();
-            eprintln!(
-                "calibration: {} window t = {:.2} .. {:.2} s ({} samples); zero rates deg/s: x {:+.3}, y {:+.3}, z {:+.3}, y45 {:+.3}, z45 {:+.3}",
-                if w.detected { "detected" } else { "given" },
-                w.start,
-                w.end,
-                w.samples,
-                d(w.zero[0]),
-                d(w.zero[1]),
-                d(w.zero[2]),
-                d(w.zero[3]),
-                d(w.zero[4])
-            );
+    if let Some(w) = &summary.window {
+        // Found, not given: the user did not choose it, so say what it was.
+        if w.source == CalibrationSource::Online {
+            ui.warn(&format!("calibration: {w}"));
+        } else if !ui.quiet {
+            eprintln!("calibration: {w}");
         }
     }
     ui.say(&format!(
