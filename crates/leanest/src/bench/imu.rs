@@ -9,8 +9,8 @@
 //!   misalignment, scale, noise, random walk, 10 Hz bandwidth) and the ride
 //!   is shared by every method;
 //! * every method runs through the same streaming [`Pipeline`] a user gets
-//!   from `leanest estimate imu`, with the detected opening-straight
-//!   calibration;
+//!   from `leanest estimate imu`, with the calibration it finds (the
+//!   standstills at the city's lights, the opening straight elsewhere);
 //! * the first `warmup_s` seconds (the calibration straight) are not scored;
 //! * the speed method and the blend use a warping polynomial fitted on
 //!   `motorcycle-circles` with a seed outside the test set (the paper's

@@ -42,11 +42,13 @@ pub const MAX_WINDOW_SPAN: f64 = 600.0;
 enum State {
     Calibrating {
         buf: Vec<(f64, ImuSample)>,
-        det: StraightDetector,
+        det: Box<StraightDetector>,
         /// The opening straight's end once the detector has decided
         /// (`Some(None)`: shorter than `min_s`).
         straight: Option<Option<f64>>,
-        stand: StandstillDetector,
+        // Boxed: both detectors are dropped once running, so the running
+        // state need not carry their size.
+        stand: Box<StandstillDetector>,
     },
     Running(Box<dyn RollEstimator + Send>),
 }
@@ -150,9 +152,12 @@ impl Pipeline {
             cols,
             state: State::Calibrating {
                 buf: Vec::new(),
-                det: StraightDetector::default(),
+                det: Box::default(),
                 straight: None,
-                stand: StandstillDetector::new(StandstillConfig::default(), cols.speed.is_some()),
+                stand: Box::new(StandstillDetector::new(
+                    StandstillConfig::default(),
+                    cols.speed.is_some(),
+                )),
             },
             t0: None,
             last_imu_t: None,
@@ -249,11 +254,9 @@ impl Pipeline {
         let CalibrationWindow::Auto { min_s, .. } = self.opts.calibration else {
             return Choice::Online;
         };
-        let stand = std::mem::replace(
-            stand,
-            StandstillDetector::new(StandstillConfig::default(), false),
-        );
-        let windows = stand.finish();
+        // `choose` runs once: the pipeline then leaves this state.
+        let empty = StandstillDetector::new(StandstillConfig::default(), false);
+        let windows = std::mem::replace(&mut **stand, empty).finish();
         if !windows.is_empty() {
             return Choice::Standstill(windows);
         }

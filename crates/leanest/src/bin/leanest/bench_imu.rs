@@ -8,8 +8,8 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug)]
 #[command(
     after_help = "Each scenario x seed is simulated once (default sensor errors: gyro turn-on \
-biases uniform +-1 deg/s, ...), every method runs on the same ride with the detected opening-straight \
-calibration, the first 10 s are not scored. The speed method and the blend use a warping fitted on \
+biases uniform +-1 deg/s, ...), every method runs on the same ride with the calibration `estimate imu` \
+finds (standstills at the city's lights, the opening straight elsewhere), the first 10 s are not scored. The speed method and the blend use a warping fitted on \
 motorcycle-circles with a seed outside the test set; the speed method and the blend learn the rider's \
 balance lead from each ride (speed-steady, blend-steady: the same without that correction)."
 )]
