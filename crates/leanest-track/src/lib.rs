@@ -9,6 +9,7 @@
 pub use leanest_core::geodesy;
 
 pub mod antenna;
+pub mod baseline;
 pub mod clothoid;
 pub mod handling;
 pub mod ocp;

@@ -5,7 +5,7 @@
 //! [`crate::plane`]); headings are rad from north towards east; positive
 //! curvature turns right.
 
-mod banded;
+pub(crate) mod banded;
 pub mod course;
 pub mod curve;
 pub mod fresnel;

@@ -277,7 +277,10 @@ impl Params {
         let d = self.hang_off * (phi0.abs() / 5f64.to_radians()).tanh();
         let rho = a.hypot(d);
         let psi = d.atan2(a);
-        phi0 + (self.tyre_radius * phi0.sin() / rho).clamp(-1.0, 1.0).asin() - psi * phi0.signum()
+        phi0 + (self.tyre_radius * phi0.sin() / rho)
+            .clamp(-1.0, 1.0)
+            .asin()
+            - psi * phi0.signum()
     }
 
     /// The defaults with the overrides in the TOML text `text`.

@@ -177,6 +177,8 @@ pub fn clean_with_origin(
         out = kept;
         repairs.extend(jumps);
         repairs.extend(faults::clear_altitude_spikes(&mut out, cfg));
+        let ne: Vec<(f64, f64)> = out.iter().map(xy).collect();
+        repairs.extend(faults::check_speed_scale(&mut out, &ne));
         for w in out.windows(2) {
             let dt = w[1].t - w[0].t;
             if dt > cfg.gap {

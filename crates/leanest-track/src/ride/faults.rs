@@ -236,6 +236,50 @@ pub(super) fn clear_altitude_spikes(recs: &mut [RideRecord], cfg: &CleanConfig) 
     })
 }
 
+/// Fewest fix pairs [`check_speed_scale`] judges a speed channel by.
+const SPEED_PAIRS: usize = 20;
+
+/// Largest factor between the logged speed and the fixes' own before the
+/// logged speed is called wrong: the chord between 1 Hz fixes in a 20 m
+/// radius at 8 m/s is 1 % short of the arc, a receiver's Doppler speed
+/// agrees with the positions to a few per cent, and the unit errors this
+/// catches are 1.609 (mph / km/h), 3.6 (km/h / m/s) or 2.237 (mph / m/s).
+const SPEED_TOLERANCE: f64 = 1.2;
+
+/// Compare the logged speed with the speed between consecutive fixes (at
+/// most 3 s apart, both logged speeds at least 3 m/s, positions `ne`): if
+/// their median ratio is off by more than [`SPEED_TOLERANCE`], the logged
+/// speed is removed from every record and reported (the pipeline then
+/// takes `ds/dt` of the fixes).
+pub(super) fn check_speed_scale(out: &mut [RideRecord], ne: &[(f64, f64)]) -> Option<Repair> {
+    let mut ratios: Vec<f64> = out
+        .windows(2)
+        .zip(ne.windows(2))
+        .filter_map(|(w, p)| {
+            let dt = w[1].t - w[0].t;
+            let (a, b) = (w[0].speed?, w[1].speed?);
+            let d = (p[1].0 - p[0].0).hypot(p[1].1 - p[0].1);
+            (dt > 0.0 && dt <= 3.0 && a >= 3.0 && b >= 3.0 && d > 0.0)
+                .then(|| 0.5 * (a + b) / (d / dt))
+        })
+        .collect();
+    if ratios.len() < SPEED_PAIRS {
+        return None;
+    }
+    let mid = ratios.len() / 2;
+    let ratio = *ratios.select_nth_unstable_by(mid, f64::total_cmp).1;
+    if (1.0 / SPEED_TOLERANCE..=SPEED_TOLERANCE).contains(&ratio) {
+        return None;
+    }
+    for r in out.iter_mut() {
+        r.speed = None;
+    }
+    Some(Repair::SpeedMismatch {
+        ratio,
+        pairs: ratios.len(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::clean;
@@ -384,5 +428,30 @@ mod tests {
             out.iter().all(|r| r.alt.is_some()) && rep.is_empty(),
             "{rep:?}"
         );
+    }
+
+    /// A speed logged in mph under a km/h label reads 1.609 times too
+    /// slow: it is set aside and reported; a right one is kept.
+    #[test]
+    fn a_mislabelled_speed_unit_is_set_aside() {
+        let mut recs = north(100, 20.0, 10.0);
+        for r in recs.iter_mut() {
+            r.speed = Some(20.0 / 1.609);
+        }
+        let (out, rep) = clean(recs, &CleanConfig::default());
+        let ratio = rep.iter().find_map(|r| match r {
+            Repair::SpeedMismatch { ratio, .. } => Some(*ratio),
+            _ => None,
+        });
+        assert!(
+            ratio.is_some_and(|q| (q - 1.0 / 1.609).abs() < 1e-3),
+            "{rep:?}"
+        );
+        assert!(out.iter().all(|r| r.speed.is_none()));
+        let (out, rep) = clean(north(100, 20.0, 10.0), &CleanConfig::default());
+        assert!(rep
+            .iter()
+            .all(|r| !matches!(r, Repair::SpeedMismatch { .. })));
+        assert!(out.iter().all(|r| r.speed == Some(20.0)));
     }
 }

@@ -142,6 +142,15 @@ pub enum Repair {
         /// Time of the first, s.
         first_t: f64,
     },
+    /// The logged speed disagrees with the speed between the fixes by a
+    /// constant factor (a unit mislabelled: mph written as km/h, say): the
+    /// logged speed was set aside and the fixes' own speed used.
+    SpeedMismatch {
+        /// Median of logged speed over the fixes' speed.
+        ratio: f64,
+        /// Fix pairs compared.
+        pairs: usize,
+    },
     /// The file broke off; the records before the break were kept.
     Truncated {
         /// Byte offset of the break.
@@ -188,6 +197,10 @@ impl std::fmt::Display for Repair {
             Repair::PositionJump { count, first_t } => write!(
                 f,
                 "dropped {count} fixes off the track and back (first at t = {first_t} s)"
+            ),
+            Repair::SpeedMismatch { ratio, pairs } => write!(
+                f,
+                "the logged speed is {ratio:.3} times the speed between the fixes (median of {pairs} pairs): a wrong unit; logged speed ignored, the fixes' speed used"
             ),
             Repair::AltitudeSpike { count, first_t } => write!(
                 f,

@@ -4,6 +4,7 @@
 mod bench_car;
 mod bench_gps;
 mod bench_imu;
+mod bench_real;
 mod calibrate;
 mod clothoid;
 mod completions;
@@ -114,6 +115,8 @@ enum Bench {
     Car(bench_car::Args),
     /// GPS roll methods on the bicycle scenarios.
     Gps(bench_gps::Args),
+    /// Every real recording under a data folder through every estimator.
+    Real(bench_real::Args),
 }
 
 #[derive(Subcommand, Debug)]
@@ -151,6 +154,7 @@ fn main() -> ExitCode {
         Command::Bench(Bench::Imu(a)) => bench_imu::run(a, ui),
         Command::Bench(Bench::Car(a)) => bench_car::run(a, ui),
         Command::Bench(Bench::Gps(a)) => bench_gps::run(a, ui),
+        Command::Bench(Bench::Real(a)) => bench_real::run(a, ui),
         Command::Clothoid(Clothoid::Fit(a)) => clothoid::run(a, ui),
     };
     match result {
