@@ -28,6 +28,7 @@
 
 use serde::Deserialize;
 
+use crate::ocp::segments::SegmentSettings;
 use crate::ocp::{OcpError, Params};
 
 /// The preset names, the default first.
@@ -53,15 +54,19 @@ pub fn road_bike() -> Params {
 /// 0.31 kg/m); knobbly tyres on dirt Crr 0.012; a 2.4" tyre's 30 mm
 /// cross-section radius; riders climb technical trails at 1.5 m/s.
 pub fn mtb() -> Params {
-    let mut p = Params::default();
-    p.mass = 89.0;
-    p.roll_inertia = 80.0;
-    p.wheelbase = 1.15;
-    p.drag = 0.31;
-    p.rolling_resistance = 0.012;
-    p.tyre_radius = 0.03;
-    p.segments.min_speed = 1.5;
-    p
+    Params {
+        mass: 89.0,
+        roll_inertia: 80.0,
+        wheelbase: 1.15,
+        drag: 0.31,
+        rolling_resistance: 0.012,
+        tyre_radius: 0.03,
+        segments: SegmentSettings {
+            min_speed: 1.5,
+            ..SegmentSettings::default()
+        },
+        ..Params::default()
+    }
 }
 
 /// A city bike: 76 kg rider and an 18 kg steel bike, sitting upright
@@ -69,17 +74,18 @@ pub fn mtb() -> Params {
 /// (cross-section radius 20 mm), a commuter's 600 W sprint, 1.1 m
 /// wheelbase, and the grip of a rider who does not race corners: 0.8 g.
 pub fn city_bike() -> Params {
-    let mut p = Params::default();
-    p.mass = 94.0;
-    p.cog_height = 1.05;
-    p.roll_inertia = 93.0;
-    p.wheelbase = 1.1;
-    p.drag = 0.37;
-    p.rolling_resistance = 0.006;
-    p.power_max = 600.0;
-    p.acc_lat_max = 0.8 * 9.81;
-    p.tyre_radius = 0.02;
-    p
+    Params {
+        mass: 94.0,
+        cog_height: 1.05,
+        roll_inertia: 93.0,
+        wheelbase: 1.1,
+        drag: 0.37,
+        rolling_resistance: 0.006,
+        power_max: 600.0,
+        acc_lat_max: 0.8 * 9.81,
+        tyre_radius: 0.02,
+        ..Params::default()
+    }
 }
 
 /// A sport motorcycle with its rider.
@@ -102,22 +108,26 @@ pub fn city_bike() -> Params {
 ///   the machine leans 4 deg beyond the balance at 45 deg.
 /// * Standing below 3 m/s, where riders put a foot down.
 pub fn motorcycle() -> Params {
-    let mut p = Params::default();
-    p.mass = 270.0;
-    p.cog_height = 0.6;
-    p.roll_inertia = 130.0;
-    p.wheelbase = 1.4;
-    p.rolling_resistance = 0.015;
-    p.drag = 0.21;
-    p.power_max = 100_000.0;
-    p.brake_power_max = 250_000.0;
-    p.power_rate_max = 5000.0;
-    p.acc_long_max = 1.2 * 9.81;
-    p.acc_lat_max = 1.75 * 9.81;
-    p.no_pedal_roll = 80f64.to_radians();
-    p.tyre_radius = 0.08;
-    p.segments.min_speed = 3.0;
-    p
+    Params {
+        mass: 270.0,
+        cog_height: 0.6,
+        roll_inertia: 130.0,
+        wheelbase: 1.4,
+        rolling_resistance: 0.015,
+        drag: 0.21,
+        power_max: 100_000.0,
+        brake_power_max: 250_000.0,
+        power_rate_max: 5000.0,
+        acc_long_max: 1.2 * 9.81,
+        acc_lat_max: 1.75 * 9.81,
+        no_pedal_roll: 80f64.to_radians(),
+        tyre_radius: 0.08,
+        segments: SegmentSettings {
+            min_speed: 3.0,
+            ..SegmentSettings::default()
+        },
+        ..Params::default()
+    }
 }
 
 /// [`motorcycle`] ridden on a track: the rider hangs off, the body's
