@@ -23,7 +23,7 @@
 //! | power, W | 1200 (paper) | 1200 | 600 | 100 000 | 100 000 |
 //! | lateral limit | 1 g | 1 g | 0.8 g | 1.75 g (60 deg) | 1.75 g |
 //! | tyre radius ct, m | 0 | 0.03 | 0.02 | 0.08 | 0.08 |
-//! | rider | with | with | with | leans with | hangs off 0.09 m |
+//! | rider's CoM offset, m | 0 | 0 | 0 | 0.045 (unknown posture) | 0.09 (hangs off) |
 //! | `min_speed`, m/s | 2 | 1.5 | 2 | 3 | 3 |
 
 use serde::Deserialize;
@@ -106,6 +106,13 @@ pub fn city_bike() -> Params {
 /// * Tyre cross-section radius 0.08 m: half the width of the 190/55 rear
 ///   (95 mm) and the 120/70 front (60 mm), averaged; with the 0.6 m CoG
 ///   the machine leans 4 deg beyond the balance at 45 deg.
+/// * The rider's posture is unknown: body offsets into a corner run from
+///   none (leaning with the machine) to 0.3 m (hanging off on a track,
+///   [`motorcycle_track`]); the preset takes the middle, 0.15 m, which
+///   moves the combined centre of mass `80 / 270 * 0.15` = 0.045 m
+///   ([`Params::hang_off`]). At 45 deg the machine then leans 1.3 deg
+///   more than the balance (tyre +6.2, rider -4.9); `--hang-off 0` is the
+///   rider who leans with the machine (+6.2).
 /// * Standing below 3 m/s, where riders put a foot down.
 pub fn motorcycle() -> Params {
     Params {
@@ -122,6 +129,7 @@ pub fn motorcycle() -> Params {
         acc_lat_max: 1.75 * 9.81,
         no_pedal_roll: 80f64.to_radians(),
         tyre_radius: 0.08,
+        hang_off: 0.045,
         segments: SegmentSettings {
             min_speed: 3.0,
             ..SegmentSettings::default()
@@ -133,8 +141,8 @@ pub fn motorcycle() -> Params {
 /// [`motorcycle`] ridden on a track: the rider hangs off, the body's
 /// centre about 0.3 m inside the machine's plane in corners (knee on the
 /// kerb), which moves the combined centre of mass by `80 / 270 * 0.3` =
-/// 0.09 m ([`Params::hang_off`]). The machine then leans 9.7 deg less than
-/// it would with the rider leaning with it: 3.5 deg less than the balance
+/// 0.09 m ([`Params::hang_off`]). The machine then leans 9.8 deg less than
+/// it would with the rider leaning with it: 3.7 deg less than the balance
 /// at 45 deg, where the tyre alone adds 6.2 deg.
 pub fn motorcycle_track() -> Params {
     let mut p = motorcycle();
@@ -223,11 +231,17 @@ mod tests {
         let p = motorcycle();
         let lean = (p.acc_lat_max / p.gravity).atan().to_degrees();
         assert!((lean - 60.3).abs() < 0.1, "{lean}");
-        // METHODS.md section 1: dphi = asin(ct sin(phi0) / (h - ct)),
-        // 0.08 sin 45 / 0.52 = 0.1088, asin = 6.24 deg.
+        // METHODS.md section 1 with the rider leaning with the machine:
+        // dphi = asin(ct sin(phi0) / (h - ct)), 0.08 sin 45 / 0.52 =
+        // 0.1088, asin = 6.24 deg.
         let phi0 = 45f64.to_radians();
-        let extra = (p.machine_lean(phi0) - phi0).to_degrees();
+        let with = Params { hang_off: 0.0, ..p };
+        let extra = (with.machine_lean(phi0) - phi0).to_degrees();
         assert!((extra - 6.245).abs() < 0.01, "{extra}");
+        // The preset's 0.045 m: psi = atan(0.045 / 0.52) = 4.946 deg,
+        // rho = 0.52194, asin(0.08 sin 45 / rho) = 6.222 deg.
+        let extra = (p.machine_lean(phi0) - phi0).to_degrees();
+        assert!((extra - (6.222 - 4.946)).abs() < 0.01, "{extra}");
         // The machine leans into the turn on either side.
         assert!((p.machine_lean(-phi0) + p.machine_lean(phi0)).abs() < 1e-12);
         // Hanging off 0.09 m at 45 deg: psi = atan(0.09 / 0.52) = 9.82 deg

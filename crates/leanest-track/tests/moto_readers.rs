@@ -73,10 +73,18 @@ fn the_real_files_read_and_agree() {
     eprintln!("max speed: sa {vmax_sa:.1} m/s, vbo {vmax_vbo:.1} m/s");
     assert!((55.0..65.0).contains(&vmax_sa), "{vmax_sa}");
     // The VBO's velocity column holds the SA's mph numbers under a km/h
-    // label (the converter copied them): the reader follows the format.
+    // label (the converter copied them): the reader follows the format,
+    // and the cleaner finds the speed 1 / 1.609 of the fixes' own and
+    // sets it aside.
+    assert_eq!(vmax_vbo, 0.0, "{vmax_vbo}");
+    let ratio = vbo.repairs.iter().find_map(|r| match r {
+        Repair::SpeedMismatch { ratio, .. } => Some(*ratio),
+        _ => None,
+    });
     assert!(
-        (vmax_vbo * 3.6 - vmax_sa / 0.44704).abs() < 1e-9,
-        "{vmax_vbo}"
+        ratio.is_some_and(|q| (q - 1.0 / (3.6 * 0.44704)).abs() < 0.02),
+        "{:?}",
+        vbo.repairs
     );
     let leans: Vec<f64> = sa.records.iter().filter_map(|r| r.roll_ref).collect();
     let (lo, hi) = leans

@@ -149,14 +149,24 @@ fn steady_lean(
 const ANTENNA_PASSES: usize = 1;
 
 /// Speed at every fix: the device's where logged (`logged`, NaN where
-/// not), else `ds/dt` of the neighbouring fixes' stations `s`.
+/// not), else `ds/dt` between the fixes [`INDEPENDENT_FIX_INTERVAL`]
+/// before and after it (at least the neighbours): at 1 Hz the two
+/// neighbours, at 10 Hz the fixes 1 s away, whose stations' errors are
+/// independent, rather than 0.1 s away, where the same station error is
+/// divided by a tenth of the time.
 fn gps_speeds(logged: &[f64], s: &[f64], t: &[f64]) -> Vec<f64> {
     let n = s.len();
     (0..n)
         .map(|i| match logged.get(i) {
             Some(v) if v.is_finite() => *v,
             _ => {
-                let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+                let reach = INDEPENDENT_FIX_INTERVAL;
+                let a = t[..i]
+                    .partition_point(|&x| x < t[i] - reach)
+                    .min(i.saturating_sub(1));
+                let b = (i + t[i..].partition_point(|&x| x <= t[i] + reach))
+                    .saturating_sub(1)
+                    .max((i + 1).min(n - 1));
                 if t[b] > t[a] {
                     (s[b] - s[a]) / (t[b] - t[a])
                 } else {

@@ -59,7 +59,8 @@ pub struct Args {
     pub tyre_radius: Option<f64>,
     /// How far the rider moves the combined centre of mass inside the
     /// machine's plane in corners, m (overrides the vehicle's: 0 leaning
-    /// with the machine, 0.09 for `motorcycle-track`'s hanging off).
+    /// with the machine, 0.045 for `motorcycle`, whose rider's posture is
+    /// unknown, 0.09 for `motorcycle-track`'s hanging off).
     #[arg(long, value_name = "M")]
     pub hang_off: Option<f64>,
     /// Height of the centre of mass of vehicle and rider, m (overrides the
