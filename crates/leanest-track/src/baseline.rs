@@ -7,8 +7,8 @@
 //! `sum (x_i - y_i)^2 + lambda sum (third difference of x)^2`, whose
 //! normal matrix `I + lambda D3' D3` is banded (half-bandwidth 3). At a
 //! uniform step `dt` its transfer function is
-//! `1 / (1 + lambda (2 sin(w dt / 2))^6)`, so the half-power cut-off
-//! `f_c` gives `lambda = (2 sin(pi f_c dt))^-6`. The fixes are treated as
+//! `1 / (1 + lambda (2 sin(w dt / 2))^6)`, so the cut-off `f_c` where the
+//! amplitude is halved gives `lambda = (2 sin(pi f_c dt))^-6`. The fixes are treated as
 //! uniform at their median step (a 20-line script would do the same);
 //! velocity and acceleration are central differences on the real times,
 //! and `a_lat = (v_n a_e - v_e a_n) / |v|` (positive turning right).
@@ -16,8 +16,8 @@
 use crate::clothoid::banded::Banded;
 
 /// Smooth `y` (samples at a uniform step) by the order-3 Whittaker
-/// smoother with penalty `lambda`; `None` if the system is singular
-/// (fewer than four samples: returned unsmoothed).
+/// smoother with penalty `lambda` (fewer than four samples, or a system
+/// that does not factor: returned unsmoothed).
 fn whittaker3(y: &[f64], lambda: f64) -> Vec<f64> {
     let n = y.len();
     if n < 4 || lambda <= 0.0 {
@@ -119,11 +119,24 @@ mod tests {
         }
     }
 
+    /// A sine at the cut-off comes out of the smoother at half its
+    /// amplitude, one at a tenth of it nearly whole, one at three times
+    /// nearly gone (1 / (1 + 3^6) = 0.0014 of it).
     #[test]
-    fn the_cutoff_is_the_half_power_point() {
-        // lambda (2 sin(pi f dt))^6 = 1 at the cut-off.
-        let (f, dt) = (0.4, 0.1);
-        let l = lambda_for(f, dt);
-        assert!((l * (2.0 * (std::f64::consts::PI * f * dt).sin()).powi(6) - 1.0).abs() < 1e-12);
+    fn the_cutoff_halves_the_amplitude() {
+        let (fc, dt) = (0.4, 0.1);
+        let lambda = lambda_for(fc, dt);
+        let gain = |f: f64| {
+            let y: Vec<f64> = (0..4000)
+                .map(|i| (2.0 * std::f64::consts::PI * f * i as f64 * dt).sin())
+                .collect();
+            let x = whittaker3(&y, lambda);
+            // Away from the ends, the ratio of the RMS amplitudes.
+            let r = |v: &[f64]| (v[1000..3000].iter().map(|a| a * a).sum::<f64>()).sqrt();
+            r(&x) / r(&y)
+        };
+        assert!((gain(fc) - 0.5).abs() < 0.01, "{}", gain(fc));
+        assert!(gain(fc / 10.0) > 0.99);
+        assert!(gain(3.0 * fc) < 0.01);
     }
 }

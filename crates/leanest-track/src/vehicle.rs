@@ -42,7 +42,7 @@ pub const VEHICLES: &[&str] = &[
 
 /// The road bike of Zignoli 2025: every parameter the paper's
 /// ([`Params::default`]), thin-disc tyres (a 25 mm tyre's 12.5 mm
-/// cross-section adds under 0.4 deg at 40 deg of lean, a tenth of the
+/// cross-section adds 0.47 deg at 40 deg of lean, a tenth of the
 /// method's error) and a 2 m/s walking pace.
 pub fn road_bike() -> Params {
     Params::default()
@@ -105,7 +105,8 @@ pub fn city_bike() -> Params {
 ///   the cap is moved to 80 deg, beyond the lateral limit.
 /// * Tyre cross-section radius 0.08 m: half the width of the 190/55 rear
 ///   (95 mm) and the 120/70 front (60 mm), averaged; with the 0.6 m CoG
-///   the machine leans 4 deg beyond the balance at 45 deg.
+///   the machine would lean 6.2 deg beyond the balance at 45 deg with
+///   the rider leaning with it.
 /// * The rider's posture is unknown: body offsets into a corner run from
 ///   none (leaning with the machine) to 0.3 m (hanging off on a track,
 ///   [`motorcycle_track`]); the preset takes the middle, 0.15 m, which
@@ -250,9 +251,20 @@ mod tests {
         let extra = (t.machine_lean(phi0) - phi0).to_degrees();
         assert!((extra - (6.155 - 9.819)).abs() < 0.01, "{extra}");
         assert!((t.machine_lean(-phi0) + t.machine_lean(phi0)).abs() < 1e-12);
-        // Upright is upright, and a straight stays nearly so.
-        assert_eq!(t.machine_lean(0.0), 0.0);
-        assert!(t.machine_lean(0.01).abs() < 0.02);
+        // Upright is upright, and the machine's lean keeps the balance's
+        // sign and grows with it, through the ramp of the hang-off (up to
+        // 20 deg) and beyond: it never leans out of a turn.
+        for p in [motorcycle(), motorcycle_track()] {
+            assert_eq!(p.machine_lean(0.0), 0.0);
+            let mut last = 0.0;
+            for i in 1..=600 {
+                let phi0 = (i as f64 * 0.1).to_radians();
+                let m = p.machine_lean(phi0);
+                assert!(m > last, "{phi0}: {m} after {last}");
+                assert_eq!(p.machine_lean(-phi0), -m);
+                last = m;
+            }
+        }
     }
 
     #[test]

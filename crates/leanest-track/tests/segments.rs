@@ -138,8 +138,9 @@ fn a_stop_is_standing_and_both_sides_are_solved() {
     assert_eq!(steady.summary.ocp_coverage, 0.0);
 }
 
-/// An auto-pause (no fix for 59 s while the rider stands, then the ride
-/// resumes 300 m on) ends a segment at a gap; both sides are solved.
+/// An auto-pause (no fix for 60 s while the rider stands, then the ride
+/// resumes a few metres on) ends a segment at a gap; both sides are
+/// solved.
 #[test]
 fn a_gap_splits_and_both_sides_are_solved() {
     let mut records = ride(&legs_with_a_stop());

@@ -17,6 +17,10 @@ use serde::{Deserialize, Serialize};
 use super::segments::SegmentSettings;
 use super::OcpError;
 
+/// Balance lean at which a rider has fully moved to the inside
+/// ([`Params::hang_off`]), rad (20 deg).
+pub const HANG_OFF_FULL: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
 /// Largest `|lean_lead|` accepted, s: a lean that leads the path by more
 /// than a second is no longer the same corner at cycling speeds (10 m).
 pub const MAX_LEAN_LEAD: f64 = 1.0;
@@ -113,9 +117,9 @@ pub struct Params {
     /// on a toroidal tyre, which touches the road beside its crown
     /// (METHODS.md section 1, `leanest_core::roll::tyre`), and less when
     /// the rider hangs off ([`Params::hang_off`]). Every reported roll is
-    /// the machine's. The tyre alone adds under 0.4 deg on a road bike
-    /// (ct 12 mm, h 1 m, 40 deg) and 6 deg on a sport motorcycle at 45 deg
-    /// (ct 80 mm, h 0.6 m).
+    /// the machine's. The tyre alone adds 0.45 deg on a road bike (ct 12 mm,
+    /// h 1 m, 40 deg) and 6.2 deg on a sport motorcycle at 45 deg (ct 80 mm,
+    /// h 0.6 m).
     pub tyre_radius: f64,
     /// How far the rider moves the combined centre of mass off the
     /// machine's symmetry plane towards the inside of a corner, m (0: the
@@ -126,8 +130,9 @@ pub struct Params {
     /// 80 kg rider on a 270 kg total moves the combined centre by
     /// `80 / 270 * 0.3` = 0.09 m. The machine then leans less than the
     /// balance by `psi = atan(d / (h - ct))` ([`Params::machine_lean`]). The
-    /// offset is taken in proportion to `tanh(|phi0| / 5 deg)`: riders
-    /// move onto the inside as they tip in, and sit upright on straights.
+    /// offset grows in proportion to the lean up to [`HANG_OFF_FULL`]:
+    /// riders move onto the inside as they tip in and sit upright on
+    /// straights, and the machine never ends up leaning out of a turn.
     pub hang_off: f64,
     /// Where the ride is split into segments solved on their own
     /// ([`super::segments`]).
@@ -268,13 +273,17 @@ impl Params {
     /// ```
     ///
     /// (the tyre correction of METHODS.md section 1 for d = 0), with psi
-    /// taking the turn's side and ramped in by `tanh(|phi0| / 5 deg)`.
+    /// taking the turn's side, and `d` ramped in linearly up to
+    /// [`HANG_OFF_FULL`] of balance lean. Below it `psi < (d / a) |phi0| /
+    /// HANG_OFF_FULL`, which is under half of `|phi0|` for any
+    /// `d <= a / 2` (0.29 for the 0.09 m of the track preset), so the
+    /// machine's lean keeps the balance's sign and grows with it.
     pub fn machine_lean(&self, phi0: f64) -> f64 {
         if self.tyre_radius <= 0.0 && self.hang_off <= 0.0 {
             return phi0;
         }
         let a = self.cog_height - self.tyre_radius;
-        let d = self.hang_off * (phi0.abs() / 5f64.to_radians()).tanh();
+        let d = self.hang_off * (phi0.abs() / HANG_OFF_FULL).min(1.0);
         let rho = a.hypot(d);
         let psi = d.atan2(a);
         phi0 + (self.tyre_radius * phi0.sin() / rho)
@@ -361,10 +370,11 @@ impl Params {
                 self.tyre_radius
             )));
         }
-        if !(self.hang_off.is_finite() && (0.0..=0.5 * self.cog_height).contains(&self.hang_off)) {
+        let a_half = 0.5 * (self.cog_height - self.tyre_radius);
+        if !(self.hang_off.is_finite() && (0.0..=a_half).contains(&self.hang_off)) {
             return Err(OcpError::Params(format!(
-                "hang_off must be between 0 and half the cog_height ({} m), got {}",
-                0.5 * self.cog_height,
+                "hang_off must be between 0 and half the CoG's height above the tyre's crown ({} m), got {}",
+                a_half,
                 self.hang_off
             )));
         }

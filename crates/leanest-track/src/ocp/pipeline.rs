@@ -251,8 +251,8 @@ fn run(
 ) -> Result<Estimate, PipelineError> {
     params.validate()?;
     let local = local_track(ride);
-    let t_fix: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
-    let fit = per_second(fit, median_interval(&t_fix));
+    let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
+    let fit = per_second(fit, median_interval(&t));
 
     let spline = ClothoidSpline::fit(&local.points, fit)
         .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
@@ -268,7 +268,6 @@ fn run(
     for i in 1..s_fit.len() {
         s_fit[i] = s_fit[i].max(s_fit[i - 1]);
     }
-    let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
     let n = s_fit.len();
     let logged: Vec<f64> = ride
         .records
@@ -457,8 +456,9 @@ fn run(
         // station were solved.
         let ocp_at = |x: f64| {
             let k = ((x - s0) / track.mesh).floor().max(0.0) as usize;
-            let k = k.min(w.ocp.len().saturating_sub(1));
-            w.ocp[k] && w.ocp[(k + 1).min(w.ocp.len() - 1)]
+            let last = w.ocp.len().saturating_sub(1);
+            let node = |j: usize| w.ocp.get(j.min(last)).copied().unwrap_or(false);
+            node(k) && node(k + 1)
         };
         for i in seg.first..=seg.last {
             if !ocp_at(s[i]) {

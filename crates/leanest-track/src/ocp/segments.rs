@@ -237,12 +237,27 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert_eq!((s[0].last, s[0].end), (3, SegmentEnd::Gap));
         assert_eq!(s[1].first, 4);
-        // 4.9 s is no gap at 1 Hz, nor is 0.5 s at 10 Hz (3 s floor).
-        let mut t2 = t.clone();
-        for (i, ti) in t2.iter_mut().enumerate() {
-            *ti = i as f64 + if i >= 4 { 3.9 } else { 0.0 };
-        }
-        assert_eq!(split(&t2, &xy, &v, &SegmentSettings::default()).len(), 1);
+        // 4.9 s is no gap at 1 Hz (5 intervals), 5.1 s is.
+        let shifted = |extra: f64| -> Vec<f64> {
+            (0..8)
+                .map(|i| i as f64 + if i >= 4 { extra } else { 0.0 })
+                .collect()
+        };
+        let cfg = SegmentSettings::default();
+        assert_eq!(split(&shifted(3.9), &xy, &v, &cfg).len(), 1);
+        assert_eq!(split(&shifted(4.1), &xy, &v, &cfg).len(), 2);
+        // At 10 Hz five intervals are 0.5 s, but the floor is 3 s: a
+        // 2.9 s hole is no gap, 3.1 s is.
+        let ten: Vec<f64> = (0..60).map(|i| i as f64 * 0.1).collect();
+        let ten_xy: Vec<[f64; 2]> = ten.iter().map(|&ti| [5.0 * ti, 0.0]).collect();
+        let hole = |h: f64| -> Vec<f64> {
+            ten.iter()
+                .map(|&ti| if ti >= 3.0 { ti + h } else { ti })
+                .collect()
+        };
+        let fast = [5.0; 60];
+        assert_eq!(split(&hole(2.8), &ten_xy, &fast, &cfg).len(), 1);
+        assert_eq!(split(&hole(3.1), &ten_xy, &fast, &cfg).len(), 2);
     }
 
     #[test]

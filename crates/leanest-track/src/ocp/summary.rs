@@ -83,8 +83,9 @@ pub struct Summary {
     /// Of it, the distance between consecutive fixes that both have the
     /// tracker's roll, m.
     pub ocp_distance: f64,
-    /// `ocp_distance / moving_distance` (0 for the steady method; 1 for a
-    /// ride with no moving distance).
+    /// `ocp_distance / moving_distance` (0 when the OCP gave no fix: the
+    /// steady method, or no segment long enough; 1 when it did on a ride
+    /// whose segments cover no distance).
     pub ocp_coverage: f64,
     /// Windows solved, over all segments.
     pub windows: usize,

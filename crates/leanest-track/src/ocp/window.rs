@@ -314,8 +314,9 @@ fn solve_window(
     }
 }
 
-/// Solve `track` (whose node 0 is at arc length `origin.0` of the ride and
-/// node `origin.1` of its mesh, for the reports) from the initial state
+/// Solve `track` (whose node 0 is at arc length `origin.0` of the ride, for
+/// the reports, after `origin.1` halvings of the requested window) from
+/// the initial state
 /// `x0` in windows of `settings`, over the guess `guess` (the ride's warm
 /// start on these nodes), halving a window that diverges and falling back
 /// to the guess where even the shortest diverges ([`solve_windowed`]).
@@ -340,12 +341,6 @@ fn solve_span(
     };
     let mut x0 = x0;
     let mut carry: (Vec<State>, Vec<Control>) = (Vec::new(), Vec::new());
-    let retries = |s: &SolverSettings| {
-        (p.solver.window / s.window.max(f64::MIN_POSITIVE))
-            .log2()
-            .round()
-            .max(0.0) as usize
-    };
     for (a, b, e) in window_nodes(nk, track.mesh, settings) {
         let sub = sub_track(track, a, e);
         let mut gx = guess_x[a..=e].to_vec();
@@ -364,7 +359,7 @@ fn solve_span(
                     keep_end: at(b),
                     end: at(e),
                     convergence: conv,
-                    retries: retries(settings),
+                    retries: origin.1,
                     fallback: None,
                 });
                 out.ocp.extend(std::iter::repeat_n(true, keep));
@@ -394,7 +389,7 @@ fn solve_span(
                         &finer,
                         (&gx, &gu),
                         x0,
-                        (at(a), origin.1 + a),
+                        (at(a), origin.1 + 1),
                         done,
                         progress,
                     );
@@ -418,7 +413,7 @@ fn solve_span(
                             predicted_decrease: f64::NAN,
                             kkt_residual: f64::NAN,
                         },
-                        retries: retries(settings),
+                        retries: origin.1,
                         fallback: Some(reason),
                     });
                     out.ocp.extend(std::iter::repeat_n(false, keep));

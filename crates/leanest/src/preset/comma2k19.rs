@@ -40,7 +40,8 @@ use std::path::Path;
 /// Radius converting the CAN wheel speeds (m/s) to rad/s, m: the effective
 /// rolling radius of every `--vehicle` preset (0.344 m).
 pub const WHEEL_RADIUS: f64 = 0.344;
-/// Mean road bank assumed over a drive, rad: a normal crown of 2 % (the
+/// Mean road bank assumed over a drive, as a cross-fall (rise over run;
+/// the bank is its `atan`): a normal crown of 2 % (the
 /// 1.5-2 % AASHTO range for paved two-lane roads) falling to the right of
 /// a car driving right of the crown. Not observable from the data.
 pub const MEAN_BANK: f64 = 0.02;

@@ -97,6 +97,31 @@ pub struct Run {
     pub error: Option<String>,
 }
 
+impl Run {
+    /// A run whose output could not be read or scored.
+    fn failed(file: String, error: String) -> Run {
+        Run {
+            file,
+            kind: "-",
+            options: String::new(),
+            exit: -1,
+            wall_s: f64::NAN,
+            cost: f64::NAN,
+            cost_unit: "-",
+            km: None,
+            ocp_coverage: None,
+            ocp_fix_coverage: None,
+            fallbacks: None,
+            p95_abs: f64::NAN,
+            max_abs: f64::NAN,
+            nan: 0,
+            score: None,
+            car_rmse: None,
+            error: Some(error),
+        }
+    }
+}
+
 fn percentile(mut v: Vec<f64>, q: f64) -> f64 {
     v.retain(|x| x.is_finite());
     if v.is_empty() {
@@ -134,10 +159,6 @@ fn last_error(stderr: &str) -> Option<String> {
         .rev()
         .find(|l| l.starts_with("error"))
         .map(str::to_string)
-}
-
-fn column<'a>(log: &'a Log, name: &str) -> Option<&'a [f64]> {
-    log.column(name)
 }
 
 /// Files under `dir` whose extension is one of `exts`, sorted.
@@ -223,9 +244,9 @@ fn gps_run(
     }
     let log = Log::read_path(&est, &ColumnMapping::identity())?;
     let (Some(roll), Some(speed), Some(source)) = (
-        column(&log, "roll"),
-        column(&log, "speed"),
-        column(&log, "source"),
+        log.column("roll"),
+        log.column("speed"),
+        log.column("source"),
     ) else {
         bail!("{}: no roll, speed or source column", est.display());
     };
@@ -238,7 +259,7 @@ fn gps_run(
         let ocp = moving.iter().filter(|&&i| source[i] == 2.0).count();
         run.ocp_fix_coverage = Some(ocp as f64 / moving.len().max(1) as f64);
     }
-    if let Some(reference) = column(&log, "roll_ref") {
+    if let Some(reference) = log.column("roll_ref") {
         let ride = read_ride(file)?;
         let local = local_track(&ride);
         let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
@@ -260,7 +281,7 @@ fn gps_run(
                 best = Some((r, p, cutoff));
             }
         }
-        if let Some((br, bp, bc)) = best {
+        if let (Some((br, bp, bc)), false) = (best, idx.is_empty()) {
             run.score = Some(Score {
                 n: idx.len(),
                 rmse: rms(&ours),
@@ -326,7 +347,7 @@ fn log_run(
     let t = log.t();
     let minutes = (t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0)) / 60.0;
     run.cost = wall / minutes.max(1e-9);
-    let Some(v) = column(&log, col) else {
+    let Some(v) = log.column(col) else {
         bail!("{}: no {col} column", est.display());
     };
     run.nan = v.iter().filter(|r| !r.is_finite()).count();
@@ -485,7 +506,9 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let total = jobs.len().max(1);
     let mut runs = Vec::with_capacity(jobs.len());
     for (n, job) in jobs.iter().enumerate() {
-        runs.push(job(n)?);
+        // A run the bench could not read back is a failed run in the
+        // table, not the end of the bench.
+        runs.push(job(n).unwrap_or_else(|e| Run::failed(format!("job {n}"), format!("{e:#}"))));
         bar.set_position((1000 * (n + 1) / total) as u64);
     }
     bar.finish_and_clear();

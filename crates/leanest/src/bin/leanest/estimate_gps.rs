@@ -53,8 +53,10 @@ pub struct Args {
     #[arg(long, value_name = "NAME|FILE", default_value = "road-bike")]
     pub vehicle: String,
     /// Tyre cross-section radius, m (overrides the vehicle's): the reported
-    /// roll is the machine's, `phi0 + asin(ct sin(phi0) / (h - ct))` of
-    /// the balance lean phi0.
+    /// roll is the machine's, `phi0 + asin(ct sin(phi0) / rho) - psi` of the
+    /// balance lean phi0, with `rho = sqrt((h - ct)^2 + d^2)` and `psi =
+    /// atan(d / (h - ct))` for the rider's `--hang-off` d (`rho = h - ct`,
+    /// `psi = 0` for a rider leaning with the machine).
     #[arg(long, value_name = "M")]
     pub tyre_radius: Option<f64>,
     /// How far the rider moves the combined centre of mass inside the
@@ -223,36 +225,28 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
         params = with_overrides(&params, &text).with_context(|| format!("{}", p.display()))?;
     }
-    if let Some(ct) = args.tyre_radius {
-        params.tyre_radius = ct;
-        params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("--tyre-radius {ct}: {e}"))?;
+    // Every override first, then one check: a pair such as a fat tyre on a
+    // taller CoG is valid only together. The error names what was given.
+    let mut given = vec![format!("--vehicle {}", args.vehicle)];
+    for (flag, value, slot) in [
+        ("--tyre-radius", args.tyre_radius, &mut params.tyre_radius),
+        ("--hang-off", args.hang_off, &mut params.hang_off),
+        ("--cog-height", args.cog_height, &mut params.cog_height),
+        ("--lean-lead", args.lean_lead, &mut params.lean_lead),
+        (
+            "--lean-smoothing",
+            args.lean_smoothing,
+            &mut params.lean_smoothing,
+        ),
+    ] {
+        if let Some(v) = value {
+            *slot = v;
+            given.push(format!("{flag} {v}"));
+        }
     }
-    if let Some(d) = args.hang_off {
-        params.hang_off = d;
-        params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("--hang-off {d}: {e}"))?;
-    }
-    if let Some(h) = args.cog_height {
-        params.cog_height = h;
-        params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("--cog-height {h}: {e}"))?;
-    }
-    if let Some(lead) = args.lean_lead {
-        params.lean_lead = lead;
-        params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("--lean-lead {lead}: {e}"))?;
-    }
-    if let Some(sigma) = args.lean_smoothing {
-        params.lean_smoothing = sigma;
-        params
-            .validate()
-            .map_err(|e| anyhow::anyhow!("--lean-smoothing {sigma}: {e}"))?;
-    }
+    params
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", given.join(" ")))?;
     let course_fit = match &args.course_fit {
         Some(p) => read_course_fit(p)?,
         None => CourseFitConfig::default(),
@@ -420,6 +414,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             c.iterations, c.cost, c.predicted_decrease, c.kkt_residual
         ));
     }
+    // The account is chatter, like the repairs: on stderr whatever the
+    // output, so a redirected stdout still shows it.
     ui.tell(&est.summary.line(), true);
     if args.json {
         let out = serde_json::json!({
