@@ -20,14 +20,21 @@
 //!   segment: the path between the fixes is unknown (1 Hz: 5 s; a 3 s
 //!   smart-recording log: 15 s; 10 Hz: 3 s).
 //! * **Jump**: two fixes farther apart than the distance the vehicle could
-//!   cover between them, `d > dt (2 max(v_i, v_{i+1}) + 5 m/s)` with the
-//!   logged speeds, end a segment: one of them is not where the rider was.
+//!   cover between them plus the receiver's error, `d > dt (2 max(v_i,
+//!   v_{i+1}) + 5 m/s) + 20 m` with the logged speeds, end a segment: one
+//!   of them is not where the rider was. (Without the 20 m a 25 Hz log's
+//!   metre of noise between fixes 0.04 s apart reads as a jump.)
 //!
 //! A moving run shorter than [`SegmentSettings::min_length`] (or of fewer
 //! than three fixes) is too short for the tracker's mesh and windows; its
 //! fixes take the steady estimate and are reported as such.
 
 use serde::{Deserialize, Serialize};
+
+/// Position error allowed between two fixes before they are a jump, m:
+/// several standard deviations of a fix's error, below the tens to
+/// hundreds of metres of a receiver that lost its fix.
+const JUMP_NOISE: f64 = 20.0;
 
 /// Where a ride is split ([module docs](self)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -140,7 +147,7 @@ pub fn split(t: &[f64], xy: &[[f64; 2]], v: &[f64], cfg: &SegmentSettings) -> Ve
         }
         let d = (xy[i + 1][0] - xy[i][0]).hypot(xy[i + 1][1] - xy[i][1]);
         let vmax = v[i].max(v[i + 1]);
-        if d > dt * (2.0 * vmax + 5.0) {
+        if d > dt * (2.0 * vmax + 5.0) + JUMP_NOISE {
             return Some(SegmentEnd::Jump);
         }
         None
@@ -271,6 +278,21 @@ mod tests {
         let s = split(&t, &xy, &v, &SegmentSettings::default());
         assert_eq!(s.len(), 2);
         assert_eq!((s[0].last, s[0].end), (2, SegmentEnd::Jump));
+    }
+
+    /// A 25 Hz log at 40 m/s with 2 m of noise alternating between fixes
+    /// (4 m from one fix to the next, more than the 3.4 m the vehicle
+    /// covers in 0.04 s) is one segment: the receiver's error is no jump.
+    #[test]
+    fn fix_noise_at_25_hz_is_no_jump() {
+        let t: Vec<f64> = (0..500).map(|i| i as f64 * 0.04).collect();
+        let xy: Vec<[f64; 2]> = t
+            .iter()
+            .enumerate()
+            .map(|(i, &ti)| [40.0 * ti, if i % 2 == 0 { 2.0 } else { -2.0 }])
+            .collect();
+        let v = vec![40.0; t.len()];
+        assert_eq!(split(&t, &xy, &v, &SegmentSettings::default()).len(), 1);
     }
 
     #[test]
