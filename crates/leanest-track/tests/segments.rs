@@ -176,3 +176,24 @@ fn a_ride_at_walking_pace_is_all_standing() {
     assert!(est.roll.iter().all(|&r| r == 0.0));
     assert!(est.convergence.is_none() && est.summary.segments.is_empty());
 }
+
+/// The progress callback's share of the moving distance never goes back
+/// and ends at 1, across segments (a progress bar that follows the ride).
+#[test]
+fn progress_follows_the_distance_to_the_end() {
+    let ride = Ride::from_records("test", ride(&legs_with_a_stop()), Vec::new()).expect("ride");
+    let mut shares = Vec::new();
+    estimate(
+        &ride,
+        Method::Ocp,
+        FitMethod::default(),
+        0.5,
+        &Params::default(),
+        &mut |_, share| shares.push(share),
+    )
+    .expect("estimate");
+    assert!(!shares.is_empty());
+    assert!(shares.windows(2).all(|w| w[1] >= w[0]), "{shares:?}");
+    let last = *shares.last().expect("a share");
+    assert!((last - 1.0).abs() < 1e-12, "{last}");
+}

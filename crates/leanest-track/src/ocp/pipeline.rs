@@ -15,7 +15,7 @@ use crate::steady::steady_roll;
 
 use super::segments::{median_interval, split};
 use super::summary::{FallbackReport, SegmentReport, Summary};
-use super::window::solve_windowed;
+use super::window::solve_windowed_reporting;
 use super::{rider_lean, Convergence, OcpError, Params, Solution, Track};
 
 /// [`Estimate::source`]: the optimal control gave the fix's roll.
@@ -204,7 +204,9 @@ pub fn per_second(fit: FitMethod, dt: f64) -> FitMethod {
 
 /// Run the pipeline on `ride`. A solve that hits the iteration limit is
 /// returned with `convergence.converged == false` and a warning: callers
-/// must report it.
+/// must report it. `progress(iterations, share)` is called as the OCP
+/// goes, with the Gauss-Newton iterations so far and the share of the
+/// moving distance solved (0 to 1).
 pub fn estimate(
     ride: &Ride,
     method: Method,
@@ -412,6 +414,8 @@ fn run(
     let mut reports = Vec::with_capacity(segments.len());
     let mut solutions: Vec<Solution> = Vec::new();
     let mut done = 0;
+    let moving_total: f64 = segments.iter().map(|g| s[g.last] - s[g.first]).sum();
+    let mut moving_before = 0.0;
     for seg in &segments {
         let (s0, s1) = (s[seg.first], s[seg.last]);
         let mut report = SegmentReport::new(seg, &base);
@@ -422,6 +426,7 @@ fn run(
                 s1 - s0
             ));
             reports.push(report);
+            moving_before += s1 - s0;
             continue;
         }
         let track = Track::sample(s1 - s0, mesh, |x| {
@@ -433,8 +438,24 @@ fn run(
             )
         })?;
         let base_it = done;
-        let mut prog = |it: usize, j: f64| progress(base_it + it, j);
-        let w = solve_windowed(&track, params, &mut prog)?;
+        // Progress is the share of the moving distance solved; the
+        // iterations go along for the record.
+        let iterations = std::cell::Cell::new(base_it);
+        let share = |x: f64| {
+            ((moving_before + x.clamp(0.0, s1 - s0)) / moving_total.max(f64::MIN_POSITIVE)).min(1.0)
+        };
+        let last_share = std::cell::Cell::new(share(0.0));
+        let progress_cell = std::cell::RefCell::new(&mut *progress);
+        let mut prog = |it: usize, _: f64| {
+            iterations.set(base_it + it);
+            (progress_cell.borrow_mut())(base_it + it, last_share.get());
+        };
+        let mut reached = |x: f64| {
+            last_share.set(share(x));
+            (progress_cell.borrow_mut())(iterations.get(), last_share.get());
+        };
+        let w = solve_windowed_reporting(&track, params, &mut prog, &mut reached)?;
+        moving_before += s1 - s0;
         done += w.solution.convergence.iterations;
         report.windows = w.windows.len();
         report.converged = w

@@ -230,6 +230,18 @@ pub fn solve_windowed(
     p: &Params,
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<WindowedSolve, OcpError> {
+    solve_windowed_reporting(track, p, progress, &mut |_| {})
+}
+
+/// [`solve_windowed`], also calling `reached(s)` with the arc length up to
+/// which the ride is solved (or has fallen back) after every window, for a
+/// progress bar that follows the distance.
+pub fn solve_windowed_reporting(
+    track: &Track,
+    p: &Params,
+    progress: &mut dyn FnMut(usize, f64),
+    reached: &mut dyn FnMut(f64),
+) -> Result<WindowedSolve, OcpError> {
     p.validate()?;
     track.validate()?;
     // The warm start on the whole ride: its reachable speed looks ahead to
@@ -245,6 +257,7 @@ pub fn solve_windowed(
         (0.0, 0),
         &mut done,
         progress,
+        reached,
     );
     let Span {
         xs,
@@ -330,6 +343,7 @@ fn solve_span(
     origin: (f64, usize),
     done: &mut usize,
     progress: &mut dyn FnMut(usize, f64),
+    reached: &mut dyn FnMut(f64),
 ) -> Span {
     let nk = track.intervals();
     let (guess_x, guess_u) = guess;
@@ -392,6 +406,7 @@ fn solve_span(
                         (at(a), origin.1 + 1),
                         done,
                         progress,
+                        reached,
                     );
                     out.windows
                         .extend(inner.windows.into_iter().filter(|w| w.start < at(b)));
@@ -424,6 +439,7 @@ fn solve_span(
                 }
             }
         };
+        reached(at(b));
         out.xs.extend_from_slice(&wx[..keep]);
         out.us.extend_from_slice(&wu[..keep]);
         if b == nk {

@@ -256,14 +256,13 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         MethodArg::Steady => Method::Steady,
     };
     let bar = ui.bar("estimate");
-    let max_it = params.solver.max_iterations.max(1) as u64;
     // The ride's own clock, so `t_log` can line the estimate up with the log
     // (and `evaluate --truth` with a simulated run).
     let time_origin = std::cell::Cell::new(0.0);
     let mut run_on = |ride: &Ride| {
         time_origin.set(ride.time_origin);
-        let mut progress = |it: usize, _: f64| {
-            bar.set_position((1000 * it as u64 / max_it).min(999));
+        let mut progress = |_: usize, share: f64| {
+            bar.set_position((1000.0 * share).clamp(0.0, 1000.0) as u64);
         };
         // The Doppler course, where the receiver logged it, gives about half
         // the curvature error of the position fit (README, GPS status).

@@ -111,7 +111,6 @@ pub fn run(
                 ..CourseFitConfig::default()
             },
         };
-        let max_it = params.solver.max_iterations.max(1) as f64;
         let share = 1.0 / methods.len() as f64;
         let est = estimate_with_courses(
             &ride,
@@ -120,7 +119,7 @@ pub fn run(
             FitMethod::default(),
             0.5,
             &params,
-            &mut |it, _| progress((k as f64 + (it as f64 / max_it).min(1.0)) * share),
+            &mut |_, done| progress((k as f64 + done) * share),
         )
         .with_context(|| format!("GPS estimate ({name}) of {}", sim.scenario))?;
         let seconds = started.elapsed().as_secs_f64();
