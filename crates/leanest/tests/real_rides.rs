@@ -118,3 +118,27 @@ fn the_motorcycle_log_runs_and_carries_its_lean() {
     let corr = sxy / (sxx * syy).sqrt();
     assert!(corr > 0.8, "correlation with the logger's lean {corr}");
 }
+
+/// `inspect` takes the motorsport traces as ride files and counts the
+/// logger's lean.
+#[test]
+fn inspect_reads_the_motorsport_traces() {
+    for name in ["moto/GRATTAN 083020 140151.sa", "moto/grattan.vbo"] {
+        let Some(f) = data(name) else {
+            return;
+        };
+        let run = Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .arg("inspect")
+            .arg(&f)
+            .output()
+            .expect("run leanest");
+        let out = String::from_utf8_lossy(&run.stdout);
+        assert!(
+            run.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert!(out.contains("ride file, 6080 fixes"), "{out}");
+        assert!(out.contains("roll_ref      6080"), "{out}");
+    }
+}

@@ -158,9 +158,21 @@ fn is_ride_file(path: &Path) -> bool {
         .map(str::to_ascii_lowercase)
         .as_deref()
     {
-        Some("fit" | "gpx" | "tcx") => true,
+        Some("fit" | "gpx" | "tcx" | "sa" | "vbo") => true,
         Some("csv") => is_fit_record_dump(path),
-        _ => false,
+        // A motorsport trace under another name is still found by content.
+        _ => std::fs::read(path).is_ok_and(|b| {
+            matches!(
+                leanest_track::ride::detect_format(path, &b),
+                Some(
+                    leanest_track::ride::Format::Sa
+                        | leanest_track::ride::Format::Vbo
+                        | leanest_track::ride::Format::Fit
+                        | leanest_track::ride::Format::Gpx
+                        | leanest_track::ride::Format::Tcx
+                )
+            )
+        }),
     }
 }
 
@@ -206,6 +218,8 @@ fn inspect_ride(path: &Path) -> Result<RideReport> {
         ("power", count(&|x| x.power.is_some())),
         ("cadence", count(&|x| x.cadence.is_some())),
         ("heart_rate", count(&|x| x.heart_rate.is_some())),
+        ("course", count(&|x| x.course.is_some())),
+        ("roll_ref", count(&|x| x.roll_ref.is_some())),
     ];
     Ok(RideReport {
         source: ride.source.clone(),
