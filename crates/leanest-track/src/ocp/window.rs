@@ -394,7 +394,9 @@ fn solve_span(
                     // solved window's is.
                     let finer = SolverSettings {
                         window: half,
-                        window_overlap: settings.window_overlap.min(half),
+                        // The overlap shrinks too: a window and its overlap
+                        // as long as the stretch would be one window again.
+                        window_overlap: settings.window_overlap.min(half / 2.0),
                         ..*settings
                     };
                     let inner = solve_span(
@@ -501,6 +503,33 @@ mod tests {
             window_nodes(1000, 0.5, &settings(1e30, 1e30)),
             vec![(0, 1000, 1000)]
         );
+    }
+
+    /// A stretch shorter than one window (a 255 m segment between two
+    /// stops, as on the shared ELEMNT ride) with an impossible 10 m in it
+    /// is halved, its overlap with it, so only the half holding the
+    /// impossible part falls back: halving the window but not the overlap
+    /// left one window as long as the stretch, and all of it fell back.
+    #[test]
+    fn a_short_stretch_is_halved_with_its_overlap() {
+        let track = Track::sample(255.0, 0.5, |s| {
+            if (200.0..210.0).contains(&s) {
+                (0.9, 0.0, 20.0)
+            } else {
+                (0.0, 0.0, 8.0)
+            }
+        })
+        .expect("track");
+        let w = solve_windowed(&track, &Params::default(), &mut |_, _| {}).expect("solve");
+        let falls: Vec<_> = w.fallbacks().collect();
+        assert!(!falls.is_empty(), "{:?}", w.windows);
+        assert!(falls.iter().all(|f| f.start >= 100.0), "{falls:?}");
+        // The half before the impossible part is the OCP's.
+        for (k, &ok) in w.ocp.iter().enumerate() {
+            if track.s(k) < 127.0 {
+                assert!(ok, "node {k} at {} m", track.s(k));
+            }
+        }
     }
 
     /// A switchback entered without a transition (radius 3.3 m at 5 m/s,
