@@ -354,3 +354,29 @@ fn an_impossible_stretch_falls_back_and_the_rest_is_solved() {
     assert!(before < 0.1, "{before}");
     assert!(after < 0.5, "{after}");
 }
+
+/// With a window that is halved and a half that falls back, the last arc
+/// length reported as reached is still the ride's end (the pipeline's
+/// progress, which keeps the largest report, ends at 1).
+#[test]
+fn reached_reports_end_at_the_ride_end() {
+    use leanest_track::ocp::window::solve_windowed_reporting;
+    let mut t = Track::synthetic(1500.0, 0.5).unwrap();
+    for k in 0..t.curvature.len() {
+        if (700.0..710.0).contains(&t.s(k)) {
+            t.curvature[k] = 0.9;
+            t.speed[k] = 20.0;
+        }
+    }
+    let mut reached = Vec::new();
+    let w = solve_windowed_reporting(&t, &Params::default(), &mut |_, _| {}, &mut |s| {
+        reached.push(s)
+    })
+    .expect("solve");
+    assert!(w.fallbacks().count() > 0);
+    let end = t.s(t.intervals());
+    assert!(
+        (reached.last().copied().unwrap_or(0.0) - end).abs() < 1e-9,
+        "{reached:?}"
+    );
+}

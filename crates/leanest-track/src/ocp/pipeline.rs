@@ -451,7 +451,9 @@ fn run(
             (progress_cell.borrow_mut())(base_it + it, last_share.get());
         };
         let mut reached = |x: f64| {
-            last_share.set(share(x));
+            // A halved window reports its halves, overlap included, before
+            // the window itself: the bar never goes back.
+            last_share.set(last_share.get().max(share(x)));
             (progress_cell.borrow_mut())(iterations.get(), last_share.get());
         };
         let w = solve_windowed_reporting(&track, params, &mut prog, &mut reached)?;
