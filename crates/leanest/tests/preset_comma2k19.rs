@@ -3,9 +3,7 @@
 //! pose-to-reference conversion on a synthetic pose.
 
 use leanest::log::{ColumnMapping, Log};
-use leanest::preset::pose_reference::{
-    quat_to_matrix, road_reference, rx, ry, rz, Pose, ReferenceOptions,
-};
+use leanest::preset::pose_reference::{quat_to_matrix, road_reference, Pose, ReferenceOptions};
 use leanest::preset::{self, PresetError, PresetOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -229,12 +227,20 @@ fn a_synthetic_pose_gives_back_its_slope_and_bank() {
     // Road frame, project order: pitch of the forward axis so that
     // sin(slope) = cos(bank) sin(pitch).
     let pitch = (slope.sin() / bank.cos()).asin();
-    let r_road = mul(&mul(&rz(yaw), &rx(bank)), &ry(pitch));
+    // The project's Rz Rx Ry from leanest-core, not the reference's own
+    // rx/ry/rz: the test then also checks their conventions agree.
+    use leanest_core::kinematics::{rotation, Attitude};
+    let r_road = rotation(Attitude {
+        yaw,
+        roll: bank,
+        pitch,
+    });
     // Device relative to body M (v_body = M v_dev), so R_dev = R_body M.
-    let m = mul(
-        &mul(&rz(1.2f64.to_radians()), &rx(0.7f64.to_radians())),
-        &ry(-3.8f64.to_radians()),
-    );
+    let m = rotation(Attitude {
+        yaw: 1.2f64.to_radians(),
+        roll: 0.7f64.to_radians(),
+        pitch: -3.8f64.to_radians(),
+    });
     let r_dev = mul(&r_road, &m);
     let origin = leanest_core::geodesy::Geodetic {
         lat_deg: 37.72,

@@ -27,6 +27,7 @@ pub mod pose_reference;
 mod racechrono;
 mod sensorlog;
 mod table;
+mod vec3;
 
 pub use comma2k19::{MEAN_BANK, PITCH_GRADIENT, ROLL_GRADIENT, WHEEL_RADIUS};
 pub use describe::gnss_speed_as_wheel_speed;

@@ -49,28 +49,7 @@ pub struct MountEstimate {
     pub given: bool,
 }
 
-type V3 = [f64; 3];
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn scale(a: V3, s: f64) -> V3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn unit(a: V3) -> Option<V3> {
-    let n = dot(a, a).sqrt();
-    (n > 1e-12 && n.is_finite()).then(|| scale(a, 1.0 / n))
-}
+use super::vec3::{add, cross, dot, scale, unit, V3};
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -198,6 +177,21 @@ fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
     (saa > 0.0 && sbb > 0.0).then(|| sab / (saa * sbb).sqrt())
 }
 
+/// Down in the device's axes from the mean specific force of `f`: refused
+/// unless its magnitude is about 1 g (`what` names the likely cause for
+/// the user).
+fn mean_down(f: &[V3], what: &str) -> Result<V3, String> {
+    let n = f.len() as f64;
+    let mean_f = f.iter().fold([0.0; 3], |s, &v| add(s, scale(v, 1.0 / n)));
+    let g_norm = dot(mean_f, mean_f).sqrt();
+    if !(0.5 * leanest_core::G..=1.5 * leanest_core::G).contains(&g_norm) {
+        return Err(format!(
+            "the mean specific force is {g_norm:.2} m/s^2, not about 1 g: {what}"
+        ));
+    }
+    Ok(scale(mean_f, -1.0 / g_norm))
+}
+
 /// Estimate the mounting from specific force `f` (m/s^2) and angular rate
 /// `w` (rad/s) in phone axes at times `t`, GNSS speed (m/s) and course
 /// (rad, unwrapped) on the same times (NaN: none). See the module docs.
@@ -213,15 +207,8 @@ pub(crate) fn estimate(
         file: file.to_string(),
         reason,
     };
-    let n = f.len() as f64;
-    let mean_f = f.iter().fold([0.0; 3], |s, &v| add(s, scale(v, 1.0 / n)));
-    let g_norm = dot(mean_f, mean_f).sqrt();
-    if !(0.5 * leanest_core::G..=1.5 * leanest_core::G).contains(&g_norm) {
-        return Err(fail(format!(
-            "the mean specific force is {g_norm:.2} m/s^2, not about 1 g: the accelerometer units or the phone's fixing are wrong"
-        )));
-    }
-    let down = scale(mean_f, -1.0 / g_norm);
+    let down =
+        mean_down(f, "the accelerometer units or the phone's fixing are wrong").map_err(fail)?;
     // A horizontal basis (e1, e2): e1 normal to down and to the phone axis
     // least aligned with it.
     let k = (0..3)
@@ -233,6 +220,7 @@ pub(crate) fn estimate(
     let e2 = cross(down, e1);
 
     let w_lp = low_pass(t, w, 0.1);
+    let n = f.len() as f64;
     let mean_w = w_lp
         .iter()
         .fold([0.0; 3], |s, &v| add(s, scale(v, 1.0 / n)));
@@ -350,15 +338,7 @@ pub(crate) fn estimate_car(
         file: file.to_string(),
         reason,
     };
-    let n = f.len() as f64;
-    let mean_f = f.iter().fold([0.0; 3], |s, &v| add(s, scale(v, 1.0 / n)));
-    let g_norm = dot(mean_f, mean_f).sqrt();
-    if !(0.5 * leanest_core::G..=1.5 * leanest_core::G).contains(&g_norm) {
-        return Err(fail(format!(
-            "the mean specific force is {g_norm:.2} m/s^2, not about 1 g: the accelerometer units are wrong"
-        )));
-    }
-    let down0 = scale(mean_f, -1.0 / g_norm);
+    let down0 = mean_down(f, "the accelerometer units are wrong").map_err(fail)?;
     let f_lp = low_pass(t, f, 0.5);
     let dv = derivative(t, speed);
     let mut push = [0.0; 3];

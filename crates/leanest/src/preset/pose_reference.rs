@@ -33,8 +33,7 @@
 
 use leanest_core::geodesy::{from_ecef, Ecef, LocalNed};
 
-type V3 = [f64; 3];
-type M3 = [[f64; 3]; 3];
+use super::vec3::{apply, cross, dot, mul, transpose, unit, M3, V3};
 
 /// Half-window of the altitude-profile cross-check, s.
 pub const ALT_WINDOW: f64 = 1.0;
@@ -82,42 +81,6 @@ pub struct RoadReference {
     /// The device's pitch, yaw and roll relative to the body, rad: `M`
     /// as `Rz(yaw) Rx(roll) Ry(pitch)`.
     pub mount_pitch_yaw_roll: V3,
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn unit(a: V3) -> Option<V3> {
-    let n = dot(a, a).sqrt();
-    (n > 1e-12 && n.is_finite()).then(|| [a[0] / n, a[1] / n, a[2] / n])
-}
-fn mul(a: &M3, b: &M3) -> M3 {
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
-        }
-    }
-    r
-}
-fn transpose(a: &M3) -> M3 {
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = a[j][i];
-        }
-    }
-    r
-}
-fn apply(a: &M3, v: V3) -> V3 {
-    [dot(a[0], v), dot(a[1], v), dot(a[2], v)]
 }
 
 /// Rotation of a unit quaternion `[w, x, y, z]` (normalised here).

@@ -98,16 +98,25 @@ pub struct Run {
 }
 
 impl Run {
-    /// A run whose output could not be read or scored.
-    fn failed(file: String, error: String) -> Run {
+    /// A run as the process ended, before its output is measured: every
+    /// figure not yet known (NaN, `None`).
+    fn started(
+        file: String,
+        kind: &'static str,
+        options: String,
+        exit: i32,
+        wall_s: f64,
+        cost_unit: &'static str,
+        error: Option<String>,
+    ) -> Run {
         Run {
             file,
-            kind: "-",
-            options: String::new(),
-            exit: -1,
-            wall_s: f64::NAN,
+            kind,
+            options,
+            exit,
+            wall_s,
             cost: f64::NAN,
-            cost_unit: "-",
+            cost_unit,
             km: None,
             ocp_coverage: None,
             ocp_fix_coverage: None,
@@ -117,8 +126,21 @@ impl Run {
             nan: 0,
             score: None,
             car_rmse: None,
-            error: Some(error),
+            error,
         }
+    }
+
+    /// A run whose output could not be read or scored.
+    fn failed(file: String, error: String) -> Run {
+        Run::started(file, "-", String::new(), -1, f64::NAN, "-", Some(error))
+    }
+
+    /// Its roll (or slope) column's NaN count, p95 and largest magnitude.
+    fn measure(&mut self, v: &[f64]) {
+        self.nan = v.iter().filter(|r| !r.is_finite()).count();
+        let abs: Vec<f64> = v.iter().map(|r| r.abs().to_degrees()).collect();
+        self.p95_abs = percentile(abs.clone(), 0.95);
+        self.max_abs = abs.iter().copied().fold(0.0, f64::max);
     }
 }
 
@@ -206,25 +228,15 @@ fn gps_run(
     .map(|s| s.to_string())
     .collect();
     let (exit, wall, stdout, stderr) = run_self(&args)?;
-    let mut run = Run {
-        file: rel(data, file),
-        kind: "gps",
+    let mut run = Run::started(
+        rel(data, file),
+        "gps",
         options,
         exit,
-        wall_s: wall,
-        cost: f64::NAN,
-        cost_unit: "s/10 km",
-        km: None,
-        ocp_coverage: None,
-        ocp_fix_coverage: None,
-        fallbacks: None,
-        p95_abs: f64::NAN,
-        max_abs: f64::NAN,
-        nan: 0,
-        score: None,
-        car_rmse: None,
-        error: last_error(&stderr),
-    };
+        wall,
+        "s/10 km",
+        last_error(&stderr),
+    );
     if exit != 0 {
         return Ok(run);
     }
@@ -250,10 +262,7 @@ fn gps_run(
     ) else {
         bail!("{}: no roll, speed or source column", est.display());
     };
-    run.nan = roll.iter().filter(|r| !r.is_finite()).count();
-    let abs: Vec<f64> = roll.iter().map(|r| r.abs().to_degrees()).collect();
-    run.p95_abs = percentile(abs.clone(), 0.95);
-    run.max_abs = abs.iter().copied().fold(0.0, f64::max);
+    run.measure(roll);
     if method == "ocp" {
         let moving: Vec<usize> = (0..speed.len()).filter(|&i| speed[i] >= 2.0).collect();
         let ocp = moving.iter().filter(|&&i| source[i] == 2.0).count();
@@ -321,25 +330,15 @@ fn log_run(
     ];
     all.extend(args.iter().map(|s| s.to_string()));
     let (exit, wall, _, stderr) = run_self(&all)?;
-    let mut run = Run {
-        file: rel(data, file),
+    let mut run = Run::started(
+        rel(data, file),
         kind,
-        options: args.join(" "),
+        args.join(" "),
         exit,
-        wall_s: wall,
-        cost: f64::NAN,
-        cost_unit: "s/min",
-        km: None,
-        ocp_coverage: None,
-        ocp_fix_coverage: None,
-        fallbacks: None,
-        p95_abs: f64::NAN,
-        max_abs: f64::NAN,
-        nan: 0,
-        score: None,
-        car_rmse: None,
-        error: last_error(&stderr),
-    };
+        wall,
+        "s/min",
+        last_error(&stderr),
+    );
     if exit != 0 {
         return Ok(run);
     }
@@ -350,10 +349,7 @@ fn log_run(
     let Some(v) = log.column(col) else {
         bail!("{}: no {col} column", est.display());
     };
-    run.nan = v.iter().filter(|r| !r.is_finite()).count();
-    let abs: Vec<f64> = v.iter().map(|r| r.abs().to_degrees()).collect();
-    run.p95_abs = percentile(abs.clone(), 0.95);
-    run.max_abs = abs.iter().copied().fold(0.0, f64::max);
+    run.measure(v);
     Ok(run)
 }
 
