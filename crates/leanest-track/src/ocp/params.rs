@@ -257,6 +257,14 @@ impl Default for SolverSettings {
 }
 
 impl Params {
+    /// Time constant of the linearised roll pendulum,
+    /// `sqrt(roll_inertia / (mass g cog_height))`, s
+    /// ([`crate::steady::pendulum_time`]): the model's
+    /// `phi'' = (m h / Ix)(g phi - ay)` reads `phi - T^2 phi'' = ay / g`.
+    pub fn pendulum_time(&self) -> f64 {
+        (self.roll_inertia / (self.mass * self.gravity * self.cog_height)).sqrt()
+    }
+
     /// The machine's lean for the balance lean `phi0` of the combined
     /// centre of mass G, rad.
     ///

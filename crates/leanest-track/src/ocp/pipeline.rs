@@ -11,7 +11,7 @@ use crate::clothoid::{
 use crate::handling::RoadSlope;
 use crate::plane::local_track;
 use crate::ride::Ride;
-use crate::steady::steady_roll;
+use crate::steady::{pendulum_lean, steady_roll};
 
 use super::segments::{median_interval, split};
 use super::summary::{FallbackReport, SegmentReport, Summary};
@@ -129,7 +129,13 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// speed there. (Riders brake into corners: on the criterium the speed
 /// drops 2 m/s in the second the curvature rises, and the fix's own speed
 /// over-leaned every entry.) With neither, the paper's
-/// `atan(v_i^2 k(s_i) / g)`.
+/// `atan(v_i^2 k(s_i) / g)`. Without a smoothing the balance is taken
+/// through the machine's pendulum ([`pendulum_lean`], time constant
+/// [`Params::pendulum_time`]): the lean a machine of that inertia has on
+/// the fitted path, rather than a steady turn's. A smoothing replaces the
+/// pendulum rather than adding to it: it is measured against the plain
+/// balance (`estimate_lean_lead`), so it already holds the pendulum's
+/// response.
 fn steady_lean(
     s: &[f64],
     t: &[f64],
@@ -139,7 +145,13 @@ fn steady_lean(
     params: &Params,
 ) -> f64 {
     let balance = |d: f64| steady_roll(interp(t, v, t[i] + d), kappa(s[i] + v[i] * d));
-    rider_lean(balance, params.lean_lead, params.lean_smoothing)
+    let tau = if params.lean_smoothing > 0.0 {
+        0.0
+    } else {
+        params.pendulum_time()
+    };
+    let pendulum = |d: f64| pendulum_lean(|u| balance(d + u), tau);
+    rider_lean(pendulum, params.lean_lead, params.lean_smoothing)
 }
 
 /// Passes of the antenna correction ([`crate::antenna`]), each with the
