@@ -16,7 +16,7 @@
 //! with `f_lat` the component of `p''` along the horizontal `(-sin psi, cos psi, 0)`.
 //! A toroidal tyre of crown radius `ct` puts the contact point off the
 //! symmetry plane; with CoG height `h` the bike must lean further by
-//! (METHODS.md, extended to a banked road of bank `chi` by measuring the
+//! (docs/methods.md section 1.6, extended to a banked road of bank `chi` by measuring the
 //! contact geometry from the road normal):
 //!
 //! ```text

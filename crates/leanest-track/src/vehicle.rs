@@ -232,7 +232,7 @@ mod tests {
         let p = motorcycle();
         let lean = (p.acc_lat_max / p.gravity).atan().to_degrees();
         assert!((lean - 60.3).abs() < 0.1, "{lean}");
-        // METHODS.md section 1 with the rider leaning with the machine:
+        // docs/methods.md section 1.6 with the rider leaning with the machine:
         // dphi = asin(ct sin(phi0) / (h - ct)), 0.08 sin 45 / 0.52 =
         // 0.1088, asin = 6.24 deg.
         let phi0 = 45f64.to_radians();

@@ -27,7 +27,7 @@ fn rms_diff(a: &[f64], b: &[f64]) -> f64 {
 /// 1e-3 of the signal, so what remains is that each solve stops when a
 /// further step would gain under 0.1 % of the cost. The roll is the
 /// estimate, 0.1 deg RMS is a tenth of the roll RMSE differences that
-/// matter on the simulated rides (METHODS.md), and the corners lean 10-40
+/// matter on the simulated rides (docs/methods.md section 2), and the corners lean 10-40
 /// deg. The stitched trajectory is a feasible whole-ride trajectory, so its
 /// cost cannot be below the optimum, which the whole-ride iterate is within
 /// its tolerance (1e-3 J) of; and it is above by no more than that tolerance

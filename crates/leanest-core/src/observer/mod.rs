@@ -1,5 +1,5 @@
 //! Road slope and bank of a car by sliding-mode observers (Jaballah et al.
-//! 2009, METHODS.md section 3), a super-twisting observer beside them, and
+//! 2009, docs/methods.md section 3), a super-twisting observer beside them, and
 //! the baselines a user would pick instead.
 //!
 //! * [`differentiator`]: the paper's first-order sliding-mode observer used
@@ -18,10 +18,10 @@
 //! * [`car`]: everything wired together per [`Method`], one `update` per
 //!   [`CarSample`].
 //!
-//! Sign conventions (project, METHODS.md section 0): slope `sigma > 0`
-//! uphill, bank `chi > 0` right side low, absolute roll `phi > 0` leaning
-//! right, road roll `rho = phi - chi` (the suspension's roll, positive
-//! right). The paper's `theta` (body roll relative to the road) is `-rho`
+//! Sign conventions (project, docs/methods.md sections 0 and 3.1): slope
+//! `sigma > 0` uphill, bank `chi > 0` right side low, absolute roll
+//! `phi > 0` leaning right, road roll `rho = phi - chi` (the suspension's
+//! roll, positive right). The paper's `theta` (body roll relative to the road) is `-rho`
 //! and its `theta_x = chi - theta` is our `phi`.
 
 pub mod accel;

@@ -3,7 +3,8 @@
 //! 1. A sliding-mode observer (the paper's first-order one, the
 //!    super-twisting one or Levant's second-order one) on the mean wheel
 //!    speed gives `omega` and `omega'`. The known vehicle dynamics go in as the model term the paper
-//!    allows ("+ model term where known", METHODS.md section 3): wheel and
+//!    allows (its rate equation read with a known model term, docs/methods.md
+//!    section 3.4): wheel and
 //!    body equations summed (`Fx` eliminated),
 //!    `omega' = u + d`, `u = (Tf/Re - D(Re omega)) / (Me Re)`,
 //!    `d = -M g (sin sigma + Crr cos sigma) / (Me Re)`, `Me = M + 4 Jw/Re^2`

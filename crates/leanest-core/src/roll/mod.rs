@@ -1,5 +1,5 @@
 //! Roll of a two-wheeler from gyros and wheel speed (Boniolo et al. 2008,
-//! METHODS.md section 1), plus the blended estimator the paper leaves open.
+//! docs/methods.md section 1), plus the blended estimator the paper leaves open.
 //!
 //! * [`hf`]: HF roll, the leaky integral of the HF roll rate.
 //! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.

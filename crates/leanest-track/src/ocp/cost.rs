@@ -1,7 +1,7 @@
 //! The cost as a sum of squared residuals, for Gauss-Newton.
 //!
-//! Running cost (METHODS.md section 2), integrated over time, `dt = h / s_dot`
-//! per mesh interval (rectangle rule at the interval's start):
+//! Running cost (docs/methods.md section 2.4), integrated over time,
+//! `dt = h / s_dot` per mesh interval (rectangle rule at the interval's start):
 //!
 //! ```text
 //! J = sum_k dt_k [ ((v - v_gps)/dw_v)^2 + (n/dw_n)^2

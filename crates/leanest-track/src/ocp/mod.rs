@@ -1,4 +1,5 @@
-//! The bike-rider optimal-control tracker (Zignoli 2025, METHODS.md section 2).
+//! The bike-rider optimal-control tracker (Zignoli 2025, docs/methods.md
+//! section 2).
 //!
 //! A point-mass inverted pendulum tracks the fitted path's curvature k(s)
 //! and the GPS speed v*(s) over arc length; its roll and road-plane

@@ -1,6 +1,6 @@
-//! The bike-rider model over arc length (METHODS.md section 2): a point mass
-//! on an inverted pendulum in curvilinear coordinates about the reference
-//! path, and its Jacobians.
+//! The bike-rider model over arc length (docs/methods.md section 2.3): a
+//! point mass on an inverted pendulum in curvilinear coordinates about the
+//! reference path, and its Jacobians.
 //!
 //! State `x = (n, alpha, v, phi, phi_dot, delta_n, W_n)`, control
 //! `u = (u_delta, u_W)` (normalised rates, 1/s). In time:
@@ -14,7 +14,7 @@
 //! delta_n_dot = u_delta,   W_n_dot = u_W
 //! ```
 //!
-//! and over arc length `dx/ds = x_dot / s_dot`. Project signs (METHODS.md
+//! and over arc length `dx/ds = x_dot / s_dot`. Project signs (docs/methods.md
 //! section 0): `k > 0` turns right, `n > 0` is right of the path, `alpha > 0`
 //! heads right of the tangent, `phi > 0` leans right; the pendulum's
 //! equilibrium `phi = ay / g` with `ay = v^2 delta / L` leans into the turn.

@@ -1,5 +1,5 @@
 //! Parameters of the bike-rider model, its cost and its solver (Zignoli 2025,
-//! METHODS.md section 2), with the paper's values as defaults and TOML
+//! docs/methods.md section 2.3), with the paper's values as defaults and TOML
 //! overrides (`--params FILE`).
 //!
 //! ```toml
@@ -115,7 +115,7 @@ pub struct Params {
     /// `tan(phi0) = a_y / g`: that is what GPS observes. The machine's
     /// symmetry plane leans differently ([`Params::machine_lean`]): further
     /// on a toroidal tyre, which touches the road beside its crown
-    /// (METHODS.md section 1, `leanest_core::roll::tyre`), and less when
+    /// (docs/methods.md section 1.6, `leanest_core::roll::tyre`), and less when
     /// the rider hangs off ([`Params::hang_off`]). Every reported roll is
     /// the machine's. The tyre alone adds 0.45 deg on a road bike (ct 12 mm,
     /// h 1 m, 40 deg) and 6.2 deg on a sport motorcycle at 45 deg (ct 80 mm,
@@ -156,7 +156,9 @@ pub struct Weights {
     /// dw_W: power-rate scale, in units of W_dot_max.
     pub power_rate: f64,
     /// Weight of the paper's minimum-time term `1` in J3 (per second). The
-    /// paper's J3 reads `1 + ...`; METHODS.md omits it, so 0 by default.
+    /// paper's J3 reads `1 + ...`: a minimum-time term in a tracking
+    /// problem, or an artefact of the extracted text; 0 by default
+    /// (docs/methods.md section 2.6).
     pub time: f64,
     /// Terminal weight on roll (rad^-2) and roll rate ((rad/s)^-2): the
     /// paper leaves the end free, which leaves the unstable pendulum's
@@ -272,7 +274,8 @@ impl Params {
     /// phi = phi0 + asin(ct sin(phi0) / rho) - psi
     /// ```
     ///
-    /// (the tyre correction of METHODS.md section 1 for d = 0), with psi
+    /// (the tyre correction of docs/methods.md section 1.6 for d = 0;
+    /// section 1.7 derives this form), with psi
     /// taking the turn's side, and `d` ramped in linearly up to
     /// [`HANG_OFF_FULL`] of balance lean. Below it `psi < (d / a) |phi0| /
     /// HANG_OFF_FULL`, which is under half of `|phi0|` for any

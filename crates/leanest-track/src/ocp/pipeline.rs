@@ -1,5 +1,5 @@
 //! A ride file's fixes to roll and road-plane accelerations at every fix
-//! (METHODS.md section 2): local plane, clothoid spline, curvature k(s),
+//! (docs/methods.md section 2): local plane, clothoid spline, curvature k(s),
 //! GPS speed v*(s), slope beta(s) from altitude, then the optimal-control
 //! tracker (or only the steady baseline) on the arc-length mesh, read back
 //! at each fix's arc length.

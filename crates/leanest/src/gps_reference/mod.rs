@@ -1,5 +1,5 @@
 //! Scoring a GPS roll estimate against the IMU roll of the same ride (the
-//! phone validation path, METHODS.md section 2, issue 4 item 8).
+//! phone validation path, docs/methods.md section 2, issue 4 item 8).
 //!
 //! When a canonical log carries both GNSS (`lat`, `lon`, `gnss_speed`,
 //! `course`) and IMU columns (`gyro_x`, `gyro_z`, wheel `speed` or

@@ -31,7 +31,7 @@ pub fn lean(t: f64) -> (f64, f64) {
 
 /// Coordinated turn: yaw rate `g tan(roll) / v`, body rates
 /// `[roll_rate, yaw_rate sin(roll), yaw_rate cos(roll)]`, specific force
-/// `[dv/dt, 0, -g / cos(roll)]` (METHODS.md, FRD).
+/// `[dv/dt, 0, -g / cos(roll)]` (docs/methods.md section 0, FRD).
 pub fn body(t: f64) -> ([f64; 3], [f64; 3], f64) {
     let ((v, dv), (r, dr)) = (speed(t), lean(t));
     let yaw = if v > 0.1 { G * r.tan() / v } else { 0.0 };
