@@ -19,10 +19,9 @@
 //! 0.9 m up), and while the rider tips into a corner at `phi'` the antenna
 //! swings inwards: at 1 rad/s and 12 m/s its course turns 4 deg before the
 //! road does. [`path_velocity`] inverts the relation for `v` and `theta`
-//! given `k`, `phi` and `phi'`. On the simulated bicycle (antenna 0.3 m
-//! ahead, 0.9 m up) the relation with the true `k`, `phi`, `phi'` explains
-//! the course error: 1.58 deg RMS at the fixes, 0.97 deg once corrected,
-//! the receiver's own noise (0.2 m/s at 12 m/s). The pipeline corrects
+//! given `k`, `phi` and `phi'`. With the true `k`, `phi` and `phi'` the
+//! relation explains the simulated course error down to the receiver's own
+//! velocity noise, `sigma_v / v` rad. The pipeline corrects
 //! the offset terms with `phi' = 0` and leaves the swing to the course
 //! fit, which models it ([`crate::clothoid::CourseCurvature`]): subtracting
 //! a lean rate taken from a curvature fitted to 1 Hz fixes diverges.

@@ -28,9 +28,8 @@
 //!   through `S_m` (`1/cos(phi)` ideal, unbounded at the fat-tyre peak), the
 //!   second covers warping, tyre and bank model error (proportional to lean).
 //!   Skipped when saturated (`S_m > max_sensitivity`).
-//!   Two physical corrections, which the benchmark shows earn their place
-//!   (track RMSE 4.0 -> 0.5 degrees for the first, city 0.39 -> 0.17 for
-//!   the second):
+//!   Two physical corrections, each for a term the steady balance leaves
+//!   out (docs/methods.md section 1.11):
 //!   - *unknown pitch*: `wz = sin(theta)*phi_dot + cos(theta)*cos(phi)*psi_dot`,
 //!     so a body pitch `theta` (braking dive, slope) during a fast roll makes
 //!     `m` wrong by `v*sin(theta)*phi_dot/g` (6 degrees of lean at 50 m/s,

@@ -41,16 +41,15 @@
 //!
 //! (at a constant speed `B <κ'>` with `B = H v² cos³φ / g`, the form
 //! analysed below; riders brake into corners, and the speed's own change
-//! then tips them too: on the simulated criterium modelling it takes the
-//! led roll from 2.79 to 2.73 deg, mean of seeds 21-28, no lean
-//! smoothing), with
+//! then tips them too: `(v² κ)' = v² κ' + 2 v v' κ`, whose second term is
+//! what braking adds), with
 //! `v` the fixes' speeds linear between them, `φ_i` from the previous pass
 //! (the first pass has `β = 0`) and `<(v² κ)'>` the rate averaged over one
 //! fix interval around the rider's lean (`a_i` half the mean spacing of
 //! the neighbouring fixes; the window is clamped to the fitted span, and
 //! the lead's reach and the window to [`MAX_SWING_REACH`] knot spacings).
 //! With the true curvature and lead the point form explains the simulated
-//! swing (0.022 rad RMS at 10 Hz on the criterium) to 0.005 rad.
+//! swing but for a small remainder.
 //!
 //! Why averaged, and why modelled inside the fit rather than subtracted:
 //! a weave `κ = A sin(ω s)` is seen, with the point rate (and taking
@@ -61,10 +60,10 @@
 //! 0.9 m, at a 1 Hz receiver's Nyquist frequency. Below `f0` the courses
 //! see curvature changes only by `1 - (f/f0)²`, so an unmodelled swing
 //! rounds every corner; subtracting a swing estimated from a previous fit
-//! and refitting divides by that factor and diverges (measured: three
-//! passes doubled the roll error), and modelling the point rate inside the
-//! fit lets course noise into the near-blind band (a criterium seed's
-//! roundabout came out as a +25/-13 degree zigzag). Averaged over one fix
+//! and refitting divides by that factor and diverges (each pass amplifies
+//! the error near `f0` again), and modelling the point rate inside the
+//! fit lets course noise into the near-blind band, where it comes out as a
+//! zigzag of curvature and roll. Averaged over one fix
 //! interval (`a = v T / 2`, fixes every `T` s) the weave is seen as
 //! `-A cos(ω s) (1/ω - B sin(ω a) / a)`, which vanishes only where
 //! `(4 H / (g T²)) x sin x = 1` with `x = ω a`: never below the fix rate
@@ -135,11 +134,9 @@ impl Default for CourseFitConfig {
             // 2 λ δ = 200 per unit of curvature jump (module docs), chosen
             // with `bench gps` on seeds 11-13 and 21-28 (2 λ δ = 60 and
             // 600 were worse on one ride each), outside the bench's seeds
-            // 1-3. Against session 5's λ = 30, δ = 1e-3, the led steady roll
-            // went 3.29 -> 2.93 deg (criterium) and 2.15 -> 1.94 deg
-            // (descent), the steady acc_lat 0.080 -> 0.068 and 0.046 ->
-            // 0.038 g (means over the 8 seeds, swing modelled); without
-            // the swing it still helps the descent (1.93 deg).
+            // 1-3, so that the bench does not score its own tuning. A
+            // total-variation penalty keeps a corner's entry sharp where a
+            // quadratic one rounds it off (module docs).
             lambda: 1e6,
             speed_sigma: 0.2,
             min_speed: 2.0,

@@ -32,9 +32,10 @@ impl FitMethod {
 }
 
 impl Default for FitMethod {
-    /// The smoothing fit: on the simulated criterium with 1 Hz GNSS and
-    /// ~1.5 m correlated errors its curvature error is a fraction of the
-    /// interpolation's (see the crate README / `tests/clothoid_sim.rs`).
+    /// The smoothing fit: interpolating noisy fixes differentiates their
+    /// noise twice into the curvature, while the fit trades the fixes
+    /// against a curvature-rate penalty (docs/methods.md section 2.2;
+    /// `tests/clothoid_sim.rs` compares the two).
     fn default() -> Self {
         FitMethod::smooth()
     }

@@ -4,8 +4,8 @@
 //! The position fit places a fix on the fitted path with a local error of
 //! about a metre (the fix's own scatter, and the smoothing's), but that error
 //! does not grow along the ride. The receiver's Doppler speed knows the
-//! distance between two fixes to about `σ_v Δt` (0.2 m RMS at 1 Hz on the
-//! simulated rides, the antenna's sway included), but its sum wanders. Near a corner a metre matters: its entry clothoid is a few
+//! distance between two fixes to about `σ_v Δt` (the antenna's sway
+//! included), but its sum wanders. Near a corner a metre matters: its entry clothoid is a few
 //! metres long, so a station off by 0.7 m moves the curvature at the
 //! neighbouring fixes by a tenth of the corner's. The least-squares blend
 //!

@@ -6,9 +6,7 @@
 //!
 //! 1. **Direct**: Gauss-Newton at the requested cap from the guess with
 //!    its power projected under the cap, for at most
-//!    [`SolverSettings::direct_iterations`]. On 100 km of the synthetic
-//!    road 95 of the 100 windows converge so, in 5-40 iterations (median
-//!    16).
+//!    [`SolverSettings::direct_iterations`]. Most windows converge so.
 //! 2. **Continuation**, if the direct solve stalls (iteration limit) or
 //!    cannot roll its start out: first without the cap, then with the
 //!    cap's smooth step at twice its width, then at the requested width,
@@ -21,15 +19,10 @@
 //! same cost either way. With the cap the problem has several local minima
 //! at some corners (leaning past 15 degrees and coasting, or staying under
 //! the cap's step and pedalling), and which one a path ends in is a matter
-//! of the path: the continuation's own answer moves between them when the
-//! window overlap changes by 10 m (10 km of the synthetic road: J 535.7 at
-//! 200 m, 537.0 at 190 m, 548.8 at 210 m). Neither path's minima are the
-//! lower throughout: on the synthetic road the direct solve's J against
-//! the continuation's is 77.9 / 73.1 at 1 km, 175.1 / 178.9 at 3 km,
-//! 531.1 / 535.7 at 10 km, 1531.3 / 1513.6 at 30 km and 5073 / 5111 at
-//! 100 km; on the simulated bicycle rides (tests/ocp.rs) the roll RMSE
-//! against the truth is 2.75 / 2.67 deg on the descent and 4.31 / 4.23 deg
-//! on the criterium. The direct solve takes 2-2.6 times fewer iterations.
+//! of the path: the continuation's own answer can move between them when
+//! the window overlap changes by a few metres. Neither path's minima are
+//! the lower throughout, in cost or in roll error (tests/ocp.rs compares
+//! them), and the direct solve takes fewer iterations, so it goes first.
 //!
 //! Only the last stage's stopping test decides `converged`; the iterations
 //! of every attempt and stage add up.
@@ -47,8 +40,8 @@ use super::OcpError;
 ///
 /// A stage that starts where its cap is violated (the last stage's rider
 /// pedalled while leaning where this cap forbids it) first pays that
-/// violation's penalty in tens of short Gauss-Newton steps (on the
-/// simulated descent 64 iterations against 25 in all). The initial state
+/// violation's penalty in tens of short Gauss-Newton steps, more than a
+/// whole solve from a start under the cap takes. The initial state
 /// is data, not a guess: a window starts where the previous one's solution
 /// is.
 fn under_cap(

@@ -57,9 +57,9 @@ pub struct Params {
     /// about 0.6 g with the rider's centre of mass 1 m up. 85 kg at 0.6 g
     /// from 20 m/s dissipates 10 kW, so 10 kW lets the model brake as a
     /// rider can up to 20 m/s (the `acc_long_max` bound still applies).
-    /// With 1200 W, on the simulated descent the model arrives at each
-    /// hairpin 3 m/s too fast, saturates `acc_lat_max` and leaves the path:
-    /// roll RMSE 4.97 deg against 2.61 deg with 10 kW.
+    /// With 1200 W the model cannot shed speed before a hairpin as a rider
+    /// does: it arrives too fast, saturates `acc_lat_max` and leaves the
+    /// path (docs/methods.md section 2.6).
     pub brake_power_max: f64,
     /// Largest rate of power W_dot_max, W/s (scales the power-rate cost).
     pub power_rate_max: f64,
@@ -104,8 +104,8 @@ pub struct Params {
     /// balance averaged with a Gaussian weight in time around the led
     /// station ([`super::rider`]). The OCP's is only led: its pendulum's
     /// own response already smooths the balance, over `1/omega` = 0.30 s
-    /// each side (on seeds 21-28 smoothing it as well moved ocp-lead's roll
-    /// by +0.05 deg on the criterium, nothing on the descent).
+    /// each side, wider than a rider's smoothing, so smoothing it again
+    /// would change little.
     /// `estimate gps --reference imu` measures it with the lead.
     pub lean_smoothing: f64,
     /// Tyre cross-section radius ct, m (0: a thin disc).
@@ -176,8 +176,8 @@ pub struct SolverSettings {
     pub max_iterations: usize,
     /// Converged when the predicted decrease of a full step is below
     /// `tolerance * max(J, 1)`: 1e-3, a further step would lower the cost
-    /// by under 0.1 %. On the simulated bicycle rides 1e-5 costs 1.6 times
-    /// the iterations and moves the roll RMSE by under 0.02 deg.
+    /// by under 0.1 %. A tighter tolerance costs iterations and moves the
+    /// roll by far less than the method's own error.
     pub tolerance: f64,
     /// Lowest speed a trial trajectory may reach, m/s (the model divides by v).
     pub min_speed: f64,
@@ -189,10 +189,10 @@ pub struct SolverSettings {
     pub window: f64,
     /// Iterations the direct solve at the no-pedalling cap may take before
     /// the continuation over the cap is run instead
-    /// ([`super::continuation`]); 0 always runs the continuation. 40: on
-    /// 100 km of the synthetic road 95 of the 100 windows converge directly
-    /// in fewer (median 16), and 4 still stall at 100; 25 or 60 cost 34 % or
-    /// 3 % more iterations in all.
+    /// ([`super::continuation`]); 0 always runs the continuation. 40:
+    /// enough for a window that converges directly to do so, few enough
+    /// that one that stalls hands over to the continuation early
+    /// ([`super::Track::synthetic`] is the road to re-tune it on).
     pub direct_iterations: usize,
     /// Length each window runs past the part it keeps, m: its solution there
     /// is discarded, so the terminal condition's edge effect, which decays

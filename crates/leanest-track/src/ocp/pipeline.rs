@@ -126,9 +126,9 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// smoothed over `lean_smoothing` ([`rider_lean`]): the balance `d` s
 /// after the fix, at the station `s_i + v_i d` and at the speed logged
 /// then, `v(t_i + d)`, as the OCP's roll at that station is at its own
-/// speed there. (Riders brake into corners: on the criterium the speed
-/// drops 2 m/s in the second the curvature rises, and the fix's own speed
-/// over-leaned every entry.) With neither, the paper's
+/// speed there. (Riders brake into corners: the speed falls as the
+/// curvature rises, so the fix's own speed would over-lean every entry.)
+/// With neither, the paper's
 /// `atan(v_i^2 k(s_i) / g)`.
 fn steady_lean(
     s: &[f64],
@@ -143,9 +143,8 @@ fn steady_lean(
 }
 
 /// Passes of the antenna correction ([`crate::antenna`]), each with the
-/// lean and curvature of the previous fit (one: `bench gps --seeds
-/// 11,12,13` takes the descent's steady acc_lat from 0.046-0.050 to
-/// 0.041-0.046 g with it).
+/// lean and curvature of the previous fit (one; `leanest bench gps`
+/// shows what it earns).
 const ANTENNA_PASSES: usize = 1;
 
 /// Speed at every fix: the device's where logged (`logged`, NaN where
@@ -219,8 +218,9 @@ pub fn estimate(
 }
 
 /// [`estimate`] with the receiver's Doppler course: the curvature then
-/// comes from [`CourseCurvature`], which on the simulated rides halves the
-/// curvature error, and each fix's arc length from the position fit
+/// comes from [`CourseCurvature`], which differences the receiver's course
+/// once instead of the positions twice (docs/methods.md section 2.2), and
+/// each fix's arc length from the position fit
 /// refined with the receiver's speeds ([`refine_stations`], unless the
 /// config's `station_sigma` is 0), which every later step then uses.
 pub fn estimate_with_courses(
@@ -492,8 +492,8 @@ fn run(
             base.speed[i] = at(&sol.speed, s[i]);
             // The linearised pendulum balances at phi = ay / g, which is the
             // exact balance's tan(roll): report atan(phi), the lean itself
-            // (on the simulated rides this is 1 degree RMS closer to the
-            // truth). Led, not smoothed: the pendulum's own response already
+            // (8 degrees less at 40 degrees of lean; docs/methods.md
+            // section 2.7). Led, not smoothed: the pendulum's own response already
             // smooths the balance, over 1/omega = 0.30 s each side (README),
             // wider than a rider's 0.12 s.
             let model = |d: f64| at(&sol.roll, s[i] + speed_gps[i] * d).atan();

@@ -4,10 +4,8 @@
 //! One Gauss-Newton iteration costs time linear in the ride (one Riccati
 //! sweep), but the line-search step `alpha` is shared by every node, so one
 //! hard corner shortens the step over the whole ride and the iteration
-//! count grows with the length (by the continuation over the no-pedalling
-//! cap 1 km 28 iterations, 10 km 96; solved directly 12 and 31, still 1.6
-//! times the node-iterations of the windowed 10 km). Windows cut that
-//! coupling:
+//! count grows with the length, whether the no-pedalling cap is reached
+//! directly or by the continuation. Windows cut that coupling:
 //!
 //! * Window `i` covers `[s_i, s_{i+1} + D]` with `s_i = i W` (`W =`
 //!   [`SolverSettings::window`], `D =` [`SolverSettings::window_overlap`]);

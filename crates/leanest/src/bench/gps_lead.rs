@@ -4,14 +4,13 @@
 //! (`estimate gps --reference imu`, [`crate::gps_reference`]), then passed
 //! to the GPS-only rides.
 //!
-//! The simulated rider leans 0.15 s ahead of the balance. The IMU reads
-//! 0.15-0.18 s on the flat criterium and 0.11-0.12 s on the descent, where the
-//! body's yaw rate, which the IMU's balance uses, is not the path's
-//! heading rate: on a slope `sigma` a leaning body's yaw differs from the
-//! heading by `asin(tan(phi) tan(sigma))`, whose rate follows the roll rate
-//! and so looks like a shorter lead. The rider also smooths the lean over
-//! 0.12 s; the calibration rides read 0.109 s (criterium) and 0.129 s
-//! (descent).
+//! The simulated rider leans 0.15 s ahead of the balance and smooths the
+//! lean over 0.12 s (the scenario's settings). On a descent the IMU reads
+//! a shorter lead than on the flat: the body's yaw rate, which the IMU's
+//! balance uses, is not the path's heading rate there. On a slope `sigma`
+//! a leaning body's yaw differs from the heading by
+//! `asin(tan(phi) tan(sigma))`, whose rate follows the roll rate and so
+//! looks like a shorter lead.
 
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;

@@ -10,8 +10,8 @@
 //!
 //! with `phi` the IMU roll, `b_z` the estimator's yaw-gyro zero and
 //! `theta = 0`: the pitch is not estimated, and on a road of slope `beta`
-//! the neglected `sin(beta) w_x` term is a few percent of `w_x` (7 % on the
-//! steepest simulated descent); the latency search below is insensitive to
+//! the neglected `sin(beta) w_x` term is a few percent of `w_x` (the
+//! fraction `sin(beta)`); the latency search below is insensitive to
 //! the scale of the rate and only slightly to that term.
 
 use leanest_core::kinematics::{attitude_rates, Attitude, Body};

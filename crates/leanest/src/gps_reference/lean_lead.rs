@@ -30,10 +30,8 @@
 //! `sigma` with the least mismatch, refined by a parabola, is the rider's
 //! (`leanest_track::ocp::rider`), and the lead is searched again at it.
 //! It is a noisy estimate: white noise in the yaw rate rewards smoothing,
-//! and the IMU roll's own estimator pulls either way. For a simulated
-//! rider who smooths over 0.12 s it reads 0.109-0.137 s (criterium seeds
-//! 1000, 5 and the `gps_reference` test's; the descent's seed 1000:
-//! 0.129 s). A best smoothing at the grid's top is reported, flagged
+//! and the IMU roll's own estimator pulls either way. A best smoothing at
+//! the grid's top is reported, flagged
 //! (`smoothing_at_limit`): the rider may smooth more.
 //!
 //! A gyro's low-pass filter delays the IMU roll and the yaw rate alike, so
@@ -43,7 +41,7 @@
 //! comes from the integrated roll rate. On a slope the body's yaw rate is
 //! not the path's heading rate (their difference, `asin(tan(phi)
 //! tan(sigma))`, moves with the roll rate), which shortens the measured
-//! lead: 0.12 s on the simulated descent for a rider who leads by 0.15 s.
+//! lead on a descent.
 
 use super::series::{interp, parabola_vertex};
 
