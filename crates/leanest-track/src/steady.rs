@@ -60,7 +60,7 @@ pub fn pendulum_time(roll_inertia: f64, mass: f64, cog_height: f64) -> f64 {
 /// so a constant balance is returned exactly. `tau <= 0` reads the
 /// balance at `d = 0`.
 pub fn pendulum_lean(balance: impl Fn(f64) -> f64, tau: f64) -> f64 {
-    if !(tau > 0.0) {
+    if tau.is_nan() || tau <= 0.0 {
         return balance(0.0);
     }
     let (mut sum, mut weights) = (0.0, 0.0);
