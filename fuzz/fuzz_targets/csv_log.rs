@@ -2,7 +2,7 @@
 //! panic is a bug. What it reads must write back and read again unchanged.
 #![no_main]
 
-use leanest::log::{ColumnMapping, Log};
+use leanest_io::log::{ColumnMapping, Log};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -1,9 +1,10 @@
 //! # leanest-track
 //!
 //! Everything that turns a GPS ride file into roll and road-plane
-//! accelerations (Zignoli 2025): ride-file readers, geodesy to a local plane,
-//! clothoid fits and the bike-rider optimal-control tracker. The geodesy it
-//! needs already lives in `leanest_core::geodesy`, shared with the simulator.
+//! accelerations (Zignoli 2025): the ride and its cleaning, geodesy to a
+//! local plane, clothoid fits and the bike-rider optimal-control tracker. The geodesy it
+//! needs already lives in `leanest_core::geodesy`, shared with the simulator;
+//! the ride-file readers are in `leanest-io`.
 #![warn(missing_docs)]
 
 pub use leanest_core::geodesy;

@@ -1,0 +1,103 @@
+//! `leanest bench gps`: optimal control and steady baseline on the simulated
+//! bicycle scenarios over several seeds.
+
+use crate::progress::Ui;
+use anyhow::{Context, Result};
+use leanest_eval::bench::gps::{floor_table, run_one_dump, scaling, scaling_table, table};
+use leanest_eval::bench::gps_lead::calibrate_lean_lead;
+use leanest_track::clothoid::CourseFitConfig;
+use leanest_track::ocp::Params;
+
+/// Options of `leanest bench gps`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Print JSON instead of a markdown table.
+    #[arg(long)]
+    pub json: bool,
+    /// Seeds to run (each scenario once per seed).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    pub seeds: Vec<u64>,
+    /// OCP parameter overrides (TOML).
+    #[arg(long)]
+    pub params: Option<std::path::PathBuf>,
+    /// Course-fit settings (TOML, the keys of `estimate gps --course-fit`;
+    /// `speed_sigma` and `[antenna]` are always the simulated receiver's).
+    #[arg(long, value_name = "FILE")]
+    pub course_fit: Option<std::path::PathBuf>,
+    /// Write per-fix truth and estimates and the OCP mesh solution as CSV
+    /// files into this directory (for diagnosis).
+    #[arg(long)]
+    pub dump: Option<std::path::PathBuf>,
+    /// Instead of the scenarios, time the optimal control on synthetic
+    /// roads of these lengths (km, 0.5 m mesh) to check it is linear.
+    #[arg(long, value_delimiter = ',', num_args = 0.., default_missing_value = "1,3,10,30,100")]
+    pub scaling: Option<Vec<f64>>,
+}
+
+/// Seed of the ride the `-lead` rows' lean lead is measured on, once per
+/// scenario, with its IMU (outside the seeds a user would score).
+const CALIBRATION_SEED: u64 = 1000;
+
+/// Run the benchmark.
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let params = match &args.params {
+        Some(p) => Params::from_toml(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )?,
+        None => Params::default(),
+    };
+    let fit = match &args.course_fit {
+        Some(p) => crate::estimate_gps::read_course_fit(p)?,
+        None => CourseFitConfig::default(),
+    };
+    if let Some(kms) = &args.scaling {
+        let rows = scaling(kms, &params)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", scaling_table(&rows));
+        }
+        return Ok(());
+    }
+    let scenarios = ["bicycle-descent", "bicycle-criterium"];
+    let bar = ui.bar("bench gps");
+    let total = (scenarios.len() * args.seeds.len()).max(1);
+    let mut scores = Vec::new();
+    for (i, sc) in scenarios.iter().enumerate() {
+        let lead = calibrate_lean_lead(sc, CALIBRATION_SEED, &fit)
+            .with_context(|| format!("{sc}: measuring the lean lead"))?;
+        bar.suspend(|| ui.tell(
+            &format!(
+            "{sc}: lean lead {:.3} s and smoothing {:.3} s, measured with the IMU of seed {CALIBRATION_SEED} (IMU roll against its yaw rate's balance {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples)",
+            lead.lead_s, lead.smoothing_s, lead.rmse_no_lead_deg, lead.rmse_led_deg, lead.rmse_smoothed_deg, lead.samples
+        ),
+            args.json,
+        ));
+        for (j, &seed) in args.seeds.iter().enumerate() {
+            scores.extend(
+                run_one_dump(
+                    sc,
+                    seed,
+                    &params,
+                    &fit,
+                    lead.lead_s,
+                    lead.smoothing_s,
+                    args.dump.as_deref(),
+                )
+                .with_context(|| format!("{sc} seed {seed}"))?,
+            );
+            bar.set_position((1000 * (i * args.seeds.len() + j + 1) / total) as u64);
+        }
+    }
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&scores)?);
+    } else {
+        print!("{}", table(&scores));
+        println!(
+            "\nWhat the fixes cannot see: the truth's part above their Nyquist frequency, at the fixes (an estimate exact below it and blind above it errs by this):\n"
+        );
+        print!("{}", floor_table(&scores));
+    }
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! `leanest bench imu`: every roll method on every motorcycle scenario.
+
+use crate::progress::Ui;
+use anyhow::{Context, Result};
+use leanest_eval::bench::imu::{run_bench, BenchOptions};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Each scenario x seed is simulated once (default sensor errors: gyro turn-on \
+biases uniform +-1 deg/s, ...), every method runs on the same ride with the calibration `estimate imu` \
+finds (standstills at the city's lights, the opening straight elsewhere), the first 10 s are not scored. The speed method and the blend use a warping fitted on \
+motorcycle-circles with a seed outside the test set; the speed method and the blend learn the rider's \
+balance lead from each ride (speed-steady, blend-steady: the same without that correction)."
+)]
+pub struct Args {
+    /// Number of seeds (1..=N).
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Worker threads.
+    #[arg(long, default_value_t = 2)]
+    threads: usize,
+    /// Only these scenarios (repeatable; default every motorcycle-*).
+    #[arg(long = "scenario", value_name = "NAME")]
+    scenarios: Vec<String>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Also write the markdown tables to FILE.
+    #[arg(long, value_name = "FILE")]
+    markdown: Option<PathBuf>,
+}
+
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let mut opts = BenchOptions {
+        seeds: args.seeds,
+        threads: args.threads,
+        ..BenchOptions::default()
+    };
+    if !args.scenarios.is_empty() {
+        opts.scenarios = args.scenarios;
+    }
+    let start = std::time::Instant::now();
+    let quiet = ui.quiet;
+    let report = run_bench(&opts, &|line: &str| {
+        if !quiet {
+            eprintln!("  {line}");
+        }
+    })?;
+    let md = report.to_markdown();
+    if let Some(path) = &args.markdown {
+        std::fs::write(path, &md).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("{md}");
+        ui.say(&format!(
+            "bench took {:.0} s",
+            start.elapsed().as_secs_f64()
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,367 @@
+//! `leanest demo`: the README's main command, a tour on built-in defaults.
+
+mod gps;
+
+use crate::progress::Ui;
+use crate::simulate::{config_for, ride_log, scenario_named, simulate_with_bar};
+use anyhow::{Context, Result};
+use leanest_sim::ride::Ride;
+use serde::Serialize;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Folder for the demo's files.
+    #[arg(long, default_value = "leanest-demo")]
+    out_dir: PathBuf,
+    /// Seed of the simulated rides.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Skip the optimal-control GPS estimate of the bicycle ride (about
+    /// 2 s per km); the steady baseline still runs.
+    #[arg(long)]
+    no_ocp: bool,
+}
+
+/// The GPS scores of the bicycle ride, one row per method.
+fn gps_table(scenario: &str, runs: &[gps::GpsRun]) -> String {
+    let g = leanest_core::G;
+    let metric = |r: &gps::GpsRun, c: &str| r.eval.get(c).and_then(|p| p.metrics);
+    let mut s = String::from(
+        "| scenario | method | roll RMSE deg | roll peak deg | acc_long RMSE g | acc_lat RMSE g | fixes | time s | iterations |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in runs {
+        let roll = metric(r, "roll");
+        let f =
+            |m: Option<f64>, k: f64, p: usize| m.map_or("-".into(), |v| format!("{:.*}", p, v * k));
+        s.push_str(&format!(
+            "| {scenario} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
+            r.method,
+            f(roll.as_ref().map(|m| m.rmse), 1.0, 2),
+            f(roll.as_ref().map(|m| m.peak), 1.0, 1),
+            f(metric(r, "acc_long").map(|m| m.rmse), 1.0 / g, 3),
+            f(metric(r, "acc_lat").map(|m| m.rmse), 1.0 / g, 3),
+            r.est.len(),
+            r.seconds,
+            match r.solver {
+                Some((n, true)) => n.to_string(),
+                Some((n, false)) => format!("{n} (not converged)"),
+                None => "-".into(),
+            }
+        ));
+    }
+    s
+}
+
+/// What a ride was like, from its truth columns.
+#[derive(Debug, Clone, Serialize)]
+pub struct RideSummary {
+    /// Scenario.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// Rows.
+    pub rows: usize,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Distance, m.
+    pub distance_m: f64,
+    /// Mean speed, m/s.
+    pub mean_speed: f64,
+    /// Top speed, m/s.
+    pub max_speed: f64,
+    /// Largest lean either way, degrees.
+    pub max_lean_deg: f64,
+    /// Largest roll rate, degrees/s.
+    pub max_roll_rate_deg_s: f64,
+    /// Largest lateral acceleration, g.
+    pub max_lateral_g: f64,
+    /// Hardest braking, g.
+    pub max_braking_g: f64,
+    /// Steepest slope either way, %.
+    pub max_slope_pct: f64,
+    /// Largest bank either way, degrees.
+    pub max_bank_deg: f64,
+    /// GNSS fixes in the log.
+    pub gnss_fixes: usize,
+}
+
+fn max_abs(x: Option<&[f64]>) -> f64 {
+    x.unwrap_or(&[])
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m, v| m.max(v.abs()))
+}
+
+impl RideSummary {
+    /// Summarise `ride`.
+    pub fn of(ride: &Ride) -> RideSummary {
+        let g = leanest_core::G;
+        let t = ride.column("t").unwrap_or(&[]);
+        let duration_s = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);
+        let distance_m = ride
+            .column("distance_ref")
+            .and_then(|d| d.last().copied())
+            .unwrap_or(0.0);
+        let braking = ride
+            .column("acc_long_ref")
+            .unwrap_or(&[])
+            .iter()
+            .fold(0.0f64, |m, a| m.max(-a));
+        RideSummary {
+            scenario: ride.scenario.clone(),
+            seed: ride.seed,
+            rows: ride.len(),
+            duration_s,
+            distance_m,
+            mean_speed: if duration_s > 0.0 {
+                distance_m / duration_s
+            } else {
+                0.0
+            },
+            max_speed: max_abs(ride.column("speed_ref")),
+            max_lean_deg: max_abs(ride.column("roll_ref")).to_degrees(),
+            max_roll_rate_deg_s: max_abs(ride.column("gyro_x_ref")).to_degrees(),
+            max_lateral_g: max_abs(ride.column("acc_lat_ref")) / g,
+            max_braking_g: braking / g,
+            max_slope_pct: max_abs(ride.column("slope_ref")).tan() * 100.0,
+            max_bank_deg: max_abs(ride.column("bank_ref")).to_degrees(),
+            gnss_fixes: ride
+                .column("lat")
+                .unwrap_or(&[])
+                .iter()
+                .filter(|v| v.is_finite())
+                .count(),
+        }
+    }
+
+    /// A few human lines.
+    pub fn to_text(&self) -> String {
+        format!(
+            "{} (seed {}): {:.0} s, {:.2} km, speed {:.1} m/s mean / {:.1} max, lean up to {:.1} deg \
+             (roll rate {:.0} deg/s), lateral {:.2} g, braking {:.2} g, slope up to {:.1} %, bank up to {:.1} deg, \
+             {} GNSS fixes",
+            self.scenario,
+            self.seed,
+            self.duration_s,
+            self.distance_m / 1000.0,
+            self.mean_speed,
+            self.max_speed,
+            self.max_lean_deg,
+            self.max_roll_rate_deg_s,
+            self.max_lateral_g,
+            self.max_braking_g,
+            self.max_slope_pct,
+            self.max_bank_deg,
+            self.gnss_fixes
+        )
+    }
+}
+
+/// The headline table of the IMU benchmark (RMSE / peak per method and scenario).
+fn headline(markdown: &str) -> &str {
+    markdown
+        .split("\nEvery metric")
+        .next()
+        .unwrap_or(markdown)
+        .trim()
+}
+
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    use leanest_eval::bench;
+    use leanest_pipeline::imu_pipeline::{EstimatorOptions, Method};
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("creating {}", args.out_dir.display()))?;
+    let mut summaries = Vec::new();
+    let mut rides = Vec::new();
+    for name in ["motorcycle-country", "bicycle-criterium"] {
+        let scenario = scenario_named(name)?;
+        let cfg = config_for(scenario, None)?;
+        let ride = simulate_with_bar(ui, scenario, &cfg, args.seed, 100.0)?;
+        let path = args.out_dir.join(format!("{name}.csv"));
+        ride_log(&ride, &path.display().to_string())?
+            .write_path(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
+        let summary = RideSummary::of(&ride);
+        if !args.json {
+            ui.say(&format!("{}\n  -> {}", summary.to_text(), path.display()));
+        }
+        summaries.push(summary);
+        rides.push(ride);
+    }
+
+    // Roll: every method and baseline on every motorcycle scenario, this seed.
+    let bar = ui.bar("bench imu");
+    let imu_opts = bench::imu::BenchOptions {
+        seeds: 1,
+        first_seed: args.seed,
+        ..Default::default()
+    };
+    let imu = bench::imu::run_bench(&imu_opts, &|_| bar.inc(150))?;
+    bar.finish_and_clear();
+    let imu_md = imu.to_markdown();
+
+    // Car slope and bank: every observer on every car scenario.
+    let bar = ui.bar("bench car");
+    let car = bench::car::run(1, 100.0, Default::default(), &mut |_, f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    let car_md = bench::car::markdown(&bench::car::summarise(&car));
+
+    // The blend on the country ride, scored and reported against its truth.
+    let circles = scenario_named("motorcycle-circles")?;
+    let circles_ride = leanest_sim::ride::simulate(
+        circles,
+        &config_for(circles, None)?,
+        imu_opts.warping_seed,
+        100.0,
+        &mut |_| {},
+    )?;
+    let fit = bench::imu::fit_on_ride(&circles_ride, Default::default())?;
+    let country = &rides[0];
+    let opts = EstimatorOptions {
+        method: Method::Blend,
+        warping: fit.warping(),
+        ..Default::default()
+    };
+    let rows = bench::imu::run_on_ride(country, opts)?;
+    let est_path = args.out_dir.join("motorcycle-country-blend.csv");
+    let mut est = leanest_io::log::Log::new(
+        &est_path.display().to_string(),
+        rows.iter().map(|r| r[0]).collect(),
+    )?;
+    est.push_column("roll", rows.iter().map(|r| r[1]).collect())?;
+    est.write_path(&est_path)
+        .with_context(|| format!("writing {}", est_path.display()))?;
+    let truth = ride_log(country, "motorcycle-country.csv")?;
+    let eval = leanest_eval::evaluate::evaluate(
+        &est,
+        &truth,
+        &leanest_eval::evaluate::EvalOptions {
+            warmup: imu_opts.warmup_s,
+        },
+    )?;
+
+    // The bicycle: roll and accelerations from its GNSS fixes alone.
+    let bicycle = &rides[1];
+    let bike_cfg = config_for(scenario_named(&bicycle.scenario)?, None)?;
+    let bike_truth = ride_log(bicycle, &format!("{}.csv", bicycle.scenario))?;
+    let methods: &[leanest_track::ocp::pipeline::Method] = if args.no_ocp {
+        &[leanest_track::ocp::pipeline::Method::Steady]
+    } else {
+        &[
+            leanest_track::ocp::pipeline::Method::Steady,
+            leanest_track::ocp::pipeline::Method::Ocp,
+        ]
+    };
+    let bar = ui.bar("estimate gps");
+    let gps_runs = gps::run(bicycle, &bike_cfg, &bike_truth, methods, 0.0, &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    for r in &gps_runs {
+        for w in &r.warnings {
+            ui.warn(&format!("{} ({}): {w}", bicycle.scenario, r.method));
+        }
+        let path = args
+            .out_dir
+            .join(format!("{}-gps-{}.csv", bicycle.scenario, r.method));
+        r.est
+            .write_path(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let gps_md = gps_table(&bicycle.scenario, &gps_runs);
+    // The report shows the paper's method when it ran, the baseline else.
+    let shown = gps_runs
+        .iter()
+        .find(|r| r.method == "ocp")
+        .or_else(|| gps_runs.first())
+        .context("no GPS estimate")?;
+
+    let report = args.out_dir.join("report.html");
+    let bench_md = format!("{}\n\n{}", headline(&imu_md), car_md);
+    let motorcycle = leanest_eval::report::ReportInput {
+        title: "Motorcycle: roll on motorcycle-country (blend, IMU and wheel speed)".to_string(),
+        est: Some(&est),
+        truth: Some(&truth),
+        method: Some(
+            "blend (Kalman filter over Boniolo's speed- and gyro-based LF roll)".to_string(),
+        ),
+        params: vec![
+            ("seed".to_string(), args.seed.to_string()),
+            ("fc".to_string(), format!("{} Hz", opts.fc_hz)),
+            (
+                "warping".to_string(),
+                format!(
+                    "fitted on motorcycle-circles seed {}",
+                    imu_opts.warping_seed
+                ),
+            ),
+        ],
+        bench_markdown: Some(bench_md),
+        mu: (1.0, 1.0),
+        warmup: imu_opts.warmup_s,
+    };
+    let bike = leanest_eval::report::ReportInput {
+        title: format!(
+            "Bicycle: roll on {} from GPS alone ({})",
+            bicycle.scenario, shown.method
+        ),
+        est: Some(&shown.est),
+        truth: Some(&bike_truth),
+        method: Some(match shown.method {
+            "ocp" => "ocp (Zignoli: optimal-control tracker of the GNSS track)".to_string(),
+            _ => "steady (balance in a steady turn, atan(v^2 k / g))".to_string(),
+        }),
+        params: vec![
+            ("seed".to_string(), args.seed.to_string()),
+            ("mesh".to_string(), "0.5 m".to_string()),
+            (
+                "time base".to_string(),
+                format!(
+                    "each fix placed at the instant it describes ({} s GNSS latency)",
+                    bike_cfg.sensors.gnss.latency
+                ),
+            ),
+        ],
+        bench_markdown: Some(gps_md.clone()),
+        mu: (0.8, 0.8),
+        warmup: 0.0,
+    };
+    let html = leanest_eval::report::render_all("leanest demo", &[motorcycle, bike]);
+    std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;
+    if args.json {
+        let gps_json: Vec<_> = gps_runs
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "method": r.method,
+                    "seconds": r.seconds,
+                    "iterations": r.solver.map(|s| s.0),
+                    "converged": r.solver.is_none_or(|s| s.1),
+                    "eval": r.eval,
+                })
+            })
+            .collect();
+        let out = serde_json::json!({ "rides": summaries, "imu": imu, "car": bench::car::summarise(&car), "country_blend": eval, "bicycle_gps": gps_json });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "\nRoll error in degrees, RMSE / peak, seed {} (10 s calibration not scored):\n\n{}",
+            args.seed,
+            headline(&imu_md)
+        );
+        println!("\nCar slope and bank, seed 1:\n\n{car_md}");
+        println!("blend on motorcycle-country:\n{}", eval.to_table());
+        println!(
+            "GPS only on {} (1 Hz fixes, scored at the instant each fix describes), seed {}:\n\n{gps_md}",
+            bicycle.scenario, args.seed
+        );
+        println!("report: {}", report.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,138 @@
+//! The bicycle half of the demo: roll and road-plane accelerations from the
+//! simulated ride's GNSS fixes alone (Zignoli's method and the steady
+//! baseline), scored against the simulator's truth.
+//!
+//! Time base: the estimate's `t` starts at 0 at the first fix, and a fix
+//! logged at simulator time `t_i` describes the antenna at `t_i - latency`.
+//! The estimate is written on the simulator's clock at the instant each fix
+//! describes, `t = t_est + t_first_fix - latency`, so the report and the
+//! scores compare it with the truth of that instant.
+
+use anyhow::{Context, Result};
+use leanest_eval::evaluate::{evaluate, EvalOptions, Evaluation};
+use leanest_io::log::Log;
+use leanest_sim::config::SimConfig;
+use leanest_sim::ride::Ride as SimRide;
+use leanest_track::clothoid::{CourseFitConfig, FitMethod};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Estimate, Method};
+use leanest_track::ocp::Params;
+use leanest_io::ride::{Ride, RideRecord};
+use std::time::Instant;
+
+/// One GPS estimate of the simulated ride.
+pub struct GpsRun {
+    /// `ocp` or `steady`.
+    pub method: &'static str,
+    /// The estimate on the simulator's clock (see the module docs).
+    pub est: Log,
+    /// Its scores against the ride's truth.
+    pub eval: Evaluation,
+    /// Wall time of the estimate, s.
+    pub seconds: f64,
+    /// Solver iterations and whether it converged (OCP only).
+    pub solver: Option<(usize, bool)>,
+    /// Warnings of the estimator.
+    pub warnings: Vec<String>,
+}
+
+/// The fixes of `sim` as a ride (their own time stamps) and the receiver's
+/// course at each.
+fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>)> {
+    let col = |n: &str| sim.column(n).with_context(|| format!("no column {n}"));
+    let (t, lat, lon, alt) = (col("t")?, col("lat")?, col("lon")?, col("alt")?);
+    let (speed, course) = (col("gnss_speed")?, col("course")?);
+    let mut raw = Vec::new();
+    let mut cog = Vec::new();
+    for i in 0..t.len() {
+        if lat[i].is_finite() && lon[i].is_finite() {
+            raw.push(RideRecord {
+                alt: alt[i].is_finite().then_some(alt[i]),
+                speed: speed[i].is_finite().then_some(speed[i]),
+                ..RideRecord::at(t[i], lat[i], lon[i])
+            });
+            cog.push(course[i]);
+        }
+    }
+    let n = raw.len();
+    let ride = Ride::from_records(sim.scenario.as_str(), raw, vec![])?;
+    // The cleaner may drop a fix (none expected from the simulator); the
+    // course must stay one per kept record.
+    anyhow::ensure!(
+        ride.records.len() == n,
+        "the ride cleaner changed the simulated fixes: {:?}",
+        ride.repairs
+    );
+    Ok((ride, cog))
+}
+
+fn to_log(est: &Estimate, t0: f64, source: &str) -> Result<Log> {
+    let mut log = Log::new(source, est.t.iter().map(|t| t + t0).collect())?;
+    for (name, col) in [
+        ("lat", &est.lat),
+        ("lon", &est.lon),
+        ("speed", &est.speed),
+        ("curvature", &est.curvature),
+        ("roll", &est.roll),
+        ("acc_long", &est.acc_long),
+        ("acc_lat", &est.acc_lat),
+        ("slope", &est.slope),
+    ] {
+        log.push_column(name, col.clone())?;
+    }
+    Ok(log)
+}
+
+/// Run each of `methods` on the fixes of `sim` and score it against
+/// `truth` (the ride's own log); `warmup` s at the start are not scored.
+pub fn run(
+    sim: &SimRide,
+    cfg: &SimConfig,
+    truth: &Log,
+    methods: &[Method],
+    warmup: f64,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<GpsRun>> {
+    let (ride, course) = fixes(sim)?;
+    let t0 = ride.time_origin - cfg.sensors.gnss.latency;
+    let params = Params::default();
+    let mut out = Vec::new();
+    for (k, &method) in methods.iter().enumerate() {
+        let name = match method {
+            Method::Ocp => "ocp",
+            Method::Steady => "steady",
+        };
+        let started = Instant::now();
+        let courses = Courses {
+            course: &course,
+            // The receiver as simulated: its noise and where it sits.
+            config: CourseFitConfig {
+                speed_sigma: cfg.sensors.gnss.speed_sigma,
+                antenna: leanest_eval::bench::gps::simulated_antenna(cfg),
+                ..CourseFitConfig::default()
+            },
+        };
+        let share = 1.0 / methods.len() as f64;
+        let est = estimate_with_courses(
+            &ride,
+            courses,
+            method,
+            FitMethod::default(),
+            0.5,
+            &params,
+            &mut |_, done| progress((k as f64 + done) * share),
+        )
+        .with_context(|| format!("GPS estimate ({name}) of {}", sim.scenario))?;
+        let seconds = started.elapsed().as_secs_f64();
+        let log = to_log(&est, t0, &format!("{}-gps-{name}.csv", sim.scenario))?;
+        let eval = evaluate(&log, truth, &EvalOptions { warmup })?;
+        out.push(GpsRun {
+            method: name,
+            est: log,
+            eval,
+            seconds,
+            solver: est.convergence.map(|c| (c.iterations, c.converged)),
+            warnings: est.warnings.clone(),
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,201 @@
+//! `leanest estimate car`: road slope and bank of a car over a log, or a
+//! foreign log through `--preset` (comma2k19). A log without
+//! `drive_torque` gets the accelerometer stand-in of
+//! [`leanest_pipeline::virtual_torque`] (said on stderr): the slope methods then
+//! become accelerometer-minus-wheel-speed inclinometers with sliding-mode
+//! differentiators, never the circular `M v'` torque.
+
+use crate::progress::Ui;
+use anyhow::{Context, Result};
+use leanest_eval::bench::car::{estimate, TRACE_COLUMNS};
+use leanest_io::log::{ColumnMapping, Log, Metadata};
+use leanest_io::preset::{self, Mount, PresetOptions};
+use leanest_core::observer::{Method, Tuning};
+use leanest_sim::car::{vehicle_from, CarParams};
+use std::path::PathBuf;
+
+/// Command-line names of the methods.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum MethodArg {
+    /// First-order sliding-mode observers (Jaballah et al.).
+    Smo,
+    /// Super-twisting (second-order sliding-mode) observers.
+    SuperTwisting,
+    /// Levant's second-order differentiator for slope (its sign term drives
+    /// the slope rate, not the slope), super-twisting for bank.
+    Levant,
+    /// Accelerometer minus wheel-speed derivative (baseline).
+    Accel,
+    /// Kalman filter for slope and mass (baseline).
+    Kalman,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Smo => Method::Smo,
+            MethodArg::SuperTwisting => Method::SuperTwisting,
+            MethodArg::Levant => Method::Levant,
+            MethodArg::Accel => Method::Accel,
+            MethodArg::Kalman => Method::Kalman,
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Input columns: t, wheel_speed_fl/fr/rl/rr (rad/s), drive_torque (N m), acc_x, acc_y (m/s^2),\n\
+gyro_x, gyro_z (rad/s); the log must open with >= 10 s straight, level, constant speed (zero offsets).\n\
+Output: t, slope, bank, roll (rad), speed (m/s), accel (m/s^2), fx (N), valid (1/0: 0 = held, wheel lock/spin/dropout/standstill).\n\
+Without drive_torque the torque is substituted from acc_x (a note says so).\n\
+Vehicles: bmw-320i (default; ford-escort with --preset comma2k19), ford-escort, vw-vanagon, or a TOML file of [vehicle] keys.\n\
+Example:\n  leanest simulate car-hills -o hills.csv\n  leanest estimate car hills.csv -o est.csv --method super-twisting\n  \
+leanest evaluate est.csv --truth hills.csv --warmup 10\n  \
+leanest estimate car SEGMENT/ --preset comma2k19 -o est.csv   (SEGMENT: a comma2k19 segment folder)"
+)]
+pub struct Args {
+    /// Canonical car log (CSV), or with --preset a foreign log (comma2k19: the segment folder).
+    log: PathBuf,
+    /// Output estimates: CSV, or Parquet when the name ends in .parquet.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Estimator.
+    #[arg(long, value_enum, default_value = "levant")]
+    method: MethodArg,
+    /// Vehicle preset name or TOML file [default: bmw-320i; ford-escort with --preset comma2k19].
+    #[arg(long, value_name = "PRESET|FILE")]
+    vehicle: Option<String>,
+    /// Read a foreign log through a preset (comma2k19) instead of a canonical log.
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
+    /// With --preset: device axes for body x (forward), y (right), z (down),
+    /// e.g. x,y,z; default: estimate the mounting from the data.
+    #[arg(
+        long,
+        value_name = "AXES",
+        requires = "preset",
+        allow_hyphen_values = true
+    )]
+    mount: Option<String>,
+}
+
+/// The vehicle closest to a preset's car: comma2k19 was recorded mostly in
+/// Toyota RAV4s, Priuses and Honda Civics, none of which has a published
+/// multi-body parameter set; the CommonRoad Ford Escort (front-wheel-drive
+/// compact, 1226 kg, CommonRoad vehicle 1) is the nearest of the three
+/// presets to a Civic or Prius (1300-1400 kg). With the accelerometer
+/// torque stand-in the mass cancels from the slope, so only the roll model
+/// (bank) and the drag-to-mass ratio depend on this choice.
+fn default_vehicle(preset: Option<&str>) -> &'static str {
+    match preset {
+        Some(p) if p.eq_ignore_ascii_case("comma2k19") => "ford-escort",
+        _ => "bmw-320i",
+    }
+}
+
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let vehicle_name = args
+        .vehicle
+        .clone()
+        .unwrap_or_else(|| default_vehicle(args.preset.as_deref()).to_string());
+    let vehicle: CarParams = if CarParams::preset(&vehicle_name).is_some() {
+        vehicle_from(&vehicle_name, None).map_err(anyhow::Error::msg)?
+    } else {
+        let text = std::fs::read_to_string(&vehicle_name).with_context(|| {
+            format!(
+                "--vehicle '{}' is neither a preset ({}) nor a readable TOML file",
+                vehicle_name,
+                CarParams::PRESETS.join(", ")
+            )
+        })?;
+        vehicle_from(&vehicle_name, Some(&text))
+            .map_err(anyhow::Error::msg)
+            .with_context(|| format!("in {}", vehicle_name))?
+    };
+    let mut tuning = Tuning::default();
+    let mut log = match &args.preset {
+        Some(name) => {
+            let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
+            let (log, report) = preset::load(
+                name,
+                std::slice::from_ref(&args.log),
+                &PresetOptions { mount },
+            )
+            .with_context(|| format!("reading {} through preset {name}", args.log.display()))?;
+            if !ui.quiet {
+                eprint!("{report}");
+            }
+            // A real drive does not open on a level straight at constant
+            // speed; the preset's mounting already levels the IMU, so the
+            // opening zero-offset calibration would only subtract the
+            // first seconds' slope and turn rate.
+            tuning.cal_time = 0.0;
+            note(
+                ui,
+                "  note: no opening zero-offset calibration (the preset's mounting levels the IMU)",
+            );
+            log
+        }
+        None => Log::read_path(&args.log, &ColumnMapping::identity())
+            .with_context(|| format!("reading {}", args.log.display()))?,
+    };
+    if !log.has("drive_torque") {
+        let model = vehicle.model();
+        let speed = match log.column("speed") {
+            Some(v) => v.to_vec(),
+            None => {
+                let w: Vec<&[f64]> = [
+                    "wheel_speed_fl",
+                    "wheel_speed_fr",
+                    "wheel_speed_rl",
+                    "wheel_speed_rr",
+                ]
+                .iter()
+                .filter_map(|n| log.column(n))
+                .collect();
+                (0..log.len())
+                    .map(|k| {
+                        w.iter().map(|c| c[k]).sum::<f64>() / w.len().max(1) as f64
+                            * model.wheel_radius
+                    })
+                    .collect()
+            }
+        };
+        if let Some(ax) = log.column("acc_x") {
+            let tq = leanest_pipeline::virtual_torque::from_accelerometer(log.t(), &speed, ax, &model);
+            log.push_column("drive_torque", tq)?;
+            note(ui, "  note: no drive_torque: substituted from acc_x (Tf = Re (M ax + drag + Crr M g) + wheel spin-up), so the slope observers measure acc_x minus the wheel speed's derivative, like the accel baseline");
+        }
+    }
+    let get = |n: &str| log.column(n);
+    let trace = estimate(&get, vehicle.model(), args.method.into(), tuning, false)
+        .with_context(|| format!("estimating from {}", args.log.display()))?;
+    let out = Log::from_columns(
+        &args.output.display().to_string(),
+        TRACE_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        trace.columns(),
+    )?;
+    let meta = Metadata::new()
+        .source(args.log.display().to_string())
+        .method(Method::from(args.method).name())
+        .params_of(&vehicle);
+    out.write_path_with(&args.output, &meta)
+        .with_context(|| format!("writing {}", args.output.display()))?;
+    let held = trace.valid.iter().filter(|v| **v == 0.0).count();
+    ui.say(&format!(
+        "wrote {} ({} rows; {} held or flagged invalid) with {} on {}",
+        args.output.display(),
+        trace.t.len(),
+        held,
+        Method::from(args.method).name(),
+        vehicle.name
+    ));
+    Ok(())
+}
+
+/// A note on stderr (stdout holds results), unless quiet.
+fn note(ui: Ui, text: &str) {
+    if !ui.quiet {
+        eprintln!("{text}");
+    }
+}
