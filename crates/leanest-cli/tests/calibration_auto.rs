@@ -7,10 +7,10 @@ use std::process::Command;
 
 use parquet::file::reader::{FileReader, SerializedFileReader};
 
+use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_pipeline::imu_pipeline::{
     run_stream, CalibrationSource, CalibrationWindow, EstimatorOptions, RunSummary, OUTPUT_COLUMNS,
 };
-use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, Ride};
 use leanest_sim::scenario::find;

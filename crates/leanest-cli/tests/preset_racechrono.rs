@@ -2,8 +2,8 @@
 //! format (preamble, names / units / sources rows, interleaved sources with
 //! blank cells) from known motion and a known mounting, and its bad inputs.
 
-use leanest_io::preset::{self, PresetError, PresetOptions};
 use leanest_core::G;
+use leanest_io::preset::{self, PresetError, PresetOptions};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::Command;
@@ -98,7 +98,10 @@ fn tmp(name: &str) -> PathBuf {
     d.join(name)
 }
 
-fn load(text: &str, name: &str) -> Result<(leanest_io::log::Log, preset::PresetReport), PresetError> {
+fn load(
+    text: &str,
+    name: &str,
+) -> Result<(leanest_io::log::Log, preset::PresetReport), PresetError> {
     let path = tmp(name);
     std::fs::write(&path, text).expect("write");
     preset::load("racechrono", &[path], &PresetOptions::default())

@@ -3,10 +3,12 @@
 //! body rates can be checked against the maths), the real SensorLog file
 //! from the shared data folder end to end, and the bad-input cases.
 
-use leanest_pipeline::imu_pipeline::{run_stream, CalibrationWindow, EstimatorOptions, OUTPUT_COLUMNS};
+use leanest_core::G;
 use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_io::preset::{self, Mount, PresetError, PresetOptions, PresetReport};
-use leanest_core::G;
+use leanest_pipeline::imu_pipeline::{
+    run_stream, CalibrationWindow, EstimatorOptions, OUTPUT_COLUMNS,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -4,8 +4,8 @@
 //! Needs `/usr/bin/chromium` (Debian's `chromium` package; `.ci/run` installs
 //! it). Without it the test is skipped locally and fails under CI (`CI` set).
 
-use leanest_io::log::Log;
 use leanest_eval::report::{render, ReportInput};
+use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;

@@ -15,8 +15,8 @@ use leanest_eval::gps_reference::{
     estimate_latency, integrate, interp, prepare, validate, LatencyConfig, Prepared,
     ReferenceError, ReferenceOptions, RollScore, SpeedSource,
 };
-use leanest_pipeline::imu_pipeline::Method as ImuMethod;
 use leanest_io::log::Log;
+use leanest_pipeline::imu_pipeline::Method as ImuMethod;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;

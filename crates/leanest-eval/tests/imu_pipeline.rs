@@ -1,9 +1,11 @@
 //! End-to-end tests of the IMU pipeline on short simulated rides.
 
 use leanest_eval::bench::imu::{fit_on_ride, run_on_ride};
-use leanest_pipeline::imu_pipeline::warping_fit::{parse_warping, FitOptions};
-use leanest_pipeline::imu_pipeline::{run_stream, EstimatorOptions, ImuError, Method, OUTPUT_COLUMNS};
 use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
+use leanest_pipeline::imu_pipeline::warping_fit::{parse_warping, FitOptions};
+use leanest_pipeline::imu_pipeline::{
+    run_stream, EstimatorOptions, ImuError, Method, OUTPUT_COLUMNS,
+};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, Ride};
 use leanest_sim::scenario::find;
@@ -142,8 +144,8 @@ fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
     // is smoothed, so the lead the data show is of that order but not
     // exactly it: both methods must report it in `balance_lag` within a
     // factor of two, and the fixed setting must come back unchanged.
-    use leanest_pipeline::imu_pipeline::Pipeline;
     use leanest_core::roll::BalanceLag;
+    use leanest_pipeline::imu_pipeline::Pipeline;
     let r = ride("motorcycle-city", 3, 50.0);
     let last_lead = |method: Method, lag: BalanceLag| {
         let opts = EstimatorOptions {

@@ -1,7 +1,7 @@
 //! The HTML report: self-contained, and every chart has something drawn.
 
-use leanest_io::log::Log;
 use leanest_eval::report::{find_corners, render, ReportInput};
+use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;

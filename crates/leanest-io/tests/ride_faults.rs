@@ -12,10 +12,10 @@
 //! cost of the fault, not of the repair. The error against the truth is
 //! what a user sees.
 
+use leanest_io::ride::{clean_with_origin, read_ride, CleanConfig, Repair, Ride, RideRecord};
 use leanest_track::clothoid::FitMethod;
 use leanest_track::ocp::pipeline::{estimate, Estimate, Method};
 use leanest_track::ocp::Params;
-use leanest_io::ride::{clean_with_origin, read_ride, CleanConfig, Repair, Ride, RideRecord};
 use std::collections::HashMap;
 
 /// Metres to degrees of latitude (and of longitude at `lat`).

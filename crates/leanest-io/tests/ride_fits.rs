@@ -1,7 +1,7 @@
 //! The smoothing fit on every real ride file: finite, plausible, residuals reported.
 
-use leanest_track::clothoid::{ClothoidSpline, FitMethod};
 use leanest_io::ride::read_ride;
+use leanest_track::clothoid::{ClothoidSpline, FitMethod};
 use std::path::PathBuf;
 
 #[test]

@@ -2,8 +2,8 @@
 //! each writes the same ride in its app's format and checks what the
 //! preset recovers against these formulas.
 
-use leanest_io::preset::Mount;
 use leanest_core::G;
+use leanest_io::preset::Mount;
 
 /// Speed: rest 2 s, +1 m/s^2 to 8 m/s, cruise, -1 m/s^2 to rest at 58 s.
 pub fn speed(t: f64) -> (f64, f64) {

@@ -14,7 +14,8 @@
 //!   observer's forgetting of its initial state from its noise floor.
 
 use crate::evaluate::Metrics;
-use leanest_core::observer::{CarModel, CarObserver, CarSample, Method, Tuning};
+use leanest_core::observer::{CarModel, Method, Tuning};
+use leanest_pipeline::car::{run_observer, CarError};
 use leanest_sim::car::{self, CAR_SCENARIOS};
 use serde::Serialize;
 
@@ -34,6 +35,9 @@ pub enum CarBenchError {
     /// The vehicle parameters are unusable.
     #[error("vehicle parameters are not usable (a mass, radius or stiffness is not positive)")]
     Model,
+    /// The estimate failed.
+    #[error(transparent)]
+    Estimate(#[from] CarError),
     /// The simulation failed.
     #[error(transparent)]
     Sim(#[from] car::CarSimError),
@@ -42,49 +46,10 @@ pub enum CarBenchError {
     Empty(String),
 }
 
-/// An estimate over a whole log.
-#[derive(Debug, Clone, Default)]
-pub struct CarTrace {
-    /// Time, s.
-    pub t: Vec<f64>,
-    /// Slope, rad.
-    pub slope: Vec<f64>,
-    /// Bank, rad.
-    pub bank: Vec<f64>,
-    /// Absolute roll (project convention), rad.
-    pub roll: Vec<f64>,
-    /// Speed, m/s.
-    pub speed: Vec<f64>,
-    /// Acceleration, m/s^2.
-    pub accel: Vec<f64>,
-    /// Tyre force, N (NaN for methods without it).
-    pub fx: Vec<f64>,
-    /// 1 valid, 0 held or flagged.
-    pub valid: Vec<f64>,
-}
+pub use leanest_pipeline::car::{CarTrace, TRACE_COLUMNS};
 
-/// Names of the columns of a [`CarTrace`], `t` first.
-pub const TRACE_COLUMNS: [&str; 8] = [
-    "t", "slope", "bank", "roll", "speed", "accel", "fx", "valid",
-];
-
-impl CarTrace {
-    /// The trace as columns in [`TRACE_COLUMNS`] order.
-    pub fn columns(&self) -> Vec<Vec<f64>> {
-        vec![
-            self.t.clone(),
-            self.slope.clone(),
-            self.bank.clone(),
-            self.roll.clone(),
-            self.speed.clone(),
-            self.accel.clone(),
-            self.fx.clone(),
-            self.valid.clone(),
-        ]
-    }
-}
-
-/// Run `method` over columns fetched by `get` (log or ride).
+/// Run `method` over columns fetched by `get` (log or ride): the
+/// observer run of [`leanest_pipeline::car::run_observer`].
 pub fn estimate<'a>(
     get: &dyn Fn(&str) -> Option<&'a [f64]>,
     model: CarModel,
@@ -92,58 +57,7 @@ pub fn estimate<'a>(
     tuning: Tuning,
     wrong_start: bool,
 ) -> Result<CarTrace, CarBenchError> {
-    if !model.is_valid() {
-        return Err(CarBenchError::Model);
-    }
-    let need = |n: &'static str| get(n).ok_or(CarBenchError::Missing(n));
-    let t = need("t")?;
-    let w = [
-        need("wheel_speed_fl")?,
-        need("wheel_speed_fr")?,
-        need("wheel_speed_rl")?,
-        need("wheel_speed_rr")?,
-    ];
-    let tq = need("drive_torque")?;
-    let (ax, ay, gx, gz) = (
-        need("acc_x")?,
-        need("acc_y")?,
-        need("gyro_x")?,
-        need("gyro_z")?,
-    );
-    let mut obs = CarObserver::new(model, method, tuning);
-    if wrong_start {
-        let v0 = w
-            .iter()
-            .map(|c| c.first().copied().unwrap_or(0.0))
-            .sum::<f64>()
-            / 4.0
-            * model.wheel_radius;
-        obs = obs.with_wrong_start(5f64.to_radians(), v0 + 2.0);
-    }
-    let mut out = CarTrace::default();
-    let mut prev = f64::NAN;
-    for k in 0..t.len() {
-        let dt = if prev.is_finite() { t[k] - prev } else { 0.0 };
-        prev = t[k];
-        let s = CarSample {
-            wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
-            drive_torque: tq[k],
-            acc_x: ax[k],
-            acc_y: ay[k],
-            gyro_x: gx[k],
-            gyro_z: gz[k],
-        };
-        let e = obs.update(&s, dt);
-        out.t.push(t[k]);
-        out.slope.push(e.slope);
-        out.bank.push(e.bank);
-        out.roll.push((e.slope.cos() * e.roll.sin()).asin());
-        out.speed.push(e.speed);
-        out.accel.push(e.accel);
-        out.fx.push(e.fx);
-        out.valid.push(if e.valid { 1.0 } else { 0.0 });
-    }
-    Ok(out)
+    Ok(run_observer(get, model, method, tuning, wrong_start)?)
 }
 
 /// Total variation per second of `x` over `t` (same unit as `x` per s).

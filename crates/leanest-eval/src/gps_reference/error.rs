@@ -2,8 +2,8 @@
 
 use thiserror::Error;
 
-use leanest_pipeline::imu_pipeline::ImuError;
 use leanest_io::log::LogError;
+use leanest_pipeline::imu_pipeline::ImuError;
 use leanest_track::ocp::pipeline::PipelineError;
 use leanest_track::ride::RideError;
 

@@ -18,8 +18,8 @@ use leanest_core::kinematics::{attitude_rates, Attitude, Body};
 
 use super::error::ReferenceError;
 use super::series::interp;
-use leanest_pipeline::imu_pipeline::{EstimatorOptions, Method, Pipeline};
 use leanest_io::log::Log;
+use leanest_pipeline::imu_pipeline::{EstimatorOptions, Method, Pipeline};
 
 /// Where the IMU estimator's speed came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

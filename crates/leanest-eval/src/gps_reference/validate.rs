@@ -10,8 +10,8 @@ use super::latency::{estimate_latency, LatencyConfig, LatencyEstimate};
 use super::lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};
 use super::score::RollScore;
 use super::series::interp;
-use leanest_pipeline::imu_pipeline::EstimatorOptions;
 use leanest_io::log::Log;
+use leanest_pipeline::imu_pipeline::EstimatorOptions;
 
 /// GNSS columns the path reads.
 pub const GNSS_COLUMNS: [&str; 4] = ["lat", "lon", "gnss_speed", "course"];

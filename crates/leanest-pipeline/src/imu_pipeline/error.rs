@@ -2,8 +2,8 @@
 
 use thiserror::Error;
 
-use leanest_io::log::LogError;
 use leanest_core::roll::RollError;
+use leanest_io::log::LogError;
 
 /// Errors of the IMU pipeline; each says what was wrong and what to do.
 #[derive(Debug, Error)]

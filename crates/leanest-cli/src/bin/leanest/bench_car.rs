@@ -2,8 +2,8 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_eval::bench::{car, car_sweep};
 use leanest_core::observer::Tuning;
+use leanest_eval::bench::{car, car_sweep};
 
 #[derive(clap::Args, Debug)]
 #[command(

@@ -47,7 +47,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         None => Params::default(),
     };
     let fit = match &args.course_fit {
-        Some(p) => crate::estimate_gps::read_course_fit(p)?,
+        Some(p) => leanest_pipeline::gps::read_course_fit(p)?,
         None => CourseFitConfig::default(),
     };
     if let Some(kms) = &args.scaling {

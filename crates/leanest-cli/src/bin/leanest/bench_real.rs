@@ -11,9 +11,9 @@ use std::time::Instant;
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest_io::log::{ColumnMapping, Log};
+use leanest_io::ride::read_ride;
 use leanest_track::baseline::spline_lean;
 use leanest_track::plane::local_track;
-use leanest_io::ride::read_ride;
 use serde::Serialize;
 
 /// Options of `leanest bench real`.

@@ -3,9 +3,9 @@
 use crate::estimate_imu::{mapping_from, parse_window};
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
+use leanest_io::log::{LogReader, Row};
 use leanest_pipeline::imu_pipeline::warping_fit::{FitOptions, WarpingFitter};
 use leanest_pipeline::imu_pipeline::CalibrationWindow;
-use leanest_io::log::{LogReader, Row};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]

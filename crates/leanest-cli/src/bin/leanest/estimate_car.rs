@@ -7,11 +7,11 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_eval::bench::car::{estimate, TRACE_COLUMNS};
+use leanest_core::observer::{Method, Tuning};
 use leanest_io::log::{ColumnMapping, Log, Metadata};
 use leanest_io::preset::{self, Mount, PresetOptions};
-use leanest_core::observer::{Method, Tuning};
-use leanest_sim::car::{vehicle_from, CarParams};
+use leanest_pipeline::car::{self, CarEstimate, CarOptions, TRACE_COLUMNS};
+use leanest_sim::car::CarParams;
 use std::path::PathBuf;
 
 /// Command-line names of the methods.
@@ -99,7 +99,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .clone()
         .unwrap_or_else(|| default_vehicle(args.preset.as_deref()).to_string());
     let vehicle: CarParams = if CarParams::preset(&vehicle_name).is_some() {
-        vehicle_from(&vehicle_name, None).map_err(anyhow::Error::msg)?
+        car::vehicle(&vehicle_name, None)?
     } else {
         let text = std::fs::read_to_string(&vehicle_name).with_context(|| {
             format!(
@@ -108,12 +108,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
                 CarParams::PRESETS.join(", ")
             )
         })?;
-        vehicle_from(&vehicle_name, Some(&text))
-            .map_err(anyhow::Error::msg)
-            .with_context(|| format!("in {}", vehicle_name))?
+        car::vehicle(&vehicle_name, Some(&text)).with_context(|| format!("in {}", vehicle_name))?
     };
     let mut tuning = Tuning::default();
-    let mut log = match &args.preset {
+    let log = match &args.preset {
         Some(name) => {
             let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
             let (log, report) = preset::load(
@@ -139,36 +137,18 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         None => Log::read_path(&args.log, &ColumnMapping::identity())
             .with_context(|| format!("reading {}", args.log.display()))?,
     };
-    if !log.has("drive_torque") {
-        let model = vehicle.model();
-        let speed = match log.column("speed") {
-            Some(v) => v.to_vec(),
-            None => {
-                let w: Vec<&[f64]> = [
-                    "wheel_speed_fl",
-                    "wheel_speed_fr",
-                    "wheel_speed_rl",
-                    "wheel_speed_rr",
-                ]
-                .iter()
-                .filter_map(|n| log.column(n))
-                .collect();
-                (0..log.len())
-                    .map(|k| {
-                        w.iter().map(|c| c[k]).sum::<f64>() / w.len().max(1) as f64
-                            * model.wheel_radius
-                    })
-                    .collect()
-            }
-        };
-        if let Some(ax) = log.column("acc_x") {
-            let tq = leanest_pipeline::virtual_torque::from_accelerometer(log.t(), &speed, ax, &model);
-            log.push_column("drive_torque", tq)?;
-            note(ui, "  note: no drive_torque: substituted from acc_x (Tf = Re (M ax + drag + Crr M g) + wheel spin-up), so the slope observers measure acc_x minus the wheel speed's derivative, like the accel baseline");
-        }
+    let method = Method::from(args.method);
+    let opts = CarOptions {
+        method,
+        vehicle,
+        tuning,
+    };
+    // Said before the run, as the library substitutes it (a log without
+    // drive_torque but with acc_x).
+    if !log.has("drive_torque") && log.has("acc_x") {
+        note(ui, "  note: no drive_torque: substituted from acc_x (Tf = Re (M ax + drag + Crr M g) + wheel spin-up), so the slope observers measure acc_x minus the wheel speed's derivative, like the accel baseline");
     }
-    let get = |n: &str| log.column(n);
-    let trace = estimate(&get, vehicle.model(), args.method.into(), tuning, false)
+    let CarEstimate { trace, .. } = car::estimate(&log, &opts)
         .with_context(|| format!("estimating from {}", args.log.display()))?;
     let out = Log::from_columns(
         &args.output.display().to_string(),
@@ -177,8 +157,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     )?;
     let meta = Metadata::new()
         .source(args.log.display().to_string())
-        .method(Method::from(args.method).name())
-        .params_of(&vehicle);
+        .method(method.name())
+        .params_of(&opts.vehicle);
     out.write_path_with(&args.output, &meta)
         .with_context(|| format!("writing {}", args.output.display()))?;
     let held = trace.valid.iter().filter(|v| **v == 0.0).count();
@@ -187,8 +167,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         args.output.display(),
         trace.t.len(),
         held,
-        Method::from(args.method).name(),
-        vehicle.name
+        method.name(),
+        opts.vehicle.name
     ));
     Ok(())
 }

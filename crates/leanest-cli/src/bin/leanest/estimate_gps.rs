@@ -5,15 +5,16 @@ use std::path::{Path, PathBuf};
 
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
-use leanest_eval::gps_reference::{validate, LatencyConfig, ReferenceOptions, RollScore, Validation};
-use leanest_io::log::{ColumnMapping, Log, LogWriter, Metadata};
 use leanest_core::columns::T_LOG;
+use leanest_eval::gps_reference::{
+    validate, LatencyConfig, ReferenceOptions, RollScore, Validation,
+};
+use leanest_io::log::{ColumnMapping, Log, LogWriter, Metadata};
+use leanest_io::ride::{detect_format, read_ride, Format, Ride};
+use leanest_pipeline::gps::{self, Estimate, GpsOptions, Method};
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::handling::{corners, CornerConfig};
-use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Estimate, Method};
-use leanest_track::ocp::Params;
-use leanest_io::ride::{detect_format, read_ride, Format, Ride};
-use leanest_track::vehicle::{from_file_text, preset, with_overrides, VEHICLES};
+use leanest_track::vehicle::with_overrides;
 
 /// Estimator choice on the command line.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -193,33 +194,9 @@ fn say_score(say: &dyn Fn(&str), what: &str, s: Option<&RollScore>) {
     }
 }
 
-/// The course-fit settings of `path` (unset keys keep their defaults,
-/// unknown ones are an error: a typo must not silently keep a default).
-pub fn read_course_fit(path: &Path) -> Result<CourseFitConfig> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    toml::from_str(&text).with_context(|| format!("{}", path.display()))
-}
-
-/// The parameters of `--vehicle`: a preset's name or a vehicle file.
-pub fn vehicle_params(spec: &str) -> Result<Params> {
-    if let Some(p) = preset(spec) {
-        return Ok(p);
-    }
-    let path = Path::new(spec);
-    if !path.exists() {
-        bail!(
-            "--vehicle {spec}: no such preset ({}) and no such file",
-            VEHICLES.join(", ")
-        );
-    }
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {spec}"))?;
-    from_file_text(&text).with_context(|| format!("--vehicle {spec}"))
-}
-
 /// Run the estimate.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
-    let mut params = vehicle_params(&args.vehicle)?;
+    let mut params = gps::vehicle_params(&args.vehicle)?;
     if let Some(p) = &args.params {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
@@ -248,7 +225,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .validate()
         .map_err(|e| anyhow::anyhow!("{}: {e}", given.join(" ")))?;
     let course_fit = match &args.course_fit {
-        Some(p) => read_course_fit(p)?,
+        Some(p) => gps::read_course_fit(p)?,
         None => CourseFitConfig::default(),
     };
     let method = match args.method {
@@ -259,38 +236,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     // The ride's own clock, so `t_log` can line the estimate up with the log
     // (and `evaluate --truth` with a simulated run).
     let time_origin = std::cell::Cell::new(0.0);
+    let opts = GpsOptions {
+        method,
+        fit: FitMethod::default(),
+        mesh: args.mesh,
+        params,
+        course_fit,
+    };
     let mut run_on = |ride: &Ride| {
         time_origin.set(ride.time_origin);
         let mut progress = |_: usize, share: f64| {
             bar.set_position((1000.0 * share).clamp(0.0, 1000.0) as u64);
         };
-        // The Doppler course, where the receiver logged it, gives about half
-        // the curvature error of the position fit (README, GPS status).
-        let course = ride.courses();
-        if course.iter().any(|c| c.is_finite()) {
-            let courses = Courses {
-                course: &course,
-                config: course_fit,
-            };
-            estimate_with_courses(
-                ride,
-                courses,
-                method,
-                FitMethod::default(),
-                args.mesh,
-                &params,
-                &mut progress,
-            )
-        } else {
-            estimate(
-                ride,
-                method,
-                FitMethod::default(),
-                args.mesh,
-                &params,
-                &mut progress,
-            )
-        }
+        gps::estimate_validated(ride, &opts, &mut progress)
     };
     let mut repairs = Vec::new();
     let mut roll_ref = None;

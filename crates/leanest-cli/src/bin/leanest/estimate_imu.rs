@@ -1,15 +1,16 @@
 //! `leanest estimate imu`: roll from gyros and wheel speed over a log.
 
 use crate::progress::Ui;
-use anyhow::{bail, Context, Result};
-use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
-use leanest_pipeline::imu_pipeline::{
-    run_stream, CalibrationSource, CalibrationWindow, EstimatorOptions, Method, OUTPUT_COLUMNS,
-};
-use leanest_io::log::{ColumnMapping, LogReader, LogWriter, Metadata};
-use leanest_io::preset::{self, Mount, PresetOptions};
+use anyhow::{anyhow, bail, Context, Result};
 use leanest_core::roll::{BalanceLag, LeadConfig, TyreGeometry, WarpingFunction};
 use leanest_core::split::DEFAULT_FC_HZ;
+use leanest_io::log::{ColumnMapping, LogReader, LogWriter, Metadata};
+use leanest_io::preset::{self, Mount, PresetOptions};
+use leanest_pipeline::imu::{
+    run_stream, CalibrationSource, CalibrationWindow, ImuOptions, ImuOptionsError, Method,
+    OUTPUT_COLUMNS,
+};
+use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
@@ -157,30 +158,25 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
         _ => WarpingFunction::Ideal,
     };
-    if !(args.fc.is_finite() && args.fc > 0.0) {
-        bail!(
-            "--fc {}: give a cut-off in Hz > 0 (Boniolo: 0.1-0.4, default 0.15)",
-            args.fc
-        );
-    }
-    if !(args.gyro_delay.is_finite() && (0.0..=0.5).contains(&args.gyro_delay)) {
-        bail!(
-            "--gyro-delay {}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)",
-            args.gyro_delay
-        );
-    }
-    let calibration = match &args.calibration {
-        Some(w) => parse_window(w)?,
-        None => CalibrationWindow::default(),
-    };
-    let opts = EstimatorOptions {
+    let mut opts = ImuOptions {
         method: args.method,
         fc_hz: args.fc,
         warping,
-        calibration,
+        calibration: CalibrationWindow::default(),
         balance_lag: args.balance_lag,
         gyro_delay: args.gyro_delay,
     };
+    opts.validate().map_err(|e| match e {
+        ImuOptionsError::Cutoff(fc) => anyhow!(
+            "--fc {fc}: give a cut-off in Hz > 0 (Boniolo: 0.1-0.4, default 0.15)"
+        ),
+        ImuOptionsError::GyroDelay(d) => anyhow!(
+            "--gyro-delay {d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
+        ),
+    })?;
+    if let Some(w) = &args.calibration {
+        opts.calibration = parse_window(w)?;
+    }
     if args.gyro_delay > 0.0 && !matches!(args.method, Method::Blend) {
         ui.warn(&format!(
             "--gyro-delay is used by the blend only; {} ignores it",

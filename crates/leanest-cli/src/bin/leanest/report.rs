@@ -2,8 +2,8 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_io::log::{ColumnMapping, Log};
 use leanest_eval::report::{render, ReportInput};
+use leanest_io::log::{ColumnMapping, Log};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]

@@ -11,12 +11,12 @@
 use anyhow::{Context, Result};
 use leanest_eval::evaluate::{evaluate, EvalOptions, Evaluation};
 use leanest_io::log::Log;
+use leanest_io::ride::{Ride, RideRecord};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::Ride as SimRide;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Estimate, Method};
 use leanest_track::ocp::Params;
-use leanest_io::ride::{Ride, RideRecord};
 use std::time::Instant;
 
 /// One GPS estimate of the simulated ride.

@@ -1,0 +1,244 @@
+//! Car road slope and bank by sliding-mode observers (Jaballah et al.
+//! 2009): one entry point, [`estimate`], over a canonical car log.
+//!
+//! A log without `drive_torque` gets the accelerometer stand-in of
+//! [`crate::virtual_torque`] ([`CarEstimate::torque_substituted`] says
+//! so): the slope methods then become accelerometer-minus-wheel-speed
+//! inclinometers with sliding-mode differentiators, never the circular
+//! `M v'` torque.
+
+use leanest_core::observer::{CarModel, CarObserver, CarSample, Tuning};
+use leanest_io::log::{Log, LogError};
+use leanest_sim::car::{vehicle_from, CarParams};
+use thiserror::Error;
+
+pub use leanest_core::observer::Method;
+
+/// The vehicle [`CarOptions::default`] models.
+pub const DEFAULT_VEHICLE: &str = "bmw-320i";
+
+/// Everything that decides a car estimate besides the log itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarOptions {
+    /// Which observer (Levant's differentiator for slope by default).
+    pub method: Method,
+    /// The vehicle's parameters.
+    pub vehicle: CarParams,
+    /// Observer gains and the opening zero-offset calibration time.
+    pub tuning: Tuning,
+}
+
+impl Default for CarOptions {
+    /// Levant's differentiator on a BMW 320i, default tuning.
+    fn default() -> Self {
+        CarOptions {
+            method: Method::Levant,
+            vehicle: CarParams::bmw_320i(),
+            tuning: Tuning::default(),
+        }
+    }
+}
+
+impl CarOptions {
+    /// Check the vehicle model (masses, radii and stiffnesses positive).
+    pub fn validate(&self) -> Result<(), CarError> {
+        if self.vehicle.model().is_valid() {
+            Ok(())
+        } else {
+            Err(CarError::Model)
+        }
+    }
+}
+
+/// Why a car estimate failed.
+#[derive(Debug, Error)]
+pub enum CarError {
+    /// A column the estimator needs is missing.
+    #[error("the log has no column '{0}' (a car log needs t, wheel_speed_fl/fr/rl/rr, drive_torque, acc_x, acc_y, gyro_x, gyro_z)")]
+    Missing(&'static str),
+    /// The vehicle parameters are unusable.
+    #[error("vehicle parameters are not usable (a mass, radius or stiffness is not positive)")]
+    Model,
+    /// A vehicle preset or file that does not give parameters.
+    #[error("{0}")]
+    Vehicle(String),
+    /// Adding the substituted torque to the log failed.
+    #[error(transparent)]
+    Log(#[from] LogError),
+}
+
+/// An estimate over a whole log.
+#[derive(Debug, Clone, Default)]
+pub struct CarTrace {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Slope, rad.
+    pub slope: Vec<f64>,
+    /// Bank, rad.
+    pub bank: Vec<f64>,
+    /// Absolute roll (project convention), rad.
+    pub roll: Vec<f64>,
+    /// Speed, m/s.
+    pub speed: Vec<f64>,
+    /// Acceleration, m/s^2.
+    pub accel: Vec<f64>,
+    /// Tyre force, N (NaN for methods without it).
+    pub fx: Vec<f64>,
+    /// 1 valid, 0 held or flagged.
+    pub valid: Vec<f64>,
+}
+
+/// Names of the columns of a [`CarTrace`], `t` first.
+pub const TRACE_COLUMNS: [&str; 8] = [
+    "t", "slope", "bank", "roll", "speed", "accel", "fx", "valid",
+];
+
+impl CarTrace {
+    /// The trace as columns in [`TRACE_COLUMNS`] order.
+    pub fn columns(&self) -> Vec<Vec<f64>> {
+        vec![
+            self.t.clone(),
+            self.slope.clone(),
+            self.bank.clone(),
+            self.roll.clone(),
+            self.speed.clone(),
+            self.accel.clone(),
+            self.fx.clone(),
+            self.valid.clone(),
+        ]
+    }
+}
+
+/// What [`estimate`] made.
+#[derive(Debug, Clone)]
+pub struct CarEstimate {
+    /// The estimate.
+    pub trace: CarTrace,
+    /// The log had no `drive_torque`: it was substituted from `acc_x`.
+    pub torque_substituted: bool,
+}
+
+/// A vehicle preset's name, or the text of a TOML file of `[vehicle]`
+/// keys (`file_text`, read by the caller) named `spec` in errors.
+pub fn vehicle(spec: &str, file_text: Option<&str>) -> Result<CarParams, CarError> {
+    vehicle_from(spec, file_text).map_err(CarError::Vehicle)
+}
+
+/// Slope and bank over `log` with `opts`.
+pub fn estimate(log: &Log, opts: &CarOptions) -> Result<CarEstimate, CarError> {
+    opts.validate()?;
+    let model = opts.vehicle.model();
+    let with_torque;
+    let mut log = log;
+    let mut torque_substituted = false;
+    if !log.has("drive_torque") {
+        if let Some(tq) = substituted_torque(log, &model) {
+            let mut l = log.clone();
+            l.push_column("drive_torque", tq)?;
+            with_torque = l;
+            log = &with_torque;
+            torque_substituted = true;
+        }
+    }
+    let get = |n: &str| log.column(n);
+    let trace = run_observer(&get, model, opts.method, opts.tuning, false)?;
+    Ok(CarEstimate {
+        trace,
+        torque_substituted,
+    })
+}
+
+/// The drive torque from `acc_x` ([`crate::virtual_torque`]), with the
+/// log's `speed`, else the mean wheel speed; `None` without `acc_x`.
+fn substituted_torque(log: &Log, model: &CarModel) -> Option<Vec<f64>> {
+    let speed = match log.column("speed") {
+        Some(v) => v.to_vec(),
+        None => {
+            let w: Vec<&[f64]> = [
+                "wheel_speed_fl",
+                "wheel_speed_fr",
+                "wheel_speed_rl",
+                "wheel_speed_rr",
+            ]
+            .iter()
+            .filter_map(|n| log.column(n))
+            .collect();
+            (0..log.len())
+                .map(|k| {
+                    w.iter().map(|c| c[k]).sum::<f64>() / w.len().max(1) as f64 * model.wheel_radius
+                })
+                .collect()
+        }
+    };
+    let ax = log.column("acc_x")?;
+    Some(crate::virtual_torque::from_accelerometer(
+        log.t(),
+        &speed,
+        ax,
+        model,
+    ))
+}
+
+/// Run `method` over columns fetched by `get` (a log or a simulated
+/// ride); `wrong_start` starts the observer 5 deg and 2 m/s off (the
+/// benchmark's convergence test).
+pub fn run_observer<'a>(
+    get: &dyn Fn(&str) -> Option<&'a [f64]>,
+    model: CarModel,
+    method: Method,
+    tuning: Tuning,
+    wrong_start: bool,
+) -> Result<CarTrace, CarError> {
+    if !model.is_valid() {
+        return Err(CarError::Model);
+    }
+    let need = |n: &'static str| get(n).ok_or(CarError::Missing(n));
+    let t = need("t")?;
+    let w = [
+        need("wheel_speed_fl")?,
+        need("wheel_speed_fr")?,
+        need("wheel_speed_rl")?,
+        need("wheel_speed_rr")?,
+    ];
+    let tq = need("drive_torque")?;
+    let (ax, ay, gx, gz) = (
+        need("acc_x")?,
+        need("acc_y")?,
+        need("gyro_x")?,
+        need("gyro_z")?,
+    );
+    let mut obs = CarObserver::new(model, method, tuning);
+    if wrong_start {
+        let v0 = w
+            .iter()
+            .map(|c| c.first().copied().unwrap_or(0.0))
+            .sum::<f64>()
+            / 4.0
+            * model.wheel_radius;
+        obs = obs.with_wrong_start(5f64.to_radians(), v0 + 2.0);
+    }
+    let mut out = CarTrace::default();
+    let mut prev = f64::NAN;
+    for k in 0..t.len() {
+        let dt = if prev.is_finite() { t[k] - prev } else { 0.0 };
+        prev = t[k];
+        let s = CarSample {
+            wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
+            drive_torque: tq[k],
+            acc_x: ax[k],
+            acc_y: ay[k],
+            gyro_x: gx[k],
+            gyro_z: gz[k],
+        };
+        let e = obs.update(&s, dt);
+        out.t.push(t[k]);
+        out.slope.push(e.slope);
+        out.bank.push(e.bank);
+        out.roll.push((e.slope.cos() * e.roll.sin()).asin());
+        out.speed.push(e.speed);
+        out.accel.push(e.accel);
+        out.fx.push(e.fx);
+        out.valid.push(if e.valid { 1.0 } else { 0.0 });
+    }
+    Ok(out)
+}
