@@ -1,2 +1,26 @@
-//! # leanest
+#![doc = include_str!("../../../README.md")]
 #![warn(missing_docs)]
+
+/// The no_std core: kinematics, geodesy and the streaming estimators (one
+/// `update(sample)` per sample) for embedded use.
+pub use leanest_core as core;
+/// The simulator with virtual sensors and ground truth.
+pub use leanest_sim as sim;
+/// GPS rides, clothoid fits and the bike-rider optimal-control tracker.
+pub use leanest_track as track;
+/// The canonical log (CSV, Parquet), presets and ride-file readers.
+pub use leanest_io as io;
+/// Scoring, reports, benchmarks and the GPS-against-IMU reference.
+pub use leanest_eval as eval;
+
+pub use leanest_pipeline::{car, gps, imu};
+
+/// What most programs need, in one `use leanest::prelude::*;`.
+pub mod prelude {
+    pub use crate::car::{CarEstimate, CarOptions, Method as CarMethod};
+    pub use crate::eval::evaluate::{evaluate, EvalOptions, Evaluation, Metrics};
+    pub use crate::gps::{Estimate as GpsEstimate, GpsOptions, Method as GpsMethod};
+    pub use crate::imu::{CalibrationWindow, ImuEstimate, ImuOptions, Method as ImuMethod};
+    pub use crate::io::log::{ColumnMapping, Log};
+    pub use crate::io::ride::{read_ride, Ride};
+}
