@@ -4,14 +4,14 @@
 /// The no_std core: kinematics, geodesy and the streaming estimators (one
 /// `update(sample)` per sample) for embedded use.
 pub use leanest_core as core;
+/// Scoring, reports, benchmarks and the GPS-against-IMU reference.
+pub use leanest_eval as eval;
+/// The canonical log (CSV, Parquet), presets and ride-file readers.
+pub use leanest_io as io;
 /// The simulator with virtual sensors and ground truth.
 pub use leanest_sim as sim;
 /// GPS rides, clothoid fits and the bike-rider optimal-control tracker.
 pub use leanest_track as track;
-/// The canonical log (CSV, Parquet), presets and ride-file readers.
-pub use leanest_io as io;
-/// Scoring, reports, benchmarks and the GPS-against-IMU reference.
-pub use leanest_eval as eval;
 
 pub use leanest_pipeline::{car, gps, imu};
 

@@ -9,3 +9,4 @@ pub mod gps_lead;
 pub mod imu;
 mod imu_markdown;
 mod imu_score;
+pub mod real;
