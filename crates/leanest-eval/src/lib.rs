@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod demo;
 pub mod evaluate;
 pub mod gps_reference;
 pub mod report;

@@ -84,6 +84,59 @@ pub enum GpsBenchError {
     /// A dump file could not be written.
     #[error("writing {0}")]
     Io(String),
+    /// One scenario or seed of [`run_scenarios`] failed.
+    #[error("{what}")]
+    In {
+        /// Which (`SCENARIO seed N`, or `SCENARIO: measuring the lean lead`).
+        what: String,
+        /// What failed.
+        source: Box<GpsBenchError>,
+    },
+}
+
+/// The scenarios `bench gps` scores.
+pub const SCENARIOS: [&str; 2] = ["bicycle-descent", "bicycle-criterium"];
+
+/// Seed of the ride the `-lead` rows' lean lead is measured on, once per
+/// scenario, with its IMU (outside the seeds a user would score).
+pub const CALIBRATION_SEED: u64 = 1000;
+
+/// Every scenario of [`SCENARIOS`] with every seed of `seeds`
+/// ([`run_one_dump`]), after measuring each scenario's lean lead on
+/// [`CALIBRATION_SEED`]: `tell` gets a line on each lead measured,
+/// `progress` the share done (0 to 1) after each ride.
+pub fn run_scenarios(
+    seeds: &[u64],
+    params: &Params,
+    fit: &CourseFitConfig,
+    dump: Option<&std::path::Path>,
+    tell: &mut dyn FnMut(&str),
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<GpsScore>, GpsBenchError> {
+    let within = |what: String| {
+        move |e: GpsBenchError| GpsBenchError::In {
+            what,
+            source: Box::new(e),
+        }
+    };
+    let total = (SCENARIOS.len() * seeds.len()).max(1);
+    let mut scores = Vec::new();
+    for (i, sc) in SCENARIOS.iter().enumerate() {
+        let lead = super::gps_lead::calibrate_lean_lead(sc, CALIBRATION_SEED, fit)
+            .map_err(within(format!("{sc}: measuring the lean lead")))?;
+        tell(&format!(
+            "{sc}: lean lead {:.3} s and smoothing {:.3} s, measured with the IMU of seed {CALIBRATION_SEED} (IMU roll against its yaw rate's balance {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples)",
+            lead.lead_s, lead.smoothing_s, lead.rmse_no_lead_deg, lead.rmse_led_deg, lead.rmse_smoothed_deg, lead.samples
+        ));
+        for (j, &seed) in seeds.iter().enumerate() {
+            scores.extend(
+                run_one_dump(sc, seed, params, fit, lead.lead_s, lead.smoothing_s, dump)
+                    .map_err(within(format!("{sc} seed {seed}")))?,
+            );
+            progress((i * seeds.len() + j + 1) as f64 / total as f64);
+        }
+    }
+    Ok(scores)
 }
 
 /// The simulated receiver's mount as the course fit takes it: its lever

@@ -3,8 +3,7 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_eval::bench::gps::{floor_table, run_one_dump, scaling, scaling_table, table};
-use leanest_eval::bench::gps_lead::calibrate_lean_lead;
+use leanest_eval::bench::gps::{floor_table, run_scenarios, scaling, scaling_table, table};
 use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::ocp::Params;
 
@@ -34,10 +33,6 @@ pub struct Args {
     pub scaling: Option<Vec<f64>>,
 }
 
-/// Seed of the ride the `-lead` rows' lean lead is measured on, once per
-/// scenario, with its IMU (outside the seeds a user would score).
-const CALIBRATION_SEED: u64 = 1000;
-
 /// Run the benchmark.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let params = match &args.params {
@@ -59,36 +54,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
         return Ok(());
     }
-    let scenarios = ["bicycle-descent", "bicycle-criterium"];
     let bar = ui.bar("bench gps");
-    let total = (scenarios.len() * args.seeds.len()).max(1);
-    let mut scores = Vec::new();
-    for (i, sc) in scenarios.iter().enumerate() {
-        let lead = calibrate_lean_lead(sc, CALIBRATION_SEED, &fit)
-            .with_context(|| format!("{sc}: measuring the lean lead"))?;
-        bar.suspend(|| ui.tell(
-            &format!(
-            "{sc}: lean lead {:.3} s and smoothing {:.3} s, measured with the IMU of seed {CALIBRATION_SEED} (IMU roll against its yaw rate's balance {:.2} -> {:.2} deg RMS led, {:.2} smoothed, over {} samples)",
-            lead.lead_s, lead.smoothing_s, lead.rmse_no_lead_deg, lead.rmse_led_deg, lead.rmse_smoothed_deg, lead.samples
-        ),
-            args.json,
-        ));
-        for (j, &seed) in args.seeds.iter().enumerate() {
-            scores.extend(
-                run_one_dump(
-                    sc,
-                    seed,
-                    &params,
-                    &fit,
-                    lead.lead_s,
-                    lead.smoothing_s,
-                    args.dump.as_deref(),
-                )
-                .with_context(|| format!("{sc} seed {seed}"))?,
-            );
-            bar.set_position((1000 * (i * args.seeds.len() + j + 1) / total) as u64);
-        }
-    }
+    let scores = run_scenarios(
+        &args.seeds,
+        &params,
+        &fit,
+        args.dump.as_deref(),
+        &mut |line| bar.suspend(|| ui.tell(line, args.json)),
+        &mut |share| bar.set_position((1000.0 * share) as u64),
+    )?;
     bar.finish_and_clear();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&scores)?);

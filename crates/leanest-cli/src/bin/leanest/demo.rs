@@ -1,12 +1,9 @@
 //! `leanest demo`: the README's main command, a tour on built-in defaults.
 
-mod gps;
-
 use crate::progress::Ui;
 use crate::simulate::{config_for, ride_log, scenario_named, simulate_with_bar};
 use anyhow::{Context, Result};
-use leanest_sim::ride::Ride;
-use serde::Serialize;
+use leanest_eval::demo::{self, country_blend, gps, gps_table, headline, RideSummary};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -26,153 +23,8 @@ pub struct Args {
     no_ocp: bool,
 }
 
-/// The GPS scores of the bicycle ride, one row per method.
-fn gps_table(scenario: &str, runs: &[gps::GpsRun]) -> String {
-    let g = leanest_core::G;
-    let metric = |r: &gps::GpsRun, c: &str| r.eval.get(c).and_then(|p| p.metrics);
-    let mut s = String::from(
-        "| scenario | method | roll RMSE deg | roll peak deg | acc_long RMSE g | acc_lat RMSE g | fixes | time s | iterations |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
-    for r in runs {
-        let roll = metric(r, "roll");
-        let f =
-            |m: Option<f64>, k: f64, p: usize| m.map_or("-".into(), |v| format!("{:.*}", p, v * k));
-        s.push_str(&format!(
-            "| {scenario} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
-            r.method,
-            f(roll.as_ref().map(|m| m.rmse), 1.0, 2),
-            f(roll.as_ref().map(|m| m.peak), 1.0, 1),
-            f(metric(r, "acc_long").map(|m| m.rmse), 1.0 / g, 3),
-            f(metric(r, "acc_lat").map(|m| m.rmse), 1.0 / g, 3),
-            r.est.len(),
-            r.seconds,
-            match r.solver {
-                Some((n, true)) => n.to_string(),
-                Some((n, false)) => format!("{n} (not converged)"),
-                None => "-".into(),
-            }
-        ));
-    }
-    s
-}
-
-/// What a ride was like, from its truth columns.
-#[derive(Debug, Clone, Serialize)]
-pub struct RideSummary {
-    /// Scenario.
-    pub scenario: String,
-    /// Seed.
-    pub seed: u64,
-    /// Rows.
-    pub rows: usize,
-    /// Duration, s.
-    pub duration_s: f64,
-    /// Distance, m.
-    pub distance_m: f64,
-    /// Mean speed, m/s.
-    pub mean_speed: f64,
-    /// Top speed, m/s.
-    pub max_speed: f64,
-    /// Largest lean either way, degrees.
-    pub max_lean_deg: f64,
-    /// Largest roll rate, degrees/s.
-    pub max_roll_rate_deg_s: f64,
-    /// Largest lateral acceleration, g.
-    pub max_lateral_g: f64,
-    /// Hardest braking, g.
-    pub max_braking_g: f64,
-    /// Steepest slope either way, %.
-    pub max_slope_pct: f64,
-    /// Largest bank either way, degrees.
-    pub max_bank_deg: f64,
-    /// GNSS fixes in the log.
-    pub gnss_fixes: usize,
-}
-
-fn max_abs(x: Option<&[f64]>) -> f64 {
-    x.unwrap_or(&[])
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0, |m, v| m.max(v.abs()))
-}
-
-impl RideSummary {
-    /// Summarise `ride`.
-    pub fn of(ride: &Ride) -> RideSummary {
-        let g = leanest_core::G;
-        let t = ride.column("t").unwrap_or(&[]);
-        let duration_s = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);
-        let distance_m = ride
-            .column("distance_ref")
-            .and_then(|d| d.last().copied())
-            .unwrap_or(0.0);
-        let braking = ride
-            .column("acc_long_ref")
-            .unwrap_or(&[])
-            .iter()
-            .fold(0.0f64, |m, a| m.max(-a));
-        RideSummary {
-            scenario: ride.scenario.clone(),
-            seed: ride.seed,
-            rows: ride.len(),
-            duration_s,
-            distance_m,
-            mean_speed: if duration_s > 0.0 {
-                distance_m / duration_s
-            } else {
-                0.0
-            },
-            max_speed: max_abs(ride.column("speed_ref")),
-            max_lean_deg: max_abs(ride.column("roll_ref")).to_degrees(),
-            max_roll_rate_deg_s: max_abs(ride.column("gyro_x_ref")).to_degrees(),
-            max_lateral_g: max_abs(ride.column("acc_lat_ref")) / g,
-            max_braking_g: braking / g,
-            max_slope_pct: max_abs(ride.column("slope_ref")).tan() * 100.0,
-            max_bank_deg: max_abs(ride.column("bank_ref")).to_degrees(),
-            gnss_fixes: ride
-                .column("lat")
-                .unwrap_or(&[])
-                .iter()
-                .filter(|v| v.is_finite())
-                .count(),
-        }
-    }
-
-    /// A few human lines.
-    pub fn to_text(&self) -> String {
-        format!(
-            "{} (seed {}): {:.0} s, {:.2} km, speed {:.1} m/s mean / {:.1} max, lean up to {:.1} deg \
-             (roll rate {:.0} deg/s), lateral {:.2} g, braking {:.2} g, slope up to {:.1} %, bank up to {:.1} deg, \
-             {} GNSS fixes",
-            self.scenario,
-            self.seed,
-            self.duration_s,
-            self.distance_m / 1000.0,
-            self.mean_speed,
-            self.max_speed,
-            self.max_lean_deg,
-            self.max_roll_rate_deg_s,
-            self.max_lateral_g,
-            self.max_braking_g,
-            self.max_slope_pct,
-            self.max_bank_deg,
-            self.gnss_fixes
-        )
-    }
-}
-
-/// The headline table of the IMU benchmark (RMSE / peak per method and scenario).
-fn headline(markdown: &str) -> &str {
-    markdown
-        .split("\nEvery metric")
-        .next()
-        .unwrap_or(markdown)
-        .trim()
-}
-
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     use leanest_eval::bench;
-    use leanest_pipeline::imu_pipeline::{EstimatorOptions, Method};
     std::fs::create_dir_all(&args.out_dir)
         .with_context(|| format!("creating {}", args.out_dir.display()))?;
     let mut summaries = Vec::new();
@@ -213,38 +65,20 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let car_md = bench::car::markdown(&bench::car::summarise(&car));
 
     // The blend on the country ride, scored and reported against its truth.
-    let circles = scenario_named("motorcycle-circles")?;
-    let circles_ride = leanest_sim::ride::simulate(
-        circles,
-        &config_for(circles, None)?,
-        imu_opts.warping_seed,
-        100.0,
-        &mut |_| {},
-    )?;
-    let fit = bench::imu::fit_on_ride(&circles_ride, Default::default())?;
-    let country = &rides[0];
-    let opts = EstimatorOptions {
-        method: Method::Blend,
-        warping: fit.warping(),
-        ..Default::default()
-    };
-    let rows = bench::imu::run_on_ride(country, opts)?;
     let est_path = args.out_dir.join("motorcycle-country-blend.csv");
-    let mut est = leanest_io::log::Log::new(
+    let demo::CountryBlend {
+        est,
+        truth,
+        eval,
+        opts,
+    } = country_blend(
+        &rides[0],
+        &imu_opts,
         &est_path.display().to_string(),
-        rows.iter().map(|r| r[0]).collect(),
+        "motorcycle-country.csv",
     )?;
-    est.push_column("roll", rows.iter().map(|r| r[1]).collect())?;
     est.write_path(&est_path)
         .with_context(|| format!("writing {}", est_path.display()))?;
-    let truth = ride_log(country, "motorcycle-country.csv")?;
-    let eval = leanest_eval::evaluate::evaluate(
-        &est,
-        &truth,
-        &leanest_eval::evaluate::EvalOptions {
-            warmup: imu_opts.warmup_s,
-        },
-    )?;
 
     // The bicycle: roll and accelerations from its GNSS fixes alone.
     let bicycle = &rides[1];

@@ -176,7 +176,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let log = ride_log(&ride, &out.display().to_string())?;
     log.write_path(&out)
         .with_context(|| format!("writing {}", out.display()))?;
-    let summary = crate::demo::RideSummary::of(&ride);
+    let summary = leanest_eval::demo::RideSummary::of(&ride);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {

@@ -8,8 +8,8 @@
 //! describes, `t = t_est + t_first_fix - latency`, so the report and the
 //! scores compare it with the truth of that instant.
 
-use anyhow::{Context, Result};
-use leanest_eval::evaluate::{evaluate, EvalOptions, Evaluation};
+use super::DemoError;
+use crate::evaluate::{evaluate, EvalOptions, Evaluation};
 use leanest_io::log::Log;
 use leanest_io::ride::{Ride, RideRecord};
 use leanest_sim::config::SimConfig;
@@ -37,8 +37,11 @@ pub struct GpsRun {
 
 /// The fixes of `sim` as a ride (their own time stamps) and the receiver's
 /// course at each.
-fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>)> {
-    let col = |n: &str| sim.column(n).with_context(|| format!("no column {n}"));
+fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>), DemoError> {
+    let col = |n: &str| {
+        sim.column(n)
+            .ok_or_else(|| DemoError::Column(n.to_string()))
+    };
     let (t, lat, lon, alt) = (col("t")?, col("lat")?, col("lon")?, col("alt")?);
     let (speed, course) = (col("gnss_speed")?, col("course")?);
     let mut raw = Vec::new();
@@ -57,15 +60,13 @@ fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>)> {
     let ride = Ride::from_records(sim.scenario.as_str(), raw, vec![])?;
     // The cleaner may drop a fix (none expected from the simulator); the
     // course must stay one per kept record.
-    anyhow::ensure!(
-        ride.records.len() == n,
-        "the ride cleaner changed the simulated fixes: {:?}",
-        ride.repairs
-    );
+    if ride.records.len() != n {
+        return Err(DemoError::Cleaner(format!("{:?}", ride.repairs)));
+    }
     Ok((ride, cog))
 }
 
-fn to_log(est: &Estimate, t0: f64, source: &str) -> Result<Log> {
+fn to_log(est: &Estimate, t0: f64, source: &str) -> Result<Log, DemoError> {
     let mut log = Log::new(source, est.t.iter().map(|t| t + t0).collect())?;
     for (name, col) in [
         ("lat", &est.lat),
@@ -91,7 +92,7 @@ pub fn run(
     methods: &[Method],
     warmup: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Vec<GpsRun>> {
+) -> Result<Vec<GpsRun>, DemoError> {
     let (ride, course) = fixes(sim)?;
     let t0 = ride.time_origin - cfg.sensors.gnss.latency;
     let params = Params::default();
@@ -107,7 +108,7 @@ pub fn run(
             // The receiver as simulated: its noise and where it sits.
             config: CourseFitConfig {
                 speed_sigma: cfg.sensors.gnss.speed_sigma,
-                antenna: leanest_eval::bench::gps::simulated_antenna(cfg),
+                antenna: crate::bench::gps::simulated_antenna(cfg),
                 ..CourseFitConfig::default()
             },
         };
@@ -121,7 +122,11 @@ pub fn run(
             &params,
             &mut |_, done| progress((k as f64 + done) * share),
         )
-        .with_context(|| format!("GPS estimate ({name}) of {}", sim.scenario))?;
+        .map_err(|source| DemoError::Estimate {
+            method: name,
+            scenario: sim.scenario.clone(),
+            source,
+        })?;
         let seconds = started.elapsed().as_secs_f64();
         let log = to_log(&est, t0, &format!("{}-gps-{name}.csv", sim.scenario))?;
         let eval = evaluate(&log, truth, &EvalOptions { warmup })?;
