@@ -24,3 +24,12 @@ pub mod prelude {
     pub use crate::io::log::{ColumnMapping, Log};
     pub use crate::io::ride::{read_ride, Ride};
 }
+
+// The module paths of the crate before the split (`leanest::log`,
+// `leanest::imu_pipeline`, ...), so code written against them still builds.
+#[doc(hidden)]
+pub use leanest_eval::{bench, evaluate, gps_reference, report};
+#[doc(hidden)]
+pub use leanest_io::{log, preset};
+#[doc(hidden)]
+pub use leanest_pipeline::{imu_pipeline, virtual_torque};

@@ -24,7 +24,7 @@
 //! it only leads, since its pendulum already responds smoothly
 //! ([`super::Params::lean_smoothing`]). Both `tau` and `sigma` are
 //! measured for a rider from a ride with an IMU
-//! (`leanest::gps_reference::estimate_lean_lead`); GPS alone observes
+//! (`leanest_eval::gps_reference::estimate_lean_lead`); GPS alone observes
 //! neither.
 
 /// Nodes of the smoothing rule, in standard deviations: -3 to 3 in
