@@ -1,7 +1,7 @@
 //! # leanest-eval
 //!
 //! Scoring estimates against a reference ([`evaluate`]), the HTML report
-//! ([`report`]), the benchmarks ([`bench`]) and the GPS-against-IMU
+//! ([`report`]), the benchmarks ([`bench`](mod@bench)) and the GPS-against-IMU
 //! reference ([`gps_reference`]), and the demo's work apart from its
 //! printing ([`demo`]).
 //!

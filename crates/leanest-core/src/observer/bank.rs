@@ -18,7 +18,7 @@
 //!    `phi'` gives `phi''`;
 //! 2. `chi = phi + (Jxx phi'' + Cr phi' + Ms h ay_s) / Kr`.
 //!
-//! [`StaticBank`] drops the derivative terms (the steady-state roll model):
+//! `StaticBank` drops the derivative terms (the steady-state roll model):
 //! the baseline that shows what step 1 is worth.
 
 use super::differentiator::Differentiator;

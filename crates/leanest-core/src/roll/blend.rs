@@ -17,7 +17,7 @@
 //! ```
 //!
 //! **Measurements**, each a scalar update (written out for the structure of
-//! `F` and `h` in [`super::kalman`]), with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
+//! `F` and `h` in `super::kalman`), with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
 //! not change with the sample rate. Its bandwidth against a measurement is
 //! `sqrt(q_r/R_c)`: the defaults put it at 1 rad/s, Boniolo's 0.15 Hz.
 //!

@@ -25,7 +25,7 @@
 //! while small, noise-sized rates are still smoothed quadratically. It is
 //! minimised by iteratively reweighted least squares: each pass weighs an
 //! interval's quadratic penalty by `min(1, δ/|r_j|)` from the previous
-//! pass's rate `r_j` ([`HUBER_PASSES`] passes).
+//! pass's rate `r_j` (`HUBER_PASSES` passes).
 //!
 //! **The antenna's swing.** An antenna `H` m up the bike moves sideways at
 //! `H cos(φ) φ'` while the rider tips in ([`crate::antenna`]), which turns
@@ -48,7 +48,7 @@
 //! (the first pass has `β = 0`) and `<(v² κ)'>` the rate averaged over one
 //! fix interval around the rider's lean (`a_i` half the mean spacing of
 //! the neighbouring fixes; the window is clamped to the fitted span, and
-//! the lead's reach and the window to [`MAX_SWING_REACH`] knot spacings).
+//! the lead's reach and the window to `MAX_SWING_REACH` knot spacings).
 //! With the true curvature and lead the point form explains the simulated
 //! swing (0.022 rad RMS at 10 Hz on the criterium) to 0.005 rad.
 //!

@@ -187,7 +187,7 @@ fn gps_speeds(logged: &[f64], s: &[f64], t: &[f64]) -> Vec<f64> {
 const INDEPENDENT_FIX_INTERVAL: f64 = 1.0;
 
 /// `fit` for fixes `dt` s apart: a fix closer than
-/// [`INDEPENDENT_FIX_INTERVAL`] to the next carries a share `dt / T` of an
+/// `INDEPENDENT_FIX_INTERVAL` to the next carries a share `dt / T` of an
 /// independent fix's information, i.e. its error is
 /// `sigma sqrt(T / dt)`. This keeps the fit's balance of positions against
 /// the curvature penalty per second of ride, so a 10 Hz log is smoothed
