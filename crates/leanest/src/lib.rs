@@ -1,16 +1,35 @@
-//! # leanest
-//!
-//! The canonical log format, scoring against a reference, and the `leanest`
-//! command line, over the estimators of `leanest-core`, the simulator of
-//! `leanest-sim` and the GPS pipeline of `leanest-track`.
+#![doc = include_str!("../../../README.md")]
 #![warn(missing_docs)]
 
-pub mod bench;
-pub mod config;
-pub mod evaluate;
-pub mod gps_reference;
-pub mod imu_pipeline;
-pub mod log;
-pub mod preset;
-pub mod report;
-pub mod virtual_torque;
+/// The no_std core: kinematics, geodesy and the streaming estimators (one
+/// `update(sample)` per sample) for embedded use.
+pub use leanest_core as core;
+/// Scoring, reports, benchmarks and the GPS-against-IMU reference.
+pub use leanest_eval as eval;
+/// The canonical log (CSV, Parquet), presets and ride-file readers.
+pub use leanest_io as io;
+/// The simulator with virtual sensors and ground truth.
+pub use leanest_sim as sim;
+/// GPS rides, clothoid fits and the bike-rider optimal-control tracker.
+pub use leanest_track as track;
+
+pub use leanest_pipeline::{car, gps, imu};
+
+/// What most programs need, in one `use leanest::prelude::*;`.
+pub mod prelude {
+    pub use crate::car::{CarEstimate, CarOptions, Method as CarMethod};
+    pub use crate::eval::evaluate::{evaluate, EvalOptions, Evaluation, Metrics};
+    pub use crate::gps::{Estimate as GpsEstimate, GpsOptions, Method as GpsMethod};
+    pub use crate::imu::{CalibrationWindow, ImuEstimate, ImuOptions, Method as ImuMethod};
+    pub use crate::io::log::{ColumnMapping, Log};
+    pub use crate::io::ride::{read_ride, Ride};
+}
+
+// The module paths of the crate before the split (`leanest::log`,
+// `leanest::imu_pipeline`, ...), so code written against them still builds.
+#[doc(hidden)]
+pub use leanest_eval::{bench, evaluate, gps_reference, report};
+#[doc(hidden)]
+pub use leanest_io::{log, preset};
+#[doc(hidden)]
+pub use leanest_pipeline::{imu_pipeline, virtual_torque};
