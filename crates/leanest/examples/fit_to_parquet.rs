@@ -1,0 +1,58 @@
+//! A ride file (FIT, GPX, TCX, ...) through the GPS estimator to Parquet.
+//!
+//! ```sh
+//! cargo run --release -p leanest --example fit_to_parquet -- RIDE.fit OUT.parquet
+//! ```
+//!
+//! Reads the ride, estimates roll and road-plane accelerations with the
+//! defaults (the bike-rider optimal control on a road bike), and writes
+//! one row per fix with the method and its parameters in the file's
+//! footer.
+
+use leanest::io::log::{Log, Metadata};
+use leanest::prelude::*;
+use std::path::Path;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let (Some(input), Some(output)) = (args.next(), args.next()) else {
+        return Err("usage: fit_to_parquet RIDE OUT.parquet".into());
+    };
+    let ride = read_ride(Path::new(&input))?;
+    let opts = GpsOptions::default();
+    let est = leanest::gps::estimate(&ride, &opts)?;
+    for w in &est.warnings {
+        eprintln!("warning: {w}");
+    }
+
+    // Times from the first fix; every column in SI units (angles in rad).
+    let t0 = est.t.first().copied().unwrap_or(0.0);
+    let t: Vec<f64> = est.t.iter().map(|t| t - t0).collect();
+    let mut log = Log::new(&input, t)?;
+    for (name, col) in [
+        ("lat", &est.lat),
+        ("lon", &est.lon),
+        ("speed", &est.speed),
+        ("roll", &est.roll),
+        ("acc_long", &est.acc_long),
+        ("acc_lat", &est.acc_lat),
+        ("road_slope", &est.slope),
+    ] {
+        log.push_column(name, col.clone())?;
+    }
+    // 2 = the optimal control gave the roll, 1 = the steady fallback,
+    // 0 = standing.
+    log.push_column("source", est.source.iter().map(|&s| f64::from(s)).collect())?;
+    let meta = Metadata::new()
+        .method(format!("{:?}", opts.method).to_lowercase())
+        .param("mesh", opts.mesh);
+    log.write_path_with(&output, &meta)?;
+    let s = &est.summary;
+    println!(
+        "{input}: {} fixes, {:.1} km moving, OCP on {:.1} % of it -> {output}",
+        s.fixes,
+        s.moving_distance / 1000.0,
+        100.0 * s.ocp_coverage
+    );
+    Ok(())
+}
