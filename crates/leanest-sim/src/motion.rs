@@ -29,6 +29,15 @@
 //! In a steady corner the lead and the smoothing change nothing, so the
 //! balance holds exactly there (the tests check it).
 //!
+//! The balance holds for the combined centre of mass of machine and rider,
+//! `phi_c`. A rider who leans the upper body by `beta` relative to the
+//! machine (hang-off, lean-in; negative: lean-out) moves that centre, so the
+//! machine itself leans `phi = phi_c - share * beta` (a small-angle moment
+//! balance about the contact line, see [`RiderConfig::body_lean_share`]).
+//! The gyros read the machine; the `roll_cog_ref` truth column is `phi_c`.
+//! The tyre correction is kept on `phi_c` (the lean of the combined CoG
+//! over the contact patch), an approximation when the rider hangs off.
+//!
 //! ## Pitch and yaw
 //! The velocity stays along the road tangent `d` (no side slip): `d . y_b = 0`
 //! gives `sin(psi_h - psi) = tan(phi) tan(sigma)`. The body `x` axis is then
@@ -88,6 +97,8 @@ pub struct Motion {
     rates: Vec<AttitudeRates>,
     omega: Vec<Body>,
     slip_per_g: f64,
+    /// Lean of the combined centre of mass minus the machine's, rad.
+    cog_offset: Vec<f64>,
 }
 
 /// Central difference of `x` at `k` (one-sided at the ends).
@@ -179,6 +190,19 @@ impl Motion {
                 *r += amp * envelope * osc / norm;
             }
         }
+        // The rider's body lean relative to the machine (off by default).
+        let mut cog_offset = Vec::new();
+        let beta_max = rider.body_lean_deg.to_radians();
+        if beta_max != 0.0 && rider.body_lean_share != 0.0 {
+            let full = 30f64.to_radians();
+            cog_offset = roll
+                .iter()
+                .map(|&phi_c| rider.body_lean_share * beta_max * (phi_c / full).clamp(-1.0, 1.0))
+                .collect();
+            for (r, off) in roll.iter_mut().zip(&cog_offset) {
+                *r -= off;
+            }
+        }
         // Suspension pitch, semi-implicit Euler on the fine grid.
         let w = std::f64::consts::TAU * vehicle.pitch_freq_hz;
         let k_pitch = vehicle.pitch_per_g_deg.to_radians() / G;
@@ -215,7 +239,15 @@ impl Motion {
             rates,
             omega,
             slip_per_g: vehicle.slip_per_g,
+            cog_offset,
         }
+    }
+
+    /// Lean of the combined centre of mass of machine and rider at fine
+    /// sample `k`, rad: the machine's roll plus the rider's body-lean share
+    /// (equal to the machine's roll when the rider leans with it).
+    pub fn roll_cog(&self, k: usize) -> f64 {
+        self.att[k].roll + self.cog_offset.get(k).copied().unwrap_or(0.0)
     }
 
     /// Acceleration of the reference point, `a d + v^2 d'`.

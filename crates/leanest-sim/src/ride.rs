@@ -5,6 +5,7 @@ use crate::config::SimConfig;
 use crate::drive::{drive, DriveError};
 use crate::motion::Motion;
 use crate::plan::plan;
+use crate::road::Course;
 use crate::scenario::Scenario;
 use crate::sensors::{SensorError, Sensors};
 use leanest_core::geodesy::Geodetic;
@@ -82,7 +83,7 @@ const MEASURED: [&str; 15] = [
     "course",
 ];
 /// Truth columns.
-const TRUTH: [&str; 29] = [
+const TRUTH: [&str; 30] = [
     "roll_ref",
     "pitch_ref",
     "yaw_ref",
@@ -112,6 +113,7 @@ const TRUTH: [&str; 29] = [
     "gyro_z45_bias_ref",
     "lat_ref",
     "lon_ref",
+    "roll_cog_ref",
 ];
 
 /// Simulate `scenario` with `cfg` at `rate` Hz. `progress` is called with the
@@ -123,14 +125,27 @@ pub fn simulate(
     rate: f64,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Ride, SimError> {
+    simulate_course(scenario.name, &scenario.course(), cfg, seed, rate, progress)
+}
+
+/// Simulate any `course` (a population draw's, or a test's own) with `cfg`
+/// at `rate` Hz; `name` goes into [`Ride::scenario`]. [`simulate`] is this
+/// with the scenario's fixed course.
+pub fn simulate_course(
+    name: &str,
+    course: &Course,
+    cfg: &SimConfig,
+    seed: u64,
+    rate: f64,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Ride, SimError> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(SimError::Rate(rate));
     }
     let sub = (MIN_FINE_RATE / rate).ceil().max(1.0) as usize;
     let fine_dt = 1.0 / (rate * sub as f64);
-    let course = scenario.course();
     let road = &course.road;
-    let legs = plan(&course, &cfg.vehicle);
+    let legs = plan(course, &cfg.vehicle);
     let longitudinal = drive(&legs, road.length(), &cfg.vehicle, &cfg.rider, fine_dt)?;
     // Independent streams: the rider's draws never shift the sensors' ones.
     let mut rider_rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5249_4445_5221);
@@ -214,6 +229,7 @@ pub fn simulate(
             m.bias[4],
             geo.lat_deg,
             geo.lon_deg,
+            motion.roll_cog(k),
         ];
         for (c, v) in cols.iter_mut().zip(row) {
             c.push(v);
@@ -224,7 +240,7 @@ pub fn simulate(
     }
     progress(1.0);
     Ok(Ride {
-        scenario: scenario.name.to_string(),
+        scenario: name.to_string(),
         seed,
         rate,
         names: MEASURED

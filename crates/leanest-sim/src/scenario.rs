@@ -130,6 +130,24 @@ pub const SCENARIOS: &[Scenario] = &[
         brake_max: 3.5,
         course: criterium,
     },
+    Scenario {
+        name: "motorcycle-mountain",
+        description: "mountain pass: 12-40 m hairpins, grades to 10 %, bank to 8 deg, crests and dips inside corners",
+        kind: Kind::Motorcycle,
+        origin: (46.53, 10.45, 1800.0),
+        lean_max_deg: 45.0,
+        brake_max: 7.0,
+        course: motorcycle_mountain,
+    },
+    Scenario {
+        name: "bicycle-mountain",
+        description: "mountain descent at -5 to -10 %: 9-30 m hairpins, banked, crests and dips inside corners, 1 Hz GNSS",
+        kind: Kind::Bicycle,
+        origin: (45.93, 6.87, 2100.0),
+        lean_max_deg: 40.0,
+        brake_max: 4.0,
+        course: bicycle_mountain,
+    },
 ];
 
 /// Look a scenario up by name.
@@ -292,4 +310,70 @@ fn criterium() -> Course {
             .turn(14.0, 90.0, 6.0);
     }
     b.straight(100.0).build()
+}
+
+/// Mountain pass, climbing then descending: hairpins of 12 to 40 m, grades
+/// to 10 %, banked hairpins (to 8 degrees) and grade changes that fall inside
+/// the corners (a crest or a dip while leaned).
+fn motorcycle_mountain() -> Course {
+    opening(30.0, 15.0)
+        .straight(150.0)
+        .speed(22.0)
+        .grade(6.0, 80.0)
+        .straight(250.0)
+        .turn_banked(40.0, 70.0, 20.0, 4.0)
+        .straight(120.0)
+        .grade(10.0, 60.0)
+        .turn_banked(15.0, -170.0, 12.0, 8.0)
+        .straight(160.0)
+        .turn(60.0, 40.0, 20.0)
+        .straight(100.0)
+        .turn_banked(12.0, 175.0, 10.0, 8.0)
+        .straight(200.0)
+        // crest inside a left-hander: +10 % to -6 % while leaned
+        .grade(-6.0, 70.0)
+        .turn(35.0, -120.0, 15.0)
+        .straight(150.0)
+        .turn_banked(25.0, 160.0, 12.0, 6.0)
+        .grade(-10.0, 60.0)
+        .straight(220.0)
+        .turn_banked(14.0, -175.0, 10.0, 8.0)
+        .straight(180.0)
+        // dip inside a right-hander: -10 % to +4 %
+        .grade(4.0, 60.0)
+        .turn(30.0, 110.0, 15.0)
+        .straight(160.0)
+        .grade(-8.0, 80.0)
+        .turn(80.0, -50.0, 25.0)
+        .straight(200.0)
+        .turn_banked(20.0, 165.0, 12.0, 5.0)
+        .straight(250.0)
+        .grade(0.0, 80.0)
+        .straight(200.0)
+        .build()
+}
+
+/// Mountain descent on a bicycle: steeper and more varied than
+/// `bicycle-descent`, banked hairpins of 9 to 30 m, and grade changes inside
+/// corners.
+fn bicycle_mountain() -> Course {
+    let mut b = opening(200.0, 10.0).straight(60.0).grade(-6.0, 60.0).speed(15.0);
+    let hairpins: [(f64, f64, f64, f64); 6] = [
+        (12.0, 175.0, 4.0, -9.0),
+        (25.0, -150.0, 2.0, -5.0),
+        (9.0, 180.0, 6.0, -10.0),
+        (18.0, -165.0, 3.0, -7.0),
+        (30.0, 120.0, 0.0, -4.0),
+        (10.0, -180.0, 5.0, -9.0),
+    ];
+    for (i, &(radius, angle, bank, grade)) in hairpins.iter().enumerate() {
+        b = b
+            .straight(250.0 + 40.0 * i as f64)
+            .turn(80.0, -angle.signum() * 20.0, 20.0)
+            .straight(60.0)
+            // the grade change ramps in while the rider is in the hairpin
+            .grade(grade, 50.0)
+            .turn_banked(radius, angle, 8.0, bank);
+    }
+    b.straight(300.0).grade(0.0, 80.0).straight(150.0).build()
 }

@@ -87,6 +87,18 @@ pub struct RiderConfig {
     pub speed_gain: f64,
     /// Time constant of the rider's acceleration command, s (limits jerk).
     pub accel_lag: f64,
+    /// The rider's upper-body lean relative to the machine, towards the
+    /// inside of the turn, degrees, reached at 30 degrees of combined lean
+    /// and proportional below (`beta = body_lean * clamp(phi_c / 30 deg, -1, 1)`):
+    /// positive leans in or hangs off, 0 leans with the machine, negative
+    /// leans out (scooters, supermoto). 0 by default.
+    pub body_lean_deg: f64,
+    /// How much of the body lean the combined centre of mass sees:
+    /// `phi_c = phi_machine + share * beta` (small-angle moment balance about
+    /// the contact line, `share = m_r h_r / (m h)`, rider's mass and
+    /// CoG height over the whole's). The machine leans `share * beta` less
+    /// than the balance lean when the rider leans in.
+    pub body_lean_share: f64,
 }
 
 impl Default for RiderConfig {
@@ -99,6 +111,8 @@ impl Default for RiderConfig {
             roll_oscillation_fmax: 2.0,
             speed_gain: 2.0,
             accel_lag: 0.2,
+            body_lean_deg: 0.0,
+            body_lean_share: 0.0,
         }
     }
 }

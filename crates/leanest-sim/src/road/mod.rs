@@ -32,6 +32,8 @@ pub struct Road {
     bank: Profile,
     heading0: f64,
     length: f64,
+    /// Unevenness added to the slope (see [`Road::with_unevenness`]).
+    unevenness: Option<Profile>,
     /// `grid[i] = p(i * GRID)`.
     grid: Vec<Ned>,
 }
@@ -51,8 +53,29 @@ impl Road {
             bank,
             heading0,
             length,
+            unevenness: None,
             grid: Vec::new(),
         };
+        road.integrate();
+        road
+    }
+
+    /// The same road with `unevenness` (rad, a smooth profile along `s`)
+    /// added to its slope: the long-wavelength vertical unevenness a
+    /// population draw puts on a road (see `crate::population`). The slope
+    /// stays C1 when `unevenness` is a [`Profile::smooth`], so pitch rate and
+    /// the vertical acceleration stay continuous.
+    pub fn with_unevenness(mut self, unevenness: Profile) -> Road {
+        self.unevenness = Some(unevenness);
+        self.integrate();
+        self
+    }
+
+    /// Integrate the positions onto the grid.
+    fn integrate(&mut self) {
+        let road = self;
+        let length = road.length;
+        road.grid.clear();
         let n = (length / GRID).ceil() as usize + 1;
         let mut p = Ned::default();
         road.grid.reserve(n);
@@ -62,7 +85,6 @@ impl Road {
             p = road.advance(p, s0, s0 + GRID);
             road.grid.push(p);
         }
-        road
     }
 
     /// Simpson step of `p' = d(s)` from `s0` to `s1` (two sub-intervals).
@@ -99,11 +121,17 @@ impl Road {
     }
     /// Slope `sigma(s)`, rad, positive uphill.
     pub fn slope(&self, s: f64) -> f64 {
-        self.slope.value(s)
+        match &self.unevenness {
+            None => self.slope.value(s),
+            Some(u) => self.slope.value(s) + u.value(s),
+        }
     }
     /// `d sigma / ds`, rad/m.
     pub fn slope_rate(&self, s: f64) -> f64 {
-        self.slope.slope(s)
+        match &self.unevenness {
+            None => self.slope.slope(s),
+            Some(u) => self.slope.slope(s) + u.slope(s),
+        }
     }
     /// Bank `chi(s)`, rad, positive right side low.
     pub fn bank(&self, s: f64) -> f64 {

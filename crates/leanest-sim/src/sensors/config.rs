@@ -64,6 +64,15 @@ pub struct GnssConfig {
     pub speed_sigma: f64,
     /// Below this ground speed the course is frozen at its last value, m/s.
     pub min_course_speed: f64,
+    /// Gain `alpha` in (0, 1] of the receiver's own position smoothing, an
+    /// alpha-beta (constant-velocity) tracker on the noisy horizontal
+    /// positions with `beta = alpha^2 / (2 - alpha)` (Benedict-Bordner), as a
+    /// bike computer filters its fixes. 1 (the default) reports the raw fixes.
+    pub smoothing_alpha: f64,
+    /// Whether the receiver reports Doppler speed and course. `false` leaves
+    /// `gnss_speed` and `course` empty (NaN), as in a GPX file that only
+    /// keeps positions.
+    pub doppler: bool,
 }
 
 impl Default for GnssConfig {
@@ -80,6 +89,8 @@ impl Default for GnssConfig {
             vertical_tau: 60.0,
             speed_sigma: 0.1,
             min_course_speed: 0.5,
+            smoothing_alpha: 1.0,
+            doppler: true,
         }
     }
 }

@@ -29,6 +29,17 @@
 //! (an ellipsoidal height would rise by `s^2 / 2R`, 0.8 m after 3.2 km).
 //! Below `min_course_speed` the course is meaningless (the noise dominates
 //! the velocity), so the last valid course is repeated (0 before the first).
+//!
+//! **Receiver smoothing** (`smoothing_alpha < 1`, a bike computer): the noisy
+//! horizontal positions go through an alpha-beta tracker, per axis,
+//!
+//! ```text
+//! x_p = x + u T,   r = z - x_p,   x = x_p + alpha r,   u = u + beta r / T
+//! ```
+//!
+//! (`T` the fix interval, `beta = alpha^2 / (2 - alpha)`, started on the first
+//! fix at rest), and `lat`/`lon` report `x`. With `doppler = false`
+//! `gnss_speed` and `course` are NaN (a positions-only log).
 
 use super::config::{GnssConfig, MountConfig};
 use super::noise::{normal, stream, GaussMarkov};
@@ -80,6 +91,8 @@ pub struct Gnss {
     err_e: GaussMarkov,
     err_d: GaussMarkov,
     white: ChaCha8Rng,
+    /// Alpha-beta tracker state: position and rate, north and east.
+    track: Option<[f64; 4]>,
 }
 
 fn antenna(truth: &TruthSample, r: Body) -> Past {
@@ -138,6 +151,7 @@ impl Gnss {
             err_e: GaussMarkov::new(stream(seed, ID, 1), hs, cfg.horizontal_tau),
             err_d: GaussMarkov::new(stream(seed, ID, 2), vs, cfg.vertical_tau),
             white: stream(seed, ID, 3),
+            track: None,
         }
     }
 
@@ -179,16 +193,38 @@ impl Gnss {
         } else {
             self.past(target)?
         };
+        let mut interval = 0.0;
         if let Some(t0) = self.last_fix_t {
             let dt = (truth.t - t0).max(0.0);
+            interval = dt;
             self.err_n.step(dt);
             self.err_e.step(dt);
             self.err_d.step(dt);
         }
         self.last_fix_t = Some(truth.t);
         let hw = self.cfg.horizontal_white;
-        let n = state.pos.n + self.err_n.value() + self.white(hw);
-        let e = state.pos.e + self.err_e.value() + self.white(hw);
+        let mut n = state.pos.n + self.err_n.value() + self.white(hw);
+        let mut e = state.pos.e + self.err_e.value() + self.white(hw);
+        let alpha = self.cfg.smoothing_alpha;
+        if alpha < 1.0 {
+            let beta = alpha * alpha / (2.0 - alpha);
+            let x = match self.track {
+                Some([xn, un, xe, ue]) if interval > 0.0 => {
+                    let (pn, pe) = (xn + un * interval, xe + ue * interval);
+                    let (rn, re) = (n - pn, e - pe);
+                    [
+                        pn + alpha * rn,
+                        un + beta * rn / interval,
+                        pe + alpha * re,
+                        ue + beta * re / interval,
+                    ]
+                }
+                Some(x) => x,
+                None => [n, 0.0, e, 0.0],
+            };
+            self.track = Some(x);
+            (n, e) = (x[0], x[2]);
+        }
         let d = state.pos.d + self.err_d.value();
         let g = self.plane.to_geodetic(Ned { n, e, d });
         let sv = self.cfg.speed_sigma;
@@ -198,12 +234,17 @@ impl Gnss {
         if speed >= self.cfg.min_course_speed && speed > 0.0 {
             self.last_course = wrap_pi(ve.atan2(vn));
         }
+        let (gnss_speed, course) = if self.cfg.doppler {
+            (speed, self.last_course)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
         Some(GnssFix {
             lat: g.lat_deg,
             lon: g.lon_deg,
             alt: self.plane.origin().alt - d,
-            gnss_speed: speed,
-            course: self.last_course,
+            gnss_speed,
+            course,
         })
     }
 

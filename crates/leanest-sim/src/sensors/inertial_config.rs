@@ -133,6 +133,25 @@ impl GyroConfig {
             bits: 16,
         }
     }
+
+    /// A tactical-grade MEMS gyro (of the class of the ADIS16495 datasheet:
+    /// in-run bias stability 0.8 deg/h, angle random walk 0.09 deg/sqrt(h) =
+    /// 0.0015 deg/s/sqrt(Hz), +-450 deg/s): misalignment 0.05 deg and scale
+    /// 0.05 % after factory calibration, turn-on bias +-0.05 deg/s (assumed),
+    /// bias random walk 2e-5 deg/s/sqrt(s), 50 Hz bandwidth, 20 bits.
+    pub fn tactical_gyro() -> Self {
+        GyroConfig {
+            misalignment_sigma: 0.05 * DEG,
+            scale_sigma: 0.0005,
+            turn_on_bias_max: 0.05 * DEG,
+            turn_on_bias_sigma: 0.0,
+            bias_random_walk: 2e-5 * DEG,
+            noise_density: 0.0015 * DEG,
+            bandwidth: 50.0,
+            range: 450.0 * DEG,
+            bits: 20,
+        }
+    }
 }
 
 impl Default for GyroConfig {
@@ -173,6 +192,24 @@ impl AccelConfig {
             bandwidth: 40.0,
             range: 8.0 * leanest_core::G,
             bits: 16,
+        }
+    }
+
+    /// A tactical-grade MEMS accelerometer (ADIS16495 class: velocity random
+    /// walk 0.012 m/s/sqrt(h) = 2e-4 m/s^2/sqrt(Hz)): misalignment 0.05 deg,
+    /// scale 0.05 %, bias sigma 0.005 m/s^2 (assumed after calibration),
+    /// random walk 1e-5 m/s^2/sqrt(s), 50 Hz bandwidth, +-8 g, 20 bits.
+    pub fn tactical_accel() -> Self {
+        Self {
+            misalignment_sigma: 0.05 * DEG,
+            scale_sigma: 0.0005,
+            turn_on_bias_max: 0.0,
+            turn_on_bias_sigma: 0.005,
+            bias_random_walk: 1e-5,
+            noise_density: 2e-4,
+            bandwidth: 50.0,
+            range: 8.0 * leanest_core::G,
+            bits: 20,
         }
     }
 }

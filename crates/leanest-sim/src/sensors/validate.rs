@@ -88,6 +88,13 @@ impl SensorConfig {
         positive("gnss.vertical_tau", g.vertical_tau)?;
         nonneg("gnss.speed_sigma", g.speed_sigma)?;
         nonneg("gnss.min_course_speed", g.min_course_speed)?;
+        if !(g.smoothing_alpha > 0.0 && g.smoothing_alpha <= 1.0) {
+            return Err(bad(
+                "gnss.smoothing_alpha",
+                g.smoothing_alpha,
+                "must lie in (0, 1]",
+            ));
+        }
         for v in self.mount.imu_lever_arm {
             finite("mount.imu_lever_arm", v)?;
         }
