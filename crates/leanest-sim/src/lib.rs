@@ -11,6 +11,7 @@ pub mod config;
 pub mod drive;
 pub mod motion;
 pub mod plan;
+pub mod population;
 pub mod ride;
 pub mod road;
 pub mod scenario;
