@@ -194,10 +194,12 @@ impl Motion {
         let mut cog_offset = Vec::new();
         let beta_max = rider.body_lean_deg.to_radians();
         if beta_max != 0.0 && rider.body_lean_share != 0.0 {
-            let full = 30f64.to_radians();
+            // A smooth saturation: a clamp would kink the machine's roll
+            // (a step in roll rate, an impulse in roll acceleration).
+            let scale = 20f64.to_radians();
             cog_offset = roll
                 .iter()
-                .map(|&phi_c| rider.body_lean_share * beta_max * (phi_c / full).clamp(-1.0, 1.0))
+                .map(|&phi_c| rider.body_lean_share * beta_max * (phi_c / scale).tanh())
                 .collect();
             for (r, off) in roll.iter_mut().zip(&cog_offset) {
                 *r -= off;

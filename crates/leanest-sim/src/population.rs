@@ -20,10 +20,14 @@
 //! judgement, not a source. docs/populations.md has the same table.
 //!
 //! **Riders** ([`RIDER`]):
-//! - lean lead 0-0.3 s and Gaussian smoothing 0-0.2 s (issue 20; the old
-//!   single rider had 0.15 s and 0.12 s);
-//! - body lean relative to the machine at 30 deg and more of combined lean
-//!   (lean-in / hang-off positive): sport 0-15 deg (issue 20; track riders'
+//! - lean lead 0-0.3 s and Gaussian smoothing 0.02-0.2 s (issue 20 asks for
+//!   0-0.2 s; the old single rider had 0.15 s and 0.12 s). The floor is
+//!   physical: the lean follows the balance lean, whose rate steps at every
+//!   clothoid joint (`dphi/dt ~ v^3 dkappa/ds / g`, ~1.6 rad/s entering a
+//!   50 m corner at 25 m/s over 20 m); unsmoothed that is an impulse of roll
+//!   acceleration, and at 0.02 s already ~30 rad/s^2;
+//! - body lean relative to the machine, `beta = body_lean tanh(phi_c / 20 deg)`
+//!   (lean-in / hang-off positive; 90 % of it at 30 deg of combined lean): sport 0-15 deg (issue 20; track riders'
 //!   hang-off), tourer 0-8 deg, scooter -5 to 5 deg (lean-out possible),
 //!   bicycles -3 to 3 deg (all three assumed). The machine leans
 //!   `share * beta` less than the combined centre of mass, with
@@ -45,7 +49,7 @@
 //! benchmark bicycle (Meijaard et al. 2007, rear frame with rider 85 kg,
 //! `I_xx` 9.2 kg m^2, i.e. `k ~ 0.33 m`) for bicycles; widths of the ranges
 //! assumed. Tyre cross-section (crown) radius from tyre catalogues' section
-//! widths (half the width): 23-32 mm road tyres 11.5-16 mm, 2.1-2.5" MTB
+//! widths (half the width): 25-32 mm road tyres 12.5-16 mm, 2.1-2.5" MTB
 //! tyres 27-32 mm, 110/70-130/70 scooter tyres 55-65 mm, 180/55-190/55
 //! sport rear 70-95 mm (Boniolo's 0.07 m for a 180/55 at the low end, half
 //! of 190 mm at the high end). Riders 55-100 kg (assumed, adult range).
@@ -84,7 +88,7 @@
 
 use crate::config::{Origin, SimConfig};
 use crate::ride::{simulate_course, Ride, SimError};
-use crate::road::{Course, Profile, RoadBuilder};
+use crate::road::{Course, RoadBuilder, Unevenness};
 use crate::scenario::{self, Kind, Scenario};
 use crate::sensors::{AccelConfig, GnssConfig, GyroConfig, SensorConfig};
 use crate::vehicle::{RiderConfig, VehicleConfig};
@@ -201,7 +205,7 @@ pub struct RiderRanges {
 /// The rider's ranges.
 pub const RIDER: RiderRanges = RiderRanges {
     lean_lead: Span::new(0.0, 0.3),
-    lean_smoothing: Span::new(0.0, 0.2),
+    lean_smoothing: Span::new(0.02, 0.2),
     mass: Span::new(55.0, 100.0),
     roll_oscillation_deg: Span::new(0.0, 0.6),
     pedalling_sway_deg: Span::new(0.3, 1.5),
@@ -281,7 +285,7 @@ impl MachineClass {
                 rider_cog_height: s(1.0, 1.2),
                 roll_gyration: s(0.3, 0.38),
                 pitch_gyration: s(0.45, 0.6),
-                tyre_radius: s(0.0115, 0.016),
+                tyre_radius: s(0.0125, 0.016),
                 wheel_radius: s(0.33, 0.345),
                 lean_clearance_deg: s(42.0, 45.0),
                 accel_max: s(1.0, 2.0),
@@ -693,8 +697,8 @@ impl Family {
         vehicle.lean_max_deg =
             sc.lean_max_deg.min(machine.lean_clearance_deg) * RIDER.lean_use.draw(&mut r_rider);
         vehicle.accel_max = mr.accel_max.draw(&mut r_machine);
-        vehicle.brake_max =
-            mr.brake_max.draw(&mut r_machine).min(sc.brake_max) * RIDER.brake_use.draw(&mut r_rider);
+        vehicle.brake_max = mr.brake_max.draw(&mut r_machine).min(sc.brake_max)
+            * RIDER.brake_use.draw(&mut r_rider);
         vehicle.pitch_per_g_deg = mr.pitch_per_g_deg.draw(&mut r_machine);
         vehicle.pitch_freq_hz = mr.pitch_freq_hz.draw(&mut r_machine);
         let rider = draw_rider(&mut r_rider, &machine);
@@ -703,10 +707,11 @@ impl Family {
         let sensors = draw_sensors(&mut r_sens, sc.kind, &machine, imu, gnss);
         let mut course = (self.road)(&mut r_road, pace);
         let unevenness_gd = draw_log(&mut r_road, UNEVENNESS_GD);
-        course.road = course
-            .road
-            .clone()
-            .with_unevenness(unevenness(&mut r_road, &course, unevenness_gd));
+        course.road =
+            course
+                .road
+                .clone()
+                .with_unevenness(unevenness(&mut r_road, &course, unevenness_gd));
         let (lat_deg, lon_deg, alt) = sc.origin;
         Draw {
             family: self.name,
@@ -846,34 +851,24 @@ fn draw_sensors(
 
 /// The ISO 8608 unevenness as a slope perturbation after the opening (see
 /// module docs): the slope PSD of `Gd(n) = Gd(n0) (n/n0)^-2` is flat,
-/// `(2 pi n0)^2 Gd(n0)`, so 16 cosines spread evenly over the band carry
-/// amplitude `sqrt(2 G_slope dn)` each. Smoothstep knots every 2 m, faded in
-/// over 50 m after the opening.
-fn unevenness(rng: &mut impl Rng, course: &Course, gd: f64) -> Profile {
+/// `(2 pi n0)^2 Gd(n0)`, so 16 cosines, one at a random frequency in each of
+/// 16 equal sub-bands of width `dn`, carry amplitude `sqrt(2 G_slope dn)`
+/// each. Faded in over 50 m after the opening.
+fn unevenness(rng: &mut impl Rng, course: &Course, gd: f64) -> Unevenness {
     const N: usize = 16;
-    let start = opening_length(course);
-    let length = course.road.length();
     let g_slope = (std::f64::consts::TAU * 0.1).powi(2) * gd;
     let dn = (UNEVENNESS_BAND.hi - UNEVENNESS_BAND.lo) / N as f64;
     let amp = (2.0 * g_slope * dn).sqrt();
-    let comps: Vec<(f64, f64)> = (0..N)
-        .map(|i| {
-            let n = UNEVENNESS_BAND.lo + (i as f64 + rng.random_range(0.0..1.0)) * dn;
-            (n, rng.random_range(0.0..std::f64::consts::TAU))
-        })
-        .collect();
-    let mut knots = vec![(0.0, 0.0)];
-    let mut s = start;
-    while s < length {
-        let fade = ((s - start) / 50.0).min(1.0);
-        let v: f64 = comps
-            .iter()
-            .map(|&(n, ph)| (std::f64::consts::TAU * n * (s - start) + ph).cos() - ph.cos())
-            .sum();
-        knots.push((s, fade * amp * v));
-        s += 2.0;
+    Unevenness {
+        start: opening_length(course),
+        fade: 50.0,
+        waves: (0..N)
+            .map(|i| {
+                let n = UNEVENNESS_BAND.lo + (i as f64 + rng.random_range(0.0..1.0)) * dn;
+                (n, amp, rng.random_range(0.0..std::f64::consts::TAU))
+            })
+            .collect(),
     }
-    Profile::smooth(knots)
 }
 
 /// Length of the opening straight every generator starts with: 12 s at the
@@ -925,9 +920,11 @@ fn road_track(rng: &mut ChaCha8Rng, pace: f64) -> Course {
         };
         if i == sweeper_at {
             // The long fast sweeper.
-            b = b
-                .straight(u(rng, 200.0, 400.0))
-                .turn(u(rng, 200.0, 400.0), sign(rng) * u(rng, 90.0, 150.0), 60.0);
+            b = b.straight(u(rng, 200.0, 400.0)).turn(
+                u(rng, 200.0, 400.0),
+                sign(rng) * u(rng, 90.0, 150.0),
+                60.0,
+            );
         }
     }
     b.straight(400.0).build()
@@ -958,10 +955,7 @@ fn road_circles(rng: &mut ChaCha8Rng, pace: f64) -> Course {
     for lean in [10.0f64, 20.0, 30.0, 40.0, 50.0] {
         let v = (G * radius * (lean + offset).to_radians().tan()).sqrt();
         for dir in [1.0, -1.0] {
-            b = b
-                .speed(v)
-                .straight(150.0)
-                .turn(radius, dir * 720.0, 25.0);
+            b = b.speed(v).straight(150.0).turn(radius, dir * 720.0, 25.0);
         }
     }
     b.speed(10.0 * pace).straight(150.0).build()
@@ -985,7 +979,9 @@ fn road_slalom(rng: &mut ChaCha8Rng, pace: f64) -> Course {
 fn road_city(rng: &mut ChaCha8Rng, pace: f64) -> Course {
     let mut b = opening(rng, 12.0 * pace);
     for _ in 0..10 {
-        b = b.speed(u(rng, 8.0, 14.0) * pace).straight(u(rng, 60.0, 250.0));
+        b = b
+            .speed(u(rng, 8.0, 14.0) * pace)
+            .straight(u(rng, 60.0, 250.0));
         if rng.random_bool(0.2) {
             b = b.grade(u(rng, -4.0, 4.0), 40.0);
         }
@@ -996,7 +992,11 @@ fn road_city(rng: &mut ChaCha8Rng, pace: f64) -> Course {
         let r = u(rng, 10.0, 20.0);
         b = b.turn(r, sign(rng) * u(rng, 60.0, 100.0), 0.5 * r);
     }
-    b.grade(0.0, 40.0).straight(100.0).stop(u(rng, 2.0, 10.0)).straight(40.0).build()
+    b.grade(0.0, 40.0)
+        .straight(100.0)
+        .stop(u(rng, 2.0, 10.0))
+        .straight(40.0)
+        .build()
 }
 
 fn road_descent(rng: &mut ChaCha8Rng, pace: f64) -> Course {

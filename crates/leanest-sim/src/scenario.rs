@@ -357,7 +357,10 @@ fn motorcycle_mountain() -> Course {
 /// `bicycle-descent`, banked hairpins of 9 to 30 m, and grade changes inside
 /// corners.
 fn bicycle_mountain() -> Course {
-    let mut b = opening(200.0, 10.0).straight(60.0).grade(-6.0, 60.0).speed(15.0);
+    let mut b = opening(200.0, 10.0)
+        .straight(60.0)
+        .grade(-6.0, 60.0)
+        .speed(15.0);
     let hairpins: [(f64, f64, f64, f64); 6] = [
         (12.0, 175.0, 4.0, -9.0),
         (25.0, -150.0, 2.0, -5.0),

@@ -88,8 +88,8 @@ pub struct RiderConfig {
     /// Time constant of the rider's acceleration command, s (limits jerk).
     pub accel_lag: f64,
     /// The rider's upper-body lean relative to the machine, towards the
-    /// inside of the turn, degrees, reached at 30 degrees of combined lean
-    /// and proportional below (`beta = body_lean * clamp(phi_c / 30 deg, -1, 1)`):
+    /// inside of the turn, degrees: `beta = body_lean * tanh(phi_c / 20 deg)`
+    /// with `phi_c` the combined lean (76 % of it at 20 degrees, 90 % at 30):
     /// positive leans in or hangs off, 0 leans with the machine, negative
     /// leans out (scooters, supermoto). 0 by default.
     pub body_lean_deg: f64,

@@ -24,6 +24,69 @@ use leanest_core::kinematics::Ned;
 /// Grid step of the stored positions, m.
 const GRID: f64 = 1.0;
 
+/// Vertical unevenness as a slope perturbation, a sum of cosines in the
+/// arc length faded in after `start`:
+///
+/// ```text
+/// du(s) = w(x) sum_i a_i (cos(2 pi n_i x + p_i) - cos p_i),   x = s - start,
+/// w(x)  = smoothstep(x / fade)   (0 before start, 1 after start + fade)
+/// ```
+///
+/// Value and derivative are analytic (a sampled, knot-interpolated
+/// perturbation would put a kink in the slope rate at every knot, a
+/// vibration the road does not have), so the slope stays smooth.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Unevenness {
+    /// Where it starts, m.
+    pub start: f64,
+    /// Length of the fade-in, m (> 0).
+    pub fade: f64,
+    /// `(n_i, a_i, p_i)`: spatial frequency (cycles/m), slope amplitude
+    /// (rad) and phase (rad) of each cosine.
+    pub waves: Vec<(f64, f64, f64)>,
+}
+
+impl Unevenness {
+    fn fade(&self, x: f64) -> (f64, f64) {
+        let u = (x / self.fade).clamp(0.0, 1.0);
+        let dw = if (0.0..1.0).contains(&u) {
+            6.0 * u * (1.0 - u) / self.fade
+        } else {
+            0.0
+        };
+        (u * u * (3.0 - 2.0 * u), dw)
+    }
+    /// Slope perturbation at `s`, rad.
+    pub fn value(&self, s: f64) -> f64 {
+        let x = s - self.start;
+        if x <= 0.0 {
+            return 0.0;
+        }
+        let tau = std::f64::consts::TAU;
+        let sum: f64 = self
+            .waves
+            .iter()
+            .map(|&(n, a, p)| a * ((tau * n * x + p).cos() - p.cos()))
+            .sum();
+        self.fade(x).0 * sum
+    }
+    /// Its derivative along `s`, rad/m.
+    pub fn slope(&self, s: f64) -> f64 {
+        let x = s - self.start;
+        if x <= 0.0 {
+            return 0.0;
+        }
+        let tau = std::f64::consts::TAU;
+        let (w, dw) = self.fade(x);
+        let (mut sum, mut dsum) = (0.0, 0.0);
+        for &(n, a, p) in &self.waves {
+            sum += a * ((tau * n * x + p).cos() - p.cos());
+            dsum -= a * tau * n * (tau * n * x + p).sin();
+        }
+        dw * sum + w * dsum
+    }
+}
+
 /// A road: curvature, slope and bank along the arc length.
 #[derive(Debug, Clone)]
 pub struct Road {
@@ -33,7 +96,7 @@ pub struct Road {
     heading0: f64,
     length: f64,
     /// Unevenness added to the slope (see [`Road::with_unevenness`]).
-    unevenness: Option<Profile>,
+    unevenness: Option<Unevenness>,
     /// `grid[i] = p(i * GRID)`.
     grid: Vec<Ned>,
 }
@@ -60,12 +123,10 @@ impl Road {
         road
     }
 
-    /// The same road with `unevenness` (rad, a smooth profile along `s`)
-    /// added to its slope: the long-wavelength vertical unevenness a
-    /// population draw puts on a road (see `crate::population`). The slope
-    /// stays C1 when `unevenness` is a [`Profile::smooth`], so pitch rate and
-    /// the vertical acceleration stay continuous.
-    pub fn with_unevenness(mut self, unevenness: Profile) -> Road {
+    /// The same road with `unevenness` added to its slope: the
+    /// long-wavelength vertical unevenness a population draw puts on a road
+    /// (see `crate::population`).
+    pub fn with_unevenness(mut self, unevenness: Unevenness) -> Road {
         self.unevenness = Some(unevenness);
         self.integrate();
         self
@@ -114,6 +175,14 @@ impl Road {
     /// Curvature profile.
     pub fn curvature_profile(&self) -> &Profile {
         &self.curvature
+    }
+    /// Slope profile (without the unevenness).
+    pub fn slope_profile(&self) -> &Profile {
+        &self.slope
+    }
+    /// The unevenness on the slope, if any.
+    pub fn unevenness(&self) -> Option<&Unevenness> {
+        self.unevenness.as_ref()
     }
     /// Heading `psi_h(s)`, rad, unwrapped (continuous).
     pub fn heading(&self, s: f64) -> f64 {
