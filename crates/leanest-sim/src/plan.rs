@@ -8,7 +8,9 @@
 //! forward pass `v_{i+1}^2 <= v_i^2 + 2 a ds` (accelerate no harder than the
 //! engine can). Both limits shrink with the grip used in the corner, as on a
 //! friction ellipse: `a_avail = a_max * sqrt(1 - (a_lat / a_lat_max)^2)`,
-//! floored at 10 % so a plan always exists.
+//! floored at 10 % so a plan always exists. A rider who trail-brakes less
+//! (`trail_braking < 1`) brakes on a blend of that ellipse and the friction
+//! diamond `1 - a_lat / a_lat_max`, so brakes earlier and more upright.
 
 use crate::road::Course;
 use crate::vehicle::VehicleConfig;
@@ -88,8 +90,16 @@ pub fn plan(course: &Course, vehicle: &VehicleConfig) -> Vec<Leg> {
         if stop {
             v[n - 1] = 0.0;
         }
+        let t = vehicle.trail_braking.clamp(0.0, 1.0);
+        let brake_grip = |v: f64, j: usize| {
+            if t == 1.0 {
+                return grip(v, j);
+            }
+            let lat = (v * v * road.curvature(at(j)).abs() / a_lat_max).min(1.0);
+            ((1.0 - t) * (1.0 - lat) + t * (1.0 - lat * lat).sqrt()).max(0.1)
+        };
         for j in (0..n - 1).rev() {
-            let b = vehicle.brake_max * grip(v[j + 1], j + 1);
+            let b = vehicle.brake_max * brake_grip(v[j + 1], j + 1);
             v[j] = v[j].min((v[j + 1] * v[j + 1] + 2.0 * b * DS).sqrt());
         }
         for j in 0..n - 1 {

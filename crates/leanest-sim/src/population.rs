@@ -36,9 +36,10 @@
 //!   around the old default 0.4 deg); bicycle pedalling sway at the cadence
 //!   70-100 rpm (1.17-1.67 Hz; typical road cadences), 0.3-1.5 deg (assumed);
 //! - braking: the rider uses 0.7-1.0 of `min(machine, scenario)` braking and
-//!   0.8-1.0 of `min(machine clearance, scenario)` lean (assumed); the speed
-//!   plan brakes into corners along the friction ellipse, which trail-brakes
-//!   through every clothoid entry;
+//!   0.8-1.0 of `min(machine clearance, scenario)` lean (assumed); trail
+//!   braking 0-1 ([`VehicleConfig::trail_braking`]: 1 brakes along the whole
+//!   friction ellipse deep into the clothoid entry, 0 on the friction
+//!   diamond, mostly upright before the turn-in; assumed uniform);
 //! - pace: every target speed times 0.85-1.1 (assumed), speed-tracking gain
 //!   1.5-3 1/s and throttle lag 0.15-0.3 s (assumed, around 2 and 0.2).
 //!
@@ -80,7 +81,6 @@
 //!
 //! # Not modelled (yet)
 //! - a mount that is not quite rigid (only a fixed, per-axis misalignment);
-//! - a rider-specific trail-braking style beyond the friction ellipse;
 //! - the lean as a dynamic pendulum: the lean is the balance of the path's
 //!   specific force, led and smoothed, so it never over- or undershoots;
 //! - the car families (side slip, suspension pitch and roll from load
@@ -194,6 +194,8 @@ pub struct RiderRanges {
     pub brake_use: Span,
     /// Fraction of the available lean the rider uses.
     pub lean_use: Span,
+    /// Trail braking (see [`VehicleConfig::trail_braking`]).
+    pub trail_braking: Span,
     /// Target-speed factor.
     pub pace: Span,
     /// Speed-tracking gain, 1/s.
@@ -212,6 +214,7 @@ pub const RIDER: RiderRanges = RiderRanges {
     cadence_rpm: Span::new(70.0, 100.0),
     brake_use: Span::new(0.7, 1.0),
     lean_use: Span::new(0.8, 1.0),
+    trail_braking: Span::new(0.0, 1.0),
     pace: Span::new(0.85, 1.1),
     speed_gain: Span::new(1.5, 3.0),
     accel_lag: Span::new(0.15, 0.3),
@@ -701,6 +704,7 @@ impl Family {
             * RIDER.brake_use.draw(&mut r_rider);
         vehicle.pitch_per_g_deg = mr.pitch_per_g_deg.draw(&mut r_machine);
         vehicle.pitch_freq_hz = mr.pitch_freq_hz.draw(&mut r_machine);
+        vehicle.trail_braking = RIDER.trail_braking.draw(&mut r_rider);
         let rider = draw_rider(&mut r_rider, &machine);
         let imu = pick(&mut r_sens, self.imus);
         let gnss = pick(&mut r_sens, self.gnss);

@@ -25,6 +25,12 @@ pub struct VehicleConfig {
     pub pitch_damping: f64,
     /// Longitudinal tyre slip ratio per g of longitudinal acceleration.
     pub slip_per_g: f64,
+    /// How much the rider brakes while leaned (trail braking), 0 to 1: the
+    /// braking available at lateral grip use `x` is
+    /// `b_max ((1 - t) (1 - x) + t sqrt(1 - x^2))`. 1 (the default) uses the
+    /// whole friction ellipse, braking deep into the corner; 0 brakes on a
+    /// friction diamond, done mostly upright before the turn-in.
+    pub trail_braking: f64,
 }
 
 impl VehicleConfig {
@@ -43,6 +49,7 @@ impl VehicleConfig {
             pitch_freq_hz: 1.6,
             pitch_damping: 0.5,
             slip_per_g: 0.08,
+            trail_braking: 1.0,
         }
     }
 
@@ -58,6 +65,7 @@ impl VehicleConfig {
             pitch_freq_hz: 2.5,
             pitch_damping: 0.6,
             slip_per_g: 0.05,
+            trail_braking: 1.0,
         }
     }
 }

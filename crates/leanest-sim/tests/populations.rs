@@ -196,6 +196,7 @@ fn check_ranges(d: &Draw) -> Result<(), TestCaseError> {
     prop_assert!(mr.accel_max.contains(v.accel_max));
     prop_assert!(mr.pitch_per_g_deg.contains(v.pitch_per_g_deg));
     prop_assert!(mr.pitch_freq_hz.contains(v.pitch_freq_hz));
+    prop_assert!(RIDER.trail_braking.contains(v.trail_braking));
     // Sensors.
     let s = &cfg.sensors;
     prop_assert!(
@@ -602,4 +603,96 @@ fn every_family_is_kinematically_consistent() {
             .zip(cog)
             .all(|(a, b)| (b - a).abs() <= beta.abs() + 1e-12));
     }
+}
+
+// ---------------------------------------------------------------- new models
+
+/// A bike computer's alpha-beta smoothing cuts white position noise and
+/// follows a constant-velocity straight without lag; without Doppler the
+/// speed and course are empty.
+#[test]
+fn gnss_smoothing_and_doppler_switch() {
+    use leanest_sim::config::SimConfig;
+    use leanest_sim::ride::simulate_course;
+    use leanest_sim::road::RoadBuilder;
+    let course = RoadBuilder::new(30.0, 15.0).straight(3000.0).build();
+    let base = SimConfig::for_scenario(find("bicycle-criterium").unwrap());
+    let run = |alpha: f64, doppler: bool| {
+        let mut cfg = base.clone();
+        cfg.sensors.gnss.horizontal_sigma = 0.0;
+        cfg.sensors.gnss.horizontal_white = 2.0;
+        cfg.sensors.gnss.latency = 0.0;
+        cfg.sensors.gnss.smoothing_alpha = alpha;
+        cfg.sensors.gnss.doppler = doppler;
+        simulate_course("straight", &course, &cfg, 11, 10.0, &mut |_| {}).unwrap()
+    };
+    // Errors in metres after the tracker has settled (20 s).
+    let errors = |r: &Ride| {
+        let (t, lat, lon) = (col(r, "t"), col(r, "lat"), col(r, "lon"));
+        let (lat0, lon0) = (col(r, "lat_ref"), col(r, "lon_ref"));
+        let m = 6.371e6f64.to_radians();
+        let c = lat0[0].to_radians().cos();
+        (0..t.len())
+            .filter(|&k| t[k] > 20.0 && lat[k].is_finite())
+            .map(|k| ((lat[k] - lat0[k]) * m, (lon[k] - lon0[k]) * m * c))
+            .collect::<Vec<_>>()
+    };
+    let rms = |e: &[(f64, f64)]| {
+        (e.iter().map(|p| p.0 * p.0 + p.1 * p.1).sum::<f64>() / e.len() as f64).sqrt()
+    };
+    let mean = |e: &[(f64, f64)]| {
+        let n = e.len() as f64;
+        (e.iter().map(|p| p.0).sum::<f64>() / n).hypot(e.iter().map(|p| p.1).sum::<f64>() / n)
+    };
+    let (raw, smooth) = (errors(&run(1.0, true)), errors(&run(0.3, true)));
+    assert!(raw.len() > 150 && raw.len() == smooth.len());
+    // White noise of 2 m per axis: raw RMS ~2.8 m; an alpha-beta tracker
+    // with alpha = 0.3 passes well under half the variance.
+    assert!(
+        rms(&smooth) < 0.75 * rms(&raw),
+        "{} vs {}",
+        rms(&smooth),
+        rms(&raw)
+    );
+    // No lag on a straight at constant speed: the mean error is noise only
+    // (sigma of the mean ~ 2.8 m / sqrt(n) ~ 0.2 m).
+    assert!(mean(&smooth) < 0.6, "mean error {}", mean(&smooth));
+    let off = run(1.0, false);
+    let (lat, gs, course_) = (
+        col(&off, "lat"),
+        col(&off, "gnss_speed"),
+        col(&off, "course"),
+    );
+    assert!(lat.iter().filter(|x| x.is_finite()).count() > 150);
+    assert!(gs.iter().all(|x| x.is_nan()) && course_.iter().all(|x| x.is_nan()));
+}
+
+/// A rider who trail-brakes less brakes earlier: on the friction diamond
+/// the planned speed is nowhere above the ellipse's, and lower on the
+/// corner entry.
+#[test]
+fn less_trail_braking_brakes_earlier() {
+    use leanest_sim::plan::plan;
+    use leanest_sim::road::RoadBuilder;
+    use leanest_sim::vehicle::VehicleConfig;
+    let course = RoadBuilder::new(0.0, 40.0)
+        .straight(600.0)
+        .turn(60.0, 90.0, 60.0)
+        .straight(300.0)
+        .build();
+    let speeds = |t: f64| {
+        let v = VehicleConfig {
+            trail_braking: t,
+            ..VehicleConfig::motorcycle()
+        };
+        let legs = plan(&course, &v);
+        (0..1900)
+            .map(|i| legs[0].at(i as f64 * 0.5).0)
+            .collect::<Vec<_>>()
+    };
+    let (ellipse, diamond) = (speeds(1.0), speeds(0.0));
+    assert!(ellipse.iter().zip(&diamond).all(|(e, d)| d <= &(e + 1e-9)));
+    // On the clothoid entry (600-660 m) the diamond rider is slower.
+    let entry = 1200..1320;
+    assert!(entry.clone().any(|i| diamond[i] < ellipse[i] - 0.1));
 }
