@@ -75,16 +75,22 @@
 //!   0.5-2 (assumed);
 //! - GNSS: 1 Hz bike computer (2-3.5 m, 0.2-1.0 s latency incl. logging, own
 //!   alpha-beta smoothing with alpha 0.3-0.7; Zignoli realigned ~0.9 s), 1 Hz
-//!   phone (2-5 m, 0.1-0.5 s), 10 Hz logger (u-blox M8 class: 0.8-2 m CEP,
-//!   0.05-0.15 m/s), 25 Hz logger (u-blox M10 / F9 class: 0.5-1.5 m,
-//!   0.03-0.1 m/s); each with Doppler speed and course with probability 1/2.
+//!   phone (2-5 m, 0.1-0.5 s; assumed), 10 Hz logger (0.8-2 m, 0.05-0.15 m/s,
+//!   of the order of u-blox M8-class datasheet figures; widths assumed), 25 Hz
+//!   logger (0.5-1.5 m, 0.03-0.1 m/s; u-blox M10 / F9-class receivers reach
+//!   25 Hz; accuracies assumed); each with Doppler speed and course with
+//!   probability 1/2.
 //!
 //! # Not modelled (yet)
 //! - a mount that is not quite rigid (only a fixed, per-axis misalignment);
 //! - the lean as a dynamic pendulum: the lean is the balance of the path's
 //!   specific force, led and smoothed, so it never over- or undershoots;
 //! - the car families (side slip, suspension pitch and roll from load
-//!   transfer, tyre load sensitivity): the car simulator has none of them.
+//!   transfer, tyre load sensitivity): the car simulator has none of them;
+//! - road roughness below 20 m wavelength, and the vibration it causes.
+//!
+//! docs/populations.md has the tables, the tests and what the kinematic
+//! test found in the simulator.
 
 use crate::config::{Origin, SimConfig};
 use crate::ride::{simulate_course, Ride, SimError};

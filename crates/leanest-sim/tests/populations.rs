@@ -280,7 +280,7 @@ fn check_ranges(d: &Draw) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
     #[test]
     fn draws_respect_their_documented_ranges(f in 0..FAMILIES.len(), seed in any::<u64>()) {
         check_ranges(&FAMILIES[f].draw(seed))?;
