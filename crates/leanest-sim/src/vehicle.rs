@@ -25,6 +25,12 @@ pub struct VehicleConfig {
     pub pitch_damping: f64,
     /// Longitudinal tyre slip ratio per g of longitudinal acceleration.
     pub slip_per_g: f64,
+    /// How much the rider brakes while leaned (trail braking), 0 to 1: the
+    /// braking available at lateral grip use `x` is
+    /// `b_max ((1 - t) (1 - x) + t sqrt(1 - x^2))`. 1 (the default) uses the
+    /// whole friction ellipse, braking deep into the corner; 0 brakes on a
+    /// friction diamond, done mostly upright before the turn-in.
+    pub trail_braking: f64,
 }
 
 impl VehicleConfig {
@@ -43,6 +49,7 @@ impl VehicleConfig {
             pitch_freq_hz: 1.6,
             pitch_damping: 0.5,
             slip_per_g: 0.08,
+            trail_braking: 1.0,
         }
     }
 
@@ -58,6 +65,7 @@ impl VehicleConfig {
             pitch_freq_hz: 2.5,
             pitch_damping: 0.6,
             slip_per_g: 0.05,
+            trail_braking: 1.0,
         }
     }
 }
@@ -87,6 +95,18 @@ pub struct RiderConfig {
     pub speed_gain: f64,
     /// Time constant of the rider's acceleration command, s (limits jerk).
     pub accel_lag: f64,
+    /// The rider's upper-body lean relative to the machine, towards the
+    /// inside of the turn, degrees: `beta = body_lean * tanh(phi_c / 20 deg)`
+    /// with `phi_c` the combined lean (76 % of it at 20 degrees, 90 % at 30):
+    /// positive leans in or hangs off, 0 leans with the machine, negative
+    /// leans out (scooters, supermoto). 0 by default.
+    pub body_lean_deg: f64,
+    /// How much of the body lean the combined centre of mass sees:
+    /// `phi_c = phi_machine + share * beta` (small-angle moment balance about
+    /// the contact line, `share = m_r h_r / (m h)`, rider's mass and
+    /// CoG height over the whole's). The machine leans `share * beta` less
+    /// than the balance lean when the rider leans in.
+    pub body_lean_share: f64,
 }
 
 impl Default for RiderConfig {
@@ -99,6 +119,8 @@ impl Default for RiderConfig {
             roll_oscillation_fmax: 2.0,
             speed_gain: 2.0,
             accel_lag: 0.2,
+            body_lean_deg: 0.0,
+            body_lean_share: 0.0,
         }
     }
 }
