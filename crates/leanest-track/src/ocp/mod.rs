@@ -21,8 +21,10 @@
 //! # Ok::<(), leanest_track::ocp::OcpError>(())
 //! ```
 
+pub mod compare;
 pub mod continuation;
 pub mod cost;
+pub mod dump;
 pub mod integrate;
 pub mod model;
 pub mod params;

@@ -296,14 +296,17 @@ struct Span {
 
 /// One window's solve from the carried guess, else the plain steady guess,
 /// else through the curvature homotopy.
+///
+/// With a [`super::dump::capture`] on, the window's problem (from arc
+/// length `at`), the guess it started from and its outcome are recorded.
 fn solve_window(
     sub: &Track,
     p: &Params,
     plain: (Vec<State>, Vec<Control>),
     carry: &(Vec<State>, Vec<Control>),
+    at: f64,
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<super::solver::Stage, OcpError> {
-    let x0 = plain.0[0];
     let (mut gx, mut gu) = plain.clone();
     // Over the previous window's overlap its solution is a better guess
     // than the steady state (it already rides the corner there; on 10
@@ -312,10 +315,43 @@ fn solve_window(
     gx[..n].copy_from_slice(&carry.0[..n]);
     let n = carry.1.len().min(gu.len());
     gu[..n].copy_from_slice(&carry.1[..n]);
+    let t0 = std::time::Instant::now();
+    let guess = super::dump::capturing().then(|| (gx.clone(), gu.clone()));
+    let solved = solve_guess(sub, p, (gx, gu), n > 0, plain, progress);
+    if let Some((gx, gu)) = guess {
+        super::dump::record(at, sub, p, (&gx, &gu), &solved, t0.elapsed());
+    }
+    solved
+}
+
+/// One window's problem on `track` solved from `guess` (whose first state
+/// is the fixed initial state) as [`solve_windowed`] solves a window: for
+/// `bench ocp`, which times it against a general NLP solver.
+pub(super) fn solve_one_window(
+    track: &Track,
+    p: &Params,
+    guess: (Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<super::solver::Stage, OcpError> {
+    let plain = guess.clone();
+    solve_guess(track, p, guess, false, plain, progress)
+}
+
+/// [`solve_window`]'s solve from the guess `(gx, gu)`, which is `plain`
+/// with a carried part when `carried`.
+fn solve_guess(
+    sub: &Track,
+    p: &Params,
+    (gx, gu): (Vec<State>, Vec<Control>),
+    carried: bool,
+    plain: (Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<super::solver::Stage, OcpError> {
+    let x0 = plain.0[0];
     // The carried guess jumps to the steady state where the overlap
     // ends; if its rollout fails, the plain steady state is retried.
     let solved = match solve_stages(sub, p, (gx, gu), progress) {
-        Err(OcpError::Diverged(_)) if n > 0 => solve_stages(sub, p, plain, progress),
+        Err(OcpError::Diverged(_)) if carried => solve_stages(sub, p, plain, progress),
         other => other,
     };
     // Both guesses diverged (typically their rollout: a hairpin the
@@ -362,8 +398,8 @@ fn solve_span(
         gx[0] = x0;
         let base = *done;
         let mut prog = |it: usize, j: f64| progress(base + it, j);
-        let solved = solve_window(&sub, p, (gx.clone(), gu.clone()), &carry, &mut prog);
         let at = |k: usize| origin.0 + track.s(k);
+        let solved = solve_window(&sub, p, (gx.clone(), gu.clone()), &carry, at(a), &mut prog);
         let keep = b - a;
         let (wx, wu, fell_back) = match solved {
             Ok((wx, wu, conv)) => {

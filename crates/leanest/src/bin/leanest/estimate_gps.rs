@@ -120,6 +120,11 @@ pub struct Args {
     /// validation scores (`validation`).
     #[arg(long)]
     pub json: bool,
+    /// Write every window problem the optimal control solved (mesh,
+    /// curvature, speeds, parameters, warm start, solution, cost, time) as
+    /// JSON here, for `tools/ocp_ipopt.py` (`leanest_track::ocp::dump`).
+    #[arg(long, value_name = "FILE.json")]
+    pub dump_problem: Option<PathBuf>,
 }
 
 fn write_estimate(
@@ -259,7 +264,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     // The ride's own clock, so `t_log` can line the estimate up with the log
     // (and `evaluate --truth` with a simulated run).
     let time_origin = std::cell::Cell::new(0.0);
-    let mut run_on = |ride: &Ride| {
+    let run_inner = |ride: &Ride| {
         time_origin.set(ride.time_origin);
         let mut progress = |_: usize, share: f64| {
             bar.set_position((1000.0 * share).clamp(0.0, 1000.0) as u64);
@@ -291,6 +296,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
                 &mut progress,
             )
         }
+    };
+    let dumped = std::cell::RefCell::new(Vec::new());
+    let mut run_on = |ride: &Ride| {
+        let (r, problems) = leanest_track::ocp::dump::capture(|| run_inner(ride));
+        dumped.borrow_mut().extend(problems);
+        r
     };
     let mut repairs = Vec::new();
     let mut roll_ref = None;
@@ -342,6 +353,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
     };
     bar.finish_and_clear();
+    if let Some(path) = &args.dump_problem {
+        let set = leanest_track::ocp::dump::ProblemSet::new(dumped.take());
+        std::fs::write(path, serde_json::to_string(&set)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     let meta = Metadata::new()
         .source(args.ride.display().to_string())
         .method(format!("{:?}", args.method).to_lowercase())

@@ -4,6 +4,7 @@
 mod bench_car;
 mod bench_gps;
 mod bench_imu;
+mod bench_ocp;
 mod bench_real;
 mod calibrate;
 mod clothoid;
@@ -117,6 +118,8 @@ enum Bench {
     Gps(bench_gps::Args),
     /// Every real recording under a data folder through every estimator.
     Real(bench_real::Args),
+    /// The optimal-control solver against CasADi + IPOPT on the same problems.
+    Ocp(bench_ocp::Args),
 }
 
 #[derive(Subcommand, Debug)]
@@ -155,6 +158,7 @@ fn main() -> ExitCode {
         Command::Bench(Bench::Car(a)) => bench_car::run(a, ui),
         Command::Bench(Bench::Gps(a)) => bench_gps::run(a, ui),
         Command::Bench(Bench::Real(a)) => bench_real::run(a, ui),
+        Command::Bench(Bench::Ocp(a)) => bench_ocp::run(a, ui),
         Command::Clothoid(Clothoid::Fit(a)) => clothoid::run(a, ui),
     };
     match result {

@@ -1,0 +1,87 @@
+//! The Rust solver's problem as CasADi states it (`tools/ocp_ipopt.py`):
+//! the NLP's cost at the Rust solution is the Rust cost to 1e-9, and on
+//! the 300 m corner IPOPT reaches the same optimum. Skipped, with the
+//! reason printed, when the Python interpreter cannot import casadi.
+
+use leanest_track::ocp::compare::{casadi_available, compare, corner_300m, run_ipopt};
+use leanest_track::ocp::dump::ProblemDump;
+use leanest_track::ocp::Params;
+
+fn corner() -> ProblemDump {
+    let track = corner_300m(0.5).expect("track");
+    let mut d = ProblemDump::from_track("corner 300 m", &track, &Params::default());
+    d.solve().expect("solve");
+    d
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("leanest-ocp-ipopt-{}-{name}", std::process::id()))
+}
+
+#[test]
+fn python_cost_is_the_rust_cost() {
+    if let Err(why) = casadi_available() {
+        println!("skipped: {why}");
+        return;
+    }
+    // A rider on a grade, off the path and pedalling hard enough that the
+    // penalties are active: every term of the cost is exercised.
+    let track = leanest_track::ocp::Track::sample(150.0, 0.5, |s| {
+        (if s > 50.0 { -0.04 } else { 0.0 }, 0.03, 11.0)
+    })
+    .expect("track");
+    let mut hilly = ProblemDump::from_track("grade", &track, &Params::default());
+    hilly.solve().expect("solve");
+    let problems = vec![corner(), hilly];
+    let out = run_ipopt(
+        &problems,
+        &tmp("check.json"),
+        &tmp("check-out.json"),
+        &["--check"],
+    )
+    .expect("script");
+    assert_eq!(out.problems.len(), 2);
+    for (d, r) in problems.iter().zip(&out.problems) {
+        let rust = d.rust.as_ref().expect("solved");
+        assert!(rust.converged, "{}: {}", d.name, rust.status);
+        let c = &r.check;
+        let rel = c.rel_diff.expect("checked");
+        println!(
+            "{}: rust {} python {:?} rel {rel:.2e} defect {:?}",
+            d.name, rust.cost, c.python_cost, c.max_defect
+        );
+        assert!(rel <= 1e-9, "{}: {c:?}", d.name);
+        assert!(c.max_defect.expect("defect") <= 1e-9, "{}: {c:?}", d.name);
+        // And at the warm start, which is not the solution.
+        let ws = c.warm_start_cost.expect("warm");
+        let rws = d.cost(&d.warm_start);
+        assert!(
+            (ws - rws).abs() <= 1e-9 * rws.abs(),
+            "{}: warm start {ws} vs {rws}",
+            d.name
+        );
+    }
+}
+
+#[test]
+fn ipopt_finds_the_same_optimum_on_the_corner() {
+    if let Err(why) = casadi_available() {
+        println!("skipped: {why}");
+        return;
+    }
+    let d = corner();
+    let out = run_ipopt(
+        std::slice::from_ref(&d),
+        &tmp("corner.json"),
+        &tmp("corner-out.json"),
+        &["--starts", "warm"],
+    )
+    .expect("script");
+    let rows = compare(&d, &out.problems[0]);
+    assert_eq!(rows.len(), 1);
+    let r = &rows[0];
+    println!("{r:?}");
+    assert!(r.ipopt_status == "Solve_Succeeded", "{r:?}");
+    assert!(r.rel_cost_diff.abs() <= 1e-6, "{r:?}");
+    assert!(r.max_roll_diff_deg <= 0.01, "{r:?}");
+}

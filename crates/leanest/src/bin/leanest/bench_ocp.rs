@@ -1,0 +1,240 @@
+//! `leanest bench ocp --against ipopt`: the optimal-control solver against
+//! CasADi + IPOPT (`tools/ocp_ipopt.py`) on the same discretised problems
+//! (`leanest_track::ocp::{dump, compare}` hold the logic; this builds the
+//! problems: a 300 m corner, the first 1 km of the simulated criterium, the
+//! first 5 km of the simulated descent, the hardest windows of the real
+//! rides).
+
+use std::path::PathBuf;
+
+use crate::progress::Ui;
+use anyhow::{bail, Context, Result};
+use leanest::bench::gps::simulated_course_fit;
+use leanest_sim::config::SimConfig;
+use leanest_track::clothoid::{CourseFitConfig, FitMethod};
+use leanest_track::ocp::compare::{self, corner_300m, Row};
+use leanest_track::ocp::dump::{capture, ProblemDump};
+use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Method};
+use leanest_track::ocp::Params;
+use leanest_track::ride::{read_ride, Ride, RideRecord};
+
+/// The general solver compared against.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum Against {
+    /// CasADi with IPOPT and MUMPS (`pip install casadi`).
+    Ipopt,
+}
+
+/// Options of `leanest bench ocp`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The solver to compare against.
+    #[arg(long, value_enum, default_value = "ipopt")]
+    pub against: Against,
+    /// Print JSON instead of a markdown table.
+    #[arg(long)]
+    pub json: bool,
+    /// Where the problem dumps and IPOPT's answers go.
+    #[arg(long, default_value = "target/bench-ocp")]
+    pub out_dir: PathBuf,
+    /// Folder of real rides (FIT, GPX, TCX) whose hardest windows are added.
+    #[arg(long, default_value = "../shared/data/rides")]
+    pub data: PathBuf,
+    /// Only the problems whose name contains one of these.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// IPOPT's starts: warm (the Rust solver's warm start), cold.
+    #[arg(long, default_value = "warm,cold")]
+    pub starts: String,
+    /// IPOPT's iteration limit.
+    #[arg(long, default_value_t = 3000)]
+    pub max_iter: usize,
+    /// The Rust solver's stopping tolerance for the comparison (the
+    /// default 1e-3 stops where a step predicts under 0.1 % of J).
+    #[arg(long, default_value_t = 1e-3)]
+    pub tolerance: f64,
+    /// Seed of the simulated rides.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// The first window of `scenario` (seed `seed`) solved in windows of
+/// `km` with no overlap: the first `km` of the ride as the pipeline states it.
+fn simulated(scenario: &str, seed: u64, km: f64) -> Result<ProblemDump> {
+    let sc = leanest_sim::scenario::find(scenario).context("unknown scenario")?;
+    let cfg = SimConfig::for_scenario(sc);
+    let sim = leanest_sim::ride::simulate(sc, &cfg, seed, 10.0, &mut |_| {})?;
+    let col = |n: &str| sim.column(n).with_context(|| format!("no column {n}"));
+    let (t, lat, lon, alt, gs, course) = (
+        col("t")?,
+        col("lat")?,
+        col("lon")?,
+        col("alt")?,
+        col("gnss_speed")?,
+        col("course")?,
+    );
+    let rows: Vec<usize> = (0..t.len())
+        .filter(|&i| lat[i].is_finite() && lon[i].is_finite())
+        .collect();
+    let raw = rows
+        .iter()
+        .map(|&i| RideRecord {
+            alt: alt[i].is_finite().then_some(alt[i]),
+            speed: gs[i].is_finite().then_some(gs[i]),
+            ..RideRecord::at(t[i], lat[i], lon[i])
+        })
+        .collect();
+    let ride = Ride::from_records(scenario, raw, vec![])?;
+    let course: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
+    let mut p = Params::default();
+    p.solver.window = 1000.0 * km;
+    p.solver.window_overlap = 0.0;
+    let courses = Courses {
+        course: &course,
+        config: simulated_course_fit(&cfg, &CourseFitConfig::default()),
+    };
+    let (est, problems) = capture(|| {
+        estimate_with_courses(
+            &ride,
+            courses,
+            Method::Ocp,
+            FitMethod::default(),
+            0.5,
+            &p,
+            &mut |_, _| {},
+        )
+    });
+    est?;
+    let mut d = problems
+        .into_iter()
+        .next()
+        .context("the pipeline solved no window")?;
+    let got = d.mesh * (d.curvature.len() - 1) as f64;
+    if (got - 1000.0 * km).abs() > 1.0 {
+        bail!("{scenario}: first window {got:.0} m, not {km} km");
+    }
+    d.name = format!("{scenario} seed {seed}, first {km} km");
+    Ok(d)
+}
+
+/// Every window of every ride in `dir`, solved as `estimate gps` does.
+fn real_windows(dir: &std::path::Path, ui: &Ui, json: bool) -> Result<Vec<ProblemDump>> {
+    let mut out = Vec::new();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let e = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+            ["fit", "gpx", "tcx"].contains(&e.to_ascii_lowercase().as_str())
+        })
+        .collect();
+    files.sort();
+    for f in files {
+        let Ok(ride) = read_ride(&f) else {
+            ui.tell(&format!("{}: not readable, skipped", f.display()), json);
+            continue;
+        };
+        let p = Params::default();
+        let course = ride.courses();
+        let (est, problems) = capture(|| {
+            if course.iter().any(|c| c.is_finite()) {
+                let courses = Courses {
+                    course: &course,
+                    config: CourseFitConfig::default(),
+                };
+                estimate_with_courses(
+                    &ride,
+                    courses,
+                    Method::Ocp,
+                    FitMethod::default(),
+                    0.5,
+                    &p,
+                    &mut |_, _| {},
+                )
+            } else {
+                estimate(
+                    &ride,
+                    Method::Ocp,
+                    FitMethod::default(),
+                    0.5,
+                    &p,
+                    &mut |_, _| {},
+                )
+            }
+        });
+        if let Err(e) = est {
+            ui.tell(&format!("{}: {e}, skipped", f.display()), json);
+            continue;
+        }
+        let name = f
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        for mut d in problems {
+            d.name = format!("{name} {}", d.name);
+            out.push(d);
+        }
+    }
+    Ok(out)
+}
+
+/// Run the benchmark.
+pub fn run(args: Args, ui: Ui) -> Result<()> {
+    let Against::Ipopt = args.against;
+    let casadi = compare::casadi_available().map_err(anyhow::Error::msg)?;
+    std::fs::create_dir_all(&args.out_dir)?;
+    let mut problems = vec![ProblemDump::from_track(
+        "corner 300 m",
+        &corner_300m(0.5)?,
+        &Params::default(),
+    )];
+    problems.push(simulated("bicycle-criterium", args.seed, 1.0)?);
+    problems.push(simulated("bicycle-descent", args.seed, 5.0)?);
+    if args.data.is_dir() {
+        let windows = real_windows(&args.data, &ui, args.json)?;
+        let picked = compare::hardest_windows(&windows);
+        for (why, d) in picked {
+            let mut d = d.clone();
+            d.name = format!("{} ({why})", d.name);
+            problems.push(d);
+        }
+    } else {
+        ui.tell(
+            &format!("no rides in {}: real windows skipped", args.data.display()),
+            args.json,
+        );
+    }
+    problems
+        .retain(|d| args.only.is_empty() || args.only.iter().any(|o| d.name.contains(o.as_str())));
+    let mut rows: Vec<Row> = Vec::new();
+    for (i, d) in problems.iter_mut().enumerate() {
+        d.params.solver.tolerance = args.tolerance;
+        d.params.solver.max_iterations = d.params.solver.max_iterations.max(1000);
+        d.solve()?;
+        let r = d.rust.as_ref().context("solved")?;
+        ui.tell(
+            &format!(
+                "{}: ours {} in {} iterations, J = {:.10}, {:.3} s; IPOPT (casadi {casadi})...",
+                d.name, r.status, r.iterations, r.cost, r.solve_s
+            ),
+            args.json,
+        );
+        let dump = args.out_dir.join(format!("problem-{i}.json"));
+        let out = args.out_dir.join(format!("ipopt-{i}.json"));
+        let max_iter = args.max_iter.to_string();
+        let answer = compare::run_ipopt(
+            std::slice::from_ref(d),
+            &dump,
+            &out,
+            &["--starts", &args.starts, "--max-iter", &max_iter],
+        )
+        .map_err(anyhow::Error::msg)?;
+        let a = answer.problems.first().context("no answer")?;
+        rows.extend(compare::compare(d, a));
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        print!("{}", compare::table(&rows));
+    }
+    Ok(())
+}
