@@ -19,7 +19,14 @@ min_speed) and the terminal cost. The model's domain (v >= min_speed,
 cos(alpha) > 0.1, 1 - n k > 0.05), where the Rust solver's trial steps
 stop, is stated as simple bounds; they are inactive at a solution.
 
-IPOPT uses the exact Hessian of the Lagrangian from CasADi.
+IPOPT uses the exact Hessian of the Lagrangian from CasADi. By default
+(`--formulation slack`) each exterior penalty rho h (z)+^2 is handed to it
+in its smooth, equivalent form: a slack s >= 0 with s >= z (both signs for
+the |.| terms) costing rho h s^2, whose minimum over s is the penalty.
+`--formulation penalty` passes the max() terms as written. The one
+non-smooth part of the statement left is the power scale's switch at
+W_n = 0 (power_max above, brake_power_max below): `--smooth-power EPS`
+rounds it, as a diagnostic of a DIFFERENT problem (its cost check fails).
 
     python3 tools/ocp_ipopt.py DUMP.json --check      # cost at the Rust solution
     python3 tools/ocp_ipopt.py DUMP.json -o OUT.json  # solve (warm and cold)
@@ -52,9 +59,15 @@ def acc_long(x, slope, p):
     """v_dot, model.rs acc_long (power scale by the sign of W_n)."""
     v, w = x[V], x[POWER]
     m = p["mass"]
-    pw = ca.if_else(w >= 0, p["power_max"], p["brake_power_max"])
+    a, b = p["power_max"], p["brake_power_max"]
+    eps = p.get("_smooth_power", 0.0)
+    if eps > 0:
+        # Diagnostic only (--smooth-power): NOT the Rust problem.
+        force = 0.5 * (a + b) * w - 0.5 * (b - a) * (ca.sqrt(w * w + eps * eps) - eps)
+    else:
+        force = w * ca.if_else(w >= 0, a, b)
     return (
-        w * pw / v
+        force / v
         - m * p["gravity"] * (p["rolling_resistance"] * ca.cos(slope) + ca.sin(slope))
         - p["drag"] * v * v
     ) / m
@@ -128,6 +141,45 @@ def stage_cost(x, u, k, slope, vref, h, p):
     return dt * run + w["penalty"] * h * pen
 
 
+def running_cost(x, u, k, vref, h, p):
+    """The stage cost without its penalties (dt times the running terms)."""
+    w = p["weights"]
+    n, a, v = x[N_], x[ALPHA], x[V]
+    dt = h / (v * ca.cos(a) / (1 - n * k))
+    steer_scale = w["steer_rate"] * p["steer_rate_max"] / p["steer_max"]
+    power_scale = w["power_rate"] * p["power_rate_max"] / p["power_max"]
+    run = (
+        ((v - vref) / w["speed"]) ** 2
+        + (n / w["lateral"]) ** 2
+        + (u[0] / steer_scale) ** 2
+        + (u[1] / power_scale) ** 2
+    )
+    if w["time"] > 0:
+        run = run + w["time"]
+    return dt * run
+
+
+def penalty_pieces(x, slope, p):
+    """The penalties as (term, z): term j costs rho h max(0, z over its pieces)^2."""
+    dn, pw, phi, v = x[DELTA], x[POWER], x[PHI], x[V]
+    ay = v * v * dn * p["steer_max"] / p["wheelbase"]
+    ax = acc_long(x, slope, p)
+    return [
+        (0, dn - 1),
+        (0, -dn - 1),
+        (1, pw - 1),
+        (1, -pw - 1),
+        (2, pw - power_cap(phi, p)),
+        (3, ay / p["acc_lat_max"] - 1),
+        (3, -ay / p["acc_lat_max"] - 1),
+        (4, ax / p["acc_long_max"] - 1),
+        (4, -ax / p["acc_long_max"] - 1),
+    ]
+
+
+N_PEN = 5
+
+
 def terminal_cost(x, p):
     wt = p["weights"]["terminal_roll"]
     return wt * (x[PHI] ** 2 + x[PHI_DOT] ** 2)
@@ -136,10 +188,11 @@ def terminal_cost(x, p):
 class Nlp:
     """The discretised problem of one dump as CasADi functions."""
 
-    def __init__(self, prob, expand=True):
+    def __init__(self, prob, expand=True, slack=True, smooth_power=0.0):
         t0 = time.perf_counter()
         self.prob = prob
-        p = prob["params"]
+        p = dict(prob["params"])
+        p["_smooth_power"] = smooth_power
         self.p = p
         h = float(prob["mesh"])
         kap = [float(c) for c in prob["curvature"]]
@@ -169,11 +222,32 @@ class Nlp:
         xk = X[:, :nk]
         J = ca.sum2(self.stage_map(xk, U, self.K0, self.B0, self.VR)) + term(X[:, nk])
         g = X[:, 1:] - self.step_map(xk, U, self.K0, self.K1, self.B0, self.B1)
-        self.wvec = ca.vertcat(ca.vec(X), ca.vec(U))
-        self.J = J
-        self.g = ca.vec(g)
         self.cost_fn = ca.Function("J", [X, U], [J])
         self.defect_fn = ca.Function("g", [X, U], [g])
+        self.wvec = ca.vertcat(ca.vec(X), ca.vec(U))
+        self.g = ca.vec(g)
+        self.J = J
+        self.slack = slack
+        self.n_slack = 0
+        if slack:
+            # The same problem, smooth: rho h (max_i z_i)+^2 is min over s >= 0,
+            # s >= z_i of rho h s^2 (the |.| terms split into their two signs).
+            sv = ca.SX.sym("s", N_PEN)
+            pieces = penalty_pieces(x, b0, p)
+            gi = ca.Function("gi", [x, sv, b0], [ca.vertcat(*[sv[j] - z for j, z in pieces])]).map(nk)
+            run = ca.Function("run", [x, u, k0, vr], [running_cost(x, u, k0, vr, h, p)]).map(nk)
+            S = ca.MX.sym("S", N_PEN, nk)
+            self.J = (
+                ca.sum2(run(xk, U, self.K0, self.VR))
+                + p["weights"]["penalty"] * h * ca.sumsqr(S)
+                + term(X[:, nk])
+            )
+            self.g_in = ca.vec(gi(xk, S, self.B0))
+            self.n_slack = N_PEN * nk
+            self.wvec = ca.vertcat(self.wvec, ca.vec(S))
+            self.pieces_map = ca.Function(
+                "pz", [x, b0], [ca.vertcat(*[ca.fmax(0, ca.mmax(ca.vertcat(*[z for j, z in pieces if j == t]))) for t in range(N_PEN)])]
+            ).map(nk)
 
         # Bounds: x0 fixed, the model's domain elsewhere (inactive at a solution).
         inf = math.inf
@@ -192,13 +266,16 @@ class Nlp:
             lbx[i, 0] = ubx[i, 0] = self.x0[i]
         self.lbx = ca.vertcat(ca.vec(lbx), -inf * ca.DM.ones(NU * nk))
         self.ubx = ca.vertcat(ca.vec(ubx), inf * ca.DM.ones(NU * nk))
+        self.lbx = ca.vertcat(self.lbx, ca.DM.zeros(self.n_slack))
+        self.ubx = ca.vertcat(self.ubx, inf * ca.DM.ones(self.n_slack))
         self.expand = expand
         self.solver = None
         self.build_s = time.perf_counter() - t0
 
     def make_solver(self, opts):
         t0 = time.perf_counter()
-        nlp = {"x": self.wvec, "f": self.J, "g": self.g}
+        g = ca.vertcat(self.g, self.g_in) if self.slack else self.g
+        nlp = {"x": self.wvec, "f": self.J, "g": g}
         o = {
             "expand": self.expand,
             "print_time": False,
@@ -237,11 +314,19 @@ class Nlp:
     def solve(self, start):
         X, U = self.mats(start)
         w0 = ca.vertcat(ca.vec(X), ca.vec(U))
+        lbg, ubg = 0, 0
+        if self.slack:
+            # The slacks start at the penalties' own values (feasible).
+            s0 = self.pieces_map(X[:, : self.nk], self.B0)
+            w0 = ca.vertcat(w0, ca.vec(s0))
+            ng, ni = self.g.shape[0], self.g_in.shape[0]
+            lbg = ca.DM.zeros(ng + ni)
+            ubg = ca.vertcat(ca.DM.zeros(ng), math.inf * ca.DM.ones(ni))
         t0 = time.perf_counter()
-        r = self.solver(x0=w0, lbx=self.lbx, ubx=self.ubx, lbg=0, ubg=0)
+        r = self.solver(x0=w0, lbx=self.lbx, ubx=self.ubx, lbg=lbg, ubg=ubg)
         solve_s = time.perf_counter() - t0
         st = self.solver.stats()
-        w = r["x"]
+        w = r["x"][: NX * (self.nk + 1) + NU * self.nk]
         nxv = NX * (self.nk + 1)
         Xs = ca.reshape(w[:nxv], NX, self.nk + 1)
         Us = ca.reshape(w[nxv:], NU, self.nk)
@@ -253,8 +338,8 @@ class Nlp:
             "status": st.get("return_status", "?"),
             "success": bool(st.get("success", False)),
             "iterations": int(st.get("iter_count", -1)),
-            "cost": float(r["f"]),
-            "cost_recomputed": self.cost(traj),
+            "cost": self.cost(traj),
+            "nlp_objective": float(r["f"]),
             "max_defect": self.defect(traj),
             "solve_s": solve_s,
             "ipopt_wall_s": float(st.get("t_wall_total", float("nan"))),
@@ -302,6 +387,19 @@ def main(argv=None):
     ap.add_argument("--max-iter", type=int, default=3000)
     ap.add_argument("--print-level", type=int, default=0)
     ap.add_argument("--adaptive", action="store_true", help="IPOPT's adaptive barrier update")
+    ap.add_argument(
+        "--formulation",
+        choices=["slack", "penalty"],
+        default="slack",
+        help="penalties as smooth slack constraints (the same problem; default) or as written",
+    )
+    ap.add_argument(
+        "--smooth-power",
+        type=float,
+        default=0.0,
+        metavar="EPS",
+        help="diagnostic, NOT the Rust problem: round the power scale's switch at W_n = 0 over EPS",
+    )
     ap.add_argument("--no-expand", action="store_true", help="keep the MX graph (slower)")
     opts = ap.parse_args(argv)
 
@@ -316,7 +414,12 @@ def main(argv=None):
         if opts.problem and i not in opts.problem:
             continue
         t0 = time.perf_counter()
-        nlp = Nlp(prob, expand=not opts.no_expand)
+        nlp = Nlp(
+            prob,
+            expand=not opts.no_expand,
+            slack=opts.formulation == "slack",
+            smooth_power=opts.smooth_power,
+        )
         res = {"name": prob["name"], "index": i, "nodes": nlp.nk + 1, "check": check(nlp)}
         c = res["check"]
         if "rel_diff" in c and not (c["rel_diff"] <= 1e-9 and c["max_defect"] <= 1e-9):

@@ -56,8 +56,11 @@ pub struct IpoptRun {
     pub success: bool,
     /// IPOPT iterations.
     pub iterations: i64,
-    /// Objective at IPOPT's solution (null when not finite).
+    /// The problem's cost at IPOPT's solution (null when not finite).
     pub cost: Option<f64>,
+    /// IPOPT's objective there (with `--formulation slack` the slacks'
+    /// share, equal to the penalties at a solution).
+    pub nlp_objective: Option<f64>,
     /// Largest dynamics violation at its solution.
     pub max_defect: Option<f64>,
     /// Wall time of the IPOPT call alone, s.
@@ -202,6 +205,27 @@ pub struct Row {
     pub time_ratio: f64,
     /// The script's cost at the Rust solution against the Rust cost.
     pub cost_check_rel: f64,
+    /// The Rust solver run to a tight tolerance ([`with_tight`]): status.
+    pub tight_status: String,
+    /// Its iterations.
+    pub tight_iterations: usize,
+    /// Its cost.
+    pub tight_cost: f64,
+    /// Its solve time, s.
+    pub tight_s: f64,
+    /// `(ipopt - tight) / |tight|`.
+    pub rel_cost_diff_tight: f64,
+}
+
+/// `rows` with the Rust solver's outcome at a tight tolerance.
+pub fn with_tight(rows: &mut [Row], tight: &super::dump::RustSolve) {
+    for r in rows {
+        r.tight_status = tight.status.clone();
+        r.tight_iterations = tight.iterations;
+        r.tight_cost = tight.cost;
+        r.tight_s = tight.solve_s;
+        r.rel_cost_diff_tight = (r.ipopt_cost - tight.cost) / tight.cost.abs();
+    }
 }
 
 /// The rows of one problem (one per IPOPT start).
@@ -243,6 +267,11 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
                 max_speed_diff: diff(V),
                 time_ratio: run.solve_s / rust_s,
                 cost_check_rel: ipopt.check.rel_diff.unwrap_or(nan),
+                tight_status: String::new(),
+                tight_iterations: 0,
+                tight_cost: nan,
+                tight_s: nan,
+                rel_cost_diff_tight: nan,
             }
         })
         .collect()
@@ -251,11 +280,11 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
 /// The rows as a markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | rel. diff | max roll diff deg | max speed diff m/s | time ratio |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|\n",
+        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | rel. diff | max roll diff deg | max speed diff m/s | time ratio | ours tight: it, ms, J | rel. diff to tight |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.1e} | {:.1e} | {:.1e} | {:.0}x |\n",
+            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.1e} | {:.1e} | {:.1e} | {:.0}x | {}, {}, {:.1}, {:.9} | {:.1e} |\n",
             r.problem,
             r.length_m / 1000.0,
             r.start,
@@ -272,15 +301,23 @@ pub fn table(rows: &[Row]) -> String {
             r.max_roll_diff_deg,
             r.max_speed_diff,
             r.time_ratio,
+            r.tight_status,
+            r.tight_iterations,
+            1000.0 * r.tight_s,
+            r.tight_cost,
+            r.rel_cost_diff_tight,
         ));
     }
     s
 }
 
-/// The two hardest of `windows` (each with why): one the ride's solve did
-/// not converge on, if any; else the one with the slowest turn (lowest
-/// reference speed where the curvature is at least 0.05 1/m, radius 20 m);
-/// then the one with the tightest turn (largest |curvature|).
+/// The hardest of `windows` (each with why, at most three): one the ride's
+/// solve did not converge on, if any; one ending at a stop (its last
+/// node's reference speed under half the one before: such a window could
+/// not be started before the warm start ignored that node); the one with
+/// the slowest turn (lowest reference speed where the curvature is at
+/// least 0.05 1/m, radius 20 m); the one with the tightest turn (largest
+/// |curvature|).
 pub fn hardest_windows<'a>(windows: &'a [ProblemDump]) -> Vec<(String, &'a ProblemDump)> {
     let failed = windows
         .iter()
@@ -303,7 +340,7 @@ pub fn hardest_windows<'a>(windows: &'a [ProblemDump]) -> Vec<(String, &'a Probl
     let mut out: Vec<(String, &'a ProblemDump)> = Vec::new();
     let mut push = |why: String, d: Option<&'a ProblemDump>| {
         if let Some(d) = d {
-            if out.len() < 2 && !out.iter().any(|(_, o)| o.name == d.name) {
+            if out.len() < 3 && !out.iter().any(|(_, o)| o.name == d.name) {
                 out.push((why, d));
             }
         }
@@ -311,6 +348,20 @@ pub fn hardest_windows<'a>(windows: &'a [ProblemDump]) -> Vec<(String, &'a Probl
     if let Some(d) = failed {
         let status = d.rust.as_ref().map_or("", |r| r.status.as_str());
         push(format!("failed in the ride's solve: {status}"), Some(d));
+    }
+    let stop_drop = |d: &ProblemDump| {
+        let n = d.speed_ref.len();
+        d.speed_ref[n - 1] / d.speed_ref[n - 2]
+    };
+    if let Some(d) = by(&stop_drop).filter(|d| stop_drop(d) < 0.5) {
+        push(
+            format!(
+                "ends at a stop, {:.1} -> {:.1} m/s in the last interval",
+                d.speed_ref[d.speed_ref.len() - 2],
+                d.speed_ref[d.speed_ref.len() - 1]
+            ),
+            Some(d),
+        );
     }
     if let Some(d) = by(&slowest_turn) {
         push(format!("slowest turn, {:.1} m/s", slowest_turn(d)), Some(d));

@@ -72,6 +72,11 @@ impl Trajectory {
     }
 }
 
+/// A number that JSON wrote as `null` (serde_json writes NaN so) as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 /// How the Rust solver ended on a problem.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RustSolve {
@@ -85,10 +90,13 @@ pub struct RustSolve {
     pub solve_s: f64,
     /// The cost J at the solution, as the solver evaluates it
     /// ([`super::solver`]'s trajectory cost); NaN when it diverged.
+    #[serde(deserialize_with = "nan_if_null")]
     pub cost: f64,
     /// Predicted decrease of a further full step.
+    #[serde(deserialize_with = "nan_if_null")]
     pub predicted_decrease: f64,
     /// Largest |dJ/du_k| / h.
+    #[serde(deserialize_with = "nan_if_null")]
     pub kkt_residual: f64,
     /// The solution (absent when it diverged).
     pub solution: Option<Trajectory>,
@@ -325,9 +333,18 @@ mod tests {
         assert!(rust.converged, "{}", rust.status);
         let text = serde_json::to_string(&ProblemSet::new(vec![d.clone()])).expect("json");
         let back: ProblemSet = serde_json::from_str(&text).expect("parse");
-        assert_eq!(back.problems[0], d);
-        let sol = rust.solution.expect("solution");
-        assert_eq!(d.cost(&sol), rust.cost);
+        let b = &back.problems[0];
+        assert_eq!(back.format, FORMAT);
+        assert_eq!((b.name.as_str(), b.params), (d.name.as_str(), d.params));
+        assert_eq!(b.curvature.len(), d.curvature.len());
+        assert_eq!(d.cost(rust.solution.as_ref().expect("solution")), rust.cost);
+        // The cost survives the decimal round trip (to its last digits).
+        let sol = b
+            .rust
+            .as_ref()
+            .and_then(|r| r.solution.as_ref())
+            .expect("parsed");
+        assert!((b.cost(sol) - rust.cost).abs() <= 1e-12 * rust.cost);
     }
 
     #[test]
@@ -346,13 +363,10 @@ mod tests {
         .expect("track");
         let (r, got) = capture(|| super::super::solve(&t, &p, &mut |_, _| {}));
         r.expect("solve");
-        assert_eq!(
-            got.len(),
-            2,
-            "{:?}",
-            got.iter().map(|g| &g.name).collect::<Vec<_>>()
-        );
-        assert_eq!(got[1].start, 100.0);
+        // 0-120, 100-220 and the last, 200-250 m.
+        let names: Vec<_> = got.iter().map(|g| &g.name).collect();
+        assert_eq!(got.len(), 3, "{names:?}");
+        assert_eq!((got[1].start, got[2].start), (100.0, 200.0));
         assert!(got
             .iter()
             .all(|g| g.rust.as_ref().is_some_and(|r| r.converged)));

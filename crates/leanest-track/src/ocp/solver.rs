@@ -37,7 +37,11 @@ pub(super) fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
 /// could not accelerate. With the paper's 1200 W at 13 m/s the rider brakes
 /// at most ~1.1 m/s^2 on the level (0.4 m/s^2 at -7 %), far below a real
 /// rider's 3-4 m/s^2 before a hairpin: the raw GPS speed is no guess the
-/// dynamics can follow.
+/// dynamics can follow. The last node's speed is no target either (the cost
+/// has no stage there): a segment of the shared ELEMNT ride ends with its
+/// reference dropping from 3.5 m/s to the 1 m/s floor in the last 0.5 m, a
+/// guess braking there could not be rolled out, and the window could not be
+/// solved at all (IPOPT solved it in 11 iterations; `bench ocp`).
 fn reachable_speed(track: &Track, p: &Params) -> Vec<f64> {
     let nk = track.intervals();
     let h = track.mesh;
@@ -48,6 +52,12 @@ fn reachable_speed(track: &Track, p: &Params) -> Vec<f64> {
     };
     let vmin = 2.0 * p.solver.min_speed;
     let mut v: Vec<f64> = (0..=nk).map(|k| speed_ref(track, k, p)).collect();
+    // The cost tracks the speed at the stages k < N only: the last node's
+    // reference (at a segment's end often the stop it ends at) is no target,
+    // and a guess braking to it in one interval cannot be rolled out.
+    if nk > 0 {
+        v[nk] = v[nk - 1];
+    }
     for k in (0..nk).rev() {
         let vn = v[k + 1];
         let dec = (p.brake_power_max / vn + resist(k + 1, vn)) / m;
@@ -291,6 +301,21 @@ pub(super) fn solve_stage(
 mod tests {
     use super::*;
     use crate::ocp::model::{ALPHA, N};
+
+    /// A segment ending at a stop: the reference drops from 5 m/s to the
+    /// floor at the last node only, which no stage cost sees. The guess
+    /// used to brake there within 0.5 m and its rollout left the model's
+    /// domain ("the warm start could not be rolled out").
+    #[test]
+    fn a_stop_at_the_last_node_is_no_target() {
+        let p = Params::default();
+        let t =
+            Track::sample(100.0, 0.5, |s| (0.0, 0.0, if s > 99.9 { 0.0 } else { 5.0 })).unwrap();
+        let (xs, _) = warm_start(&t, &p);
+        assert_eq!(xs[t.intervals()][V], xs[t.intervals() - 1][V]);
+        let sol = solve(&t, &p, &mut |_, _| {}).expect("solved");
+        assert!(sol.convergence.converged);
+    }
 
     #[test]
     fn warm_start_sits_on_the_path() {

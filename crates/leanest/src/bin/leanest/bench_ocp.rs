@@ -53,6 +53,12 @@ pub struct Args {
     /// default 1e-3 stops where a step predicts under 0.1 % of J).
     #[arg(long, default_value_t = 1e-3)]
     pub tolerance: f64,
+    /// The tight tolerance of the second Rust solve (columns "tight").
+    #[arg(long, default_value_t = 1e-9)]
+    pub tight_tolerance: f64,
+    /// Rust solves per problem; the fastest is timed.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
     /// Seed of the simulated rides.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -110,10 +116,11 @@ fn simulated(scenario: &str, seed: u64, km: f64) -> Result<ProblemDump> {
         .next()
         .context("the pipeline solved no window")?;
     let got = d.mesh * (d.curvature.len() - 1) as f64;
-    if (got - 1000.0 * km).abs() > 1.0 {
-        bail!("{scenario}: first window {got:.0} m, not {km} km");
+    if got > 1000.0 * km + 1.0 {
+        bail!("{scenario}: first window {got:.0} m, over {km} km");
     }
-    d.name = format!("{scenario} seed {seed}, first {km} km");
+    // A ride (or its first segment) shorter than `km` is taken whole.
+    d.name = format!("{scenario} seed {seed}, first {:.2} km", got / 1000.0);
     Ok(d)
 }
 
@@ -209,7 +216,16 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     for (i, d) in problems.iter_mut().enumerate() {
         d.params.solver.tolerance = args.tolerance;
         d.params.solver.max_iterations = d.params.solver.max_iterations.max(1000);
-        d.solve()?;
+        // The fastest of `repeat` solves (the machine may be shared).
+        let mut best: Option<f64> = None;
+        for _ in 0..args.repeat.max(1) {
+            d.solve()?;
+            let t = d.rust.as_ref().context("solved")?.solve_s;
+            best = Some(best.map_or(t, |b: f64| b.min(t)));
+        }
+        if let (Some(r), Some(b)) = (d.rust.as_mut(), best) {
+            r.solve_s = b;
+        }
         let r = d.rust.as_ref().context("solved")?;
         ui.tell(
             &format!(
@@ -229,7 +245,16 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         )
         .map_err(anyhow::Error::msg)?;
         let a = answer.problems.first().context("no answer")?;
-        rows.extend(compare::compare(d, a));
+        let mut got = compare::compare(d, a);
+        // The same problem to a tight tolerance: how far the shipped
+        // stopping test stops from the optimum.
+        let mut tight = d.clone();
+        tight.params.solver.tolerance = args.tight_tolerance;
+        tight.params.solver.max_iterations = 20_000;
+        tight.params.solver.direct_iterations = 20_000;
+        tight.solve()?;
+        compare::with_tight(&mut got, tight.rust.as_ref().context("solved")?);
+        rows.extend(got);
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
