@@ -40,6 +40,9 @@ pub struct Args {
     /// Folder of real rides (FIT, GPX, TCX) whose hardest windows are added.
     #[arg(long, default_value = "../shared/data/rides")]
     pub data: PathBuf,
+    /// Also the problems of these dump files (`estimate gps --dump-problem`).
+    #[arg(long, value_delimiter = ',')]
+    pub add: Vec<PathBuf>,
     /// Only the problems whose name contains one of these.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
@@ -209,6 +212,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             &format!("no rides in {}: real windows skipped", args.data.display()),
             args.json,
         );
+    }
+    for f in &args.add {
+        let text =
+            std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+        let set: leanest_track::ocp::dump::ProblemSet =
+            serde_json::from_str(&text).with_context(|| format!("{}", f.display()))?;
+        let file = f
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        problems.extend(set.problems.into_iter().map(|mut d| {
+            d.name = format!("{file} {}", d.name);
+            d
+        }));
     }
     problems
         .retain(|d| args.only.is_empty() || args.only.iter().any(|o| d.name.contains(o.as_str())));
