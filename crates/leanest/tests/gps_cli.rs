@@ -209,3 +209,35 @@ fn lean_lead_and_smoothing_reach_the_roll_and_are_checked() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `--dump-problem` writes every window the optimal control solved, each
+/// a self-contained problem whose solution has the recorded cost (what
+/// `tools/ocp_ipopt.py` reads).
+#[test]
+fn estimate_gps_dumps_its_window_problems() {
+    let d = dir("dump-problem");
+    let (_, ride) = criterium_log(&d, 2);
+    let (out, dump) = (d.join("est.csv"), d.join("problems.json"));
+    let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "--no-config", "estimate", "gps"])
+        .arg(&ride)
+        .arg("-o")
+        .arg(&out)
+        .arg("--dump-problem")
+        .arg(&dump)
+        .status()
+        .expect("run leanest");
+    assert!(status.success());
+    let text = std::fs::read_to_string(&dump).expect("dump written");
+    let set: leanest_track::ocp::dump::ProblemSet = serde_json::from_str(&text).expect("parse");
+    assert_eq!(set.format, leanest_track::ocp::dump::FORMAT);
+    assert!(!set.problems.is_empty());
+    for p in &set.problems {
+        let r = p.rust.as_ref().expect("solved");
+        assert!(r.converged, "{}: {}", p.name, r.status);
+        let sol = r.solution.as_ref().expect("solution");
+        assert_eq!(sol.xs.len(), p.curvature.len());
+        assert_eq!(sol.xs[0], p.x0);
+        assert!((p.cost(sol) - r.cost).abs() <= 1e-12 * r.cost, "{}", p.name);
+    }
+}

@@ -193,6 +193,9 @@ pub struct Row {
     pub ipopt_total_s: f64,
     /// IPOPT's cost (its objective).
     pub ipopt_cost: f64,
+    /// Largest violation of the dynamics at IPOPT's answer (its cost
+    /// means little where this is not small).
+    pub ipopt_max_defect: f64,
     /// The Rust solver's cost function at IPOPT's solution.
     pub ipopt_cost_by_rust: f64,
     /// `(ipopt - rust) / |rust|`: negative when IPOPT found a lower cost.
@@ -261,6 +264,7 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
                 ipopt_solve_s: run.solve_s,
                 ipopt_total_s: run.total_s,
                 ipopt_cost: run.cost.unwrap_or(nan),
+                ipopt_max_defect: run.max_defect.unwrap_or(nan),
                 ipopt_cost_by_rust: dump.cost(&run.solution),
                 rel_cost_diff: (run.cost.unwrap_or(nan) - rust_cost) / rust_cost.abs(),
                 max_roll_diff_deg: diff(PHI).to_degrees(),
@@ -280,11 +284,11 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
 /// The rows as a markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | rel. diff | max roll diff deg | max speed diff m/s | time ratio | ours tight: it, ms, J | rel. diff to tight |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|\n",
+        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | IPOPT defect | rel. diff | max roll diff deg | max speed diff m/s | time ratio | ours tight: it, ms, J | rel. diff to tight |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.1e} | {:.1e} | {:.1e} | {:.0}x | {}, {}, {:.1}, {:.9} | {:.1e} |\n",
+            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.0e} | {:.1e} | {:.1e} | {:.1e} | {:.0}x | {}, {}, {:.1}, {:.9} | {:.1e} |\n",
             r.problem,
             r.length_m / 1000.0,
             r.start,
@@ -297,6 +301,7 @@ pub fn table(rows: &[Row]) -> String {
             r.ipopt_total_s,
             r.rust_cost,
             r.ipopt_cost,
+            r.ipopt_max_defect,
             r.rel_cost_diff,
             r.max_roll_diff_deg,
             r.max_speed_diff,
