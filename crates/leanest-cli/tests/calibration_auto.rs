@@ -12,7 +12,7 @@ use leanest_pipeline::imu_pipeline::{
     run_stream, CalibrationSource, CalibrationWindow, EstimatorOptions, RunSummary, OUTPUT_COLUMNS,
 };
 use leanest_sim::config::SimConfig;
-use leanest_sim::ride::{simulate, Ride};
+use leanest_sim::ride::{simulate, SimulatedRide};
 use leanest_sim::scenario::find;
 
 const RATE: f64 = 100.0;
@@ -21,18 +21,18 @@ const RATE: f64 = 100.0;
 /// (`SensorConfig::motorcycle`: 0.01 deg/s/sqrt(Hz)).
 const NOISE_DENSITY: f64 = 0.01 * std::f64::consts::PI / 180.0;
 
-fn ride(name: &str, seed: u64) -> Ride {
+fn ride(name: &str, seed: u64) -> SimulatedRide {
     let sc = find(name).unwrap();
     simulate(sc, &SimConfig::for_scenario(sc), seed, RATE, &mut |_| ()).unwrap()
 }
 
-fn col<'a>(r: &'a Ride, name: &str) -> &'a [f64] {
+fn col<'a>(r: &'a SimulatedRide, name: &str) -> &'a [f64] {
     r.column(name).unwrap_or_else(|| panic!("no {name}"))
 }
 
 /// Rows `from..` of the ride as a canonical CSV log (truth columns kept:
 /// the estimators ignore them).
-fn csv_from(r: &Ride, from: usize) -> Vec<u8> {
+fn csv_from(r: &SimulatedRide, from: usize) -> Vec<u8> {
     let cols = r.columns.iter().map(|c| c[from..].to_vec()).collect();
     let log = Log::from_columns("ride.csv", r.names.clone(), cols).unwrap();
     let mut buf = Vec::new();
@@ -51,7 +51,7 @@ fn run(bytes: &[u8], opts: EstimatorOptions) -> (RunSummary, Log) {
 }
 
 /// First row at or after `t_min` where `pred(row)` holds.
-fn first_row(r: &Ride, t_min: f64, pred: impl Fn(usize) -> bool) -> usize {
+fn first_row(r: &SimulatedRide, t_min: f64, pred: impl Fn(usize) -> bool) -> usize {
     let t = col(r, "t");
     (0..r.len())
         .find(|&i| t[i] >= t_min && pred(i))
@@ -65,7 +65,7 @@ fn first_row(r: &Ride, t_min: f64, pred: impl Fn(usize) -> bool) -> usize {
 /// the pooled duration (the gyro's 10 Hz filter correlates neighbouring
 /// samples but keeps the density at low frequency, which is what a mean
 /// sees). 5 sigma, plus the 16-bit quantisation's half step is far below.
-fn check_standstill_biases(r: &Ride, from: usize, s: &RunSummary) {
+fn check_standstill_biases(r: &SimulatedRide, from: usize, s: &RunSummary) {
     let w = s.window.as_ref().unwrap();
     let CalibrationSource::Standstill { windows, .. } = &w.source else {
         panic!("not a standstill calibration: {w}")
@@ -93,7 +93,7 @@ fn check_standstill_biases(r: &Ride, from: usize, s: &RunSummary) {
     }
 }
 
-fn roll_rmse_deg(r: &Ride, from: usize, est: &Log, t_after: f64) -> f64 {
+fn roll_rmse_deg(r: &SimulatedRide, from: usize, est: &Log, t_after: f64) -> f64 {
     let (t, roll) = (est.column("t").unwrap(), est.column("roll").unwrap());
     let truth = &col(r, "roll_ref")[from..];
     let (mut se, mut n) = (0.0, 0usize);

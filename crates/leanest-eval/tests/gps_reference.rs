@@ -16,12 +16,12 @@ use leanest_eval::gps_reference::{
     ReferenceError, ReferenceOptions, RollScore, SpeedSource,
 };
 use leanest_io::log::Log;
-use leanest_pipeline::imu_pipeline::Method as ImuMethod;
+use leanest_pipeline::imu_pipeline::ImuMethod;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;
 use leanest_track::clothoid::FitMethod;
-use leanest_track::ocp::pipeline::{estimate, Method};
+use leanest_track::ocp::pipeline::{estimate, GpsMethod};
 use leanest_track::ocp::Params;
 
 const RATE: f64 = 100.0;
@@ -225,7 +225,7 @@ fn steady_led(
     validate(log, opts, &mut |ride| {
         estimate(
             ride,
-            Method::Steady,
+            GpsMethod::Steady,
             FitMethod::default(),
             0.5,
             &params,

@@ -4,18 +4,18 @@ use leanest_eval::bench::imu::{fit_on_ride, run_on_ride};
 use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_pipeline::imu_pipeline::warping_fit::{parse_warping, FitOptions};
 use leanest_pipeline::imu_pipeline::{
-    run_stream, EstimatorOptions, ImuError, Method, OUTPUT_COLUMNS,
+    run_stream, EstimatorOptions, ImuError, ImuMethod, OUTPUT_COLUMNS,
 };
 use leanest_sim::config::SimConfig;
-use leanest_sim::ride::{simulate, Ride};
+use leanest_sim::ride::{simulate, SimulatedRide};
 use leanest_sim::scenario::find;
 
-fn ride(name: &str, seed: u64, rate: f64) -> Ride {
+fn ride(name: &str, seed: u64, rate: f64) -> SimulatedRide {
     let sc = find(name).unwrap();
     simulate(sc, &SimConfig::for_scenario(sc), seed, rate, &mut |_| ()).unwrap()
 }
 
-fn csv_of(r: &Ride, drop: &[&str]) -> Vec<u8> {
+fn csv_of(r: &SimulatedRide, drop: &[&str]) -> Vec<u8> {
     let keep: Vec<usize> = (0..r.names.len())
         .filter(|&i| !drop.contains(&r.names[i].as_str()))
         .collect();
@@ -61,7 +61,7 @@ fn speed_method_without_gyro_z_says_what_is_missing() {
     let mut out = Vec::new();
     let mut writer = LogWriter::new(&mut out, &OUTPUT_COLUMNS).unwrap();
     let opts = EstimatorOptions {
-        method: Method::Speed,
+        method: ImuMethod::Speed,
         ..EstimatorOptions::default()
     };
     let e = run_stream(&mut reader, &mut writer, opts, &mut |_| ()).unwrap_err();
@@ -93,7 +93,7 @@ fn warping_fit_on_circles_round_trips() {
     let est = run_on_ride(
         &r,
         EstimatorOptions {
-            method: Method::Speed,
+            method: ImuMethod::Speed,
             warping: w,
             ..EstimatorOptions::default()
         },
@@ -103,7 +103,7 @@ fn warping_fit_on_circles_round_trips() {
 }
 
 /// RMSE (rad) of `est` rows `(t, roll, _)` against `roll_ref` after 10 s.
-fn rmse_after_warmup(r: &Ride, est: &[[f64; 3]]) -> f64 {
+fn rmse_after_warmup(r: &SimulatedRide, est: &[[f64; 3]]) -> f64 {
     let (t, truth) = (r.column("t").unwrap(), r.column("roll_ref").unwrap());
     let t0 = t[0] + 10.0;
     let (mut sum, mut n) = (0.0, 0usize);
@@ -127,7 +127,7 @@ fn learnt_balance_lead_beats_the_steady_balance_on_a_slalom() {
     let r = ride("motorcycle-slalom", 7, 50.0);
     let run = |lag: BalanceLag| {
         let opts = EstimatorOptions {
-            method: Method::Speed,
+            method: ImuMethod::Speed,
             balance_lag: lag,
             ..EstimatorOptions::default()
         };
@@ -147,7 +147,7 @@ fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
     use leanest_core::roll::BalanceLag;
     use leanest_pipeline::imu_pipeline::Pipeline;
     let r = ride("motorcycle-city", 3, 50.0);
-    let last_lead = |method: Method, lag: BalanceLag| {
+    let last_lead = |method: ImuMethod, lag: BalanceLag| {
         let opts = EstimatorOptions {
             method,
             balance_lag: lag,
@@ -170,11 +170,11 @@ fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
         p.finish(&mut sink).unwrap();
         last
     };
-    for m in [Method::Speed, Method::Blend] {
+    for m in [ImuMethod::Speed, ImuMethod::Blend] {
         let tau = last_lead(m, BalanceLag::default());
         assert!((0.075..=0.3).contains(&tau), "{m:?}: learnt {tau} s");
         assert_eq!(last_lead(m, BalanceLag::Fixed(0.1)), 0.1, "{m:?}");
     }
     // A method without a lead leaves the cell empty.
-    assert!(last_lead(Method::Gyro, BalanceLag::default()).is_nan());
+    assert!(last_lead(ImuMethod::Gyro, BalanceLag::default()).is_nan());
 }

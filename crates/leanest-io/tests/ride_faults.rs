@@ -14,7 +14,7 @@
 
 use leanest_io::ride::{clean_with_origin, read_ride, CleanConfig, Repair, Ride, RideRecord};
 use leanest_track::clothoid::FitMethod;
-use leanest_track::ocp::pipeline::{estimate, Estimate, Method};
+use leanest_track::ocp::pipeline::{estimate, Estimate, GpsMethod};
 use leanest_track::ocp::Params;
 use std::collections::HashMap;
 
@@ -60,7 +60,7 @@ fn sim_fixes(name: &str, rate: f64) -> (Vec<RideRecord>, HashMap<i64, (f64, f64)
 fn steady(ride: &Ride) -> Estimate {
     estimate(
         ride,
-        Method::Steady,
+        GpsMethod::Steady,
         FitMethod::default(),
         0.5,
         &Params::default(),

@@ -12,7 +12,7 @@ use leanest_io::log::{Log, LogError};
 use leanest_sim::car::{vehicle_from, CarParams};
 use thiserror::Error;
 
-pub use leanest_core::observer::Method;
+pub use leanest_core::observer::CarMethod;
 
 /// The vehicle [`CarOptions::default`] models.
 pub const DEFAULT_VEHICLE: &str = "bmw-320i";
@@ -21,7 +21,7 @@ pub const DEFAULT_VEHICLE: &str = "bmw-320i";
 #[derive(Debug, Clone, PartialEq)]
 pub struct CarOptions {
     /// Which observer (Levant's differentiator for slope by default).
-    pub method: Method,
+    pub method: CarMethod,
     /// The vehicle's parameters.
     pub vehicle: CarParams,
     /// Observer gains and the opening zero-offset calibration time.
@@ -32,7 +32,7 @@ impl Default for CarOptions {
     /// Levant's differentiator on a BMW 320i, default tuning.
     fn default() -> Self {
         CarOptions {
-            method: Method::Levant,
+            method: CarMethod::Levant,
             vehicle: CarParams::bmw_320i(),
             tuning: Tuning::default(),
         }
@@ -185,7 +185,7 @@ fn substituted_torque(log: &Log, model: &CarModel) -> Option<Vec<f64>> {
 pub fn run_observer<'a>(
     get: &dyn Fn(&str) -> Option<&'a [f64]>,
     model: CarModel,
-    method: Method,
+    method: CarMethod,
     tuning: Tuning,
     wrong_start: bool,
 ) -> Result<CarTrace, CarError> {

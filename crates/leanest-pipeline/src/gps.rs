@@ -19,7 +19,7 @@ use leanest_track::ride::Ride;
 use leanest_track::vehicle::{from_file_text, preset};
 use thiserror::Error;
 
-pub use leanest_track::ocp::pipeline::{Estimate, Method, PipelineError};
+pub use leanest_track::ocp::pipeline::{Estimate, GpsMethod, PipelineError};
 pub use leanest_track::vehicle::VEHICLES;
 
 /// The vehicle [`GpsOptions::default`] models.
@@ -29,7 +29,7 @@ pub const DEFAULT_VEHICLE: &str = "road-bike";
 #[derive(Debug, Clone, PartialEq)]
 pub struct GpsOptions {
     /// The optimal-control tracker or the steady-state baseline.
-    pub method: Method,
+    pub method: GpsMethod,
     /// How the positions are fitted (used when the ride has no course).
     pub fit: FitMethod,
     /// Mesh spacing of the optimal control, m.
@@ -44,7 +44,7 @@ impl Default for GpsOptions {
     /// The tracker on a road bike with a 0.5 m mesh, the default fits.
     fn default() -> Self {
         GpsOptions {
-            method: Method::Ocp,
+            method: GpsMethod::Ocp,
             fit: FitMethod::default(),
             mesh: 0.5,
             params: preset(DEFAULT_VEHICLE).unwrap_or_default(),

@@ -12,7 +12,7 @@ use leanest_io::log::Log;
 use thiserror::Error;
 
 pub use crate::imu_pipeline::{
-    run_stream, CalibrationSource, CalibrationWindow, ImuError, Method, Pipeline, RunSummary,
+    run_stream, CalibrationSource, CalibrationWindow, ImuError, ImuMethod, Pipeline, RunSummary,
     WindowReport, OUTPUT_COLUMNS,
 };
 

@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use leanest_io::log::Log;
-//! use leanest_pipeline::imu::{self, ImuOptions, Method};
+//! use leanest_pipeline::imu::{self, ImuOptions, ImuMethod};
 //!
 //! // Two seconds of a level, straight ride at 10 m/s, 100 Hz.
 //! let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.01).collect();
@@ -25,7 +25,7 @@
 //! log.push_column("gyro_z", vec![0.0; t.len()]).unwrap();
 //! log.push_column("speed", vec![10.0; t.len()]).unwrap();
 //!
-//! let opts = ImuOptions { method: Method::Speed, ..ImuOptions::default() };
+//! let opts = ImuOptions { method: ImuMethod::Speed, ..ImuOptions::default() };
 //! opts.validate().unwrap();
 //! let est = imu::estimate(&log, &opts).unwrap();
 //! let roll = est.log.column("roll").unwrap();

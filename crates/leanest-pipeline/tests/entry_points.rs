@@ -6,8 +6,8 @@
 
 use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_pipeline::car::{self, CarError, CarOptions};
-use leanest_pipeline::gps::{self, GpsError, GpsOptions, Method as GpsMethod};
-use leanest_pipeline::imu::{self, ImuOptions, ImuOptionsError, Method, OUTPUT_COLUMNS};
+use leanest_pipeline::gps::{self, GpsError, GpsMethod, GpsOptions};
+use leanest_pipeline::imu::{self, ImuMethod, ImuOptions, ImuOptionsError, OUTPUT_COLUMNS};
 use leanest_track::clothoid::FitMethod;
 use leanest_track::ocp::pipeline::{estimate as track_estimate, estimate_with_courses, Courses};
 use leanest_track::ride::{Ride, RideRecord};
@@ -46,7 +46,7 @@ fn options_default_and_validate() {
 fn imu_estimate_equals_the_streaming_run() {
     let log = sim_log("motorcycle-slalom", 3);
     let opts = ImuOptions {
-        method: Method::Blend,
+        method: ImuMethod::Blend,
         ..ImuOptions::default()
     };
     let est = imu::estimate(&log, &opts).unwrap();

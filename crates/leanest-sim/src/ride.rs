@@ -18,7 +18,7 @@ pub const MIN_FINE_RATE: f64 = 500.0;
 /// A simulated ride as named columns on a uniform time grid. `NaN` marks "no
 /// sample at this row" (GNSS between fixes).
 #[derive(Debug, Clone)]
-pub struct Ride {
+pub struct SimulatedRide {
     /// Scenario name.
     pub scenario: String,
     /// Seed of every random draw.
@@ -31,7 +31,7 @@ pub struct Ride {
     pub columns: Vec<Vec<f64>>,
 }
 
-impl Ride {
+impl SimulatedRide {
     /// Values of the column `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names
@@ -122,7 +122,7 @@ pub fn simulate(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, SimError> {
+) -> Result<SimulatedRide, SimError> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(SimError::Rate(rate));
     }
@@ -223,7 +223,7 @@ pub fn simulate(
         }
     }
     progress(1.0);
-    Ok(Ride {
+    Ok(SimulatedRide {
         scenario: scenario.name.to_string(),
         seed,
         rate,

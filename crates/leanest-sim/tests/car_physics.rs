@@ -195,11 +195,11 @@ fn hard_braking_locks_and_a_hard_launch_spins_the_wheels() {
 
 #[test]
 fn every_observer_holds_or_flags_through_dropouts_lock_and_spin_and_recovers() {
-    use leanest_core::observer::{CarObserver, CarSample, Method, Tuning};
+    use leanest_core::observer::{CarMethod, CarObserver, CarSample, Tuning};
     let ride = simulate_named("car-hills", Some(FAULTS), 1, 100.0, &mut |_| {}).expect("ride");
     let clean = simulate_named("car-hills", None, 1, 100.0, &mut |_| {}).expect("ride");
     let model = CarParams::bmw_320i().model();
-    let run = |r: &leanest_sim::ride::Ride, m: Method| {
+    let run = |r: &leanest_sim::ride::SimulatedRide, m: CarMethod| {
         let col = |n: &str| r.column(n).expect(n).to_vec();
         let (t, tq, ax, ay, gx, gz) = (
             col("t"),
@@ -232,7 +232,7 @@ fn every_observer_holds_or_flags_through_dropouts_lock_and_spin_and_recovers() {
         out
     };
     let slope_ref = ride.column("slope_ref").expect("slope_ref");
-    for m in Method::ALL {
+    for m in CarMethod::ALL {
         let est = run(&ride, m);
         // Worst error of the fault-free ride past calibration: the scale of
         // this method's normal accuracy.

@@ -4,10 +4,10 @@ use leanest_core::kinematics::{attitude_rates, wrap_pi, Attitude, Body};
 use leanest_core::G;
 use leanest_sim::config::SimConfig;
 use leanest_sim::motion::tyre_correction;
-use leanest_sim::ride::{simulate, Ride};
+use leanest_sim::ride::{simulate, SimulatedRide};
 use leanest_sim::scenario::{find, SCENARIOS};
 
-fn ride(name: &str, overrides: &str) -> Ride {
+fn ride(name: &str, overrides: &str) -> SimulatedRide {
     let sc = find(name).expect("scenario exists");
     let cfg = SimConfig::for_scenario(sc)
         .with_overrides(overrides)
@@ -15,7 +15,7 @@ fn ride(name: &str, overrides: &str) -> Ride {
     simulate(sc, &cfg, 7, 100.0, &mut |_| {}).expect("simulates")
 }
 
-fn col<'a>(r: &'a Ride, name: &str) -> &'a [f64] {
+fn col<'a>(r: &'a SimulatedRide, name: &str) -> &'a [f64] {
     r.column(name).unwrap_or_else(|| panic!("column {name}"))
 }
 
@@ -291,7 +291,7 @@ fn same_seed_same_ride_and_different_seed_different_ride() {
     let a = simulate(sc, &cfg, 5, 100.0, &mut |_| {}).unwrap();
     let b = simulate(sc, &cfg, 5, 100.0, &mut |_| {}).unwrap();
     let c = simulate(sc, &cfg, 6, 100.0, &mut |_| {}).unwrap();
-    let bits = |r: &Ride| {
+    let bits = |r: &SimulatedRide| {
         r.columns
             .iter()
             .flatten()

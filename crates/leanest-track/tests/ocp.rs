@@ -347,7 +347,7 @@ fn steady_rider(
 ) -> Result<leanest_track::ocp::pipeline::Estimate, leanest_track::ocp::pipeline::PipelineError> {
     use leanest_track::antenna::AntennaMount;
     use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, GpsMethod};
     let courses = Courses {
         course: &sr.course,
         config: CourseFitConfig {
@@ -368,7 +368,7 @@ fn steady_rider(
     estimate_with_courses(
         &sr.ride,
         courses,
-        Method::Steady,
+        GpsMethod::Steady,
         FitMethod::default(),
         0.5,
         &p,
@@ -386,7 +386,7 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn converges_on_the_bicycle_scenarios() {
     use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+    use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, GpsMethod};
     let mut failed = Vec::new();
     for name in ["bicycle-descent", "bicycle-criterium"] {
         let sr = sim_ride(name, 1);
@@ -402,7 +402,7 @@ fn converges_on_the_bicycle_scenarios() {
         let est = estimate_with_courses(
             &sr.ride,
             courses,
-            Method::Ocp,
+            GpsMethod::Ocp,
             FitMethod::default(),
             0.5,
             &p,

@@ -3,7 +3,9 @@
 //! the tracker, the standing ones are upright.
 
 use leanest_track::clothoid::FitMethod;
-use leanest_track::ocp::pipeline::{estimate, Method, SOURCE_OCP, SOURCE_STANDING, SOURCE_STEADY};
+use leanest_track::ocp::pipeline::{
+    estimate, GpsMethod, SOURCE_OCP, SOURCE_STANDING, SOURCE_STEADY,
+};
 use leanest_track::ocp::segments::SegmentEnd;
 use leanest_track::ocp::Params;
 use leanest_track::ride::{Ride, RideRecord};
@@ -72,7 +74,10 @@ fn legs_with_a_stop() -> Vec<Leg> {
     ]
 }
 
-fn estimated(records: Vec<RideRecord>, method: Method) -> leanest_track::ocp::pipeline::Estimate {
+fn estimated(
+    records: Vec<RideRecord>,
+    method: GpsMethod,
+) -> leanest_track::ocp::pipeline::Estimate {
     let ride = Ride::from_records("test", records, Vec::new()).expect("ride");
     estimate(
         &ride,
@@ -91,7 +96,7 @@ fn estimated(records: Vec<RideRecord>, method: Method) -> leanest_track::ocp::pi
 /// `atan(v^2 k / g)` = 9.3 deg.
 #[test]
 fn a_stop_is_standing_and_both_sides_are_solved() {
-    let est = estimated(ride(&legs_with_a_stop()), Method::Ocp);
+    let est = estimated(ride(&legs_with_a_stop()), GpsMethod::Ocp);
     let sum = &est.summary;
     assert_eq!(sum.segments.len(), 2, "{sum:?}");
     assert_eq!(sum.segments[0].end, SegmentEnd::Slow);
@@ -125,7 +130,7 @@ fn a_stop_is_standing_and_both_sides_are_solved() {
         "left {left} vs {balance}"
     );
     // The steady method marks the same standing fixes.
-    let steady = estimated(ride(&legs_with_a_stop()), Method::Steady);
+    let steady = estimated(ride(&legs_with_a_stop()), GpsMethod::Steady);
     for i in 0..est.t.len() {
         assert_eq!(
             steady.source[i] == SOURCE_STANDING,
@@ -149,7 +154,7 @@ fn a_gap_splits_and_both_sides_are_solved() {
     for r in records.iter_mut().filter(|r| r.t >= 110.0) {
         r.t += 19.0;
     }
-    let est = estimated(records, Method::Ocp);
+    let est = estimated(records, GpsMethod::Ocp);
     let sum = &est.summary;
     assert_eq!(sum.segments.len(), 2, "{sum:?}");
     assert_eq!(sum.segments[0].end, SegmentEnd::Gap);
@@ -171,7 +176,7 @@ fn a_ride_at_walking_pace_is_all_standing() {
         speed: 1.2,
         curvature: 1.0 / 30.0,
     }];
-    let est = estimated(ride(&legs), Method::Ocp);
+    let est = estimated(ride(&legs), GpsMethod::Ocp);
     assert!(est.source.iter().all(|&s| s == SOURCE_STANDING));
     assert!(est.roll.iter().all(|&r| r == 0.0));
     assert!(est.convergence.is_none() && est.summary.segments.is_empty());
@@ -185,7 +190,7 @@ fn progress_follows_the_distance_to_the_end() {
     let mut shares = Vec::new();
     estimate(
         &ride,
-        Method::Ocp,
+        GpsMethod::Ocp,
         FitMethod::default(),
         0.5,
         &Params::default(),

@@ -17,10 +17,10 @@ pub use leanest_pipeline::{car, gps, imu};
 
 /// What most programs need, in one `use leanest::prelude::*;`.
 pub mod prelude {
-    pub use crate::car::{CarEstimate, CarOptions, Method as CarMethod};
+    pub use crate::car::{CarEstimate, CarMethod, CarOptions};
     pub use crate::eval::evaluate::{evaluate, EvalOptions, Evaluation, Metrics};
-    pub use crate::gps::{Estimate as GpsEstimate, GpsOptions, Method as GpsMethod};
-    pub use crate::imu::{CalibrationWindow, ImuEstimate, ImuOptions, Method as ImuMethod};
+    pub use crate::gps::{Estimate as GpsEstimate, GpsMethod, GpsOptions};
+    pub use crate::imu::{CalibrationWindow, ImuEstimate, ImuMethod, ImuOptions};
     pub use crate::io::log::{ColumnMapping, Log};
     pub use crate::io::ride::{read_ride, Ride};
 }

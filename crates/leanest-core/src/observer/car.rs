@@ -1,6 +1,6 @@
 //! Every slope and bank method behind one streaming interface.
 //!
-//! | [`Method`] | slope | bank |
+//! | [`CarMethod`] | slope | bank |
 //! |---|---|---|
 //! | `Smo` | cascade over [`FirstOrderSmo`] | two-step estimator over [`FirstOrderSmo`] |
 //! | `SuperTwisting` | cascade over [`SuperTwisting`] | two-step over [`SuperTwisting`] |
@@ -25,7 +25,7 @@ use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
 
 /// Which estimator to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
+pub enum CarMethod {
     /// The paper's first-order sliding-mode observers.
     Smo,
     /// Super-twisting (second-order sliding-mode) observers.
@@ -40,28 +40,28 @@ pub enum Method {
     Kalman,
 }
 
-impl Method {
+impl CarMethod {
     /// Every method, in table order.
-    pub const ALL: [Method; 5] = [
-        Method::Smo,
-        Method::SuperTwisting,
-        Method::Levant,
-        Method::Accel,
-        Method::Kalman,
+    pub const ALL: [CarMethod; 5] = [
+        CarMethod::Smo,
+        CarMethod::SuperTwisting,
+        CarMethod::Levant,
+        CarMethod::Accel,
+        CarMethod::Kalman,
     ];
     /// Command-line name.
     pub fn name(self) -> &'static str {
         match self {
-            Method::Smo => "smo",
-            Method::SuperTwisting => "super-twisting",
-            Method::Levant => "levant",
-            Method::Accel => "accel",
-            Method::Kalman => "kalman",
+            CarMethod::Smo => "smo",
+            CarMethod::SuperTwisting => "super-twisting",
+            CarMethod::Levant => "levant",
+            CarMethod::Accel => "accel",
+            CarMethod::Kalman => "kalman",
         }
     }
     /// Parse a command-line name.
-    pub fn from_name(name: &str) -> Option<Method> {
-        Method::ALL.into_iter().find(|m| m.name() == name)
+    pub fn from_name(name: &str) -> Option<CarMethod> {
+        CarMethod::ALL.into_iter().find(|m| m.name() == name)
     }
 }
 
@@ -74,7 +74,7 @@ pub struct Tuning {
     /// `|d'| <= M g |sigma'| / (Me Re)` ([`CarModel::wheel_grade_rate`]).
     pub slope_rate: f64,
     /// Bound on the road's slope acceleration `|sigma''|`, rad/s^2, for
-    /// [`Method::Levant`], whose sign term needs a bound on `|d''|`:
+    /// [`CarMethod::Levant`], whose sign term needs a bound on `|d''|`:
     /// `d'' = -M g ((cos sigma - Crr sin sigma) sigma''
     /// - (sin sigma + Crr cos sigma) sigma'^2) / (Me Re)`, so
     /// `|d''| <= M g sqrt(1 + Crr^2) (|sigma''| + sigma'^2) / (Me Re)`.
@@ -162,7 +162,7 @@ enum Inner {
     Kalman(KalmanSlope, WheelMonitor, f64),
 }
 
-/// Slope and bank of a car, by one [`Method`].
+/// Slope and bank of a car, by one [`CarMethod`].
 #[derive(Debug, Clone)]
 pub struct CarObserver {
     model: CarModel,
@@ -174,11 +174,11 @@ pub struct CarObserver {
 
 impl CarObserver {
     /// Observer for `model` by `method` with `tuning`.
-    pub fn new(model: CarModel, method: Method, tuning: Tuning) -> Self {
+    pub fn new(model: CarModel, method: CarMethod, tuning: Tuning) -> Self {
         let re = model.wheel_radius;
         let wj = model.wheel_grade_rate(tuning.slope_rate);
         let inner = match method {
-            Method::Smo => Inner::Smo(
+            CarMethod::Smo => Inner::Smo(
                 SlopeCascade::new(model, tuning.smo(wj)),
                 BankEstimator::new(
                     model,
@@ -186,7 +186,7 @@ impl CarObserver {
                     tuning.smo(tuning.roll_jerk),
                 ),
             ),
-            Method::SuperTwisting => Inner::St(
+            CarMethod::SuperTwisting => Inner::St(
                 SlopeCascade::new(model, SuperTwisting::from_bound(wj)),
                 BankEstimator::new(
                     model,
@@ -194,7 +194,7 @@ impl CarObserver {
                     SuperTwisting::from_bound(tuning.roll_jerk),
                 ),
             ),
-            Method::Levant => Inner::L3(
+            CarMethod::Levant => Inner::L3(
                 SlopeCascade::new(model, tuning.levant(&model)),
                 BankEstimator::new(
                     model,
@@ -202,11 +202,11 @@ impl CarObserver {
                     SuperTwisting::from_bound(tuning.roll_jerk),
                 ),
             ),
-            Method::Accel => Inner::Accel(
+            CarMethod::Accel => Inner::Accel(
                 AccelSlope::new(tuning.accel_fc),
                 WheelMonitor::new(WheelLimits::new(re)),
             ),
-            Method::Kalman => Inner::Kalman(
+            CarMethod::Kalman => Inner::Kalman(
                 KalmanSlope::new(model, tuning.kalman),
                 WheelMonitor::new(WheelLimits::new(re)),
                 f64::INFINITY,

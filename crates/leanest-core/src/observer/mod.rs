@@ -15,7 +15,7 @@
 //! * [`bank`]: the two-step bank estimator.
 //! * [`accel`], [`kalman`]: slope baselines (accelerometer inclinometer,
 //!   Lingman & Schmidtbauer Kalman filter for slope and mass).
-//! * [`car`]: everything wired together per [`Method`], one `update` per
+//! * [`car`]: everything wired together per [`CarMethod`], one `update` per
 //!   [`CarSample`].
 //!
 //! Sign conventions (project, docs/methods.md sections 0 and 3.1): slope
@@ -43,7 +43,7 @@ mod tests;
 
 pub use accel::AccelSlope;
 pub use bank::{static_bank, BankEstimate, BankEstimator};
-pub use car::{CarEstimate, CarObserver, Method, Tuning};
+pub use car::{CarEstimate, CarMethod, CarObserver, Tuning};
 pub use differentiator::{Derivative, Differentiator, FirstOrderSmo};
 pub use kalman::{KalmanSlope, KalmanTuning};
 pub use levant3::Levant3;

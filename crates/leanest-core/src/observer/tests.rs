@@ -75,7 +75,10 @@ fn both_cascades_recover_a_constant_slope() {
     assert!(e_st < 0.0013, "st {}", e_st.to_degrees());
 }
 
-fn run_with(faults: &dyn Fn(f64, [f64; 4]) -> [f64; 4], method: Method) -> (Vec<CarEstimate>, f64) {
+fn run_with(
+    faults: &dyn Fn(f64, [f64; 4]) -> [f64; 4],
+    method: CarMethod,
+) -> (Vec<CarEstimate>, f64) {
     let m = bmw();
     let sigma = 5f64.to_radians();
     let dt = 0.01;
@@ -107,7 +110,7 @@ fn check_robust(
     window: (f64, f64),
     expect: WheelStatus,
 ) {
-    for method in Method::ALL {
+    for method in CarMethod::ALL {
         let (out, sigma) = run_with(faults, method);
         let mut flagged = false;
         for (k, e) in out.iter().enumerate() {
@@ -170,7 +173,7 @@ fn survives_wheel_lock_under_braking() {
     // The torque of the synthetic signal is positive; lock is declared
     // when the torque brakes, so drive the check with a braking torque.
     let m = bmw();
-    let mut obs = CarObserver::new(m, Method::SuperTwisting, Tuning::default());
+    let mut obs = CarObserver::new(m, CarMethod::SuperTwisting, Tuning::default());
     let mut saw_lock = false;
     for k in 0..2500 {
         let t = k as f64 * 0.01;
@@ -291,7 +294,7 @@ fn kalman_finds_slope_and_mass() {
 
 #[test]
 fn garbage_in_never_gives_nan() {
-    let mut obs = CarObserver::new(bmw(), Method::Smo, Tuning::default());
+    let mut obs = CarObserver::new(bmw(), CarMethod::Smo, Tuning::default());
     let bad = [f64::NAN, f64::INFINITY, -1e300, 0.0, 1e300];
     for (k, &x) in bad.iter().cycle().take(200).enumerate() {
         let s = CarSample {

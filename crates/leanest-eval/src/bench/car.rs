@@ -14,7 +14,7 @@
 //!   observer's forgetting of its initial state from its noise floor.
 
 use crate::evaluate::Metrics;
-use leanest_core::observer::{CarModel, Method, Tuning};
+use leanest_core::observer::{CarMethod, CarModel, Tuning};
 use leanest_pipeline::car::{run_observer, CarError};
 use leanest_sim::car::{self, CAR_SCENARIOS};
 use serde::Serialize;
@@ -53,7 +53,7 @@ pub use leanest_pipeline::car::{CarTrace, TRACE_COLUMNS};
 pub fn estimate<'a>(
     get: &dyn Fn(&str) -> Option<&'a [f64]>,
     model: CarModel,
-    method: Method,
+    method: CarMethod,
     tuning: Tuning,
     wrong_start: bool,
 ) -> Result<CarTrace, CarBenchError> {
@@ -125,9 +125,9 @@ pub struct CarScore {
 
 /// Score one method on one simulated ride.
 pub fn score(
-    ride: &leanest_sim::ride::Ride,
+    ride: &leanest_sim::ride::SimulatedRide,
     model: CarModel,
-    method: Method,
+    method: CarMethod,
     tuning: Tuning,
 ) -> Result<CarScore, CarBenchError> {
     let get = |n: &str| ride.column(n);
@@ -191,7 +191,7 @@ pub fn run(
         for seed in 1..=seeds {
             progress(sc.name, done / total);
             let ride = car::simulate(sc, &cfg, seed, rate, &mut |_| {})?;
-            for m in Method::ALL {
+            for m in CarMethod::ALL {
                 out.push(score(&ride, model, m, tuning)?);
             }
             done += 1.0;

@@ -27,7 +27,7 @@
 
 use super::car::{chattering, estimate, CarBenchError, SCORE_FROM};
 use crate::evaluate::Metrics;
-use leanest_core::observer::{Method, Tuning};
+use leanest_core::observer::{CarMethod, Tuning};
 use leanest_sim::car::{self, CAR_SCENARIOS};
 use serde::Serialize;
 
@@ -35,7 +35,7 @@ use serde::Serialize;
 pub const DEFAULT_BOUNDS: [f64; 8] = [0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.10, 0.12];
 /// The methods swept: the first-order observer (the reference the others
 /// are compared with), the super-twisting, Levant's second-order one.
-pub const SWEPT: [Method; 3] = [Method::Smo, Method::SuperTwisting, Method::Levant];
+pub const SWEPT: [CarMethod; 3] = [CarMethod::Smo, CarMethod::SuperTwisting, CarMethod::Levant];
 /// Accuracy levels at which the fronts are compared.
 pub const LEVELS: usize = 5;
 
@@ -130,9 +130,9 @@ pub struct Sweep {
 /// Score `method` at `bound` on one ride: (slope RMSE, slope TV, bank RMSE,
 /// bank TV), degrees and degrees per second, after [`SCORE_FROM`].
 fn score_ride(
-    ride: &leanest_sim::ride::Ride,
+    ride: &leanest_sim::ride::SimulatedRide,
     model: leanest_core::observer::CarModel,
-    method: Method,
+    method: CarMethod,
     tuning: Tuning,
 ) -> Result<[f64; 4], CarBenchError> {
     let get = |n: &str| ride.column(n);
@@ -201,7 +201,7 @@ pub fn run(
     }
     progress("done", 1.0);
     let points = mean_points(&runs, bounds);
-    let pick = |m: Method, f: &dyn Fn(&SweepPoint) -> (f64, f64)| -> Vec<(f64, f64)> {
+    let pick = |m: CarMethod, f: &dyn Fn(&SweepPoint) -> (f64, f64)| -> Vec<(f64, f64)> {
         points
             .iter()
             .filter(|p| p.method == m.name())
@@ -209,7 +209,7 @@ pub fn run(
             .collect()
     };
     let fronts = |f: &dyn Fn(&SweepPoint) -> (f64, f64)| -> Vec<Comparison> {
-        let smo = pareto_front(&pick(Method::Smo, f));
+        let smo = pareto_front(&pick(CarMethod::Smo, f));
         SWEPT[1..]
             .iter()
             .flat_map(|&m| compare(m.name(), &smo, &pareto_front(&pick(m, f)), LEVELS))
@@ -352,7 +352,7 @@ pub fn markdown(s: &Sweep) -> String {
         );
         for m in &SWEPT[1..] {
             if !c.iter().any(|r| r.method == m.name()) {
-                let span = |m: Method| {
+                let span = |m: CarMethod| {
                     let f = s
                         .points
                         .iter()
@@ -377,7 +377,7 @@ pub fn markdown(s: &Sweep) -> String {
                     "| {} | no overlap: front {} vs smo {} | | | |\n",
                     m.name(),
                     span(*m),
-                    span(Method::Smo)
+                    span(CarMethod::Smo)
                 ));
             }
         }

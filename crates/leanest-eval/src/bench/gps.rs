@@ -23,7 +23,7 @@ use leanest_sim::scenario::find;
 use leanest_track::antenna::AntennaMount;
 use leanest_track::clothoid::CourseFitConfig;
 use leanest_track::clothoid::FitMethod;
-use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, GpsMethod};
 use leanest_track::ocp::{solve, OcpError, Params, Track};
 use leanest_track::ride::{Ride, RideRecord};
 
@@ -251,10 +251,10 @@ pub fn run_one_dump(
         ..*params
     };
     for (method, name, params) in [
-        (Method::Ocp, "ocp", params),
-        (Method::Steady, "steady", params),
-        (Method::Ocp, "ocp-lead", &told),
-        (Method::Steady, "steady-lead", &told),
+        (GpsMethod::Ocp, "ocp", params),
+        (GpsMethod::Steady, "steady", params),
+        (GpsMethod::Ocp, "ocp-lead", &told),
+        (GpsMethod::Steady, "steady-lead", &told),
     ] {
         let (t0, c0) = (Instant::now(), cpu_time());
         let courses = Courses {

@@ -16,7 +16,7 @@ use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
 use leanest_sim::scenario::find;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Method};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, GpsMethod};
 use leanest_track::ocp::Params;
 
 use super::gps::GpsBenchError;
@@ -55,7 +55,7 @@ pub fn calibrate_lean_lead(
         estimate_with_courses(
             ride,
             courses,
-            Method::Steady,
+            GpsMethod::Steady,
             FitMethod::default(),
             0.5,
             &params,

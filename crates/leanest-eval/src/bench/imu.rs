@@ -30,12 +30,12 @@ use thiserror::Error;
 
 use leanest_core::roll::{lowpass_delay, BalanceLag, WarpingFunction};
 use leanest_sim::config::SimConfig;
-use leanest_sim::ride::{simulate, Ride, SimError};
+use leanest_sim::ride::{simulate, SimError, SimulatedRide};
 use leanest_sim::scenario::{find, SCENARIOS};
 
 use crate::evaluate::EvalError;
 use leanest_pipeline::imu_pipeline::warping_fit::{FitOptions, WarpingFit, WarpingFitter};
-use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuError, Method, Pipeline};
+use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuError, ImuMethod, Pipeline};
 
 pub use super::imu_score::Cell;
 use super::imu_score::{score, summarise, Score};
@@ -140,20 +140,23 @@ impl Entry {
 
 /// The methods benched, given the fitted warping.
 pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
-    let with = |m: Method, w: WarpingFunction| EstimatorOptions {
+    let with = |m: ImuMethod, w: WarpingFunction| EstimatorOptions {
         method: m,
         warping: w,
         ..EstimatorOptions::default()
     };
     let mut v = vec![
-        Entry::new("speed", with(Method::Speed, fitted)),
-        Entry::new("speed-ideal", with(Method::Speed, WarpingFunction::Ideal)),
+        Entry::new("speed", with(ImuMethod::Speed, fitted)),
+        Entry::new(
+            "speed-ideal",
+            with(ImuMethod::Speed, WarpingFunction::Ideal),
+        ),
         // The plain steady balance, to show what the learnt lead earns.
         Entry::new(
             "speed-steady",
             EstimatorOptions {
                 balance_lag: BalanceLag::Fixed(0.0),
-                ..with(Method::Speed, fitted)
+                ..with(ImuMethod::Speed, fitted)
             },
         ),
         // The blend with the plain balance, likewise.
@@ -161,16 +164,20 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
             "blend-steady",
             EstimatorOptions {
                 balance_lag: BalanceLag::Fixed(0.0),
-                ..with(Method::Blend, fitted)
+                ..with(ImuMethod::Blend, fitted)
             },
         ),
         // The blend told the simulated gyros' filter delay.
         Entry {
             datasheet_delay: true,
-            ..Entry::new("blend-delay", with(Method::Blend, fitted))
+            ..Entry::new("blend-delay", with(ImuMethod::Blend, fitted))
         },
     ];
-    for m in Method::ALL.iter().copied().filter(|m| *m != Method::Speed) {
+    for m in ImuMethod::ALL
+        .iter()
+        .copied()
+        .filter(|m| *m != ImuMethod::Speed)
+    {
         v.push(Entry::new(m.name(), with(m, fitted)));
     }
     v
@@ -208,7 +215,7 @@ pub struct WarpingSummary {
 
 /// Fit the warping on a circles ride (every row of `ride` through a
 /// [`WarpingFitter`]).
-pub fn fit_on_ride(ride: &Ride, opts: FitOptions) -> Result<WarpingFit, ImuError> {
+pub fn fit_on_ride(ride: &SimulatedRide, opts: FitOptions) -> Result<WarpingFit, ImuError> {
     let mut f = WarpingFitter::new(opts, &ride.names, &ride.scenario)?;
     let mut row = vec![0.0; ride.names.len()];
     for i in 0..ride.len() {
@@ -221,7 +228,10 @@ pub fn fit_on_ride(ride: &Ride, opts: FitOptions) -> Result<WarpingFit, ImuError
 }
 
 /// Run `opts` over every row of `ride`; returns `(t, roll, saturated)`.
-pub fn run_on_ride(ride: &Ride, opts: EstimatorOptions) -> Result<Vec<[f64; 3]>, ImuError> {
+pub fn run_on_ride(
+    ride: &SimulatedRide,
+    opts: EstimatorOptions,
+) -> Result<Vec<[f64; 3]>, ImuError> {
     let mut p = Pipeline::new(opts, &ride.names, &ride.scenario)?;
     let mut out = Vec::with_capacity(ride.len());
     let mut row = vec![0.0; ride.names.len()];
@@ -249,7 +259,7 @@ pub fn run_bench(
     }
     // The ride, and its gyros' filter delay (their second-order
     // Butterworth's) for the entries told it.
-    let sim = |name: &str, seed: u64| -> Result<(Ride, f64), BenchError> {
+    let sim = |name: &str, seed: u64| -> Result<(SimulatedRide, f64), BenchError> {
         let sc = find(name).ok_or_else(|| BenchError::UnknownScenario(name.to_string()))?;
         let cfg = SimConfig::for_scenario(sc);
         let ride = simulate(sc, &cfg, seed, opts.rate_hz, &mut |_| ()).map_err(|source| {

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use leanest_sim::ride::Ride;
+use leanest_sim::ride::SimulatedRide;
 
 use crate::evaluate::{EvalError, Metrics};
 
@@ -40,7 +40,7 @@ pub(super) struct Score {
 /// Score the estimate `est` (`(t, roll, saturated)` rows, a subsequence
 /// of the ride's) against the ride's column `reference`, after `warmup` s.
 pub(super) fn score(
-    ride: &Ride,
+    ride: &SimulatedRide,
     est: &[[f64; 3]],
     reference: &str,
     warmup: f64,

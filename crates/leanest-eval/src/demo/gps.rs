@@ -13,9 +13,9 @@ use crate::evaluate::{evaluate, EvalOptions, Evaluation};
 use leanest_io::log::Log;
 use leanest_io::ride::{Ride, RideRecord};
 use leanest_sim::config::SimConfig;
-use leanest_sim::ride::Ride as SimRide;
+use leanest_sim::ride::SimulatedRide;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Estimate, Method};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Estimate, GpsMethod};
 use leanest_track::ocp::Params;
 use std::time::Instant;
 
@@ -37,7 +37,7 @@ pub struct GpsRun {
 
 /// The fixes of `sim` as a ride (their own time stamps) and the receiver's
 /// course at each.
-fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>), DemoError> {
+fn fixes(sim: &SimulatedRide) -> Result<(Ride, Vec<f64>), DemoError> {
     let col = |n: &str| {
         sim.column(n)
             .ok_or_else(|| DemoError::Column(n.to_string()))
@@ -86,10 +86,10 @@ fn to_log(est: &Estimate, t0: f64, source: &str) -> Result<Log, DemoError> {
 /// Run each of `methods` on the fixes of `sim` and score it against
 /// `truth` (the ride's own log); `warmup` s at the start are not scored.
 pub fn run(
-    sim: &SimRide,
+    sim: &SimulatedRide,
     cfg: &SimConfig,
     truth: &Log,
-    methods: &[Method],
+    methods: &[GpsMethod],
     warmup: f64,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<GpsRun>, DemoError> {
@@ -99,8 +99,8 @@ pub fn run(
     let mut out = Vec::new();
     for (k, &method) in methods.iter().enumerate() {
         let name = match method {
-            Method::Ocp => "ocp",
-            Method::Steady => "steady",
+            GpsMethod::Ocp => "ocp",
+            GpsMethod::Steady => "steady",
         };
         let started = Instant::now();
         let courses = Courses {

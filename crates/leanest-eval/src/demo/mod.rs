@@ -6,8 +6,8 @@
 pub mod gps;
 
 use leanest_io::log::{Log, LogError};
-use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuError, Method};
-use leanest_sim::ride::{Ride, SimError};
+use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuError, ImuMethod};
+use leanest_sim::ride::{SimError, SimulatedRide};
 use leanest_track::ocp::pipeline::PipelineError;
 use leanest_track::ride::RideError;
 use serde::Serialize;
@@ -71,7 +71,7 @@ pub struct CountryBlend {
 /// the blend with it on `country` and score it after `bench.warmup_s`;
 /// `source` names the estimate, `truth_source` the truth.
 pub fn country_blend(
-    country: &Ride,
+    country: &SimulatedRide,
     bench: &BenchOptions,
     source: &str,
     truth_source: &str,
@@ -87,7 +87,7 @@ pub fn country_blend(
     )?;
     let fit = fit_on_ride(&circles_ride, Default::default())?;
     let opts = EstimatorOptions {
-        method: Method::Blend,
+        method: ImuMethod::Blend,
         warping: fit.warping(),
         ..Default::default()
     };
@@ -182,7 +182,7 @@ fn max_abs(x: Option<&[f64]>) -> f64 {
 
 impl RideSummary {
     /// Summarise `ride`.
-    pub fn of(ride: &Ride) -> RideSummary {
+    pub fn of(ride: &SimulatedRide) -> RideSummary {
         let g = leanest_core::G;
         let t = ride.column("t").unwrap_or(&[]);
         let duration_s = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);

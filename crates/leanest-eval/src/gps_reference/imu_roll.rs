@@ -19,7 +19,7 @@ use leanest_core::kinematics::{attitude_rates, Attitude, Body};
 use super::error::ReferenceError;
 use super::series::interp;
 use leanest_io::log::Log;
-use leanest_pipeline::imu_pipeline::{EstimatorOptions, Method, Pipeline};
+use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuMethod, Pipeline};
 
 /// Where the IMU estimator's speed came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -45,7 +45,7 @@ pub struct ImuRoll {
     /// The speed the estimator used, m/s (NaN: none on that row).
     pub speed: Vec<f64>,
     /// The estimator that ran.
-    pub method: Method,
+    pub method: ImuMethod,
     /// Its speed source.
     pub speed_source: SpeedSource,
 }
@@ -73,7 +73,7 @@ fn speed_from_gnss(t: &[f64], gs: &[f64]) -> Vec<f64> {
 
 /// Run the IMU estimator `opts` over `log`. Without a wheel `speed` column
 /// the speed comes from `gnss_speed` and the blend falls back to
-/// Boniolo's HF/LF split with the speed-based LF ([`Method::Speed`]).
+/// Boniolo's HF/LF split with the speed-based LF ([`ImuMethod::Speed`]).
 pub fn imu_roll(log: &Log, opts: EstimatorOptions) -> Result<ImuRoll, ReferenceError> {
     let mut missing: Vec<String> = ["gyro_x", "gyro_z"]
         .iter()
@@ -97,8 +97,8 @@ pub fn imu_roll(log: &Log, opts: EstimatorOptions) -> Result<ImuRoll, ReferenceE
         log
     } else {
         speed_source = SpeedSource::Gnss;
-        if opts.method == Method::Blend {
-            opts.method = Method::Speed;
+        if opts.method == ImuMethod::Blend {
+            opts.method = ImuMethod::Speed;
         }
         let gs = log.column("gnss_speed").unwrap_or_default();
         let mut l = log.clone();

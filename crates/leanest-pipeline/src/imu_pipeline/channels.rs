@@ -4,7 +4,7 @@ use leanest_core::kinematics::Body;
 use leanest_core::roll::ImuSample;
 
 use super::error::ImuError;
-use super::method::Method;
+use super::method::ImuMethod;
 
 /// Column positions of the channels the roll estimators read (`None`: the
 /// log has no such column).
@@ -43,7 +43,11 @@ impl ImuColumns {
 
     /// Check that `method` can run on a log with header `names`
     /// ([`ImuError::MissingColumns`] names what is missing and what is there).
-    pub fn check<S: AsRef<str>>(names: &[S], method: Method, file: &str) -> Result<(), ImuError> {
+    pub fn check<S: AsRef<str>>(
+        names: &[S],
+        method: ImuMethod,
+        file: &str,
+    ) -> Result<(), ImuError> {
         let has = |c: &str| names.iter().any(|n| n.as_ref() == c);
         let missing = method.missing(&has);
         if missing.is_empty() {

@@ -18,7 +18,7 @@ use super::calibration::CalibrationWindow;
 
 /// A roll estimator of `leanest-core`, by its command-line name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
+pub enum ImuMethod {
     /// Boniolo: HF roll + speed-based LF (`gyro_x`, `gyro_z`, `speed`).
     Speed,
     /// Boniolo: HF roll + gyro-based LF, least squares over every gyro.
@@ -37,42 +37,42 @@ pub enum Method {
     Fusion,
 }
 
-impl Method {
+impl ImuMethod {
     /// Every method, Boniolo's and the blend first, then the baselines.
-    pub const ALL: [Method; 8] = [
-        Method::Speed,
-        Method::Gyro,
-        Method::Blend,
-        Method::Naive,
-        Method::Inclinometer,
-        Method::Madgwick,
-        Method::Mahony,
-        Method::Fusion,
+    pub const ALL: [ImuMethod; 8] = [
+        ImuMethod::Speed,
+        ImuMethod::Gyro,
+        ImuMethod::Blend,
+        ImuMethod::Naive,
+        ImuMethod::Inclinometer,
+        ImuMethod::Madgwick,
+        ImuMethod::Mahony,
+        ImuMethod::Fusion,
     ];
 
     /// Command-line name.
     pub fn name(self) -> &'static str {
         match self {
-            Method::Speed => "speed",
-            Method::Gyro => "gyro",
-            Method::Blend => "blend",
-            Method::Naive => "naive",
-            Method::Inclinometer => "inclinometer",
-            Method::Madgwick => "madgwick",
-            Method::Mahony => "mahony",
-            Method::Fusion => "fusion",
+            ImuMethod::Speed => "speed",
+            ImuMethod::Gyro => "gyro",
+            ImuMethod::Blend => "blend",
+            ImuMethod::Naive => "naive",
+            ImuMethod::Inclinometer => "inclinometer",
+            ImuMethod::Madgwick => "madgwick",
+            ImuMethod::Mahony => "mahony",
+            ImuMethod::Fusion => "fusion",
         }
     }
 
     /// What the method needs, in words (for errors and `--help`).
     pub fn needs(self) -> &'static str {
         match self {
-            Method::Speed => "gyro_x, gyro_z and speed",
-            Method::Gyro => "gyro_x and two of gyro_y, gyro_z, gyro_y45, gyro_z45",
-            Method::Blend => "gyro_x, gyro_z and speed or one of gyro_y, gyro_y45, gyro_z45",
-            Method::Naive => "gyro_x",
-            Method::Inclinometer => "acc_x, acc_y and acc_z",
-            Method::Madgwick | Method::Mahony | Method::Fusion => {
+            ImuMethod::Speed => "gyro_x, gyro_z and speed",
+            ImuMethod::Gyro => "gyro_x and two of gyro_y, gyro_z, gyro_y45, gyro_z45",
+            ImuMethod::Blend => "gyro_x, gyro_z and speed or one of gyro_y, gyro_y45, gyro_z45",
+            ImuMethod::Naive => "gyro_x",
+            ImuMethod::Inclinometer => "acc_x, acc_y and acc_z",
+            ImuMethod::Madgwick | ImuMethod::Mahony | ImuMethod::Fusion => {
                 "gyro_x, gyro_y, gyro_z, acc_x, acc_y and acc_z"
             }
         }
@@ -95,8 +95,8 @@ impl Method {
         };
         let acc = ["acc_x", "acc_y", "acc_z"];
         match self {
-            Method::Speed => all(&["gyro_x", "gyro_z", "speed"]),
-            Method::Gyro => {
+            ImuMethod::Speed => all(&["gyro_x", "gyro_z", "speed"]),
+            ImuMethod::Gyro => {
                 let mut m = all(&["gyro_x"]);
                 let n = ["gyro_y", "gyro_z", "gyro_y45", "gyro_z45"]
                     .iter()
@@ -107,35 +107,35 @@ impl Method {
                 }
                 m
             }
-            Method::Blend => {
+            ImuMethod::Blend => {
                 let mut m = all(&["gyro_x", "gyro_z"]);
                 m.extend(any(&["speed", "gyro_y", "gyro_y45", "gyro_z45"]));
                 m
             }
-            Method::Naive => all(&["gyro_x"]),
-            Method::Inclinometer => all(&acc),
-            Method::Madgwick | Method::Mahony | Method::Fusion => {
+            ImuMethod::Naive => all(&["gyro_x"]),
+            ImuMethod::Inclinometer => all(&acc),
+            ImuMethod::Madgwick | ImuMethod::Mahony | ImuMethod::Fusion => {
                 all(&["gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z"])
             }
         }
     }
 }
 
-impl fmt::Display for Method {
+impl fmt::Display for ImuMethod {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
 }
 
-impl FromStr for Method {
+impl FromStr for ImuMethod {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Method::ALL
+        ImuMethod::ALL
             .iter()
             .copied()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
-                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                let names: Vec<&str> = ImuMethod::ALL.iter().map(|m| m.name()).collect();
                 format!("unknown method '{s}'; choose one of {}", names.join(", "))
             })
     }
@@ -145,7 +145,7 @@ impl FromStr for Method {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimatorOptions {
     /// Which estimator.
-    pub method: Method,
+    pub method: ImuMethod,
     /// Frequency-separator cut-off, Hz (Boniolo's 0.15 by default).
     pub fc_hz: f64,
     /// Speed-method warping (ideal, fitted polynomial or tyre).
@@ -163,7 +163,7 @@ pub struct EstimatorOptions {
 impl Default for EstimatorOptions {
     fn default() -> Self {
         EstimatorOptions {
-            method: Method::Blend,
+            method: ImuMethod::Blend,
             fc_hz: DEFAULT_FC_HZ,
             warping: WarpingFunction::Ideal,
             calibration: CalibrationWindow::default(),
@@ -235,7 +235,7 @@ impl EstimatorOptions {
     /// * **Baselines**: zero rates 0 (Mahony's integral term learns its own).
     pub fn build_online(&self) -> Box<dyn RollEstimator + Send> {
         match self.method {
-            Method::Blend => {
+            ImuMethod::Blend => {
                 let base = BlendConfig::default();
                 Box::new(BlendedRoll::new(BlendConfig {
                     warping: self.warping,
@@ -258,29 +258,29 @@ impl EstimatorOptions {
             ..SplitConfig::default()
         };
         match self.method {
-            Method::Speed => Box::new(SpeedRoll::new(split, self.warping)),
-            Method::Gyro => Box::new(GyroRoll::new(split, GyroLfMode::LeastSquares)),
-            Method::Blend => Box::new(BlendedRoll::new(BlendConfig {
+            ImuMethod::Speed => Box::new(SpeedRoll::new(split, self.warping)),
+            ImuMethod::Gyro => Box::new(GyroRoll::new(split, GyroLfMode::LeastSquares)),
+            ImuMethod::Blend => Box::new(BlendedRoll::new(BlendConfig {
                 zero,
                 warping: self.warping,
                 lead: self.balance_lag,
                 gyro_delay: self.gyro_delay,
                 ..BlendConfig::default()
             })),
-            Method::Naive => Box::new(Corrected {
+            ImuMethod::Naive => Box::new(Corrected {
                 inner: NaiveIntegration::new(0.0),
                 zero,
             }),
-            Method::Inclinometer => Box::new(Inclinometer::new()),
-            Method::Madgwick => Box::new(Corrected {
+            ImuMethod::Inclinometer => Box::new(Inclinometer::new()),
+            ImuMethod::Madgwick => Box::new(Corrected {
                 inner: Madgwick::new(DEFAULT_BETA),
                 zero,
             }),
-            Method::Mahony => Box::new(Corrected {
+            ImuMethod::Mahony => Box::new(Corrected {
                 inner: Mahony::new(DEFAULT_KP, DEFAULT_KI),
                 zero,
             }),
-            Method::Fusion => Box::new(Corrected {
+            ImuMethod::Fusion => Box::new(Corrected {
                 inner: FusionAhrs::new(FusionConfig::default()),
                 zero,
             }),

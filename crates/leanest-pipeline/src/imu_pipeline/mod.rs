@@ -2,7 +2,7 @@
 //! checks, the gyro calibration window, the streaming runner, and the
 //! warping-function fit from steady circles.
 //!
-//! * [`Method`] names every estimator and says which columns it needs.
+//! * [`ImuMethod`] names every estimator and says which columns it needs.
 //! * [`ImuColumns`] finds those columns in a header and builds one
 //!   [`ImuSample`](leanest_core::roll::ImuSample) per row with the real `dt`.
 //! * [`Pipeline`] is the streaming core: calibration (a given window, else
@@ -28,7 +28,7 @@ pub use calibration::{
 };
 pub use channels::ImuColumns;
 pub use error::ImuError;
-pub use method::{EstimatorOptions, Method, UNCALIBRATED_BIAS_STD};
+pub use method::{EstimatorOptions, ImuMethod, UNCALIBRATED_BIAS_STD};
 pub use pipeline::{Pipeline, OUTPUT_COLUMNS};
 pub use runner::{run_stream, RunSummary};
 pub use standstill::{StandstillConfig, StandstillDetector, StandstillWindow};

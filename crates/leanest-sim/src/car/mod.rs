@@ -8,7 +8,7 @@
 //! * [`tyre`], [`dynamics`]: the physics; [`driver`]: the speed plan.
 //! * [`sensors`]: error models; [`faults`]: scheduled dropouts, wheel
 //!   lock and spin; [`scenario`]: `car-hills`, `car-banked`,
-//!   `car-mixed`; [`ride`]: the simulation loop into a [`crate::ride::Ride`].
+//!   `car-mixed`; [`ride`]: the simulation loop into a [`crate::ride::SimulatedRide`].
 
 pub mod config;
 pub mod driver;

@@ -6,7 +6,7 @@ use super::driver::{Driver, DriverLimits};
 use super::dynamics::{distribute, lateral_specific_force, road_at, step, CarState};
 use super::scenario::{self, CarScenario, CAR_SCENARIOS};
 use super::sensors::{truth_signals, CarSensors};
-use crate::ride::Ride;
+use crate::ride::SimulatedRide;
 use crate::road::Course;
 use leanest_core::G;
 
@@ -70,7 +70,7 @@ pub fn simulate_named(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, CarSimError> {
+) -> Result<SimulatedRide, CarSimError> {
     let sc = scenario::find(name).ok_or_else(|| {
         let names: Vec<&str> = CAR_SCENARIOS.iter().map(|s| s.name).collect();
         CarSimError::Unknown(name.to_string(), names.join(", "))
@@ -97,7 +97,7 @@ pub fn simulate(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, CarSimError> {
+) -> Result<SimulatedRide, CarSimError> {
     let course = sc.course();
     let mut ride = simulate_course(&course, cfg, seed, rate, progress)?;
     ride.scenario = sc.name.to_string();
@@ -111,7 +111,7 @@ pub fn simulate_course(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, CarSimError> {
+) -> Result<SimulatedRide, CarSimError> {
     if !(rate.is_finite() && rate > 0.0 && rate <= FINE_RATE) {
         return Err(CarSimError::Rate(rate));
     }
@@ -207,7 +207,7 @@ pub fn simulate_course(
         }
     }
     progress(1.0);
-    Ok(Ride {
+    Ok(SimulatedRide {
         scenario: "car-course".to_string(),
         seed,
         rate,

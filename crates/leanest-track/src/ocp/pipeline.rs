@@ -28,7 +28,7 @@ pub const SOURCE_STANDING: u8 = 0;
 
 /// Which estimator gives `roll`, `acc_long`, `acc_lat`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
+pub enum GpsMethod {
     /// The optimal-control tracker.
     Ocp,
     /// `atan(v^2 k / g)` and `v^2 k`, `v dv/ds` on the same fitted track.
@@ -219,7 +219,7 @@ pub fn per_second(fit: FitMethod, dt: f64) -> FitMethod {
 /// moving distance solved (0 to 1).
 pub fn estimate(
     ride: &Ride,
-    method: Method,
+    method: GpsMethod,
     fit: FitMethod,
     mesh: f64,
     params: &Params,
@@ -237,7 +237,7 @@ pub fn estimate(
 pub fn estimate_with_courses(
     ride: &Ride,
     courses: Courses<'_>,
-    method: Method,
+    method: GpsMethod,
     fit: FitMethod,
     mesh: f64,
     params: &Params,
@@ -256,7 +256,7 @@ pub fn estimate_with_courses(
 fn run(
     ride: &Ride,
     courses: Option<Courses<'_>>,
-    method: Method,
+    method: GpsMethod,
     fit: FitMethod,
     mesh: f64,
     params: &Params,
@@ -418,7 +418,7 @@ fn run(
         solution: None,
         warnings,
     };
-    if method == Method::Steady {
+    if method == GpsMethod::Steady {
         base.summary = Summary::new(&base, &segments, Vec::new());
         return Ok(base);
     }

@@ -84,12 +84,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let bicycle = &rides[1];
     let bike_cfg = config_for(scenario_named(&bicycle.scenario)?, None)?;
     let bike_truth = ride_log(bicycle, &format!("{}.csv", bicycle.scenario))?;
-    let methods: &[leanest_track::ocp::pipeline::Method] = if args.no_ocp {
-        &[leanest_track::ocp::pipeline::Method::Steady]
+    let methods: &[leanest_track::ocp::pipeline::GpsMethod] = if args.no_ocp {
+        &[leanest_track::ocp::pipeline::GpsMethod::Steady]
     } else {
         &[
-            leanest_track::ocp::pipeline::Method::Steady,
-            leanest_track::ocp::pipeline::Method::Ocp,
+            leanest_track::ocp::pipeline::GpsMethod::Steady,
+            leanest_track::ocp::pipeline::GpsMethod::Ocp,
         ]
     };
     let bar = ui.bar("estimate gps");

@@ -7,7 +7,7 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_core::observer::{Method, Tuning};
+use leanest_core::observer::{CarMethod, Tuning};
 use leanest_io::log::{ColumnMapping, Log, Metadata};
 use leanest_io::preset::{self, Mount, PresetOptions};
 use leanest_pipeline::car::{self, CarEstimate, CarOptions, TRACE_COLUMNS};
@@ -30,14 +30,14 @@ pub enum MethodArg {
     Kalman,
 }
 
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Method {
+impl From<MethodArg> for CarMethod {
+    fn from(m: MethodArg) -> CarMethod {
         match m {
-            MethodArg::Smo => Method::Smo,
-            MethodArg::SuperTwisting => Method::SuperTwisting,
-            MethodArg::Levant => Method::Levant,
-            MethodArg::Accel => Method::Accel,
-            MethodArg::Kalman => Method::Kalman,
+            MethodArg::Smo => CarMethod::Smo,
+            MethodArg::SuperTwisting => CarMethod::SuperTwisting,
+            MethodArg::Levant => CarMethod::Levant,
+            MethodArg::Accel => CarMethod::Accel,
+            MethodArg::Kalman => CarMethod::Kalman,
         }
     }
 }
@@ -137,7 +137,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         None => Log::read_path(&args.log, &ColumnMapping::identity())
             .with_context(|| format!("reading {}", args.log.display()))?,
     };
-    let method = Method::from(args.method);
+    let method = CarMethod::from(args.method);
     let opts = CarOptions {
         method,
         vehicle,

@@ -11,7 +11,7 @@ use leanest_eval::gps_reference::{
 };
 use leanest_io::log::{ColumnMapping, Log, LogWriter, Metadata};
 use leanest_io::ride::{detect_format, read_ride, Format, Ride};
-use leanest_pipeline::gps::{self, Estimate, GpsOptions, Method};
+use leanest_pipeline::gps::{self, Estimate, GpsMethod, GpsOptions};
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::handling::{corners, CornerConfig};
 use leanest_track::vehicle::with_overrides;
@@ -229,8 +229,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         None => CourseFitConfig::default(),
     };
     let method = match args.method {
-        MethodArg::Ocp => Method::Ocp,
-        MethodArg::Steady => Method::Steady,
+        MethodArg::Ocp => GpsMethod::Ocp,
+        MethodArg::Steady => GpsMethod::Steady,
     };
     let bar = ui.bar("estimate");
     // The ride's own clock, so `t_log` can line the estimate up with the log

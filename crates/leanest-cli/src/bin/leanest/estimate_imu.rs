@@ -7,7 +7,7 @@ use leanest_core::split::DEFAULT_FC_HZ;
 use leanest_io::log::{ColumnMapping, LogReader, LogWriter, Metadata};
 use leanest_io::preset::{self, Mount, PresetOptions};
 use leanest_pipeline::imu::{
-    run_stream, CalibrationSource, CalibrationWindow, ImuOptions, ImuOptionsError, Method,
+    run_stream, CalibrationSource, CalibrationWindow, ImuMethod, ImuOptions, ImuOptionsError,
     OUTPUT_COLUMNS,
 };
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
@@ -32,7 +32,7 @@ pub struct Args {
     output: PathBuf,
     /// Estimator.
     #[arg(long, default_value = "blend")]
-    method: Method,
+    method: ImuMethod,
     /// Frequency-separator cut-off, Hz.
     #[arg(long, default_value_t = DEFAULT_FC_HZ, value_name = "HZ")]
     fc: f64,
@@ -177,7 +177,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if let Some(w) = &args.calibration {
         opts.calibration = parse_window(w)?;
     }
-    if args.gyro_delay > 0.0 && !matches!(args.method, Method::Blend) {
+    if args.gyro_delay > 0.0 && !matches!(args.method, ImuMethod::Blend) {
         ui.warn(&format!(
             "--gyro-delay is used by the blend only; {} ignores it",
             args.method.name()

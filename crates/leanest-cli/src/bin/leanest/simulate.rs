@@ -4,7 +4,7 @@ use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
 use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
-use leanest_sim::ride::{simulate, Ride};
+use leanest_sim::ride::{simulate, SimulatedRide};
 use leanest_sim::scenario::{self, Scenario, SCENARIOS};
 use std::path::PathBuf;
 
@@ -125,7 +125,7 @@ pub fn simulate_with_bar(
     cfg: &SimConfig,
     seed: u64,
     rate: f64,
-) -> Result<Ride> {
+) -> Result<SimulatedRide> {
     let bar = ui.bar(scenario.name);
     let ride = simulate(scenario, cfg, seed, rate, &mut |f| {
         bar.set_position((f * 1000.0) as u64)
@@ -136,7 +136,7 @@ pub fn simulate_with_bar(
 }
 
 /// The ride as a canonical log.
-pub fn ride_log(ride: &Ride, source: &str) -> Result<Log> {
+pub fn ride_log(ride: &SimulatedRide, source: &str) -> Result<Log> {
     Ok(Log::from_columns(
         source,
         ride.names.clone(),
