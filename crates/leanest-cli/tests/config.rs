@@ -42,6 +42,7 @@ fn cli() -> Command {
                         )
                         .arg(Arg::new("map").long("map").action(ArgAction::Append))
                         .arg(Arg::new("mapping").long("mapping"))
+                        .arg(Arg::new("lean_lead").long("lean-lead").alias("balance-lag"))
                         .arg(
                             Arg::new("preset")
                                 .long("preset")
@@ -137,6 +138,21 @@ fn precedence_flag_over_file_over_default() {
         assert_eq!(
             m.get_one::<String>("log").map(String::as_str),
             Some("ride.csv")
+        );
+    }
+}
+
+/// An option's old name, kept as a hidden alias, is still a valid key, in
+/// either spelling: `balance_lag` sets `--lean-lead`.
+#[test]
+fn an_alias_of_an_option_is_a_key() {
+    for key in ["balance_lag", "balance-lag", "lean_lead"] {
+        let file = format!("[estimate.imu]\n{key} = \"0.1\"\n");
+        let m = run(&file, &["estimate", "imu", "ride.csv"]).expect("ok");
+        assert_eq!(
+            m.get_one::<String>("lean_lead").map(String::as_str),
+            Some("0.1"),
+            "{key}"
         );
     }
 }

@@ -9,7 +9,7 @@ use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
 use leanest_core::ahrs::{FusionAhrs, FusionConfig, Madgwick, Mahony, NaiveIntegration};
 use leanest_core::kinematics::{body_rates, to_45, Attitude, AttitudeRates, Body};
 use leanest_core::roll::{
-    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, RollEstimate,
+    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, ImuSample, LeanLeadMode, RollEstimate,
     RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
 };
 use leanest_core::G;
@@ -99,7 +99,7 @@ fn bench(c: &mut Criterion) {
         "speed-steady",
         &mut SpeedRoll::new(
             SplitConfig {
-                balance_lag: BalanceLag::Fixed(0.0),
+                lean_lead: LeanLeadMode::Fixed(0.0),
                 ..SplitConfig::default()
             },
             WarpingFunction::Ideal,
@@ -172,7 +172,7 @@ fn by_name(name: &str) -> Option<Box<dyn RollEstimator>> {
         )),
         "speed-steady" => Box::new(SpeedRoll::new(
             SplitConfig {
-                balance_lag: BalanceLag::Fixed(0.0),
+                lean_lead: LeanLeadMode::Fixed(0.0),
                 ..SplitConfig::default()
             },
             WarpingFunction::Ideal,

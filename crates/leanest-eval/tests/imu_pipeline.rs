@@ -123,18 +123,18 @@ fn learnt_balance_lead_beats_the_steady_balance_on_a_slalom() {
     // the lean's lead on every one (tau*A*phi' with phi' up to ~60 deg/s),
     // which dominates its error; the learnt lead removes that first-order
     // term, so it must at least halve the RMSE.
-    use leanest_core::roll::BalanceLag;
+    use leanest_core::roll::LeanLeadMode;
     let r = ride("motorcycle-slalom", 7, 50.0);
-    let run = |lag: BalanceLag| {
+    let run = |lag: LeanLeadMode| {
         let opts = EstimatorOptions {
             method: ImuMethod::Speed,
-            balance_lag: lag,
+            lean_lead: lag,
             ..EstimatorOptions::default()
         };
         rmse_after_warmup(&r, &run_on_ride(&r, opts).unwrap())
     };
-    let steady = run(BalanceLag::Fixed(0.0));
-    let learnt = run(BalanceLag::default());
+    let steady = run(LeanLeadMode::Fixed(0.0));
+    let learnt = run(LeanLeadMode::default());
     assert!(learnt < 0.5 * steady, "learnt {learnt} vs steady {steady}");
 }
 
@@ -142,21 +142,21 @@ fn learnt_balance_lead_beats_the_steady_balance_on_a_slalom() {
 fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
     // The simulated rider leans 0.15 s ahead of the balance, then the lean
     // is smoothed, so the lead the data show is of that order but not
-    // exactly it: both methods must report it in `balance_lag` within a
+    // exactly it: both methods must report it in `lean_lead` within a
     // factor of two, and the fixed setting must come back unchanged.
-    use leanest_core::roll::BalanceLag;
+    use leanest_core::roll::LeanLeadMode;
     use leanest_pipeline::imu_pipeline::Pipeline;
     let r = ride("motorcycle-city", 3, 50.0);
-    let last_lead = |method: ImuMethod, lag: BalanceLag| {
+    let last_lead = |method: ImuMethod, lag: LeanLeadMode| {
         let opts = EstimatorOptions {
             method,
-            balance_lag: lag,
+            lean_lead: lag,
             ..EstimatorOptions::default()
         };
         let mut p = Pipeline::new(opts, &r.names, &r.scenario).unwrap();
         let mut last = f64::NAN;
         let mut sink = |row: &[f64; 12]| -> Result<(), ImuError> {
-            assert_eq!(OUTPUT_COLUMNS[11], "balance_lag");
+            assert_eq!(OUTPUT_COLUMNS[11], "lean_lead");
             last = row[11];
             Ok(())
         };
@@ -171,10 +171,10 @@ fn speed_and_blend_report_a_learnt_lead_of_the_riders_order() {
         last
     };
     for m in [ImuMethod::Speed, ImuMethod::Blend] {
-        let tau = last_lead(m, BalanceLag::default());
+        let tau = last_lead(m, LeanLeadMode::default());
         assert!((0.075..=0.3).contains(&tau), "{m:?}: learnt {tau} s");
-        assert_eq!(last_lead(m, BalanceLag::Fixed(0.1)), 0.1, "{m:?}");
+        assert_eq!(last_lead(m, LeanLeadMode::Fixed(0.1)), 0.1, "{m:?}");
     }
     // A method without a lead leaves the cell empty.
-    assert!(last_lead(ImuMethod::Gyro, BalanceLag::default()).is_nan());
+    assert!(last_lead(ImuMethod::Gyro, LeanLeadMode::default()).is_nan());
 }

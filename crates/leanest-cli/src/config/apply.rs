@@ -58,10 +58,16 @@ fn settable(cmd: &Command) -> impl Iterator<Item = &Arg> {
     })
 }
 
-/// Keys are long option names; `snake_case` is accepted for `kebab-case`.
+/// Keys are long option names; `snake_case` is accepted for `kebab-case`,
+/// and an option's aliases (old names kept for compatibility, such as
+/// `balance_lag` for `lean_lead`) are accepted too.
 fn find_arg<'c>(cmd: &'c Command, key: &str) -> Option<&'c Arg> {
     let key = key.replace('_', "-");
-    settable(cmd).find(|a| a.get_long() == Some(key.as_str()))
+    settable(cmd).find(|a| {
+        a.get_long() == Some(key.as_str())
+            || a.get_all_aliases()
+                .is_some_and(|aliases| aliases.contains(&key.as_str()))
+    })
 }
 
 fn find_sub<'c>(cmd: &'c Command, key: &str) -> Option<&'c Command> {

@@ -3,7 +3,7 @@
 //!
 //! **State** `x = [phi, b_x, b_z, tau]`: roll, the residual roll- and
 //! yaw-gyro biases left after calibration (rad, rad/s, rad/s), and the
-//! rider's balance lead (s, see the speed measurement).
+//! rider's lean lead (s, see the speed measurement).
 //!
 //! **Process.** Exact kinematics `phi_dot = cos(theta)*wx + sin(theta)*wz`;
 //! with the pitch unknown on board it is taken as `phi_dot = wx - b_x` and the
@@ -36,7 +36,7 @@
 //!     70 deg/s, 3.5 degrees of dive: the corner entries of a track). With
 //!     `theta ~ N(0, sigma_theta^2)` this adds `(S_m*v*sigma_theta*phi_dot/g)^2`
 //!     to `R_c`: the filter coasts on the roll gyro through roll transients.
-//!   - *balance lead*: the rider leans before the path bends (countersteer),
+//!   - *lean lead*: the rider leans before the path bends (countersteer),
 //!     so the path's balance describes the lean `tau` earlier while the yaw
 //!     gyro reads the present one: `m = cos(phi)*tan(phi(t - tau))`, and to
 //!     first order in `tau` (derivation in [`super::lead`])
@@ -73,7 +73,7 @@
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{ratio_roll, DEFAULT_EPS};
 use super::kalman::Kalman;
-use super::lead::{BalanceLag, LeadEstimator};
+use super::lead::{LeadEstimator, LeanLeadMode};
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
@@ -116,14 +116,14 @@ pub struct BlendConfig {
     /// Time by which the lean leads the steady-turn balance, s. Riders do
     /// lead (countersteering tips the machine before the path bends), but by
     /// an amount that depends on rider and machine, so the default learns it
-    /// (prior 0 +- `lead_std`, bounded by [`super::LeadConfig::max`]; the
+    /// (prior 0 +- `lean_lead_std`, bounded by [`super::LeadConfig::max`]; the
     /// config's other fields belong to the speed method's estimator).
     /// `Fixed(t)` holds it at `t`.
-    pub lead: BalanceLag,
+    pub lean_lead: LeanLeadMode,
     /// Prior sigma of a learnt lead, s.
-    pub lead_std: f64,
+    pub lean_lead_std: f64,
     /// Random-walk density `sqrt(q_tau)` of a learnt lead, s/sqrt(s).
-    pub lead_walk: f64,
+    pub lean_lead_walk: f64,
     /// Typical body pitch (braking dive, slope), rad.
     pub pitch_std: f64,
     /// Group delay `d` of the gyros' own low-pass (the IMU's digital filter,
@@ -169,10 +169,10 @@ impl Default for BlendConfig {
             straight_noise: 0.02,
             initial_std: [0.3, 0.03],
             gate: 5.0,
-            lead: BalanceLag::default(),
-            lead_std: 0.1,
+            lean_lead: LeanLeadMode::default(),
+            lean_lead_std: 0.1,
             // 0.05 s of drift over the speed method's 300 s memory.
-            lead_walk: 0.003,
+            lean_lead_walk: 0.003,
             pitch_std: 0.06,
             gyro_delay: 0.0,
         }
@@ -206,10 +206,10 @@ impl BlendedRoll {
         let [sr, sb] = cfg.initial_std;
         // The speed method's sanitising of the setting: a fixed lead's
         // value, a learnt one's bound (none: nothing to learn).
-        let lead = LeadEstimator::new(cfg.lead);
+        let lead = LeadEstimator::new(cfg.lean_lead);
         let lead_max = lead.learning_bound();
         let st = match lead_max {
-            Some(_) if cfg.lead_std.is_finite() => cfg.lead_std.abs(),
+            Some(_) if cfg.lean_lead_std.is_finite() => cfg.lean_lead_std.abs(),
             _ => 0.0,
         };
         let mut kf = Kalman::new([sr, sb, sb, st]);
@@ -243,8 +243,8 @@ impl BlendedRoll {
         self.kf.p
     }
 
-    /// The balance lead in use, s (learnt or fixed).
-    pub fn balance_lag(&self) -> f64 {
+    /// The lean lead in use, s (learnt or fixed).
+    pub fn lean_lead(&self) -> f64 {
         self.kf.x[3]
     }
 
@@ -258,7 +258,7 @@ impl BlendedRoll {
         };
         let qb = c.bias_walk * c.bias_walk;
         let qt = match self.lead_max {
-            Some(_) if c.lead_walk.is_finite() => c.lead_walk * c.lead_walk,
+            Some(_) if c.lean_lead_walk.is_finite() => c.lean_lead_walk * c.lean_lead_walk,
             _ => 0.0,
         };
         self.kf.predict(wx, dt, [qr, qb, qb, qt]);
@@ -419,7 +419,7 @@ impl RollEstimator for BlendedRoll {
             roll_std: Some(sqrt(self.kf.p[0][0])),
             valid: self.seen,
             saturated: m.saturated,
-            balance_lag: Some(lead),
+            lean_lead: Some(lead),
             ..Default::default()
         }
     }

@@ -7,9 +7,9 @@
 //! that is known leaves no error and an unknown remainder `e` leaves the HF
 //! bound `e/(2*pi*fc)`.
 //!
-//! **Balance lead.** A rider tips the machine before the path bends
+//! **Lean lead.** A rider tips the machine before the path bends
 //! (countersteering), so the steady-turn balance that the speed method
-//! inverts describes an earlier lean. [`SplitConfig::balance_lag`] corrects
+//! inverts describes an earlier lean. [`SplitConfig::lean_lead`] corrects
 //! the LF roll by `tau*H(A*LF(wx - b_x))` (`H` a slow high-pass), with `tau` fixed or learnt on-line
 //! from the ride (derivation and estimator in [`super::lead`]); the
 //! roll-rate low-pass is the one the HF integrator already keeps
@@ -18,7 +18,7 @@
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
 use super::gyro_lf::{GyroBasedLf, GyroLfMode, DEFAULT_EPS};
 use super::hf::HfRoll;
-use super::lead::{BalanceLag, LeadEstimator};
+use super::lead::{LeadEstimator, LeanLeadMode};
 use super::sample::{ImuSample, RollEstimate, RollEstimator};
 use super::speed_lf::{SpeedBasedLf, DEFAULT_MAX_SENSITIVITY};
 use super::warping::WarpingFunction;
@@ -36,7 +36,7 @@ pub struct SplitConfig {
     /// How far the lean leads the steady-turn balance (used by
     /// [`SpeedRoll`]; see [`super::lead`]). It depends on rider and machine,
     /// so the default learns it from the ride rather than assume a value.
-    pub balance_lag: BalanceLag,
+    pub lean_lead: LeanLeadMode,
 }
 
 impl Default for SplitConfig {
@@ -45,7 +45,7 @@ impl Default for SplitConfig {
             fc_hz: DEFAULT_FC_HZ,
             zero: GyroZero::default(),
             tracker: Some(TrackerConfig::default()),
-            balance_lag: BalanceLag::default(),
+            lean_lead: LeanLeadMode::default(),
         }
     }
 }
@@ -92,12 +92,12 @@ impl SpeedRoll {
             zero: Zero::new(&cfg),
             hf: HfRoll::new(cfg.fc_hz, 0.0),
             lf: SpeedBasedLf::new(cfg.fc_hz, warping, DEFAULT_MAX_SENSITIVITY),
-            lead: LeadEstimator::new(cfg.balance_lag),
+            lead: LeadEstimator::new(cfg.lean_lead),
         }
     }
 
-    /// The balance lead applied at the last sample, s.
-    pub fn balance_lag(&self) -> f64 {
+    /// The lean lead applied at the last sample, s.
+    pub fn lean_lead(&self) -> f64 {
         self.lead.tau()
     }
 }
@@ -108,7 +108,7 @@ impl RollEstimator for SpeedRoll {
         let z = self.zero.update(&c);
         let hf = self.hf.update(sub(c.gyro_x, z.x), c.dt);
         let lf = self.lf.update(sub(c.gyro_z, z.z), c.speed, c.dt);
-        // Balance lead (super::lead): the HF integrator's roll-rate
+        // Lean lead (super::lead): the HF integrator's roll-rate
         // low-pass is LF(wx - b_x).
         let mut roll_lf = lf.roll;
         // The lead this sample's correction uses (the update learns the next).
@@ -132,7 +132,7 @@ impl RollEstimator for SpeedRoll {
             bias_z: Some(z.z),
             valid: lf.valid,
             saturated: lf.saturated,
-            balance_lag: Some(lead),
+            lean_lead: Some(lead),
             ..Default::default()
         }
     }

@@ -1,6 +1,6 @@
 //! The blend's Kalman core, `x = [phi, b_x, b_z, ...]` (see [`super::blend`]
 //! for the model), written out for the structure of its matrices and generic
-//! over the state size `N >= 3` (the blend adds the balance lead `tau`).
+//! over the state size `N >= 3` (the blend adds the lean lead `tau`).
 //!
 //! **Predict.** `phi` integrates the roll rate less `b_x`; every other state
 //! is a random walk, so `F = I - dt e_0 e_1^T` and `F P F^T` only touches the

@@ -1,4 +1,4 @@
-//! The balance lead: how far the lean runs ahead of the steady-turn balance
+//! The lean lead: how far the lean runs ahead of the steady-turn balance
 //! that the speed method inverts, set by hand or learnt from the ride.
 //!
 //! **What the physics says.** The speed method inverts the *steady* balance
@@ -78,18 +78,18 @@
 use super::sample::MIN_DT;
 use crate::split::FrequencySplit;
 
-/// How the speed method handles the balance lead (see module docs).
+/// How the speed method handles the lean lead (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BalanceLag {
+pub enum LeanLeadMode {
     /// A fixed lead `tau`, s (0: the plain steady balance).
     Fixed(f64),
     /// Learnt on-line from the ride.
     Online(LeadConfig),
 }
 
-impl Default for BalanceLag {
+impl Default for LeanLeadMode {
     fn default() -> Self {
-        BalanceLag::Online(LeadConfig::default())
+        LeanLeadMode::Online(LeadConfig::default())
     }
 }
 
@@ -168,10 +168,10 @@ fn bounded(x: f64, max: f64) -> f64 {
 impl LeadEstimator {
     /// From the setting; a fixed lead that is negative or not finite is 0,
     /// and bad on-line bounds are replaced by safe ones.
-    pub fn new(lag: BalanceLag) -> Self {
+    pub fn new(lag: LeanLeadMode) -> Self {
         let (cfg, tau, fc_dc) = match lag {
-            BalanceLag::Fixed(t) => (None, bounded(t, 10.0), DEFAULT_FC_DC_HZ),
-            BalanceLag::Online(c) => {
+            LeanLeadMode::Fixed(t) => (None, bounded(t, 10.0), DEFAULT_FC_DC_HZ),
+            LeanLeadMode::Online(c) => {
                 let ok = |v: f64| v.is_finite() && v > 0.0;
                 let c = LeadConfig {
                     max: if ok(c.max) { c.max.min(10.0) } else { 0.0 },
@@ -280,7 +280,7 @@ mod tests {
     /// `tau`, fed as the speed method sees it with the ideal warping (no LF
     /// filter: the relation `phi_s' - r = -tau*c'` is linear in the filter).
     fn learn(tau: f64, cfg: LeadConfig, secs: f64) -> f64 {
-        let mut est = LeadEstimator::new(BalanceLag::Online(cfg));
+        let mut est = LeadEstimator::new(LeanLeadMode::Online(cfg));
         let dt = 0.01;
         let phi = |t: f64| 0.5 * sin(0.4 * t) * sin(0.13 * t);
         for k in 0..(secs / dt) as usize {
@@ -316,18 +316,18 @@ mod tests {
 
     #[test]
     fn fixed_lead_is_returned_and_bad_values_are_zero() {
-        let mut e = LeadEstimator::new(BalanceLag::Fixed(0.12));
+        let mut e = LeadEstimator::new(LeanLeadMode::Fixed(0.12));
         // The correction is tau*H(c): after one step of c = 2 from 0,
         // H(c) = 2*a with a = exp(-2 pi fc_dc dt).
         let a = crate::math::exp(-2.0 * core::f64::consts::PI * DEFAULT_FC_DC_HZ * 0.01);
         let got = e.update(1.0, 2.0, 3.0, 0.01, true);
         assert!((got - 0.12 * 2.0 * a).abs() < 1e-15, "{got}");
         assert!(e.active() && e.tau() == 0.12);
-        assert!(!LeadEstimator::new(BalanceLag::Fixed(0.0)).active());
+        assert!(!LeadEstimator::new(LeanLeadMode::Fixed(0.0)).active());
         for bad in [f64::NAN, -1.0, f64::NEG_INFINITY] {
-            assert_eq!(LeadEstimator::new(BalanceLag::Fixed(bad)).tau(), 0.0);
+            assert_eq!(LeadEstimator::new(LeanLeadMode::Fixed(bad)).tau(), 0.0);
         }
-        let mut o = LeadEstimator::new(BalanceLag::Online(LeadConfig {
+        let mut o = LeadEstimator::new(LeanLeadMode::Online(LeadConfig {
             max: f64::NAN,
             memory: -1.0,
             ridge: f64::INFINITY,
@@ -369,33 +369,33 @@ mod tests {
 
     /// [`lead_ride_error`] through the whole [`SpeedRoll`] with the ideal
     /// warping and no bias tracking; also returns the lead it ends with.
-    fn speed_roll_error(tau: f64, lag: BalanceLag) -> (f64, f64) {
+    fn speed_roll_error(tau: f64, lag: LeanLeadMode) -> (f64, f64) {
         use crate::roll::WarpingFunction;
         use crate::roll::{GyroZero, SpeedRoll, SplitConfig};
         let cfg = SplitConfig {
             zero: GyroZero::default(),
             tracker: None,
-            balance_lag: lag,
+            lean_lead: lag,
             ..Default::default()
         };
         let mut est = SpeedRoll::new(cfg, WarpingFunction::Ideal);
-        (lead_ride_error(tau, &mut est), est.balance_lag())
+        (lead_ride_error(tau, &mut est), est.lean_lead())
     }
 
     #[test]
     fn blend_learns_the_lead_as_a_state() {
         use crate::roll::{BlendConfig, BlendedRoll};
-        let run = |tau: f64, lead: BalanceLag| {
+        let run = |tau: f64, lead: LeanLeadMode| {
             let mut est = BlendedRoll::new(BlendConfig {
-                lead,
+                lean_lead: lead,
                 ..Default::default()
             });
-            (lead_ride_error(tau, &mut est), est.balance_lag())
+            (lead_ride_error(tau, &mut est), est.lean_lead())
         };
         let tau = 0.15;
-        let (plain, _) = run(tau, BalanceLag::Fixed(0.0));
-        let (fixed, _) = run(tau, BalanceLag::Fixed(tau));
-        let (online, got) = run(tau, BalanceLag::default());
+        let (plain, _) = run(tau, LeanLeadMode::Fixed(0.0));
+        let (fixed, _) = run(tau, LeanLeadMode::Fixed(tau));
+        let (online, got) = run(tau, LeanLeadMode::default());
         // Only the speed measurement and the roll gyro here: the lead is
         // observable from the two alone. The first-order model leaves
         // (tau*w)^2/2 < 2 % of the lag's effect, plus the speed
@@ -404,8 +404,8 @@ mod tests {
         assert!(fixed < 0.5 * plain, "fixed {fixed} vs plain {plain}");
         assert!(online < 0.5 * plain, "online {online} vs plain {plain}");
         // No lead in the data: next to nothing learnt, nothing lost.
-        let (none0, _) = run(0.0, BalanceLag::Fixed(0.0));
-        let (none, got0) = run(0.0, BalanceLag::default());
+        let (none0, _) = run(0.0, LeanLeadMode::Fixed(0.0));
+        let (none, got0) = run(0.0, LeanLeadMode::default());
         assert!(got0 < 0.1 * tau, "{got0}");
         assert!(none < none0 + 0.1 * (plain - none0), "{none} vs {none0}");
     }
@@ -414,10 +414,10 @@ mod tests {
     fn speed_roll_learns_the_lead_and_removes_most_of_its_error() {
         let tau = 0.15;
         // The floor without any lead: W(LF(m)) is not LF(W(m)) at 34 degrees.
-        let (floor, _) = speed_roll_error(0.0, BalanceLag::Fixed(0.0));
-        let (plain, _) = speed_roll_error(tau, BalanceLag::Fixed(0.0));
-        let (fixed, _) = speed_roll_error(tau, BalanceLag::Fixed(tau));
-        let (online, got) = speed_roll_error(tau, BalanceLag::default());
+        let (floor, _) = speed_roll_error(0.0, LeanLeadMode::Fixed(0.0));
+        let (plain, _) = speed_roll_error(tau, LeanLeadMode::Fixed(0.0));
+        let (fixed, _) = speed_roll_error(tau, LeanLeadMode::Fixed(tau));
+        let (online, got) = speed_roll_error(tau, LeanLeadMode::default());
         let lead_error = plain - floor;
         assert!(lead_error > 0.01, "{plain} vs {floor}");
         // The correction removes the first-order term but for what H takes
@@ -431,7 +431,7 @@ mod tests {
         assert!((got - tau).abs() < 0.15 * tau, "learnt {got}");
         assert!(online - floor < 0.25 * lead_error, "online {online}");
         // No lead in the data: next to nothing learnt, nothing lost.
-        let (none, got0) = speed_roll_error(0.0, BalanceLag::default());
+        let (none, got0) = speed_roll_error(0.0, LeanLeadMode::default());
         assert!(got0 < 0.1 * tau, "{got0}");
         assert!(none < floor + 0.1 * lead_error, "{none} vs {floor}");
     }

@@ -3,7 +3,7 @@
 //!
 //! * [`hf`]: HF roll, the leaky integral of the HF roll rate.
 //! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.
-//! * [`lead`]: the balance lead of the speed method, fixed or learnt.
+//! * [`lead`]: the lean lead of the speed method, fixed or learnt.
 //! * [`gyro_lf`]: gyro-based LF roll with the 45-degree gyros.
 //! * [`calibration`]: zero rates from a straight window and on-line.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
@@ -36,7 +36,7 @@ pub use calibration::{BiasTracker, GyroZero, StraightCalibration, TrackerConfig}
 pub use error::RollError;
 pub use gyro_lf::{GyroBasedLf, GyroLfMode};
 pub use hf::HfRoll;
-pub use lead::{BalanceLag, LeadConfig, LeadEstimator};
+pub use lead::{LeadConfig, LeadEstimator, LeanLeadMode};
 pub use sample::{CleanSample, ImuSample, RollEstimate, RollEstimator};
 pub use speed_lf::SpeedBasedLf;
 pub use tyre::TyreGeometry;

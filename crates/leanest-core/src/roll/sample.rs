@@ -151,9 +151,9 @@ pub struct RollEstimate {
     /// The speed-based relation has lost its sensitivity (fat-tyre peak of
     /// `v*wz/g`, or beyond the warping's fitted range): its LF is held.
     pub saturated: bool,
-    /// The balance lead in use, s (speed and blend methods; see
+    /// The lean lead in use, s (speed and blend methods; see
     /// [`super::lead`]).
-    pub balance_lag: Option<f64>,
+    pub lean_lead: Option<f64>,
 }
 
 /// A streaming roll estimator: one call per sample, with the sample's real

@@ -107,7 +107,7 @@ impl WarpingFunction {
 }
 
 impl WarpingFunction {
-    /// The amplification `A = S_m/sqrt(1 - m^2)` of a balance lead in this
+    /// The amplification `A = S_m/sqrt(1 - m^2)` of a lean lead in this
     /// warping's LF roll, for its sensitivity `S_m` at the measurement `m`
     /// (derivation in [`super::lead`]); 0 where it is undefined (saturated,
     /// `|m| >= 1`). For the ideal warping `S_m = 1/sqrt(1 - m^2)` already,

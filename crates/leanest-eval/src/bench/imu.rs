@@ -16,7 +16,7 @@
 //!   `motorcycle-circles` with a seed outside the test set (the paper's
 //!   steering-pad identification); `speed-ideal` shows the ideal
 //!   `asin(tan(.))` for comparison, and `speed-steady` the fitted warping
-//!   without the balance-lead correction (`--balance-lag 0`), `blend-steady`
+//!   without the lean-lead correction (`--lean-lead 0`), `blend-steady`
 //!   the blend without it;
 //! * per method x scenario: mean over seeds and worst seed of each metric;
 //!   the speed method is also scored against the road roll (`road_roll_ref`),
@@ -28,7 +28,7 @@ use std::sync::Mutex;
 use serde::Serialize;
 use thiserror::Error;
 
-use leanest_core::roll::{lowpass_delay, BalanceLag, WarpingFunction};
+use leanest_core::roll::{lowpass_delay, LeanLeadMode, WarpingFunction};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, SimError, SimulatedRide};
 use leanest_sim::scenario::{find, SCENARIOS};
@@ -155,7 +155,7 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
         Entry::new(
             "speed-steady",
             EstimatorOptions {
-                balance_lag: BalanceLag::Fixed(0.0),
+                lean_lead: LeanLeadMode::Fixed(0.0),
                 ..with(ImuMethod::Speed, fitted)
             },
         ),
@@ -163,7 +163,7 @@ pub fn entries(fitted: WarpingFunction) -> Vec<Entry> {
         Entry::new(
             "blend-steady",
             EstimatorOptions {
-                balance_lag: BalanceLag::Fixed(0.0),
+                lean_lead: LeanLeadMode::Fixed(0.0),
                 ..with(ImuMethod::Blend, fitted)
             },
         ),

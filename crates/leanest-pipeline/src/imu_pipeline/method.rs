@@ -9,8 +9,8 @@ use leanest_core::ahrs::{
     FusionAhrs, FusionConfig, Inclinometer, Madgwick, Mahony, NaiveIntegration,
 };
 use leanest_core::roll::{
-    BalanceLag, BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, GyroZero, ImuSample, RollEstimate,
-    RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
+    BlendConfig, BlendedRoll, GyroLfMode, GyroRoll, GyroZero, ImuSample, LeanLeadMode,
+    RollEstimate, RollEstimator, SpeedRoll, SplitConfig, WarpingFunction,
 };
 use leanest_core::split::DEFAULT_FC_HZ;
 
@@ -152,9 +152,9 @@ pub struct EstimatorOptions {
     pub warping: WarpingFunction,
     /// Gyro calibration window.
     pub calibration: CalibrationWindow,
-    /// Balance lead of the speed and blend methods (fixed, or learnt from
+    /// Lean lead of the speed and blend methods (fixed, or learnt from
     /// the ride).
-    pub balance_lag: BalanceLag,
+    pub lean_lead: LeanLeadMode,
     /// Group delay of the gyros' own low-pass, s, which the blend
     /// compensates ([`leanest_core::roll::BlendConfig::gyro_delay`]; 0: none).
     pub gyro_delay: f64,
@@ -167,7 +167,7 @@ impl Default for EstimatorOptions {
             fc_hz: DEFAULT_FC_HZ,
             warping: WarpingFunction::Ideal,
             calibration: CalibrationWindow::default(),
-            balance_lag: BalanceLag::default(),
+            lean_lead: LeanLeadMode::default(),
             gyro_delay: 0.0,
         }
     }
@@ -239,7 +239,7 @@ impl EstimatorOptions {
                 let base = BlendConfig::default();
                 Box::new(BlendedRoll::new(BlendConfig {
                     warping: self.warping,
-                    lead: self.balance_lag,
+                    lean_lead: self.lean_lead,
                     gyro_delay: self.gyro_delay,
                     initial_std: [base.initial_std[0], UNCALIBRATED_BIAS_STD],
                     ..base
@@ -254,7 +254,7 @@ impl EstimatorOptions {
         let split = SplitConfig {
             fc_hz: self.fc_hz,
             zero,
-            balance_lag: self.balance_lag,
+            lean_lead: self.lean_lead,
             ..SplitConfig::default()
         };
         match self.method {
@@ -263,7 +263,7 @@ impl EstimatorOptions {
             ImuMethod::Blend => Box::new(BlendedRoll::new(BlendConfig {
                 zero,
                 warping: self.warping,
-                lead: self.balance_lag,
+                lean_lead: self.lean_lead,
                 gyro_delay: self.gyro_delay,
                 ..BlendConfig::default()
             })),

@@ -19,7 +19,7 @@ use super::method::EstimatorOptions;
 use super::standstill::{StandstillConfig, StandstillDetector, StandstillWindow};
 
 /// Columns of an IMU estimate log (`valid`, `saturated`: 1 or 0;
-/// `balance_lag`: the rider's lean lead in use, s; an internal the method
+/// `lean_lead`: the rider's lean lead in use, s; an internal the method
 /// does not have is an empty cell).
 pub const OUTPUT_COLUMNS: [&str; 12] = [
     "t",
@@ -33,7 +33,7 @@ pub const OUTPUT_COLUMNS: [&str; 12] = [
     "roll_std",
     "valid",
     "saturated",
-    "balance_lag",
+    "lean_lead",
 ];
 
 /// Longest span buffered for a calibration window, s.
@@ -97,7 +97,7 @@ pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 12] {
         o(e.roll_std),
         b(e.valid),
         b(e.saturated),
-        o(e.balance_lag),
+        o(e.lean_lead),
     ]
 }
 

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 biases uniform +-1 deg/s, ...), every method runs on the same ride with the calibration `estimate imu` \
 finds (standstills at the city's lights, the opening straight elsewhere), the first 10 s are not scored. The speed method and the blend use a warping fitted on \
 motorcycle-circles with a seed outside the test set; the speed method and the blend learn the rider's \
-balance lead from each ride (speed-steady, blend-steady: the same without that correction)."
+lean lead from each ride (speed-steady, blend-steady: the same without that correction)."
 )]
 pub struct Args {
     /// Number of seeds (1..=N).

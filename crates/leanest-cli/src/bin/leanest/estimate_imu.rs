@@ -2,7 +2,7 @@
 
 use crate::progress::Ui;
 use anyhow::{anyhow, bail, Context, Result};
-use leanest_core::roll::{BalanceLag, LeadConfig, TyreGeometry, WarpingFunction};
+use leanest_core::roll::{LeadConfig, LeanLeadMode, TyreGeometry, WarpingFunction};
 use leanest_core::split::DEFAULT_FC_HZ;
 use leanest_io::log::{ColumnMapping, LogReader, LogWriter, Metadata};
 use leanest_io::preset::{self, Mount, PresetOptions};
@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
     after_help = "Methods: speed (gyro_x, gyro_z, speed), gyro (gyro_x + two of gyro_y/z/y45/z45), \
 blend (default: Kalman fusion of both), and the baselines naive, inclinometer, madgwick, mahony, fusion.\n\
 Output: t, roll (rad), roll_hf, roll_lf, roll_lf_speed, roll_lf_gyro, gyro_x_bias, gyro_z_bias (rad/s), \
-roll_std, valid, saturated, balance_lag (s: the rider's lean lead in use, speed and blend).\n\
+roll_std, valid, saturated, lean_lead (s: the rider's lean lead in use, speed and blend).\n\
 Example:\n  leanest simulate motorcycle-country -o run.csv\n  leanest estimate imu run.csv -o est.csv\n  \
 leanest evaluate est.csv --truth run.csv --warmup 10"
 )]
@@ -51,10 +51,18 @@ pub struct Args {
     /// riding (roll_std is larger until they settle); stderr says which.
     #[arg(long, value_name = "START:END")]
     calibration: Option<String>,
-    /// Balance lead of the speed and blend methods: `auto` (learn it from the
+    /// Lean lead of the speed and blend methods: `auto` (learn it from the
     /// ride), or a fixed lead in seconds (0: the plain steady-turn balance).
-    #[arg(long, value_name = "auto|SECONDS", default_value = "auto", value_parser = parse_lag)]
-    balance_lag: BalanceLag,
+    /// The same quantity as `estimate gps --lean-lead`; `--balance-lag`, its
+    /// old name, is still accepted.
+    #[arg(
+        long,
+        value_name = "auto|SECONDS",
+        default_value = "auto",
+        value_parser = parse_lean_lead,
+        alias = "balance-lag"
+    )]
+    lean_lead: LeanLeadMode,
     /// Group delay of the gyros' own low-pass, s, from the IMU's datasheet
     /// (a second-order Butterworth of bandwidth B delays sqrt(2)/(2 pi B),
     /// 22.5 ms at 10 Hz); the blend advances its roll by it (0: none).
@@ -101,13 +109,13 @@ pub fn parse_window(text: &str) -> Result<CalibrationWindow> {
 }
 
 /// `auto` or a lead in seconds in `[0, 10]`.
-pub fn parse_lag(text: &str) -> Result<BalanceLag, String> {
+pub fn parse_lean_lead(text: &str) -> Result<LeanLeadMode, String> {
     let t = text.trim();
     if t == "auto" {
-        return Ok(BalanceLag::Online(LeadConfig::default()));
+        return Ok(LeanLeadMode::Online(LeadConfig::default()));
     }
     match t.parse::<f64>() {
-        Ok(v) if (0.0..=10.0).contains(&v) => Ok(BalanceLag::Fixed(v)),
+        Ok(v) if (0.0..=10.0).contains(&v) => Ok(LeanLeadMode::Fixed(v)),
         _ => Err(format!(
             "'{text}': expected auto or a lead in seconds between 0 and 10, e.g. 0.1"
         )),
@@ -163,7 +171,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         fc_hz: args.fc,
         warping,
         calibration: CalibrationWindow::default(),
-        balance_lag: args.balance_lag,
+        lean_lead: args.lean_lead,
         gyro_delay: args.gyro_delay,
     };
     opts.validate().map_err(|e| match e {
@@ -192,7 +200,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             .param("fc_hz", args.fc)
             .param("warping", format!("{:?}", opts.warping))
             .param("calibration", format!("{:?}", opts.calibration))
-            .param("balance_lag", format!("{:?}", opts.balance_lag))
+            .param("lean_lead", format!("{:?}", opts.lean_lead))
             .param("gyro_delay", opts.gyro_delay),
     );
     let bar = ui.bar(args.method.name());
