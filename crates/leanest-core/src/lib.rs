@@ -29,6 +29,7 @@ pub mod kinematics;
 pub mod math;
 pub mod observer;
 pub mod roll;
+pub mod series;
 pub mod split;
 
 /// Standard gravity used throughout the project, m/s^2.

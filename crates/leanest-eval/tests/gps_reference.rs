@@ -11,9 +11,10 @@
 
 use std::sync::OnceLock;
 
+use leanest_core::series::{interp_within, trapezoid_cumulative};
 use leanest_eval::gps_reference::{
-    estimate_latency, integrate, interp, prepare, validate, LatencyConfig, Prepared,
-    ReferenceError, ReferenceOptions, RollScore, SpeedSource,
+    estimate_latency, prepare, validate, LatencyConfig, Prepared, ReferenceError, ReferenceOptions,
+    RollScore, SpeedSource,
 };
 use leanest_io::log::Log;
 use leanest_pipeline::imu_pipeline::ImuMethod;
@@ -83,7 +84,7 @@ fn imu_vs_truth(log: &Log, p: &Prepared) -> RollScore {
         .imu
         .t
         .iter()
-        .map(|&t| interp(log.t(), truth, t).unwrap_or(f64::NAN))
+        .map(|&t| interp_within(log.t(), truth, t).unwrap_or(f64::NAN))
         .collect();
     RollScore::of(&est, &reference).unwrap_or_else(|| panic!("nothing to score"))
 }
@@ -112,12 +113,13 @@ fn synthetic_latency_is_found_to_a_fraction_of_a_sample() {
     let r = |t: f64| 0.5 * (0.21 * t).sin() + 0.3 * (0.53 * t + 1.0).sin() + 0.2 * (1.3 * t).cos();
     let imu_t: Vec<f64> = (0..30_000).map(|i| i as f64 / RATE).collect();
     let rate: Vec<f64> = imu_t.iter().map(|&t| r(t)).collect();
-    let psi = integrate(&imu_t, &rate);
+    let mut psi = vec![0.0; imu_t.len()];
+    trapezoid_cumulative(&imu_t, &rate, &mut psi);
     let l = 0.373;
     let fix_t: Vec<f64> = (3..298).map(f64::from).collect();
     let course: Vec<f64> = fix_t
         .iter()
-        .map(|&t| interp(&imu_t, &psi, t - l).unwrap_or(f64::NAN))
+        .map(|&t| interp_within(&imu_t, &psi, t - l).unwrap_or(f64::NAN))
         .map(leanest_core::kinematics::wrap_pi)
         .collect();
     let speed = vec![10.0; fix_t.len()];
@@ -137,7 +139,7 @@ fn synthetic_latency_is_found_to_a_fraction_of_a_sample() {
     // A negative latency (GNSS ahead of the IMU clock) is found too.
     let early: Vec<f64> = fix_t
         .iter()
-        .map(|&t| interp(&imu_t, &psi, t + 0.25).unwrap_or(f64::NAN))
+        .map(|&t| interp_within(&imu_t, &psi, t + 0.25).unwrap_or(f64::NAN))
         .collect();
     let e = estimate_latency(
         &fix_t,

@@ -4,6 +4,8 @@
 //! Conventions: slope positive uphill (rad), curvature positive turning right
 //! (1/m), `acc_lat` positive to the right (m/s²), roll positive leaning right.
 
+use leanest_core::series::interp_clamped;
+
 /// Why a handling figure could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HandlingError {
@@ -103,24 +105,8 @@ impl RoadSlope {
     /// Slope at arc length `s`, rad (positive uphill), linear between grid
     /// stations and constant beyond the ends.
     pub fn slope(&self, s: f64) -> f64 {
-        interp(&self.grid, &self.slope, s)
+        interp_clamped(&self.grid, &self.slope, s)
     }
-}
-
-fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n == 1 || x <= xs[0] || x.is_nan() {
-        return ys[0];
-    }
-    if x >= xs[n - 1] {
-        return ys[n - 1];
-    }
-    let i = xs.partition_point(|&a| a <= x);
-    let f = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
-    ys[i - 1] + f * (ys[i] - ys[i - 1])
 }
 
 /// Longitudinal acceleration `a = v dv/ds = d(v²/2)/ds` at each station,

@@ -17,7 +17,7 @@
 use leanest_core::kinematics::{attitude_rates, Attitude, Body};
 
 use super::error::ReferenceError;
-use super::series::interp;
+use leanest_core::series::interp_within;
 use leanest_io::log::Log;
 use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuMethod, Pipeline};
 
@@ -66,7 +66,7 @@ fn speed_from_gnss(t: &[f64], gs: &[f64]) -> Vec<f64> {
         .map(|&x| match (ft.first(), ft.last()) {
             (Some(&a), _) if x < a => fv[0],
             (_, Some(&b)) if x > b => fv[fv.len() - 1],
-            _ => interp(&ft, &fv, x).unwrap_or(f64::NAN),
+            _ => interp_within(&ft, &fv, x).unwrap_or(f64::NAN),
         })
         .collect()
 }

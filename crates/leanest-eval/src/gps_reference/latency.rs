@@ -41,7 +41,8 @@
 use leanest_core::kinematics::wrap_pi;
 
 use super::error::ReferenceError;
-use super::series::{integrate, interp, median_step, parabola_vertex, pearson};
+use super::series::{parabola_vertex, pearson};
+use leanest_core::series::{interp_within, median_positive_step, trapezoid_cumulative};
 
 /// Settings of the latency search.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -145,8 +146,9 @@ pub fn estimate_latency(
         need: cfg.min_pairs,
         min_speed: cfg.min_speed,
     };
-    let h = median_step(&it).ok_or_else(|| too_few(0))?;
-    let mut psi = integrate(&it, &ir);
+    let h = median_positive_step(&it, &mut vec![0.0; it.len()]).ok_or_else(|| too_few(0))?;
+    let mut psi = vec![0.0; it.len().min(ir.len())];
+    trapezoid_cumulative(&it, &ir, &mut psi);
     if cfg.antenna_ahead != 0.0 {
         for ((p, r), v) in psi.iter_mut().zip(&ir).zip(&iv) {
             if v.is_finite() {
@@ -168,8 +170,9 @@ pub fn estimate_latency(
     let fixes: Vec<usize> = (0..fix_t.len())
         .filter(|&k| fix_t[k].is_finite() && course[k].is_finite() && gnss_speed[k].is_finite())
         .collect();
-    let fix_step = median_step(&fixes.iter().map(|&k| fix_t[k]).collect::<Vec<_>>())
-        .ok_or_else(|| too_few(0))?;
+    let fixes_t: Vec<f64> = fixes.iter().map(|&k| fix_t[k]).collect();
+    let fix_step =
+        median_positive_step(&fixes_t, &mut vec![0.0; fixes_t.len()]).ok_or_else(|| too_few(0))?;
     // Pairs of consecutive fixes, moving, no dropout between, inside the IMU record at every lag.
     let pairs: Vec<(f64, f64, f64)> = fixes
         .windows(2)
@@ -188,7 +191,7 @@ pub fn estimate_latency(
     }
     let g: Vec<f64> = pairs.iter().map(|p| p.2).collect();
     let incr = |tau: f64| -> Vec<f64> {
-        let at = |x: f64| interp(&it, &psi, x).unwrap_or(f64::NAN);
+        let at = |x: f64| interp_within(&it, &psi, x).unwrap_or(f64::NAN);
         pairs
             .iter()
             .map(|p| at(p.1 - tau) - at(p.0 - tau))
@@ -253,7 +256,7 @@ fn std_err(
     let a = mg - b * mi;
     let sse: f64 = g.iter().zip(i).map(|(y, x)| (y - a - b * x).powi(2)).sum();
     let sigma_e = (sse / (n - 2.0)).sqrt();
-    let r = |x: f64| interp(it, ir, x).unwrap_or(f64::NAN);
+    let r = |x: f64| interp_within(it, ir, x).unwrap_or(f64::NAN);
     let d: Vec<f64> = pairs
         .iter()
         .map(|p| -(r(p.1 - tau) - r(p.0 - tau)))

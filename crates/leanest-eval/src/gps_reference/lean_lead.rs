@@ -43,7 +43,8 @@
 //! tan(sigma))`, moves with the roll rate), which shortens the measured
 //! lead on a descent.
 
-use super::series::{interp, parabola_vertex};
+use super::series::parabola_vertex;
+use leanest_core::series::interp_within;
 
 /// Grid of the lead search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -173,7 +174,7 @@ pub fn estimate_lean_lead(
             .iter()
             .zip(b)
             .map(|(&i, &bi)| {
-                let r = interp(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
+                let r = interp_within(imu_t, imu_roll, t[i] - tau).unwrap_or(f64::NAN);
                 (bi - r).powi(2)
             })
             .sum()

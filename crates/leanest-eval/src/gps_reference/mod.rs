@@ -31,7 +31,7 @@ pub use imu_roll::{imu_roll, ImuRoll, SpeedSource};
 pub use latency::{estimate_latency, LatencyConfig, LatencyEstimate};
 pub use lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};
 pub use score::RollScore;
-pub use series::{integrate, interp, median_step, parabola_vertex, pearson};
+pub use series::{parabola_vertex, pearson};
 pub use validate::{
     prepare, shifted_ride, validate, Fixes, Prepared, ReferenceOptions, Validation,
     ValidationReport, GNSS_COLUMNS,

@@ -1,52 +1,6 @@
-//! Time series helpers: linear interpolation on a strictly increasing time
-//! axis, and the running integral of a rate.
-
-/// Linear interpolation of `ys(xs)` at `x`; `xs` strictly increasing.
-/// `None` outside `[xs[0], xs[n-1]]` (no extrapolation: a reference value
-/// outside the recording is unknown, not the nearest end value).
-pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
-    let n = xs.len().min(ys.len());
-    if n == 0 || !x.is_finite() || x < xs[0] || x > xs[n - 1] {
-        return None;
-    }
-    if n == 1 {
-        return Some(ys[0]);
-    }
-    let i = xs[..n].partition_point(|&a| a <= x).clamp(1, n - 1);
-    let (x0, x1) = (xs[i - 1], xs[i]);
-    let w = if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.0 };
-    Some(ys[i - 1] + w * (ys[i] - ys[i - 1]))
-}
-
-/// The trapezoidal running integral `Psi(t_i) = sum_j (r_j + r_{j+1})/2 (t_{j+1} - t_j)`,
-/// `Psi(t_0) = 0`, of the rate `r` sampled at `t`.
-pub fn integrate(t: &[f64], r: &[f64]) -> Vec<f64> {
-    let n = t.len().min(r.len());
-    let mut out = Vec::with_capacity(n);
-    let mut acc = 0.0;
-    for i in 0..n {
-        if i > 0 {
-            acc += 0.5 * (r[i] + r[i - 1]) * (t[i] - t[i - 1]);
-        }
-        out.push(acc);
-    }
-    out
-}
-
-/// Median of the positive steps of `t` (the nominal sample period), `None`
-/// with fewer than two samples.
-pub fn median_step(t: &[f64]) -> Option<f64> {
-    let mut d: Vec<f64> = t
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .filter(|d| *d > 0.0)
-        .collect();
-    if d.is_empty() {
-        return None;
-    }
-    d.sort_by(f64::total_cmp);
-    Some(d[d.len() / 2])
-}
+//! Statistics of the reference comparison: Pearson correlation and the
+//! vertex of a sampled extremum. Interpolation, the median step and the
+//! running integral are [`leanest_core::series`]'s.
 
 /// Pearson correlation of `a` and `b` (equal lengths); `None` when either
 /// is constant or there are fewer than 3 pairs.
@@ -98,24 +52,6 @@ mod tests {
     }
 
     use super::*;
-
-    #[test]
-    fn interp_is_exact_on_lines_and_refuses_outside() {
-        let t = [0.0, 1.0, 3.0];
-        let y = [1.0, 3.0, 7.0];
-        assert_eq!(interp(&t, &y, 2.0), Some(5.0));
-        assert_eq!(interp(&t, &y, 3.0), Some(7.0));
-        assert_eq!(interp(&t, &y, -0.1), None);
-        assert_eq!(interp(&t, &y, 3.1), None);
-    }
-
-    #[test]
-    fn trapezoid_integrates_a_linear_rate_exactly() {
-        let t: Vec<f64> = (0..11).map(|i| 0.1 * i as f64).collect();
-        let r: Vec<f64> = t.iter().map(|t| 2.0 * t).collect();
-        let psi = integrate(&t, &r);
-        assert!((psi[10] - 1.0).abs() < 1e-12);
-    }
 
     #[test]
     fn pearson_of_an_affine_copy_is_one() {

@@ -9,7 +9,7 @@ use super::imu_roll::{imu_roll, ImuRoll, SpeedSource};
 use super::latency::{estimate_latency, LatencyConfig, LatencyEstimate};
 use super::lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};
 use super::score::RollScore;
-use super::series::interp;
+use leanest_core::series::interp_within;
 use leanest_io::log::Log;
 use leanest_pipeline::imu_pipeline::EstimatorOptions;
 
@@ -144,7 +144,7 @@ pub fn shifted_ride(log: &Log, fixes: &Fixes, latency: f64) -> Result<(Ride, f64
             r.course = Some(fixes.course[k]).filter(|c| c.is_finite());
             r.speed = wheel
                 .as_ref()
-                .and_then(|(wt, wv)| interp(wt, wv, t))
+                .and_then(|(wt, wv)| interp_within(wt, wv, t))
                 .or(Some(fixes.gnss_speed[k]))
                 .filter(|v| v.is_finite());
             r
@@ -207,8 +207,8 @@ pub fn validate(
     let estimate = run(&ride)?;
     let imu = &p.imu;
     let valid: Vec<f64> = imu.valid.iter().map(|&v| f64::from(u8::from(v))).collect();
-    let imu_at = |t: f64| match interp(&imu.t, &valid, t) {
-        Some(1.0) => interp(&imu.t, &imu.roll, t).unwrap_or(f64::NAN),
+    let imu_at = |t: f64| match interp_within(&imu.t, &valid, t) {
+        Some(1.0) => interp_within(&imu.t, &imu.roll, t).unwrap_or(f64::NAN),
         _ => f64::NAN,
     };
     let t_log: Vec<f64> = estimate.t.iter().map(|t| t + t_offset).collect();
@@ -236,7 +236,7 @@ pub fn validate(
     let truth = log.column("roll_ref");
     let (imu_vs_truth, gps_vs_truth) = match truth {
         Some(r) => {
-            let at = |t: f64| interp(log.t(), r, t).unwrap_or(f64::NAN);
+            let at = |t: f64| interp_within(log.t(), r, t).unwrap_or(f64::NAN);
             let ref_imu: Vec<f64> = imu.t.iter().map(|&t| at(t)).collect();
             let ref_gps: Vec<f64> = t_log.iter().map(|&t| at(t)).collect();
             (

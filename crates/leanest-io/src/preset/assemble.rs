@@ -43,7 +43,7 @@ pub(crate) struct Gnss {
 pub(crate) const GAP_FACTOR: f64 = 5.0;
 
 pub(crate) fn sensor_report(name: &str, t: &[f64], dropped: usize, invalid: usize) -> SensorReport {
-    let step = join::median_step(t);
+    let step = join::median_step_or_zero(t);
     SensorReport {
         sensor: name.to_string(),
         samples: t.len(),
@@ -99,11 +99,11 @@ pub(crate) fn assemble(
         .sensors
         .push(sensor_report(acc.name, &acc.t, acc.dropped, 0));
     for s in [&gyro, &acc] {
-        let max = GAP_FACTOR * join::median_step(&s.t);
+        let max = GAP_FACTOR * join::median_step_or_zero(&s.t);
         let rt: Vec<f64> = s.t.iter().map(|&x| rel(x)).collect();
         gaps.extend(join::gaps(s.name, &rt, max));
     }
-    let acc_gap = GAP_FACTOR * join::median_step(&acc.t);
+    let acc_gap = GAP_FACTOR * join::median_step_or_zero(&acc.t);
     let f: Vec<[f64; 3]> = {
         let cols: Vec<Vec<f64>> = (0..3)
             .map(|k| {
@@ -123,7 +123,7 @@ pub(crate) fn assemble(
         report
             .sensors
             .push(sensor_report("gnss", &g.t, g.dropped, g.invalid));
-        let max = GAP_FACTOR * join::median_step(&g.t);
+        let max = GAP_FACTOR * join::median_step_or_zero(&g.t);
         let rt: Vec<f64> = g.t.iter().map(|&x| rel(x)).collect();
         gaps.extend(join::gaps("gnss", &rt, max));
         lat = valid_interp(&g.t, &g.lat, base, max);

@@ -138,7 +138,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
     report.accelerometer = "m/s^2, specific force as is (device frame, z down)".into();
     let mut gaps = Vec::new();
     let on_base = |s: &Series, j: usize| -> Vec<f64> {
-        let max = GAP_FACTOR * join::median_step(&s.t);
+        let max = GAP_FACTOR * join::median_step_or_zero(&s.t);
         join::interpolate(&s.t, &s.v.column(j), &base, max)
     };
     for (name, s) in [
@@ -149,7 +149,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
         ("gnss", &gnss),
     ] {
         report.sensors.push(sensor_report(name, &s.t, s.dropped, 0));
-        let max = GAP_FACTOR * join::median_step(&s.t);
+        let max = GAP_FACTOR * join::median_step_or_zero(&s.t);
         let rel: Vec<f64> = s.t.iter().map(|x| x - t0).collect();
         gaps.extend(join::gaps(name, &rel, max));
     }
@@ -160,7 +160,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
         .collect();
     let w = xyz(&gyro.v);
     let v_can = on_base(&speed, 0);
-    let g_max = GAP_FACTOR * join::median_step(&gnss.t);
+    let g_max = GAP_FACTOR * join::median_step_or_zero(&gnss.t);
     let g_col = |j: usize| valid_interp(&gnss.t, &gnss.v.column(j), &base, g_max);
     let alt = g_col(4);
 
@@ -236,7 +236,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
         file: dir.join("global_pose").display().to_string(),
         reason,
     })?;
-    let p_max = GAP_FACTOR * join::median_step(&r.t);
+    let p_max = GAP_FACTOR * join::median_step_or_zero(&r.t);
     let slope_ref = join::interpolate(&r.t, &r.slope, &base, p_max);
     let bank_ref = join::interpolate(&r.t, &r.bank, &base, p_max);
     log.push_column("slope_ref", slope_ref)?;

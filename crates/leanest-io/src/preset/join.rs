@@ -15,14 +15,10 @@ pub struct Gap {
     pub seconds: f64,
 }
 
-/// Median of the steps of `t` (0 for fewer than two samples).
-pub fn median_step(t: &[f64]) -> f64 {
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    if steps.is_empty() {
-        return 0.0;
-    }
-    steps.sort_by(f64::total_cmp);
-    steps[steps.len() / 2]
+/// Median of all the steps of `t`, zero and negative ones included
+/// ([`leanest_core::series::median_step`]; 0 for fewer than two samples).
+pub(crate) fn median_step_or_zero(t: &[f64]) -> f64 {
+    leanest_core::series::median_step(t, &mut vec![0.0; t.len()]).unwrap_or(0.0)
 }
 
 /// Drop samples whose time does not increase past the last kept one (a

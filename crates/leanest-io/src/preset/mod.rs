@@ -32,7 +32,7 @@ mod vec3;
 pub use comma2k19::{MEAN_BANK, PITCH_GRADIENT, ROLL_GRADIENT, WHEEL_RADIUS};
 pub use describe::gnss_speed_as_wheel_speed;
 pub use error::PresetError;
-pub use join::{interpolate, median_step, Gap};
+pub use join::{interpolate, Gap};
 pub use mount::{Mount, MountEstimate};
 
 use crate::log::Log;

@@ -4,6 +4,8 @@
 //! tracker (or only the steady baseline) on the arc-length mesh, read back
 //! at each fix's arc length.
 
+use leanest_core::series::interp_clamped;
+
 use crate::antenna::path_velocity;
 use crate::clothoid::{
     refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod,
@@ -101,26 +103,6 @@ pub enum PipelineError {
     Ocp(#[from] OcpError),
 }
 
-/// Linear interpolation of `ys(xs)` at `x` (xs non-decreasing), clamped.
-fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if x <= xs[0] {
-        return ys[0];
-    }
-    if x >= xs[n - 1] {
-        return ys[n - 1];
-    }
-    let i = xs.partition_point(|&a| a <= x).clamp(1, n - 1);
-    let d = xs[i] - xs[i - 1];
-    if d <= 0.0 {
-        return ys[i];
-    }
-    ys[i - 1] + (x - xs[i - 1]) / d * (ys[i] - ys[i - 1])
-}
-
 /// The steady lean of the rider at fix `i` (stations `s`, times `t`,
 /// speeds `v`, curvature `kappa` at a station), led by `lean_lead` and
 /// smoothed over `lean_smoothing` ([`rider_lean`]): the balance `d` s
@@ -143,7 +125,7 @@ fn steady_lean(
     i: usize,
     params: &Params,
 ) -> f64 {
-    let balance = |d: f64| steady_roll(interp(t, v, t[i] + d), kappa(s[i] + v[i] * d));
+    let balance = |d: f64| steady_roll(interp_clamped(t, v, t[i] + d), kappa(s[i] + v[i] * d));
     let tau = if params.lean_smoothing > 0.0 {
         0.0
     } else {
@@ -448,7 +430,7 @@ fn run(
                 (
                     kappa_at(x).clamp(-0.9, 0.9),
                     slope_at(x).clamp(-0.45, 0.45),
-                    interp(&s, &speed_gps, x).max(0.0),
+                    interp_clamped(&s, &speed_gps, x).max(0.0),
                 )
             },
         )?;
@@ -502,7 +484,7 @@ fn run(
             if !ocp_at(s[i]) {
                 continue;
             }
-            let at = |col: &[f64], x: f64| interp(&sol.s, col, x);
+            let at = |col: &[f64], x: f64| interp_clamped(&sol.s, col, x);
             base.source[i] = SOURCE_OCP;
             base.speed[i] = at(&sol.speed, s[i]);
             // The linearised pendulum balances at phi = ay / g, which is the

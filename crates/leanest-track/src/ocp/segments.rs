@@ -112,18 +112,11 @@ impl Segment {
     }
 }
 
-/// Median of the positive time steps of `t`, s (1 for fewer than two fixes).
+/// Median of the positive time steps of `t`, s
+/// ([`leanest_core::series::median_positive_step`]; 1 when no step is
+/// positive, fewer than two fixes included).
 pub fn median_interval(t: &[f64]) -> f64 {
-    let mut dt: Vec<f64> = t
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .filter(|d| *d > 0.0)
-        .collect();
-    if dt.is_empty() {
-        return 1.0;
-    }
-    let mid = dt.len() / 2;
-    *dt.select_nth_unstable_by(mid, f64::total_cmp).1
+    leanest_core::series::median_positive_step(t, &mut vec![0.0; t.len()]).unwrap_or(1.0)
 }
 
 /// The time step beyond which fixes `t` are split ([`SegmentSettings`]).
