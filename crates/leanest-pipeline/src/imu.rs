@@ -7,6 +7,7 @@
 //! the standstills found, else the opening straight, else on-line
 //! learning), then one `update` per sample.
 
+use leanest_core::roll::{GyroZero, RollConfigError};
 use leanest_core::split::DEFAULT_FC_HZ;
 use leanest_io::log::Log;
 use thiserror::Error;
@@ -29,6 +30,10 @@ pub enum ImuOptionsError {
     /// The gyros' filter delay is outside 0 to 0.5 s.
     #[error("gyro_delay {0}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)")]
     GyroDelay(f64),
+    /// The estimator configuration the options give has a field outside
+    /// its physical range (a fixed lean lead outside 0 to 10 s, say).
+    #[error("{0}")]
+    Config(RollConfigError),
 }
 
 impl crate::imu_pipeline::EstimatorOptions {
@@ -40,6 +45,22 @@ impl crate::imu_pipeline::EstimatorOptions {
         }
         if !(self.gyro_delay.is_finite() && (0.0..=0.5).contains(&self.gyro_delay)) {
             return Err(ImuOptionsError::GyroDelay(self.gyro_delay));
+        }
+        // The configurations `build` makes, checked field by field (their
+        // zero rates come from the calibration, finite by construction).
+        let zero = GyroZero::default();
+        match self.method {
+            ImuMethod::Speed | ImuMethod::Gyro => {
+                self.split_config(zero)
+                    .validated()
+                    .map_err(ImuOptionsError::Config)?;
+            }
+            ImuMethod::Blend => {
+                self.blend_config(zero)
+                    .validated()
+                    .map_err(ImuOptionsError::Config)?;
+            }
+            _ => {}
         }
         Ok(())
     }

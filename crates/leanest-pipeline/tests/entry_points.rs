@@ -34,6 +34,19 @@ fn options_default_and_validate() {
         ..ImuOptions::default()
     };
     assert_eq!(bad.validate(), Err(ImuOptionsError::GyroDelay(0.6)));
+    // The estimator configurations the options build are checked too,
+    // for the split methods and the blend alike.
+    for method in [ImuMethod::Speed, ImuMethod::Blend] {
+        let bad = ImuOptions {
+            method,
+            lean_lead: leanest_core::roll::LeanLeadMode::Fixed(-0.1),
+            ..ImuOptions::default()
+        };
+        match bad.validate() {
+            Err(ImuOptionsError::Config(e)) => assert_eq!(e.field, "lean_lead", "{e}"),
+            other => panic!("{method:?}: {other:?}"),
+        }
+    }
     let mut gps = GpsOptions::default();
     gps.params.mass = -1.0;
     assert!(matches!(gps.validate(), Err(GpsError::Params(_))));

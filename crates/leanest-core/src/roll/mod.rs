@@ -8,6 +8,8 @@
 //! * [`calibration`]: zero rates from a straight window and on-line.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
 //! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro.
+//! * [`validate`]: range checks of [`BlendConfig`] and [`SplitConfig`] for
+//!   configurations built from user input.
 //!
 //! Every estimator implements [`RollEstimator`]: one `update` per
 //! [`ImuSample`] with its real `dt`, no allocation, never a NaN.
@@ -23,6 +25,7 @@ pub mod lead;
 pub mod sample;
 pub mod speed_lf;
 pub mod tyre;
+pub mod validate;
 pub mod warping;
 
 #[cfg(test)]
@@ -40,4 +43,5 @@ pub use lead::{LeadConfig, LeadEstimator, LeanLeadMode};
 pub use sample::{CleanSample, ImuSample, RollEstimate, RollEstimator};
 pub use speed_lf::SpeedBasedLf;
 pub use tyre::TyreGeometry;
+pub use validate::RollConfigError;
 pub use warping::{fit_odd_polynomial, OddPolynomial, PolynomialFit, WarpingFunction};

@@ -236,11 +236,8 @@ impl EstimatorOptions {
     pub fn build_online(&self) -> Box<dyn RollEstimator + Send> {
         match self.method {
             ImuMethod::Blend => {
-                let base = BlendConfig::default();
+                let base = self.blend_config(GyroZero::default());
                 Box::new(BlendedRoll::new(BlendConfig {
-                    warping: self.warping,
-                    lean_lead: self.lean_lead,
-                    gyro_delay: self.gyro_delay,
                     initial_std: [base.initial_std[0], UNCALIBRATED_BIAS_STD],
                     ..base
                 }))
@@ -249,24 +246,36 @@ impl EstimatorOptions {
         }
     }
 
-    /// The estimator, started from the calibrated zero rates `zero`.
-    pub fn build(&self, zero: GyroZero) -> Box<dyn RollEstimator + Send> {
-        let split = SplitConfig {
+    /// The split estimators' configuration these options give, from the
+    /// zero rates `zero` (check it with [`SplitConfig::validated`]).
+    pub fn split_config(&self, zero: GyroZero) -> SplitConfig {
+        SplitConfig {
             fc_hz: self.fc_hz,
             zero,
             lean_lead: self.lean_lead,
             ..SplitConfig::default()
-        };
+        }
+    }
+
+    /// The blend's configuration these options give, from the zero rates
+    /// `zero` (check it with [`BlendConfig::validated`]).
+    pub fn blend_config(&self, zero: GyroZero) -> BlendConfig {
+        BlendConfig {
+            zero,
+            warping: self.warping,
+            lean_lead: self.lean_lead,
+            gyro_delay: self.gyro_delay,
+            ..BlendConfig::default()
+        }
+    }
+
+    /// The estimator, started from the calibrated zero rates `zero`.
+    pub fn build(&self, zero: GyroZero) -> Box<dyn RollEstimator + Send> {
+        let split = self.split_config(zero);
         match self.method {
             ImuMethod::Speed => Box::new(SpeedRoll::new(split, self.warping)),
             ImuMethod::Gyro => Box::new(GyroRoll::new(split, GyroLfMode::LeastSquares)),
-            ImuMethod::Blend => Box::new(BlendedRoll::new(BlendConfig {
-                zero,
-                warping: self.warping,
-                lean_lead: self.lean_lead,
-                gyro_delay: self.gyro_delay,
-                ..BlendConfig::default()
-            })),
+            ImuMethod::Blend => Box::new(BlendedRoll::new(self.blend_config(zero))),
             ImuMethod::Naive => Box::new(Corrected {
                 inner: NaiveIntegration::new(0.0),
                 zero,

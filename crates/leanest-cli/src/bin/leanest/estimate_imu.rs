@@ -181,6 +181,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ImuOptionsError::GyroDelay(d) => anyhow!(
             "--gyro-delay {d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
         ),
+        ImuOptionsError::Config(c) if c.field.starts_with("warping") => {
+            anyhow!("--warping: {c}")
+        }
+        ImuOptionsError::Config(c) => anyhow!("{c}"),
     })?;
     if let Some(w) = &args.calibration {
         opts.calibration = parse_window(w)?;
