@@ -45,7 +45,7 @@
 //!     that, and `h = [1, tau*A, S_m*v/g, -A*(wx - b_x)]`: `tau` is a state,
 //!     observable because the roll gyro knows `phi'` while the speed
 //!     measurement sees `phi` late by `tau*A*phi'`. It is learnt
-//!     ([`BlendConfig::lead`] `Online`, the default; bounded to
+//!     ([`BlendConfig::lean_lead`] `Online`, the default; bounded to
 //!     `[0, max]`) or held fixed (`Fixed`, 0: the plain balance). What it
 //!     earns: the `blend-steady` rows of `leanest bench imu`.
 //! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
