@@ -6,8 +6,8 @@
 
 use leanest_io::log::{ColumnMapping, Log, LogReader, LogWriter};
 use leanest_pipeline::car::{self, CarError, CarOptions};
-use leanest_pipeline::gps::{self, GpsError, GpsOptions, Method as GpsMethod};
-use leanest_pipeline::imu::{self, ImuOptions, ImuOptionsError, Method, OUTPUT_COLUMNS};
+use leanest_pipeline::gps::{self, GpsError, GpsMethod, GpsOptions};
+use leanest_pipeline::imu::{self, ImuMethod, ImuOptions, ImuOptionsError, OUTPUT_COLUMNS};
 use leanest_track::clothoid::FitMethod;
 use leanest_track::ocp::pipeline::{estimate as track_estimate, estimate_with_courses, Courses};
 use leanest_track::ride::{Ride, RideRecord};
@@ -34,6 +34,19 @@ fn options_default_and_validate() {
         ..ImuOptions::default()
     };
     assert_eq!(bad.validate(), Err(ImuOptionsError::GyroDelay(0.6)));
+    // The estimator configurations the options build are checked too,
+    // for the split methods and the blend alike.
+    for method in [ImuMethod::Speed, ImuMethod::Blend] {
+        let bad = ImuOptions {
+            method,
+            lean_lead: leanest_core::roll::LeanLeadMode::Fixed(-0.1),
+            ..ImuOptions::default()
+        };
+        match bad.validate() {
+            Err(ImuOptionsError::Config(e)) => assert_eq!(e.field, "lean_lead", "{e}"),
+            other => panic!("{method:?}: {other:?}"),
+        }
+    }
     let mut gps = GpsOptions::default();
     gps.params.mass = -1.0;
     assert!(matches!(gps.validate(), Err(GpsError::Params(_))));
@@ -46,7 +59,7 @@ fn options_default_and_validate() {
 fn imu_estimate_equals_the_streaming_run() {
     let log = sim_log("motorcycle-slalom", 3);
     let opts = ImuOptions {
-        method: Method::Blend,
+        method: ImuMethod::Blend,
         ..ImuOptions::default()
     };
     let est = imu::estimate(&log, &opts).unwrap();

@@ -99,7 +99,7 @@
 //! test found in the simulator.
 
 use crate::config::{Origin, SimConfig};
-use crate::ride::{simulate_course, Ride, SimError};
+use crate::ride::{simulate_course, SimError, SimulatedRide};
 use crate::road::{Course, RoadBuilder, Unevenness};
 use crate::scenario::{self, Kind, Scenario};
 use crate::sensors::{AccelConfig, GnssConfig, GyroConfig, SensorConfig};
@@ -656,7 +656,11 @@ pub struct Draw {
 
 impl Draw {
     /// Ride it at `rate` Hz.
-    pub fn simulate(&self, rate: f64, progress: &mut dyn FnMut(f64)) -> Result<Ride, SimError> {
+    pub fn simulate(
+        &self,
+        rate: f64,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<SimulatedRide, SimError> {
         simulate_course(
             self.family,
             &self.course,
@@ -1232,7 +1236,7 @@ impl CarDraw {
         &self,
         rate: f64,
         progress: &mut dyn FnMut(f64),
-    ) -> Result<Ride, crate::car::CarSimError> {
+    ) -> Result<SimulatedRide, crate::car::CarSimError> {
         let mut ride =
             crate::car::simulate_course(&self.course, &self.config, self.seed, rate, progress)?;
         ride.scenario = self.family.to_string();

@@ -19,7 +19,7 @@ pub const MIN_FINE_RATE: f64 = 500.0;
 /// A simulated ride as named columns on a uniform time grid. `NaN` marks "no
 /// sample at this row" (GNSS between fixes).
 #[derive(Debug, Clone)]
-pub struct Ride {
+pub struct SimulatedRide {
     /// Scenario name.
     pub scenario: String,
     /// Seed of every random draw.
@@ -32,7 +32,7 @@ pub struct Ride {
     pub columns: Vec<Vec<f64>>,
 }
 
-impl Ride {
+impl SimulatedRide {
     /// Values of the column `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names
@@ -124,12 +124,12 @@ pub fn simulate(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, SimError> {
+) -> Result<SimulatedRide, SimError> {
     simulate_course(scenario.name, &scenario.course(), cfg, seed, rate, progress)
 }
 
 /// Simulate any `course` (a population draw's, or a test's own) with `cfg`
-/// at `rate` Hz; `name` goes into [`Ride::scenario`]. [`simulate`] is this
+/// at `rate` Hz; `name` goes into [`SimulatedRide::scenario`]. [`simulate`] is this
 /// with the scenario's fixed course.
 pub fn simulate_course(
     name: &str,
@@ -138,7 +138,7 @@ pub fn simulate_course(
     seed: u64,
     rate: f64,
     progress: &mut dyn FnMut(f64),
-) -> Result<Ride, SimError> {
+) -> Result<SimulatedRide, SimError> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(SimError::Rate(rate));
     }
@@ -239,7 +239,7 @@ pub fn simulate_course(
         }
     }
     progress(1.0);
-    Ok(Ride {
+    Ok(SimulatedRide {
         scenario: name.to_string(),
         seed,
         rate,

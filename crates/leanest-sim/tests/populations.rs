@@ -8,16 +8,16 @@ use leanest_sim::population::{
     family, Draw, GnssGrade, ImuGrade, MachineClass, Split, FAMILIES, RIDER, TEST_SEEDS,
     TUNE_SEEDS, UNEVENNESS_BAND, UNEVENNESS_GD,
 };
-use leanest_sim::ride::Ride;
+use leanest_sim::ride::SimulatedRide;
 use leanest_sim::road::Road;
 use leanest_sim::scenario::{find, Kind, SCENARIOS};
 use proptest::prelude::*;
 
-fn col<'a>(r: &'a Ride, name: &str) -> &'a [f64] {
+fn col<'a>(r: &'a SimulatedRide, name: &str) -> &'a [f64] {
     r.column(name).unwrap_or_else(|| panic!("column {name}"))
 }
 
-fn bits(r: &Ride) -> Vec<u64> {
+fn bits(r: &SimulatedRide) -> Vec<u64> {
     r.columns.iter().flatten().map(|v| v.to_bits()).collect()
 }
 
@@ -328,7 +328,7 @@ fn both_doppler_settings_and_every_grade_occur() {
 /// `2h` uses samples `k, k+1, k+2` as its stage points; the simulator's rates
 /// are central differences of the attitude on the fine grid, whose errors
 /// telescope (see tests/physics.rs), so only RK4's `O(h^4)` remains.
-fn attitude_error(r: &Ride) -> f64 {
+fn attitude_error(r: &SimulatedRide) -> f64 {
     let (t, wx, wy, wz) = (
         col(r, "t"),
         col(r, "gyro_x_ref"),
@@ -460,7 +460,7 @@ fn tangent_kinks(road: &Road) -> Vec<(f64, f64)> {
 ///
 /// Returns the worst excess over the bound and the fraction of samples
 /// within 1e-3 m/s^2 of the sample itself.
-fn accelerometer_excess(r: &Ride, road: &Road, lever: [f64; 3], amp: f64) -> (f64, f64) {
+fn accelerometer_excess(r: &SimulatedRide, road: &Road, lever: [f64; 3], amp: f64) -> (f64, f64) {
     let (v, al) = (col(r, "speed_ref"), col(r, "acc_long_ref"));
     let (wx, wy, wz) = (
         col(r, "gyro_x_ref"),
@@ -627,7 +627,7 @@ fn gnss_smoothing_and_doppler_switch() {
         simulate_course("straight", &course, &cfg, 11, 10.0, &mut |_| {}).unwrap()
     };
     // Errors in metres after the tracker has settled (20 s).
-    let errors = |r: &Ride| {
+    let errors = |r: &SimulatedRide| {
         let (t, lat, lon) = (col(r, "t"), col(r, "lat"), col(r, "lon"));
         let (lat0, lon0) = (col(r, "lat_ref"), col(r, "lon_ref"));
         let m = 6.371e6f64.to_radians();

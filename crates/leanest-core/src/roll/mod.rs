@@ -3,11 +3,13 @@
 //!
 //! * [`hf`]: HF roll, the leaky integral of the HF roll rate.
 //! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.
-//! * [`lead`]: the balance lead of the speed method, fixed or learnt.
+//! * [`lead`]: the lean lead of the speed method, fixed or learnt.
 //! * [`gyro_lf`]: gyro-based LF roll with the 45-degree gyros.
 //! * [`calibration`]: zero rates from a straight window and on-line.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
 //! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro.
+//! * [`validate`]: range checks of [`BlendConfig`] and [`SplitConfig`] for
+//!   configurations built from user input.
 //!
 //! Every estimator implements [`RollEstimator`]: one `update` per
 //! [`ImuSample`] with its real `dt`, no allocation, never a NaN.
@@ -23,6 +25,7 @@ pub mod lead;
 pub mod sample;
 pub mod speed_lf;
 pub mod tyre;
+pub mod validate;
 pub mod warping;
 
 #[cfg(test)]
@@ -36,8 +39,9 @@ pub use calibration::{BiasTracker, GyroZero, StraightCalibration, TrackerConfig}
 pub use error::RollError;
 pub use gyro_lf::{GyroBasedLf, GyroLfMode};
 pub use hf::HfRoll;
-pub use lead::{BalanceLag, LeadConfig, LeadEstimator};
+pub use lead::{LeadConfig, LeadEstimator, LeanLeadMode};
 pub use sample::{CleanSample, ImuSample, RollEstimate, RollEstimator};
 pub use speed_lf::SpeedBasedLf;
 pub use tyre::TyreGeometry;
+pub use validate::RollConfigError;
 pub use warping::{fit_odd_polynomial, OddPolynomial, PolynomialFit, WarpingFunction};

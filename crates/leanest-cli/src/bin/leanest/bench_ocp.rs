@@ -15,7 +15,7 @@ use leanest_sim::config::SimConfig;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
 use leanest_track::ocp::compare::{self, corner_300m, Row};
 use leanest_track::ocp::dump::{capture, ProblemDump};
-use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, Method};
+use leanest_track::ocp::pipeline::{estimate, estimate_with_courses, Courses, GpsMethod};
 use leanest_track::ocp::Params;
 use leanest_track::ride::{Ride, RideRecord};
 
@@ -107,7 +107,7 @@ fn simulated(scenario: &str, seed: u64, km: f64) -> Result<ProblemDump> {
         estimate_with_courses(
             &ride,
             courses,
-            Method::Ocp,
+            GpsMethod::Ocp,
             FitMethod::default(),
             0.5,
             &p,
@@ -156,7 +156,7 @@ fn real_windows(dir: &std::path::Path, ui: &Ui, json: bool) -> Result<Vec<Proble
                 estimate_with_courses(
                     &ride,
                     courses,
-                    Method::Ocp,
+                    GpsMethod::Ocp,
                     FitMethod::default(),
                     0.5,
                     &p,
@@ -165,7 +165,7 @@ fn real_windows(dir: &std::path::Path, ui: &Ui, json: bool) -> Result<Vec<Proble
             } else {
                 estimate(
                     &ride,
-                    Method::Ocp,
+                    GpsMethod::Ocp,
                     FitMethod::default(),
                     0.5,
                     &p,
