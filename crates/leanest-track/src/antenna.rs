@@ -26,6 +26,8 @@
 //! fit, which models it ([`crate::clothoid::CourseCurvature`]): subtracting
 //! a lean rate taken from a curvature fitted to 1 Hz fixes diverges.
 
+use crate::error::{check, Allowed, ParamError};
+
 /// Where the antenna sits on the bike, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -43,20 +45,25 @@ impl AntennaMount {
     }
 
     /// Check the mount is a plausible place on a bike.
-    pub fn validate(&self) -> Result<(), String> {
-        let ok = |x: f64, lo: f64, hi: f64| x.is_finite() && (lo..=hi).contains(&x);
-        if !ok(self.ahead, -3.0, 3.0) {
-            return Err(format!(
-                "antenna ahead {} m: give a distance in metres within 3 m of the rear contact point",
-                self.ahead
-            ));
-        }
-        if !ok(self.height, 0.0, 3.0) {
-            return Err(format!(
-                "antenna height {} m: give a height in metres from 0 to 3",
-                self.height
-            ));
-        }
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check(
+            "antenna ahead",
+            self.ahead,
+            Allowed::Between {
+                min: -3.0,
+                max: 3.0,
+                unit: "m (from the rear contact point)",
+            },
+        )?;
+        check(
+            "antenna height",
+            self.height,
+            Allowed::Between {
+                min: 0.0,
+                max: 3.0,
+                unit: "m",
+            },
+        )?;
         Ok(())
     }
 }

@@ -4,12 +4,19 @@
 //! Conventions: slope positive uphill (rad), curvature positive turning right
 //! (1/m), `acc_lat` positive to the right (m/s²), roll positive leaning right.
 
+use crate::error::{check, Allowed, ParamError};
+
 /// Why a handling figure could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HandlingError {
     /// Input series of different lengths.
-    #[error("series lengths differ: {0}")]
-    Length(String),
+    #[error("series lengths differ: {names} ({lengths:?})")]
+    Length {
+        /// The series, comma-separated.
+        names: &'static str,
+        /// Their lengths, in that order.
+        lengths: Vec<usize>,
+    },
     /// Too few usable samples.
     #[error("need at least {needed} finite samples, got {got}")]
     TooFew {
@@ -20,7 +27,7 @@ pub enum HandlingError {
     },
     /// A parameter is out of range.
     #[error("invalid parameter: {0}")]
-    Config(String),
+    Config(#[from] ParamError),
 }
 
 /// Road slope as a function of arc length, from altitude samples by local
@@ -41,15 +48,12 @@ impl RoadSlope {
     /// window `window` m, output grid every `window / 4` m.
     pub fn fit(s: &[f64], alt: &[f64], window: f64) -> Result<RoadSlope, HandlingError> {
         if s.len() != alt.len() {
-            return Err(HandlingError::Length(format!(
-                "s {} vs alt {}",
-                s.len(),
-                alt.len()
-            )));
+            return Err(HandlingError::Length {
+                names: "s, alt",
+                lengths: vec![s.len(), alt.len()],
+            });
         }
-        if !(window.is_finite() && window > 0.0) {
-            return Err(HandlingError::Config(format!("window = {window}")));
-        }
+        check("window", window, Allowed::Positive)?;
         let pts: Vec<(f64, f64)> = s
             .iter()
             .zip(alt)
@@ -128,11 +132,10 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// Stations repeating an arc length get the neighbouring value.
 pub fn acc_long(s: &[f64], v: &[f64]) -> Result<Vec<f64>, HandlingError> {
     if s.len() != v.len() {
-        return Err(HandlingError::Length(format!(
-            "s {} vs v {}",
-            s.len(),
-            v.len()
-        )));
+        return Err(HandlingError::Length {
+            names: "s, v",
+            lengths: vec![s.len(), v.len()],
+        });
     }
     let n = s.len();
     if n < 2 {
@@ -219,10 +222,23 @@ pub fn corners(
 ) -> Result<Vec<Corner>, HandlingError> {
     let n = s.len();
     if curvature.len() != n || speed.len() != n || roll.is_some_and(|r| r.len() != n) {
-        return Err(HandlingError::Length("s, curvature, speed, roll".into()));
+        let mut lengths = vec![n, curvature.len(), speed.len()];
+        lengths.extend(roll.map(<[f64]>::len));
+        return Err(HandlingError::Length {
+            names: "s, curvature, speed, roll",
+            lengths,
+        });
     }
-    if !(cfg.exit >= 0.0 && cfg.enter > cfg.exit && cfg.min_length >= 0.0) {
-        return Err(HandlingError::Config(format!("{cfg:?}")));
+    check("exit", cfg.exit, Allowed::NonNegative)?;
+    check("min_length", cfg.min_length, Allowed::NonNegative)?;
+    if !(cfg.enter > cfg.exit) {
+        return Err(ParamError::NotSmaller {
+            name: "exit",
+            value: cfg.exit,
+            other: "enter",
+            limit: cfg.enter,
+        }
+        .into());
     }
     let mut out = Vec::new();
     let mut i = 0;
@@ -291,13 +307,13 @@ pub fn friction_use(
 ) -> Result<FrictionUse, HandlingError> {
     let n = t.len();
     if acc_long.len() != n || acc_lat.len() != n {
-        return Err(HandlingError::Length("t, acc_long, acc_lat".into()));
+        return Err(HandlingError::Length {
+            names: "t, acc_long, acc_lat",
+            lengths: vec![n, acc_long.len(), acc_lat.len()],
+        });
     }
-    if !(mu_x > 0.0 && mu_y > 0.0 && mu_x.is_finite() && mu_y.is_finite()) {
-        return Err(HandlingError::Config(format!(
-            "mu_x = {mu_x}, mu_y = {mu_y}"
-        )));
-    }
+    check("mu_x", mu_x, Allowed::Positive)?;
+    check("mu_y", mu_y, Allowed::Positive)?;
     if n < 2 {
         return Err(HandlingError::TooFew { needed: 2, got: n });
     }

@@ -12,6 +12,7 @@ pub use leanest_core::geodesy;
 pub mod antenna;
 pub mod baseline;
 pub mod clothoid;
+pub mod error;
 pub mod handling;
 pub mod ocp;
 pub mod plane;

@@ -28,6 +28,7 @@
 
 use serde::Deserialize;
 
+use crate::error::ParamError;
 use crate::ocp::segments::SegmentSettings;
 use crate::ocp::{OcpError, Params};
 
@@ -167,15 +168,14 @@ pub fn preset(name: &str) -> Option<Params> {
 /// merged key by key). Unknown keys are errors, as in
 /// [`Params::from_toml`].
 pub fn with_overrides(base: &Params, text: &str) -> Result<Params, OcpError> {
-    let over: toml::Table = toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+    let over: toml::Table = toml::from_str(text)?;
     merged(base, over)
 }
 
 fn merged(base: &Params, over: toml::Table) -> Result<Params, OcpError> {
-    let mut table = toml::Table::try_from(base).map_err(|e| OcpError::Params(e.to_string()))?;
+    let mut table = toml::Table::try_from(base)?;
     merge(&mut table, over);
-    let p = Params::deserialize(toml::Value::Table(table))
-        .map_err(|e| OcpError::Params(e.to_string()))?;
+    let p = Params::deserialize(toml::Value::Table(table))?;
     p.validate()?;
     Ok(p)
 }
@@ -194,20 +194,19 @@ fn merge(into: &mut toml::Table, from: toml::Table) {
 /// A vehicle file's parameters ([module docs](self)): `base` picks the
 /// preset (the road bike without it), every other key overrides it.
 pub fn from_file_text(text: &str) -> Result<Params, OcpError> {
-    let mut over: toml::Table =
-        toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+    let mut over: toml::Table = toml::from_str(text)?;
     let base = match over.remove("base") {
         None => road_bike(),
         Some(toml::Value::String(name)) => preset(&name).ok_or_else(|| {
-            OcpError::Params(format!(
-                "base = {name:?} is no vehicle preset (expected one of {})",
-                VEHICLES.join(", ")
-            ))
+            OcpError::Params(ParamError::UnknownPreset {
+                name: name.clone(),
+                expected: VEHICLES,
+            })
         })?,
         Some(other) => {
-            return Err(OcpError::Params(format!(
-                "base must be a preset name, got {other}"
-            )))
+            return Err(OcpError::Params(ParamError::PresetNotName {
+                got: other.to_string(),
+            }))
         }
     };
     merged(&base, over)

@@ -211,30 +211,21 @@ impl CourseCurvature {
         cfg: &CourseFitConfig,
         lean_lead: f64,
     ) -> Result<CourseCurvature, ClothoidError> {
-        let pos = |x: f64| x.is_finite() && x > 0.0;
-        if !(pos(cfg.knot_spacing)
-            && pos(cfg.speed_sigma)
-            && cfg.lambda.is_finite()
-            && cfg.lambda >= 0.0
-            && cfg.min_speed.is_finite()
-            && cfg.huber_rate.is_finite()
-            && cfg.huber_rate >= 0.0
-            && cfg.station_sigma.is_finite()
-            && cfg.station_sigma >= 0.0
-            && cfg.antenna.height.is_finite()
-            && lean_lead.is_finite())
-        {
-            return Err(ClothoidError::Config(format!(
-                "{cfg:?}, lean_lead {lean_lead}"
-            )));
-        }
+        use crate::error::{check, Allowed};
+        check("knot_spacing", cfg.knot_spacing, Allowed::Positive)?;
+        check("speed_sigma", cfg.speed_sigma, Allowed::Positive)?;
+        check("lambda", cfg.lambda, Allowed::NonNegative)?;
+        check("min_speed", cfg.min_speed, Allowed::Finite)?;
+        check("huber_rate", cfg.huber_rate, Allowed::NonNegative)?;
+        check("station_sigma", cfg.station_sigma, Allowed::NonNegative)?;
+        check("antenna.height", cfg.antenna.height, Allowed::Finite)?;
+        check("lean_lead", lean_lead, Allowed::Finite)?;
         if s.len() != course.len() || s.len() != speed.len() {
-            return Err(ClothoidError::Config(format!(
-                "stations {}, courses {}, speeds {} differ in length",
-                s.len(),
-                course.len(),
-                speed.len()
-            )));
+            return Err(ClothoidError::Lengths {
+                stations: s.len(),
+                courses: course.len(),
+                speeds: speed.len(),
+            });
         }
         // Usable fixes (station, unwrapped course, speed), in ride order.
         let mut data: Vec<(f64, f64, f64)> = Vec::with_capacity(s.len());

@@ -34,11 +34,11 @@ pub(super) fn interpolate(
     points: &[[f64; 2]],
     min_spacing: f64,
 ) -> Result<ClothoidSpline, ClothoidError> {
-    if !(min_spacing.is_finite() && min_spacing >= 0.0) {
-        return Err(ClothoidError::Config(format!(
-            "min_spacing = {min_spacing}"
-        )));
-    }
+    crate::error::check(
+        "min_spacing",
+        min_spacing,
+        crate::error::Allowed::NonNegative,
+    )?;
     // Kept points and, per input point, the kept point it merges into.
     let mut kept: Vec<[f64; 2]> = Vec::with_capacity(points.len());
     let mut owner = Vec::with_capacity(points.len());

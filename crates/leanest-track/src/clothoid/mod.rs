@@ -49,7 +49,17 @@ pub enum ClothoidError {
     },
     /// A fit parameter is out of range.
     #[error("invalid fit parameter: {0}")]
-    Config(String),
+    Config(#[from] crate::error::ParamError),
+    /// The per-fix series differ in length.
+    #[error("stations {stations}, courses {courses}, speeds {speeds} differ in length")]
+    Lengths {
+        /// Stations given.
+        stations: usize,
+        /// Courses given.
+        courses: usize,
+        /// Speeds given.
+        speeds: usize,
+    },
     /// The smoothing fit's normal equations were not positive definite.
     #[error("smoothing fit: singular normal equations")]
     Singular,

@@ -30,6 +30,7 @@ use super::curve::Clothoid;
 use super::fresnel::moments;
 use super::spline::ClothoidSpline;
 use super::ClothoidError;
+use crate::error::{check, Allowed, ParamError};
 
 /// Settings of the smoothing fit.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -177,14 +178,19 @@ pub(super) fn smooth(
     points: &[[f64; 2]],
     cfg: &SmoothConfig,
 ) -> Result<ClothoidSpline, ClothoidError> {
-    let ok = |x: f64| x.is_finite() && x > 0.0;
-    if !ok(cfg.tolerance) || cfg.max_iter == 0 {
-        return Err(ClothoidError::Config(format!("{cfg:?}")));
+    check("tolerance", cfg.tolerance, Allowed::Positive)?;
+    if cfg.max_iter == 0 {
+        return Err(ParamError::TooSmall {
+            name: "max_iter",
+            value: 0,
+            min: 1,
+        }
+        .into());
     }
-    let lambda_ok = cfg.lambda.is_finite() && cfg.lambda >= 0.0;
-    if !(ok(cfg.knot_spacing) && ok(cfg.sigma) && ok(cfg.continuity) && lambda_ok) {
-        return Err(ClothoidError::Config(format!("{cfg:?}")));
-    }
+    check("knot_spacing", cfg.knot_spacing, Allowed::Positive)?;
+    check("sigma", cfg.sigma, Allowed::Positive)?;
+    check("continuity", cfg.continuity, Allowed::Positive)?;
+    check("lambda", cfg.lambda, Allowed::NonNegative)?;
     if points.len() < 3 {
         return Err(ClothoidError::TooFewPoints {
             needed: 3,

@@ -33,7 +33,7 @@ use super::model::{power_cap, Control, State, PHI, POWER};
 use super::params::Params;
 use super::problem::Track;
 use super::solver::{solve_stage, Stage};
-use super::OcpError;
+use super::{Divergence, OcpError, TrackError};
 
 /// `guess` with its power projected under the cap of `p`, `W_n <= cap(phi)`,
 /// and its first state set to `x0`.
@@ -70,7 +70,7 @@ pub(super) fn solve_stages(
     let x0 = *guess
         .0
         .first()
-        .ok_or_else(|| OcpError::Track("empty guess".into()))?;
+        .ok_or_else(|| OcpError::from(TrackError::EmptyGuess))?;
     let mut done = 0;
     if p.solver.direct_iterations > 0 {
         let mut direct = *p;
@@ -113,6 +113,6 @@ pub(super) fn solve_stages(
         guess = (xs, us);
         last = Some(conv);
     }
-    let last = last.ok_or_else(|| OcpError::Diverged("no solver stage ran".into()))?;
+    let last = last.ok_or_else(|| OcpError::from(Divergence::NoStage))?;
     Ok((guess.0, guess.1, last))
 }

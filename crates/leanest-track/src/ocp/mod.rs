@@ -43,18 +43,27 @@ pub use rider::rider_lean;
 pub use solution::{Convergence, Solution};
 pub use solver::solve;
 
+pub use crate::error::{Allowed, ParamError};
+
 /// Why the tracker could not give a converged answer.
 #[derive(Debug, thiserror::Error)]
 pub enum OcpError {
-    /// A parameter is unusable or the parameter file is not valid.
+    /// A parameter is unusable.
     #[error("OCP parameters: {0}")]
-    Params(String),
+    Params(#[from] crate::error::ParamError),
+    /// The parameter text is not valid TOML or does not match the fields.
+    #[error("OCP parameters: {0}")]
+    Toml(#[from] toml::de::Error),
+    /// The parameters could not be turned into a TOML table to merge
+    /// overrides into.
+    #[error("OCP parameters: {0}")]
+    TomlSer(#[from] toml::ser::Error),
     /// The reference track is unusable.
     #[error("OCP track: {0}")]
-    Track(String),
+    Track(#[from] TrackError),
     /// The iteration stopped making progress (line search or factorisation).
     #[error("OCP solver diverged: {0}")]
-    Diverged(String),
+    Diverged(#[from] Divergence),
     /// The iteration limit was reached; the last iterate is attached so a
     /// caller may still use it, flagged.
     #[error(
@@ -62,4 +71,109 @@ pub enum OcpError {
         .0.convergence.iterations, .0.convergence.predicted_decrease, .0.convergence.kkt_residual
     )]
     NotConverged(Box<Solution>),
+}
+
+/// Why a reference track is unusable (`s` is the node's arc length, m).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrackError {
+    /// The mesh spacing is not a positive length.
+    #[error("mesh must be a positive length, got {mesh}")]
+    Mesh {
+        /// The spacing given, m.
+        mesh: f64,
+    },
+    /// The track is shorter than two mesh intervals.
+    #[error("track of {length} m is shorter than two mesh intervals of {mesh} m")]
+    TooShort {
+        /// Its length, m.
+        length: f64,
+        /// The mesh spacing, m.
+        mesh: f64,
+    },
+    /// The series differ in length or have fewer than 3 nodes.
+    #[error("curvature, slope and speed need the same length of at least 3 nodes, got {curvature}, {slope}, {speed}")]
+    Lengths {
+        /// Curvature nodes.
+        curvature: usize,
+        /// Slope nodes.
+        slope: usize,
+        /// Speed nodes.
+        speed: usize,
+    },
+    /// A reference value is NaN or infinite.
+    #[error("non-finite reference at node {node} (s = {s} m)")]
+    NonFinite {
+        /// The node.
+        node: usize,
+        /// Its arc length, m.
+        s: f64,
+    },
+    /// A radius under 1 m.
+    #[error("curvature {curvature} 1/m at node {node} (s = {s} m): radius under 1 m")]
+    Curvature {
+        /// The curvature, 1/m.
+        curvature: f64,
+        /// The node.
+        node: usize,
+        /// Its arc length, m.
+        s: f64,
+    },
+    /// A slope of 0.5 rad or more.
+    #[error("slope {slope} rad at node {node} (s = {s} m) is not a road")]
+    Slope {
+        /// The slope, rad.
+        slope: f64,
+        /// The node.
+        node: usize,
+        /// Its arc length, m.
+        s: f64,
+    },
+    /// A negative reference speed.
+    #[error("negative speed {speed} m/s at node {node} (s = {s} m)")]
+    NegativeSpeed {
+        /// The speed, m/s.
+        speed: f64,
+        /// The node.
+        node: usize,
+        /// Its arc length, m.
+        s: f64,
+    },
+    /// The initial guess has no states.
+    #[error("empty guess")]
+    EmptyGuess,
+}
+
+/// How the iteration stopped making progress.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Divergence {
+    /// No damping made the warm start's rollout finite.
+    #[error("the warm start could not be rolled out")]
+    WarmStart,
+    /// The Riccati sweep stayed indefinite under the largest damping.
+    #[error("Riccati sweep not positive definite")]
+    Indefinite,
+    /// No step length decreased the cost under the largest damping.
+    #[error("line search failed at iteration {iteration} (cost {cost:.6e})")]
+    LineSearch {
+        /// The iteration.
+        iteration: usize,
+        /// The cost there.
+        cost: f64,
+    },
+    /// A continuation had no stage to run.
+    #[error("no solver stage ran")]
+    NoStage,
+    /// A curvature homotopy had no stage to run.
+    #[error("no homotopy stage ran")]
+    NoHomotopyStage,
+    /// A window of a windowed solve fell back (the first such window).
+    #[error("window {start:.0}-{end:.0} m: {reason}")]
+    Window {
+        /// Its start, m.
+        start: f64,
+        /// Its end, m.
+        end: f64,
+        /// Why it fell back (its [`window::WindowStats::fallback`]).
+        reason: String,
+    },
 }

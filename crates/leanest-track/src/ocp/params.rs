@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::segments::SegmentSettings;
 use super::OcpError;
+use crate::error::{check, Allowed, ParamError};
 
 /// Balance lean at which a rider has fully moved to the inside
 /// ([`Params::hang_off`]), rad (20 deg).
@@ -305,7 +306,7 @@ impl Params {
 
     /// The defaults with the overrides in the TOML text `text`.
     pub fn from_toml(text: &str) -> Result<Params, OcpError> {
-        let p: Params = toml::from_str(text).map_err(|e| OcpError::Params(e.to_string()))?;
+        let p: Params = toml::from_str(text)?;
         p.validate()?;
         Ok(p)
     }
@@ -344,61 +345,65 @@ impl Params {
             ("solver.window_overlap", self.solver.window_overlap),
         ];
         for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(OcpError::Params(format!(
-                    "{name} must be a positive number, got {v}"
-                )));
-            }
+            check(name, v, Allowed::Positive)?;
         }
         for (name, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(OcpError::Params(format!(
-                    "{name} must be a non-negative number, got {v}"
-                )));
-            }
+            check(name, v, Allowed::NonNegative)?;
         }
-        if !(self.lean_lead.is_finite() && self.lean_lead.abs() <= MAX_LEAN_LEAD) {
-            return Err(OcpError::Params(format!(
-                "lean_lead must be a time in seconds between -{MAX_LEAN_LEAD} and {MAX_LEAN_LEAD}, got {}",
-                self.lean_lead
-            )));
-        }
-        if !(self.lean_smoothing.is_finite()
-            && (0.0..=MAX_LEAN_SMOOTHING).contains(&self.lean_smoothing))
-        {
-            return Err(OcpError::Params(format!(
-                "lean_smoothing must be a time in seconds between 0 and {MAX_LEAN_SMOOTHING}, got {}",
-                self.lean_smoothing
-            )));
-        }
-        if !(self.tyre_radius.is_finite()
-            && self.tyre_radius >= 0.0
-            && self.tyre_radius < 0.5 * self.cog_height)
-        {
-            return Err(OcpError::Params(format!(
-                "tyre_radius must be between 0 and half the cog_height ({} m), got {}",
-                0.5 * self.cog_height,
-                self.tyre_radius
-            )));
-        }
+        check(
+            "lean_lead",
+            self.lean_lead,
+            Allowed::Between {
+                min: -MAX_LEAN_LEAD,
+                max: MAX_LEAN_LEAD,
+                unit: "s",
+            },
+        )?;
+        check(
+            "lean_smoothing",
+            self.lean_smoothing,
+            Allowed::Between {
+                min: 0.0,
+                max: MAX_LEAN_SMOOTHING,
+                unit: "s",
+            },
+        )?;
+        check(
+            "tyre_radius",
+            self.tyre_radius,
+            Allowed::Below {
+                min: 0.0,
+                max: 0.5 * self.cog_height,
+                what: "half the cog_height",
+            },
+        )?;
         let a_half = 0.5 * (self.cog_height - self.tyre_radius);
-        if !(self.hang_off.is_finite() && (0.0..=a_half).contains(&self.hang_off)) {
-            return Err(OcpError::Params(format!(
-                "hang_off must be between 0 and half the CoG's height above the tyre's crown ({} m), got {}",
-                a_half,
-                self.hang_off
-            )));
-        }
-        self.segments.validate().map_err(OcpError::Params)?;
+        check(
+            "hang_off",
+            self.hang_off,
+            Allowed::Between {
+                min: 0.0,
+                max: a_half,
+                unit: "m (half the CoG's height above the tyre's crown)",
+            },
+        )?;
+        self.segments.validate()?;
         if self.no_pedal_width >= self.no_pedal_roll {
-            return Err(OcpError::Params(
-                "no_pedal_width must be smaller than no_pedal_roll".into(),
-            ));
+            return Err(ParamError::NotSmaller {
+                name: "no_pedal_width",
+                value: self.no_pedal_width,
+                other: "no_pedal_roll",
+                limit: self.no_pedal_roll,
+            }
+            .into());
         }
         if self.solver.max_iterations == 0 {
-            return Err(OcpError::Params(
-                "solver.max_iterations must be at least 1".into(),
-            ));
+            return Err(ParamError::TooSmall {
+                name: "solver.max_iterations",
+                value: 0,
+                min: 1,
+            }
+            .into());
         }
         Ok(())
     }

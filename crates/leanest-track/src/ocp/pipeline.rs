@@ -95,7 +95,18 @@ pub struct Courses<'a> {
 pub enum PipelineError {
     /// The clothoid fit failed.
     #[error("clothoid fit: {0}")]
-    Clothoid(String),
+    Clothoid(#[from] crate::clothoid::ClothoidError),
+    /// The courses are not one per record.
+    #[error("clothoid fit: {courses} courses for {records} records")]
+    CourseCount {
+        /// Courses given.
+        courses: usize,
+        /// Records in the ride.
+        records: usize,
+    },
+    /// The course fit's antenna mount is implausible.
+    #[error("clothoid fit: {0}")]
+    Antenna(#[source] crate::error::ParamError),
     /// The optimal control failed (a non-converged solve is returned, flagged).
     #[error(transparent)]
     Ocp(#[from] OcpError),
@@ -244,11 +255,10 @@ pub fn estimate_with_courses(
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Estimate, PipelineError> {
     if courses.course.len() != ride.records.len() {
-        return Err(PipelineError::Clothoid(format!(
-            "{} courses for {} records",
-            courses.course.len(),
-            ride.records.len()
-        )));
+        return Err(PipelineError::CourseCount {
+            courses: courses.course.len(),
+            records: ride.records.len(),
+        });
     }
     run(ride, Some(courses), method, fit, mesh, params, progress)
 }
@@ -267,8 +277,7 @@ fn run(
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
     let fit = per_second(fit, median_interval(&t));
 
-    let spline = ClothoidSpline::fit(&local.points, fit)
-        .map_err(|e| PipelineError::Clothoid(e.to_string()))?;
+    let spline = ClothoidSpline::fit(&local.points, fit)?;
     let mut warnings = Vec::new();
     if !spline.converged() {
         warnings.push(format!(
@@ -310,10 +319,10 @@ fn run(
             c.config
                 .antenna
                 .validate()
-                .map_err(PipelineError::Clothoid)?;
+                .map_err(PipelineError::Antenna)?;
             let fit = |s: &[f64], course: &[f64], v: &[f64]| {
                 CourseCurvature::fit(s, course, v, &c.config, params.lean_lead)
-                    .map_err(|e| PipelineError::Clothoid(e.to_string()))
+                    .map_err(PipelineError::from)
             };
             let mut cc = fit(&s, c.course, &speed_gps)?;
             // The antenna's offset out of the courses and speeds (`ahead k`

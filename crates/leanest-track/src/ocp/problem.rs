@@ -3,7 +3,7 @@
 
 use super::integrate::Interval;
 use super::model::Road;
-use super::OcpError;
+use super::{OcpError, TrackError};
 
 /// Reference on the mesh `s_k = k * mesh`, `k = 0..=N` (all vectors N + 1 long).
 #[derive(Debug, Clone, PartialEq)]
@@ -27,14 +27,10 @@ impl Track {
         mut reference: impl FnMut(f64) -> (f64, f64, f64),
     ) -> Result<Track, OcpError> {
         if !(mesh.is_finite() && mesh > 0.0) {
-            return Err(OcpError::Track(format!(
-                "mesh must be a positive length, got {mesh}"
-            )));
+            return Err(TrackError::Mesh { mesh }.into());
         }
         if !(length.is_finite() && length >= 2.0 * mesh) {
-            return Err(OcpError::Track(format!(
-                "track of {length} m is shorter than two mesh intervals of {mesh} m"
-            )));
+            return Err(TrackError::TooShort { length, mesh }.into());
         }
         let n = (length / mesh).round().max(2.0) as usize;
         let h = length / n as f64;
@@ -112,44 +108,48 @@ impl Track {
     pub fn validate(&self) -> Result<(), OcpError> {
         let n = self.curvature.len();
         if n < 3 || self.slope.len() != n || self.speed.len() != n {
-            return Err(OcpError::Track(format!(
-                "curvature, slope and speed need the same length of at least 3 nodes, got {}, {}, {}",
-                n,
-                self.slope.len(),
-                self.speed.len()
-            )));
+            return Err(TrackError::Lengths {
+                curvature: n,
+                slope: self.slope.len(),
+                speed: self.speed.len(),
+            }
+            .into());
         }
         if !(self.mesh.is_finite() && self.mesh > 0.0) {
-            return Err(OcpError::Track(format!(
-                "mesh must be a positive length, got {}",
-                self.mesh
-            )));
+            return Err(TrackError::Mesh { mesh: self.mesh }.into());
         }
         for k in 0..n {
             let (c, b, v) = (self.curvature[k], self.slope[k], self.speed[k]);
             if !(c.is_finite() && b.is_finite() && v.is_finite()) {
-                return Err(OcpError::Track(format!(
-                    "non-finite reference at node {k} (s = {} m)",
-                    self.s(k)
-                )));
+                return Err(TrackError::NonFinite {
+                    node: k,
+                    s: self.s(k),
+                }
+                .into());
             }
             if c.abs() >= 1.0 {
-                return Err(OcpError::Track(format!(
-                    "curvature {c} 1/m at node {k} (s = {} m): radius under 1 m",
-                    self.s(k)
-                )));
+                return Err(TrackError::Curvature {
+                    curvature: c,
+                    node: k,
+                    s: self.s(k),
+                }
+                .into());
             }
             if b.abs() >= 0.5 {
-                return Err(OcpError::Track(format!(
-                    "slope {b} rad at node {k} (s = {} m) is not a road",
-                    self.s(k)
-                )));
+                return Err(TrackError::Slope {
+                    slope: b,
+                    node: k,
+                    s: self.s(k),
+                }
+                .into());
             }
             if v < 0.0 {
-                return Err(OcpError::Track(format!(
-                    "negative speed {v} m/s at node {k} (s = {} m)",
-                    self.s(k)
-                )));
+                return Err(TrackError::NegativeSpeed {
+                    speed: v,
+                    node: k,
+                    s: self.s(k),
+                }
+                .into());
             }
         }
         Ok(())

@@ -31,6 +31,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::{check, Allowed, ParamError};
+
 /// Position error allowed between two fixes before they are a jump, m:
 /// several standard deviations of a fix's error, below the tens to
 /// hundreds of metres of a receiver that lost its fix.
@@ -65,16 +67,14 @@ impl Default for SegmentSettings {
 
 impl SegmentSettings {
     /// Check every value is usable.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         for (name, v) in [
             ("segments.min_speed", self.min_speed),
             ("segments.gap_intervals", self.gap_intervals),
             ("segments.min_gap", self.min_gap),
             ("segments.min_length", self.min_length),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name} must be a non-negative number, got {v}"));
-            }
+            check(name, v, Allowed::NonNegative)?;
         }
         Ok(())
     }

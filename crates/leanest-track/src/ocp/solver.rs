@@ -22,7 +22,7 @@ use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain};
 use super::solution::{Convergence, Solution};
-use super::OcpError;
+use super::{Divergence, OcpError};
 
 /// Reference speed the model can follow: the model divides by v, so GPS
 /// speeds below `2 * min_speed` (stops, dropouts) are raised to it.
@@ -220,9 +220,7 @@ pub(super) fn solve_stage(
         }
         mu *= 100.0;
         if mu > 1e6 {
-            return Err(OcpError::Diverged(
-                "the warm start could not be rolled out".into(),
-            ));
+            return Err(OcpError::Diverged(Divergence::WarmStart));
         }
     };
     mu = 1e-9;
@@ -239,9 +237,7 @@ pub(super) fn solve_stage(
             Err(_) => {
                 mu = (mu * 10.0).max(1e-6);
                 if mu > 1e8 {
-                    return Err(OcpError::Diverged(
-                        "Riccati sweep not positive definite".into(),
-                    ));
+                    return Err(OcpError::Diverged(Divergence::Indefinite));
                 }
                 continue;
             }
@@ -278,9 +274,10 @@ pub(super) fn solve_stage(
         } else {
             mu = (mu * 10.0).max(1e-6);
             if mu > 1e8 {
-                return Err(OcpError::Diverged(format!(
-                    "line search failed at iteration {it} (cost {j:.6e})"
-                )));
+                return Err(OcpError::Diverged(Divergence::LineSearch {
+                    iteration: it,
+                    cost: j,
+                }));
             }
         }
     }

@@ -54,7 +54,7 @@ use super::params::{Params, SolverSettings};
 use super::problem::Track;
 use super::solution::{Convergence, Solution};
 use super::solver::{trajectory_cost, warm_start};
-use super::OcpError;
+use super::{Divergence, OcpError};
 
 /// One window of a windowed solve.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,12 +110,11 @@ impl WindowedSolve {
     /// [`OcpError::NotConverged`] with the solution.
     pub fn into_result(self) -> Result<Solution, OcpError> {
         if let Some(w) = self.fallbacks().next() {
-            return Err(OcpError::Diverged(format!(
-                "window {:.0}-{:.0} m: {}",
-                w.start,
-                w.end,
-                w.fallback.as_deref().unwrap_or("")
-            )));
+            return Err(OcpError::Diverged(Divergence::Window {
+                start: w.start,
+                end: w.end,
+                reason: w.fallback.clone().unwrap_or_default(),
+            }));
         }
         if self.solution.convergence.converged {
             Ok(self.solution)
@@ -191,7 +190,7 @@ fn curvature_homotopy(
     }
     match (guess, last) {
         (Some((xs, us)), Some(conv)) => Ok((xs, us, conv)),
-        _ => Err(OcpError::Diverged("no homotopy stage ran".into())),
+        _ => Err(OcpError::Diverged(Divergence::NoHomotopyStage)),
     }
 }
 
@@ -414,7 +413,7 @@ fn solve_span(
                     (inner.xs, inner.us, false)
                 } else {
                     let reason = match err {
-                        OcpError::Diverged(m) => m,
+                        OcpError::Diverged(m) => m.to_string(),
                         other => other.to_string(),
                     };
                     out.windows.push(WindowStats {
