@@ -50,7 +50,11 @@ pub struct SimConfig {
 pub enum ConfigError {
     /// Not valid TOML, or a key or value the configuration does not know.
     #[error("simulation config: {0}")]
-    Toml(String),
+    Toml(#[from] toml::de::Error),
+    /// The configuration could not be written as a TOML table to merge
+    /// overrides into.
+    #[error("simulation config: {0}")]
+    TomlSer(#[from] toml::ser::Error),
 }
 
 impl SimConfig {
@@ -71,14 +75,12 @@ impl SimConfig {
 
     /// Apply the overrides in the TOML text `text` on top of `self`.
     pub fn with_overrides(&self, text: &str) -> Result<SimConfig, ConfigError> {
-        let over: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ConfigError::Toml(e.to_string()))?;
-        let mut base = toml::Table::try_from(self).map_err(|e| ConfigError::Toml(e.to_string()))?;
+        let over: toml::Table = text.parse().map_err(ConfigError::Toml)?;
+        let mut base = toml::Table::try_from(self)?;
         merge(&mut base, over);
         toml::Value::Table(base)
             .try_into()
-            .map_err(|e: toml::de::Error| ConfigError::Toml(e.to_string()))
+            .map_err(ConfigError::Toml)
     }
 
     /// The whole configuration as TOML (what `leanest simulate --print-params` shows).

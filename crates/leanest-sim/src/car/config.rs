@@ -1,5 +1,6 @@
 //! A car simulation's whole configuration, and TOML overrides of any part.
 
+use super::error::CarConfigError;
 use super::faults::CarFaults;
 use super::params::CarParams;
 use super::sensors::CarSensorConfig;
@@ -30,13 +31,11 @@ impl CarConfig {
 
     /// Apply the TOML overrides in `text` (any subset of keys, e.g.
     /// `[vehicle] mass = 1400.0`) on top of `self`.
-    pub fn with_overrides(&self, text: &str) -> Result<CarConfig, String> {
-        let over: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
-        let mut base = toml::Table::try_from(self).map_err(|e| e.to_string())?;
+    pub fn with_overrides(&self, text: &str) -> Result<CarConfig, CarConfigError> {
+        let over: toml::Table = text.parse()?;
+        let mut base = toml::Table::try_from(self)?;
         merge(&mut base, over);
-        toml::Value::Table(base)
-            .try_into()
-            .map_err(|e: toml::de::Error| e.to_string())
+        Ok(toml::Value::Table(base).try_into()?)
     }
 
     /// The whole configuration as TOML.
@@ -47,17 +46,17 @@ impl CarConfig {
 
 /// A vehicle from a preset name, or from a TOML file's text (`[vehicle]`
 /// table over the `bmw-320i` preset, or a bare table of vehicle keys).
-pub fn vehicle_from(spec: &str, file_text: Option<&str>) -> Result<CarParams, String> {
+pub fn vehicle_from(spec: &str, file_text: Option<&str>) -> Result<CarParams, CarConfigError> {
     if let Some(p) = CarParams::preset(spec) {
         return Ok(p);
     }
     let Some(text) = file_text else {
-        return Err(format!(
-            "no vehicle preset '{spec}'; choose one of {} or give a TOML file",
-            CarParams::PRESETS.join(", ")
-        ));
+        return Err(CarConfigError::UnknownPreset {
+            name: spec.to_string(),
+            presets: &CarParams::PRESETS,
+        });
     };
-    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    let table: toml::Table = text.parse()?;
     let wrapped = if table.contains_key("vehicle") {
         text.to_string()
     } else {

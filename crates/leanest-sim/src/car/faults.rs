@@ -22,6 +22,7 @@
 //! nan = true        # NaN instead of 0
 //! ```
 
+use super::error::CarConfigError;
 use serde::{Deserialize, Serialize};
 
 /// The driver's torque replaced by `torque` over `[start, start + duration)`.
@@ -88,26 +89,24 @@ impl CarFaults {
     }
 
     /// Check every value.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), CarConfigError> {
         let fine = |start: f64, duration: f64| {
             start.is_finite() && duration.is_finite() && duration >= 0.0
         };
-        for e in &self.torque {
+        for (index, e) in self.torque.iter().enumerate() {
             if !(fine(e.start, e.duration) && e.torque.is_finite()) {
-                return Err(
-                    "faults.torque: start, duration (>= 0) and torque must be numbers".into(),
-                );
+                return Err(CarConfigError::TorqueFault { index });
             }
         }
-        for d in &self.dropouts {
+        for (index, d) in self.dropouts.iter().enumerate() {
             if !fine(d.start, d.duration) {
-                return Err("faults.dropouts: start and duration (>= 0) must be numbers".into());
+                return Err(CarConfigError::DropoutFault { index });
             }
             if d.wheel > 3 {
-                return Err(format!(
-                    "faults.dropouts: wheel {} does not exist (0 FL, 1 FR, 2 RL, 3 RR)",
-                    d.wheel
-                ));
+                return Err(CarConfigError::NoSuchWheel {
+                    index,
+                    wheel: d.wheel,
+                });
             }
         }
         Ok(())

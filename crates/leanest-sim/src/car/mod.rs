@@ -13,6 +13,7 @@
 pub mod config;
 pub mod driver;
 pub mod dynamics;
+pub mod error;
 pub mod faults;
 pub mod params;
 pub mod ride;
@@ -21,6 +22,7 @@ pub mod sensors;
 pub mod tyre;
 
 pub use config::{vehicle_from, CarConfig};
+pub use error::CarConfigError;
 pub use faults::{CarFaults, TorqueEvent, WheelDropout};
 pub use params::{CarParams, DrivenAxle, TyreParams};
 pub use ride::{config_for, simulate, simulate_course, simulate_named, CarSimError};

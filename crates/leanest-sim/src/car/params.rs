@@ -20,6 +20,7 @@
 //! The tyre's longitudinal magic-formula coefficients are CommonRoad's
 //! (ADAMS handbook) pure-slip values, the same for the three cars.
 
+use super::error::CarConfigError;
 use leanest_core::observer::CarModel;
 use serde::{Deserialize, Serialize};
 
@@ -247,45 +248,50 @@ impl CarParams {
     }
 
     /// Check the values a simulation divides by or needs positive.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), CarConfigError> {
         let t = &self.tyre;
         let positive = [
-            ("mass", self.mass),
-            ("sprung_mass", self.sprung_mass),
-            ("roll_inertia", self.roll_inertia),
-            ("roll_stiffness", self.roll_stiffness),
-            ("wheel_radius", self.wheel_radius),
-            ("wheel_inertia", self.wheel_inertia),
-            ("cg_to_front", self.cg_to_front),
-            ("cg_to_rear", self.cg_to_rear),
-            ("tyre.shape", t.shape),
-            ("tyre.peak", t.peak),
-            ("tyre.slip_stiffness", t.slip_stiffness),
-            ("tyre.mu_scale", t.mu_scale),
+            ("vehicle.mass", self.mass),
+            ("vehicle.sprung_mass", self.sprung_mass),
+            ("vehicle.roll_inertia", self.roll_inertia),
+            ("vehicle.roll_stiffness", self.roll_stiffness),
+            ("vehicle.wheel_radius", self.wheel_radius),
+            ("vehicle.wheel_inertia", self.wheel_inertia),
+            ("vehicle.cg_to_front", self.cg_to_front),
+            ("vehicle.cg_to_rear", self.cg_to_rear),
+            ("vehicle.tyre.shape", t.shape),
+            ("vehicle.tyre.peak", t.peak),
+            ("vehicle.tyre.slip_stiffness", t.slip_stiffness),
+            ("vehicle.tyre.mu_scale", t.mu_scale),
         ];
-        for (k, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("vehicle.{k} must be a positive number, got {v}"));
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(CarConfigError::NotPositive { name, value });
             }
         }
         let nonneg = [
-            ("roll_damping", self.roll_damping),
-            ("drag_area", self.drag_area),
-            ("air_density", self.air_density),
-            ("rolling_resistance", self.rolling_resistance),
-            ("sprung_cg_height", self.sprung_cg_height),
-            ("cg_height", self.cg_height),
+            ("vehicle.roll_damping", self.roll_damping),
+            ("vehicle.drag_area", self.drag_area),
+            ("vehicle.air_density", self.air_density),
+            ("vehicle.rolling_resistance", self.rolling_resistance),
+            ("vehicle.sprung_cg_height", self.sprung_cg_height),
+            ("vehicle.cg_height", self.cg_height),
         ];
-        for (k, v) in nonneg {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("vehicle.{k} must be >= 0, got {v}"));
+        for (name, value) in nonneg {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(CarConfigError::Negative { name, value });
             }
         }
         if self.sprung_mass > self.mass {
-            return Err("vehicle.sprung_mass exceeds vehicle.mass".into());
+            return Err(CarConfigError::SprungMass {
+                sprung_mass: self.sprung_mass,
+                mass: self.mass,
+            });
         }
         if !(0.0..=1.0).contains(&self.brake_front_share) {
-            return Err("vehicle.brake_front_share must be in [0, 1]".into());
+            return Err(CarConfigError::BrakeShare {
+                value: self.brake_front_share,
+            });
         }
         Ok(())
     }

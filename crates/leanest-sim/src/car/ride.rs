@@ -4,6 +4,7 @@
 use super::config::CarConfig;
 use super::driver::{Driver, DriverLimits};
 use super::dynamics::{distribute, lateral_specific_force, road_at, step, CarState};
+use super::error::CarConfigError;
 use super::scenario::{self, CarScenario, CAR_SCENARIOS};
 use super::sensors::{truth_signals, CarSensors};
 use crate::ride::Ride;
@@ -20,11 +21,16 @@ pub enum CarSimError {
     #[error("output rate must be a number of Hz in (0, {FINE_RATE}], got {0}")]
     Rate(f64),
     /// No car scenario of that name.
-    #[error("no car scenario named '{0}'; choose one of: {1}")]
-    Unknown(String, String),
+    #[error("no car scenario named '{name}'; choose one of: {}", choices.join(", "))]
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The scenarios there are.
+        choices: Vec<&'static str>,
+    },
     /// A bad configuration value.
     #[error("car configuration: {0}")]
-    Config(String),
+    Config(#[from] CarConfigError),
     /// The car stopped before the end of the road.
     #[error("the car stalled at {0:.0} m of {1:.0} m")]
     Stalled(f64, f64),
@@ -71,9 +77,9 @@ pub fn simulate_named(
     rate: f64,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Ride, CarSimError> {
-    let sc = scenario::find(name).ok_or_else(|| {
-        let names: Vec<&str> = CAR_SCENARIOS.iter().map(|s| s.name).collect();
-        CarSimError::Unknown(name.to_string(), names.join(", "))
+    let sc = scenario::find(name).ok_or_else(|| CarSimError::Unknown {
+        name: name.to_string(),
+        choices: CAR_SCENARIOS.iter().map(|s| s.name).collect(),
     })?;
     let cfg = config_for(sc, overrides)?;
     simulate(sc, &cfg, seed, rate, progress)
@@ -81,12 +87,16 @@ pub fn simulate_named(
 
 /// The default configuration of `sc`, with `overrides` applied.
 pub fn config_for(sc: &CarScenario, overrides: Option<&str>) -> Result<CarConfig, CarSimError> {
-    let base = super::params::CarParams::preset(sc.preset)
-        .ok_or_else(|| CarSimError::Config(format!("unknown preset {}", sc.preset)))?;
+    let base = super::params::CarParams::preset(sc.preset).ok_or_else(|| {
+        CarConfigError::UnknownPreset {
+            name: sc.preset.to_string(),
+            presets: &super::params::CarParams::PRESETS,
+        }
+    })?;
     let cfg = CarConfig::new(base);
     match overrides {
         None => Ok(cfg),
-        Some(text) => cfg.with_overrides(text).map_err(CarSimError::Config),
+        Some(text) => Ok(cfg.with_overrides(text)?),
     }
 }
 
@@ -116,11 +126,11 @@ pub fn simulate_course(
         return Err(CarSimError::Rate(rate));
     }
     let p = &cfg.vehicle;
-    p.check().map_err(CarSimError::Config)?;
+    p.check()?;
     let sub = (FINE_RATE / rate).round().max(1.0) as usize;
     let dt = 1.0 / (rate * sub as f64);
-    cfg.sensors.check(dt).map_err(CarSimError::Config)?;
-    cfg.faults.check().map_err(CarSimError::Config)?;
+    cfg.sensors.check(dt)?;
+    cfg.faults.check()?;
     let road = &course.road;
     let length = road.length();
     let v0 = course.target_speed(0.0);

@@ -20,6 +20,7 @@
 //! second, each `dropout_time` long; none by default.
 
 use super::dynamics::CarState;
+use super::error::CarConfigError;
 use crate::sensors::adc::Adc;
 use crate::sensors::lowpass::LowPass2;
 use crate::sensors::noise::{normal, stream, uniform_sym};
@@ -106,8 +107,8 @@ impl CarSensorConfig {
     }
 
     /// Check ranges against the fine step `dt`.
-    pub fn check(&self, dt: f64) -> Result<(), String> {
-        for (name, c) in [
+    pub fn check(&self, dt: f64) -> Result<(), CarConfigError> {
+        for (channel, c) in [
             ("wheel", self.wheel),
             ("torque", self.torque),
             ("accel", self.accel),
@@ -117,24 +118,32 @@ impl CarSensorConfig {
                 .iter()
                 .all(|v| v.is_finite() && *v >= 0.0);
             if !ok {
-                return Err(format!("sensors.{name}: every value must be a number >= 0"));
+                return Err(CarConfigError::SensorValue { channel });
             }
             if c.bits != 0 && !(2..=32).contains(&c.bits) {
-                return Err(format!("sensors.{name}.bits must be 0 (no ADC) or 2..=32"));
+                return Err(CarConfigError::SensorBits {
+                    channel,
+                    bits: c.bits,
+                });
             }
             if c.bits != 0 && c.range == 0.0 {
-                return Err(format!("sensors.{name}.range must be > 0 with an ADC"));
+                return Err(CarConfigError::SensorRange { channel });
             }
             if c.bandwidth * dt >= 0.5 {
-                return Err(format!(
-                    "sensors.{name}.bandwidth must be below {} Hz",
-                    0.5 / dt
-                ));
+                return Err(CarConfigError::SensorBandwidth {
+                    channel,
+                    bandwidth: c.bandwidth,
+                    limit: 0.5 / dt,
+                });
             }
         }
-        let ok = |v: f64| v.is_finite() && v >= 0.0;
-        if !(ok(self.dropout_rate) && ok(self.dropout_time)) {
-            return Err("sensors.dropout_rate and dropout_time must be >= 0".into());
+        for (name, value) in [
+            ("sensors.dropout_rate", self.dropout_rate),
+            ("sensors.dropout_time", self.dropout_time),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(CarConfigError::Negative { name, value });
+            }
         }
         Ok(())
     }
