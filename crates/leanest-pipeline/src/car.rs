@@ -9,7 +9,7 @@
 
 use leanest_core::observer::{CarModel, CarObserver, CarSample, Tuning};
 use leanest_io::log::{Log, LogError};
-use leanest_sim::car::{vehicle_from, CarParams};
+use leanest_sim::car::{vehicle_from, CarConfigError, CarParams};
 use thiserror::Error;
 
 pub use leanest_core::observer::Method;
@@ -60,8 +60,8 @@ pub enum CarError {
     #[error("vehicle parameters are not usable (a mass, radius or stiffness is not positive)")]
     Model,
     /// A vehicle preset or file that does not give parameters.
-    #[error("{0}")]
-    Vehicle(String),
+    #[error(transparent)]
+    Vehicle(#[from] CarConfigError),
     /// Adding the substituted torque to the log failed.
     #[error(transparent)]
     Log(#[from] LogError),

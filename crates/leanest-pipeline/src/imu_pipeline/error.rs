@@ -86,6 +86,43 @@ pub enum ImuError {
         /// File name.
         file: String,
         /// What went wrong.
-        why: String,
+        #[source]
+        why: WarpingError,
+    },
+}
+
+/// What is wrong with a warping file.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum WarpingError {
+    /// The file could not be read.
+    #[error("cannot read it: {0}")]
+    Read(#[from] std::io::Error),
+    /// Not valid TOML, or not the warping file's keys.
+    #[error(transparent)]
+    Toml(#[from] toml::de::Error),
+    /// A `kind` other than `"polynomial"`.
+    #[error("kind = \"{kind}\": only \"polynomial\" is known")]
+    Kind {
+        /// The kind given.
+        kind: String,
+    },
+    /// No coefficients, or more than five.
+    #[error("{count} coefficients: give 1 to 5 (c1, c3, ..., c9)")]
+    Coefficients {
+        /// How many were given.
+        count: usize,
+    },
+    /// A coefficient is NaN or infinite.
+    #[error("coefficient {index} is not a finite number")]
+    NonFinite {
+        /// Its index (0 for c1).
+        index: usize,
+    },
+    /// `x_max` outside `(0, pi/2)`.
+    #[error("x_max = {x_max}: expected 0 < x_max < pi/2 rad")]
+    XMax {
+        /// The value given, rad.
+        x_max: f64,
     },
 }

@@ -28,6 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use super::calibration::{CalibrationWindow, StraightDetector};
 use super::error::ImuError;
+pub use super::error::WarpingError;
 use leanest_core::roll::ImuSample;
 
 /// How to find segments and fit.
@@ -353,35 +354,29 @@ impl WarpingFit {
 pub fn load_warping(path: impl AsRef<Path>) -> Result<WarpingFunction, ImuError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let err = |why: String| ImuError::WarpingFile {
+    let err = |why: WarpingError| ImuError::WarpingFile {
         file: file.clone(),
         why,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.into()))?;
     parse_warping(&text).map_err(err)
 }
 
 /// Parse the TOML text of a warping file (error: what is wrong, in words).
-pub fn parse_warping(text: &str) -> Result<WarpingFunction, String> {
-    let f: WarpingFile = toml::from_str(text).map_err(|e| e.to_string())?;
+pub fn parse_warping(text: &str) -> Result<WarpingFunction, WarpingError> {
+    let f: WarpingFile = toml::from_str(text)?;
     if f.kind != "polynomial" {
-        return Err(format!(
-            "kind = \"{}\": only \"polynomial\" is known",
-            f.kind
-        ));
+        return Err(WarpingError::Kind { kind: f.kind });
     }
     let n = f.coefficients.len();
     if n == 0 || n > 5 {
-        return Err(format!("{n} coefficients: give 1 to 5 (c1, c3, ..., c9)"));
+        return Err(WarpingError::Coefficients { count: n });
     }
-    if !f.coefficients.iter().all(|c| c.is_finite()) {
-        return Err("a coefficient is not a finite number".to_string());
+    if let Some(index) = f.coefficients.iter().position(|c| !c.is_finite()) {
+        return Err(WarpingError::NonFinite { index });
     }
     if !(f.x_max.is_finite() && f.x_max > 0.0 && f.x_max < std::f64::consts::FRAC_PI_2) {
-        return Err(format!(
-            "x_max = {}: expected 0 < x_max < pi/2 rad",
-            f.x_max
-        ));
+        return Err(WarpingError::XMax { x_max: f.x_max });
     }
     let mut coefficients = [0.0; 5];
     coefficients[..n].copy_from_slice(&f.coefficients);
