@@ -58,7 +58,10 @@ fn array(dir: &Path, rel: &str, cols: usize) -> Result<Npy, PresetError> {
     if a.cols != cols {
         return Err(PresetError::Npy {
             file: path.display().to_string(),
-            reason: format!("expected {cols} column(s), found {}", a.cols),
+            reason: npy::NpyError::Columns {
+                expected: cols,
+                found: a.cols,
+            },
         });
     }
     Ok(a)
@@ -78,7 +81,10 @@ fn series(dir: &Path, stream: &str, cols: usize) -> Result<Series, PresetError> 
     if t.rows != v.rows {
         return Err(PresetError::Npy {
             file: dir.join(stream).display().to_string(),
-            reason: format!("{} times but {} values", t.rows, v.rows),
+            reason: npy::NpyError::Rows {
+                what: "times, values",
+                rows: vec![t.rows, v.rows],
+            },
         });
     }
     let mut keep = Vec::with_capacity(t.rows);
@@ -232,7 +238,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
         pitch_gradient: PITCH_GRADIENT,
         roll_gradient: ROLL_GRADIENT,
     };
-    let r = road_reference(&poses, &opts).map_err(|reason| PresetError::Npy {
+    let r = road_reference(&poses, &opts).map_err(|reason| PresetError::PoseReference {
         file: dir.join("global_pose").display().to_string(),
         reason,
     })?;
@@ -290,10 +296,10 @@ fn read_poses(dir: &Path) -> Result<(Vec<Pose>, usize), PresetError> {
     if [p.rows, q.rows, v.rows].iter().any(|&n| n != t.rows) {
         return Err(PresetError::Npy {
             file: dir.join("global_pose").display().to_string(),
-            reason: format!(
-                "{} frame times but {} positions, {} orientations, {} velocities",
-                t.rows, p.rows, q.rows, v.rows
-            ),
+            reason: npy::NpyError::Rows {
+                what: "frame times, positions, orientations, velocities",
+                rows: vec![t.rows, p.rows, q.rows, v.rows],
+            },
         });
     }
     let mut out: Vec<Pose> = Vec::with_capacity(t.rows);

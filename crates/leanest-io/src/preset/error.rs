@@ -71,7 +71,17 @@ pub enum PresetError {
         /// File name.
         file: String,
         /// What is wrong.
-        reason: String,
+        #[source]
+        reason: super::npy::NpyError,
+    },
+    /// A pose stream from which no road reference can be derived.
+    #[error("{file}: no road reference from the poses: {reason}")]
+    PoseReference {
+        /// The pose directory.
+        file: String,
+        /// What is wrong.
+        #[source]
+        reason: super::pose_reference::ReferenceError,
     },
     /// A sensor the estimators need has no samples at all.
     #[error("{file}: no {sensor} samples; {hint}")]

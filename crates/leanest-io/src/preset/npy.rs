@@ -51,6 +51,73 @@ pub fn read(path: &Path) -> Result<Npy, PresetError> {
     parse(&bytes).map_err(|reason| PresetError::Npy { file, reason })
 }
 
+/// What is wrong with an `.npy` array (or with arrays read together).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NpyError {
+    /// The file does not start with the NumPy magic.
+    #[error("not a NumPy .npy file (no \\x93NUMPY magic)")]
+    Magic,
+    /// A format version other than 1, 2 or 3.
+    #[error("unsupported .npy version {0}")]
+    Version(u8),
+    /// The header is cut off.
+    #[error("truncated header ({got} of {len} bytes)")]
+    TruncatedHeader {
+        /// Header bytes present.
+        got: usize,
+        /// Header length the file announces.
+        len: usize,
+    },
+    /// The header is not UTF-8 text.
+    #[error("header is not text")]
+    HeaderNotText,
+    /// The header dict lacks a key.
+    #[error("header has no '{0}'")]
+    MissingKey(&'static str),
+    /// A dtype other than little-endian `f8` or `f4`.
+    #[error("dtype {0} is not a little-endian float (only <f8 and <f4 are read)")]
+    Dtype(String),
+    /// `fortran_order` is neither `True` nor `False`.
+    #[error("'fortran_order' is {0}, not True or False")]
+    FortranOrder(String),
+    /// The shape does not parse.
+    #[error("bad shape {0}")]
+    Shape(String),
+    /// More than two dimensions.
+    #[error("shape {0}: only 1-D and 2-D arrays are read")]
+    Dimensions(String),
+    /// The shape's byte count overflows.
+    #[error("shape {0} is too large")]
+    TooLarge(String),
+    /// The data is shorter or longer than the shape says.
+    #[error("shape {shape} needs {want} data bytes, the file has {got} ({})", if got < want { "truncated" } else { "trailing bytes" })]
+    DataLength {
+        /// The shape, as written in the header.
+        shape: String,
+        /// Bytes the shape needs.
+        want: usize,
+        /// Bytes present.
+        got: usize,
+    },
+    /// An array with another number of columns than the stream has.
+    #[error("expected {expected} column(s), found {found}")]
+    Columns {
+        /// Columns the stream has.
+        expected: usize,
+        /// Columns in the file.
+        found: usize,
+    },
+    /// Arrays read together (times, values, ...) differ in rows.
+    #[error("{what}: {rows:?} rows")]
+    Rows {
+        /// The arrays, in order (`"times, values"`).
+        what: &'static str,
+        /// Their row counts, in that order.
+        rows: Vec<usize>,
+    },
+}
+
 /// The value of `key` in the header dict, as its raw text up to the next
 /// top-level comma or the closing brace.
 fn field<'a>(header: &'a str, key: &str) -> Option<&'a str> {
@@ -65,10 +132,10 @@ fn field<'a>(header: &'a str, key: &str) -> Option<&'a str> {
 }
 
 /// Parse the bytes of an `.npy` file; the error says what is wrong.
-pub fn parse(bytes: &[u8]) -> Result<Npy, String> {
+pub fn parse(bytes: &[u8]) -> Result<Npy, NpyError> {
     const MAGIC: &[u8] = b"\x93NUMPY";
     if bytes.len() < 10 || !bytes.starts_with(MAGIC) {
-        return Err("not a NumPy .npy file (no \\x93NUMPY magic)".into());
+        return Err(NpyError::Magic);
     }
     let (len, start) = match bytes[6] {
         1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
@@ -76,56 +143,54 @@ pub fn parse(bytes: &[u8]) -> Result<Npy, String> {
             u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize,
             12,
         ),
-        v => return Err(format!("unsupported .npy version {v}")),
+        v => return Err(NpyError::Version(v)),
     };
     let header = bytes
         .get(start..start + len)
-        .ok_or_else(|| format!("truncated header ({} of {len} bytes)", bytes.len() - start))?;
-    let header = std::str::from_utf8(header).map_err(|_| "header is not text".to_string())?;
-    let descr = field(header, "descr").ok_or("header has no 'descr'")?;
+        .ok_or(NpyError::TruncatedHeader {
+            got: bytes.len() - start,
+            len,
+        })?;
+    let header = std::str::from_utf8(header).map_err(|_| NpyError::HeaderNotText)?;
+    let descr = field(header, "descr").ok_or(NpyError::MissingKey("descr"))?;
     let size = match descr.trim_matches(['\'', '"']) {
         "<f8" | "float64" => 8,
         "<f4" | "float32" => 4,
-        other => {
-            return Err(format!(
-                "dtype {other} is not a little-endian float (only <f8 and <f4 are read)"
-            ))
-        }
+        other => return Err(NpyError::Dtype(other.to_string())),
     };
     let fortran = match field(header, "fortran_order") {
         Some("False") => false,
         Some("True") => true,
-        Some(other) => return Err(format!("'fortran_order' is {other}, not True or False")),
-        None => return Err("header has no 'fortran_order'".into()),
+        Some(other) => return Err(NpyError::FortranOrder(other.to_string())),
+        None => return Err(NpyError::MissingKey("fortran_order")),
     };
-    let shape = field(header, "shape").ok_or("header has no 'shape'")?;
+    let shape = field(header, "shape").ok_or(NpyError::MissingKey("shape"))?;
     let dims: Vec<usize> = shape
         .trim_matches(['(', ')'])
         .split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
-        .map(|s| s.parse::<usize>().map_err(|_| format!("bad shape {shape}")))
+        .map(|s| {
+            s.parse::<usize>()
+                .map_err(|_| NpyError::Shape(shape.to_string()))
+        })
         .collect::<Result<_, _>>()?;
     let (rows, cols) = match dims[..] {
         [n] => (n, 1),
         [n, k] => (n, k),
-        _ => return Err(format!("shape {shape}: only 1-D and 2-D arrays are read")),
+        _ => return Err(NpyError::Dimensions(shape.to_string())),
     };
     let body = &bytes[start + len..];
     let want = rows
         .checked_mul(cols)
         .and_then(|n| n.checked_mul(size))
-        .ok_or_else(|| format!("shape {shape} is too large"))?;
+        .ok_or_else(|| NpyError::TooLarge(shape.to_string()))?;
     if body.len() != want {
-        return Err(format!(
-            "shape {shape} needs {want} data bytes, the file has {} ({})",
-            body.len(),
-            if body.len() < want {
-                "truncated"
-            } else {
-                "trailing bytes"
-            }
-        ));
+        return Err(NpyError::DataLength {
+            shape: shape.to_string(),
+            want,
+            got: body.len(),
+        });
     }
     let raw: Vec<f64> = if size == 8 {
         body.chunks_exact(8)
@@ -192,15 +257,15 @@ mod tests {
         let h = "{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }";
         let mut short = npy(h, &[1.0, 2.0, 3.0]);
         short.truncate(short.len() - 3);
-        assert!(parse(&short).unwrap_err().contains("truncated"));
+        assert!(parse(&short).unwrap_err().to_string().contains("truncated"));
         let mut long = npy(h, &[1.0, 2.0, 3.0]);
         long.push(0);
-        assert!(parse(&long).unwrap_err().contains("trailing"));
+        assert!(parse(&long).unwrap_err().to_string().contains("trailing"));
         let ints = npy(
             "{'descr': '<i8', 'fortran_order': False, 'shape': (1,), }",
             &[0.0],
         );
-        assert!(parse(&ints).unwrap_err().contains("<i8"));
+        assert!(parse(&ints).unwrap_err().to_string().contains("<i8"));
         let odd = npy(
             "{'descr': '<f8', 'fortran_order': Maybe, 'shape': (1,), }",
             &[0.0],

@@ -162,9 +162,36 @@ fn central(t: &[f64], y: &[V3], half: f64) -> Vec<V3> {
         .collect()
 }
 
+/// Why no road reference can be derived from a pose stream.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReferenceError {
+    /// No poses at all.
+    #[error("no poses")]
+    NoPoses,
+    /// A position, orientation or velocity is NaN or infinite.
+    #[error("a pose has a non-finite value")]
+    NonFinite,
+    /// The car never moves fast enough to tell forward.
+    #[error("the car never moves faster than 2 m/s: forward is unknown")]
+    NeverMoves,
+    /// A moving pose's velocity has no direction.
+    #[error("zero velocity")]
+    ZeroVelocity,
+    /// The moving directions cancel out.
+    #[error("no forward direction")]
+    NoForward,
+    /// Forward lies along the device's z axis.
+    #[error("forward is along the device's z axis")]
+    ForwardAlongZ,
+}
+
 /// Road slope and bank reference from `poses` (see module docs).
-pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadReference, String> {
-    let first = poses.first().ok_or("no poses")?;
+pub fn road_reference(
+    poses: &[Pose],
+    opts: &ReferenceOptions,
+) -> Result<RoadReference, ReferenceError> {
+    let first = poses.first().ok_or(ReferenceError::NoPoses)?;
     let [x0, y0, z0] = first.ecef;
     let plane = LocalNed::new(from_ecef(Ecef {
         x: x0,
@@ -189,7 +216,7 @@ pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadRef
             .chain(&p.vel)
             .all(|x| x.is_finite()))
     }) {
-        return Err("a pose has a non-finite value".into());
+        return Err(ReferenceError::NonFinite);
     }
 
     let mut sum = [0.0; 3];
@@ -197,15 +224,15 @@ pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadRef
     for (r, v) in rd.iter().zip(&vel) {
         if dot(*v, *v).sqrt() > 2.0 {
             let u = apply(&transpose(r), *v);
-            let u = unit(u).ok_or("zero velocity")?;
+            let u = unit(u).ok_or(ReferenceError::ZeroVelocity)?;
             sum = [sum[0] + u[0], sum[1] + u[1], sum[2] + u[2]];
             moving += 1;
         }
     }
     if moving == 0 {
-        return Err("the car never moves faster than 2 m/s: forward is unknown".into());
+        return Err(ReferenceError::NeverMoves);
     }
-    let x = unit(sum).ok_or("no forward direction")?;
+    let x = unit(sum).ok_or(ReferenceError::NoForward)?;
     let acc = central(&t, &vel, ACC_WINDOW);
 
     let series = |m: &M3| -> (Vec<f64>, Vec<f64>) {
@@ -234,7 +261,7 @@ pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadRef
     let mut gamma = 0.0;
     let mut out = None;
     for _ in 0..50 {
-        let m = mount_for(x, gamma).ok_or("forward is along the device's z axis")?;
+        let m = mount_for(x, gamma).ok_or(ReferenceError::ForwardAlongZ)?;
         let (slope, bank) = series(&m);
         let mean = bank.iter().sum::<f64>() / bank.len() as f64;
         let step = mean - opts.mean_bank;
@@ -244,7 +271,9 @@ pub fn road_reference(poses: &[Pose], opts: &ReferenceOptions) -> Result<RoadRef
         }
         gamma -= step;
     }
-    let (mount, slope, bank) = out.ok_or("no iteration")?;
+    let Some((mount, slope, bank)) = out else {
+        unreachable!("the loop runs at least once");
+    };
 
     let dist: Vec<f64> = std::iter::once(0.0)
         .chain(pos.windows(2).scan(0.0, |s, w| {
