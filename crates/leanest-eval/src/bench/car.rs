@@ -42,8 +42,11 @@ pub enum CarBenchError {
     #[error(transparent)]
     Sim(#[from] car::CarSimError),
     /// Nothing to score.
-    #[error("nothing to score in {0}")]
-    Empty(String),
+    #[error("nothing to score in {scenario}")]
+    Empty {
+        /// The ride's scenario.
+        scenario: String,
+    },
 }
 
 pub use leanest_pipeline::car::{CarTrace, TRACE_COLUMNS};
@@ -146,10 +149,12 @@ pub fn score(
     };
     let es = err(&tr.slope, slope_ref);
     let eb = err(&tr.bank, bank_ref);
-    let ms = Metrics::from_errors(&es, &slope_ref[from..])
-        .map_err(|_| CarBenchError::Empty(ride.scenario.clone()))?;
-    let mb = Metrics::from_errors(&eb, &bank_ref[from..])
-        .map_err(|_| CarBenchError::Empty(ride.scenario.clone()))?;
+    let ms = Metrics::from_errors(&es, &slope_ref[from..]).map_err(|_| CarBenchError::Empty {
+        scenario: ride.scenario.clone(),
+    })?;
+    let mb = Metrics::from_errors(&eb, &bank_ref[from..]).map_err(|_| CarBenchError::Empty {
+        scenario: ride.scenario.clone(),
+    })?;
     let ts = &tr.t[from..];
     let ew: Vec<f64> = wrong
         .slope

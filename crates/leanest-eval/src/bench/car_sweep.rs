@@ -140,7 +140,9 @@ fn score_ride(
     let need = |n: &'static str| ride.column(n).ok_or(CarBenchError::Missing(n));
     let (slope_ref, bank_ref) = (need("slope_ref")?, need("bank_ref")?);
     let from = tr.t.partition_point(|&t| t < SCORE_FROM);
-    let empty = || CarBenchError::Empty(ride.scenario.clone());
+    let empty = || CarBenchError::Empty {
+        scenario: ride.scenario.clone(),
+    };
     let rmse = |est: &[f64], r: &[f64]| -> Result<f64, CarBenchError> {
         let (est, r) = (
             est.get(from..).ok_or_else(empty)?,

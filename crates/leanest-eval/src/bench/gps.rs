@@ -70,20 +70,64 @@ pub struct GpsScore {
 #[derive(Debug, thiserror::Error)]
 pub enum GpsBenchError {
     /// Unknown scenario name.
-    #[error("unknown scenario {0}")]
-    Scenario(String),
+    #[error("unknown scenario {name}")]
+    Scenario {
+        /// The name given.
+        name: String,
+    },
     /// The simulator failed.
     #[error("simulation: {0}")]
-    Sim(String),
+    Sim(#[from] leanest_sim::ride::SimError),
+    /// The simulated columns do not form a log.
+    #[error("simulation: {0}")]
+    Log(#[from] leanest_io::log::LogError),
+    /// The simulated ride lacks a column.
+    #[error("simulation: no column {0}")]
+    Column(&'static str),
+    /// The simulated ride has no GNSS fix.
+    #[error("simulation: no GNSS fix")]
+    NoFix,
     /// The ride could not be built from the fixes.
     #[error("ride: {0}")]
-    Ride(String),
+    Ride(#[from] leanest_track::ride::RideError),
+    /// The ride cleaner dropped simulated fixes (their repairs).
+    #[error("ride: the cleaner changed the fixes: {0:?}")]
+    Cleaner(Vec<leanest_track::ride::Repair>),
+    /// The estimate's fixes are not the simulated rows.
+    #[error("ride: cleaned fixes do not match the simulated rows")]
+    Unmatched,
     /// The estimate failed.
     #[error("estimate: {0}")]
-    Estimate(String),
+    Estimate(#[from] leanest_track::ocp::pipeline::PipelineError),
+    /// A scaling road could not be built or solved.
+    #[error("estimate: {km} km: {source}")]
+    Scaling {
+        /// The road's length, km.
+        km: f64,
+        /// What the tracker said.
+        source: OcpError,
+    },
+    /// The lean-lead calibration ride's validation failed.
+    #[error("estimate: lean-lead calibration ride: {0}")]
+    Calibration(#[source] crate::gps_reference::ReferenceError),
+    /// The lean-lead calibration found no minimum inside its search.
+    #[error(
+        "estimate: lean-lead calibration ride {scenario} seed {seed}: no minimum inside the search"
+    )]
+    NoLeadMinimum {
+        /// The scenario.
+        scenario: String,
+        /// The seed.
+        seed: u64,
+    },
     /// A dump file could not be written.
-    #[error("writing {0}")]
-    Io(String),
+    #[error("writing {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What the OS said.
+        source: std::io::Error,
+    },
     /// One scenario or seed of [`run_scenarios`] failed.
     #[error("{what}")]
     In {
@@ -192,16 +236,14 @@ pub fn run_one_dump(
     lean_smoothing: f64,
     dump: Option<&std::path::Path>,
 ) -> Result<Vec<GpsScore>, GpsBenchError> {
-    let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
+    let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario {
+        name: scenario.into(),
+    })?;
     let cfg = SimConfig::for_scenario(sc);
     let rate = 10.0;
     let lag = (cfg.sensors.gnss.latency * rate).round() as usize;
-    let sim = simulate(sc, &cfg, seed, rate, &mut |_| {})
-        .map_err(|e| GpsBenchError::Sim(e.to_string()))?;
-    let col = |n: &str| {
-        sim.column(n)
-            .ok_or_else(|| GpsBenchError::Sim(format!("no column {n}")))
-    };
+    let sim = simulate(sc, &cfg, seed, rate, &mut |_| {})?;
+    let col = |n: &'static str| sim.column(n).ok_or(GpsBenchError::Column(n));
     let (t, lat, lon, alt, gs) = (
         col("t")?,
         col("lat")?,
@@ -220,7 +262,7 @@ pub fn run_one_dump(
         .filter(|&i| lat[i].is_finite() && lon[i].is_finite())
         .collect();
     if rows.is_empty() {
-        return Err(GpsBenchError::Sim("no GNSS fix".into()));
+        return Err(GpsBenchError::NoFix);
     }
     let raw: Vec<RideRecord> = rows
         .iter()
@@ -230,14 +272,10 @@ pub fn run_one_dump(
             ..RideRecord::at(t[i], lat[i], lon[i])
         })
         .collect();
-    let ride = Ride::from_records(scenario, raw, vec![])
-        .map_err(|e| GpsBenchError::Ride(e.to_string()))?;
+    let ride = Ride::from_records(scenario, raw, vec![])?;
     let course_fix: Vec<f64> = rows.iter().map(|&i| course[i]).collect();
     if ride.records.len() != rows.len() {
-        return Err(GpsBenchError::Ride(format!(
-            "the cleaner changed the fixes: {:?}",
-            ride.repairs
-        )));
+        return Err(GpsBenchError::Cleaner(ride.repairs));
     }
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let mut out = Vec::new();
@@ -269,8 +307,7 @@ pub fn run_one_dump(
             0.5,
             params,
             &mut |_, _| {},
-        )
-        .map_err(|e| GpsBenchError::Estimate(e.to_string()))?;
+        )?;
         let secs = t0.elapsed().as_secs_f64();
         let cpu = cpu_time() - c0;
         // The cleaned ride keeps the fixes in order; match them to rows by time.
@@ -285,9 +322,7 @@ pub fn run_one_dump(
             })
             .collect();
         if idx.len() != est.t.len() {
-            return Err(GpsBenchError::Ride(
-                "cleaned fixes do not match the simulated rows".into(),
-            ));
+            return Err(GpsBenchError::Unmatched);
         }
         // Truth at the instant each fix describes.
         let pick = |c: &[f64]| idx.iter().map(|&i| c[i - lag]).collect::<Vec<f64>>();
@@ -382,7 +417,10 @@ fn write_csv(path: &std::path::Path, cols: &[(String, Vec<f64>)]) -> Result<(), 
         let line: Vec<String> = cols.iter().map(|c| format!("{:.6e}", c.1[r])).collect();
         let _ = writeln!(text, "{}", line.join(","));
     }
-    std::fs::write(path, text).map_err(|e| GpsBenchError::Io(format!("{}: {e}", path.display())))
+    std::fs::write(path, text).map_err(|source| GpsBenchError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Markdown table of `scores`.
@@ -473,12 +511,12 @@ pub fn scaling(kms: &[f64], params: &Params) -> Result<Vec<ScalingRow>, GpsBench
     let mut rows = Vec::new();
     for &km in kms {
         let track = Track::synthetic(km * 1000.0, 0.5)
-            .map_err(|e| GpsBenchError::Estimate(e.to_string()))?;
+            .map_err(|source| GpsBenchError::Scaling { km, source })?;
         let (t0, c0) = (Instant::now(), cpu_time());
         let conv = match solve(&track, params, &mut |_, _| {}) {
             Ok(sol) => sol.convergence,
             Err(OcpError::NotConverged(sol)) => sol.convergence,
-            Err(e) => return Err(GpsBenchError::Estimate(format!("{km} km: {e}"))),
+            Err(source) => return Err(GpsBenchError::Scaling { km, source }),
         };
         let cpu = cpu_time() - c0;
         rows.push(ScalingRow {

@@ -34,12 +34,12 @@ pub fn calibrate_lean_lead(
     seed: u64,
     fit: &CourseFitConfig,
 ) -> Result<LeanLead, GpsBenchError> {
-    let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario(scenario.into()))?;
+    let sc = find(scenario).ok_or_else(|| GpsBenchError::Scenario {
+        name: scenario.into(),
+    })?;
     let cfg = SimConfig::for_scenario(sc);
-    let sim = simulate(sc, &cfg, seed, IMU_RATE, &mut |_| {})
-        .map_err(|e| GpsBenchError::Sim(e.to_string()))?;
-    let log = Log::from_columns(scenario, sim.names, sim.columns)
-        .map_err(|e| GpsBenchError::Sim(e.to_string()))?;
+    let sim = simulate(sc, &cfg, seed, IMU_RATE, &mut |_| {})?;
+    let log = Log::from_columns(scenario, sim.names, sim.columns)?;
     let mut opts = ReferenceOptions::default();
     // The latency search compares headings at the antenna, which sits this
     // far ahead of the rear contact point.
@@ -62,10 +62,11 @@ pub fn calibrate_lean_lead(
             &mut |_, _| {},
         )
     })
-    .map_err(|e| GpsBenchError::Estimate(format!("lean-lead calibration ride: {e}")))?;
-    v.report.lean_lead.ok_or_else(|| {
-        GpsBenchError::Estimate(format!(
-            "lean-lead calibration ride {scenario} seed {seed}: no minimum inside the search"
-        ))
-    })
+    .map_err(GpsBenchError::Calibration)?;
+    v.report
+        .lean_lead
+        .ok_or_else(|| GpsBenchError::NoLeadMinimum {
+            scenario: scenario.to_string(),
+            seed,
+        })
 }

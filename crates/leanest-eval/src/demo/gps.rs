@@ -61,7 +61,7 @@ fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>), DemoError> {
     // The cleaner may drop a fix (none expected from the simulator); the
     // course must stay one per kept record.
     if ride.records.len() != n {
-        return Err(DemoError::Cleaner(format!("{:?}", ride.repairs)));
+        return Err(DemoError::Cleaner(ride.repairs));
     }
     Ok((ride, cog))
 }

@@ -22,8 +22,8 @@ pub enum DemoError {
     #[error("no column {0}")]
     Column(String),
     /// The ride cleaner dropped simulated fixes (their repairs).
-    #[error("the ride cleaner changed the simulated fixes: {0}")]
-    Cleaner(String),
+    #[error("the ride cleaner changed the simulated fixes: {0:?}")]
+    Cleaner(Vec<leanest_track::ride::Repair>),
     /// A GPS estimate failed.
     #[error("GPS estimate ({method}) of {scenario}")]
     Estimate {

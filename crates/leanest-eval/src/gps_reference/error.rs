@@ -64,11 +64,37 @@ pub enum ReferenceError {
     },
     /// A latency option is not usable.
     #[error("latency option: {0}")]
-    BadOption(String),
+    BadOption(#[from] LatencyOptionError),
     /// The shifted fixes do not form a ride.
     #[error(transparent)]
     Ride(#[from] RideError),
     /// The GPS estimate failed.
     #[error(transparent)]
     Estimate(#[from] PipelineError),
+}
+
+/// Which latency option is unusable, and its value.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum LatencyOptionError {
+    /// The searched lag range is not a positive time.
+    #[error("max_lag {0} must be > 0 s")]
+    MaxLag(f64),
+    /// The searched lag range is more than half the IMU record.
+    #[error("max_lag {max_lag} s is more than half the IMU record ({span:.1} s)")]
+    MaxLagOverRecord {
+        /// The range, s.
+        max_lag: f64,
+        /// The IMU record's span, s.
+        span: f64,
+    },
+    /// The minimum correlation is outside `[-1, 1]`.
+    #[error("min_corr {0} must be a correlation in [-1, 1]")]
+    MinCorr(f64),
+    /// The antenna's distance ahead is not a number.
+    #[error("antenna_ahead {0} m is not a finite distance")]
+    AntennaAhead(f64),
+    /// A fixed latency that is not a number.
+    #[error("latency {0} s is not a finite time")]
+    Latency(f64),
 }

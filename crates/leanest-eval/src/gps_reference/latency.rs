@@ -89,6 +89,8 @@ pub struct LatencyEstimate {
     pub pairs: usize,
 }
 
+use super::error::LatencyOptionError;
+
 /// Estimate the latency of fixes (`fix_t`, `course` rad, `gnss_speed` m/s)
 /// against the IMU yaw rate `yaw_rate` (rad/s) and speed `imu_speed` (m/s,
 /// only read when `cfg.antenna_ahead != 0`) at `imu_t` (same clock).
@@ -102,22 +104,13 @@ pub fn estimate_latency(
     cfg: &LatencyConfig,
 ) -> Result<LatencyEstimate, ReferenceError> {
     if !(cfg.max_lag.is_finite() && cfg.max_lag > 0.0) {
-        return Err(ReferenceError::BadOption(format!(
-            "max_lag {} must be > 0 s",
-            cfg.max_lag
-        )));
+        return Err(LatencyOptionError::MaxLag(cfg.max_lag).into());
     }
     if !(-1.0..=1.0).contains(&cfg.min_corr) {
-        return Err(ReferenceError::BadOption(format!(
-            "min_corr {} must be a correlation in [-1, 1]",
-            cfg.min_corr
-        )));
+        return Err(LatencyOptionError::MinCorr(cfg.min_corr).into());
     }
     if !cfg.antenna_ahead.is_finite() {
-        return Err(ReferenceError::BadOption(format!(
-            "antenna_ahead {} m",
-            cfg.antenna_ahead
-        )));
+        return Err(LatencyOptionError::AntennaAhead(cfg.antenna_ahead).into());
     }
     let (it, ir): (Vec<f64>, Vec<f64>) = imu_t
         .iter()
@@ -159,10 +152,11 @@ pub fn estimate_latency(
     // lag grid (2 max_lag / h + 1 points) stays bounded by the record's size.
     let span = it[it.len() - 1] - it[0];
     if cfg.max_lag > 0.5 * span {
-        return Err(ReferenceError::BadOption(format!(
-            "max_lag {} s is more than half the IMU record ({:.1} s)",
-            cfg.max_lag, span
-        )));
+        return Err(LatencyOptionError::MaxLagOverRecord {
+            max_lag: cfg.max_lag,
+            span,
+        }
+        .into());
     }
     let (t_lo, t_hi) = (it[0] + cfg.max_lag, it[it.len() - 1] - cfg.max_lag);
     let fixes: Vec<usize> = (0..fix_t.len())

@@ -26,7 +26,7 @@ mod score;
 mod series;
 mod validate;
 
-pub use error::ReferenceError;
+pub use error::{LatencyOptionError, ReferenceError};
 pub use imu_roll::{imu_roll, ImuRoll, SpeedSource};
 pub use latency::{estimate_latency, LatencyConfig, LatencyEstimate};
 pub use lean_lead::{estimate_lean_lead, LeanLead, LeanLeadConfig};

@@ -101,7 +101,7 @@ pub fn prepare(log: &Log, opts: &ReferenceOptions) -> Result<Prepared, Reference
     let imu = imu_roll(log, opts.imu)?;
     let (search, latency) = match opts.fixed_latency {
         Some(l) if l.is_finite() => (None, l),
-        Some(l) => return Err(ReferenceError::BadOption(format!("latency {l} s"))),
+        Some(l) => return Err(super::error::LatencyOptionError::Latency(l).into()),
         None => {
             let e = estimate_latency(
                 &fixes.t,
