@@ -40,9 +40,7 @@ impl fmt::Display for Allowed {
             Allowed::Positive => f.write_str("a positive number"),
             Allowed::NonNegative => f.write_str("a non-negative number"),
             Allowed::Finite => f.write_str("a finite number"),
-            Allowed::Between { min, max, unit } if unit.is_empty() => {
-                write!(f, "between {min} and {max}")
-            }
+            Allowed::Between { min, max, unit: "" } => write!(f, "between {min} and {max}"),
             Allowed::Between { min, max, unit } => write!(f, "between {min} and {max} {unit}"),
             Allowed::Below { min, max, what } => {
                 write!(f, "at least {min} and below {what} ({max} m)")

@@ -231,7 +231,7 @@ pub fn corners(
     }
     check("exit", cfg.exit, Allowed::NonNegative)?;
     check("min_length", cfg.min_length, Allowed::NonNegative)?;
-    if !(cfg.enter > cfg.exit) {
+    if cfg.enter.is_nan() || cfg.enter <= cfg.exit {
         return Err(ParamError::NotSmaller {
             name: "exit",
             value: cfg.exit,

@@ -81,8 +81,11 @@ impl Default for BenchOptions {
 #[derive(Debug, Error)]
 pub enum BenchError {
     /// A scenario name is unknown.
-    #[error("no scenario named '{0}'")]
-    UnknownScenario(String),
+    #[error("no scenario named '{name}'")]
+    UnknownScenario {
+        /// The name given.
+        name: String,
+    },
     /// The simulator failed.
     #[error("simulating {scenario} seed {seed}: {source}")]
     Sim {
@@ -250,7 +253,9 @@ pub fn run_bench(
     // The ride, and its gyros' filter delay (their second-order
     // Butterworth's) for the entries told it.
     let sim = |name: &str, seed: u64| -> Result<(Ride, f64), BenchError> {
-        let sc = find(name).ok_or_else(|| BenchError::UnknownScenario(name.to_string()))?;
+        let sc = find(name).ok_or_else(|| BenchError::UnknownScenario {
+            name: name.to_string(),
+        })?;
         let cfg = SimConfig::for_scenario(sc);
         let ride = simulate(sc, &cfg, seed, opts.rate_hz, &mut |_| ()).map_err(|source| {
             BenchError::Sim {
@@ -262,7 +267,7 @@ pub fn run_bench(
         Ok((ride, lowpass_delay(cfg.sensors.gyro.bandwidth, 2)))
     };
     for s in &opts.scenarios {
-        find(s).ok_or_else(|| BenchError::UnknownScenario(s.clone()))?;
+        find(s).ok_or_else(|| BenchError::UnknownScenario { name: s.clone() })?;
     }
     let (circles, _) = sim("motorcycle-circles", opts.warping_seed)?;
     let fit = fit_on_ride(&circles, FitOptions::default()).map_err(|source| BenchError::Imu {

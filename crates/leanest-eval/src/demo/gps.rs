@@ -39,8 +39,9 @@ pub struct GpsRun {
 /// course at each.
 fn fixes(sim: &SimRide) -> Result<(Ride, Vec<f64>), DemoError> {
     let col = |n: &str| {
-        sim.column(n)
-            .ok_or_else(|| DemoError::Column(n.to_string()))
+        sim.column(n).ok_or_else(|| DemoError::Column {
+            name: n.to_string(),
+        })
     };
     let (t, lat, lon, alt) = (col("t")?, col("lat")?, col("lon")?, col("alt")?);
     let (speed, course) = (col("gnss_speed")?, col("course")?);

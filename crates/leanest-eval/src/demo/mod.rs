@@ -19,8 +19,11 @@ use crate::evaluate::{evaluate, EvalError, EvalOptions, Evaluation};
 #[derive(Debug, thiserror::Error)]
 pub enum DemoError {
     /// The simulated ride lacks a column.
-    #[error("no column {0}")]
-    Column(String),
+    #[error("no column {name}")]
+    Column {
+        /// The column.
+        name: String,
+    },
     /// The ride cleaner dropped simulated fixes (their repairs).
     #[error("the ride cleaner changed the simulated fixes: {0:?}")]
     Cleaner(Vec<leanest_track::ride::Repair>),
@@ -35,8 +38,11 @@ pub enum DemoError {
         source: PipelineError,
     },
     /// No scenario of that name.
-    #[error("no scenario named '{0}'")]
-    Scenario(String),
+    #[error("no scenario named '{name}'")]
+    Scenario {
+        /// The name looked for.
+        name: String,
+    },
     /// The simulation failed.
     #[error(transparent)]
     Sim(#[from] SimError),
@@ -76,8 +82,10 @@ pub fn country_blend(
     source: &str,
     truth_source: &str,
 ) -> Result<CountryBlend, DemoError> {
-    let circles = leanest_sim::scenario::find("motorcycle-circles")
-        .ok_or_else(|| DemoError::Scenario("motorcycle-circles".into()))?;
+    let circles =
+        leanest_sim::scenario::find("motorcycle-circles").ok_or_else(|| DemoError::Scenario {
+            name: "motorcycle-circles".into(),
+        })?;
     let circles_ride = leanest_sim::ride::simulate(
         circles,
         &leanest_sim::config::SimConfig::for_scenario(circles),

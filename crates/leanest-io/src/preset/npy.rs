@@ -76,20 +76,35 @@ pub enum NpyError {
     #[error("header has no '{0}'")]
     MissingKey(&'static str),
     /// A dtype other than little-endian `f8` or `f4`.
-    #[error("dtype {0} is not a little-endian float (only <f8 and <f4 are read)")]
-    Dtype(String),
+    #[error("dtype {dtype} is not a little-endian float (only <f8 and <f4 are read)")]
+    Dtype {
+        /// The dtype, as written in the header.
+        dtype: String,
+    },
     /// `fortran_order` is neither `True` nor `False`.
-    #[error("'fortran_order' is {0}, not True or False")]
-    FortranOrder(String),
+    #[error("'fortran_order' is {value}, not True or False")]
+    FortranOrder {
+        /// The value, as written in the header.
+        value: String,
+    },
     /// The shape does not parse.
-    #[error("bad shape {0}")]
-    Shape(String),
+    #[error("bad shape {shape}")]
+    Shape {
+        /// The shape, as written in the header.
+        shape: String,
+    },
     /// More than two dimensions.
-    #[error("shape {0}: only 1-D and 2-D arrays are read")]
-    Dimensions(String),
+    #[error("shape {shape}: only 1-D and 2-D arrays are read")]
+    Dimensions {
+        /// The shape, as written in the header.
+        shape: String,
+    },
     /// The shape's byte count overflows.
-    #[error("shape {0} is too large")]
-    TooLarge(String),
+    #[error("shape {shape} is too large")]
+    TooLarge {
+        /// The shape, as written in the header.
+        shape: String,
+    },
     /// The data is shorter or longer than the shape says.
     #[error("shape {shape} needs {want} data bytes, the file has {got} ({})", if got < want { "truncated" } else { "trailing bytes" })]
     DataLength {
@@ -156,12 +171,20 @@ pub fn parse(bytes: &[u8]) -> Result<Npy, NpyError> {
     let size = match descr.trim_matches(['\'', '"']) {
         "<f8" | "float64" => 8,
         "<f4" | "float32" => 4,
-        other => return Err(NpyError::Dtype(other.to_string())),
+        other => {
+            return Err(NpyError::Dtype {
+                dtype: other.to_string(),
+            })
+        }
     };
     let fortran = match field(header, "fortran_order") {
         Some("False") => false,
         Some("True") => true,
-        Some(other) => return Err(NpyError::FortranOrder(other.to_string())),
+        Some(other) => {
+            return Err(NpyError::FortranOrder {
+                value: other.to_string(),
+            })
+        }
         None => return Err(NpyError::MissingKey("fortran_order")),
     };
     let shape = field(header, "shape").ok_or(NpyError::MissingKey("shape"))?;
@@ -171,20 +194,27 @@ pub fn parse(bytes: &[u8]) -> Result<Npy, NpyError> {
         .map(str::trim)
         .filter(|s| !s.is_empty())
         .map(|s| {
-            s.parse::<usize>()
-                .map_err(|_| NpyError::Shape(shape.to_string()))
+            s.parse::<usize>().map_err(|_| NpyError::Shape {
+                shape: shape.to_string(),
+            })
         })
         .collect::<Result<_, _>>()?;
     let (rows, cols) = match dims[..] {
         [n] => (n, 1),
         [n, k] => (n, k),
-        _ => return Err(NpyError::Dimensions(shape.to_string())),
+        _ => {
+            return Err(NpyError::Dimensions {
+                shape: shape.to_string(),
+            })
+        }
     };
     let body = &bytes[start + len..];
     let want = rows
         .checked_mul(cols)
         .and_then(|n| n.checked_mul(size))
-        .ok_or_else(|| NpyError::TooLarge(shape.to_string()))?;
+        .ok_or_else(|| NpyError::TooLarge {
+            shape: shape.to_string(),
+        })?;
     if body.len() != want {
         return Err(NpyError::DataLength {
             shape: shape.to_string(),

@@ -51,13 +51,14 @@ pub enum OcpError {
     /// A parameter is unusable.
     #[error("OCP parameters: {0}")]
     Params(#[from] crate::error::ParamError),
-    /// The parameter text is not valid TOML or does not match the fields.
+    /// The parameter text is not valid TOML or does not match the fields
+    /// (boxed: the TOML error is large).
     #[error("OCP parameters: {0}")]
-    Toml(#[from] toml::de::Error),
+    Toml(#[source] Box<toml::de::Error>),
     /// The parameters could not be turned into a TOML table to merge
     /// overrides into.
     #[error("OCP parameters: {0}")]
-    TomlSer(#[from] toml::ser::Error),
+    TomlSer(#[source] Box<toml::ser::Error>),
     /// The reference track is unusable.
     #[error("OCP track: {0}")]
     Track(#[from] TrackError),
@@ -71,6 +72,18 @@ pub enum OcpError {
         .0.convergence.iterations, .0.convergence.predicted_decrease, .0.convergence.kkt_residual
     )]
     NotConverged(Box<Solution>),
+}
+
+impl From<toml::de::Error> for OcpError {
+    fn from(e: toml::de::Error) -> Self {
+        OcpError::Toml(Box::new(e))
+    }
+}
+
+impl From<toml::ser::Error> for OcpError {
+    fn from(e: toml::ser::Error) -> Self {
+        OcpError::TomlSer(Box::new(e))
+    }
 }
 
 /// Why a reference track is unusable (`s` is the node's arc length, m).
