@@ -18,8 +18,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let est = leanest::car::estimate(&log, &opts)?;
     let trace = &est.trace;
 
-    let rmse = |est: &[f64], truth: &str| -> Result<f64, String> {
-        let truth = log.column(truth).ok_or(format!("no {truth}"))?;
+    let rmse = |est: &[f64], truth: &str| -> Result<f64, Box<dyn std::error::Error>> {
+        let truth = log
+            .column(truth)
+            .ok_or(format!("the ride has no {truth}"))?;
         let (sq, n) = est
             .iter()
             .zip(truth)

@@ -114,20 +114,70 @@ pub fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tools/ocp_ipopt.py")
 }
 
-/// `Ok` when the interpreter imports casadi, else why not.
-pub fn casadi_available() -> Result<String, String> {
+/// Why the IPOPT side could not be run or read.
+#[derive(Debug, thiserror::Error)]
+pub enum IpoptError {
+    /// The interpreter could not be started.
+    #[error("cannot run {python}: {source}")]
+    Python {
+        /// The interpreter tried.
+        python: String,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// The interpreter runs but cannot import casadi.
+    #[error("{python} cannot import casadi (pip install casadi): {stderr}")]
+    NoCasadi {
+        /// The interpreter tried.
+        python: String,
+        /// Its error output.
+        stderr: String,
+    },
+    /// The script exited with a status other than 0 or 1.
+    #[error("{script} failed ({status}): {stderr}")]
+    Script {
+        /// The script run.
+        script: PathBuf,
+        /// Its exit status.
+        status: std::process::ExitStatus,
+        /// Its error output.
+        stderr: String,
+    },
+    /// A dump or answer file could not be written or read.
+    #[error("{path}: {source}")]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// A dump could not be serialised, or the answer is not the JSON the
+    /// script writes.
+    #[error("{path}: {source}")]
+    Json {
+        /// The file.
+        path: PathBuf,
+        /// The parser's or serialiser's error.
+        source: serde_json::Error,
+    },
+}
+
+/// CasADi's version when the interpreter imports it.
+pub fn casadi_available() -> Result<String, IpoptError> {
     let out = Command::new(python())
         .args(["-c", "import casadi; print(casadi.__version__)"])
         .output()
-        .map_err(|e| format!("cannot run {}: {e}", python()))?;
+        .map_err(|source| IpoptError::Python {
+            python: python(),
+            source,
+        })?;
     if out.status.success() {
         Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
     } else {
-        Err(format!(
-            "{} cannot import casadi (pip install casadi): {}",
-            python(),
-            String::from_utf8_lossy(&out.stderr).trim()
-        ))
+        Err(IpoptError::NoCasadi {
+            python: python(),
+            stderr: String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        })
     }
 }
 
@@ -140,10 +190,16 @@ pub fn run_ipopt(
     dump: &Path,
     out: &Path,
     args: &[&str],
-) -> Result<IpoptOutput, String> {
+) -> Result<IpoptOutput, IpoptError> {
     let set = ProblemSet::new(problems.to_vec());
-    let text = serde_json::to_string(&set).map_err(|e| e.to_string())?;
-    std::fs::write(dump, text).map_err(|e| format!("{}: {e}", dump.display()))?;
+    let text = serde_json::to_string(&set).map_err(|source| IpoptError::Json {
+        path: dump.to_path_buf(),
+        source,
+    })?;
+    std::fs::write(dump, text).map_err(|source| IpoptError::File {
+        path: dump.to_path_buf(),
+        source,
+    })?;
     let res = Command::new(python())
         .arg(script())
         .arg(dump)
@@ -151,17 +207,25 @@ pub fn run_ipopt(
         .arg(out)
         .args(args)
         .output()
-        .map_err(|e| format!("cannot run {}: {e}", python()))?;
+        .map_err(|source| IpoptError::Python {
+            python: python(),
+            source,
+        })?;
     if !res.status.success() && res.status.code() != Some(1) {
-        return Err(format!(
-            "{} failed ({}): {}",
-            script().display(),
-            res.status,
-            String::from_utf8_lossy(&res.stderr)
-        ));
+        return Err(IpoptError::Script {
+            script: script(),
+            status: res.status,
+            stderr: String::from_utf8_lossy(&res.stderr).into_owned(),
+        });
     }
-    let text = std::fs::read_to_string(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", out.display()))
+    let text = std::fs::read_to_string(out).map_err(|source| IpoptError::File {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|source| IpoptError::Json {
+        path: out.to_path_buf(),
+        source,
+    })
 }
 
 /// One problem and IPOPT start against the Rust solver.

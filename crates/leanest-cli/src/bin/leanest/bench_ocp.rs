@@ -191,7 +191,7 @@ fn real_windows(dir: &std::path::Path, ui: &Ui, json: bool) -> Result<Vec<Proble
 /// Run the benchmark.
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let Against::Ipopt = args.against;
-    let casadi = compare::casadi_available().map_err(anyhow::Error::msg)?;
+    let casadi = compare::casadi_available()?;
     std::fs::create_dir_all(&args.out_dir)?;
     let mut problems = vec![ProblemDump::from_track(
         "corner 300 m",
