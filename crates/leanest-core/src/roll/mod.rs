@@ -5,7 +5,8 @@
 //! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.
 //! * [`lead`]: the lean lead of the speed method, fixed or learnt.
 //! * [`gyro_lf`]: gyro-based LF roll with the 45-degree gyros.
-//! * [`calibration`]: zero rates from a straight window and on-line.
+//! * [`calibration`]: zero rates from a straight window and on-line;
+//!   [`straight`] finds the opening straight.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
 //! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro.
 //! * [`validate`]: range checks of [`BlendConfig`] and [`SplitConfig`] for
@@ -24,6 +25,7 @@ mod kalman;
 pub mod lead;
 pub mod sample;
 pub mod speed_lf;
+pub mod straight;
 pub mod tyre;
 pub mod validate;
 pub mod warping;
@@ -42,6 +44,7 @@ pub use hf::HfRoll;
 pub use lead::{LeadConfig, LeadEstimator, LeanLeadMode};
 pub use sample::{CleanSample, ImuSample, RollEstimate, RollEstimator};
 pub use speed_lf::SpeedBasedLf;
+pub use straight::StraightDetector;
 pub use tyre::TyreGeometry;
 pub use validate::RollConfigError;
 pub use warping::{fit_odd_polynomial, OddPolynomial, PolynomialFit, WarpingFunction};

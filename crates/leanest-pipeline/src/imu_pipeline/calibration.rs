@@ -33,8 +33,6 @@
 
 use std::fmt;
 
-use leanest_core::roll::ImuSample;
-use leanest_core::split::FrequencySplit;
 
 use super::standstill::StandstillWindow;
 
@@ -171,63 +169,6 @@ impl fmt::Display for WindowReport {
     }
 }
 
-/// Streaming detector of the opening straight (see module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StraightDetector {
-    /// Largest departure of a low-passed rate from its running mean, rad/s.
-    pub rate_tol: f64,
-    /// Largest relative speed departure (with a 0.5 m/s floor).
-    pub speed_tol: f64,
-    /// Seconds cut before the detected end.
-    pub margin: f64,
-    lp: [FrequencySplit; 3],
-    sum: [f64; 3],
-    n: [u64; 3],
-    seen: [bool; 3],
-}
-
-/// Cut-off of the detector's low-passes, Hz.
-const FC_DETECT: f64 = 0.5;
-
-impl Default for StraightDetector {
-    fn default() -> Self {
-        StraightDetector {
-            rate_tol: 0.03,
-            speed_tol: 0.05,
-            margin: 1.0,
-            lp: [FrequencySplit::new(FC_DETECT, 0.0); 3],
-            sum: [0.0; 3],
-            n: [0; 3],
-            seen: [false; 3],
-        }
-    }
-}
-
-impl StraightDetector {
-    /// Feed one sample; `false` once the straight has ended (at this sample).
-    pub fn push(&mut self, s: &ImuSample) -> bool {
-        let c = s.clean();
-        let ch = [c.gyro_x, c.gyro_z, c.speed];
-        let mut straight = true;
-        for (i, v) in ch.into_iter().enumerate() {
-            let Some(v) = v else { continue };
-            if !self.seen[i] {
-                self.lp[i].reset(v);
-                self.seen[i] = true;
-            }
-            let lp = self.lp[i].update(v, c.dt).lf;
-            self.sum[i] += v;
-            self.n[i] += 1;
-            let mean = self.sum[i] / self.n[i] as f64;
-            let tol = if i == 2 {
-                (self.speed_tol * mean.abs()).max(0.5)
-            } else {
-                self.rate_tol
-            };
-            if (lp - mean).abs() > tol {
-                straight = false;
-            }
-        }
-        straight
-    }
-}
+/// The streaming detector of the opening straight, in the no_std core
+/// (see the module docs for what it detects).
+pub use leanest_core::roll::StraightDetector;
