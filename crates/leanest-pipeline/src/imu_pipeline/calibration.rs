@@ -33,7 +33,6 @@
 
 use std::fmt;
 
-
 use super::standstill::StandstillWindow;
 
 /// Which samples calibrate the gyros.

@@ -256,7 +256,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         gps::estimate_validated(ride, &opts, &mut progress)
     };
     let dumped = std::cell::RefCell::new(Vec::new());
+    // Recording every window's problem clones it and its guess: only
+    // when a dump was asked for.
     let mut run_on = |ride: &Ride| {
+        if args.dump_problem.is_none() {
+            return run_inner(ride);
+        }
         let (r, problems) = leanest_track::ocp::dump::capture(|| run_inner(ride));
         dumped.borrow_mut().extend(problems);
         r
