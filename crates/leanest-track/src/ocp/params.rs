@@ -106,8 +106,10 @@ pub struct Params {
     /// station ([`super::rider`]). The OCP's is only led: its pendulum's
     /// own response already smooths the balance, over `1/omega` = 0.30 s
     /// each side, wider than a rider's smoothing, so smoothing it again
-    /// would change little.
-    /// `estimate gps --reference imu` measures it with the lead.
+    /// would change little. At 0 the steady method takes its balance
+    /// through the machine's pendulum instead ([`crate::steady`]); a
+    /// smoothing replaces that kernel, being measured against the plain
+    /// balance. `estimate gps --reference imu` measures it with the lead.
     pub lean_smoothing: f64,
     /// Tyre cross-section radius ct, m (0: a thin disc).
     ///

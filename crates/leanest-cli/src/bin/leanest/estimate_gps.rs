@@ -83,8 +83,9 @@ pub struct Args {
     pub lean_lead: Option<f64>,
     /// Standard deviation of the Gaussian over which the rider's lean
     /// smooths the model's, s (overrides the params file's
-    /// `lean_smoothing`; 0 by default): `--reference imu` measures it with
-    /// the lead.
+    /// `lean_smoothing`; 0 by default, where the steady method takes the
+    /// machine's roll pendulum instead): `--reference imu` measures it
+    /// with the lead.
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub lean_smoothing: Option<f64>,
     /// Course-fit settings (TOML, any of `knot_spacing`, `lambda`,
