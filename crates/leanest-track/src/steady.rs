@@ -173,12 +173,15 @@ mod tests {
         assert_eq!(pendulum_lean(|d| d + 1.0, 0.0), 1.0);
     }
 
-    /// The motorcycle preset's pendulum: 130 kg m^2, 270 kg, 0.6 m.
+    /// The motorcycle preset's pendulum (130 kg m^2, 270 kg, 0.6 m):
+    /// `sqrt(130 / (270 * 9.80665 * 0.6))` = 0.2861 s; a point mass
+    /// (`Ix = m h^2`) gives `sqrt(h / g)`.
     #[test]
     fn pendulum_time_of_the_motorcycle() {
         let tau = pendulum_time(130.0, 270.0, 0.6);
-        assert!((tau - (130.0f64 / (270.0 * G * 0.6)).sqrt()).abs() < 1e-15);
-        assert!((tau - 0.286).abs() < 1e-3, "{tau}");
+        assert!((tau - 0.2861).abs() < 1e-4, "{tau}");
+        let point = pendulum_time(270.0 * 0.36, 270.0, 0.6);
+        assert!((point - (0.6 / G).sqrt()).abs() < 1e-12, "{point}");
     }
 
     #[test]
