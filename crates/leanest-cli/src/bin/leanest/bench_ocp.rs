@@ -259,8 +259,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             &dump,
             &out,
             &["--starts", &args.starts, "--max-iter", &max_iter],
-        )
-        .map_err(anyhow::Error::msg)?;
+        )?;
         let a = answer.problems.first().context("no answer")?;
         let mut got = compare::compare(d, a);
         // The same problem to a tight tolerance: how far the shipped
