@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("roll", &est.roll),
         ("acc_long", &est.acc_long),
         ("acc_lat", &est.acc_lat),
-        ("road_slope", &est.slope),
+        ("slope", &est.slope),
     ] {
         log.push_column(name, col.clone())?;
     }
