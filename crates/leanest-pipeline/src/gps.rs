@@ -19,6 +19,7 @@ use leanest_track::ride::Ride;
 use leanest_track::vehicle::{from_file_text, preset};
 use thiserror::Error;
 
+pub use crate::gps_log::{to_log, ESTIMATE_COLUMNS};
 pub use leanest_track::ocp::pipeline::{Estimate, GpsMethod, PipelineError};
 pub use leanest_track::vehicle::VEHICLES;
 

@@ -35,6 +35,7 @@
 
 pub mod car;
 pub mod gps;
+pub mod gps_log;
 pub mod imu;
 pub mod imu_pipeline;
 pub mod virtual_torque;

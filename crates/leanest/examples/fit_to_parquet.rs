@@ -9,7 +9,7 @@
 //! one row per fix with the method and its parameters in the file's
 //! footer.
 
-use leanest::io::log::{Log, Metadata};
+use leanest::io::log::Metadata;
 use leanest::prelude::*;
 use std::path::Path;
 
@@ -25,24 +25,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eprintln!("warning: {w}");
     }
 
-    // Times from the first fix; every column in SI units (angles in rad).
-    let t0 = est.t.first().copied().unwrap_or(0.0);
-    let t: Vec<f64> = est.t.iter().map(|t| t - t0).collect();
-    let mut log = Log::new(&input, t)?;
-    for (name, col) in [
-        ("lat", &est.lat),
-        ("lon", &est.lon),
-        ("speed", &est.speed),
-        ("roll", &est.roll),
-        ("acc_long", &est.acc_long),
-        ("acc_lat", &est.acc_lat),
-        ("slope", &est.slope),
-    ] {
-        log.push_column(name, col.clone())?;
-    }
-    // 2 = the optimal control gave the roll, 1 = the steady fallback,
-    // 0 = standing.
-    log.push_column("source", est.source.iter().map(|&s| f64::from(s)).collect())?;
+    // One row per fix, every column in SI units (angles in rad); `t` from
+    // the first fix, `t_log` the file's clock; `source`: 2 = the optimal
+    // control gave the roll, 1 = the steady fallback, 0 = standing.
+    let log = leanest::gps::to_log(&est, ride.time_origin, &input)?;
     let meta = Metadata::new()
         .method(format!("{:?}", opts.method).to_lowercase())
         .param("mesh", opts.mesh);

@@ -15,7 +15,7 @@ use leanest_io::ride::{Ride, RideRecord};
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::SimulatedRide;
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
-use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, Estimate, GpsMethod};
+use leanest_track::ocp::pipeline::{estimate_with_courses, Courses, GpsMethod};
 use leanest_track::ocp::Params;
 use std::time::Instant;
 
@@ -67,23 +67,6 @@ fn fixes(sim: &SimulatedRide) -> Result<(Ride, Vec<f64>), DemoError> {
     Ok((ride, cog))
 }
 
-fn to_log(est: &Estimate, t0: f64, source: &str) -> Result<Log, DemoError> {
-    let mut log = Log::new(source, est.t.iter().map(|t| t + t0).collect())?;
-    for (name, col) in [
-        ("lat", &est.lat),
-        ("lon", &est.lon),
-        ("speed", &est.speed),
-        ("curvature", &est.curvature),
-        ("roll", &est.roll),
-        ("acc_long", &est.acc_long),
-        ("acc_lat", &est.acc_lat),
-        ("slope", &est.slope),
-    ] {
-        log.push_column(name, col.clone())?;
-    }
-    Ok(log)
-}
-
 /// Run each of `methods` on the fixes of `sim` and score it against
 /// `truth` (the ride's own log); `warmup` s at the start are not scored.
 pub fn run(
@@ -129,7 +112,8 @@ pub fn run(
             source,
         })?;
         let seconds = started.elapsed().as_secs_f64();
-        let log = to_log(&est, t0, &format!("{}-gps-{name}.csv", sim.scenario))?;
+        let log =
+            leanest_pipeline::gps::to_log(&est, t0, &format!("{}-gps-{name}.csv", sim.scenario))?;
         let eval = evaluate(&log, truth, &EvalOptions { warmup })?;
         out.push(GpsRun {
             method: name,

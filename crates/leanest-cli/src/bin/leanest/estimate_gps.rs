@@ -5,11 +5,10 @@ use std::path::{Path, PathBuf};
 
 use crate::progress::Ui;
 use anyhow::{bail, Context, Result};
-use leanest_core::columns::T_LOG;
 use leanest_eval::gps_reference::{
     validate, LatencyConfig, ReferenceOptions, RollScore, Validation,
 };
-use leanest_io::log::{ColumnMapping, Log, LogWriter, Metadata};
+use leanest_io::log::{ColumnMapping, Log, Metadata};
 use leanest_io::ride::{detect_format, read_ride, Format, Ride};
 use leanest_pipeline::gps::{self, Estimate, GpsMethod, GpsOptions};
 use leanest_track::clothoid::{CourseFitConfig, FitMethod};
@@ -137,56 +136,15 @@ fn write_estimate(
     check: Option<&Validation>,
     meta: &Metadata,
 ) -> Result<()> {
-    let mut names = vec![
-        "t",
-        T_LOG,
-        "lat",
-        "lon",
-        "s",
-        "speed",
-        "curvature",
-        "roll",
-        "roll_steady",
-        "acc_long",
-        "acc_lat",
-        "slope",
-        "source",
-    ];
-    if roll_ref.is_some() {
-        names.push("roll_ref");
+    let mut log = gps::to_log(est, time_origin, &path.display().to_string())?;
+    if let Some(r) = roll_ref {
+        log.push_column("roll_ref", r.to_vec())?;
     }
-    if check.is_some() {
-        names.extend(["roll_imu", "roll_err"]);
+    if let Some(v) = check {
+        log.push_column("roll_imu", v.roll_imu.clone())?;
+        log.push_column("roll_err", v.roll_err.clone())?;
     }
-    let mut w = LogWriter::create(path, &names)?;
-    w.add_metadata(meta);
-    let mut row = Vec::with_capacity(names.len());
-    for i in 0..est.t.len() {
-        row.clear();
-        row.extend([
-            est.t[i],
-            est.t[i] + time_origin,
-            est.lat[i],
-            est.lon[i],
-            est.s[i],
-            est.speed[i],
-            est.curvature[i],
-            est.roll[i],
-            est.roll_steady[i],
-            est.acc_long[i],
-            est.acc_lat[i],
-            est.slope[i],
-            f64::from(est.source[i]),
-        ]);
-        if let Some(r) = roll_ref {
-            row.push(r[i]);
-        }
-        if let Some(v) = check {
-            row.extend([v.roll_imu[i], v.roll_err[i]]);
-        }
-        w.write_row(&row)?;
-    }
-    w.flush()?;
+    log.write_path_with(path, meta)?;
     Ok(())
 }
 
