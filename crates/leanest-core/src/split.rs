@@ -24,6 +24,7 @@
 use crate::math::exp;
 
 /// Default cut-off of Boniolo et al. (RMSE-optimal on their tests), Hz.
+// The paper's value, kept before the tune/test split; not yet re-checked on tune.
 pub const DEFAULT_FC_HZ: f64 = 0.15;
 
 /// A first-order low/high frequency split (see module docs).

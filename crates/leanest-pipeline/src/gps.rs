@@ -46,6 +46,7 @@ impl Default for GpsOptions {
         GpsOptions {
             method: GpsMethod::Ocp,
             fit: FitMethod::default(),
+            // Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
             mesh: 0.5,
             params: preset(DEFAULT_VEHICLE).unwrap_or_default(),
             course_fit: CourseFitConfig::default(),

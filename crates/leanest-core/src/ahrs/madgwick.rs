@@ -20,6 +20,7 @@ use crate::math::sqrt;
 use crate::roll::{ImuSample, RollEstimate, RollEstimator};
 
 /// The library's default gain.
+// A baseline's conventional gain (Madgwick's), not tuned here; not re-checked on tune.
 pub const DEFAULT_BETA: f64 = 0.1;
 
 /// Madgwick IMU filter (see module docs).

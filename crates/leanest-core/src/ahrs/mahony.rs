@@ -17,6 +17,7 @@ use super::quaternion::{cross, gravity_from_acc, Quaternion};
 use crate::roll::{ImuSample, RollEstimate, RollEstimator};
 
 /// Library default proportional gain `Kp` (`twoKp/2`).
+// A baseline's conventional gain (Mahony's reference code), not tuned here; not re-checked on tune.
 pub const DEFAULT_KP: f64 = 0.5;
 /// Library default integral gain `Ki` (`twoKi/2`).
 pub const DEFAULT_KI: f64 = 0.0;

@@ -48,6 +48,7 @@ pub enum GyroLfMode {
 }
 
 /// Default fade-out yaw rate `eps`, rad/s (2.3 degrees of lean at 20 m/s).
+// Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
 pub const DEFAULT_EPS: f64 = 0.02;
 
 /// Roll from `(wy, wz)` as a ratio: `atan2(s*wy, |wz|)`, `s = sign(wz)`

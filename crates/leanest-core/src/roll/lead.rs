@@ -94,6 +94,7 @@ impl Default for LeanLeadMode {
 }
 
 /// Default cut-off of the slow high-pass `H`, Hz.
+// Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
 pub const DEFAULT_FC_DC_HZ: f64 = 0.015;
 
 /// Bounds and memory of the on-line lead estimate.
@@ -112,6 +113,7 @@ pub struct LeadConfig {
 
 impl Default for LeadConfig {
     fn default() -> Self {
+        // Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
         LeadConfig {
             max: 0.5,
             memory: 300.0,

@@ -32,6 +32,7 @@ use crate::split::FrequencySplit;
 /// Default sensitivity limit `|dphi/dm|`: beyond it an error of 0.01 in
 /// `v*wz/g` moves the lean by more than 2.3 degrees (ideal warping: 75 degrees
 /// of lean).
+// Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
 pub const DEFAULT_MAX_SENSITIVITY: f64 = 4.0;
 
 /// Speed-based LF roll (see module docs).

@@ -10,3 +10,5 @@ pub mod imu;
 mod imu_markdown;
 mod imu_score;
 pub mod real;
+pub mod split;
+pub mod spread;

@@ -45,6 +45,7 @@ pub struct StandstillConfig {
 
 impl Default for StandstillConfig {
     fn default() -> Self {
+        // Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
         StandstillConfig {
             window_s: 2.0,
             speed_max: 0.3,

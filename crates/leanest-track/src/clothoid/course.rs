@@ -128,6 +128,7 @@ pub struct CourseFitConfig {
 impl Default for CourseFitConfig {
     fn default() -> Self {
         // Chosen on the simulated bicycle rides (tests/clothoid_sim.rs).
+        // Chosen on the home scenarios before the tune/test split; not yet re-checked on tune.
         CourseFitConfig {
             knot_spacing: 4.0,
             // With δ below, a nearly pure total-variation penalty of

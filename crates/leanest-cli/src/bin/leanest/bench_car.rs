@@ -1,5 +1,6 @@
 //! `leanest bench car`: every slope/bank method on every car scenario.
 
+use crate::bench_split::{self, SplitArgs, System};
 use crate::progress::Ui;
 use anyhow::{Context, Result};
 use leanest_core::observer::Tuning;
@@ -15,15 +16,23 @@ pub struct Args {
     /// Seeds per scenario (1..=N).
     #[arg(long, default_value_t = 3)]
     seeds: u64,
+    /// Worker threads (with --split: draws run in parallel).
+    #[arg(long, default_value_t = 2)]
+    threads: usize,
+    /// Also write the markdown table to FILE.
+    #[arg(long, value_name = "FILE")]
+    markdown: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    split: SplitArgs,
     /// Log rate of the simulated rides, Hz.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, conflicts_with = "split")]
     rate: f64,
     /// Print every score as JSON instead of the table.
     #[arg(long)]
     json: bool,
     /// Instead of the table: sweep the sliding-mode methods' slope-rate
     /// bound and compare their chattering at equal accuracy.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "split")]
     sweep: bool,
     /// Slope-rate bounds for --sweep, rad/s (comma separated).
     #[arg(long, value_delimiter = ',', requires = "sweep")]
@@ -31,6 +40,16 @@ pub struct Args {
 }
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
+    if bench_split::run(
+        System::Car,
+        &args.split,
+        args.threads,
+        args.json,
+        args.markdown.as_deref(),
+        ui,
+    )? {
+        return Ok(());
+    }
     if args.sweep {
         return sweep(args, ui);
     }
@@ -47,6 +66,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     .context("car bench")?;
     bar.finish_and_clear();
     let summary = car::summarise(&scores);
+    if let Some(path) = &args.markdown {
+        std::fs::write(path, car::markdown(&summary))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
     if args.json {
         let out = serde_json::json!({ "scores": scores, "summary": summary });
         println!("{}", serde_json::to_string_pretty(&out)?);

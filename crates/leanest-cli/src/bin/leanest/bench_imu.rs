@@ -1,5 +1,6 @@
 //! `leanest bench imu`: every roll method on every motorcycle scenario.
 
+use crate::bench_split::{self, SplitArgs, System};
 use crate::progress::Ui;
 use anyhow::{Context, Result};
 use leanest_eval::bench::imu::{run_bench, BenchOptions};
@@ -11,17 +12,20 @@ use std::path::PathBuf;
 biases uniform +-1 deg/s, ...), every method runs on the same ride with the calibration `estimate imu` \
 finds (standstills at the city's lights, the opening straight elsewhere), the first 10 s are not scored. The speed method and the blend use a warping fitted on \
 motorcycle-circles with a seed outside the test set; the speed method and the blend learn the rider's \
-lean lead from each ride (speed-steady, blend-steady: the same without that correction)."
+lean lead from each ride (speed-steady, blend-steady: the same without that correction).\n\n\
+--split tune|test runs the populations instead (every motorcycle family's first --draws seeds of that half, \
+each draw its own machine, rider, road and sensors; every method with the defaults of `estimate imu`, \
+nothing about the ride told) and prints median / p95 / worst per family and method."
 )]
 pub struct Args {
-    /// Number of seeds (1..=N).
+    /// Number of seeds (1..=N) of the fixed scenarios.
     #[arg(long, default_value_t = 3)]
     seeds: u64,
     /// Worker threads.
     #[arg(long, default_value_t = 2)]
     threads: usize,
     /// Only these scenarios (repeatable; default every motorcycle-*).
-    #[arg(long = "scenario", value_name = "NAME")]
+    #[arg(long = "scenario", value_name = "NAME", conflicts_with = "split")]
     scenarios: Vec<String>,
     /// Print the report as JSON.
     #[arg(long)]
@@ -29,9 +33,21 @@ pub struct Args {
     /// Also write the markdown tables to FILE.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
+    #[command(flatten)]
+    split: SplitArgs,
 }
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
+    if bench_split::run(
+        System::Imu,
+        &args.split,
+        args.threads,
+        args.json,
+        args.markdown.as_deref(),
+        ui,
+    )? {
+        return Ok(());
+    }
     let mut opts = BenchOptions {
         seeds: args.seeds,
         threads: args.threads,

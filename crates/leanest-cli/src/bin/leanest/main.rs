@@ -6,6 +6,7 @@ mod bench_gps;
 mod bench_imu;
 mod bench_ocp;
 mod bench_real;
+mod bench_split;
 mod calibrate;
 mod clothoid;
 mod completions;

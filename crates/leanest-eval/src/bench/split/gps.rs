@@ -1,0 +1,275 @@
+//! `bench gps --split`: the GPS-only roll (`ocp`, the default, and
+//! `steady`) on each family's draws (default: the bicycle families),
+//! exactly as `estimate gps` runs on the draw's fixes: the Doppler course
+//! fit when the drawn receiver logs course and speed, else the position
+//! fit; the default course-fit settings (no antenna mount, the default
+//! `speed_sigma`); no lean lead, no lean smoothing, no latency correction.
+//! The one thing a user states is the vehicle: the preset of the drawn
+//! machine's class ([`vehicle_preset`]).
+//!
+//! **What is scored.** As in the seed bench (`bench gps --seeds`), the
+//! headline truth is the machine's absolute roll `roll_ref`, at every fix
+//! the pipeline keeps. Two differences, both because nothing per ride is
+//! told here:
+//!
+//! * `roll_ref` is taken at the fix's **time stamp**, the time a user's
+//!   estimate carries. The seed bench scores at the instant the fix
+//!   describes (stamp minus the receiver's latency), which a GPS-only user
+//!   cannot know; that figure is given as `roll_rmse_described_deg`.
+//! * GPS sees the lean of the combined centre of mass; with the drawn
+//!   rider's body lean that differs from the machine's, so the RMSE against
+//!   `roll_cog_ref` (at the stamp) is given too.
+//!
+//! Each family is summarised over all its draws and over its 1 Hz draws
+//! (`FAMILY 1 Hz`: the bike computer and phone receivers).
+
+use std::time::Instant;
+
+use leanest_pipeline::gps::{estimate, GpsOptions};
+use leanest_sim::population::{family, Draw, MachineClass, FAMILIES};
+use leanest_sim::ride::SimulatedRide;
+use leanest_track::ocp::pipeline::GpsMethod;
+use leanest_track::ride::{Ride, RideRecord};
+use leanest_track::vehicle::preset;
+
+use super::{families, rmse_peak, run_draws, summarise, DrawScore, Metric, SplitError};
+use super::{SplitOptions, SplitReport};
+
+/// Output rate of the simulated rides, Hz: a multiple of every drawn fix
+/// rate (1, 10, 25 Hz), so fixes land on rows.
+pub const RATE_HZ: f64 = 50.0;
+
+/// The `estimate gps --vehicle` preset for a machine class: a user knows
+/// what they ride (not its drawn mass or tyre).
+pub fn vehicle_preset(class: MachineClass) -> &'static str {
+    match class {
+        MachineClass::RoadBike => "road-bike",
+        MachineClass::Mtb => "mtb",
+        MachineClass::SportMotorcycle | MachineClass::Tourer | MachineClass::Scooter => {
+            "motorcycle"
+        }
+    }
+}
+
+/// The methods run.
+pub const METHODS: [(&str, GpsMethod); 2] = [("ocp", GpsMethod::Ocp), ("steady", GpsMethod::Steady)];
+
+/// The metrics, in table order.
+pub fn metrics() -> Vec<Metric> {
+    vec![
+        Metric::new(
+            "roll_rmse_deg",
+            "Roll RMSE, deg, vs `roll_ref` at the fix's time stamp",
+            2,
+        ),
+        Metric::new(
+            "roll_peak_deg",
+            "Roll peak |error|, deg, vs `roll_ref` at the fix's time stamp",
+            1,
+        ),
+        Metric::new(
+            "roll_rmse_described_deg",
+            "Roll RMSE, deg, vs `roll_ref` at the instant the fix describes (stamp minus the drawn latency; the seed bench's convention)",
+            2,
+        ),
+        Metric::new(
+            "roll_cog_rmse_deg",
+            "Roll RMSE, deg, vs the combined centre of mass's lean `roll_cog_ref` at the stamp",
+            2,
+        ),
+        Metric::new("seconds_per_km", "Wall time of the estimate, s per km", 3),
+    ]
+}
+
+/// One line on what a draw is.
+pub fn describe(d: &Draw) -> String {
+    let g = &d.config.sensors.gnss;
+    let r = &d.config.rider;
+    format!(
+        "{} ({}), {} {}, sigma {:.1} m, latency {:.2} s, lead {:.2} s, smoothing {:.2} s, body lean {:+.1} deg",
+        d.machine.class.name(),
+        vehicle_preset(d.machine.class),
+        d.gnss.name(),
+        if g.doppler { "with Doppler" } else { "positions only" },
+        g.horizontal_sigma,
+        g.latency,
+        r.lean_lead,
+        r.lean_smoothing,
+        r.body_lean_deg
+    )
+}
+
+/// `column` of `ride` linearly interpolated at time `x` (`t` increasing;
+/// clamped at the ends).
+fn at(t: &[f64], column: &[f64], x: f64) -> f64 {
+    let k = t.partition_point(|&ti| ti <= x);
+    if k == 0 {
+        return column[0];
+    }
+    if k >= t.len() {
+        return column[t.len() - 1];
+    }
+    let w = (x - t[k - 1]) / (t[k] - t[k - 1]);
+    column[k - 1] + w * (column[k] - column[k - 1])
+}
+
+/// Score both methods on one simulated draw.
+fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitError> {
+    let fail = |reason: String| SplitError::Draw {
+        family: d.family.to_string(),
+        seed: d.seed,
+        reason,
+    };
+    let col = |n: &str| ride.column(n).ok_or_else(|| fail(format!("no column {n}")));
+    let (t, lat, lon, alt) = (col("t")?, col("lat")?, col("lon")?, col("alt")?);
+    let (gs, course) = (col("gnss_speed")?, col("course")?);
+    let (roll, cog, dist) = (col("roll_ref")?, col("roll_cog_ref")?, col("distance_ref")?);
+    let finite = |x: f64| x.is_finite().then_some(x);
+    // The log's fixes, as the CSV reader takes them (`gnss_speed` as the
+    // speed: a GPS-only file has no wheel speed).
+    let raw: Vec<RideRecord> = (0..t.len())
+        .filter(|&i| lat[i].is_finite() && lon[i].is_finite())
+        .map(|i| RideRecord {
+            alt: finite(alt[i]),
+            speed: finite(gs[i]),
+            course: finite(course[i]),
+            ..RideRecord::at(t[i], lat[i], lon[i])
+        })
+        .collect();
+    let fixes = Ride::from_records(d.family, raw, vec![]).map_err(|e| fail(e.to_string()))?;
+    let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
+    let latency = d.config.sensors.gnss.latency;
+    let params = preset(vehicle_preset(d.machine.class))
+        .ok_or_else(|| fail("unknown vehicle preset".into()))?;
+    let what = describe(d);
+    let mut out = Vec::new();
+    for (name, method) in METHODS {
+        let opts = GpsOptions {
+            method,
+            params,
+            ..GpsOptions::default()
+        };
+        let clock = Instant::now();
+        let est = estimate(&fixes, &opts).map_err(|e| fail(format!("{name}: {e}")))?;
+        let secs = clock.elapsed().as_secs_f64();
+        // Each estimate row at its log time; the truth there and at the
+        // instant the fix describes.
+        let (mut e, mut r_stamp, mut r_desc, mut r_cog) = (vec![], vec![], vec![], vec![]);
+        for (k, &te) in est.t.iter().enumerate() {
+            let ts = te + fixes.time_origin;
+            e.push(est.roll[k]);
+            r_stamp.push(at(t, roll, ts));
+            r_desc.push(at(t, roll, ts - latency));
+            r_cog.push(at(t, cog, ts));
+        }
+        let none = || fail(format!("{name}: no fix scored"));
+        let (rmse, peak) = rmse_peak(&e, &r_stamp).ok_or_else(none)?;
+        let (desc, _) = rmse_peak(&e, &r_desc).ok_or_else(none)?;
+        let (cog_rmse, _) = rmse_peak(&e, &r_cog).ok_or_else(none)?;
+        out.push(DrawScore {
+            family: d.family.to_string(),
+            seed: d.seed,
+            draw: what.clone(),
+            method: name.to_string(),
+            values: vec![
+                ("roll_rmse_deg".into(), rmse.to_degrees()),
+                ("roll_peak_deg".into(), peak.to_degrees()),
+                ("roll_rmse_described_deg".into(), desc.to_degrees()),
+                ("roll_cog_rmse_deg".into(), cog_rmse.to_degrees()),
+                ("seconds_per_km".into(), secs / km.max(1e-9)),
+                ("fix_rate_hz".into(), d.config.sensors.gnss.rate),
+                ("doppler".into(), f64::from(u8::from(d.config.sensors.gnss.doppler))),
+                ("fixes".into(), est.t.len() as f64),
+                ("km".into(), km),
+            ],
+        });
+    }
+    Ok(out)
+}
+
+/// The groups a draw counts in: its family, and `FAMILY 1 Hz` for a 1 Hz
+/// receiver.
+pub fn groups(d: &DrawScore) -> Vec<String> {
+    let mut g = vec![d.family.clone()];
+    if d.get("fix_rate_hz") == Some(1.0) {
+        g.push(format!("{} 1 Hz", d.family));
+    }
+    g
+}
+
+/// Run the split bench; `progress(done, total, what)` after each draw.
+pub fn run(
+    opts: &SplitOptions,
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
+) -> Result<SplitReport, SplitError> {
+    let known: Vec<&'static str> = FAMILIES.iter().map(|f| f.name).collect();
+    let default: Vec<&'static str> = known
+        .iter()
+        .copied()
+        .filter(|f| f.starts_with("bicycle-"))
+        .collect();
+    let fams = families("gps", opts, &known, &default)?;
+    let seeds = opts.split.seeds(opts.draws);
+    let job = |name: &'static str, seed: u64| -> Result<Vec<DrawScore>, SplitError> {
+        let fail = |reason: String| SplitError::Draw {
+            family: name.into(),
+            seed,
+            reason,
+        };
+        let d = family(name)
+            .ok_or_else(|| fail("no such family".into()))?
+            .draw(seed);
+        let ride = d
+            .simulate(RATE_HZ, &mut |_| ())
+            .map_err(|e| fail(format!("simulating: {e}")))?;
+        score_ride(&ride, &d)
+    };
+    let draws = run_draws(&fams, &seeds, opts.threads, &job, progress)?;
+    let metrics = metrics();
+    let summary = summarise(&draws, &metrics, &groups);
+    Ok(SplitReport {
+        system: "gps".into(),
+        split: opts.split.name().into(),
+        seeds,
+        notes: vec![
+            "Every method as `estimate gps --vehicle PRESET` runs it on the draw's fixes (PRESET from the machine class: road-bike, mtb, motorcycle); no lean lead, smoothing, antenna mount or latency is told; the Doppler course fit when the receiver logs course, else the position fit.".into(),
+            "Scored at every fix the pipeline keeps (standing fixes included, roll 0), against the machine's `roll_ref` at the fix's time stamp unless the table says otherwise. `FAMILY 1 Hz`: that family's draws with a 1 Hz receiver (bike computer or phone).".into(),
+        ],
+        metrics,
+        summary,
+        draws,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_between_rows() {
+        let t = [0.0, 1.0, 2.0];
+        let c = [0.0, 10.0, 30.0];
+        assert_eq!(at(&t, &c, 0.5), 5.0);
+        assert_eq!(at(&t, &c, 1.0), 10.0);
+        assert_eq!(at(&t, &c, 1.25), 15.0);
+        assert_eq!(at(&t, &c, -1.0), 0.0);
+        assert_eq!(at(&t, &c, 9.0), 30.0);
+    }
+
+    #[test]
+    fn one_hz_draws_form_a_subset() {
+        let d = DrawScore {
+            family: "bicycle-descent".into(),
+            seed: 2000,
+            draw: String::new(),
+            method: "ocp".into(),
+            values: vec![("fix_rate_hz".into(), 1.0)],
+        };
+        assert_eq!(groups(&d), ["bicycle-descent", "bicycle-descent 1 Hz"]);
+        let d10 = DrawScore {
+            values: vec![("fix_rate_hz".into(), 10.0)],
+            ..d
+        };
+        assert_eq!(groups(&d10), ["bicycle-descent"]);
+    }
+}
