@@ -20,8 +20,9 @@
 //!   rider's body lean that differs from the machine's, so the RMSE against
 //!   `roll_cog_ref` (at the stamp) is given too.
 //!
-//! Each family is summarised over all its draws and over its 1 Hz draws
-//! (`FAMILY 1 Hz`: the bike computer and phone receivers).
+//! Each family is summarised over all its draws, over its 1 Hz draws
+//! (`FAMILY 1 Hz`: the bike computer and phone receivers), and over those
+//! with and without Doppler course and speed.
 
 use std::time::Instant;
 
@@ -187,12 +188,19 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
     Ok(out)
 }
 
-/// The groups a draw counts in: its family, and `FAMILY 1 Hz` for a 1 Hz
-/// receiver.
+/// The groups a draw counts in: its family; for a 1 Hz receiver also
+/// `FAMILY 1 Hz` and, by what it logs, `FAMILY 1 Hz Doppler` or
+/// `FAMILY 1 Hz positions` (a GPX of positions only, no course or speed).
 pub fn groups(d: &DrawScore) -> Vec<String> {
     let mut g = vec![d.family.clone()];
     if d.get("fix_rate_hz") == Some(1.0) {
         g.push(format!("{} 1 Hz", d.family));
+        let what = if d.get("doppler") == Some(1.0) {
+            "Doppler"
+        } else {
+            "positions"
+        };
+        g.push(format!("{} 1 Hz {what}", d.family));
     }
     g
 }
@@ -233,7 +241,7 @@ pub fn run(
         seeds,
         notes: vec![
             "Every method as `estimate gps --vehicle PRESET` runs it on the draw's fixes (PRESET from the machine class: road-bike, mtb, motorcycle); no lean lead, smoothing, antenna mount or latency is told; the Doppler course fit when the receiver logs course, else the position fit.".into(),
-            "Scored at every fix the pipeline keeps (standing fixes included, roll 0), against the machine's `roll_ref` at the fix's time stamp unless the table says otherwise. `FAMILY 1 Hz`: that family's draws with a 1 Hz receiver (bike computer or phone).".into(),
+            "Scored at every fix the pipeline keeps (standing fixes included, roll 0), against the machine's `roll_ref` at the fix's time stamp unless the table says otherwise. `FAMILY 1 Hz`: that family's draws with a 1 Hz receiver (bike computer or phone), split into those that log Doppler course and speed (`Doppler`) and those that log positions only (`positions`). `n`: draws in the group.".into(),
         ],
         metrics,
         summary,
@@ -265,7 +273,14 @@ mod tests {
             method: "ocp".into(),
             values: vec![("fix_rate_hz".into(), 1.0)],
         };
-        assert_eq!(groups(&d), ["bicycle-descent", "bicycle-descent 1 Hz"]);
+        assert_eq!(
+            groups(&d),
+            [
+                "bicycle-descent",
+                "bicycle-descent 1 Hz",
+                "bicycle-descent 1 Hz positions"
+            ]
+        );
         let d10 = DrawScore {
             values: vec![("fix_rate_hz".into(), 10.0)],
             ..d

@@ -326,32 +326,63 @@ impl SplitReport {
         for n in &self.notes {
             s += &format!("- {n}\n");
         }
-        for metric in &self.metrics {
-            s += &format!("\n{}:\n\n| method |", metric.title);
-            for g in &groups {
-                s += &format!(" {g} |");
+        // The draws in each group (the same for every method and metric).
+        let count = |g: &str| {
+            self.summary
+                .iter()
+                .find(|x| x.family == g)
+                .map_or(0, |x| x.spread.n)
+        };
+        let cell = |g: &str, m: &str, metric: &Metric| match self
+            .summary
+            .iter()
+            .find(|x| x.family == g && x.method == m && x.metric == metric.key)
+        {
+            Some(x) => {
+                let nan = if x.spread.non_finite > 0 {
+                    format!(" ({} NaN)", x.spread.non_finite)
+                } else {
+                    String::new()
+                };
+                format!(" {}{nan} |", x.spread.cell(metric.digits))
             }
-            s += "\n|---|";
-            s += &"---|".repeat(groups.len());
-            s += "\n";
-            for m in &methods {
-                s += &format!("| {m} |");
-                for g in &groups {
-                    match self.summary.iter().find(|x| {
-                        x.family == *g && x.method == *m && x.metric == metric.key
-                    }) {
-                        Some(x) => {
-                            let nan = if x.spread.non_finite > 0 {
-                                format!(" ({} NaN)", x.spread.non_finite)
-                            } else {
-                                String::new()
-                            };
-                            s += &format!(" {}{nan} |", x.spread.cell(metric.digits));
-                        }
-                        None => s += " - |",
-                    }
+            None => " - |".to_string(),
+        };
+        // A row per method and a column per family, or the other way
+        // round when there are more groups than methods (`gps`).
+        let by_group = groups.len() > methods.len();
+        for metric in &self.metrics {
+            s += &format!("\n{}:\n\n", metric.title);
+            if by_group {
+                s += "| family | n |";
+                for m in &methods {
+                    s += &format!(" {m} |");
                 }
+                s += "\n|---|---:|";
+                s += &"---|".repeat(methods.len());
                 s += "\n";
+                for g in &groups {
+                    s += &format!("| {g} | {} |", count(g));
+                    for m in &methods {
+                        s += &cell(g, m, metric);
+                    }
+                    s += "\n";
+                }
+            } else {
+                s += "| method |";
+                for g in &groups {
+                    s += &format!(" {g} (n = {}) |", count(g));
+                }
+                s += "\n|---|";
+                s += &"---|".repeat(groups.len());
+                s += "\n";
+                for m in &methods {
+                    s += &format!("| {m} |");
+                    for g in &groups {
+                        s += &cell(g, m, metric);
+                    }
+                    s += "\n";
+                }
             }
         }
         s
@@ -418,8 +449,14 @@ mod tests {
             draws: d,
         };
         let md = r.to_markdown();
+        assert!(md.contains("| method | a (n = 4) | b (n = 4) |"), "{md}");
         assert!(md.contains("| m1 | 1.5 / 3.0 / 3.0 | 101.5 / 103.0 / 103.0 |"), "{md}");
         assert!(md.contains("| m2 | 15.0 / 30.0 / 30.0 | - |"), "{md}");
+        // More groups than methods: a row per group.
+        let one: Vec<Summary> = r.summary.iter().filter(|x| x.method == "m1").cloned().collect();
+        let t = SplitReport { summary: one, ..r.clone() }.to_markdown();
+        assert!(t.contains("| family | n | m1 |"), "{t}");
+        assert!(t.contains("| b | 4 | 101.5 / 103.0 / 103.0 |"), "{t}");
     }
 
     #[test]
