@@ -13,7 +13,15 @@ fn leanest(args: &[&str]) -> std::process::Output {
 #[test]
 fn split_on_two_car_draws_gives_finite_figures_of_the_right_shape() {
     let out = leanest(&[
-        "--quiet", "bench", "car", "--split", "test", "--draws", "2", "--families", "car-hills",
+        "--quiet",
+        "bench",
+        "car",
+        "--split",
+        "test",
+        "--draws",
+        "2",
+        "--families",
+        "car-hills",
         "--json",
     ]);
     assert!(
@@ -43,7 +51,15 @@ fn split_on_two_car_draws_gives_finite_figures_of_the_right_shape() {
     }
     // The markdown names the half and the p95 definition.
     let md = leanest(&[
-        "--quiet", "bench", "car", "--split", "test", "--draws", "2", "--families", "car-hills",
+        "--quiet",
+        "bench",
+        "car",
+        "--split",
+        "test",
+        "--draws",
+        "2",
+        "--families",
+        "car-hills",
     ]);
     let text = String::from_utf8_lossy(&md.stdout);
     assert!(text.contains("--split test --draws 2"), "{text}");
@@ -58,7 +74,9 @@ fn split_and_seeds_conflict_clearly() {
         assert_eq!(out.status.code(), Some(2), "{bench}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
-            err.contains("--split") && err.contains("--seeds") && err.contains("cannot be used with"),
+            err.contains("--split")
+                && err.contains("--seeds")
+                && err.contains("cannot be used with"),
             "{bench}: {err}"
         );
     }
@@ -79,7 +97,15 @@ fn split_and_seeds_conflict_clearly() {
 
 #[test]
 fn an_unknown_family_names_the_known_ones() {
-    let out = leanest(&["--quiet", "bench", "car", "--split", "test", "--families", "car-moon"]);
+    let out = leanest(&[
+        "--quiet",
+        "bench",
+        "car",
+        "--split",
+        "test",
+        "--families",
+        "car-moon",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

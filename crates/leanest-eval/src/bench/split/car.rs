@@ -55,8 +55,7 @@ fn score_draw(d: &CarDraw, tuning: Tuning) -> Result<Vec<DrawScore>, SplitError>
     let what = describe(d);
     let mut out = Vec::new();
     for m in CarMethod::ALL {
-        let s = score(&ride, model, m, tuning)
-            .map_err(|e| fail(format!("{}: {e}", m.name())))?;
+        let s = score(&ride, model, m, tuning).map_err(|e| fail(format!("{}: {e}", m.name())))?;
         // `score` leaves NaN samples out of its RMSE: a non-finite peak
         // or RMSE is kept as NaN, so it ranks worst.
         out.push(DrawScore {

@@ -53,7 +53,8 @@ pub fn vehicle_preset(class: MachineClass) -> &'static str {
 }
 
 /// The methods run.
-pub const METHODS: [(&str, GpsMethod); 2] = [("ocp", GpsMethod::Ocp), ("steady", GpsMethod::Steady)];
+pub const METHODS: [(&str, GpsMethod); 2] =
+    [("ocp", GpsMethod::Ocp), ("steady", GpsMethod::Steady)];
 
 /// The metrics, in table order.
 pub fn metrics() -> Vec<Metric> {
@@ -179,7 +180,10 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
                 ("roll_cog_rmse_deg".into(), cog_rmse.to_degrees()),
                 ("seconds_per_km".into(), secs / km.max(1e-9)),
                 ("fix_rate_hz".into(), d.config.sensors.gnss.rate),
-                ("doppler".into(), f64::from(u8::from(d.config.sensors.gnss.doppler))),
+                (
+                    "doppler".into(),
+                    f64::from(u8::from(d.config.sensors.gnss.doppler)),
+                ),
                 ("fixes".into(), est.t.len() as f64),
                 ("km".into(), km),
             ],

@@ -246,7 +246,12 @@ fn run_draws(
         work();
     });
     let mut out = Vec::new();
-    for r in results.into_inner().unwrap_or_default().into_iter().flatten() {
+    for r in results
+        .into_inner()
+        .unwrap_or_default()
+        .into_iter()
+        .flatten()
+    {
         out.extend(r?);
     }
     Ok(out)
@@ -450,11 +455,23 @@ mod tests {
         };
         let md = r.to_markdown();
         assert!(md.contains("| method | a (n = 4) | b (n = 4) |"), "{md}");
-        assert!(md.contains("| m1 | 1.5 / 3.0 / 3.0 | 101.5 / 103.0 / 103.0 |"), "{md}");
+        assert!(
+            md.contains("| m1 | 1.5 / 3.0 / 3.0 | 101.5 / 103.0 / 103.0 |"),
+            "{md}"
+        );
         assert!(md.contains("| m2 | 15.0 / 30.0 / 30.0 | - |"), "{md}");
         // More groups than methods: a row per group.
-        let one: Vec<Summary> = r.summary.iter().filter(|x| x.method == "m1").cloned().collect();
-        let t = SplitReport { summary: one, ..r.clone() }.to_markdown();
+        let one: Vec<Summary> = r
+            .summary
+            .iter()
+            .filter(|x| x.method == "m1")
+            .cloned()
+            .collect();
+        let t = SplitReport {
+            summary: one,
+            ..r.clone()
+        }
+        .to_markdown();
         assert!(t.contains("| family | n | m1 |"), "{t}");
         assert!(t.contains("| b | 4 | 101.5 / 103.0 / 103.0 |"), "{t}");
     }
