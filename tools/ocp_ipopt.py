@@ -23,10 +23,12 @@ IPOPT uses the exact Hessian of the Lagrangian from CasADi. By default
 (`--formulation slack`) each exterior penalty rho h (z)+^2 is handed to it
 in its smooth, equivalent form: a slack s >= 0 with s >= z (both signs for
 the |.| terms) costing rho h s^2, whose minimum over s is the penalty.
-`--formulation penalty` passes the max() terms as written. The one
-non-smooth part of the statement left is the power scale's switch at
-W_n = 0 (power_max above, brake_power_max below): `--smooth-power EPS`
-rounds it, as a diagnostic of a DIFFERENT problem (its cost check fails).
+`--formulation penalty` passes the max() terms as written. The drive
+power's change of scale at W_n = 0 (power_max above, brake_power_max
+below) is blended over the first `brake_engage` of the brake range
+(model.rs drive; twice differentiable); `--smooth-power
+EPS` replaces it by a hyperbola, as a diagnostic of a DIFFERENT problem
+(its cost check fails).
 
     python3 tools/ocp_ipopt.py DUMP.json --check      # cost at the Rust solution
     python3 tools/ocp_ipopt.py DUMP.json -o OUT.json  # solve (warm and cold)
@@ -55,17 +57,32 @@ N_, ALPHA, V, PHI, PHI_DOT, DELTA, POWER = range(7)
 FORMAT = "leanest-ocp-problem/1"
 
 
-def acc_long(x, slope, p):
-    """v_dot, model.rs acc_long (power scale by the sign of W_n)."""
-    v, w = x[V], x[POWER]
-    m = p["mass"]
+def drive(w, p):
+    """model.rs drive: the drive power D(W_n), slope power_max when
+    pedalling, brake_power_max past the first brake_engage of the brake
+    range, a C2 blend (smoothstep in the slope) between. One formula:
+    D = a w - (b - a) e (z^3 - z^4 / 2) + (b - a) min(w + e, 0),
+    z = clamp(-w / e, 0, 1), which is each of model.rs's three branches."""
     a, b = p["power_max"], p["brake_power_max"]
+    e = p.get("brake_engage", 0.02)  # params.rs default (serde fills it in too)
+    if e <= 0:
+        return w * ca.if_else(w >= 0, a, b)
+    z = ca.fmin(ca.fmax(-w / e, 0), 1)
+    return a * w - (b - a) * e * (z**3 - 0.5 * z**4) + (b - a) * ca.fmin(w + e, 0)
+
+
+def acc_long(x, slope, p):
+    """v_dot, model.rs acc_long."""
+    v = x[V]
+    m = p["mass"]
     eps = p.get("_smooth_power", 0.0)
     if eps > 0:
         # Diagnostic only (--smooth-power): NOT the Rust problem.
+        a, b = p["power_max"], p["brake_power_max"]
+        w = x[POWER]
         force = 0.5 * (a + b) * w - 0.5 * (b - a) * (ca.sqrt(w * w + eps * eps) - eps)
     else:
-        force = w * ca.if_else(w >= 0, a, b)
+        force = drive(x[POWER], p)
     return (
         force / v
         - m * p["gravity"] * (p["rolling_resistance"] * ca.cos(slope) + ca.sin(slope))

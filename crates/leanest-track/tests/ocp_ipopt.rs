@@ -1,7 +1,9 @@
 //! The Rust solver's problem as CasADi states it (`tools/ocp_ipopt.py`):
 //! the NLP's cost at the Rust solution is the Rust cost to 1e-9, and on
 //! the 300 m corner IPOPT reaches the same optimum. Skipped, with the
-//! reason printed, when the Python interpreter cannot import casadi.
+//! reason printed, when the Python interpreter cannot import casadi,
+//! unless CI said it installed it (`.ci/run` sets
+//! `LEANEST_EXPECT_CASADI=1` under `CI=true`): then they fail.
 
 use leanest_track::ocp::compare::{casadi_available, compare, corner_300m, run_ipopt};
 use leanest_track::ocp::dump::ProblemDump;
@@ -14,14 +16,31 @@ fn corner() -> ProblemDump {
     d
 }
 
+/// Whether casadi can be used; prints why not, and panics if CI installed
+/// it and it still cannot be imported.
+fn casadi_or_skip() -> bool {
+    match casadi_available() {
+        Ok(_) => true,
+        Err(why) => {
+            let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+            let expected = std::env::var("LEANEST_EXPECT_CASADI").is_ok_and(|v| v == "1");
+            assert!(
+                !(ci && expected),
+                "CI installed casadi, yet it cannot be used: {why}"
+            );
+            println!("skipped: {why}");
+            false
+        }
+    }
+}
+
 fn tmp(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("leanest-ocp-ipopt-{}-{name}", std::process::id()))
 }
 
 #[test]
 fn python_cost_is_the_rust_cost() {
-    if let Err(why) = casadi_available() {
-        println!("skipped: {why}");
+    if !casadi_or_skip() {
         return;
     }
     // A rider on a grade, off the path and pedalling hard enough that the
@@ -70,8 +89,7 @@ fn python_cost_is_the_rust_cost() {
 /// reaches the optimum is `bench ocp`'s question (README).
 #[test]
 fn ipopt_runs_on_the_corner_and_its_cost_is_ours() {
-    if let Err(why) = casadi_available() {
-        println!("skipped: {why}");
+    if !casadi_or_skip() {
         return;
     }
     let d = corner();

@@ -104,6 +104,7 @@ pub(super) fn solve_stages(
         // iterations that the next stage would undo anyway.
         if i + 1 < n_stages {
             sp.solver.tolerance *= 100.0;
+            sp.solver.newton_tolerance = 0.0;
         }
         guess = under_cap(guess, x0, sp);
         let mut prog = |it: usize, j: f64| progress(done + it, j);

@@ -23,7 +23,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::model::{
-    acc_lat, acc_long, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
+    acc_lat, acc_long, drive, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
     PHI_DOT, POWER, V,
 };
 use super::params::Params;
@@ -191,13 +191,9 @@ pub fn stage_sc(
     if on > 0.0 {
         let mut j = SVector::<f64, NZ>::zeros();
         let c = pen * on * ax.signum() / p.acc_long_max;
-        let pw = if x[POWER] >= 0.0 {
-            p.power_max
-        } else {
-            p.brake_power_max
-        };
-        j[V] = c * (-x[POWER] * pw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
-        j[POWER] = c * pw / (p.mass * x[V]);
+        let (dw, ddw) = drive(x[POWER], p);
+        j[V] = c * (-dw / (p.mass * x[V] * x[V]) - 2.0 * p.drag * x[V] / p.mass);
+        j[POWER] = c * ddw / (p.mass * x[V]);
         q.add(pen * z, &j, &[V, POWER], with_model);
     }
     q

@@ -18,7 +18,9 @@
 //! section 0): `k > 0` turns right, `n > 0` is right of the path, `alpha > 0`
 //! heads right of the tangent, `phi > 0` leans right; the pendulum's
 //! equilibrium `phi = ay / g` with `ay = v^2 delta / L` leans into the turn.
-//! `P` is `power_max` when `W_n >= 0` and `brake_power_max` otherwise.
+//! `W_n P` is the drive power [`drive`]: `power_max W_n` when pedalling,
+//! `brake_power_max W_n` (shifted) past the first `brake_engage` of the
+//! brake range, and a C2 blend of the two slopes in between.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -76,13 +78,68 @@ impl Road {
     }
 }
 
-/// Force scale of the normalised power at this sign: `P` of the module docs.
-fn power_scale(w_n: f64, p: &Params) -> f64 {
-    if w_n >= 0.0 {
-        p.power_max
+/// The drive power `D(W_n)` (the force is `D / v`), W, and `dD/dW_n`.
+///
+/// Pedalling (`W_n >= 0`) is `D = a W_n` with `a = power_max`; braking
+/// scales by `b = brake_power_max`. A sharp switch of slope at `W_n = 0`
+/// (the paper's single scale with the brakes' larger one) puts a kink in
+/// the dynamics exactly where a cornering rider coasts, and a Newton-type
+/// solver (IPOPT, `bench ocp`) does not converge across it. A rider does
+/// not go from the pedals' force to the brakes' full gain at once either:
+/// the first part of the lever's travel brings the pads on. So the slope
+/// blends over the first `e = brake_engage` of the brake range,
+///
+/// ```text
+/// D'(W) = a + (b - a) s(z),   z = clamp(-W / e, 0, 1),  s(z) = 3 z^2 - 2 z^3
+/// D(W)  = a W - (b - a) e (z^3 - z^4 / 2)        for -e <= W <= 0
+///       = b W + (b - a) e / 2                    for W <= -e
+/// ```
+///
+/// (`D = integral_0^W D'`, `integral_0^z s = z^3 - z^4 / 2`). `D'` lies
+/// between `a` and `b`, so the force rises with `W_n` throughout; `D''` is
+/// `-(b - a) 6 z (1 - z) / e`, zero at both ends of the band, so `D` is
+/// C2. Pedalling is unchanged; full braking (`W_n = -1`) gives up
+/// `(b - a) e / 2` (88 W of 10 kW at the default `e = 0.02`). `e = 0` is
+/// the sharp switch.
+pub fn drive(w: f64, p: &Params) -> (f64, f64) {
+    let (a, b, e) = (p.power_max, p.brake_power_max, p.brake_engage);
+    if w >= 0.0 {
+        (a * w, a)
+    } else if w <= -e {
+        (b * w + 0.5 * (b - a) * e, b)
     } else {
-        p.brake_power_max
+        let z = -w / e;
+        let z2 = z * z;
+        (
+            a * w - (b - a) * e * z2 * (z - 0.5 * z2),
+            a + (b - a) * z2 * (3.0 - 2.0 * z),
+        )
     }
+}
+
+/// The `W_n` whose drive power is `d` ([`drive`] is increasing, so one
+/// root): explicit outside the engagement band, Newton's method inside it.
+/// For `b >= a`, `D` is concave (`D'` falls from `b` to `a` as `W_n`
+/// rises) and `D(W) <= a W` for `W <= 0`, so from `W = d / a` the
+/// iterates rise monotonically to the root.
+pub fn drive_inverse(d: f64, p: &Params) -> f64 {
+    let (a, b, e) = (p.power_max, p.brake_power_max, p.brake_engage);
+    if d >= 0.0 {
+        return d / a;
+    }
+    if d <= drive(-e, p).0 {
+        return (d - 0.5 * (b - a) * e) / b;
+    }
+    let mut w = d / a;
+    for _ in 0..50 {
+        let (f, df) = drive(w, p);
+        let step = (f - d) / df;
+        w -= step;
+        if step.abs() <= 1e-15 * (1.0 + w.abs()) {
+            break;
+        }
+    }
+    w
 }
 
 /// `s_dot = v cos(alpha) / (1 - n k)` and its gradient in x.
@@ -105,10 +162,10 @@ pub fn s_dot_sc(x: &State, k: f64, (sa, ca): (f64, f64)) -> (f64, SVector<f64, N
 
 /// Longitudinal acceleration `v_dot` (road plane), m/s^2.
 pub fn acc_long(x: &State, road: &Road, p: &Params) -> f64 {
-    let (v, w) = (x[V], x[POWER]);
+    let v = x[V];
     let m = p.mass;
     let (sb, cb) = road.slope_sc;
-    (w * power_scale(w, p) / v - m * p.gravity * (p.rolling_resistance * cb + sb) - p.drag * v * v)
+    (drive(x[POWER], p).0 / v - m * p.gravity * (p.rolling_resistance * cb + sb) - p.drag * v * v)
         / m
 }
 
@@ -126,10 +183,10 @@ fn time_rhs(
     p: &Params,
     (sa, ca): (f64, f64),
 ) -> (State, JacX, JacU) {
-    let (v, phi, dn, w) = (x[V], x[PHI], x[DELTA], x[POWER]);
+    let (v, phi, dn) = (x[V], x[PHI], x[DELTA]);
     let cd = p.steer_max / p.wheelbase;
     let cr = p.mass * p.cog_height / p.roll_inertia;
-    let pw = power_scale(w, p);
+    let (dw, ddw) = drive(x[POWER], p);
     let mut q = State::zeros();
     let mut jx = JacX::zeros();
     let mut ju = JacU::zeros();
@@ -140,8 +197,8 @@ fn time_rhs(
     jx[(ALPHA, V)] = dn * cd;
     jx[(ALPHA, DELTA)] = v * cd;
     q[V] = acc_long(x, road, p);
-    jx[(V, V)] = -w * pw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass;
-    jx[(V, POWER)] = pw / (p.mass * v);
+    jx[(V, V)] = -dw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass;
+    jx[(V, POWER)] = ddw / (p.mass * v);
     q[PHI] = x[PHI_DOT];
     jx[(PHI, PHI_DOT)] = 1.0;
     q[PHI_DOT] = cr * (p.gravity * phi - v * v * dn * cd);
@@ -220,11 +277,11 @@ pub fn rhs_sens_sc(
     p: &Params,
     (sa, ca): (f64, f64),
 ) -> (State, Sens) {
-    let (n, v, phi, dn, w) = (z[N], z[V], z[PHI], z[DELTA], z[POWER]);
+    let (n, v, phi, dn) = (z[N], z[V], z[PHI], z[DELTA]);
     let k = road.curvature;
     let cd = p.steer_max / p.wheelbase;
     let cr = p.mass * p.cog_height / p.roll_inertia;
-    let pw = power_scale(w, p);
+    let (dw, ddw) = drive(z[POWER], p);
     let e = 1.0 - n * k;
     let sd = v * ca / e;
     let inv = 1.0 / sd;
@@ -244,8 +301,8 @@ pub fn rhs_sens_sc(
     let (j_na, j_nv) = (v * ca, sa);
     let (j_av, j_ad) = (dn * cd, v * cd);
     let (j_vv, j_vw) = (
-        -w * pw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass,
-        pw / (p.mass * v),
+        -dw / (p.mass * v * v) - 2.0 * p.drag * v / p.mass,
+        ddw / (p.mass * v),
     );
     let (j_pp, j_pv, j_pd) = (cr * p.gravity, -2.0 * cr * v * dn * cd, -cr * v * v * cd);
     let mut dk = Sens::zeros();
@@ -320,4 +377,53 @@ pub fn admissible_cos(x: &State, cos_alpha: f64, k: f64, p: &Params) -> bool {
         && x[V] >= p.solver.min_speed
         && cos_alpha > 0.1
         && 1.0 - x[N] * k > 0.05
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `D` and `D'` are continuous at the band's ends, `D'` is `D`'s
+    /// derivative, and the slope stays between the two scales.
+    #[test]
+    fn drive_is_smooth_and_increasing() {
+        let p = Params::default();
+        let (a, b, e) = (p.power_max, p.brake_power_max, p.brake_engage);
+        for w0 in [0.0, -e] {
+            let (lo, hi) = (drive(w0 - 1e-12, &p), drive(w0 + 1e-12, &p));
+            // Values within the slope times the 2e-12 gap.
+            assert!((lo.0 - hi.0).abs() <= b * 3e-12, "D jumps at {w0}");
+            // D' within D'' (below 6 (b - a) / (4 e)) times the gap.
+            assert!((lo.1 - hi.1).abs() <= 1.5 * (b - a) / e * 3e-12 + 1e-9);
+        }
+        assert_eq!(drive(-e, &p).0, -(a + b) * e / 2.0);
+        assert_eq!(drive(-1.0, &p).0, -b + (b - a) * e / 2.0);
+        // Central differences: error h^2 |D'''| / 6, |D'''| <= 6 (b - a) / e^2.
+        let h = 1e-6;
+        let tol = h * h * (b - a) / (e * e) + 1e-6;
+        let mut w = -0.05;
+        while w < 0.03 {
+            let (_, d1) = drive(w, &p);
+            let fd = (drive(w + h, &p).0 - drive(w - h, &p).0) / (2.0 * h);
+            assert!((fd - d1).abs() <= tol, "w {w}: {fd} vs {d1}");
+            assert!((a..=b).contains(&d1), "w {w}: slope {d1}");
+            w += 1e-3;
+        }
+    }
+
+    #[test]
+    fn drive_inverse_inverts_drive() {
+        let p = Params::default();
+        for i in 0..=400 {
+            let w = -1.0 + i as f64 * 0.005 + 1e-4;
+            let back = drive_inverse(drive(w, &p).0, &p);
+            assert!((back - w).abs() <= 1e-12, "{w} -> {back}");
+        }
+        let sharp = Params {
+            brake_engage: 0.0,
+            ..Params::default()
+        };
+        assert_eq!(drive(-0.5, &sharp).0, -0.5 * sharp.brake_power_max);
+        assert_eq!(drive_inverse(-5000.0, &sharp), -0.5);
+    }
 }

@@ -62,6 +62,13 @@ pub struct Params {
     /// does: it arrives too fast, saturates `acc_lat_max` and leaves the
     /// path (docs/methods.md section 2.6).
     pub brake_power_max: f64,
+    /// Part of the normalised brake range over which the drive power's
+    /// slope blends from `power_max` to `brake_power_max`
+    /// ([`super::model::drive`]): the brake comes on progressively, and the
+    /// dynamics stay twice differentiable where a rider goes from pedalling
+    /// to braking. 0.02 (2 % of the brake range, 112 W of braking at the
+    /// band's end); 0 is a sharp switch at `W_n = 0`.
+    pub brake_engage: f64,
     /// Largest rate of power W_dot_max, W/s (scales the power-rate cost).
     pub power_rate_max: f64,
     /// Largest steering angle delta_max, rad (`delta_n = 1`).
@@ -182,6 +189,20 @@ pub struct SolverSettings {
     /// by under 0.1 %. A tighter tolerance costs iterations and moves the
     /// roll by far less than the method's own error.
     pub tolerance: f64,
+    /// Converged when, after the Gauss-Newton test, the predicted decrease
+    /// of a full second-order (DDP) step, the estimate of `J - J*`, is
+    /// below `newton_tolerance * max(J, 1)` ([`super::solver`]); 0 (the
+    /// default) stops at the Gauss-Newton test. 1e-10 gives the cost to
+    /// ~1e-10 of the local minimum, at several times the solve's time
+    /// (the 300 m corner: 54 second-order sweeps, each about ten
+    /// Gauss-Newton sweeps, after 106 Gauss-Newton ones), which the GPS
+    /// pipeline does not spend: there the Gauss-Newton stop was 1.6e-5
+    /// of J above the minimum (`bench ocp`, column "tight").
+    pub newton_tolerance: f64,
+    /// Most second-order steps after the Gauss-Newton test (each sweep
+    /// costs about ten Gauss-Newton sweeps); a solve that needs more ends
+    /// unconverged.
+    pub newton_iterations: usize,
     /// Lowest speed a trial trajectory may reach, m/s (the model divides by v).
     pub min_speed: f64,
     /// Length of ride each window keeps, m ([`super::window`]); 0 solves
@@ -215,6 +236,7 @@ impl Default for Params {
             drag: 0.15,
             power_max: 1200.0,
             brake_power_max: 10_000.0,
+            brake_engage: 0.02,
             power_rate_max: 50.0,
             steer_max: 0.52,
             steer_rate_max: 0.52,
@@ -253,6 +275,8 @@ impl Default for SolverSettings {
         SolverSettings {
             max_iterations: 100,
             tolerance: 1e-3,
+            newton_tolerance: 0.0,
+            newton_iterations: 200,
             min_speed: 0.5,
             window: 1000.0,
             direct_iterations: 40,
@@ -342,7 +366,9 @@ impl Params {
         let non_negative = [
             ("rolling_resistance", self.rolling_resistance),
             ("drag", self.drag),
+            ("brake_engage", self.brake_engage),
             ("weights.time", self.weights.time),
+            ("solver.newton_tolerance", self.solver.newton_tolerance),
             ("solver.window", self.solver.window),
             ("solver.window_overlap", self.solver.window_overlap),
         ];

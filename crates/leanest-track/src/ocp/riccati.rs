@@ -22,16 +22,38 @@
 //! The step is then rolled out through the nonlinear dynamics with the
 //! feedback `du = alpha k + K dx` (see [`super::solver`]), which keeps every
 //! iterate dynamically exact and stabilises the unstable roll mode in the
-//! forward pass. The same sweep carries the plain costate
-//! `lambda_k = gx + A^T lambda_{k+1}`, whose `gu + B^T lambda_{k+1}` is the
-//! exact gradient of the cost in `u_k`: its largest entry is the reported
-//! KKT (stationarity) residual.
+//! forward pass.
+//!
+//! **Newton (DDP).** With [`Hessian::Exact`] each stage's `H` is the exact
+//! Hessian of `l_k(z) + p_{k+1}^T F_k(z)` in `z = (x_k, u_k)`, with
+//! `p_{k+1}` the gradient of the next stage's quadratic cost-to-go (the
+//! recursion's own `p`): the second-order step of differential dynamic
+//! programming, which converges quadratically where Gauss-Newton, which
+//! drops the residuals' and the dynamics' curvature (`sum r grad^2 r`,
+//! `p^T grad^2 F`), converges linearly. (The plain costate `lambda_k = gx_k
+//! + A_k^T lambda_{k+1}`, the single-shooting multiplier, is no use here:
+//! propagated backwards through the unstable roll mode it grows
+//! exponentially, to 1e24 over the 300 m corner; `p` is the closed loop's,
+//! bounded by the feedback.) `H` is the forward difference of the exact
+//! gradient `G(z) = g_k(z) + [A_k B_k]^T(z) p_{k+1}` (both of which the
+//! stage already computes), step `sqrt(eps_mach) (1 + |z_i|)`,
+//! symmetrised: its error, of order `1e-8` relative, slows the quadratic
+//! convergence only below that level. It costs nine more Jacobian
+//! evaluations a stage, so the solver takes these steps only to finish
+//! ([`super::solver`]).
+//!
+//! Either way `qu = gu + B^T p_{k+1}` is the gradient of the model's cost
+//! in `u_k` with the later stages on their feedback laws: its largest
+//! entry is the reported stationarity residual (zero at a stationary
+//! point, where every feed-forward step is).
+
+use std::ops::AddAssign;
 
 use nalgebra::{SMatrix, SVector};
 
-use super::cost::{stage_sc, terminal};
+use super::cost::{stage_sc, terminal, Quadratic, NZ};
 use super::integrate::{step_jac_sc, Interval};
-use super::model::{Control, State, ALPHA, NU, NX};
+use super::model::{Control, JacU, JacX, State, ALPHA, NU, NX};
 use super::params::Params;
 use super::problem::Track;
 use super::solver::speed_ref;
@@ -54,6 +76,16 @@ pub struct Sweep {
     pub d2: f64,
     /// Largest |dJ/du_k| over the ride.
     pub gradient: f64,
+}
+
+/// The stage Hessians a sweep uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hessian {
+    /// The Gauss-Newton `2 J^T J` of the stage residuals (dynamics'
+    /// curvature dropped).
+    GaussNewton,
+    /// The exact Hessian of `l_k + p_{k+1}^T F_k` (module docs, DDP).
+    Exact,
 }
 
 /// Why a sweep failed.
@@ -107,8 +139,28 @@ impl Chol2 {
     }
 }
 
+/// The exact gradient `G(z) = g_k(z) + [A_k B_k]^T(z) lambda` of `l_k +
+/// lambda^T F_k` at `z = (x, u)`, with the stage's cost model and Jacobians.
+fn lagrangian_gradient(
+    x: &State,
+    u: &Control,
+    iv: &Interval,
+    v_ref: f64,
+    lambda: &SVector<f64, NX>,
+    p: &Params,
+) -> (SVector<f64, NZ>, Quadratic, JacX, JacU) {
+    let sc = x[ALPHA].sin_cos();
+    let (_, a, b) = step_jac_sc(x, u, iv, p, sc);
+    let q = stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc);
+    let mut g = q.g;
+    g.fixed_rows_mut::<NX>(0).add_assign(a.transpose() * lambda);
+    g.fixed_rows_mut::<NU>(NX).add_assign(b.transpose() * lambda);
+    (g, q, a, b)
+}
+
 /// Backward sweep about `(xs, us)` on `track`, whose intervals are `ivs`,
-/// writing the gains into `gains`.
+/// with the stage Hessians `hessian`, writing the gains into `gains`.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep(
     track: &Track,
     ivs: &[Interval],
@@ -116,6 +168,7 @@ pub fn sweep(
     us: &[Control],
     p: &Params,
     mu: f64,
+    hessian: Hessian,
     gains: &mut [Gain],
 ) -> Result<Sweep, Indefinite> {
     let nk = us.len();
@@ -125,19 +178,23 @@ pub fn sweep(
     let (mut d1, mut d2, mut gradient) = (0.0, 0.0, 0.0f64);
     for k in (0..nk).rev() {
         let iv = &ivs[k];
-        let sc = xs[k][ALPHA].sin_cos();
-        let (_, a, b) = step_jac_sc(&xs[k], &us[k], iv, p, sc);
         // The reference speed of the exact cost the rollouts evaluate.
-        let q = stage_sc(
-            &xs[k],
-            &us[k],
-            &iv.start,
-            speed_ref(track, k, p),
-            iv.h,
-            p,
-            true,
-            sc,
-        );
+        let v_ref = speed_ref(track, k, p);
+        let (g0, mut q, a, b) = lagrangian_gradient(&xs[k], &us[k], iv, v_ref, &pv, p);
+        if hessian == Hessian::Exact {
+            let mut hz = SMatrix::<f64, NZ, NZ>::zeros();
+            for i in 0..NZ {
+                let (mut xe, mut ue) = (xs[k], us[k]);
+                let zi = if i < NX { &mut xe[i] } else { &mut ue[i - NX] };
+                let z0 = *zi;
+                *zi += f64::EPSILON.sqrt() * (1.0 + z0.abs());
+                // The step as represented, (z + e) - z.
+                let de = *zi - z0;
+                let (ge, ..) = lagrangian_gradient(&xe, &ue, iv, v_ref, &pv, p);
+                hz.set_column(i, &((ge - g0) / de));
+            }
+            q.h = (hz + hz.transpose()) * 0.5;
+        }
         let hxx = q.h.fixed_view::<NX, NX>(0, 0);
         let hux = q.h.fixed_view::<NU, NX>(NX, 0);
         let huu = q.h.fixed_view::<NU, NU>(NX, NX);

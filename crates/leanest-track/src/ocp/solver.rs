@@ -11,16 +11,32 @@
 //!    for `alpha = 1, 1/2, ...` until the cost falls by at least a tenth of
 //!    the predicted `-(d1 alpha + d2 alpha^2 / 2)`; if no step is accepted the
 //!    Levenberg term mu grows tenfold and the sweep is repeated.
-//! 3. **Stop** when the predicted decrease of a full step falls below
-//!    `tolerance * max(J, 1)`; otherwise, after `max_iterations`, return
-//!    [`OcpError::NotConverged`] carrying the last iterate.
+//! 3. **Finish with Newton steps**: once the predicted decrease of a full
+//!    Gauss-Newton step falls below `tolerance * max(J, 1)`, the sweep
+//!    switches to the exact second-order (DDP) stage Hessians
+//!    ([`super::riccati::Hessian::Exact`]). Gauss-Newton converges only
+//!    linearly here (it drops the dynamics' curvature), so its predicted
+//!    decrease measures the step, not the distance to the optimum: on the
+//!    300 m corner it stopped at J = 7.25 where 4.26 is reachable
+//!    (`bench ocp`). With the exact Hessians the predicted decrease of the
+//!    full step, `-(d1 + d2 / 2) = g^T H^-1 g / 2` summed over the stages
+//!    (`g` the gradients `qu`, `H` the `Quu`), is the second-order
+//!    estimate of `J - J*`: a test of optimality. Without
+//!    `newton_tolerance` (0) the Gauss-Newton test is the stop.
+//! 4. **Stop** when the Newton step's predicted decrease falls below
+//!    `newton_tolerance * max(J, 1)` with the Hessian positive definite
+//!    and (next to) unregularised (`mu <= 1e-7`, a shift that changes the
+//!    step by under ~1e-4 of the controls' curvature); otherwise, after
+//!    `max_iterations` Gauss-Newton or `newton_iterations` Newton steps,
+//!    the solve ends unconverged and [`OcpError::NotConverged`] carries the
+//!    last iterate.
 
 use super::cost::{stage, stage_cost_sc, terminal};
 use super::integrate::{step_sc, Interval};
-use super::model::{admissible_cos, Control, State, ALPHA, DELTA, PHI, POWER, V};
+use super::model::{admissible_cos, drive, drive_inverse, Control, State, ALPHA, DELTA, PHI, POWER, V};
 use super::params::Params;
 use super::problem::Track;
-use super::riccati::{sweep, Gain};
+use super::riccati::{sweep, Gain, Hessian};
 use super::solution::{Convergence, Solution};
 use super::{Divergence, OcpError};
 
@@ -31,7 +47,7 @@ pub(super) fn speed_ref(track: &Track, k: usize, p: &Params) -> f64 {
 }
 
 /// The GPS speed cut to what the model can ride: `|W_n| <= 1` limits the
-/// braking force to `brake_power_max / v` and the drive to `power_max / v`,
+/// braking force to `-D(-1) / v` ([`drive`]) and the drive to `power_max / v`,
 /// so a backward pass caps the speed where the rider could not brake in
 /// time (`v_k^2 <= v_{k+1}^2 + 2 h a_brake`) and a forward pass where it
 /// could not accelerate. With the paper's 1200 W at 13 m/s the rider brakes
@@ -60,7 +76,7 @@ fn reachable_speed(track: &Track, p: &Params) -> Vec<f64> {
     }
     for k in (0..nk).rev() {
         let vn = v[k + 1];
-        let dec = (p.brake_power_max / vn + resist(k + 1, vn)) / m;
+        let dec = (-drive(-1.0, p).0 / vn + resist(k + 1, vn)) / m;
         let cap = (vn * vn + 2.0 * h * dec).max(vmin * vmin).sqrt();
         v[k] = v[k].min(cap);
     }
@@ -92,16 +108,11 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
             p.mass * p.gravity * (p.rolling_resistance * road.slope.cos() + road.slope.sin())
                 + p.drag * v * v;
         let force = p.mass * acc + resist;
-        let scale = if force >= 0.0 {
-            p.power_max
-        } else {
-            p.brake_power_max
-        };
         let mut x = State::zeros();
         x[V] = v;
         x[DELTA] = (kappa * p.wheelbase / p.steer_max).clamp(-1.0, 1.0);
         x[PHI] = v * v * kappa / p.gravity;
-        x[POWER] = (force * v / scale).clamp(-1.0, 1.0);
+        x[POWER] = drive_inverse(force * v, p).clamp(-1.0, 1.0);
         xs.push(x);
     }
     let mut x0 = State::zeros();
@@ -214,7 +225,18 @@ pub(super) fn solve_stage(
     let mut mu = 1e-9;
     // Feedback-only rollout about the (dynamically inexact) guess.
     let (mut xs, mut us, mut j) = loop {
-        if sweep(track, &ivs, &guess_x, &guess_u, p, mu, &mut gains).is_ok() {
+        if sweep(
+            track,
+            &ivs,
+            &guess_x,
+            &guess_u,
+            p,
+            mu,
+            Hessian::GaussNewton,
+            &mut gains,
+        )
+        .is_ok()
+        {
             if let Some(r) = rollout(
                 track,
                 &ivs,
@@ -241,12 +263,19 @@ pub(super) fn solve_stage(
         predicted_decrease: f64::INFINITY,
         kkt_residual: f64::INFINITY,
     };
-    for it in 1..=p.solver.max_iterations {
-        let sw = match sweep(track, &ivs, &xs, &us, p, mu, &mut gains) {
+    let mut hessian = Hessian::GaussNewton;
+    let (mut gn_steps, mut newton_steps) = (0, 0);
+    for it in 1.. {
+        let sw = match sweep(track, &ivs, &xs, &us, p, mu, hessian, &mut gains) {
             Ok(s) => s,
             Err(_) => {
                 mu = (mu * 10.0).max(1e-6);
                 if mu > 1e8 {
+                    // The Newton steps only finish a Gauss-Newton solve:
+                    // its iterate stands, unconverged.
+                    if hessian == Hessian::Exact {
+                        break;
+                    }
                     return Err(OcpError::Diverged(Divergence::Indefinite));
                 }
                 continue;
@@ -260,9 +289,33 @@ pub(super) fn solve_stage(
             predicted_decrease: predicted,
             kkt_residual: sw.gradient / track.mesh,
         };
-        if predicted <= p.solver.tolerance * j.max(1.0) {
-            last.converged = true;
-            break;
+        let level = j.max(1.0);
+        match hessian {
+            Hessian::GaussNewton if predicted <= p.solver.tolerance * level => {
+                if p.solver.newton_tolerance <= 0.0 {
+                    last.converged = true;
+                    break;
+                }
+                hessian = Hessian::Exact;
+                mu = 1e-9;
+                continue;
+            }
+            Hessian::Exact => {
+                if predicted <= p.solver.newton_tolerance * level && mu <= 1e-7 {
+                    last.converged = true;
+                    break;
+                }
+                newton_steps += 1;
+                if newton_steps > p.solver.newton_iterations {
+                    break;
+                }
+            }
+            Hessian::GaussNewton => {
+                gn_steps += 1;
+                if gn_steps > p.solver.max_iterations {
+                    break;
+                }
+            }
         }
         let mut alpha = 1.0;
         let mut accepted = false;
@@ -284,6 +337,9 @@ pub(super) fn solve_stage(
         } else {
             mu = (mu * 10.0).max(1e-6);
             if mu > 1e8 {
+                if hessian == Hessian::Exact {
+                    break;
+                }
                 return Err(OcpError::Diverged(Divergence::LineSearch {
                     iteration: it,
                     cost: j,

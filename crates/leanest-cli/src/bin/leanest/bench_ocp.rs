@@ -57,8 +57,10 @@ pub struct Args {
     /// default 1e-3 stops where a step predicts under 0.1 % of J).
     #[arg(long, default_value_t = 1e-3)]
     pub tolerance: f64,
-    /// The tight tolerance of the second Rust solve (columns "tight").
-    #[arg(long, default_value_t = 1e-9)]
+    /// The second Rust solve (columns "tight") finishes the first's
+    /// Gauss-Newton solve with second-order (DDP) steps until one
+    /// predicts under this fraction of J (`solver.newton_tolerance`).
+    #[arg(long, default_value_t = 1e-10)]
     pub tight_tolerance: f64,
     /// Rust solves per problem; the fastest is timed.
     #[arg(long, default_value_t = 3)]
@@ -262,12 +264,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         )?;
         let a = answer.problems.first().context("no answer")?;
         let mut got = compare::compare(d, a);
-        // The same problem to a tight tolerance: how far the shipped
-        // stopping test stops from the optimum.
+        // The same problem finished with second-order steps to a tight
+        // tolerance: how far the shipped stopping test stops from the
+        // local minimum it is in.
         let mut tight = d.clone();
-        tight.params.solver.tolerance = args.tight_tolerance;
-        tight.params.solver.max_iterations = 20_000;
-        tight.params.solver.direct_iterations = 20_000;
+        tight.params.solver.newton_tolerance = args.tight_tolerance;
+        tight.params.solver.newton_iterations = 1000;
         tight.solve()?;
         compare::with_tight(&mut got, tight.rust.as_ref().context("solved")?);
         rows.extend(got);
