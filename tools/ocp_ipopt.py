@@ -304,6 +304,9 @@ class Nlp:
                 "print_level": opts.print_level,
                 "sb": "yes",
                 **({"mu_strategy": "adaptive"} if opts.adaptive else {}),
+                # A start at a solution: a small barrier does not push the
+                # iterate off it before the first step.
+                **({"mu_init": opts.mu_init} if opts.mu_init else {}),
             },
         }
         self.solver = ca.nlpsol("ipopt", "ipopt", nlp, o)
@@ -404,6 +407,7 @@ def main(argv=None):
     ap.add_argument("--max-iter", type=int, default=3000)
     ap.add_argument("--print-level", type=int, default=0)
     ap.add_argument("--adaptive", action="store_true", help="IPOPT's adaptive barrier update")
+    ap.add_argument("--mu-init", type=float, default=None, help="IPOPT's initial barrier parameter (default its 0.1)")
     ap.add_argument(
         "--formulation",
         choices=["slack", "penalty"],

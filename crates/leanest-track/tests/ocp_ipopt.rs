@@ -118,3 +118,38 @@ fn ipopt_runs_on_the_corner_and_its_cost_is_ours() {
         "{r:?}"
     );
 }
+
+/// The 300 m corner solved by ours to its local minimum (the second-order
+/// finish, `newton_tolerance` 1e-10) and IPOPT started there: a minimum of
+/// the same smooth problem for both, so IPOPT converges where it starts
+/// and the two agree to IPOPT's own tolerance (1e-8 on the KKT
+/// conditions): the cost to 1e-6 relative, the roll to 0.01 deg. (From
+/// other starts the two can end in different local minima; README.)
+#[test]
+fn ipopt_confirms_our_minimum_on_the_corner() {
+    if !casadi_or_skip() {
+        return;
+    }
+    let track = corner_300m(0.5).expect("track");
+    let mut p = Params::default();
+    p.solver.newton_tolerance = 1e-10;
+    let mut d = ProblemDump::from_track("corner 300 m", &track, &p);
+    d.solve().expect("solve");
+    assert!(d.rust.as_ref().expect("solved").converged);
+    let out = run_ipopt(
+        std::slice::from_ref(&d),
+        &tmp("corner-min.json"),
+        &tmp("corner-min-out.json"),
+        // IPOPT's default barrier start (0.1) pushes the iterate off the
+        // solution it starts at (into a neighbouring minimum 0.8 % lower,
+        // 1.1 deg of roll away): a start at a solution needs a small one.
+        &["--starts", "rust", "--max-iter", "200", "--mu-init", "1e-9"],
+    )
+    .expect("script");
+    let rows = compare(&d, &out.problems[0]);
+    let r = &rows[0];
+    println!("{r:?}");
+    assert_eq!(r.ipopt_status, "Solve_Succeeded", "{r:?}");
+    assert!(r.rel_cost_diff.abs() <= 1e-6, "{r:?}");
+    assert!(r.max_roll_diff_deg <= 0.01, "{r:?}");
+}

@@ -23,7 +23,9 @@ fn newton_finishes_at_a_stationary_point() {
         },
         ..p
     };
-    let g = solve(&track, &gn_only, &mut |_, _| {}).expect("solved").convergence;
+    let g = solve(&track, &gn_only, &mut |_, _| {})
+        .expect("solved")
+        .convergence;
     println!("GN only: {g:?}");
     // Gauss-Newton stops where its step predicts under 1e-3 J; the
     // second-order steps go on down to the stationary point.

@@ -23,8 +23,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::model::{
-    acc_lat, acc_long, drive, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX, PHI,
-    PHI_DOT, POWER, V,
+    acc_lat, acc_long, drive, power_cap, s_dot_sc, Control, Road, State, ALPHA, DELTA, N, NU, NX,
+    PHI, PHI_DOT, POWER, V,
 };
 use super::params::Params;
 

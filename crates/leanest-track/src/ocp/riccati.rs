@@ -154,7 +154,8 @@ fn lagrangian_gradient(
     let q = stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc);
     let mut g = q.g;
     g.fixed_rows_mut::<NX>(0).add_assign(a.transpose() * lambda);
-    g.fixed_rows_mut::<NU>(NX).add_assign(b.transpose() * lambda);
+    g.fixed_rows_mut::<NU>(NX)
+        .add_assign(b.transpose() * lambda);
     (g, q, a, b)
 }
 

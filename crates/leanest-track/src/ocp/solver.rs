@@ -33,7 +33,9 @@
 
 use super::cost::{stage, stage_cost_sc, terminal};
 use super::integrate::{step_sc, Interval};
-use super::model::{admissible_cos, drive, drive_inverse, Control, State, ALPHA, DELTA, PHI, POWER, V};
+use super::model::{
+    admissible_cos, drive, drive_inverse, Control, State, ALPHA, DELTA, PHI, POWER, V,
+};
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain, Hessian};
@@ -307,12 +309,15 @@ pub(super) fn solve_stage(
                 }
                 newton_steps += 1;
                 if newton_steps > p.solver.newton_iterations {
+                    // This sweep only found the budget spent.
+                    last.iterations -= 1;
                     break;
                 }
             }
             Hessian::GaussNewton => {
                 gn_steps += 1;
                 if gn_steps > p.solver.max_iterations {
+                    last.iterations -= 1;
                     break;
                 }
             }

@@ -47,7 +47,8 @@ pub struct Args {
     /// Only the problems whose name contains one of these.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
-    /// IPOPT's starts: warm (the Rust solver's warm start), cold.
+    /// IPOPT's starts: warm (the Rust solver's warm start), cold, rust
+    /// (the Rust solution).
     #[arg(long, default_value = "warm,cold")]
     pub starts: String,
     /// IPOPT's iteration limit.
@@ -62,6 +63,17 @@ pub struct Args {
     /// predicts under this fraction of J (`solver.newton_tolerance`).
     #[arg(long, default_value_t = 1e-10)]
     pub tight_tolerance: f64,
+    /// Finish the compared Rust solve with second-order (DDP) steps to
+    /// this tolerance (`solver.newton_tolerance`; 0, the default, is the
+    /// shipped Gauss-Newton stop). With `--starts rust`, IPOPT then
+    /// starts from that solution: whether both call it a minimum.
+    #[arg(long, default_value_t = 0.0)]
+    pub newton_tolerance: f64,
+    /// IPOPT's initial barrier parameter (its default 0.1 when not
+    /// given). Started at a solution (`--starts rust`), 1e-9 keeps the
+    /// barrier from pushing the iterate off it before the first step.
+    #[arg(long)]
+    pub mu_init: Option<f64>,
     /// Rust solves per problem; the fastest is timed.
     #[arg(long, default_value_t = 3)]
     pub repeat: usize,
@@ -234,6 +246,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let mut rows: Vec<Row> = Vec::new();
     for (i, d) in problems.iter_mut().enumerate() {
         d.params.solver.tolerance = args.tolerance;
+        d.params.solver.newton_tolerance = args.newton_tolerance;
+        d.params.solver.newton_iterations = d.params.solver.newton_iterations.max(1000);
         d.params.solver.max_iterations = d.params.solver.max_iterations.max(1000);
         // The fastest of `repeat` solves (the machine may be shared).
         let mut best: Option<f64> = None;
@@ -256,12 +270,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         let dump = args.out_dir.join(format!("problem-{i}.json"));
         let out = args.out_dir.join(format!("ipopt-{i}.json"));
         let max_iter = args.max_iter.to_string();
-        let answer = compare::run_ipopt(
-            std::slice::from_ref(d),
-            &dump,
-            &out,
-            &["--starts", &args.starts, "--max-iter", &max_iter],
-        )?;
+        let mu_init = args.mu_init.map(|m| m.to_string());
+        let mut script_args = vec!["--starts", &args.starts, "--max-iter", &max_iter];
+        if let Some(m) = &mu_init {
+            script_args.extend(["--mu-init", m.as_str()]);
+        }
+        let answer = compare::run_ipopt(std::slice::from_ref(d), &dump, &out, &script_args)?;
         let a = answer.problems.first().context("no answer")?;
         let mut got = compare::compare(d, a);
         // The same problem finished with second-order steps to a tight
