@@ -1,7 +1,9 @@
 //! The Rust solver's problem as CasADi states it (`tools/ocp_ipopt.py`):
 //! the NLP's cost at the Rust solution is the Rust cost to 1e-9, and on
 //! the 300 m corner IPOPT reaches the same optimum. Skipped, with the
-//! reason printed, when the Python interpreter cannot import casadi.
+//! reason printed, when the Python interpreter cannot import casadi,
+//! unless CI said it installed it (`.ci/run` sets
+//! `LEANEST_EXPECT_CASADI=1` under `CI=true`): then they fail.
 
 use leanest_track::ocp::compare::{casadi_available, compare, corner_300m, run_ipopt};
 use leanest_track::ocp::dump::ProblemDump;
@@ -14,14 +16,31 @@ fn corner() -> ProblemDump {
     d
 }
 
+/// Whether casadi can be used; prints why not, and panics if CI installed
+/// it and it still cannot be imported.
+fn casadi_or_skip() -> bool {
+    match casadi_available() {
+        Ok(_) => true,
+        Err(why) => {
+            let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+            let expected = std::env::var("LEANEST_EXPECT_CASADI").is_ok_and(|v| v == "1");
+            assert!(
+                !(ci && expected),
+                "CI installed casadi, yet it cannot be used: {why}"
+            );
+            println!("skipped: {why}");
+            false
+        }
+    }
+}
+
 fn tmp(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("leanest-ocp-ipopt-{}-{name}", std::process::id()))
 }
 
 #[test]
 fn python_cost_is_the_rust_cost() {
-    if let Err(why) = casadi_available() {
-        println!("skipped: {why}");
+    if !casadi_or_skip() {
         return;
     }
     // A rider on a grade, off the path and pedalling hard enough that the
@@ -70,8 +89,7 @@ fn python_cost_is_the_rust_cost() {
 /// reaches the optimum is `bench ocp`'s question (README).
 #[test]
 fn ipopt_runs_on_the_corner_and_its_cost_is_ours() {
-    if let Err(why) = casadi_available() {
-        println!("skipped: {why}");
+    if !casadi_or_skip() {
         return;
     }
     let d = corner();
@@ -99,4 +117,39 @@ fn ipopt_runs_on_the_corner_and_its_cost_is_ours() {
         r.max_roll_diff_deg.is_finite() && r.max_speed_diff.is_finite(),
         "{r:?}"
     );
+}
+
+/// The 300 m corner solved by ours to its local minimum (the second-order
+/// finish, `newton_tolerance` 1e-10) and IPOPT started there: a minimum of
+/// the same smooth problem for both, so IPOPT converges where it starts
+/// and the two agree to IPOPT's own tolerance (1e-8 on the KKT
+/// conditions): the cost to 1e-6 relative, the roll to 0.01 deg. (From
+/// other starts the two can end in different local minima; README.)
+#[test]
+fn ipopt_confirms_our_minimum_on_the_corner() {
+    if !casadi_or_skip() {
+        return;
+    }
+    let track = corner_300m(0.5).expect("track");
+    let mut p = Params::default();
+    p.solver.newton_tolerance = 1e-10;
+    let mut d = ProblemDump::from_track("corner 300 m", &track, &p);
+    d.solve().expect("solve");
+    assert!(d.rust.as_ref().expect("solved").converged);
+    let out = run_ipopt(
+        std::slice::from_ref(&d),
+        &tmp("corner-min.json"),
+        &tmp("corner-min-out.json"),
+        // IPOPT's default barrier start (0.1) pushes the iterate off the
+        // solution it starts at (into a neighbouring minimum 0.8 % lower,
+        // 1.1 deg of roll away): a start at a solution needs a small one.
+        &["--starts", "rust", "--max-iter", "200", "--mu-init", "1e-9"],
+    )
+    .expect("script");
+    let rows = compare(&d, &out.problems[0]);
+    let r = &rows[0];
+    println!("{r:?}");
+    assert_eq!(r.ipopt_status, "Solve_Succeeded", "{r:?}");
+    assert!(r.rel_cost_diff.abs() <= 1e-6, "{r:?}");
+    assert!(r.max_roll_diff_deg <= 0.01, "{r:?}");
 }
