@@ -33,6 +33,17 @@ pub enum LogError {
         message: String,
     },
 
+    /// A CSV log's metadata sidecar (`EST.csv.json`) is not a JSON object of strings.
+    #[error("{file}, line {line}: not a metadata sidecar: {message}")]
+    Sidecar {
+        /// Sidecar file name.
+        file: String,
+        /// Line where the JSON parser stopped.
+        line: u64,
+        /// The parser's message.
+        message: String,
+    },
+
     /// The csv parser rejected the input (for instance invalid UTF-8).
     #[error("{file}{}: not a readable CSV: {message}", line.map_or(String::new(), |l| format!(", line {l}")))]
     Csv {

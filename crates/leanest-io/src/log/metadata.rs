@@ -11,7 +11,8 @@
 //!
 //! Keys a command adds through [`Metadata`]: `leanest.source` (input file),
 //! `leanest.method`, `leanest.param.NAME` (one per method parameter), or any
-//! key of its own. CSV logs have no place for metadata and ignore it.
+//! key of its own. A CSV log file gets the same keys in a JSON sidecar
+//! ([`sidecar_path`](super::sidecar_path)).
 
 /// Key of the software version.
 pub const KEY_VERSION: &str = "leanest.version";

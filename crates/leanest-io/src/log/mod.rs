@@ -11,7 +11,8 @@
 //!
 //! A path ending in `.parquet` is read and written as Apache Parquet instead
 //! of CSV ([`LogFormat`]), with units, version and the method's parameters
-//! in the footer's key-value metadata ([`Metadata`]).
+//! in the footer's key-value metadata ([`Metadata`]); a CSV file gets the
+//! same keys in a sidecar `PATH.json` ([`sidecar_path`], [`read_metadata`]).
 
 mod error;
 mod lines;
@@ -21,6 +22,7 @@ mod metadata;
 mod parquet_read;
 mod parquet_write;
 mod read;
+mod sidecar;
 mod summary;
 pub mod units;
 mod write;
@@ -33,6 +35,7 @@ pub use mapping::{ColumnMapping, ColumnSource};
 pub use metadata::{Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX, UNIT_PREFIX};
 pub use parquet_write::PARQUET_ROW_GROUP_ROWS;
 pub use read::{LogReader, Row};
+pub use sidecar::{read_metadata, sidecar_path};
 pub use summary::{ColumnSummary, LogSummary};
 pub use write::{format_value, LogFormat, LogWriter};
 
@@ -230,14 +233,15 @@ impl Log {
     }
 
     /// Write the log to the file `path` (created or truncated): Parquet when
-    /// it ends in `.parquet`, recording [`Log::source`] as `leanest.source`;
-    /// CSV otherwise.
+    /// it ends in `.parquet`, CSV with a metadata sidecar otherwise; either
+    /// records [`Log::source`] as `leanest.source`.
     pub fn write_path(&self, path: impl AsRef<Path>) -> Result<(), LogError> {
         self.write_path_with(path, &Metadata::new())
     }
 
     /// As [`Log::write_path`], adding `metadata` (method, parameters...) to
-    /// a Parquet file's footer; its keys win over the defaults.
+    /// a Parquet file's footer or a CSV's sidecar; its keys win over the
+    /// defaults.
     pub fn write_path_with(
         &self,
         path: impl AsRef<Path>,

@@ -7,16 +7,19 @@
 //!
 //! [`LogWriter::create`] writes Parquet instead when the path ends in
 //! `.parquet` (see [`super::parquet_write`] for the schema), with
-//! [`Metadata`] in its footer.
+//! [`Metadata`] in its footer. A CSV made by [`LogWriter::create`] gets the
+//! same metadata in a sidecar `PATH.json` ([`super::sidecar`]), written on
+//! [`LogWriter::flush`].
 
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::error::LogError;
 use super::metadata::Metadata;
 use super::parquet_write::ParquetSink;
+use super::sidecar::write_sidecar;
 
 /// The on-disk format of a log, chosen by the file's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,6 +66,9 @@ pub struct LogWriter<W: Write> {
     rows: u64,
     prev_t: f64,
     cell: String,
+    /// A CSV file's path and the metadata for its sidecar (none for a CSV
+    /// written to a stream, which has no path to put a sidecar beside).
+    sidecar: Option<(PathBuf, Metadata)>,
 }
 
 impl LogWriter<BufWriter<File>> {
@@ -83,7 +89,11 @@ impl LogWriter<BufWriter<File>> {
             error,
         })?;
         match format {
-            LogFormat::Csv => Self::with_name(BufWriter::new(f), &file, names),
+            LogFormat::Csv => {
+                let mut w = Self::with_name(BufWriter::new(f), &file, names)?;
+                w.sidecar = Some((path.to_path_buf(), Metadata::standard(names)));
+                Ok(w)
+            }
             LogFormat::Parquet => {
                 let sink = ParquetSink::new(BufWriter::new(f), &file, names)?;
                 Ok(Self {
@@ -93,6 +103,7 @@ impl LogWriter<BufWriter<File>> {
                     rows: 0,
                     prev_t: f64::NAN,
                     cell: String::new(),
+                    sidecar: None,
                 })
             }
         }
@@ -118,6 +129,7 @@ impl<W: Write> LogWriter<W> {
             rows: 0,
             prev_t: f64::NAN,
             cell: String::with_capacity(32),
+            sidecar: None,
         })
     }
 
@@ -181,9 +193,9 @@ impl<W: Write> LogWriter<W> {
         }
     }
 
-    /// Add one key-value pair to the file's metadata (Parquet footer; a CSV
-    /// log has no place for it and ignores it). See [`Metadata`] for the
-    /// conventional keys.
+    /// Add one key-value pair to the file's metadata (Parquet footer, or
+    /// the sidecar of a CSV file; a CSV stream has no place for it and
+    /// ignores it). See [`Metadata`] for the conventional keys.
     pub fn with_metadata(mut self, key: impl Into<String>, value: impl Into<String>) -> Self {
         self.add_metadata(&Metadata::new().with(key, value));
         self
@@ -193,6 +205,9 @@ impl<W: Write> LogWriter<W> {
     pub fn add_metadata(&mut self, metadata: &Metadata) {
         if let Sink::Parquet(p) = &mut self.sink {
             p.metadata_mut().extend(metadata);
+        }
+        if let Some((_, m)) = &mut self.sidecar {
+            m.extend(metadata);
         }
     }
 
@@ -207,14 +222,20 @@ impl<W: Write> LogWriter<W> {
 
     /// Flush buffered output to the destination. For Parquet this writes the
     /// last row group and the footer, which ends the file: a row written
-    /// after it is an error.
+    /// after it is an error. A CSV file's sidecar is (re)written each time.
     pub fn flush(&mut self) -> Result<(), LogError> {
         match &mut self.sink {
-            Sink::Csv(csv) => csv.flush().map_err(|error| LogError::Io {
-                file: self.file.clone(),
-                action: "write",
-                error,
-            }),
+            Sink::Csv(csv) => {
+                csv.flush().map_err(|error| LogError::Io {
+                    file: self.file.clone(),
+                    action: "write",
+                    error,
+                })?;
+                match &self.sidecar {
+                    Some((path, m)) => write_sidecar(path, m),
+                    None => Ok(()),
+                }
+            }
             Sink::Parquet(p) => p.finish(),
         }
     }

@@ -196,7 +196,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ));
     }
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
-    // What made these numbers travels with them (Parquet footer; CSV has no place for it).
+    // What made these numbers travels with them (Parquet footer, or the CSV's sidecar).
     writer.add_metadata(
         &Metadata::new()
             .source(args.log.display().to_string())
