@@ -2,7 +2,7 @@
 //!
 //! Scoring estimates against a reference ([`evaluate`]), the HTML report
 //! ([`report`]), the benchmarks ([`bench`](mod@bench)) and the GPS-against-IMU
-//! reference ([`gps_reference`]), and the demo's work apart from its
+//! reference ([`gps_reference`]), lap timing ([`laps`]), and the demo's work apart from its
 //! printing ([`demo`]).
 //!
 //! ```
@@ -25,4 +25,5 @@ pub mod bench;
 pub mod demo;
 pub mod evaluate;
 pub mod gps_reference;
+pub mod laps;
 pub mod report;

@@ -22,21 +22,21 @@ fn a_simulated_ride_reports_with_every_chart_drawn_and_nothing_external() {
         ..Default::default()
     });
     assert!(html.starts_with("<!DOCTYPE html>"));
-    for forbidden in ["<script", "http://", "https://", "@import", "url("] {
-        // The SVG namespace is the one allowed URI: it is an identifier, not a fetch.
-        let n = html.matches(forbidden).count()
-            - if forbidden == "http://" {
-                html.matches("http://www.w3.org/2000/svg").count()
-            } else {
-                0
-            };
-        assert_eq!(n, 0, "report must be self-contained, found {forbidden}");
+    // Nothing is fetched: no element loads a file, no style imports one,
+    // no script asks the network.
+    for forbidden in [
+        "<script src", "<link", "<img", "<iframe", "@import", "url(", "fetch(",
+        "XMLHttpRequest", "WebSocket",
+    ] {
+        assert!(!html.contains(forbidden), "report must be self-contained, found {forbidden}");
     }
+    // uPlot is inlined with its licence.
+    assert!(html.contains("var uPlot=") && html.contains("The MIT License"));
     for section in [
-        "Roll",
+        "Plots",
         "Track, coloured by lean",
         "g-g diagram",
-        "Lean histogram",
+        "Lean histogram, cornering only",
         "Corners",
         "Scores",
     ] {
@@ -47,6 +47,18 @@ fn a_simulated_ride_reports_with_every_chart_drawn_and_nothing_external() {
     }
     assert!(html.matches("<path").count() >= 10, "charts drew lines");
     assert!(!html.contains("no data for this chart"));
+    // The plots' data: one JSON object with a roll panel.
+    let json = html
+        .split("<script type=\"application/json\" id=\"leanest-data\">")
+        .nth(1)
+        .and_then(|r| r.split("</script>").next())
+        .expect("the plots' data");
+    let v: serde_json::Value = serde_json::from_str(json).expect("valid JSON");
+    let panels = v["panels"].as_array().unwrap();
+    assert!(panels.iter().any(|p| p["id"] == "roll"), "{panels:?}");
+    let rows = v["rows"].as_u64().unwrap() as usize;
+    assert_eq!(v["t"].as_array().unwrap().len(), rows);
+    assert_eq!(v["mx"].as_array().unwrap().len(), rows, "a map position per row");
 }
 
 #[test]
@@ -81,7 +93,7 @@ fn with_a_truth_log_the_corner_table_counts_on_the_files_clock() {
     let cell = |html: &str| {
         // The first data row's start cell.
         let row = html
-            .split("<tr><td>1</td><td>")
+            .split("data-corner=\"1\"><td>1</td><td>")
             .nth(1)
             .expect("a corner row");
         row.split("</td>").next().unwrap().parse::<f64>().unwrap()

@@ -14,6 +14,10 @@ pub struct Corner {
     pub end: f64,
     /// Roll of largest magnitude, rad (sign gives the side).
     pub peak_roll: f64,
+    /// Row of the log at the largest roll (the apex as the lean sees it).
+    pub peak_index: usize,
+    /// Largest |acc_lat| in the corner, m/s² (if the log has `acc_lat`).
+    pub max_acc_lat: Option<f64>,
     /// Speed at the start, m/s (if the log has a speed).
     pub entry_speed: Option<f64>,
     /// Speed at the end, m/s.
@@ -55,9 +59,16 @@ pub fn find_corners(
             b += 1;
         }
         if t[b] - t[a] >= min_duration {
-            let peak = (a..=b)
-                .map(|i| r[i])
-                .fold(0.0f64, |m, v| if v.abs() > m.abs() { v } else { m });
+            let peak_index = (a..=b)
+                .max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs()))
+                .unwrap_or(a);
+            let max_acc_lat = log.column("acc_lat").and_then(|c| {
+                c[a..=b]
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .map(|v| v.abs())
+                    .reduce(f64::max)
+            });
             let sp = |i: usize| speed.map(|s| s[i]).filter(|v| v.is_finite());
             let min_speed = speed.and_then(|s| {
                 s[a..=b]
@@ -69,7 +80,9 @@ pub fn find_corners(
             out.push(Corner {
                 start: t[a],
                 end: t[b],
-                peak_roll: peak,
+                peak_roll: r[peak_index],
+                peak_index,
+                max_acc_lat,
                 entry_speed: sp(a),
                 exit_speed: sp(b),
                 min_speed,

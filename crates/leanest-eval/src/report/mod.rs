@@ -1,28 +1,38 @@
-//! One self-contained HTML report of an estimate: no script, no network, no
-//! font file; SVG charts drawn here, CSS inline, readable on a phone.
+//! One self-contained HTML report of an estimate: one file, no network,
+//! no font file; the plots are drawn by uPlot (inlined with its licence,
+//! see [`assets`]) and the tables and static charts are HTML and SVG.
 //!
 //! What it shows, where the data allows: a header (files, method, its
-//! parameters, software version), scores against a reference, roll against
-//! time with the reference and the error, the track on a local map plane
-//! coloured by lean, the g-g diagram with the friction ellipse, a histogram
-//! of lean, the corner table and a benchmark table.
+//! parameters, software version), scores against a reference, linked
+//! zoomable plots of speed, elevation, slope, accelerations and roll (with
+//! its `roll_std` band and the `source` of each fix as a background), the
+//! track on a local map plane coloured by lean with a cursor linked to the
+//! plots and the corners numbered, the laps, the g-g diagram with the
+//! friction ellipse, a histogram of lean while cornering, the corner
+//! catalogue and a benchmark table.
+//!
+//! Drawing is decimated ([`rows`]); numbers never are.
 
+mod assets;
+mod corner_table;
 mod corners;
+mod interactive;
+mod lap_table;
+mod map;
 mod motion;
+pub mod rows;
 pub mod svg;
 mod tables;
 
+pub use corner_table::CORNER_THRESHOLD_DEG;
 pub use corners::{find_corners, Corner};
+pub use motion::CORNERING_DEG;
 
-use crate::evaluate::{align, evaluate, EvalOptions};
+use crate::evaluate::{evaluate, EvalOptions};
 use leanest_io::log::Log;
-use motion::{gg_section, histogram_section, map_section};
+use motion::{gg_section, histogram_section};
 use std::fmt::Write;
-use svg::{Axes, Series};
-use tables::{corner_section, markdown_table, scores_section};
-
-/// Largest number of points drawn per series (min/max decimation keeps peaks).
-const MAX_POINTS: usize = 3000;
+use tables::{markdown_table, scores_section};
 
 /// What goes into a report.
 #[derive(Debug, Clone, Default)]
@@ -43,52 +53,16 @@ pub struct ReportInput<'a> {
     pub mu: (f64, f64),
     /// Warm-up excluded from the scores, s.
     pub warmup: f64,
+    /// Start/finish line, ends as (latitude, longitude) in degrees (from a
+    /// track plan); without it laps are timed on a line found from the
+    /// track, if it is a circuit.
+    pub start_line: Option<((f64, f64), (f64, f64))>,
 }
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
-}
-
-/// Indices to draw for a series of `n` points: all of them, or per bucket the
-/// first, the minimum and the maximum of `y` (so spikes survive).
-fn decimate(y: &[f64]) -> Vec<usize> {
-    let n = y.len();
-    if n <= MAX_POINTS {
-        return (0..n).collect();
-    }
-    let bucket = n.div_ceil(MAX_POINTS / 3);
-    let mut idx = Vec::with_capacity(MAX_POINTS + 3);
-    for start in (0..n).step_by(bucket) {
-        let end = (start + bucket).min(n);
-        let (mut lo, mut hi) = (start, start);
-        for i in start..end {
-            if y[i] < y[lo] {
-                lo = i;
-            }
-            if y[i] > y[hi] {
-                hi = i;
-            }
-        }
-        let mut three = [start, lo, hi];
-        three.sort_unstable();
-        for i in three {
-            if idx.last() != Some(&i) {
-                idx.push(i);
-            }
-        }
-    }
-    idx
-}
-
-fn series<'a>(label: &'a str, colour: &'a str, t: &[f64], y: &[f64], scale: f64) -> Series<'a> {
-    let idx = decimate(y);
-    Series {
-        label,
-        colour,
-        points: idx.into_iter().map(|i| (t[i], y[i] * scale)).collect(),
-    }
 }
 
 /// A log's time axis in this report: with a truth log, the input log's own
@@ -114,67 +88,6 @@ fn reference<'a>(input: &ReportInput<'a>, name: &str) -> Option<(&'a [f64], &'a 
     }
     None
 }
-
-fn roll_section(input: &ReportInput, out: &mut String) {
-    let Some(est) = input.est else { return };
-    let deg = 1f64.to_degrees();
-    let mut lines = Vec::new();
-    if let Some(roll) = est.column("roll") {
-        lines.push(series("estimate", "#1f5fbf", axis(input, est), roll, deg));
-    }
-    let reference = reference(input, "roll");
-    if let Some((t, r)) = reference {
-        lines.push(series("reference", "#222", t, r, deg));
-    }
-    if lines.is_empty() {
-        return;
-    }
-    let _ = write!(
-        out,
-        "<h2>Roll</h2>{}",
-        svg::line_chart(
-            &lines,
-            &Axes {
-                x_label: "t [s]",
-                y_label: "roll [deg]",
-                equal: false
-            }
-        )
-    );
-    if let (Some(roll), Some((rt, r))) = (est.column("roll"), reference) {
-        let a = align(
-            axis(input, est),
-            roll,
-            rt,
-            r,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            false,
-        );
-        if !a.t.is_empty() {
-            let e = series("error", "#c0392b", &a.t, &a.err, deg);
-            let _ = write!(
-                out,
-                "{}",
-                svg::line_chart(
-                    &[e],
-                    &Axes {
-                        x_label: "t [s]",
-                        y_label: "roll error [deg]",
-                        equal: false
-                    }
-                )
-            );
-        }
-    }
-}
-
-const STYLE: &str = "body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;margin:0 auto;max-width:980px;padding:12px;color:#222}\
-h1{font-size:1.4em;margin:.2em 0}h2{font-size:1.1em;margin:1.2em 0 .3em;border-bottom:1px solid #ddd}\
-.chart{width:100%;height:auto;background:#fff}.grid{stroke:#eee;stroke-width:1}.frame{fill:none;stroke:#888}\
-.tick{font-size:11px;fill:#555}.label{font-size:12px;fill:#333}.legend{font-size:11px;fill:#333}\
-table{border-collapse:collapse;font-size:.85em}td,th{border:1px solid #ddd;padding:3px 6px;text-align:right}th{background:#f4f4f4}\
-.scroll{overflow-x:auto}.meta td{text-align:left}.note{font-size:.85em;color:#555;margin:0}";
 
 /// The sections of one report: header, scores, plots, tables.
 fn body(input: &ReportInput, out: &mut String) {
@@ -213,20 +126,79 @@ fn body(input: &ReportInput, out: &mut String) {
             scores_section(&eval, body);
         }
     }
-    roll_section(input, body);
-    map_section(input, body);
-    gg_section(input, body);
-    histogram_section(input, body);
-    corner_section(input, body);
+    plots_and_tables(input, body);
     if let Some(md) = &input.bench_markdown {
         let _ = write!(body, "<h2>Benchmark</h2>{}", markdown_table(md));
     }
 }
 
-fn document(title: &str, body: &str) -> String {
+/// The interactive plots, the map, laps, corners and the static charts.
+fn plots_and_tables(input: &ReportInput, out: &mut String) {
+    let plane = lap_table::plane(input);
+    let found = plane.as_ref().and_then(|p| lap_table::find_laps(input, p));
+    let laps = found.as_ref().map_or(&[][..], |f| &f.0[..]);
+    let catalogue = corner_table::catalogue(input, plane.as_ref(), laps);
+    let lean = rows::roll_any(input);
+    let drawn = plane.as_ref().and_then(|p| {
+        map::map(
+            p,
+            lean.as_deref(),
+            found.as_ref().map(|f| &f.1),
+            &catalogue,
+        )
+    });
+    if interactive::has_plots(input) {
+        let px = drawn.as_ref().map(|m| (&m.px[..], &m.py[..]));
+        if let Some(json) = interactive::data_json(input, px, laps) {
+            let distance = rows::channel(input, "s").is_some();
+            let _ = write!(
+                out,
+                "<h2>Plots</h2><p class=\"note\">Drag to zoom, wheel to zoom, shift-drag to pan, double-click to reset; the cursor is linked across the plots and the map.</p>\
+<div class=\"controls\"><label><input type=\"radio\" name=\"xaxis\" value=\"t\" checked> time</label>{}<button id=\"reset-zoom\" type=\"button\">reset zoom</button>{}</div>\
+<div id=\"plots\"></div><script type=\"application/json\" id=\"leanest-data\">{json}</script>",
+                if distance {
+                    "<label><input type=\"radio\" name=\"xaxis\" value=\"s\"> distance</label>"
+                } else {
+                    ""
+                },
+                if rows::channel(input, "source").is_some() {
+                    "<span class=\"swatch\" style=\"background:rgba(230,150,0,0.3)\"></span>steady or fallback<span class=\"swatch\" style=\"background:rgba(120,120,120,0.3)\"></span>standing<span class=\"swatch\"></span>OCP"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    if let Some(m) = &drawn {
+        let _ = write!(
+            out,
+            "<h2>Track, coloured by lean</h2><p class=\"note\">Wheel to zoom, drag to pan, double-click to reset; hover to move the plots' cursor; click a number to show that corner.</p>{}",
+            m.svg
+        );
+    }
+    if let Some((l, _, how)) = &found {
+        lap_table::lap_section(input, l, how, out);
+    }
+    gg_section(input, out);
+    histogram_section(input, out);
+    corner_table::corner_section(&catalogue, laps, out);
+}
+
+fn document(title: &str, body: &str, scripts: bool) -> String {
+    let (uplot_css, css) = (assets::UPLOT_CSS, assets::REPORT_CSS);
+    let js = if scripts {
+        format!(
+            "<script>/* uPlot 1.6.32, MIT licence:\n{}*/\n{}</script><script>{}</script>",
+            assets::UPLOT_LICENSE.replace("*/", "* /"),
+            assets::UPLOT_JS,
+            assets::REPORT_JS
+        )
+    } else {
+        String::new()
+    };
     format!(
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
-<title>{}</title><style>{STYLE}</style></head><body>{body}</body></html>\n",
+<title>{}</title><style>{uplot_css}\n{css}</style></head><body>{body}{js}</body></html>\n",
         esc(title)
     )
 }
@@ -235,18 +207,35 @@ fn document(title: &str, body: &str) -> String {
 pub fn render(input: &ReportInput) -> String {
     let mut out = String::new();
     body(input, &mut out);
-    document(&input.title, &out)
+    document(&input.title, &out, true)
 }
 
 /// Several reports in one HTML document titled `title`, one after the
 /// other, each with its own header (the demo's motorcycle and bicycle).
+/// The interactive plots are those of the first (one script drives one
+/// set of linked plots); the others keep their tables and static charts.
 pub fn render_all(title: &str, inputs: &[ReportInput]) -> String {
     let mut out = String::new();
     for (i, input) in inputs.iter().enumerate() {
         if i > 0 {
             out.push_str("<hr>");
+            let mut part = String::new();
+            body(input, &mut part);
+            out.push_str(&strip_plots(&part));
+        } else {
+            body(input, &mut out);
         }
-        body(input, &mut out);
     }
-    document(title, &out)
+    document(title, &out, true)
+}
+
+/// `html` without its plots section and ids (a second report in one page).
+fn strip_plots(html: &str) -> String {
+    let mut s = html.to_string();
+    if let (Some(a), Some(b)) = (s.find("<h2>Plots</h2>"), s.find("</script>")) {
+        s.replace_range(a..b + "</script>".len(), "");
+    }
+    s.replace("id=\"map\"", "").replace("id=\"map-cursor\"", "").replace("id=\"laps\"", "").replace("id=\"corners\"", "")
+        .replace("class=\"jump", "class=\"still")
+        .replace("corner-mark jump", "corner-mark")
 }

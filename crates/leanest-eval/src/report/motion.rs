@@ -1,124 +1,14 @@
-//! The ride's motion sections of the report: the map coloured by lean, the
-//! g-g diagram with its friction ellipse, and the lean histogram.
+//! The ride's static charts: the g-g diagram with its friction ellipse and
+//! the lean histogram while cornering.
 
+use super::rows::{resample, roll_any};
 use super::svg::{self, Axes, Series};
-use super::{axis, reference, ReportInput, MAX_POINTS};
-use crate::evaluate::align;
-use leanest_core::geodesy::{Geodetic, LocalNed};
+use super::{axis, ReportInput};
 use leanest_core::G;
+
+/// Most dots on the g-g diagram.
+const MAX_POINTS: usize = 3000;
 use std::fmt::Write;
-
-/// Local-plane track (east, north) of the log that has positions.
-fn track(input: &ReportInput) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-    for log in [input.est, input.truth].into_iter().flatten() {
-        if let (Some(n), Some(e)) = (log.column("pos_n_ref"), log.column("pos_e_ref")) {
-            return Some((axis(input, log).to_vec(), e.to_vec(), n.to_vec()));
-        }
-        if let (Some(lat), Some(lon)) = (log.column("lat"), log.column("lon")) {
-            let first = lat
-                .iter()
-                .zip(lon)
-                .position(|(a, b)| a.is_finite() && b.is_finite())?;
-            let ned = LocalNed::new(Geodetic {
-                lat_deg: lat[first],
-                lon_deg: lon[first],
-                alt: 0.0,
-            });
-            let (mut t, mut x, mut y) = (Vec::new(), Vec::new(), Vec::new());
-            for i in 0..lat.len() {
-                if lat[i].is_finite() && lon[i].is_finite() {
-                    let p = ned.to_ned(Geodetic {
-                        lat_deg: lat[i],
-                        lon_deg: lon[i],
-                        alt: 0.0,
-                    });
-                    t.push(axis(input, log)[i]);
-                    x.push(p.e);
-                    y.push(p.n);
-                }
-            }
-            return Some((t, x, y));
-        }
-    }
-    None
-}
-
-/// `y` of `(t, y)` at the times `at` (linear interpolation, NaN outside).
-fn resample(t: &[f64], y: &[f64], at: &[f64]) -> Vec<f64> {
-    let a = align(
-        at,
-        &vec![0.0; at.len()],
-        t,
-        y,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        false,
-    );
-    let mut out = vec![f64::NAN; at.len()];
-    let mut j = 0;
-    for (k, &ti) in at.iter().enumerate() {
-        while j < a.t.len() && a.t[j] < ti {
-            j += 1;
-        }
-        if j < a.t.len() && a.t[j] == ti {
-            out[k] = -a.err[j];
-        }
-    }
-    out
-}
-
-pub(super) fn map_section(input: &ReportInput, out: &mut String) {
-    let Some((t, x, y)) = track(input) else {
-        return;
-    };
-    let lean: Option<Vec<f64>> = input
-        .est
-        .and_then(|e| e.column("roll").map(|r| resample(axis(input, e), r, &t)))
-        .or_else(|| reference(input, "roll").map(|(rt, r)| resample(rt, r, &t)));
-    let outline = Series {
-        label: "",
-        colour: "#999",
-        points: x.iter().zip(&y).map(|(&a, &b)| (a, b)).collect(),
-    };
-    let Some(mut f) = svg::Frame::new(
-        std::slice::from_ref(&outline),
-        &Axes {
-            x_label: "east [m]",
-            y_label: "north [m]",
-            equal: true,
-        },
-    ) else {
-        return;
-    };
-    let step = (t.len() / MAX_POINTS).max(1);
-    match &lean {
-        Some(l) => {
-            let max = l
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold(0.0f64, |m, v| m.max(v.abs().to_degrees()))
-                .max(1.0);
-            let mut i = 0;
-            while i + step < t.len() {
-                let j = i + step;
-                let c = svg::lean_colour(l[i].to_degrees(), max);
-                let seg = Series {
-                    label: "",
-                    colour: &c,
-                    points: vec![(x[i], y[i]), (x[j], y[j])],
-                };
-                f.line(&seg, 2.5);
-                i = j;
-            }
-            let _ = write!(out, "<h2>Track, coloured by lean</h2><p class=\"note\">blue upright, red {max:.0} deg</p>");
-        }
-        None => {
-            f.line(&outline, 2.0);
-            let _ = write!(out, "<h2>Track</h2>");
-        }
-    }
-    out.push_str(&f.finish());
-}
 
 pub(super) fn gg_section(input: &ReportInput, out: &mut String) {
     let pick = |name: &str| -> Option<(&[f64], &[f64])> {
@@ -176,25 +66,71 @@ pub(super) fn gg_section(input: &ReportInput, out: &mut String) {
     let _ = write!(out, "<h2>g-g diagram</h2>{}", f.finish());
 }
 
+/// |roll| above which a moment counts as cornering in the lean histogram,
+/// deg: above the few degrees a rider weaves on a straight.
+pub const CORNERING_DEG: f64 = 5.0;
+
+/// Lean histogram over cornering time only (|roll| above
+/// [`CORNERING_DEG`]), left and right side by side, in per cent of the
+/// cornering time.
 pub(super) fn histogram_section(input: &ReportInput, out: &mut String) {
-    let roll = input
-        .est
-        .and_then(|e| e.column("roll"))
-        .or_else(|| reference(input, "roll").map(|r| r.1));
-    let Some(roll) = roll else { return };
-    let deg: Vec<f64> = roll.iter().map(|r| r.to_degrees()).collect();
+    let Some(roll) = roll_any(input) else { return };
+    let deg: Vec<f64> = roll
+        .iter()
+        .filter(|r| r.is_finite())
+        .map(|r| r.to_degrees())
+        .collect();
+    let total = deg.len();
+    let corner: Vec<f64> = deg.into_iter().filter(|d| d.abs() > CORNERING_DEG).collect();
+    if corner.is_empty() {
+        return;
+    }
+    let top = corner.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    let width = ((top - CORNERING_DEG) / 20.0).max(1.0).ceil();
+    let bins = ((top - CORNERING_DEG) / width).ceil().max(1.0) as usize;
+    let (mut left, mut right) = (vec![0usize; bins], vec![0usize; bins]);
+    for d in &corner {
+        let k = (((d.abs() - CORNERING_DEG) / width) as usize).min(bins - 1);
+        if *d < 0.0 {
+            left[k] += 1;
+        } else {
+            right[k] += 1;
+        }
+    }
+    let n = corner.len() as f64;
+    let pct = |c: usize| 100.0 * c as f64 / n;
+    let peak = left.iter().chain(&right).map(|&c| pct(c)).fold(0.0, f64::max);
+    let hi = CORNERING_DEG + width * bins as f64;
+    let frame_pts = Series {
+        label: "",
+        colour: "",
+        points: vec![(CORNERING_DEG, 0.0), (hi, peak)],
+    };
+    let Some(mut f) = svg::Frame::new(
+        &[frame_pts],
+        &Axes {
+            x_label: "|roll| [deg]",
+            y_label: "cornering time [%]",
+            equal: false,
+        },
+    ) else {
+        return;
+    };
+    for k in 0..bins {
+        let a = CORNERING_DEG + width * k as f64;
+        let m = a + 0.5 * width;
+        f.bar(a, m, pct(left[k]), "#1f5fbf");
+        f.bar(m, a + width, pct(right[k]), "#c0392b");
+    }
+    let (nl, nr) = (left.iter().sum::<usize>(), right.iter().sum::<usize>());
+    f.legend(&[
+        (&format!("left, {:.0} % of cornering", 100.0 * nl as f64 / n), "#1f5fbf"),
+        (&format!("right, {:.0} %", 100.0 * nr as f64 / n), "#c0392b"),
+    ]);
     let _ = write!(
         out,
-        "<h2>Lean histogram</h2>{}",
-        svg::histogram(
-            &deg,
-            36,
-            &Axes {
-                x_label: "roll [deg]",
-                y_label: "time [%]",
-                equal: false
-            },
-            "#1f5fbf"
-        )
+        "<h2>Lean histogram, cornering only</h2><p class=\"note\">Samples with |roll| above {CORNERING_DEG} deg: {:.0} % of the ride's {total} samples.</p>{}",
+        100.0 * n / total.max(1) as f64,
+        f.finish()
     );
 }

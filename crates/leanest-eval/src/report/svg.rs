@@ -1,9 +1,8 @@
 //! Small self-contained SVG charts: axes, polylines, scatter, bars.
 //!
-//! Hand-drawn on purpose: a report must open offline on a phone, with no
-//! script, CDN or font file, and a chart library's text layout needs fonts.
-//! Coordinates are data units mapped into a fixed viewBox that scales with
-//! the page.
+//! The report's static charts (map, g-g diagram, histogram): plain SVG
+//! that reads without the script. Coordinates are data units mapped into a
+//! fixed viewBox that scales with the page.
 
 use std::fmt::Write;
 
@@ -228,6 +227,17 @@ impl Frame {
             );
         }
         self.out.push_str("</g>");
+    }
+
+    /// A bar from `x0` to `x1` (data units), from 0 up to `y`.
+    pub fn bar(&mut self, x0: f64, x1: f64, y: f64, colour: &str) {
+        let (xa, xb, ya, yb) = (self.px(x0), self.px(x1), self.py(y), self.py(0.0));
+        let _ = write!(
+            self.out,
+            r#"<rect x="{xa:.1}" y="{ya:.1}" width="{:.1}" height="{:.1}" fill="{colour}"/>"#,
+            (xb - xa - 0.5).max(0.5),
+            (yb - ya).max(0.0)
+        );
     }
 
     /// Legend entries in the top-left corner.

@@ -13,6 +13,7 @@ mod fit;
 mod gpx_file;
 mod record_csv;
 mod sa;
+mod sa_plan;
 mod tcx;
 mod text;
 mod vbo;
@@ -20,6 +21,8 @@ mod vbo;
 pub use leanest_track::ride::{
     clean, clean_with_origin, CleanConfig, Repair, Ride, RideError, RideRecord,
 };
+
+pub use sa_plan::{read_sa_track_plan, LoggedCrossing, SaTrackPlan, TimingLine};
 
 use std::path::Path;
 

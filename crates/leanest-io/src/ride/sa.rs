@@ -30,7 +30,7 @@
 //! rows, so it is not used as a row count.
 //!
 //! The lean is the logger's own estimate: [`RideRecord::roll_ref`]. The
-//! track plan is not kept (nothing downstream uses it yet).
+//! track plan and the timer are read by [`super::read_sa_track_plan`].
 //!
 //! Truncation: a complete trace ends with `</trace>`. Without it the file
 //! broke off; a last row without its line end may be cut mid-number (a

@@ -139,6 +139,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         bench_markdown: Some(bench_md),
         mu: (1.0, 1.0),
         warmup: imu_opts.warmup_s,
+        start_line: None,
     };
     let bike = leanest_eval::report::ReportInput {
         title: format!(
@@ -165,6 +166,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         bench_markdown: Some(gps_md.clone()),
         mu: (0.8, 0.8),
         warmup: 0.0,
+        start_line: None,
     };
     let html = leanest_eval::report::render_all("leanest demo", &[motorcycle, bike]);
     std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;

@@ -1,17 +1,22 @@
 //! `leanest report`: one self-contained HTML file of an estimate.
 
 use crate::progress::Ui;
-use anyhow::{Context, Result};
+use anyhow::{anyhow, Context, Result};
 use leanest_eval::report::{render, ReportInput};
-use leanest_io::log::{ColumnMapping, Log};
-use std::path::PathBuf;
+use leanest_io::log::{read_metadata, ColumnMapping, Log, Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX};
+use leanest_io::ride::read_sa_track_plan;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "The file opens offline (no scripts, no fonts, no network): roll against time with\n\
-the reference and the error, the track coloured by lean, the g-g diagram with the\n\
-friction ellipse, a lean histogram, the corners, and a benchmark table if given.\n\n\
-Example:\n  leanest simulate motorcycle-country -o run.csv\n  leanest report run.csv -o report.html"
+    after_help = "One HTML file that opens offline (uPlot inlined, no network): zoomable plots of speed,\n\
+elevation, slope, accelerations and roll linked to a map coloured by lean, laps, the g-g\n\
+diagram, a lean histogram over cornering time, the numbered corners, and a benchmark table\n\
+if given. The header shows the method and parameters from the estimate's metadata (a\n\
+Parquet footer or a CSV's EST.csv.json sidecar).\n\n\
+Laps: on the start/finish line of --track-plan (a SpeedAngle .sa file; by default the\n\
+estimate's source file when it is one), else on a line found across the track.\n\n\
+Example:\n  leanest estimate gps ride.sa -o est.csv\n  leanest report est.csv -o report.html"
 )]
 pub struct Args {
     /// Estimate (or any canonical log: a simulated ride reports its own truth).
@@ -37,6 +42,50 @@ pub struct Args {
     /// Title (default: the file name).
     #[arg(long)]
     title: Option<String>,
+    /// A SpeedAngle `.sa` file whose `<trackplan>` gives the start/finish
+    /// line (default: the estimate's source, when it is an `.sa` file).
+    #[arg(long, value_name = "FILE.sa")]
+    track_plan: Option<PathBuf>,
+    /// Number of the track plan's line to time laps on (default: the line
+    /// the logger's timer crossed first, its start/finish).
+    #[arg(long, value_name = "N")]
+    start_line: Option<u32>,
+}
+
+/// The method, its parameters and the estimate's provenance from its
+/// metadata, for the header.
+fn header_of(meta: &Metadata) -> (Option<String>, Vec<(String, String)>) {
+    let mut params = Vec::new();
+    for (k, v) in meta.iter() {
+        if let Some(name) = k.strip_prefix(PARAM_PREFIX) {
+            params.push((name.to_string(), v.to_string()));
+        }
+    }
+    if let Some(src) = meta.get(KEY_SOURCE) {
+        params.push(("estimated from".into(), src.to_string()));
+    }
+    if let Some(v) = meta.get(KEY_VERSION) {
+        params.push(("estimated by".into(), format!("leanest {v}")));
+    }
+    (meta.get(KEY_METHOD).map(str::to_string), params)
+}
+
+/// The start/finish line of the `.sa` file `plan`: line `id`, else the
+/// line of the timer's first crossing, else the plan's first line.
+fn start_line_of(plan: &Path, id: Option<u32>) -> Result<Option<((f64, f64), (f64, f64))>> {
+    let p = read_sa_track_plan(plan).with_context(|| format!("reading the track plan of {}", plan.display()))?;
+    let want = id.or_else(|| p.crossings.first().map(|c| c.line));
+    let line = match want {
+        Some(n) => Some(p.lines.iter().find(|l| l.id == n).ok_or_else(|| {
+            anyhow!(
+                "{}: the track plan has no line {n} (it has {:?})",
+                plan.display(),
+                p.lines.iter().map(|l| l.id).collect::<Vec<_>>()
+            )
+        })?),
+        None => p.lines.first(),
+    };
+    Ok(line.map(|l| (l.a, l.b)))
 }
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
@@ -53,17 +102,31 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .as_ref()
         .map(|p| std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display())))
         .transpose()?;
+    let meta = read_metadata(&args.est).context("reading the estimate's metadata")?;
+    let (method, params) = meta.as_ref().map(header_of).unwrap_or_default();
+    let is_sa = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("sa"));
+    let plan = args.track_plan.clone().or_else(|| {
+        meta.as_ref()
+            .and_then(|m| m.get(KEY_SOURCE))
+            .map(PathBuf::from)
+            .filter(|p| is_sa(p) && p.exists())
+    });
+    let start_line = match &plan {
+        Some(p) => start_line_of(p, args.start_line)?,
+        None => None,
+    };
     let html = render(&ReportInput {
         title: args
             .title
             .unwrap_or_else(|| format!("leanest report: {}", args.est.display())),
         est: Some(&est),
         truth: truth.as_ref(),
-        method: None,
-        params: Vec::new(),
+        method,
+        params,
         bench_markdown: bench,
         mu: (args.mu_x, args.mu_y),
         warmup: args.warmup,
+        start_line,
     });
     std::fs::write(&args.output, html)
         .with_context(|| format!("writing {}", args.output.display()))?;
