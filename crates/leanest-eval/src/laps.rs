@@ -211,7 +211,10 @@ mod tests {
         };
         let c = crossings(&t, &x, &y, &line, 100.0);
         assert_eq!(c.len(), 2, "{c:?}");
-        assert!((c[0] - 1.5).abs() < 1e-12 && (c[1] - 11.5).abs() < 1e-12, "{c:?}");
+        assert!(
+            (c[0] - 1.5).abs() < 1e-12 && (c[1] - 11.5).abs() < 1e-12,
+            "{c:?}"
+        );
     }
 
     #[test]
@@ -221,7 +224,13 @@ mod tests {
         let speed: Vec<f64> = x
             .iter()
             .zip(&y)
-            .map(|(&a, &b)| if b == 0.0 { 25.0 - 0.01 * (a - 100.0).abs() } else { 20.0 })
+            .map(|(&a, &b)| {
+                if b == 0.0 {
+                    25.0 - 0.01 * (a - 100.0).abs()
+                } else {
+                    20.0
+                }
+            })
             .collect();
         let line = auto_line(&x, &y, &speed, 15.0).unwrap();
         assert!((line.length() - 30.0).abs() < 1e-9);

@@ -90,11 +90,16 @@ fn a_drag_zooms_every_plot_the_cursor_moves_on_the_map_and_a_corner_jumps_the_pl
     });
     assert!(ready, "the charts were not built");
     let scales = |b: &mut cdp::Browser| -> Vec<(f64, f64)> {
-        let v = b.eval("JSON.stringify(window.leanest.charts().map(c => [c.scales.x.min, c.scales.x.max]))");
+        let v = b.eval(
+            "JSON.stringify(window.leanest.charts().map(c => [c.scales.x.min, c.scales.x.max]))",
+        );
         serde_json::from_str(v.as_str().unwrap()).unwrap()
     };
     let full = scales(&mut b);
-    assert!(full.len() >= 3, "speed, acceleration and roll plots at least: {full:?}");
+    assert!(
+        full.len() >= 3,
+        "speed, acceleration and roll plots at least: {full:?}"
+    );
     // The roll plot's drawing area, in viewport pixels.
     let rect = |b: &mut cdp::Browser, sel: &str| -> (f64, f64, f64, f64) {
         let v = b.eval(&format!(
@@ -117,7 +122,10 @@ fn a_drag_zooms_every_plot_the_cursor_moves_on_the_map_and_a_corner_jumps_the_pl
         // A drag over a fifth of the width shows a fifth of the range, on every plot.
         let ratio = span(z) / span(f);
         assert!((ratio - 0.2).abs() < 0.03, "zoomed {z:?} of {f:?}");
-        assert!((z.0 - zoomed[0].0).abs() < 1e-6 && (z.1 - zoomed[0].1).abs() < 1e-6, "linked: {zoomed:?}");
+        assert!(
+            (z.0 - zoomed[0].0).abs() < 1e-6 && (z.1 - zoomed[0].1).abs() < 1e-6,
+            "linked: {zoomed:?}"
+        );
     }
     // Hover the plot: the map's dot goes to that row's place.
     let dot = |b: &mut cdp::Browser| -> (f64, f64) {
@@ -132,7 +140,10 @@ fn a_drag_zooms_every_plot_the_cursor_moves_on_the_map_and_a_corner_jumps_the_pl
     let second = dot(&mut b);
     let expect = b.eval("(() => { const c = window.leanest.charts()[0]; const d = JSON.parse(document.getElementById('leanest-data').textContent); return [d.mx[c.cursor.idx], d.my[c.cursor.idx]]; })()");
     let expect: Vec<f64> = serde_json::from_value(expect).unwrap();
-    assert!(first.0 > 0.0 && first.1 > 0.0, "the dot is on the map: {first:?}");
+    assert!(
+        first.0 > 0.0 && first.1 > 0.0,
+        "the dot is on the map: {first:?}"
+    );
     assert!(
         (first.0 - second.0).hypot(first.1 - second.1) > 1.0,
         "the dot moved with the cursor: {first:?} -> {second:?}"
@@ -142,7 +153,7 @@ fn a_drag_zooms_every_plot_the_cursor_moves_on_the_map_and_a_corner_jumps_the_pl
         "the dot is at the cursor's row: {second:?} vs {expect:?}"
     );
     // Click corner 3's number on the map: every plot shows that corner.
-    let (l, t, w, h) = rect(&mut b, ".corner-mark[data-corner='3']");
+    let (l, t, w, h) = rect(&mut b, ".corner-mark[data-corner=\"3\"]");
     let (cx, cy) = (l + 0.5 * w, t + 0.5 * h);
     b.mouse("mouseMoved", cx, cy, false);
     b.mouse("mousePressed", cx, cy, true);

@@ -23,7 +23,11 @@ fn grattan_laps_agree_with_the_loggers_within_0_2_s() {
         return;
     };
     let plan = read_sa_track_plan(&path).unwrap();
-    assert_eq!(plan.lines.len(), 2, "the plan has a start/finish and a sector line");
+    assert_eq!(
+        plan.lines.len(),
+        2,
+        "the plan has a start/finish and a sector line"
+    );
     let ride = read_ride(&path).unwrap();
     let r = &ride.records;
     let ned = LocalNed::new(Geodetic {
@@ -54,7 +58,12 @@ fn grattan_laps_agree_with_the_loggers_within_0_2_s() {
         let ours = crossings(&t, &x, &y, &l, default_min_away(&l));
         let got: Vec<f64> = laps(&ours).iter().map(|l| l.time()).collect();
         println!("line {}: logger {want:.3?}, ours {got:.3?}", line.id);
-        assert_eq!(got.len(), want.len(), "line {}: {got:?} vs {want:?}", line.id);
+        assert_eq!(
+            got.len(),
+            want.len(),
+            "line {}: {got:?} vs {want:?}",
+            line.id
+        );
         for (g, w) in got.iter().zip(&want) {
             assert!((g - w).abs() < 0.2, "line {}: {got:?} vs {want:?}", line.id);
         }

@@ -25,10 +25,20 @@ fn a_simulated_ride_reports_with_every_chart_drawn_and_nothing_external() {
     // Nothing is fetched: no element loads a file, no style imports one,
     // no script asks the network.
     for forbidden in [
-        "<script src", "<link", "<img", "<iframe", "@import", "url(", "fetch(",
-        "XMLHttpRequest", "WebSocket",
+        "<script src",
+        "<link",
+        "<img",
+        "<iframe",
+        "@import",
+        "url(",
+        "fetch(",
+        "XMLHttpRequest",
+        "WebSocket",
     ] {
-        assert!(!html.contains(forbidden), "report must be self-contained, found {forbidden}");
+        assert!(
+            !html.contains(forbidden),
+            "report must be self-contained, found {forbidden}"
+        );
     }
     // uPlot is inlined with its licence.
     assert!(html.contains("var uPlot=") && html.contains("The MIT License"));
@@ -58,7 +68,11 @@ fn a_simulated_ride_reports_with_every_chart_drawn_and_nothing_external() {
     assert!(panels.iter().any(|p| p["id"] == "roll"), "{panels:?}");
     let rows = v["rows"].as_u64().unwrap() as usize;
     assert_eq!(v["t"].as_array().unwrap().len(), rows);
-    assert_eq!(v["mx"].as_array().unwrap().len(), rows, "a map position per row");
+    assert_eq!(
+        v["mx"].as_array().unwrap().len(),
+        rows,
+        "a map position per row"
+    );
 }
 
 #[test]

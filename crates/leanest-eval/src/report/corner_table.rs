@@ -39,13 +39,7 @@ pub(super) fn catalogue(input: &ReportInput, plane: Option<&Plane>, laps: &[Lap]
         return Vec::new();
     };
     let roll = if log.has("roll") { "roll" } else { "roll_ref" };
-    let corners = find_corners(
-        log,
-        t,
-        roll,
-        CORNER_THRESHOLD_DEG.to_radians(),
-        MIN_CORNER,
-    );
+    let corners = find_corners(log, t, roll, CORNER_THRESHOLD_DEG.to_radians(), MIN_CORNER);
     let (long, lat) = (channel(input, "acc_long"), channel(input, "acc_lat"));
     let (mx, my) = input.mu;
     let mut turns: Vec<(f64, f64)> = Vec::new();
@@ -126,14 +120,19 @@ pub(super) fn corner_section(entries: &[Entry], laps: &[Lap], out: &mut String) 
     for e in entries {
         let c = &e.corner;
         let lap_cell = if with_laps {
-            format!("<td>{}</td>", e.lap.map_or("-".to_string(), |l| l.to_string()))
+            format!(
+                "<td>{}</td>",
+                e.lap.map_or("-".to_string(), |l| l.to_string())
+            )
         } else {
             String::new()
         };
         let vs_best = if with_laps {
             let d = match (c.min_speed, best_apex(e.number)) {
-                (Some(a), Some(b)) if e.lap != best => format!("{:+.1}", 3.6 * (a - b)),
-                (Some(_), Some(_)) => "best lap".to_string(),
+                (Some(a), Some(b)) if e.lap.is_some() && e.lap != best => {
+                    format!("{:+.1}", 3.6 * (a - b))
+                }
+                (Some(_), Some(_)) if e.lap.is_some() => "best lap".to_string(),
                 _ => "-".to_string(),
             };
             format!("<td>{d}</td>")

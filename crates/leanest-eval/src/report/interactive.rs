@@ -50,22 +50,47 @@ fn elevation_from_slope(s: &[f64], slope: &[f64]) -> Vec<f64> {
 fn panels(input: &ReportInput) -> Vec<Panel> {
     let deg = 1f64.to_degrees();
     let mut out = Vec::new();
+    // A panel whose every line is constant (a flat road's zero slope) says
+    // nothing a sentence would not: left out.
+    let varies = |y: &[f64]| {
+        let (lo, hi) = y
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        hi > lo
+    };
     let mut push = |p: Panel| {
-        if !p.lines.is_empty() {
+        if p.lines.iter().any(|l| varies(&l.y)) {
             out.push(p)
         }
     };
     let speed = channel(input, "speed").or_else(|| channel(input, "speed_ref"));
     let mut lines = Vec::new();
     if let Some(v) = scaled(speed, |v| 3.6 * v) {
-        lines.push(Line { label: "speed", colour: "#1f5fbf", y: v });
+        lines.push(Line {
+            label: "speed",
+            colour: "#1f5fbf",
+            y: v,
+        });
     }
-    push(Panel { id: "speed", title: "Speed", unit: "km/h", lines, band: None });
+    push(Panel {
+        id: "speed",
+        title: "Speed",
+        unit: "km/h",
+        lines,
+        band: None,
+    });
 
     let slope = channel(input, "slope").or_else(|| channel(input, "slope_ref"));
     let mut lines = Vec::new();
     if let Some(alt) = channel(input, "alt") {
-        lines.push(Line { label: "altitude", colour: "#6b4f2a", y: alt });
+        lines.push(Line {
+            label: "altitude",
+            colour: "#6b4f2a",
+            y: alt,
+        });
     } else if let (Some(s), Some(sl)) = (channel(input, "s"), slope.as_ref()) {
         lines.push(Line {
             label: "elevation from the slope (relative)",
@@ -73,12 +98,28 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
             y: elevation_from_slope(&s, sl),
         });
     }
-    push(Panel { id: "elevation", title: "Elevation", unit: "m", lines, band: None });
+    push(Panel {
+        id: "elevation",
+        title: "Elevation",
+        unit: "m",
+        lines,
+        band: None,
+    });
     let mut lines = Vec::new();
     if let Some(v) = scaled(slope, |v| 100.0 * v.tan()) {
-        lines.push(Line { label: "road slope", colour: "#8a6d3b", y: v });
+        lines.push(Line {
+            label: "road slope",
+            colour: "#8a6d3b",
+            y: v,
+        });
     }
-    push(Panel { id: "slope", title: "Road slope", unit: "%", lines, band: None });
+    push(Panel {
+        id: "slope",
+        title: "Road slope",
+        unit: "%",
+        lines,
+        band: None,
+    });
 
     let mut lines = Vec::new();
     for (name, label, colour) in [
@@ -87,35 +128,74 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
     ] {
         let v = channel(input, name).or_else(|| channel(input, &format!("{name}_ref")));
         if let Some(v) = scaled(v, |v| v / G) {
-            lines.push(Line { label, colour, y: v });
+            lines.push(Line {
+                label,
+                colour,
+                y: v,
+            });
         }
     }
-    push(Panel { id: "acc", title: "Acceleration", unit: "g", lines, band: None });
+    push(Panel {
+        id: "acc",
+        title: "Acceleration",
+        unit: "g",
+        lines,
+        band: None,
+    });
 
-    let est_roll = input.est.and_then(|e| e.column("roll")).map(<[f64]>::to_vec);
+    let est_roll = input
+        .est
+        .and_then(|e| e.column("roll"))
+        .map(<[f64]>::to_vec);
     let reference = roll_reference(input);
     let mut lines = Vec::new();
     let mut band = None;
     if let (Some(r), Some(sd)) = (est_roll.as_ref(), channel(input, "roll_std")) {
         let edge = |k: f64| r.iter().zip(&sd).map(|(a, b)| (a + k * b) * deg).collect();
-        lines.push(Line { label: "roll - 2 roll_std", colour: "rgba(31,95,191,0.3)", y: edge(-2.0) });
-        lines.push(Line { label: "roll + 2 roll_std", colour: "rgba(31,95,191,0.3)", y: edge(2.0) });
+        lines.push(Line {
+            label: "roll - 2 roll_std",
+            colour: "rgba(31,95,191,0.3)",
+            y: edge(-2.0),
+        });
+        lines.push(Line {
+            label: "roll + 2 roll_std",
+            colour: "rgba(31,95,191,0.3)",
+            y: edge(2.0),
+        });
         band = Some((0, 1));
     }
     if let Some(v) = scaled(est_roll.clone(), |v| v * deg) {
-        lines.push(Line { label: "roll (estimate)", colour: "#1f5fbf", y: v });
+        lines.push(Line {
+            label: "roll (estimate)",
+            colour: "#1f5fbf",
+            y: v,
+        });
     }
     if let Some(v) = scaled(reference.clone(), |v| v * deg) {
-        lines.push(Line { label: "roll (reference)", colour: "#222", y: v });
+        lines.push(Line {
+            label: "roll (reference)",
+            colour: "#222",
+            y: v,
+        });
     }
-    push(Panel { id: "roll", title: "Roll (lean), > 0 right", unit: "deg", lines, band });
+    push(Panel {
+        id: "roll",
+        title: "Roll (lean), > 0 right",
+        unit: "deg",
+        lines,
+        band,
+    });
     if let (Some(r), Some(rr)) = (est_roll, reference) {
         let err = r.iter().zip(&rr).map(|(a, b)| (a - b) * deg).collect();
         push(Panel {
             id: "roll-error",
             title: "Roll error (estimate - reference)",
             unit: "deg",
-            lines: vec![Line { label: "error", colour: "#c0392b", y: err }],
+            lines: vec![Line {
+                label: "error",
+                colour: "#c0392b",
+                y: err,
+            }],
             band: None,
         });
     }
@@ -189,7 +269,13 @@ pub(super) fn data_json(
     }
     o.push_str(",\"laps\":[");
     for (k, l) in laps.iter().enumerate() {
-        let _ = write!(o, "{}[{:.3},{:.3}]", if k > 0 { "," } else { "" }, l.start, l.end);
+        let _ = write!(
+            o,
+            "{}[{:.3},{:.3}]",
+            if k > 0 { "," } else { "" },
+            l.start,
+            l.end
+        );
     }
     o.push_str("],\"panels\":[");
     for (k, p) in ps.iter().enumerate() {

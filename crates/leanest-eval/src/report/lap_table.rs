@@ -24,9 +24,36 @@ pub(super) struct Plane {
     pub ned: Option<LocalNed>,
 }
 
+/// `v` with its rows between two finite ones filled linearly in `t` (a
+/// log whose fixes come at a slower rate than its rows); the ends stay NaN.
+/// A straight line at a constant speed between fixes is also what the lap
+/// crossings assume, so filling changes no lap time.
+fn fill_gaps(t: &[f64], v: &mut [f64]) {
+    let mut last: Option<usize> = None;
+    for i in 0..v.len() {
+        if !v[i].is_finite() {
+            continue;
+        }
+        if let Some(j) = last.filter(|&j| j + 1 < i) {
+            for k in j + 1..i {
+                v[k] = v[j] + (v[i] - v[j]) * (t[k] - t[j]) / (t[i] - t[j]);
+            }
+        }
+        last = Some(i);
+    }
+}
+
 /// The track of the report on its main rows: from lat/lon, else from a
-/// simulated ride's `pos_e_ref`/`pos_n_ref`.
+/// simulated ride's `pos_e_ref`/`pos_n_ref`; rows between fixes filled.
 pub(super) fn plane(input: &ReportInput) -> Option<Plane> {
+    let (_, t) = main_log(input)?;
+    let mut p = plane_raw(input)?;
+    fill_gaps(t, &mut p.x);
+    fill_gaps(t, &mut p.y);
+    Some(p)
+}
+
+fn plane_raw(input: &ReportInput) -> Option<Plane> {
     if let (Some(lat), Some(lon)) = (channel(input, "lat"), channel(input, "lon")) {
         let first = (0..lat.len()).find(|&i| lat[i].is_finite() && lon[i].is_finite())?;
         let ned = LocalNed::new(Geodetic {
@@ -73,7 +100,10 @@ pub(super) fn find_laps(input: &ReportInput, p: &Plane) -> Option<(Vec<Lap>, Lin
             let speed = channel(input, "speed")
                 .or_else(|| channel(input, "speed_ref"))
                 .or_else(|| channel(input, "gnss_speed"))?;
-            (auto_line(&p.x, &p.y, &speed, AUTO_HALF_WIDTH)?, "found from the track")
+            (
+                auto_line(&p.x, &p.y, &speed, AUTO_HALF_WIDTH)?,
+                "found from the track",
+            )
         }
     };
     let c = crossings(t, &p.x, &p.y, &line, default_min_away(&line));
@@ -94,14 +124,13 @@ fn extreme(t: &[f64], v: &[f64], a: f64, b: f64, f: impl Fn(f64) -> f64) -> Opti
 
 /// The per-lap table.
 pub(super) fn lap_section(input: &ReportInput, l: &[Lap], how: &str, out: &mut String) {
-    let Some((_, t)) = main_log(input) else { return };
+    let Some((_, t)) = main_log(input) else {
+        return;
+    };
     let roll = roll_any(input);
     let acc = channel(input, "acc_lat");
     let speed = channel(input, "speed").or_else(|| channel(input, "speed_ref"));
-    let best = l
-        .iter()
-        .map(Lap::time)
-        .fold(f64::INFINITY, f64::min);
+    let best = l.iter().map(Lap::time).fold(f64::INFINITY, f64::min);
     let _ = write!(
         out,
         "<h2>Laps</h2><p class=\"note\">{} laps timed on the start/finish line ({}), crossings interpolated between fixes; best {}. Click a row to show that lap.</p>\
@@ -119,7 +148,10 @@ pub(super) fn lap_section(input: &ReportInput, l: &[Lap], how: &str, out: &mut S
                 .filter(|v| *v > 0.0)
         };
         let acc_max = acc.as_ref().and_then(|c| extreme(t, c, a, b, f64::abs));
-        let smin = speed.as_ref().and_then(|c| extreme(t, c, a, b, |v| -v)).map(|v| -v);
+        let smin = speed
+            .as_ref()
+            .and_then(|c| extreme(t, c, a, b, |v| -v))
+            .map(|v| -v);
         let smax = speed.as_ref().and_then(|c| extreme(t, c, a, b, |v| v));
         let is_best = lap.time() == best;
         let _ = write!(
@@ -147,7 +179,16 @@ pub(super) fn clock(s: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::clock;
+    use super::{clock, fill_gaps};
+
+    #[test]
+    fn gaps_between_fixes_are_filled_linearly_in_time() {
+        let t = [0.0, 1.0, 3.0, 4.0, 5.0];
+        let mut v = [f64::NAN, 2.0, f64::NAN, 8.0, f64::NAN];
+        fill_gaps(&t, &mut v);
+        assert_eq!(v[2], 6.0);
+        assert!(v[0].is_nan() && v[4].is_nan());
+    }
 
     #[test]
     fn lap_clock() {

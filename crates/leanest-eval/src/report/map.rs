@@ -31,7 +31,12 @@ pub(super) fn map(
     let outline = Series {
         label: "",
         colour: "#999",
-        points: plane.x.iter().zip(&plane.y).map(|(&a, &b)| (a, b)).collect(),
+        points: plane
+            .x
+            .iter()
+            .zip(&plane.y)
+            .map(|(&a, &b)| (a, b))
+            .collect(),
     };
     let mut f = svg::Frame::new(
         std::slice::from_ref(&outline),
@@ -67,7 +72,10 @@ pub(super) fn map(
                 }
                 i = j;
             }
-            f.legend(&[(&format!("lean: blue upright, red {max:.0} deg"), "hsl(0,80%,45%)")]);
+            f.legend(&[(
+                &format!("lean: blue upright, red {max:.0} deg"),
+                "hsl(0,80%,45%)",
+            )]);
         }
         None => f.line(&outline, 2.0),
     }

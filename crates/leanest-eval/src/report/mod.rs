@@ -47,6 +47,9 @@ pub struct ReportInput<'a> {
     pub method: Option<String>,
     /// `(name, value)` parameters of the method.
     pub params: Vec<(String, String)>,
+    /// `(name, value)` lines always shown in the header (where the
+    /// estimate came from, what wrote it).
+    pub provenance: Vec<(String, String)>,
     /// A benchmark table in Markdown (pipe table), shown as is.
     pub bench_markdown: Option<String>,
     /// Friction coefficients `(mu_x, mu_y)` of the ellipse on the g-g diagram.
@@ -106,7 +109,13 @@ fn body(input: &ReportInput, out: &mut String) {
     if let Some(m) = &input.method {
         meta.push(("method".into(), m.clone()));
     }
-    meta.extend(input.params.iter().cloned());
+    // A handful of parameters stay in sight; a long list (a whole vehicle
+    // and solver set from the metadata) folds away below the header.
+    const SHOWN: usize = 8;
+    meta.extend(input.provenance.iter().cloned());
+    if input.params.len() <= SHOWN {
+        meta.extend(input.params.iter().cloned());
+    }
     meta.push((
         "software".into(),
         format!("leanest {}", env!("CARGO_PKG_VERSION")),
@@ -115,6 +124,17 @@ fn body(input: &ReportInput, out: &mut String) {
         let _ = write!(body, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(v));
     }
     body.push_str("</table>");
+    if input.params.len() > SHOWN {
+        let _ = write!(
+            body,
+            "<details><summary>{} parameters of the method</summary><table class=\"meta\">",
+            input.params.len()
+        );
+        for (k, v) in &input.params {
+            let _ = write!(body, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(v));
+        }
+        body.push_str("</table></details>");
+    }
     if let (Some(est), Some(truth)) = (input.est, input.truth.or(input.est)) {
         if let Ok(eval) = evaluate(
             est,
@@ -139,14 +159,9 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     let laps = found.as_ref().map_or(&[][..], |f| &f.0[..]);
     let catalogue = corner_table::catalogue(input, plane.as_ref(), laps);
     let lean = rows::roll_any(input);
-    let drawn = plane.as_ref().and_then(|p| {
-        map::map(
-            p,
-            lean.as_deref(),
-            found.as_ref().map(|f| &f.1),
-            &catalogue,
-        )
-    });
+    let drawn = plane
+        .as_ref()
+        .and_then(|p| map::map(p, lean.as_deref(), found.as_ref().map(|f| &f.1), &catalogue));
     if interactive::has_plots(input) {
         let px = drawn.as_ref().map(|m| (&m.px[..], &m.py[..]));
         if let Some(json) = interactive::data_json(input, px, laps) {
@@ -235,7 +250,10 @@ fn strip_plots(html: &str) -> String {
     if let (Some(a), Some(b)) = (s.find("<h2>Plots</h2>"), s.find("</script>")) {
         s.replace_range(a..b + "</script>".len(), "");
     }
-    s.replace("id=\"map\"", "").replace("id=\"map-cursor\"", "").replace("id=\"laps\"", "").replace("id=\"corners\"", "")
+    s.replace("id=\"map\"", "")
+        .replace("id=\"map-cursor\"", "")
+        .replace("id=\"laps\"", "")
+        .replace("id=\"corners\"", "")
         .replace("class=\"jump", "class=\"still")
         .replace("corner-mark jump", "corner-mark")
 }

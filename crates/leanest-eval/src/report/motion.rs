@@ -81,7 +81,10 @@ pub(super) fn histogram_section(input: &ReportInput, out: &mut String) {
         .map(|r| r.to_degrees())
         .collect();
     let total = deg.len();
-    let corner: Vec<f64> = deg.into_iter().filter(|d| d.abs() > CORNERING_DEG).collect();
+    let corner: Vec<f64> = deg
+        .into_iter()
+        .filter(|d| d.abs() > CORNERING_DEG)
+        .collect();
     if corner.is_empty() {
         return;
     }
@@ -99,7 +102,11 @@ pub(super) fn histogram_section(input: &ReportInput, out: &mut String) {
     }
     let n = corner.len() as f64;
     let pct = |c: usize| 100.0 * c as f64 / n;
-    let peak = left.iter().chain(&right).map(|&c| pct(c)).fold(0.0, f64::max);
+    let peak = left
+        .iter()
+        .chain(&right)
+        .map(|&c| pct(c))
+        .fold(0.0, f64::max);
     let hi = CORNERING_DEG + width * bins as f64;
     let frame_pts = Series {
         label: "",
@@ -124,7 +131,10 @@ pub(super) fn histogram_section(input: &ReportInput, out: &mut String) {
     }
     let (nl, nr) = (left.iter().sum::<usize>(), right.iter().sum::<usize>());
     f.legend(&[
-        (&format!("left, {:.0} % of cornering", 100.0 * nl as f64 / n), "#1f5fbf"),
+        (
+            &format!("left, {:.0} % of cornering", 100.0 * nl as f64 / n),
+            "#1f5fbf",
+        ),
         (&format!("right, {:.0} %", 100.0 * nr as f64 / n), "#c0392b"),
     ]);
     let _ = write!(

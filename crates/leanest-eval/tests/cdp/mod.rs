@@ -140,7 +140,11 @@ impl Browser {
     /// A mouse event of `kind` (mousePressed, mouseMoved, mouseReleased) at
     /// `(x, y)` CSS pixels of the viewport, the left button held for `down`.
     pub fn mouse(&mut self, kind: &str, x: f64, y: f64, down: bool) {
-        let button = if kind == "mouseMoved" && !down { "none" } else { "left" };
+        let button = if kind == "mouseMoved" && !down {
+            "none"
+        } else {
+            "left"
+        };
         self.call(
             "Input.dispatchMouseEvent",
             json!({"type": kind, "x": x, "y": y, "button": button,

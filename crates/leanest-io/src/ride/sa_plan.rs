@@ -124,7 +124,10 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<SaTrackPlan, RideError>
                 let id = cells[0].trim().parse::<u32>().map_err(|_| {
                     error(
                         path,
-                        format!("SA line {}, column 1 (line id): '{}' is not a whole number", line.no, cells[0]),
+                        format!(
+                            "SA line {}, column 1 (line id): '{}' is not a whole number",
+                            line.no, cells[0]
+                        ),
                     )
                 })?;
                 let n = |i: usize, name: &str| number(path, "SA", line.no, i + 1, name, cells[i]);
@@ -187,16 +190,24 @@ mod tests {
     #[test]
     fn a_bad_plan_row_names_its_line() {
         let bad = HEAD.replace("2,43.095836,", "2,43.09x,");
-        let e = parse(Path::new("x.sa"), bad.as_bytes()).unwrap_err().to_string();
+        let e = parse(Path::new("x.sa"), bad.as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 5") && e.contains("43.09x"), "{e}");
         let bad = HEAD.replace("#1,1:21.638", "#1,soon");
-        let e = parse(Path::new("x.sa"), bad.as_bytes()).unwrap_err().to_string();
+        let e = parse(Path::new("x.sa"), bad.as_bytes())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 10"), "{e}");
     }
 
     #[test]
     fn a_file_without_plan_gives_an_empty_plan() {
-        let p = parse(Path::new("x.sa"), b"#D=08-30-2020 14:01:51=\n<trace>\n1,2\n").unwrap();
+        let p = parse(
+            Path::new("x.sa"),
+            b"#D=08-30-2020 14:01:51=\n<trace>\n1,2\n",
+        )
+        .unwrap();
         assert_eq!(p, SaTrackPlan::default());
     }
 }

@@ -140,6 +140,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         mu: (1.0, 1.0),
         warmup: imu_opts.warmup_s,
         start_line: None,
+        provenance: Vec::new(),
     };
     let bike = leanest_eval::report::ReportInput {
         title: format!(
@@ -167,6 +168,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         mu: (0.8, 0.8),
         warmup: 0.0,
         start_line: None,
+        provenance: Vec::new(),
     };
     let html = leanest_eval::report::render_all("leanest demo", &[motorcycle, bike]);
     std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;

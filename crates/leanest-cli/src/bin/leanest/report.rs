@@ -3,7 +3,9 @@
 use crate::progress::Ui;
 use anyhow::{anyhow, Context, Result};
 use leanest_eval::report::{render, ReportInput};
-use leanest_io::log::{read_metadata, ColumnMapping, Log, Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX};
+use leanest_io::log::{
+    read_metadata, ColumnMapping, Log, Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX,
+};
 use leanest_io::ride::read_sa_track_plan;
 use std::path::{Path, PathBuf};
 
@@ -54,26 +56,30 @@ pub struct Args {
 
 /// The method, its parameters and the estimate's provenance from its
 /// metadata, for the header.
-fn header_of(meta: &Metadata) -> (Option<String>, Vec<(String, String)>) {
+type Pairs = Vec<(String, String)>;
+
+fn header_of(meta: &Metadata) -> (Option<String>, Pairs, Pairs) {
     let mut params = Vec::new();
     for (k, v) in meta.iter() {
         if let Some(name) = k.strip_prefix(PARAM_PREFIX) {
             params.push((name.to_string(), v.to_string()));
         }
     }
+    let mut provenance = Vec::new();
     if let Some(src) = meta.get(KEY_SOURCE) {
-        params.push(("estimated from".into(), src.to_string()));
+        provenance.push(("estimated from".into(), src.to_string()));
     }
     if let Some(v) = meta.get(KEY_VERSION) {
-        params.push(("estimated by".into(), format!("leanest {v}")));
+        provenance.push(("estimated by".into(), format!("leanest {v}")));
     }
-    (meta.get(KEY_METHOD).map(str::to_string), params)
+    (meta.get(KEY_METHOD).map(str::to_string), params, provenance)
 }
 
 /// The start/finish line of the `.sa` file `plan`: line `id`, else the
 /// line of the timer's first crossing, else the plan's first line.
 fn start_line_of(plan: &Path, id: Option<u32>) -> Result<Option<((f64, f64), (f64, f64))>> {
-    let p = read_sa_track_plan(plan).with_context(|| format!("reading the track plan of {}", plan.display()))?;
+    let p = read_sa_track_plan(plan)
+        .with_context(|| format!("reading the track plan of {}", plan.display()))?;
     let want = id.or_else(|| p.crossings.first().map(|c| c.line));
     let line = match want {
         Some(n) => Some(p.lines.iter().find(|l| l.id == n).ok_or_else(|| {
@@ -103,7 +109,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .map(|p| std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display())))
         .transpose()?;
     let meta = read_metadata(&args.est).context("reading the estimate's metadata")?;
-    let (method, params) = meta.as_ref().map(header_of).unwrap_or_default();
+    let (method, params, provenance) = meta.as_ref().map(header_of).unwrap_or_default();
     let is_sa = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("sa"));
     let plan = args.track_plan.clone().or_else(|| {
         meta.as_ref()
@@ -127,6 +133,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         mu: (args.mu_x, args.mu_y),
         warmup: args.warmup,
         start_line,
+        provenance,
     });
     std::fs::write(&args.output, html)
         .with_context(|| format!("writing {}", args.output.display()))?;
