@@ -248,7 +248,7 @@ pub(super) fn data_json(
     let _ = write!(o, "{},\"n\":{},\"t\":", idx.len(), t.len());
     array(&mut o, t, &idx, 2);
     o.push_str(",\"s\":");
-    match channel(input, "s").filter(|s| s.windows(2).all(|w| !(w[1] < w[0]))) {
+    match channel(input, "s").filter(|s| s.windows(2).all(|w| w[1] >= w[0])) {
         Some(s) if s.iter().all(|v| v.is_finite()) => array(&mut o, &s, &idx, 1),
         _ => o.push_str("null"),
     }

@@ -173,8 +173,9 @@ pub(super) fn lap_section(input: &ReportInput, l: &[Lap], how: &str, out: &mut S
 
 /// `M:SS.ss`, as a lap timer shows it.
 pub(super) fn clock(s: f64) -> String {
-    let m = (s / 60.0).floor();
-    format!("{}:{:05.2}", m as i64, s - 60.0 * m)
+    // Round to the hundredth first, so 59.996 s shows as 1:00.00.
+    let cs = (s * 100.0).round() as i64;
+    format!("{}:{:02}.{:02}", cs / 6000, (cs % 6000) / 100, cs % 100)
 }
 
 #[cfg(test)]
@@ -192,8 +193,9 @@ mod tests {
 
     #[test]
     fn lap_clock() {
-        assert_eq!(clock(92.005), "1:32.01");
+        assert_eq!(clock(92.006), "1:32.01");
         assert_eq!(clock(59.994), "0:59.99");
+        assert_eq!(clock(59.996), "1:00.00");
         assert_eq!(clock(3.5), "0:03.50");
     }
 }

@@ -56,21 +56,42 @@ pub(super) fn map(
                 .fold(0.0f64, |m, v| m.max(v.abs().to_degrees()))
                 .max(1.0);
             let step = n.div_ceil(MAX_SEGMENTS).max(1);
+            // Consecutive segments of one colour go in one path: fewer
+            // elements for the browser to lay out.
+            let mut run: Option<(String, Vec<(f64, f64)>)> = None;
             let mut i = 0;
             while i + 1 < n {
                 let j = (i + step).min(n - 1);
-                if ok(i) && ok(j) {
-                    let c = svg::lean_colour(l[i].to_degrees(), max);
-                    f.line(
-                        &Series {
-                            label: "",
-                            colour: &c,
-                            points: vec![(plane.x[i], plane.y[i]), (plane.x[j], plane.y[j])],
-                        },
-                        2.5,
-                    );
+                let c = (ok(i) && ok(j)).then(|| svg::lean_colour(l[i].to_degrees(), max));
+                let same = matches!((&run, &c), (Some((rc, _)), Some(c)) if rc == c);
+                if same {
+                    if let Some((_, pts)) = run.as_mut() {
+                        pts.push((plane.x[j], plane.y[j]));
+                    }
+                } else {
+                    if let Some((rc, pts)) = run.take() {
+                        f.line(
+                            &Series {
+                                label: "",
+                                colour: &rc,
+                                points: pts,
+                            },
+                            2.5,
+                        );
+                    }
+                    run = c.map(|c| (c, vec![(plane.x[i], plane.y[i]), (plane.x[j], plane.y[j])]));
                 }
                 i = j;
+            }
+            if let Some((rc, pts)) = run {
+                f.line(
+                    &Series {
+                        label: "",
+                        colour: &rc,
+                        points: pts,
+                    },
+                    2.5,
+                );
             }
             f.legend(&[(
                 &format!("lean: blue upright, red {max:.0} deg"),

@@ -340,8 +340,10 @@ pub fn empty() -> String {
 /// Colour of a lean angle (degrees) on a blue-to-red scale, 0 to `max`.
 pub fn lean_colour(lean_deg: f64, max: f64) -> String {
     let f = (lean_deg.abs() / max.max(1e-9)).clamp(0.0, 1.0);
-    // hue 220 (blue, upright) down to 0 (red, full lean)
-    format!("hsl({:.0},80%,45%)", 220.0 * (1.0 - f))
+    // hue 220 (blue, upright) down to 0 (red, full lean), in 23 steps of
+    // 10: a difference the eye cannot see anyway, and runs of one colour
+    // draw as one path.
+    format!("hsl({:.0},80%,45%)", (22.0 * (1.0 - f)).round() * 10.0)
 }
 
 #[cfg(test)]

@@ -77,7 +77,10 @@ fn header_of(meta: &Metadata) -> (Option<String>, Pairs, Pairs) {
 
 /// The start/finish line of the `.sa` file `plan`: line `id`, else the
 /// line of the timer's first crossing, else the plan's first line.
-fn start_line_of(plan: &Path, id: Option<u32>) -> Result<Option<((f64, f64), (f64, f64))>> {
+/// A line's two ends, (latitude, longitude) in degrees.
+type Ends = ((f64, f64), (f64, f64));
+
+fn start_line_of(plan: &Path, id: Option<u32>) -> Result<Option<Ends>> {
     let p = read_sa_track_plan(plan)
         .with_context(|| format!("reading the track plan of {}", plan.display()))?;
     let want = id.or_else(|| p.crossings.first().map(|c| c.line));

@@ -189,6 +189,8 @@
   });
 
   build();
+  // Milliseconds from navigation to the plots drawn (the browser test reads it).
+  document.body.setAttribute("data-built-ms", performance.now().toFixed(0));
   // For the browser test and the curious: the charts and the zoom.
   window.leanest = { charts: function () { return charts; }, setX: setX, jump: jump };
 })();
