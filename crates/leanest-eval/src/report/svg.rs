@@ -1,9 +1,8 @@
 //! Small self-contained SVG charts: axes, polylines, scatter, bars.
 //!
-//! Hand-drawn on purpose: a report must open offline on a phone, with no
-//! script, CDN or font file, and a chart library's text layout needs fonts.
-//! Coordinates are data units mapped into a fixed viewBox that scales with
-//! the page.
+//! The report's static charts (map, g-g diagram, histogram): plain SVG
+//! that reads without the script. Coordinates are data units mapped into a
+//! fixed viewBox that scales with the page.
 
 use std::fmt::Write;
 
@@ -230,6 +229,17 @@ impl Frame {
         self.out.push_str("</g>");
     }
 
+    /// A bar from `x0` to `x1` (data units), from 0 up to `y`.
+    pub fn bar(&mut self, x0: f64, x1: f64, y: f64, colour: &str) {
+        let (xa, xb, ya, yb) = (self.px(x0), self.px(x1), self.py(y), self.py(0.0));
+        let _ = write!(
+            self.out,
+            r#"<rect x="{xa:.1}" y="{ya:.1}" width="{:.1}" height="{:.1}" fill="{colour}"/>"#,
+            (xb - xa - 0.5).max(0.5),
+            (yb - ya).max(0.0)
+        );
+    }
+
     /// Legend entries in the top-left corner.
     pub fn legend(&mut self, entries: &[(&str, &str)]) {
         for (i, (label, colour)) in entries.iter().enumerate() {
@@ -330,8 +340,10 @@ pub fn empty() -> String {
 /// Colour of a lean angle (degrees) on a blue-to-red scale, 0 to `max`.
 pub fn lean_colour(lean_deg: f64, max: f64) -> String {
     let f = (lean_deg.abs() / max.max(1e-9)).clamp(0.0, 1.0);
-    // hue 220 (blue, upright) down to 0 (red, full lean)
-    format!("hsl({:.0},80%,45%)", 220.0 * (1.0 - f))
+    // hue 220 (blue, upright) down to 0 (red, full lean), in 23 steps of
+    // 10: a difference the eye cannot see anyway, and runs of one colour
+    // draw as one path.
+    format!("hsl({:.0},80%,45%)", (22.0 * (1.0 - f)).round() * 10.0)
 }
 
 #[cfg(test)]
