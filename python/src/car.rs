@@ -1,0 +1,347 @@
+//! Car road slope and bank: the streaming [`CarObserver`] and the batch
+//! `estimate_car`, with the options of `leanest estimate car`.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use leanest::car::{CarMethod, CarOptions, TRACE_COLUMNS};
+use leanest::core::observer::{self, CarSample, Tuning};
+use leanest::io::log::{LogError, Metadata};
+use leanest::sim::car::CarParams;
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::columns::{attrs, float_column, frame, slice_of, Frame};
+use crate::errors::{fail, guard, protect, Context, Failure};
+use crate::imu::input_log;
+
+/// Inputs of one car sample, in `CarObserver.update`'s order.
+const INPUTS: [&str; 10] = [
+    "wheel_speed_fl",
+    "wheel_speed_fr",
+    "wheel_speed_rl",
+    "wheel_speed_rr",
+    "drive_torque",
+    "acc_x",
+    "acc_y",
+    "gyro_x",
+    "gyro_z",
+    "t",
+];
+
+/// The vehicle as the CLI finds it: a preset's name, else a TOML file.
+pub fn vehicle(name: &str) -> Result<CarParams, Failure> {
+    if CarParams::preset(name).is_some() {
+        return Ok(leanest::car::vehicle(name, None)?);
+    }
+    let text = std::fs::read_to_string(name).context(|| {
+        format!(
+            "vehicle='{}' is neither a preset ({}) nor a readable TOML file",
+            name,
+            CarParams::PRESETS.join(", ")
+        )
+    })?;
+    leanest::car::vehicle(name, Some(&text)).context(|| format!("in {name}"))
+}
+
+fn method(name: &str) -> Result<CarMethod, Failure> {
+    CarMethod::from_name(name).map_or_else(
+        || {
+            fail(format!(
+                "method='{name}': choose one of smo, super-twisting, levant, accel, kalman"
+            ))
+        },
+        Ok,
+    )
+}
+
+struct State {
+    obs: observer::CarObserver,
+    prev: f64,
+    rows: u64,
+}
+
+impl State {
+    /// One sample (`v` in [`INPUTS`] order), as `run_observer` steps it.
+    fn push(&mut self, v: &[f64; 10]) -> Result<[f64; 7], Failure> {
+        let t = v[9];
+        let row = self.rows + 1;
+        if !t.is_finite() {
+            return fail(format!(
+                "CarObserver, row {row}: time t = {t} is not a finite number of seconds"
+            ));
+        }
+        if self.prev.is_finite() && t <= self.prev {
+            return Err(LogError::TimeNotIncreasing {
+                file: "CarObserver".into(),
+                row,
+                line: row + 1,
+                t,
+                prev_row: row - 1,
+                prev_t: self.prev,
+            }
+            .into());
+        }
+        let dt = if self.prev.is_finite() { t - self.prev } else { 0.0 };
+        self.prev = t;
+        self.rows = row;
+        let s = CarSample {
+            wheel_speed: [v[0], v[1], v[2], v[3]],
+            drive_torque: v[4],
+            acc_x: v[5],
+            acc_y: v[6],
+            gyro_x: v[7],
+            gyro_z: v[8],
+        };
+        let e = self.obs.update(&s, dt);
+        Ok([
+            e.slope,
+            e.bank,
+            (e.slope.cos() * e.roll.sin()).asin(),
+            e.speed,
+            e.accel,
+            e.fx,
+            if e.valid { 1.0 } else { 0.0 },
+        ])
+    }
+}
+
+/// Streaming car road slope and bank by sliding-mode observers (Jaballah
+/// et al. 2009), one sample at a time, bit-identical to `leanest estimate
+/// car` on a log with `drive_torque`.
+///
+/// Arguments:
+///     method: smo, super-twisting, levant (default), accel, kalman.
+///     vehicle: bmw-320i (default), ford-escort, vw-vanagon, or a TOML file.
+///     cal_time: the opening zero-offset calibration, s (default 10: the
+///         drive must open with 10 s straight, level, at constant speed; 0
+///         for none).
+///
+/// Inputs (SI): t (s), wheel_speed_fl/fr/rl/rr (rad/s), drive_torque (N m),
+/// acc_x, acc_y (m/s^2), gyro_x, gyro_z (rad/s).
+/// Outputs: slope, bank, roll (rad), speed (m/s), accel (m/s^2), fx (N),
+/// valid (False: held at a wheel lock, spin, dropout or standstill).
+///
+/// Example:
+///     >>> obs = leanest.CarObserver(method="levant", vehicle="bmw-320i")
+///     >>> w = 20.0 / 0.31  # 20 m/s on a 0.31 m wheel
+///     >>> slope, bank, roll, v, a, fx, ok = obs.update(0.0, w, w, w, w, 0.0, 0.0, 0.0, 0.0, 0.0)
+#[pyclass(module = "leanest")]
+pub struct CarObserver {
+    state: Mutex<State>,
+    method: CarMethod,
+    vehicle: String,
+}
+
+#[pymethods]
+impl CarObserver {
+    #[new]
+    #[pyo3(signature = (method="levant", vehicle="bmw-320i", cal_time=None))]
+    fn new(method: &str, vehicle: &str, cal_time: Option<f64>) -> PyResult<Self> {
+        guard(|| {
+            let m = self::method(method)?;
+            let params = self::vehicle(vehicle)?;
+            let opts = CarOptions {
+                method: m,
+                vehicle: params,
+                tuning: Tuning::default(),
+            };
+            opts.validate()?;
+            let mut tuning = Tuning::default();
+            if let Some(c) = cal_time {
+                if !(c.is_finite() && c >= 0.0) {
+                    return fail(format!("cal_time={c}: give the opening zero-offset calibration in seconds >= 0 (0: none)"));
+                }
+                tuning.cal_time = c;
+            }
+            Ok(CarObserver {
+                state: Mutex::new(State {
+                    obs: observer::CarObserver::new(opts.vehicle.model(), m, tuning),
+                    prev: f64::NAN,
+                    rows: 0,
+                }),
+                method: m,
+                vehicle: opts.vehicle.name.clone(),
+            })
+        })
+    }
+
+    /// Output column names of `update_batch`, in order (`t` first).
+    #[classattr]
+    fn columns() -> Vec<&'static str> {
+        TRACE_COLUMNS.to_vec()
+    }
+
+    /// The method's name.
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.method.name()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "CarObserver(method='{}', vehicle='{}')",
+            self.method.name(),
+            self.vehicle
+        )
+    }
+
+    /// Feed one sample; returns `(slope, bank, roll, speed, accel, fx, valid)`.
+    #[allow(clippy::too_many_arguments)]
+    fn update(
+        &self,
+        t: f64,
+        wheel_speed_fl: f64,
+        wheel_speed_fr: f64,
+        wheel_speed_rl: f64,
+        wheel_speed_rr: f64,
+        drive_torque: f64,
+        acc_x: f64,
+        acc_y: f64,
+        gyro_x: f64,
+        gyro_z: f64,
+    ) -> PyResult<(f64, f64, f64, f64, f64, f64, bool)> {
+        guard(|| {
+            let v = [
+                wheel_speed_fl,
+                wheel_speed_fr,
+                wheel_speed_rl,
+                wheel_speed_rr,
+                drive_torque,
+                acc_x,
+                acc_y,
+                gyro_x,
+                gyro_z,
+                t,
+            ];
+            let mut s = self
+                .state
+                .lock()
+                .map_err(|_| Failure("CarObserver: poisoned by an earlier panic".into()))?;
+            let r = s.push(&v)?;
+            Ok((r[0], r[1], r[2], r[3], r[4], r[5], r[6] == 1.0))
+        })
+    }
+
+    /// Feed many samples: 1-D contiguous float64 arrays of one length, read
+    /// in place with the GIL released; returns a dict of arrays named as
+    /// `CarObserver.columns` (`t` first). Equal to one `update` per row.
+    #[allow(clippy::too_many_arguments)]
+    fn update_batch<'py>(
+        &self,
+        py: Python<'py>,
+        t: Bound<'py, PyAny>,
+        wheel_speed_fl: Bound<'py, PyAny>,
+        wheel_speed_fr: Bound<'py, PyAny>,
+        wheel_speed_rl: Bound<'py, PyAny>,
+        wheel_speed_rr: Bound<'py, PyAny>,
+        drive_torque: Bound<'py, PyAny>,
+        acc_x: Bound<'py, PyAny>,
+        acc_y: Bound<'py, PyAny>,
+        gyro_x: Bound<'py, PyAny>,
+        gyro_z: Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let given = [
+            wheel_speed_fl,
+            wheel_speed_fr,
+            wheel_speed_rl,
+            wheel_speed_rr,
+            drive_torque,
+            acc_x,
+            acc_y,
+            gyro_x,
+            gyro_z,
+            t,
+        ];
+        let out = guard(|| {
+            let arrays: Vec<PyReadonlyArray1<'py, f64>> = given
+                .iter()
+                .zip(INPUTS)
+                .map(|(a, n)| float_column(n, a))
+                .collect::<Result<_, _>>()?;
+            let mut slices = Vec::with_capacity(10);
+            for (a, n) in arrays.iter().zip(INPUTS) {
+                slices.push(slice_of(n, a)?);
+            }
+            let n = slices[9].len();
+            if let Some((_, name)) = slices.iter().zip(INPUTS).find(|(s, _)| s.len() != n) {
+                return fail(format!("column '{name}': not as long as t ({n} values)"));
+            }
+            let mut s = self
+                .state
+                .lock()
+                .map_err(|_| Failure("CarObserver: poisoned by an earlier panic".into()))?;
+            let st: &mut State = &mut s;
+            py.detach(|| {
+                protect(|| {
+                    let mut out: Vec<Vec<f64>> = (0..8).map(|_| Vec::with_capacity(n)).collect();
+                    let mut v = [0.0; 10];
+                    for k in 0..n {
+                        for (x, c) in v.iter_mut().zip(&slices) {
+                            *x = c[k];
+                        }
+                        out[0].push(v[9]);
+                        for (o, x) in out[1..].iter_mut().zip(st.push(&v)?) {
+                            o.push(x);
+                        }
+                    }
+                    Ok(out)
+                })
+            })
+        })?;
+        let d = PyDict::new(py);
+        for (name, col) in TRACE_COLUMNS.iter().zip(out) {
+            d.set_item(*name, numpy::PyArray1::from_vec(py, col))?;
+        }
+        Ok(d)
+    }
+}
+
+/// Batch slope and bank over a car log (`leanest estimate car`).
+#[pyfunction]
+#[pyo3(signature = (columns=None, path=None, *, method="levant", vehicle=None, preset=None, mount=None))]
+pub fn estimate_car<'py>(
+    py: Python<'py>,
+    columns: Option<Bound<'py, PyDict>>,
+    path: Option<PathBuf>,
+    method: &str,
+    vehicle: Option<&str>,
+    preset: Option<&str>,
+    mount: Option<&str>,
+) -> PyResult<Frame<'py>> {
+    let (trace, substituted, meta, report) = guard(|| {
+        let m = self::method(method)?;
+        // The CLI's default: the Ford Escort for comma2k19 drives.
+        let default = match preset {
+            Some(p) if p.eq_ignore_ascii_case("comma2k19") => "ford-escort",
+            _ => "bmw-320i",
+        };
+        let params = self::vehicle(vehicle.unwrap_or(default))?;
+        let mut tuning = Tuning::default();
+        let mut report = String::new();
+        let (log, source) = input_log(columns.as_ref(), path, preset, mount, None, &mut report)?;
+        if preset.is_some() {
+            tuning.cal_time = 0.0;
+            report.push_str("  note: no opening zero-offset calibration (the preset's mounting levels the IMU)\n");
+        }
+        let opts = CarOptions {
+            method: m,
+            vehicle: params,
+            tuning,
+        };
+        let meta = Metadata::new()
+            .source(source.clone())
+            .method(m.name())
+            .params_of(&opts.vehicle);
+        let est = py
+            .detach(|| protect(|| Ok(leanest::car::estimate(&log, &opts)?)))
+            .context(|| format!("estimating from {source}"))?;
+        Ok((est.trace, est.torque_substituted, meta, report))
+    })?;
+    let a = attrs(py, &meta, &TRACE_COLUMNS)?;
+    a.set_item("torque_substituted", substituted)?;
+    a.set_item("report", report)?;
+    let names = TRACE_COLUMNS.iter().map(|s| s.to_string()).collect();
+    Ok(frame(py, names, trace.columns(), a))
+}

@@ -1,0 +1,668 @@
+//! Two-wheeler roll from gyros and wheel speed: the streaming
+//! [`ImuRoll`] and the batch `estimate_imu`, with the options of
+//! `leanest estimate imu`.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use leanest::core::roll::{
+    GyroZero, LeadConfig, LeanLeadMode, RollEstimator, TyreGeometry, WarpingFunction,
+};
+use leanest::imu::{CalibrationWindow, ImuMethod, ImuOptions, ImuOptionsError, OUTPUT_COLUMNS};
+use leanest::io::log::{Log, LogError, Metadata};
+use leanest::io::preset::{self, Mount, PresetOptions};
+use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
+use leanest_pipeline::imu_pipeline::{output_row, ImuColumns};
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::columns::{attrs, float_column, frame, slice_of, Frame};
+use crate::errors::{fail, guard, protect, Context, Failure};
+use crate::io::mapping_from;
+
+/// The channels an IMU sample can carry, in `ImuRoll.update`'s order.
+const CHANNELS: [&str; 9] = [
+    "gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed",
+];
+
+/// `auto` or a lead in seconds in `[0, 10]` (the CLI's `--lean-lead`).
+fn lean_lead(value: &Bound<'_, PyAny>) -> Result<LeanLeadMode, Failure> {
+    if let Ok(s) = value.extract::<String>() {
+        if s.trim() == "auto" {
+            return Ok(LeanLeadMode::Online(LeadConfig::default()));
+        }
+    } else if let Ok(v) = value.extract::<f64>() {
+        if (0.0..=10.0).contains(&v) {
+            return Ok(LeanLeadMode::Fixed(v));
+        }
+    }
+    fail(format!(
+        "lean_lead={value}: expected 'auto' or a lead in seconds between 0 and 10, e.g. 0.1"
+    ))
+}
+
+/// The options of `leanest estimate imu` from the keyword arguments, with
+/// the CLI's checks and messages (named by the keyword, not the flag).
+pub fn imu_options(
+    method: &str,
+    fc: f64,
+    warping: Option<PathBuf>,
+    tyre_radius: Option<f64>,
+    cog_height: Option<f64>,
+    lead: &Bound<'_, PyAny>,
+    gyro_delay: f64,
+) -> Result<ImuOptions, Failure> {
+    let method: ImuMethod = method.parse().or_else(|e: String| fail(e))?;
+    let warping = match (warping, tyre_radius, cog_height) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            return fail("warping= cannot be used with tyre_radius= / cog_height=: give one warping")
+        }
+        (Some(p), None, None) => load_warping(&p).map_err(|e| Failure(format!("{e:#}")))?,
+        (None, Some(ct), Some(h)) => WarpingFunction::Tyre(
+            TyreGeometry::new(ct, h).context(|| "tyre_radius= / cog_height=".into())?,
+        ),
+        (None, Some(_), None) | (None, None, Some(_)) => {
+            return fail("tyre_radius= and cog_height= go together: give both")
+        }
+        (None, None, None) => WarpingFunction::Ideal,
+    };
+    let opts = ImuOptions {
+        method,
+        fc_hz: fc,
+        warping,
+        calibration: CalibrationWindow::default(),
+        lean_lead: lean_lead(lead)?,
+        gyro_delay,
+    };
+    opts.validate().or_else(|e| match e {
+        ImuOptionsError::Cutoff(fc) => fail(format!(
+            "fc={fc}: give a cut-off in Hz > 0 (Boniolo: 0.1-0.4, default 0.15)"
+        )),
+        ImuOptionsError::GyroDelay(d) => fail(format!(
+            "gyro_delay={d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
+        )),
+        ImuOptionsError::Config(c) if c.field.starts_with("warping") => {
+            fail(format!("warping=: {c}"))
+        }
+        ImuOptionsError::Config(c) => fail(c.to_string()),
+    })?;
+    Ok(opts)
+}
+
+/// The estimator state between calls: the CLI's `Pipeline` once running,
+/// with `dt` since the previous row that carried an IMU channel.
+struct Stream {
+    est: Box<dyn RollEstimator + Send>,
+    cols: ImuColumns,
+    last_imu_t: Option<f64>,
+    last_t: f64,
+    rows: u64,
+    /// The channel set last checked against the method (bit i: CHANNELS[i]).
+    checked: Option<u16>,
+    method: ImuMethod,
+}
+
+impl Stream {
+    fn check_channels(&mut self, mask: u16) -> Result<(), Failure> {
+        if self.checked == Some(mask) {
+            return Ok(());
+        }
+        let names: Vec<&str> = CHANNELS
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| mask & (1 << i) != 0)
+            .map(|(_, n)| *n)
+            .collect();
+        ImuColumns::check(&names, self.method, "ImuRoll")?;
+        self.checked = Some(mask);
+        Ok(())
+    }
+
+    /// One row: `v` = `[t, CHANNELS...]`, NaN for no sample. `None` for a
+    /// row without any channel (the CLI writes no row for it).
+    fn push(&mut self, v: &[f64; 10]) -> Result<Option<[f64; 12]>, Failure> {
+        let t = v[0];
+        let row = self.rows + 1;
+        if !t.is_finite() {
+            return Err(if t.is_nan() {
+                LogError::EmptyTime {
+                    file: "ImuRoll".into(),
+                    row,
+                    line: row + 1,
+                }
+            } else {
+                LogError::NonFinite {
+                    file: "ImuRoll".into(),
+                    row,
+                    line: row + 1,
+                    column: "t".into(),
+                    text: t.to_string(),
+                }
+            }
+            .into());
+        }
+        if self.rows > 0 && t <= self.last_t {
+            return Err(LogError::TimeNotIncreasing {
+                file: "ImuRoll".into(),
+                row,
+                line: row + 1,
+                t,
+                prev_row: row - 1,
+                prev_t: self.last_t,
+            }
+            .into());
+        }
+        self.rows = row;
+        self.last_t = t;
+        let dt = self.last_imu_t.map_or(0.0, |p| t - p);
+        let Some(s) = self.cols.sample(v, dt) else {
+            return Ok(None);
+        };
+        self.last_imu_t = Some(t);
+        Ok(Some(output_row(t, &self.est.update(&s))))
+    }
+}
+
+/// One estimate of `ImuRoll.update` (SI units: s, rad, rad/s).
+#[pyclass(module = "leanest", frozen, get_all)]
+pub struct RollEstimate {
+    /// Time, s.
+    t: f64,
+    /// Roll, rad (> 0 leaning right).
+    roll: f64,
+    /// High-frequency roll, rad (NaN for a method without it).
+    roll_hf: f64,
+    /// Low-frequency roll, rad.
+    roll_lf: f64,
+    /// Speed-based LF roll, rad.
+    roll_lf_speed: f64,
+    /// Gyro-based LF roll, rad.
+    roll_lf_gyro: f64,
+    /// Roll-gyro zero rate in use, rad/s.
+    gyro_x_bias: f64,
+    /// Yaw-gyro zero rate in use, rad/s.
+    gyro_z_bias: f64,
+    /// Standard deviation of the roll, rad.
+    roll_std: f64,
+    /// The estimate carries information.
+    valid: bool,
+    /// The speed method is past its sensitivity.
+    saturated: bool,
+    /// The rider's lean lead in use, s.
+    lean_lead: f64,
+}
+
+#[pymethods]
+impl RollEstimate {
+    fn __repr__(&self) -> String {
+        format!(
+            "RollEstimate(t={}, roll={}, roll_std={}, valid={})",
+            self.t, self.roll, self.roll_std, self.valid
+        )
+    }
+}
+
+/// Streaming two-wheeler roll from gyros and wheel speed (Boniolo et al.
+/// 2008), one sample at a time, bit-identical to `leanest estimate imu
+/// --calibration none` (or with the given zero rates) on the same samples.
+///
+/// Methods: `speed` (gyro_x, gyro_z, speed), `gyro` (gyro_x and two of
+/// gyro_y/z/y45/z45), `blend` (default: Kalman fusion of both), and the
+/// baselines `naive`, `inclinometer`, `madgwick`, `mahony`, `fusion`.
+///
+/// Arguments:
+///     method: the estimator's name.
+///     fc: frequency-separator cut-off, Hz (Boniolo: 0.1-0.4).
+///     warping: path of a warping polynomial from `leanest calibrate warping`.
+///     tyre_radius, cog_height: toroidal-tyre warping, m (both or neither).
+///     lean_lead: "auto" (learnt from the ride) or a fixed lead in seconds.
+///     gyro_delay: group delay of the gyros' own low-pass, s (blend only).
+///     calibration: "none" (zero rates 0, the default), "online" (learnt
+///         while riding), or a dict of zero rates in rad/s with keys
+///         x, y, z, y45, z45 (e.g. the means over a standstill).
+///
+/// Units are SI: t in s, gyros in rad/s, speed in m/s, accelerations in
+/// m/s^2; roll in rad, > 0 leaning right (body frame x forward, y right,
+/// z down). `t` must be finite and strictly increasing across calls.
+///
+/// Example:
+///     >>> import numpy as np, leanest
+///     >>> est = leanest.ImuRoll(method="speed", fc=0.15, lean_lead=0.0)
+///     >>> e = est.update(0.0, gyro_x=0.0, gyro_z=0.0, speed=10.0)
+///     >>> e.roll, e.valid
+///     (0.0, True)
+///     >>> t = np.arange(1, 1001) * 0.01
+///     >>> out = est.update_batch(t, gyro_x=np.zeros(1000), gyro_z=np.full(1000, 0.3),
+///     ...                        speed=np.full(1000, 10.0))
+///     >>> sorted(out)[:3]
+///     ['gyro_x_bias', 'gyro_z_bias', 'lean_lead']
+#[pyclass(module = "leanest")]
+pub struct ImuRoll {
+    inner: Mutex<Stream>,
+    opts: ImuOptions,
+    calibration: String,
+}
+
+fn gyro_zero(cal: &Bound<'_, PyAny>) -> Result<(Option<GyroZero>, String), Failure> {
+    if let Ok(s) = cal.extract::<String>() {
+        return match s.as_str() {
+            "none" => Ok((Some(GyroZero::default()), "none".into())),
+            "online" => Ok((None, "online".into())),
+            _ => fail(format!(
+                "calibration='{s}': expected 'none', 'online' or a dict of zero rates (rad/s) with keys x, y, z, y45, z45"
+            )),
+        };
+    }
+    let Ok(d) = cal.cast::<PyDict>() else {
+        return fail(format!(
+            "calibration={cal}: expected 'none', 'online' or a dict of zero rates (rad/s)"
+        ));
+    };
+    let mut z = GyroZero::default();
+    for (k, v) in d.iter() {
+        let key: String = k.extract().unwrap_or_default();
+        let v: f64 = v
+            .extract()
+            .or_else(|_| fail(format!("calibration['{key}']: expected a number in rad/s")))?;
+        if !v.is_finite() {
+            return fail(format!("calibration['{key}'] = {v}: expected a finite rate"));
+        }
+        match key.as_str() {
+            "x" => z.x = v,
+            "y" => z.y = v,
+            "z" => z.z = v,
+            "y45" => z.y45 = v,
+            "z45" => z.z45 = v,
+            _ => {
+                return fail(format!(
+                    "calibration: unknown key '{key}' (x, y, z, y45, z45)"
+                ))
+            }
+        }
+    }
+    Ok((Some(z), format!("{z:?}")))
+}
+
+#[pymethods]
+impl ImuRoll {
+    #[new]
+    #[pyo3(signature = (method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, lean_lead=None, gyro_delay=0.0, calibration=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        method: &str,
+        fc: f64,
+        warping: Option<PathBuf>,
+        tyre_radius: Option<f64>,
+        cog_height: Option<f64>,
+        lean_lead: Option<Bound<'_, PyAny>>,
+        gyro_delay: f64,
+        calibration: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let auto = "auto".into_pyobject(py)?.into_any();
+            let lead = lean_lead.unwrap_or(auto);
+            let opts = imu_options(
+                method,
+                fc,
+                warping,
+                tyre_radius,
+                cog_height,
+                &lead,
+                gyro_delay,
+            )?;
+            let none = "none".into_pyobject(py)?.into_any();
+            let (zero, label) = gyro_zero(&calibration.unwrap_or(none))?;
+            let est = match zero {
+                Some(z) => opts.build(z),
+                None => opts.build_online(),
+            };
+            let names: Vec<&str> = std::iter::once("t").chain(CHANNELS).collect();
+            Ok(ImuRoll {
+                inner: Mutex::new(Stream {
+                    est,
+                    cols: ImuColumns::from_names(&names),
+                    last_imu_t: None,
+                    last_t: f64::NAN,
+                    rows: 0,
+                    checked: None,
+                    method: opts.method,
+                }),
+                opts,
+                calibration: label,
+            })
+        })
+    }
+
+    /// The method's name.
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.opts.method.name()
+    }
+
+    /// Output column names of `update_batch`, in order.
+    #[classattr]
+    fn columns() -> Vec<&'static str> {
+        OUTPUT_COLUMNS.to_vec()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ImuRoll(method='{}', fc={}, warping={:?}, lean_lead={:?}, gyro_delay={}, calibration={})",
+            self.opts.method.name(),
+            self.opts.fc_hz,
+            self.opts.warping,
+            self.opts.lean_lead,
+            self.opts.gyro_delay,
+            self.calibration
+        )
+    }
+
+    /// Feed one sample and return its estimate (a `RollEstimate` with
+    /// `t, roll, roll_hf, roll_lf, roll_lf_speed, roll_lf_gyro,
+    /// gyro_x_bias, gyro_z_bias, roll_std, valid, saturated, lean_lead`),
+    /// or None for a sample without any channel (the time still advances
+    /// `dt` for the next one). A channel not given (None) or NaN is no
+    /// sample of it; the method's channels must be given.
+    ///
+    /// Example:
+    ///     >>> est = leanest.ImuRoll()
+    ///     >>> est.update(0.0, gyro_x=0.01, gyro_z=0.0, speed=8.0).roll_std > 0
+    ///     True
+    #[pyo3(signature = (t, gyro_x=None, gyro_z=None, speed=None, gyro_y=None, gyro_y45=None, gyro_z45=None, acc_x=None, acc_y=None, acc_z=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn update(
+        &self,
+        t: f64,
+        gyro_x: Option<f64>,
+        gyro_z: Option<f64>,
+        speed: Option<f64>,
+        gyro_y: Option<f64>,
+        gyro_y45: Option<f64>,
+        gyro_z45: Option<f64>,
+        acc_x: Option<f64>,
+        acc_y: Option<f64>,
+        acc_z: Option<f64>,
+    ) -> PyResult<Option<RollEstimate>> {
+        guard(|| {
+            let given = [
+                gyro_x, gyro_y, gyro_z, gyro_y45, gyro_z45, acc_x, acc_y, acc_z, speed,
+            ];
+            let mut v = [f64::NAN; 10];
+            v[0] = t;
+            let mut mask = 0u16;
+            for (i, g) in given.iter().enumerate() {
+                if let Some(x) = g {
+                    mask |= 1 << i;
+                    v[i + 1] = *x;
+                }
+            }
+            let mut s = self.inner.lock().map_err(|_| Failure("ImuRoll: poisoned by an earlier panic".into()))?;
+            s.check_channels(mask)?;
+            Ok(s.push(&v)?.map(|r| RollEstimate {
+                t: r[0],
+                roll: r[1],
+                roll_hf: r[2],
+                roll_lf: r[3],
+                roll_lf_speed: r[4],
+                roll_lf_gyro: r[5],
+                gyro_x_bias: r[6],
+                gyro_z_bias: r[7],
+                roll_std: r[8],
+                valid: r[9] == 1.0,
+                saturated: r[10] == 1.0,
+                lean_lead: r[11],
+            }))
+        })
+    }
+
+    /// Feed many samples at once: 1-D contiguous float64 numpy arrays of
+    /// one length, read in place (no copy) with the GIL released. Returns a
+    /// dict of float64 arrays named as `ImuRoll.columns`, one row per input
+    /// row (a row without any channel gives NaN, valid 0). The state goes
+    /// on: `update_batch` and `update` may be mixed, in time order, and give
+    /// the same numbers as one `update` per sample.
+    ///
+    /// Example:
+    ///     >>> t = np.arange(1000) * 0.01
+    ///     >>> out = leanest.ImuRoll().update_batch(t, gyro_x=np.zeros(1000),
+    ///     ...     gyro_z=np.zeros(1000), speed=np.full(1000, 5.0))
+    ///     >>> out["roll"].shape
+    ///     (1000,)
+    #[pyo3(signature = (t, gyro_x=None, gyro_z=None, speed=None, gyro_y=None, gyro_y45=None, gyro_z45=None, acc_x=None, acc_y=None, acc_z=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn update_batch<'py>(
+        &self,
+        py: Python<'py>,
+        t: Bound<'py, PyAny>,
+        gyro_x: Option<Bound<'py, PyAny>>,
+        gyro_z: Option<Bound<'py, PyAny>>,
+        speed: Option<Bound<'py, PyAny>>,
+        gyro_y: Option<Bound<'py, PyAny>>,
+        gyro_y45: Option<Bound<'py, PyAny>>,
+        gyro_z45: Option<Bound<'py, PyAny>>,
+        acc_x: Option<Bound<'py, PyAny>>,
+        acc_y: Option<Bound<'py, PyAny>>,
+        acc_z: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let given = [
+            gyro_x, gyro_y, gyro_z, gyro_y45, gyro_z45, acc_x, acc_y, acc_z, speed,
+        ];
+        let out = guard(|| {
+            let t = float_column("t", &t)?;
+            let mut arrays: Vec<Option<PyReadonlyArray1<'py, f64>>> = Vec::with_capacity(9);
+            let mut mask = 0u16;
+            for (i, g) in given.iter().enumerate() {
+                arrays.push(match g {
+                    Some(a) => {
+                        mask |= 1 << i;
+                        Some(float_column(CHANNELS[i], a)?)
+                    }
+                    None => None,
+                });
+            }
+            let ts = slice_of("t", &t)?;
+            let mut slices: Vec<Option<&[f64]>> = Vec::with_capacity(9);
+            for (i, a) in arrays.iter().enumerate() {
+                slices.push(match a {
+                    Some(a) => {
+                        let s = slice_of(CHANNELS[i], a)?;
+                        if s.len() != ts.len() {
+                            return fail(format!(
+                                "column '{}': {} values, but t has {}",
+                                CHANNELS[i],
+                                s.len(),
+                                ts.len()
+                            ));
+                        }
+                        Some(s)
+                    }
+                    None => None,
+                });
+            }
+            let mut s = self
+                .inner
+                .lock()
+                .map_err(|_| Failure("ImuRoll: poisoned by an earlier panic".into()))?;
+            s.check_channels(mask)?;
+            // The samples are read in place and the outputs written
+            // without the GIL: other Python threads run meanwhile.
+            let st: &mut Stream = &mut s;
+            py.detach(|| protect(|| run_batch(st, ts, &slices)))
+        })?;
+        let d = PyDict::new(py);
+        for (name, col) in OUTPUT_COLUMNS.iter().zip(out) {
+            d.set_item(*name, numpy::PyArray1::from_vec(py, col))?;
+        }
+        Ok(d)
+    }
+}
+
+/// Every row of `ts` through the stream; a row without a channel gives a
+/// row of NaN (valid 0) so the outputs line up with the inputs.
+fn run_batch(
+    s: &mut Stream,
+    ts: &[f64],
+    slices: &[Option<&[f64]>],
+) -> Result<Vec<Vec<f64>>, Failure> {
+    let n = ts.len();
+    let mut out: Vec<Vec<f64>> = (0..OUTPUT_COLUMNS.len())
+        .map(|_| Vec::with_capacity(n))
+        .collect();
+    let mut v = [f64::NAN; 10];
+    for k in 0..n {
+        v[0] = ts[k];
+        for (i, c) in slices.iter().enumerate() {
+            v[i + 1] = c.map_or(f64::NAN, |c| c[k]);
+        }
+        let mut empty = [f64::NAN; 12];
+        empty[0] = ts[k];
+        empty[9] = 0.0;
+        empty[10] = 0.0;
+        let r = s.push(&v)?.unwrap_or(empty);
+        for (o, x) in out.iter_mut().zip(r) {
+            o.push(x);
+        }
+    }
+    Ok(out)
+}
+
+/// `START:END` seconds, a pair, `none`, or `None` (the CLI's default).
+fn calibration_window(cal: Option<&Bound<'_, PyAny>>) -> Result<CalibrationWindow, Failure> {
+    let Some(cal) = cal else {
+        return Ok(CalibrationWindow::default());
+    };
+    if let Ok((a, b)) = cal.extract::<(f64, f64)>() {
+        return Ok(CalibrationWindow::Fixed { start: a, end: b });
+    }
+    let text: String = cal.extract().or_else(|_| {
+        fail(format!(
+            "calibration={cal}: expected None (find it), 'none', 'START:END' or (start, end) in seconds"
+        ))
+    })?;
+    if text.trim() == "none" {
+        return Ok(CalibrationWindow::None);
+    }
+    let Some((a, b)) = text.split_once(':') else {
+        return fail(format!(
+            "calibration='{text}': expected START:END in seconds, e.g. 0:10, or none"
+        ));
+    };
+    let num = |s: &str| {
+        s.trim().parse::<f64>().or_else(|_| {
+            fail(format!(
+                "calibration='{text}': '{s}' is not a number of seconds"
+            ))
+        })
+    };
+    Ok(CalibrationWindow::Fixed {
+        start: num(a)?,
+        end: num(b)?,
+    })
+}
+
+/// The log of `estimate_imu`/`estimate_car`: the columns given, or a file
+/// through its preset (`report` gets the preset's account) or mapping.
+pub fn input_log(
+    columns: Option<&Bound<'_, PyDict>>,
+    path: Option<PathBuf>,
+    preset_name: Option<&str>,
+    mount: Option<&str>,
+    mapping: Option<&Bound<'_, PyAny>>,
+    report: &mut String,
+) -> Result<(Log, String), Failure> {
+    match (columns, path) {
+        (Some(d), None) => Ok((crate::columns::log_from_dict("DataFrame", d)?, "DataFrame".into())),
+        (None, Some(p)) => {
+            let source = p.display().to_string();
+            let log = match preset_name {
+                Some(name) => {
+                    if mapping.is_some() {
+                        return fail("preset= cannot be used with mapping=");
+                    }
+                    let mount = mount.map(Mount::from_axes).transpose()?;
+                    let (log, r) = preset::load(name, std::slice::from_ref(&p), &PresetOptions { mount })
+                        .context(|| format!("reading {source} through preset {name}"))?;
+                    *report = r.to_string();
+                    log
+                }
+                None => {
+                    if mount.is_some() {
+                        return fail("mount= needs preset=");
+                    }
+                    let m = mapping_from(mapping)?;
+                    Log::read_path(&p, &m)?
+                }
+            };
+            Ok((log, source))
+        }
+        _ => fail("give the columns or a path, not both"),
+    }
+}
+
+/// Batch roll over a log (`leanest estimate imu`).
+#[pyfunction]
+#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, preset=None, mount=None, mapping=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn estimate_imu<'py>(
+    py: Python<'py>,
+    columns: Option<Bound<'py, PyDict>>,
+    path: Option<PathBuf>,
+    method: &str,
+    fc: f64,
+    warping: Option<PathBuf>,
+    tyre_radius: Option<f64>,
+    cog_height: Option<f64>,
+    calibration: Option<Bound<'py, PyAny>>,
+    lean_lead: Option<Bound<'py, PyAny>>,
+    gyro_delay: f64,
+    preset: Option<&str>,
+    mount: Option<&str>,
+    mapping: Option<Bound<'py, PyAny>>,
+) -> PyResult<Frame<'py>> {
+    let (est, meta, report) = guard(|| {
+        let auto = "auto".into_pyobject(py)?.into_any();
+        let lead = lean_lead.unwrap_or(auto);
+        let mut opts = imu_options(method, fc, warping, tyre_radius, cog_height, &lead, gyro_delay)?;
+        opts.calibration = calibration_window(calibration.as_ref())?;
+        let mut report = String::new();
+        let (mut log, source) = input_log(
+            columns.as_ref(),
+            path,
+            preset,
+            mount,
+            mapping.as_ref(),
+            &mut report,
+        )?;
+        if preset.is_some() && preset::gnss_speed_as_wheel_speed(&mut log)? {
+            report.push_str(
+                "  note: no wheel speed: GNSS ground speed stands in for it (speed = gnss_speed)\n",
+            );
+        }
+        let meta = Metadata::new()
+            .source(source.clone())
+            .method(opts.method.name())
+            .param("fc_hz", fc)
+            .param("warping", format!("{:?}", opts.warping))
+            .param("calibration", format!("{:?}", opts.calibration))
+            .param("lean_lead", format!("{:?}", opts.lean_lead))
+            .param("gyro_delay", opts.gyro_delay);
+        let est = py
+            .detach(|| protect(|| Ok(leanest::imu::estimate(&log, &opts)?)))
+            .context(|| format!("estimating roll over {source}"))?;
+        Ok((est, meta, report))
+    })?;
+    let mut meta = meta;
+    if let Some(w) = &est.summary.window {
+        meta.insert("leanest.param.calibration_used", w.to_string());
+    }
+    let a = attrs(py, &meta, &OUTPUT_COLUMNS)?;
+    a.set_item("rows_in", est.summary.rows_in)?;
+    a.set_item("rows_out", est.summary.rows_out)?;
+    a.set_item("saturated", est.summary.saturated)?;
+    a.set_item("invalid", est.summary.invalid)?;
+    a.set_item("report", report)?;
+    let names = est.log.names().to_vec();
+    Ok(frame(py, names, est.log.columns().to_vec(), a))
+}
