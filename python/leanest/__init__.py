@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from . import _leanest as _rs
-from ._leanest import CarObserver, ImuRoll, LeanestError, Ride, __version__
+from ._leanest import CarObserver, ImuRoll, LeanestError, Ride, RollEstimate, __version__
 
 __all__ = [
     "LeanestError",

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 
 use crate::columns::{attrs, float_column, frame, slice_of, Frame};
 use crate::errors::{fail, guard, protect, Context, Failure};
-use crate::imu::input_log;
+use crate::imu_batch::input_log;
 
 /// Inputs of one car sample, in `CarObserver.update`'s order.
 const INPUTS: [&str; 10] = [

@@ -9,17 +9,15 @@ use leanest::core::roll::{
     GyroZero, LeadConfig, LeanLeadMode, RollEstimator, TyreGeometry, WarpingFunction,
 };
 use leanest::imu::{CalibrationWindow, ImuMethod, ImuOptions, ImuOptionsError, OUTPUT_COLUMNS};
-use leanest::io::log::{Log, LogError, Metadata};
-use leanest::io::preset::{self, Mount, PresetOptions};
+use leanest::io::log::LogError;
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
 use leanest_pipeline::imu_pipeline::{output_row, ImuColumns};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::columns::{attrs, float_column, frame, slice_of, Frame};
+use crate::columns::{float_column, slice_of};
 use crate::errors::{fail, guard, protect, Context, Failure};
-use crate::io::mapping_from;
 
 /// The channels an IMU sample can carry, in `ImuRoll.update`'s order.
 const CHANNELS: [&str; 9] = [
@@ -105,7 +103,8 @@ struct Stream {
 
 impl Stream {
     fn check_channels(&mut self, mask: u16) -> Result<(), Failure> {
-        if self.checked == Some(mask) {
+        // A row without any channel (a GNSS-only row) is no sample at all.
+        if mask == 0 || self.checked == Some(mask) {
             return Ok(());
         }
         let names: Vec<&str> = CHANNELS
@@ -526,143 +525,4 @@ fn run_batch(
         }
     }
     Ok(out)
-}
-
-/// `START:END` seconds, a pair, `none`, or `None` (the CLI's default).
-fn calibration_window(cal: Option<&Bound<'_, PyAny>>) -> Result<CalibrationWindow, Failure> {
-    let Some(cal) = cal else {
-        return Ok(CalibrationWindow::default());
-    };
-    if let Ok((a, b)) = cal.extract::<(f64, f64)>() {
-        return Ok(CalibrationWindow::Fixed { start: a, end: b });
-    }
-    let text: String = cal.extract().or_else(|_| {
-        fail(format!(
-            "calibration={cal}: expected None (find it), 'none', 'START:END' or (start, end) in seconds"
-        ))
-    })?;
-    if text.trim() == "none" {
-        return Ok(CalibrationWindow::None);
-    }
-    let Some((a, b)) = text.split_once(':') else {
-        return fail(format!(
-            "calibration='{text}': expected START:END in seconds, e.g. 0:10, or none"
-        ));
-    };
-    let num = |s: &str| {
-        s.trim().parse::<f64>().or_else(|_| {
-            fail(format!(
-                "calibration='{text}': '{s}' is not a number of seconds"
-            ))
-        })
-    };
-    Ok(CalibrationWindow::Fixed {
-        start: num(a)?,
-        end: num(b)?,
-    })
-}
-
-/// The log of `estimate_imu`/`estimate_car`: the columns given, or a file
-/// through its preset (`report` gets the preset's account) or mapping.
-pub fn input_log(
-    columns: Option<&Bound<'_, PyDict>>,
-    path: Option<PathBuf>,
-    preset_name: Option<&str>,
-    mount: Option<&str>,
-    mapping: Option<&Bound<'_, PyAny>>,
-    report: &mut String,
-) -> Result<(Log, String), Failure> {
-    match (columns, path) {
-        (Some(d), None) => Ok((crate::columns::log_from_dict("DataFrame", d)?, "DataFrame".into())),
-        (None, Some(p)) => {
-            let source = p.display().to_string();
-            let log = match preset_name {
-                Some(name) => {
-                    if mapping.is_some() {
-                        return fail("preset= cannot be used with mapping=");
-                    }
-                    let mount = mount.map(Mount::from_axes).transpose()?;
-                    let (log, r) = preset::load(name, std::slice::from_ref(&p), &PresetOptions { mount })
-                        .context(|| format!("reading {source} through preset {name}"))?;
-                    *report = r.to_string();
-                    log
-                }
-                None => {
-                    if mount.is_some() {
-                        return fail("mount= needs preset=");
-                    }
-                    let m = mapping_from(mapping)?;
-                    Log::read_path(&p, &m)?
-                }
-            };
-            Ok((log, source))
-        }
-        _ => fail("give the columns or a path, not both"),
-    }
-}
-
-/// Batch roll over a log (`leanest estimate imu`).
-#[pyfunction]
-#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, preset=None, mount=None, mapping=None))]
-#[allow(clippy::too_many_arguments)]
-pub fn estimate_imu<'py>(
-    py: Python<'py>,
-    columns: Option<Bound<'py, PyDict>>,
-    path: Option<PathBuf>,
-    method: &str,
-    fc: f64,
-    warping: Option<PathBuf>,
-    tyre_radius: Option<f64>,
-    cog_height: Option<f64>,
-    calibration: Option<Bound<'py, PyAny>>,
-    lean_lead: Option<Bound<'py, PyAny>>,
-    gyro_delay: f64,
-    preset: Option<&str>,
-    mount: Option<&str>,
-    mapping: Option<Bound<'py, PyAny>>,
-) -> PyResult<Frame<'py>> {
-    let (est, meta, report) = guard(|| {
-        let auto = "auto".into_pyobject(py)?.into_any();
-        let lead = lean_lead.unwrap_or(auto);
-        let mut opts = imu_options(method, fc, warping, tyre_radius, cog_height, &lead, gyro_delay)?;
-        opts.calibration = calibration_window(calibration.as_ref())?;
-        let mut report = String::new();
-        let (mut log, source) = input_log(
-            columns.as_ref(),
-            path,
-            preset,
-            mount,
-            mapping.as_ref(),
-            &mut report,
-        )?;
-        if preset.is_some() && preset::gnss_speed_as_wheel_speed(&mut log)? {
-            report.push_str(
-                "  note: no wheel speed: GNSS ground speed stands in for it (speed = gnss_speed)\n",
-            );
-        }
-        let meta = Metadata::new()
-            .source(source.clone())
-            .method(opts.method.name())
-            .param("fc_hz", fc)
-            .param("warping", format!("{:?}", opts.warping))
-            .param("calibration", format!("{:?}", opts.calibration))
-            .param("lean_lead", format!("{:?}", opts.lean_lead))
-            .param("gyro_delay", opts.gyro_delay);
-        let est = py
-            .detach(|| protect(|| Ok(leanest::imu::estimate(&log, &opts)?)))
-            .context(|| format!("estimating roll over {source}"))?;
-        Ok((est, meta, report))
-    })?;
-    let mut meta = meta;
-    if let Some(w) = &est.summary.window {
-        meta.insert("leanest.param.calibration_used", w.to_string());
-    }
-    let a = attrs(py, &meta, &OUTPUT_COLUMNS)?;
-    a.set_item("rows_in", est.summary.rows_in)?;
-    a.set_item("rows_out", est.summary.rows_out)?;
-    a.set_item("saturated", est.summary.saturated)?;
-    a.set_item("invalid", est.summary.invalid)?;
-    a.set_item("report", report)?;
-    let names = est.log.names().to_vec();
-    Ok(frame(py, names, est.log.columns().to_vec(), a))
 }

@@ -13,7 +13,7 @@ use pyo3::types::PyDict;
 
 use crate::columns::{attrs, log_frame, Frame};
 use crate::errors::{fail, guard, protect, Context, Failure};
-use crate::imu::input_log;
+use crate::imu_batch::input_log;
 
 /// A column mapping: `None` (the canonical names), a TOML file's path, or
 /// a dict `{"gyro_x": "gx:deg/s", ...}` (the CLI's `--map COL=SRC:UNIT`).

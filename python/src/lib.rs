@@ -12,11 +12,13 @@
 
 use pyo3::prelude::*;
 
+mod bench;
 mod car;
 mod columns;
 mod errors;
 mod gps;
 mod imu;
+mod imu_batch;
 mod io;
 
 pub use errors::LeanestError;
@@ -27,9 +29,10 @@ fn _leanest(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LeanestError", m.py().get_type::<LeanestError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<imu::ImuRoll>()?;
+    m.add_class::<imu::RollEstimate>()?;
     m.add_class::<car::CarObserver>()?;
     m.add_class::<gps::Ride>()?;
-    m.add_function(wrap_pyfunction!(imu::estimate_imu, m)?)?;
+    m.add_function(wrap_pyfunction!(imu_batch::estimate_imu, m)?)?;
     m.add_function(wrap_pyfunction!(car::estimate_car, m)?)?;
     m.add_function(wrap_pyfunction!(gps::estimate_gps, m)?)?;
     m.add_function(wrap_pyfunction!(gps::read_ride, m)?)?;
@@ -38,5 +41,6 @@ fn _leanest(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(io::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(io::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(io::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_update_ns, m)?)?;
     Ok(())
 }

@@ -1,0 +1,61 @@
+"""Streaming: one `update` per sample equals `update_batch`, and batches
+split anywhere equal one batch (the state carries over)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import leanest
+from conftest import assert_same_bits
+
+CHANS = ["gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "speed"]
+
+
+@pytest.fixture(scope="module")
+def log(moto_csv):
+    return leanest.read_log(moto_csv).iloc[:3000]
+
+
+@pytest.mark.parametrize("method", ["blend", "speed", "gyro", "fusion"])
+def test_update_equals_update_batch(log, method):
+    t = log["t"].to_numpy()
+    cols = {c: log[c].to_numpy() for c in CHANS}
+    batch = pd.DataFrame(leanest.ImuRoll(method=method).update_batch(t, **cols))
+    one = leanest.ImuRoll(method=method)
+    rows = []
+    for k in range(len(t)):
+        e = one.update(t[k], **{c: float(v[k]) for c, v in cols.items()})
+        rows.append([getattr(e, n) for n in leanest.ImuRoll.columns])
+    assert_same_bits(pd.DataFrame(rows, columns=leanest.ImuRoll.columns), batch)
+
+
+def test_batches_split_anywhere(log):
+    t = log["t"].to_numpy()
+    cols = {c: log[c].to_numpy() for c in CHANS}
+    whole = pd.DataFrame(leanest.ImuRoll().update_batch(t, **cols))
+    est = leanest.ImuRoll()
+    parts = [pd.DataFrame(est.update_batch(t[a:b], **{c: v[a:b] for c, v in cols.items()}))
+             for a, b in [(0, 1), (1, 1234), (1234, 3000)]]
+    assert_same_bits(pd.concat(parts, ignore_index=True), whole)
+
+
+def test_car_update_equals_update_batch(car_csv):
+    log = leanest.read_log(car_csv).iloc[:2000]
+    names = ["wheel_speed_fl", "wheel_speed_fr", "wheel_speed_rl", "wheel_speed_rr",
+             "drive_torque", "acc_x", "acc_y", "gyro_x", "gyro_z"]
+    t = log["t"].to_numpy()
+    arrays = [log[n].to_numpy() for n in names]
+    batch = pd.DataFrame(leanest.CarObserver().update_batch(t, *arrays))
+    one = leanest.CarObserver()
+    rows = [[t[k], *one.update(t[k], *[float(a[k]) for a in arrays])] for k in range(len(t))]
+    assert_same_bits(pd.DataFrame(rows, columns=leanest.CarObserver.columns), batch)
+
+
+def test_row_without_channels_keeps_the_clock():
+    # dt spans the row without a channel: the next estimate is the one an
+    # estimator fed without that row gives.
+    a, b = leanest.ImuRoll(method="naive"), leanest.ImuRoll(method="naive")
+    a.update(0.0, gyro_x=0.1)
+    assert a.update(0.5) is None
+    b.update(0.0, gyro_x=0.1)
+    assert a.update(1.0, gyro_x=0.1).roll == b.update(1.0, gyro_x=0.1).roll
