@@ -353,6 +353,10 @@ def evaluate(est: Any, truth: Any, warmup: float = 0.0) -> Dict[str, Any]:
         >>> run = leanest.simulate("motorcycle-country", seed=1)
         >>> leanest.evaluate(leanest.estimate_imu(run), run, warmup=10)
     """
+    def name(df: Any, default: str) -> str:
+        # A log read from a file is named by it, as in the CLI's report.
+        return str(getattr(df, "attrs", {}).get("source") or default)
+
     e = _columns(est)
     tr = _columns(truth)
-    return json.loads(_rs.evaluate(e, tr, warmup))
+    return json.loads(_rs.evaluate(e, tr, warmup, name(est, "estimates"), name(truth, "truth")))

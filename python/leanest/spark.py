@@ -36,6 +36,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import sys
 import tempfile
 import time
 from typing import Any, Dict, Iterator, List, Sequence, Union
@@ -221,6 +222,9 @@ def main(argv: List[str] = None) -> int:
     args = ap.parse_args(argv)
     from pyspark.sql import SparkSession
 
+    # A local master's workers run this interpreter, which has leanest.
+    if (args.master or "").startswith("local"):
+        os.environ.setdefault("PYSPARK_PYTHON", sys.executable)
     builder = SparkSession.builder.appName("leanest")
     if args.master:
         builder = builder.master(args.master)

@@ -127,17 +127,19 @@ pub fn simulate<'py>(
 
 /// The metrics of `leanest evaluate --json`, as JSON text.
 #[pyfunction]
-#[pyo3(signature = (est, truth, warmup=0.0))]
+#[pyo3(signature = (est, truth, warmup=0.0, est_name="estimates", truth_name="truth"))]
 pub fn evaluate(
     py: Python<'_>,
     est: Bound<'_, PyDict>,
     truth: Bound<'_, PyDict>,
     warmup: f64,
+    est_name: &str,
+    truth_name: &str,
 ) -> PyResult<String> {
     guard(|| {
-        let est = crate::columns::log_from_dict("estimates", &est)
+        let est = crate::columns::log_from_dict(est_name, &est)
             .context(|| "reading the estimates".into())?;
-        let truth = crate::columns::log_from_dict("truth", &truth)
+        let truth = crate::columns::log_from_dict(truth_name, &truth)
             .context(|| "reading the truth".into())?;
         py.detach(|| {
             protect(|| {

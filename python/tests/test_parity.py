@@ -10,6 +10,8 @@ import leanest
 from conftest import assert_same_bits, read_parquet, same_metadata
 
 IMU_METHODS = ["speed", "gyro", "blend", "naive", "inclinometer", "madgwick", "mahony", "fusion"]
+# Every channel ImuRoll takes; the CLI reads whichever the log has.
+ALL_CHANNELS = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed"]
 CAR_METHODS = ["smo", "super-twisting", "levant", "accel", "kalman"]
 
 
@@ -56,7 +58,7 @@ def test_imu_roll_stream_matches_cli(cli, work, moto_csv, method):
     out = work / f"imu-none-{method}.parquet"
     cli("estimate", "imu", moto_csv, "-o", out, "--method", method, "--calibration", "none")
     log = leanest.read_log(moto_csv)
-    chans = ["gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "speed"]
+    chans = [c for c in ALL_CHANNELS if c in log]
     res = leanest.ImuRoll(method=method).update_batch(
         log["t"].to_numpy(), **{c: log[c].to_numpy() for c in chans})
     import pandas as pd

@@ -8,7 +8,8 @@ import pytest
 import leanest
 from conftest import assert_same_bits
 
-CHANS = ["gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "speed"]
+# Every channel ImuRoll takes (the simulated log has them all).
+CHANS = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed"]
 
 
 @pytest.fixture(scope="module")
