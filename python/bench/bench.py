@@ -68,12 +68,13 @@ def per_sample():
 
     def fusion():
         ahrs = imufusion.Ahrs()
+        ahrs.set_sample_period(dt)
+        up = ahrs.update_no_magnetometer
         for k in range(n):
-            ahrs.update_no_magnetometer(gyro_deg[k], acc_g[k], dt)
-            ahrs.quaternion.to_euler()
+            up(gyro_deg[k], acc_g[k])
 
     fus = best_of(fusion, 3) / n * 1e9
-    print(f"| `imufusion.Ahrs.update_no_magnetometer` + `to_euler`, Python loop | {fus:.0f} |")
+    print(f"| `imufusion.Ahrs.update_no_magnetometer` (1.3, attitude only, no roll out), Python loop | {fus:.0f} |")
 
 
 def per_ride(cli):

@@ -83,7 +83,11 @@ impl State {
             }
             .into());
         }
-        let dt = if self.prev.is_finite() { t - self.prev } else { 0.0 };
+        let dt = if self.prev.is_finite() {
+            t - self.prev
+        } else {
+            0.0
+        };
         self.prev = t;
         self.rows = row;
         let s = CarSample {

@@ -70,7 +70,11 @@ pub fn log_from_dict(source: &str, dict: &Bound<'_, PyDict>) -> Result<Log, Fail
 
 /// Columns out: the names and one numpy array per column (the vectors are
 /// handed to numpy, not copied).
-pub type Frame<'py> = (Vec<String>, Vec<Bound<'py, PyArray1<f64>>>, Bound<'py, PyDict>);
+pub type Frame<'py> = (
+    Vec<String>,
+    Vec<Bound<'py, PyArray1<f64>>>,
+    Bound<'py, PyDict>,
+);
 
 /// `names` and `columns` as a frame for Python with `attrs`.
 pub fn frame<'py>(

@@ -180,8 +180,7 @@ pub fn estimate_gps<'py>(
         };
         let mut p = pipe::vehicle_params(vehicle)?;
         if let Some(f) = &params {
-            let text =
-                std::fs::read_to_string(f).context(|| format!("reading {}", f.display()))?;
+            let text = std::fs::read_to_string(f).context(|| format!("reading {}", f.display()))?;
             p = with_overrides(&p, &text).context(|| f.display().to_string())?;
         }
         // Every override first, then one check, as the CLI does.
@@ -212,9 +211,8 @@ pub fn estimate_gps<'py>(
             params: p,
             course_fit: cf,
         };
-        let est = py.detach(|| {
-            protect(|| Ok(pipe::estimate_validated(ride, &opts, &mut |_, _| {})?))
-        })?;
+        let est =
+            py.detach(|| protect(|| Ok(pipe::estimate_validated(ride, &opts, &mut |_, _| {})?)))?;
         let meta = Metadata::new()
             .source(ride.source.clone())
             .method(method)

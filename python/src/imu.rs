@@ -54,7 +54,9 @@ pub fn imu_options(
     let method: ImuMethod = method.parse().or_else(|e: String| fail(e))?;
     let warping = match (warping, tyre_radius, cog_height) {
         (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-            return fail("warping= cannot be used with tyre_radius= / cog_height=: give one warping")
+            return fail(
+                "warping= cannot be used with tyre_radius= / cog_height=: give one warping",
+            )
         }
         (Some(p), None, None) => load_warping(&p).map_err(|e| Failure(format!("{e:#}")))?,
         (None, Some(ct), Some(h)) => WarpingFunction::Tyre(
@@ -265,7 +267,9 @@ fn gyro_zero(cal: &Bound<'_, PyAny>) -> Result<(Option<GyroZero>, String), Failu
             .extract()
             .or_else(|_| fail(format!("calibration['{key}']: expected a number in rad/s")))?;
         if !v.is_finite() {
-            return fail(format!("calibration['{key}'] = {v}: expected a finite rate"));
+            return fail(format!(
+                "calibration['{key}'] = {v}: expected a finite rate"
+            ));
         }
         match key.as_str() {
             "x" => z.x = v,
@@ -397,7 +401,10 @@ impl ImuRoll {
                     v[i + 1] = *x;
                 }
             }
-            let mut s = self.inner.lock().map_err(|_| Failure("ImuRoll: poisoned by an earlier panic".into()))?;
+            let mut s = self
+                .inner
+                .lock()
+                .map_err(|_| Failure("ImuRoll: poisoned by an earlier panic".into()))?;
             s.check_channels(mask)?;
             Ok(s.push(&v)?.map(|r| RollEstimate {
                 t: r[0],
@@ -506,22 +513,32 @@ fn run_batch(
     slices: &[Option<&[f64]>],
 ) -> Result<Vec<Vec<f64>>, Failure> {
     let n = ts.len();
-    let mut out: Vec<Vec<f64>> = (0..OUTPUT_COLUMNS.len())
-        .map(|_| Vec::with_capacity(n))
+    // Filled in place (zeroed pages, no capacity checks per push).
+    let mut out: Vec<Vec<f64>> = (0..OUTPUT_COLUMNS.len()).map(|_| vec![0.0; n]).collect();
+    // Only the channels given are copied per row; the others stay NaN.
+    let present: Vec<(usize, &[f64])> = slices
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| c.map(|c| (i + 1, c)))
         .collect();
     let mut v = [f64::NAN; 10];
     for k in 0..n {
         v[0] = ts[k];
-        for (i, c) in slices.iter().enumerate() {
-            v[i + 1] = c.map_or(f64::NAN, |c| c[k]);
+        for &(i, c) in &present {
+            v[i] = c[k];
         }
-        let mut empty = [f64::NAN; 12];
-        empty[0] = ts[k];
-        empty[9] = 0.0;
-        empty[10] = 0.0;
-        let r = s.push(&v)?.unwrap_or(empty);
+        let r = match s.push(&v)? {
+            Some(r) => r,
+            None => {
+                let mut empty = [f64::NAN; 12];
+                empty[0] = ts[k];
+                empty[9] = 0.0;
+                empty[10] = 0.0;
+                empty
+            }
+        };
         for (o, x) in out.iter_mut().zip(r) {
-            o.push(x);
+            o[k] = x;
         }
     }
     Ok(out)

@@ -60,7 +60,10 @@ pub fn input_log(
     report: &mut String,
 ) -> Result<(Log, String), Failure> {
     match (columns, path) {
-        (Some(d), None) => Ok((crate::columns::log_from_dict("DataFrame", d)?, "DataFrame".into())),
+        (Some(d), None) => Ok((
+            crate::columns::log_from_dict("DataFrame", d)?,
+            "DataFrame".into(),
+        )),
         (None, Some(p)) => {
             let source = p.display().to_string();
             let log = match preset_name {
@@ -69,8 +72,9 @@ pub fn input_log(
                         return fail("preset= cannot be used with mapping=");
                     }
                     let mount = mount.map(Mount::from_axes).transpose()?;
-                    let (log, r) = preset::load(name, std::slice::from_ref(&p), &PresetOptions { mount })
-                        .context(|| format!("reading {source} through preset {name}"))?;
+                    let (log, r) =
+                        preset::load(name, std::slice::from_ref(&p), &PresetOptions { mount })
+                            .context(|| format!("reading {source} through preset {name}"))?;
                     *report = r.to_string();
                     log
                 }
@@ -111,7 +115,15 @@ pub fn estimate_imu<'py>(
     let (est, meta, report) = guard(|| {
         let auto = "auto".into_pyobject(py)?.into_any();
         let lead = lean_lead.unwrap_or(auto);
-        let mut opts = imu_options(method, fc, warping, tyre_radius, cog_height, &lead, gyro_delay)?;
+        let mut opts = imu_options(
+            method,
+            fc,
+            warping,
+            tyre_radius,
+            cog_height,
+            &lead,
+            gyro_delay,
+        )?;
         opts.calibration = calibration_window(calibration.as_ref())?;
         let mut report = String::new();
         let (mut log, source) = input_log(

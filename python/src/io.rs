@@ -48,7 +48,14 @@ pub fn read_log<'py>(
 ) -> PyResult<Frame<'py>> {
     let mut report = String::new();
     let (log, source) = guard(|| {
-        input_log(None, Some(path), preset, mount, mapping.as_ref(), &mut report)
+        input_log(
+            None,
+            Some(path),
+            preset,
+            mount,
+            mapping.as_ref(),
+            &mut report,
+        )
     })?;
     let meta = Metadata::new().source(source);
     let a = attrs(py, &meta, log.names())?;
