@@ -4,7 +4,7 @@
 //! in, `(names, arrays, attrs)` out); the Python package `leanest` wraps
 //! them into pandas DataFrames, so this crate does not depend on pandas.
 //!
-//! Every entry point runs its Rust body under [`guard`]: an error becomes
+//! Every entry point runs its Rust body under `errors::guard`: an error becomes
 //! `leanest.LeanestError` (a `ValueError`) with the message chain the CLI
 //! prints, and a panic becomes one too (never pyo3's `PanicException`,
 //! which is a `BaseException` that an `except Exception` does not catch).

@@ -116,3 +116,12 @@ def test_evaluate_matches_cli(cli, work, moto_csv):
     ref = json.loads(cli("evaluate", est_path, "--truth", moto_csv, "--warmup", 10, "--json").stdout)
     ours = leanest.evaluate(leanest.read_log(est_path), leanest.read_log(moto_csv), warmup=10)
     assert ours == ref
+
+
+def test_pyarrow_table_and_dict_inputs(moto_csv):
+    pa = pytest.importorskip("pyarrow")
+    log = leanest.read_log(moto_csv)
+    ref = leanest.estimate_imu(log, method="speed")
+    assert_same_bits(leanest.estimate_imu(pa.Table.from_pandas(log), method="speed"), ref)
+    cols = {c: log[c].to_numpy() for c in log.columns}
+    assert_same_bits(leanest.estimate_imu(cols, method="speed"), ref)
