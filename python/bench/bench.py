@@ -6,7 +6,7 @@
 3. Spark: 200 simulated rides on local[1] and local[2] (rides per minute),
    and a plain Python loop over the same files.
 
-Run: python python/bench/bench.py [--rides 200] [--cli target/release/leanest]
+Run: python python/bench/bench.py [--rides 200] [--cli target/release/leanest] [--parts sample,ride,spark]
 (needs imufusion and pyspark for parts 1 and 3; a part whose package is
 missing is skipped and says so).
 """
@@ -120,7 +120,7 @@ def spark_part(n_rides):
             spark = (SparkSession.builder.master(master).appName("bench")
                      .config("spark.ui.enabled", "false").getOrCreate())
             start = time.perf_counter()
-            s = ls.estimate_rides(spark, str(rides), out=os.path.join(d, master), method="steady",
+            s = ls.estimate_rides(spark, str(rides), out=os.path.join(d, master.replace("[", "").replace("]", "")), method="steady",
                                   vehicle="motorcycle").toPandas()
             wall = time.perf_counter() - start
             assert (s["status"] == "ok").all()
@@ -132,7 +132,12 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--rides", type=int, default=200)
     ap.add_argument("--cli", default=str(Path(__file__).resolve().parents[2] / "target" / "release" / "leanest"))
+    ap.add_argument("--parts", default="sample,ride,spark", help="comma-separated parts to run")
     a = ap.parse_args()
-    per_sample()
-    per_ride(a.cli)
-    spark_part(a.rides)
+    parts = a.parts.split(",")
+    if "sample" in parts:
+        per_sample()
+    if "ride" in parts:
+        per_ride(a.cli)
+    if "spark" in parts:
+        spark_part(a.rides)

@@ -186,6 +186,9 @@ def estimate_rides(
     ``OUT/estimates``, partitioned by ``ride``."""
     if kind not in ("gps", "imu", "car"):
         raise leanest.LeanestError(f"kind='{kind}': choose gps, imu or car")
+    if any(c in out for c in "[]*?{}"):
+        # Hadoop paths glob: the summary could not be read back.
+        raise leanest.LeanestError(f"out='{out}': a glob character ([]*?{{}}) in the output path")
     files = spark.read.format("binaryFile").load(list(paths) if not isinstance(paths, str) else paths)
     listed = [r.path for r in files.select("path").collect()]
     if not listed:
