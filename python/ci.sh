@@ -24,6 +24,7 @@ fi
 "$venv/bin/python" -m pip install -q --upgrade pip
 "$venv/bin/python" -m pip install -q maturin pytest numpy pandas pyarrow pyspark
 echo "venv and packages: $(( $(date +%s) - py_start )) s"
+rm -rf target/wheels
 "$venv/bin/maturin" build --release --locked -m python/Cargo.toml -o target/wheels -i "$venv/bin/python"
 "$venv/bin/python" -m pip install -q --force-reinstall --no-deps target/wheels/leanest-*.whl
 echo "venv, packages and wheel: $(( $(date +%s) - py_start )) s"
