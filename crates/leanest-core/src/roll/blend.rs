@@ -1,9 +1,10 @@
-//! Blended estimator: a four-state Kalman filter that fuses the roll-rate
+//! Blended estimator: a five-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
-//! **State** `x = [phi, b_x, b_z, tau]`: roll, the residual roll- and
-//! yaw-gyro biases left after calibration (rad, rad/s, rad/s), and the
-//! rider's lean lead (s, see the speed measurement).
+//! **State** `x = [phi, b_x, b_z, tau, kappa]`: roll, the residual roll- and
+//! yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
+//! rider's lean lead (s) and the machine's lean gain over the balance
+//! (see the speed measurement).
 //!
 //! **Process.** Exact kinematics `phi_dot = cos(theta)*wx + sin(theta)*wz`;
 //! with the pitch unknown on board it is taken as `phi_dot = wx - b_x` and the
@@ -12,8 +13,10 @@
 //!
 //! ```text
 //! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b),
-//! tau a random walk (density q_tau: a rider's lead changes over minutes)
-//! F = I - dt e_0 e_1^T,   Q = diag(q_r, q_b, q_b, q_tau)*dt
+//! tau a random walk (density q_tau: a rider's lead changes over minutes),
+//! kappa a random walk (density q_kappa: a machine's tyre and its rider's
+//! body lean change over minutes, if at all)
+//! F = I - dt e_0 e_1^T,   Q = diag(q_r, q_b, q_b, q_tau, q_kappa)*dt
 //! ```
 //!
 //! **Measurements**, each a scalar update (written out for the structure of
@@ -48,6 +51,22 @@
 //!     ([`BlendConfig::lean_lead`] `Online`, the default; bounded to
 //!     `[0, max]`) or held fixed (`Fixed`, 0: the plain balance). What it
 //!     earns: the `blend-steady` rows of `leanest bench imu`.
+//!   - *lean gain*: the balance gives the lean of the combined centre of
+//!     mass over a thin disc; the machine leans further on a toroidal tyre
+//!     (section 1.6, `dphi = asin(ct*sin(phi_b)/(h - ct)) ~ (ct/(h - ct))*sin(phi_b)`)
+//!     and less when the rider hangs off (section 1.7). Both depend on the
+//!     machine, its tyre and its rider, which neither the ideal warping nor
+//!     a warping fitted on another machine knows, so the machine's lean is
+//!     modelled as `phi = F(phi_s) = phi_s + kappa*sin(phi_s)` with one
+//!     gain `kappa` per ride (`ct/(h - ct)` is 0.02 for a road bicycle,
+//!     0.1-0.25 for a sport rear; hang-off makes it smaller). The corrected
+//!     measurement `z = F(phi_s)` is linear in `kappa`, so its row is
+//!     exact there: `h_kappa = -sin(phi_s)` with `nu = z - pred`, and the
+//!     other entries (and the noise) scale by `F' = 1 + kappa*cos(phi_s)`.
+//!     `kappa` is observable because the roll gyro integrates the lean from
+//!     upright (where `F` is the identity) into every corner, and the gyro
+//!     ratio reads the machine's lean directly; prior
+//!     0 +- [`BlendConfig::lean_gain_std`], bounded to `+-LEAN_GAIN_MAX`.
 //! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
 //!   `h = [1, 0, dphi/dgyro_z, 0]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
 //!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`. That Jacobian grows as
@@ -77,10 +96,15 @@ use super::lead::{LeadEstimator, LeanLeadMode};
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
 use super::warping::WarpingFunction;
-use crate::math::{sqrt, tan};
+use crate::math::{cos, sin, sqrt, tan};
 use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
+
+/// Bound on the lean gain `|kappa|`: twice the largest tyre term
+/// `ct/(h - ct)` of a sport rear (0.095 m crown on a 0.5 m CoG), so only a
+/// runaway estimate is ever clipped.
+pub const LEAN_GAIN_MAX: f64 = 0.5;
 
 /// Tuning of [`BlendedRoll`] (densities per square-root second).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +150,12 @@ pub struct BlendConfig {
     pub lean_lead_walk: f64,
     /// Typical body pitch (braking dive, slope), rad.
     pub pitch_std: f64,
+    /// Prior sigma of the lean gain `kappa` (machine lean over the balance,
+    /// `phi = phi_s + kappa*sin(phi_s)`; module docs). 0: not learnt, the
+    /// warping is taken as the machine's.
+    pub lean_gain_std: f64,
+    /// Random-walk density `sqrt(q_kappa)` of the lean gain, 1/sqrt(s).
+    pub lean_gain_walk: f64,
     /// Group delay `d` of the gyros' own low-pass (the IMU's digital filter,
     /// from its datasheet; see [`lowpass_delay`]), s. The filter integrates
     /// the gyro, so its roll is the roll `d` ago; the output is advanced by
@@ -174,6 +204,11 @@ impl Default for BlendConfig {
             // 0.05 s of drift over the speed method's 300 s memory.
             lean_lead_walk: 0.003,
             pitch_std: 0.06,
+            // The spread of ct/(h - ct) over machines, 0.02 (road bicycle)
+            // to 0.25 (sport rear), less a hang-off: assumed, not tuned.
+            lean_gain_std: 0.15,
+            // 0.03 of drift over 300 s (a rider changing style): assumed.
+            lean_gain_walk: 0.002,
             gyro_delay: 0.0,
         }
     }
@@ -184,7 +219,7 @@ impl Default for BlendConfig {
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman<4>,
+    kf: Kalman<5>,
     /// Bound on a learnt lead, s (`None`: the lead is fixed).
     lead_max: Option<f64>,
     pitch: FrequencySplit,
@@ -212,7 +247,12 @@ impl BlendedRoll {
             Some(_) if cfg.lean_lead_std.is_finite() => cfg.lean_lead_std.abs(),
             _ => 0.0,
         };
-        let mut kf = Kalman::new([sr, sb, sb, st]);
+        let sk = if cfg.lean_gain_std.is_finite() {
+            cfg.lean_gain_std.abs()
+        } else {
+            0.0
+        };
+        let mut kf = Kalman::new([sr, sb, sb, st, sk]);
         kf.x[3] = lead.tau();
         BlendedRoll {
             cfg,
@@ -232,15 +272,20 @@ impl BlendedRoll {
         self.lean_limit
     }
 
-    /// State `[phi, b_x, b_z, tau]` (biases relative to the calibrated
-    /// zero).
-    pub fn state(&self) -> [f64; 4] {
+    /// State `[phi, b_x, b_z, tau, kappa]` (biases relative to the
+    /// calibrated zero).
+    pub fn state(&self) -> [f64; 5] {
         self.kf.x
     }
 
     /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 4]; 4] {
+    pub fn covariance(&self) -> [[f64; 5]; 5] {
         self.kf.p
+    }
+
+    /// The lean gain `kappa` in use (module docs; 0 when not learnt).
+    pub fn lean_gain(&self) -> f64 {
+        self.kf.x[4]
     }
 
     /// The lean lead in use, s (learnt or fixed).
@@ -261,7 +306,12 @@ impl BlendedRoll {
             Some(_) if c.lean_lead_walk.is_finite() => c.lean_lead_walk * c.lean_lead_walk,
             _ => 0.0,
         };
-        self.kf.predict(wx, dt, [qr, qb, qb, qt]);
+        let qk = if c.lean_gain_std > 0.0 && c.lean_gain_walk.is_finite() {
+            c.lean_gain_walk * c.lean_gain_walk
+        } else {
+            0.0
+        };
+        self.kf.predict(wx, dt, [qr, qb, qb, qt, qk]);
     }
 
     fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
@@ -283,8 +333,15 @@ impl BlendedRoll {
                 out.saturated = true;
             } else {
                 out.speed = Some(w.roll);
-                let sm = w.sensitivity;
-                let (en, er) = (sm * cfg.speed_noise, cfg.speed_relative * w.roll);
+                // The machine's lean from the balance, z = F(phi_s), and
+                // F' = 1 + kappa*cos(phi_s), which scales every
+                // sensitivity of phi_s (module docs).
+                let kap = kf.x[4];
+                let (sk, ck) = (sin(w.roll), cos(w.roll));
+                let z = w.roll + kap * sk;
+                let fp = 1.0 + kap * ck;
+                let sm = w.sensitivity * fp;
+                let (en, er) = (sm * cfg.speed_noise, cfg.speed_relative * z);
                 // Unknown body pitch theta: wz carries sin(theta)*phi_dot, so
                 // m is off by v*sin(theta)*phi_dot/g (6 degrees of lean at
                 // 50 m/s, 70 deg/s and 3.5 degrees of braking dive).
@@ -293,7 +350,10 @@ impl BlendedRoll {
                 let rc = en * en + er * er + ep * ep;
                 // The lean leads the balance of the path by tau
                 // (countersteering): phi_s ~ phi - tau*A*(wx - b_x).
-                let a = cfg.warping.lead_amplification(sm, v * wz * INV_G);
+                let a = cfg
+                    .warping
+                    .lead_amplification(w.sensitivity, v * wz * INV_G)
+                    * fp;
                 let tau = kf.x[3];
                 let pred = kf.x[0] - tau * a * rate;
                 let hx = if c.gyro_x.is_some() { tau * a } else { 0.0 };
@@ -302,7 +362,11 @@ impl BlendedRoll {
                 } else {
                     0.0
                 };
-                kf.correct([1.0, hx, sm * v * INV_G, ht], w.roll - pred, rc * inv_dt);
+                let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
+                kf.correct([1.0, hx, sm * v * INV_G, ht, hk], z - pred, rc * inv_dt);
+                // A plain projection, as the lead's below: a gain outside
+                // the bound is no machine's.
+                kf.x[4] = kf.x[4].clamp(-LEAN_GAIN_MAX, LEAN_GAIN_MAX);
                 if let Some(max) = self.lead_max {
                     // The bound is a plain projection of tau alone (a
                     // heuristic: the states correlated with it keep the
@@ -355,7 +419,12 @@ impl BlendedRoll {
             // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
             let dphi = (wzl * (-a12 * inv_det) - wy * (a11 * inv_det)) / om2;
-            kf.correct_gated([1.0, 0.0, dphi, 0.0], phi - kf.x[0], rc * inv_dt, cfg.gate);
+            kf.correct_gated(
+                [1.0, 0.0, dphi, 0.0, 0.0],
+                phi - kf.x[0],
+                rc * inv_dt,
+                cfg.gate,
+            );
         }
         if self.tracker.learning() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;

@@ -159,7 +159,7 @@ mod tests {
         }
     }
 
-    /// The four-state filter the blend uses: `predict` is `F P F^T + Q dt`
+    /// A four-state filter (the blend uses five): `predict` is `F P F^T + Q dt`
     /// with `F = I - dt e_0 e_1^T`, written out as matrix products here.
     // Index loops mirror the matrix product.
     #[allow(clippy::needless_range_loop)]

@@ -416,3 +416,72 @@ fn blend_advances_its_roll_by_the_gyro_delay() {
     assert!(late > 0.95 * d * a * w, "late {late}");
     assert!(advanced < 0.05 * late, "advanced {advanced} vs late {late}");
 }
+
+use crate::kinematics::{Attitude, AttitudeRates, Ned};
+
+/// Balance lean of [`tyre_turn`], rad (35 degrees).
+const PHI_B: f64 = 35.0 * DEG;
+/// Lean gain of [`tyre_turn`]: `ct/(h - ct)` of a 0.08 m crown on a
+/// 0.61 m centre of gravity.
+const KAPPA: f64 = 0.15;
+
+/// Steady right turn of a machine that leans `PHI_B + KAPPA*sin(PHI_B)`
+/// while its path's balance is `PHI_B`: `Omega = g*tan(PHI_B)/v` (a fat
+/// tyre, section 1.6 linearised).
+fn tyre_turn(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
+    let phi = PHI_B + KAPPA * sin(PHI_B);
+    let om = crate::G * crate::math::tan(PHI_B) / synth::V;
+    let psi = om * t;
+    (
+        Attitude {
+            yaw: psi,
+            roll: phi,
+            pitch: 0.0,
+        },
+        AttitudeRates {
+            yaw: om,
+            ..Default::default()
+        },
+        synth::V,
+        Ned {
+            n: -sin(psi) * synth::V * om,
+            e: cos(psi) * synth::V * om,
+            d: 0.0,
+        },
+    )
+}
+#[test]
+fn blend_learns_the_lean_gain_of_a_fat_tyre() {
+    // The ideal warping reads phi_s = asin(cos(phi)*tan(PHI_B)) = 32.5
+    // degrees for a machine at phi = 39.9; the gyro ratio reads phi. With
+    // the gain the filter must find kappa = (phi - phi_s)/sin(phi_s), the
+    // one gain that maps phi_s to phi, and the lean; without it, it sits
+    // between the two readings, degrees off.
+    let phi = PHI_B + KAPPA * sin(PHI_B);
+    let m = cos(phi) * crate::math::tan(PHI_B);
+    let phi_s = crate::math::asin(m);
+    let want = (phi - phi_s) / sin(phi_s);
+    let fixed = BlendConfig {
+        lean_lead: LeanLeadMode::Fixed(0.0),
+        ..Default::default()
+    };
+    let mut learnt = BlendedRoll::new(fixed);
+    // 300 s; scored over the last 100 s.
+    let (e, _) = run(&mut learnt, tyre_turn, 0.01, 30_000, 200.0, NONE);
+    let mut off = BlendedRoll::new(BlendConfig {
+        lean_gain_std: 0.0,
+        ..fixed
+    });
+    let (e_off, _) = run(&mut off, tyre_turn, 0.01, 30_000, 200.0, NONE);
+    // The gain's sigma after 300 s of one reading against the other is
+    // about 0.01 (densities of the two measurements, 1e-3 and 3.5e-3
+    // rad^2 s, over 300 s, divided by sin(phi_s)); 0.02 is two of them.
+    assert!(
+        (learnt.lean_gain() - want).abs() < 0.02,
+        "kappa {} vs {want}",
+        learnt.lean_gain()
+    );
+    assert!(e < 0.5 * DEG, "learnt: {} deg", e / DEG);
+    assert!(e_off > 2.0 * DEG, "off: {} deg", e_off / DEG);
+    assert_eq!(off.lean_gain(), 0.0);
+}

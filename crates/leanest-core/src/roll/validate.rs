@@ -18,7 +18,7 @@
 //! | `tracker.speed_min`, `hold` | finite, >= 0 | a speed and a duration |
 //! | `tracker.tau`, `fc_detect` | finite, > 0 | a time constant and a cut-off |
 //! | `roll_rate_noise`, `speed_noise`, `gyro_noise`, `straight_noise` | finite, > 0 | noise densities: 0 makes a covariance singular (a measurement trusted absolutely, or a roll that never moves) |
-//! | `bias_walk`, `speed_relative`, `pitch_weight`, `lean_lead_std`, `lean_lead_walk` | finite, >= 0 | 0 is meaningful (a constant bias, no relative error, no pitch indicator, a lead held at its prior) |
+//! | `bias_walk`, `speed_relative`, `pitch_weight`, `lean_lead_std`, `lean_lead_walk`, `lean_gain_std`, `lean_gain_walk` | finite, >= 0 | 0 is meaningful (a constant bias, no relative error, no pitch indicator, a lead or lean gain held at its prior) |
 //! | `max_sensitivity`, `eps` | finite, > 0 | a bound on `|dphi/dm|`, and a regularising yaw rate that divides |
 //! | `initial_std` | finite, >= 0 | prior sigmas of roll and bias |
 //! | `gate` | > 0 (infinite: no gate) | an innovation gate in sigmas |
@@ -187,6 +187,8 @@ impl BlendConfig {
         c.lean_lead(&self.lean_lead)?;
         c.non_negative("lean_lead_std", self.lean_lead_std)?;
         c.non_negative("lean_lead_walk", self.lean_lead_walk)?;
+        c.non_negative("lean_gain_std", self.lean_gain_std)?;
+        c.non_negative("lean_gain_walk", self.lean_gain_walk)?;
         c.rule(
             "pitch_std",
             self.pitch_std,
