@@ -207,8 +207,13 @@ impl Default for BlendConfig {
             // The spread of ct/(h - ct) over machines, 0.02 (road bicycle)
             // to 0.25 (sport rear), less a hang-off: assumed, not tuned.
             lean_gain_std: 0.15,
-            // 0.03 of drift over 300 s (a rider changing style): assumed.
-            lean_gain_walk: 0.002,
+            // A tyre does not change during a ride and a rider's style
+            // slowly: 0.009 of drift over 300 s (assumed).
+            // Tuned: cargo run --release -p leanest-eval --example
+            // blend_population -- --seeds 12 (2026-12-24): 0.002 and 0.0005
+            // give the same tune-half medians and worsts to 0.02 deg
+            // (track 0.43 / 1.21-1.23, country 0.55 / 1.43 deg RMSE).
+            lean_gain_walk: 0.0005,
             gyro_delay: 0.0,
         }
     }

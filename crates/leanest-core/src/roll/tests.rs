@@ -122,7 +122,14 @@ fn hf_follows_a_fast_roll_sinusoid_with_the_predicted_gain() {
 fn blend_converges_on_a_steady_turn_with_one_degree_per_second_biases() {
     let b: Biases = [1.0 * DEG, 0.0, 1.0 * DEG, 0.0, 0.0];
     for m in [synth::steady_turn as synth::Motion, synth::steady_left_turn] {
-        let mut f = BlendedRoll::new(BlendConfig::default());
+        // A thin disc, told so: in one steady turn with no straight a yaw
+        // bias moves the speed reading by S_m*v*b_z/g and a lean gain by
+        // kappa*sin(phi_s), both constants, so the two cannot be told
+        // apart there (straights and turns both ways separate them).
+        let mut f = BlendedRoll::new(BlendConfig {
+            lean_gain_std: 0.0,
+            ..Default::default()
+        });
         let (e, last) = run(&mut f, m, 0.01, 30_000, 200.0, b);
         assert!(e < 0.05 * DEG, "roll error {} deg", e / DEG);
         assert!((last.bias_x.unwrap() - b[0]).abs() < 0.01 * DEG);
@@ -461,8 +468,13 @@ fn blend_learns_the_lean_gain_of_a_fat_tyre() {
     let m = cos(phi) * crate::math::tan(PHI_B);
     let phi_s = crate::math::asin(m);
     let want = (phi - phi_s) / sin(phi_s);
+    // A calibrated yaw gyro (bias known to 0.17 deg/s and constant): in
+    // one steady turn a yaw bias and the gain move the speed reading alike
+    // (see the test above), so the bias must be known for the gain to be.
     let fixed = BlendConfig {
         lean_lead: LeanLeadMode::Fixed(0.0),
+        initial_std: [0.3, 0.003],
+        bias_walk: 0.0,
         ..Default::default()
     };
     let mut learnt = BlendedRoll::new(fixed);
