@@ -24,7 +24,14 @@
 use crate::math::exp;
 
 /// Default cut-off of Boniolo et al. (RMSE-optimal on their tests), Hz.
-// The paper's value, kept before the tune/test split; not yet re-checked on tune.
+// Tuned: bench imu --split tune --draws 10 (2026-12-24; `cargo run --release
+// -p leanest-eval --example tune_check -- imu 10`): the speed method's roll
+// RMSE median, deg, track / country / circles / slalom / city / mountain, at
+// fc 0.1: 2.85 / 0.85 / 1.60 / 0.74 / 1.18 / 2.21; 0.15: 3.20 / 0.86 / 1.39
+// / 1.00 / 1.07 / 2.18; 0.25: 3.67 / 0.87 / 1.43 / 1.29 / 0.97 / 2.34. No
+// value wins everywhere (0.1 on track and slalom, 0.15 on circles, 0.25 on
+// city): the paper's 0.15 is kept. The blend does not use it (identical
+// figures at all three).
 pub const DEFAULT_FC_HZ: f64 = 0.15;
 
 /// A first-order low/high frequency split (see module docs).
