@@ -186,3 +186,15 @@ fn restore_sigpipe() {
 
 #[cfg(not(unix))]
 fn restore_sigpipe() {}
+
+#[cfg(test)]
+mod tests {
+    /// clap checks its definition (ids named by `conflicts_with` and
+    /// `requires` exist, no duplicates) only in debug builds at parse time;
+    /// this runs the same checks in any build.
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        use clap::CommandFactory;
+        super::Cli::command().debug_assert();
+    }
+}
