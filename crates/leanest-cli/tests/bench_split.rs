@@ -12,6 +12,8 @@ fn leanest(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn split_on_two_car_draws_gives_finite_figures_of_the_right_shape() {
+    let md_path = std::env::temp_dir().join(format!("leanest-split-{}.md", std::process::id()));
+    let md_arg = md_path.to_string_lossy().to_string();
     let out = leanest(&[
         "--quiet",
         "bench",
@@ -23,6 +25,8 @@ fn split_on_two_car_draws_gives_finite_figures_of_the_right_shape() {
         "--families",
         "car-hills",
         "--json",
+        "--markdown",
+        &md_arg,
     ]);
     assert!(
         out.status.success(),
@@ -49,19 +53,9 @@ fn split_on_two_car_draws_gives_finite_figures_of_the_right_shape() {
         // Two draws: the median is their mean, p95 and worst the larger.
         assert!(m <= p && p == w, "{s}");
     }
-    // The markdown names the half and the p95 definition.
-    let md = leanest(&[
-        "--quiet",
-        "bench",
-        "car",
-        "--split",
-        "test",
-        "--draws",
-        "2",
-        "--families",
-        "car-hills",
-    ]);
-    let text = String::from_utf8_lossy(&md.stdout);
+    // The same run's markdown names the half and the p95 definition.
+    let text = std::fs::read_to_string(&md_path).expect("markdown written");
+    let _ = std::fs::remove_file(&md_path);
     assert!(text.contains("--split test --draws 2"), "{text}");
     assert!(text.contains("nearest-rank"), "{text}");
     assert!(text.contains("| levant |"), "{text}");
