@@ -241,3 +241,44 @@ fn estimate_gps_dumps_its_window_problems() {
         assert!((p.cost(sol) - r.cost).abs() <= 1e-12 * r.cost, "{}", p.name);
     }
 }
+
+#[test]
+fn the_csv_estimates_sidecar_carries_the_method_into_the_reports_header() {
+    let d = dir("sidecar-report");
+    let (_, ride) = criterium_log(&d, 2);
+    let out = d.join("est.csv");
+    let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "--no-config", "estimate", "gps"])
+        .arg(&ride)
+        .arg("-o")
+        .arg(&out)
+        .args(["--method", "steady"])
+        .status()
+        .expect("run leanest");
+    assert!(status.success());
+    let meta = leanest_io::log::read_metadata(&out)
+        .expect("readable sidecar")
+        .expect("a sidecar beside the CSV");
+    assert_eq!(meta.get("leanest.method"), Some("steady"));
+    assert_eq!(meta.get("leanest.unit.roll"), Some("rad"));
+    assert!(
+        meta.get("leanest.param.mass").is_some(),
+        "the vehicle's parameters"
+    );
+    let html = d.join("report.html");
+    let status = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "--no-config", "report"])
+        .arg(&out)
+        .arg("-o")
+        .arg(&html)
+        .status()
+        .expect("run leanest");
+    assert!(status.success());
+    let text = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        text.contains("<tr><th>method</th><td>steady</td></tr>"),
+        "the header names the method"
+    );
+    assert!(text.contains("<th>mass</th>"), "and its parameters");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -43,8 +43,8 @@ fn fill_gaps(t: &[f64], v: &mut [f64]) {
     }
 }
 
-/// The track of the report on its main rows: from lat/lon, else from a
-/// simulated ride's `pos_e_ref`/`pos_n_ref`; rows between fixes filled.
+/// The track of the report on its main rows: a simulated ride's
+/// `pos_e_ref`/`pos_n_ref`, else lat/lon; rows between fixes filled.
 pub(super) fn plane(input: &ReportInput) -> Option<Plane> {
     let (_, t) = main_log(input)?;
     let mut p = plane_raw(input)?;
@@ -54,6 +54,17 @@ pub(super) fn plane(input: &ReportInput) -> Option<Plane> {
 }
 
 fn plane_raw(input: &ReportInput) -> Option<Plane> {
+    // A simulated ride's true path is at every row; its GNSS fixes are not.
+    // (Without lat/lon there is no plane origin, so no track-plan laps.)
+    if input.start_line.is_none() {
+        if let (Some(e), Some(n)) = (channel(input, "pos_e_ref"), channel(input, "pos_n_ref")) {
+            return Some(Plane {
+                x: e,
+                y: n,
+                ned: None,
+            });
+        }
+    }
     if let (Some(lat), Some(lon)) = (channel(input, "lat"), channel(input, "lon")) {
         let first = (0..lat.len()).find(|&i| lat[i].is_finite() && lon[i].is_finite())?;
         let ned = LocalNed::new(Geodetic {

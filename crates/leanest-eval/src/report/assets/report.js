@@ -89,7 +89,8 @@
     var series = [{ label: xlabel() }], data = [xs()];
     p.lines.forEach(function (l, k) {
       var edge = p.band && (k === p.band[0] || k === p.band[1]);
-      series.push({ label: l.label, stroke: l.colour, width: edge ? 0.5 : 1.2, points: { show: false } });
+      // spanGaps: a channel logged at the fixes only (altitude) draws as a line.
+      series.push({ label: l.label, stroke: l.colour, width: edge ? 0.5 : 1.2, spanGaps: true, points: { show: false } });
       data.push(l.y);
     });
     var opts = {
