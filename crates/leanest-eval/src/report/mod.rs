@@ -1,6 +1,6 @@
 //! One self-contained HTML report of an estimate: one file, no network,
 //! no font file; the plots are drawn by uPlot (inlined with its licence,
-//! see [`assets`]) and the tables and static charts are HTML and SVG.
+//! see `report/assets/uplot/README.md`) and the tables and static charts are HTML and SVG.
 //!
 //! What it shows, where the data allows: a header (files, method, its
 //! parameters, software version), scores against a reference, linked
