@@ -22,6 +22,7 @@
 //! # Ok::<(), leanest_track::ocp::OcpError>(())
 //! ```
 
+pub mod balance;
 pub mod compare;
 pub mod continuation;
 pub mod cost;
@@ -181,6 +182,13 @@ pub enum Divergence {
     /// A curvature homotopy had no stage to run.
     #[error("no homotopy stage ran")]
     NoHomotopyStage,
+    /// The solved roll left the steady balance by more than
+    /// [`balance::MAX_BALANCE_DEPARTURE`]: the mirrored minimum.
+    #[error("the roll left the steady balance by {departure_deg:.0} deg (the machine leaning out of the turn)")]
+    OffBalance {
+        /// The largest departure, deg.
+        departure_deg: f64,
+    },
     /// A window of a windowed solve fell back (the first such window).
     #[error("window {start:.0}-{end:.0} m: {reason}")]
     Window {

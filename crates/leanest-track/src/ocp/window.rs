@@ -314,7 +314,9 @@ fn solve_window(
     gu[..n].copy_from_slice(&carry.1[..n]);
     let t0 = std::time::Instant::now();
     let guess = super::dump::capturing().then(|| (gx.clone(), gu.clone()));
-    let solved = solve_guess(sub, p, (gx, gu), n > 0, plain, progress);
+    let steady = plain.0.clone();
+    let solved = solve_guess(sub, p, (gx, gu), n > 0, plain, progress)
+        .and_then(|s| super::balance::check_balance(s, &steady));
     if let Some((gx, gu)) = guess {
         super::dump::record(at, sub, p, (&gx, &gu), &solved, t0.elapsed());
     }
