@@ -19,7 +19,9 @@ fi
 if ! command -v java >/dev/null 2>&1; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq openjdk-17-jre-headless >/dev/null
+  # Debian 12 has 17; a later release only its default (21).
+  apt-get install -y -qq openjdk-17-jre-headless >/dev/null ||
+    apt-get install -y -qq default-jre-headless >/dev/null
 fi
 "$venv/bin/python" -m pip install -q --upgrade pip
 "$venv/bin/python" -m pip install -q maturin pytest numpy pandas pyarrow pyspark

@@ -191,6 +191,13 @@ def estimate_rides(
         raise leanest.LeanestError(f"out='{out}': a glob character ([]*?{{}}) in the output path")
     files = spark.read.format("binaryFile").load(list(paths) if not isinstance(paths, str) else paths)
     listed = [r.path for r in files.select("path").collect()]
+    # A log's metadata sidecar (``X.csv.json`` beside ``X.csv``, written by
+    # the CLI) describes a ride, it is not one.
+    present = set(listed)
+    sidecars = [p for p in listed if p.endswith(".json") and p[: -len(".json")] in present]
+    if sidecars:
+        files = files.filter(~files.path.isin(sidecars))
+        listed = [p for p in listed if p not in set(sidecars)]
     if not listed:
         raise leanest.LeanestError(f"no files under {paths}")
     ids: Dict[str, str] = {}

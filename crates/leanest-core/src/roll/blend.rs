@@ -26,7 +26,7 @@
 //!
 //! * Speed: `phi_s = W(atan(v*(wz - b_z)/g))`. With `m = v*wz/g` and the
 //!   warping slope `S_m = |dphi/dm|`, a yaw-bias error `db_z` moves it by
-//!   `S_m*(v/g)*db_z`, so `h = [1, 0, S_m*v/g, 0]` and
+//!   `S_m*(v/g)*db_z`, so `h = [1, 0, S_m*v/g, 0, 0]` (states `phi, b_x, b_z, tau, kappa`) and
 //!   `R_c = (S_m*sigma_m)^2 + (rel*phi_s)^2`: the first term grows with lean
 //!   through `S_m` (`1/cos(phi)` ideal, unbounded at the fat-tyre peak), the
 //!   second covers warping, tyre and bank model error (proportional to lean).
@@ -45,7 +45,8 @@
 //!     first order in `tau` (derivation in [`super::lead`])
 //!     `phi_s ~ phi - tau*A*(wx - b_x)`, `A = S_m/sqrt(1 - m^2)`
 //!     (`1/cos^2(phi)` for the ideal warping). The predicted measurement is
-//!     that, and `h = [1, tau*A, S_m*v/g, -A*(wx - b_x)]`: `tau` is a state,
+//!     that, and `h = [1, tau*A, S_m*v/g, -A*(wx - b_x), 0]` before the lean
+//!     gain below: `tau` is a state,
 //!     observable because the roll gyro knows `phi'` while the speed
 //!     measurement sees `phi` late by `tau*A*phi'`. It is learnt
 //!     ([`BlendConfig::lean_lead`] `Online`, the default; bounded to
@@ -68,7 +69,7 @@
 //!     ratio reads the machine's lean directly; prior
 //!     0 +- [`BlendConfig::lean_gain_std`], bounded to `+-LEAN_GAIN_MAX`.
 //! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
-//!   `h = [1, 0, dphi/dgyro_z, 0]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
+//!   `h = [1, 0, dphi/dgyro_z, 0, 0]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
 //!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`. That Jacobian grows as
 //!   `1/|w|` exactly where the linearisation fails (straight running):
 //!   used there, it corrupted the yaw bias by 0.3 deg/s on every straight of
@@ -252,8 +253,10 @@ impl BlendedRoll {
             Some(_) if cfg.lean_lead_std.is_finite() => cfg.lean_lead_std.abs(),
             _ => 0.0,
         };
-        let sk = if cfg.lean_gain_std.is_finite() {
-            cfg.lean_gain_std.abs()
+        // The same rule as the walk and the row: a gain is learnt only
+        // with a positive prior (an unvalidated negative one holds it at 0).
+        let sk = if cfg.lean_gain_std.is_finite() && cfg.lean_gain_std > 0.0 {
+            cfg.lean_gain_std
         } else {
             0.0
         };

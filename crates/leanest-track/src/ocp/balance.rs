@@ -33,8 +33,15 @@ pub(super) fn check_balance(
         .iter()
         .zip(steady)
         .map(|(x, g)| (x[PHI] - g[PHI]).abs())
-        .fold(0.0, f64::max);
-    if departure > MAX_BALANCE_DEPARTURE {
+        .fold(0.0, |m: f64, d| {
+            if m.is_nan() || d.is_nan() {
+                f64::NAN
+            } else {
+                m.max(d)
+            }
+        });
+    // A NaN roll is no solution either.
+    if departure.is_nan() || departure > MAX_BALANCE_DEPARTURE {
         return Err(OcpError::Diverged(Divergence::OffBalance {
             departure_deg: departure.to_degrees(),
         }));
@@ -82,5 +89,11 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_nan_roll_is_rejected() {
+        let steady = stage(&[0.0, 0.0, 0.0]).0;
+        assert!(check_balance(stage(&[0.0, f64::NAN, 1.0]), &steady).is_err());
     }
 }

@@ -111,17 +111,49 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .as_ref()
         .map(|p| std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display())))
         .transpose()?;
-    let meta = read_metadata(&args.est).context("reading the estimate's metadata")?;
+    // The metadata only labels the report: an unreadable sidecar is said,
+    // not fatal.
+    let meta = match read_metadata(&args.est) {
+        Ok(m) => m,
+        Err(e) => {
+            ui.warn(&format!(
+                "the estimate's metadata is not readable ({e:#}); the header shows no method"
+            ));
+            None
+        }
+    };
     let (method, params, provenance) = meta.as_ref().map(header_of).unwrap_or_default();
     let is_sa = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("sa"));
-    let plan = args.track_plan.clone().or_else(|| {
-        meta.as_ref()
-            .and_then(|m| m.get(KEY_SOURCE))
-            .map(PathBuf::from)
-            .filter(|p| is_sa(p) && p.exists())
-    });
+    let source_sa = meta
+        .as_ref()
+        .and_then(|m| m.get(KEY_SOURCE))
+        .map(PathBuf::from)
+        .filter(|p| is_sa(p));
+    if let Some(p) = source_sa.as_ref().filter(|p| !p.exists()) {
+        if args.track_plan.is_none() {
+            ui.warn(&format!(
+                "the estimate's source {} is not here (give --track-plan): laps from a line across the track",
+                p.display()
+            ));
+        }
+    }
+    let plan = args
+        .track_plan
+        .clone()
+        .or_else(|| source_sa.filter(|p| p.exists()));
+    // Asked for (`--track-plan`, `--start-line`), a plan that does not give
+    // the line is an error; taken by default from the source, it is said and
+    // the laps come from a line across the track.
+    let asked = args.track_plan.is_some() || args.start_line.is_some();
     let start_line = match &plan {
-        Some(p) => start_line_of(p, args.start_line)?,
+        Some(p) => match start_line_of(p, args.start_line) {
+            Ok(line) => line,
+            Err(e) if !asked => {
+                ui.warn(&format!("{e:#}; laps from a line across the track"));
+                None
+            }
+            Err(e) => return Err(e),
+        },
         None => None,
     };
     let html = render(&ReportInput {

@@ -24,6 +24,7 @@
 //! (`FAMILY 1 Hz`: the bike computer and phone receivers), and over those
 //! with and without Doppler course and speed.
 
+use leanest_core::series::interp_clamped;
 use std::time::Instant;
 
 use leanest_pipeline::gps::{estimate, GpsOptions};
@@ -101,20 +102,6 @@ pub fn describe(d: &Draw) -> String {
     )
 }
 
-/// `column` of `ride` linearly interpolated at time `x` (`t` increasing;
-/// clamped at the ends).
-fn at(t: &[f64], column: &[f64], x: f64) -> f64 {
-    let k = t.partition_point(|&ti| ti <= x);
-    if k == 0 {
-        return column[0];
-    }
-    if k >= t.len() {
-        return column[t.len() - 1];
-    }
-    let w = (x - t[k - 1]) / (t[k] - t[k - 1]);
-    column[k - 1] + w * (column[k] - column[k - 1])
-}
-
 /// Score both methods on one simulated draw.
 fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitError> {
     let fail = |reason: String| SplitError::Draw {
@@ -160,9 +147,9 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
         for (k, &te) in est.t.iter().enumerate() {
             let ts = te + fixes.time_origin;
             e.push(est.roll[k]);
-            r_stamp.push(at(t, roll, ts));
-            r_desc.push(at(t, roll, ts - latency));
-            r_cog.push(at(t, cog, ts));
+            r_stamp.push(interp_clamped(t, roll, ts));
+            r_desc.push(interp_clamped(t, roll, ts - latency));
+            r_cog.push(interp_clamped(t, cog, ts));
         }
         let none = || fail(format!("{name}: no fix scored"));
         let (rmse, peak) = rmse_peak(&e, &r_stamp).ok_or_else(none)?;
@@ -256,17 +243,6 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn interpolation_between_rows() {
-        let t = [0.0, 1.0, 2.0];
-        let c = [0.0, 10.0, 30.0];
-        assert_eq!(at(&t, &c, 0.5), 5.0);
-        assert_eq!(at(&t, &c, 1.0), 10.0);
-        assert_eq!(at(&t, &c, 1.25), 15.0);
-        assert_eq!(at(&t, &c, -1.0), 0.0);
-        assert_eq!(at(&t, &c, 9.0), 30.0);
-    }
 
     #[test]
     fn one_hz_draws_form_a_subset() {
