@@ -222,37 +222,10 @@ pub fn estimate_gps<'py>(
             .params_of(&opts.params);
         Ok((est, meta))
     })?;
-    let mut names = vec![
-        "t",
-        "t_log",
-        "lat",
-        "lon",
-        "s",
-        "speed",
-        "curvature",
-        "roll",
-        "roll_steady",
-        "acc_long",
-        "acc_lat",
-        "slope",
-        "source",
-    ];
-    let t_log: Vec<f64> = est.t.iter().map(|t| t + ride.time_origin).collect();
-    let mut cols = vec![
-        est.t.clone(),
-        t_log,
-        est.lat.clone(),
-        est.lon.clone(),
-        est.s.clone(),
-        est.speed.clone(),
-        est.curvature.clone(),
-        est.roll.clone(),
-        est.roll_steady.clone(),
-        est.acc_long.clone(),
-        est.acc_lat.clone(),
-        est.slope.clone(),
-        est.source.iter().map(|&s| f64::from(s)).collect(),
-    ];
+    // The CLI's layout (`gps::to_log`), so the frame matches its output.
+    let log = guard(|| Ok(leanest::gps::to_log(&est, ride.time_origin, "estimate")?))?;
+    let mut names: Vec<&str> = log.names().iter().map(String::as_str).collect();
+    let mut cols: Vec<Vec<f64>> = log.columns().to_vec();
     // A logger's own lean comes along as `roll_ref`, as in the CLI.
     if ride.records.iter().any(|r| r.roll_ref.is_some()) {
         names.push("roll_ref");
