@@ -189,6 +189,9 @@ impl Default for BlendConfig {
             zero: GyroZero::default(),
             warping: WarpingFunction::Ideal,
             tracker: TrackerConfig::default(),
+            // The noise densities and gates below (to `pitch_std`) were
+            // chosen on the home scenarios before the tune/test split; not
+            // yet re-checked on tune (`bench imu --split tune`).
             roll_rate_noise: 0.02,
             bias_walk: 2e-4,
             speed_noise: 0.02,

@@ -258,6 +258,9 @@ impl Default for Params {
 
 impl Default for Weights {
     fn default() -> Self {
+        // Chosen on the home scenarios before the tune/test split (the
+        // weights of the tracking cost); not yet re-checked on tune
+        // (`bench gps --split tune`).
         Weights {
             speed: 1.0,
             lateral: 1.0,
@@ -272,6 +275,8 @@ impl Default for Weights {
 
 impl Default for SolverSettings {
     fn default() -> Self {
+        // Window, overlap and tolerance chosen on the home scenarios
+        // before the tune/test split for cost; not yet re-checked on tune.
         SolverSettings {
             max_iterations: 100,
             tolerance: 1e-3,
