@@ -6,22 +6,9 @@
 use leanest_eval::bench::imu::run_on_ride;
 use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuMethod};
 use leanest_sim::population::{family, Split};
-use leanest_sim::ride::SimulatedRide;
 
-/// RMSE (rad) of `est` rows `(t, roll, _)` against `roll_ref` after 10 s.
-fn rmse_after_warmup(r: &SimulatedRide, est: &[[f64; 3]]) -> f64 {
-    let (t, truth) = (r.column("t").unwrap(), r.column("roll_ref").unwrap());
-    let t0 = t[0] + 10.0;
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (e, (&tk, &phi)) in est.iter().zip(t.iter().zip(truth)) {
-        assert_eq!(e[0], tk);
-        if tk >= t0 {
-            sum += (e[1] - phi).powi(2);
-            n += 1;
-        }
-    }
-    (sum / n as f64).sqrt()
-}
+mod common;
+use common::rmse_after_warmup;
 
 #[test]
 fn blend_beats_its_speed_input_on_a_mountain_draw() {

@@ -10,6 +10,9 @@ use leanest_sim::config::SimConfig;
 use leanest_sim::ride::{simulate, SimulatedRide};
 use leanest_sim::scenario::find;
 
+mod common;
+use common::rmse_after_warmup;
+
 fn ride(name: &str, seed: u64, rate: f64) -> SimulatedRide {
     let sc = find(name).unwrap();
     simulate(sc, &SimConfig::for_scenario(sc), seed, rate, &mut |_| ()).unwrap()
@@ -100,21 +103,6 @@ fn warping_fit_on_circles_round_trips() {
     )
     .unwrap();
     assert!(est.iter().all(|e| e[1].is_finite()));
-}
-
-/// RMSE (rad) of `est` rows `(t, roll, _)` against `roll_ref` after 10 s.
-fn rmse_after_warmup(r: &SimulatedRide, est: &[[f64; 3]]) -> f64 {
-    let (t, truth) = (r.column("t").unwrap(), r.column("roll_ref").unwrap());
-    let t0 = t[0] + 10.0;
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (e, (&tk, &phi)) in est.iter().zip(t.iter().zip(truth)) {
-        assert_eq!(e[0], tk);
-        if tk >= t0 {
-            sum += (e[1] - phi).powi(2);
-            n += 1;
-        }
-    }
-    (sum / n as f64).sqrt()
 }
 
 #[test]
