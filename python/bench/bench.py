@@ -6,7 +6,7 @@
 3. Spark: 200 simulated rides on local[1] and local[2] (rides per minute),
    and a plain Python loop over the same files.
 
-Run: python python/bench/bench.py [--rides 200] [--cli target/release/leanest] [--parts sample,ride,spark]
+Run: python python/bench/bench.py [--rides 200] [--cli target/release/leanest] [--parts sample,ride,spark] [--reps 9]
 (needs imufusion and pyspark for parts 1 and 3; a part whose package is
 missing is skipped and says so).
 """
@@ -32,20 +32,27 @@ def best_of(f, rounds=5):
     return best
 
 
-def per_sample():
+def per_sample(reps=9):
     run = leanest.simulate("motorcycle-city", seed=1)
     t = run["t"].to_numpy()
     gx, gy, gz = (np.ascontiguousarray(run[c].to_numpy()) for c in ["gyro_x", "gyro_y", "gyro_z"])
     ax, ay, az = (np.ascontiguousarray(run[c].to_numpy()) for c in ["acc_x", "acc_y", "acc_z"])
     v = np.ascontiguousarray(run["speed"].to_numpy())
     n = len(t)
-    print(f"## per sample ({n} samples of a simulated city ride, 100 Hz; best of 5)")
+    print(f"## per sample ({n} samples of a simulated city ride, 100 Hz)")
+    print(f"Rust `update` and `update_batch` alternate {reps} times, each the best of 3 passes;")
+    print("the medians are given, and the median and range of the per-repetition ratios.")
     print("| estimator | ns/sample |")
     print("|---|---:|")
     for method in ["speed", "blend"]:
-        rust = leanest._leanest.rust_update_ns(method, t, gx, gz, v, 5)
-        batch = best_of(lambda: leanest.ImuRoll(method=method).update_batch(
-            t, gyro_x=gx, gyro_z=gz, speed=v)) / n * 1e9
+        def batch():
+            leanest.ImuRoll(method=method).update_batch(t, gyro_x=gx, gyro_z=gz, speed=v)
+
+        rust, ours = [], []
+        for _ in range(reps):
+            rust.append(leanest._leanest.rust_update_ns(method, t, gx, gz, v, 3))
+            ours.append(best_of(batch, 3) / n * 1e9)
+        ratio = sorted(b / r for b, r in zip(ours, rust))
 
         def loop():
             est = leanest.ImuRoll(method=method)
@@ -54,8 +61,9 @@ def per_sample():
                 up(t[k], gx[k], gz[k], v[k])
 
         one = best_of(loop, 3) / n * 1e9
-        print(f"| {method}: Rust `update` alone (same build) | {rust:.0f} |")
-        print(f"| {method}: `ImuRoll.update_batch` | {batch:.0f} ({batch / rust:.2f}x Rust) |")
+        print(f"| {method}: Rust `update` alone (same build) | {np.median(rust):.0f} |")
+        print(f"| {method}: `ImuRoll.update_batch` | {np.median(ours):.0f} "
+              f"({np.median(ratio):.2f}x Rust; {ratio[0]:.2f}-{ratio[-1]:.2f}) |")
         print(f"| {method}: `ImuRoll.update`, Python loop | {one:.0f} |")
     try:
         import imufusion
@@ -133,10 +141,11 @@ if __name__ == "__main__":
     ap.add_argument("--rides", type=int, default=200)
     ap.add_argument("--cli", default=str(Path(__file__).resolve().parents[2] / "target" / "release" / "leanest"))
     ap.add_argument("--parts", default="sample,ride,spark", help="comma-separated parts to run")
+    ap.add_argument("--reps", type=int, default=9, help="repetitions of the per-sample part")
     a = ap.parse_args()
     parts = a.parts.split(",")
     if "sample" in parts:
-        per_sample()
+        per_sample(a.reps)
     if "ride" in parts:
         per_ride(a.cli)
     if "spark" in parts:

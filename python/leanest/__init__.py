@@ -60,6 +60,29 @@ def _is_path(x: Any) -> bool:
     return isinstance(x, (str, os.PathLike))
 
 
+def _without_na(name: str, values: Any) -> Any:
+    """A pandas column of a nullable or pyarrow-backed numeric dtype
+    (``Float64``, ``Int64``, ``boolean``, ``float64[pyarrow]``...) as
+    float64, or a LeanestError naming the first row with a missing value.
+
+    NA is refused rather than read as NaN (no sample): pandas keeps NA and
+    NaN apart, and which one a column means is the caller's to say. Other
+    values pass unchanged."""
+    dtype = getattr(values, "dtype", None)
+    if not isinstance(values, pd.Series) or not isinstance(dtype, pd.api.extensions.ExtensionDtype):
+        return values
+    if dtype.kind not in "iufb":
+        return values
+    na = values.isna().to_numpy()
+    if na.any():
+        row = int(np.argmax(na)) + 1
+        raise LeanestError(
+            f"column '{name}', row {row}: missing value (pandas NA) in a {dtype} column; "
+            f"give NaN for no sample (.astype('float64') turns NA into NaN) or drop the row"
+        )
+    return values.to_numpy(dtype=np.float64)
+
+
 def _columns(data: Any) -> Dict[str, np.ndarray]:
     """The columns of a pandas or polars DataFrame, a pyarrow Table or a
     dict of arrays, as float64 numpy arrays (a wrong dtype is a
@@ -79,6 +102,7 @@ def _columns(data: Any) -> Dict[str, np.ndarray]:
         )
     out = {}
     for name, values in items:
+        values = _without_na(name, values)
         arr = np.asarray(values)
         if arr.dtype.kind in "iuf":
             arr = np.ascontiguousarray(arr, dtype=np.float64)

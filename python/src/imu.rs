@@ -5,24 +5,16 @@
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use leanest::core::roll::{
-    GyroZero, LeadConfig, LeanLeadMode, RollEstimator, TyreGeometry, WarpingFunction,
-};
+use leanest::core::roll::{GyroZero, LeadConfig, LeanLeadMode, TyreGeometry, WarpingFunction};
 use leanest::imu::{CalibrationWindow, ImuMethod, ImuOptions, ImuOptionsError, OUTPUT_COLUMNS};
-use leanest::io::log::LogError;
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
-use leanest_pipeline::imu_pipeline::{output_row, ImuColumns};
-use numpy::PyReadonlyArray1;
+use numpy::{PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::columns::{float_column, slice_of};
 use crate::errors::{fail, guard, protect, Context, Failure};
-
-/// The channels an IMU sample can carry, in `ImuRoll.update`'s order.
-const CHANNELS: [&str; 9] = [
-    "gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed",
-];
+use crate::imu_stream::{Channel, Stream, CHANNELS, OUT};
 
 /// `auto` or a lead in seconds in `[0, 10]` (the CLI's `--lean-lead`).
 fn lean_lead(value: &Bound<'_, PyAny>) -> Result<LeanLeadMode, Failure> {
@@ -88,81 +80,6 @@ pub fn imu_options(
         ImuOptionsError::Config(c) => fail(c.to_string()),
     })?;
     Ok(opts)
-}
-
-/// The estimator state between calls: the CLI's `Pipeline` once running,
-/// with `dt` since the previous row that carried an IMU channel.
-struct Stream {
-    est: Box<dyn RollEstimator + Send>,
-    cols: ImuColumns,
-    last_imu_t: Option<f64>,
-    last_t: f64,
-    rows: u64,
-    /// The channel set last checked against the method (bit i: CHANNELS[i]).
-    checked: Option<u16>,
-    method: ImuMethod,
-}
-
-impl Stream {
-    fn check_channels(&mut self, mask: u16) -> Result<(), Failure> {
-        // A row without any channel (a GNSS-only row) is no sample at all.
-        if mask == 0 || self.checked == Some(mask) {
-            return Ok(());
-        }
-        let names: Vec<&str> = CHANNELS
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, n)| *n)
-            .collect();
-        ImuColumns::check(&names, self.method, "ImuRoll")?;
-        self.checked = Some(mask);
-        Ok(())
-    }
-
-    /// One row: `v` = `[t, CHANNELS...]`, NaN for no sample. `None` for a
-    /// row without any channel (the CLI writes no row for it).
-    fn push(&mut self, v: &[f64; 10]) -> Result<Option<[f64; 12]>, Failure> {
-        let t = v[0];
-        let row = self.rows + 1;
-        if !t.is_finite() {
-            return Err(if t.is_nan() {
-                LogError::EmptyTime {
-                    file: "ImuRoll".into(),
-                    row,
-                    line: row + 1,
-                }
-            } else {
-                LogError::NonFinite {
-                    file: "ImuRoll".into(),
-                    row,
-                    line: row + 1,
-                    column: "t".into(),
-                    text: t.to_string(),
-                }
-            }
-            .into());
-        }
-        if self.rows > 0 && t <= self.last_t {
-            return Err(LogError::TimeNotIncreasing {
-                file: "ImuRoll".into(),
-                row,
-                line: row + 1,
-                t,
-                prev_row: row - 1,
-                prev_t: self.last_t,
-            }
-            .into());
-        }
-        self.rows = row;
-        self.last_t = t;
-        let dt = self.last_imu_t.map_or(0.0, |p| t - p);
-        let Some(s) = self.cols.sample(v, dt) else {
-            return Ok(None);
-        };
-        self.last_imu_t = Some(t);
-        Ok(Some(output_row(t, &self.est.update(&s))))
-    }
 }
 
 /// One estimate of `ImuRoll.update` (SI units: s, rad, rad/s).
@@ -321,17 +238,8 @@ impl ImuRoll {
                 Some(z) => opts.build(z),
                 None => opts.build_online(),
             };
-            let names: Vec<&str> = std::iter::once("t").chain(CHANNELS).collect();
             Ok(ImuRoll {
-                inner: Mutex::new(Stream {
-                    est,
-                    cols: ImuColumns::from_names(&names),
-                    last_imu_t: None,
-                    last_t: f64::NAN,
-                    rows: 0,
-                    checked: None,
-                    method: opts.method,
-                }),
+                inner: Mutex::new(Stream::new(est, opts.method)),
                 opts,
                 calibration: label,
             })
@@ -367,7 +275,9 @@ impl ImuRoll {
     /// gyro_x_bias, gyro_z_bias, roll_std, valid, saturated, lean_lead`),
     /// or None for a sample without any channel (the time still advances
     /// `dt` for the next one). A channel not given (None) or NaN is no
-    /// sample of it; the method's channels must be given.
+    /// sample of it; the method's channels must be given. An infinite value
+    /// is refused, as the CLI refuses it in a file; a refused sample
+    /// changes nothing.
     ///
     /// Example:
     ///     >>> est = leanest.ImuRoll()
@@ -426,9 +336,12 @@ impl ImuRoll {
     /// Feed many samples at once: 1-D contiguous float64 numpy arrays of
     /// one length, read in place (no copy) with the GIL released. Returns a
     /// dict of float64 arrays named as `ImuRoll.columns`, one row per input
-    /// row (a row without any channel gives NaN, valid 0). The state goes
-    /// on: `update_batch` and `update` may be mixed, in time order, and give
-    /// the same numbers as one `update` per sample.
+    /// row (a row without any channel gives NaN, valid 0); they are views
+    /// of one (12, n) block. The state goes on: `update_batch` and `update`
+    /// may be mixed, in time order, and give the same numbers as one
+    /// `update` per sample. The whole batch is checked (times finite and
+    /// increasing, no infinite value) before its first row is fed, so a
+    /// refused batch changes nothing.
     ///
     /// Example:
     ///     >>> t = np.arange(1000) * 0.01
@@ -469,23 +382,21 @@ impl ImuRoll {
                 });
             }
             let ts = slice_of("t", &t)?;
-            let mut slices: Vec<Option<&[f64]>> = Vec::with_capacity(9);
+            let n = ts.len();
+            let mut channels: Vec<Channel<'_>> = Vec::with_capacity(9);
             for (i, a) in arrays.iter().enumerate() {
-                slices.push(match a {
-                    Some(a) => {
-                        let s = slice_of(CHANNELS[i], a)?;
-                        if s.len() != ts.len() {
-                            return fail(format!(
-                                "column '{}': {} values, but t has {}",
-                                CHANNELS[i],
-                                s.len(),
-                                ts.len()
-                            ));
-                        }
-                        Some(s)
+                if let Some(a) = a {
+                    let s = slice_of(CHANNELS[i], a)?;
+                    if s.len() != n {
+                        return fail(format!(
+                            "column '{}': {} values, but t has {}",
+                            CHANNELS[i],
+                            s.len(),
+                            n
+                        ));
                     }
-                    None => None,
-                });
+                    channels.push((i + 1, s));
+                }
             }
             let mut s = self
                 .inner
@@ -493,53 +404,24 @@ impl ImuRoll {
                 .map_err(|_| Failure("ImuRoll: poisoned by an earlier panic".into()))?;
             s.check_channels(mask)?;
             // The samples are read in place and the outputs written
-            // without the GIL: other Python threads run meanwhile.
+            // without the GIL: other Python threads run meanwhile. The
+            // whole batch is checked before its first row is fed.
             let st: &mut Stream = &mut s;
-            py.detach(|| protect(|| run_batch(st, ts, &slices)))
+            py.detach(|| {
+                protect(|| {
+                    st.check_batch(ts, &channels)?;
+                    Ok(st.run_batch(ts, &channels))
+                })
+            })
         })?;
+        // One block of OUT columns; each output is a contiguous row of it
+        // (a view: one allocation instead of twelve).
+        let n = out.len() / OUT;
+        let block = numpy::PyArray1::from_vec(py, out).reshape([OUT, n])?;
         let d = PyDict::new(py);
-        for (name, col) in OUTPUT_COLUMNS.iter().zip(out) {
-            d.set_item(*name, numpy::PyArray1::from_vec(py, col))?;
+        for (j, name) in OUTPUT_COLUMNS.iter().enumerate() {
+            d.set_item(*name, block.get_item(j)?)?;
         }
         Ok(d)
     }
-}
-
-/// Every row of `ts` through the stream; a row without a channel gives a
-/// row of NaN (valid 0) so the outputs line up with the inputs.
-fn run_batch(
-    s: &mut Stream,
-    ts: &[f64],
-    slices: &[Option<&[f64]>],
-) -> Result<Vec<Vec<f64>>, Failure> {
-    let n = ts.len();
-    // Filled in place (zeroed pages, no capacity checks per push).
-    let mut out: Vec<Vec<f64>> = (0..OUTPUT_COLUMNS.len()).map(|_| vec![0.0; n]).collect();
-    // Only the channels given are copied per row; the others stay NaN.
-    let present: Vec<(usize, &[f64])> = slices
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| c.map(|c| (i + 1, c)))
-        .collect();
-    let mut v = [f64::NAN; 10];
-    for k in 0..n {
-        v[0] = ts[k];
-        for &(i, c) in &present {
-            v[i] = c[k];
-        }
-        let r = match s.push(&v)? {
-            Some(r) => r,
-            None => {
-                let mut empty = [f64::NAN; 12];
-                empty[0] = ts[k];
-                empty[9] = 0.0;
-                empty[10] = 0.0;
-                empty
-            }
-        };
-        for (o, x) in out.iter_mut().zip(r) {
-            o[k] = x;
-        }
-    }
-    Ok(out)
 }

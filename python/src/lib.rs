@@ -19,6 +19,7 @@ mod errors;
 mod gps;
 mod imu;
 mod imu_batch;
+mod imu_stream;
 mod io;
 
 pub use errors::LeanestError;

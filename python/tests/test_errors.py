@@ -123,3 +123,19 @@ def test_bad_options_have_the_cli_messages():
         leanest.ImuRoll(lean_lead=42.0)
     with pytest.raises(LeanestError, match=r"tyre_radius= and cog_height= go together"):
         leanest.estimate_imu(small_log(), tyre_radius=0.06)
+
+
+def test_nullable_dtypes():
+    # pandas' nullable and pyarrow-backed numbers are numbers: read as
+    # float64 when complete, refused with the column and row when not.
+    from conftest import assert_same_bits
+    df = small_log()
+    df["gyro_x"] = np.sin(np.arange(len(df)) * 0.05) * 0.2
+    plain = leanest.estimate_imu(df, calibration="none")
+    nullable = df.astype({"gyro_x": "Float64", "gyro_z": "Int64", "speed": "float64[pyarrow]"})
+    assert_same_bits(leanest.estimate_imu(nullable, calibration="none"), plain)
+    for col in ["gyro_x", "gyro_z", "speed"]:
+        holed = nullable.copy()
+        holed.loc[7, col] = pd.NA
+        with pytest.raises(LeanestError, match=rf"column '{col}', row 8: missing value \(pandas NA\)"):
+            leanest.estimate_imu(holed)

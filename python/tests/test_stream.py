@@ -7,6 +7,7 @@ import pytest
 
 import leanest
 from conftest import assert_same_bits
+from leanest import LeanestError
 
 # Every channel ImuRoll takes (the simulated log has them all).
 CHANS = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed"]
@@ -60,3 +61,38 @@ def test_row_without_channels_keeps_the_clock():
     assert a.update(0.5) is None
     b.update(0.0, gyro_x=0.1)
     assert a.update(1.0, gyro_x=0.1).roll == b.update(1.0, gyro_x=0.1).roll
+
+
+def test_refused_batch_leaves_the_state(log):
+    # The whole batch is checked before its first row is fed: a batch
+    # refused at any row changes nothing, whatever the fault.
+    t = log["t"].to_numpy()
+    cols = {c: log[c].to_numpy() for c in CHANS}
+    part = lambda a, b, **over: {c: over.get(c, v[a:b]) for c, v in cols.items()}  # noqa: E731
+    est, ref = leanest.ImuRoll(), leanest.ImuRoll()
+    est.update_batch(t[:1000], **part(0, 1000))
+    ref.update_batch(t[:1000], **part(0, 1000))
+    late = t[1000:2000].copy()
+    late[500] = late[499]
+    with pytest.raises(LeanestError, match=r"ImuRoll, row 1501 \(line 1502\): time t = .* does not come after"):
+        est.update_batch(late, **part(1000, 2000))
+    with pytest.raises(LeanestError, match=r"ImuRoll, row 1001 .*does not come after"):
+        est.update_batch(t[500:600], **part(500, 600))
+    gyro = cols["gyro_z"][1000:2000].copy()
+    gyro[700] = -np.inf
+    with pytest.raises(LeanestError, match=r"ImuRoll, row 1701 .*column `gyro_z`: `-inf` is not a finite"):
+        est.update_batch(t[1000:2000], **part(1000, 2000, gyro_z=gyro))
+    nan_t = t[1000:2000].copy()
+    nan_t[-1] = np.nan
+    with pytest.raises(LeanestError, match=r"ImuRoll, row 2000 .*the time `t` is empty"):
+        est.update_batch(nan_t, **part(1000, 2000))
+    assert_same_bits(pd.DataFrame(est.update_batch(t[1000:], **part(1000, 3000))),
+                     pd.DataFrame(ref.update_batch(t[1000:], **part(1000, 3000))))
+
+
+def test_update_refuses_an_infinity_as_the_cli_does():
+    est = leanest.ImuRoll(method="speed")
+    with pytest.raises(LeanestError, match=r"ImuRoll, row 1 .*column `speed`: `inf`"):
+        est.update(0.0, gyro_x=0.0, gyro_z=0.0, speed=np.inf)
+    # Refused, so the next row is row 1 at any time.
+    assert est.update(-1.0, gyro_x=0.0, gyro_z=0.0, speed=5.0).valid

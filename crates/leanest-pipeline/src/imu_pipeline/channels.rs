@@ -65,6 +65,9 @@ impl ImuColumns {
     /// The sample of one row (`values` in header order; NaN is no sample),
     /// held over `dt` seconds. `None` when the row carries no IMU or speed
     /// channel at all (a GNSS-only row): the caller keeps accumulating `dt`.
+    // Inlined across crates: the bindings' batch calls it once per row,
+    // and a call returns the 136-byte sample through memory.
+    #[inline]
     pub fn sample(&self, values: &[f64], dt: f64) -> Option<ImuSample> {
         let get = |i: Option<usize>| {
             i.and_then(|i| values.get(i).copied())

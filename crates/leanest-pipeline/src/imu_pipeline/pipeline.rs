@@ -82,6 +82,7 @@ pub struct Pipeline {
 }
 
 /// One estimate as an output row in [`OUTPUT_COLUMNS`] order.
+#[inline]
 pub fn output_row(t: f64, e: &RollEstimate) -> [f64; 12] {
     let o = |v: Option<f64>| v.unwrap_or(f64::NAN);
     let b = |v: bool| if v { 1.0 } else { 0.0 };
