@@ -82,7 +82,9 @@ def per_sample(reps=9):
             up(gyro_deg[k], acc_g[k])
 
     fus = best_of(fusion, 3) / n * 1e9
-    print(f"| `imufusion.Ahrs.update_no_magnetometer` (1.3, attitude only, no roll out), Python loop | {fus:.0f} |")
+    from importlib.metadata import version
+    print(f"| `imufusion.Ahrs.update_no_magnetometer` ({version('imufusion')}, attitude only, "
+          f"no roll out), Python loop | {fus:.0f} |")
 
 
 def per_ride(cli):

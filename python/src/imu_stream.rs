@@ -25,6 +25,20 @@ pub const CHANNELS: [&str; 9] = [
 /// Output columns per row (`leanest::imu::OUTPUT_COLUMNS`).
 pub const OUT: usize = 12;
 
+/// Where a row `[t, CHANNELS...]` holds each channel, as
+/// `ImuColumns::from_names` finds them there. A constant, so that the
+/// per-row `ImuColumns::sample` folds into plain loads (the parity tests
+/// feed every channel and compare with the CLI bit for bit).
+const COLUMNS: ImuColumns = ImuColumns {
+    gyro_x: Some(1),
+    gyro_y: Some(2),
+    gyro_z: Some(3),
+    gyro_y45: Some(4),
+    gyro_z45: Some(5),
+    acc: [Some(6), Some(7), Some(8)],
+    speed: Some(9),
+};
+
 /// The name errors give the stream (where the CLI names the file).
 const FILE: &str = "ImuRoll";
 
@@ -36,7 +50,6 @@ pub type Channel<'a> = (usize, &'a [f64]);
 /// with `dt` since the previous row that carried an IMU channel.
 pub struct Stream {
     est: Box<dyn RollEstimator + Send>,
-    cols: ImuColumns,
     last_imu_t: Option<f64>,
     last_t: f64,
     /// Rows fed so far (with a channel or not): the row numbers of errors.
@@ -91,10 +104,8 @@ fn value_error(column: &str, value: f64, row: u64) -> Failure {
 impl Stream {
     /// A stream of `est` (running `method`) with no row yet.
     pub fn new(est: Box<dyn RollEstimator + Send>, method: ImuMethod) -> Self {
-        let names: Vec<&str> = std::iter::once("t").chain(CHANNELS).collect();
         Stream {
             est,
-            cols: ImuColumns::from_names(&names),
             last_imu_t: None,
             last_t: f64::NAN,
             rows: 0,
@@ -148,7 +159,7 @@ impl Stream {
         self.rows += 1;
         self.last_t = t;
         let dt = self.last_imu_t.map_or(0.0, |p| t - p);
-        let s = self.cols.sample(v, dt)?;
+        let s = COLUMNS.sample(v, dt)?;
         self.last_imu_t = Some(t);
         Some(output_row(t, &self.est.update(&s)))
     }
