@@ -32,6 +32,25 @@ def best_of(f, rounds=5):
     return best
 
 
+def loop_best(make, n, rounds=3, chunk=1000):
+    """Seconds of a Python loop of `update(k)` over k < n, where
+    `make()` returns a fresh `update`: each chunk of `chunk` samples is
+    timed and its best of `rounds` passes kept, so a long loop is judged
+    by its least disturbed stretches as a short batch call is by its
+    least disturbed pass (on a loaded machine a 100 ms loop is always
+    preempted somewhere, a 1 ms call often not)."""
+    starts = range(0, n, chunk)
+    best = [float("inf")] * len(starts)
+    for _ in range(rounds):
+        up = make()
+        for j, a in enumerate(starts):
+            start = time.perf_counter()
+            for k in range(a, min(a + chunk, n)):
+                up(k)
+            best[j] = min(best[j], time.perf_counter() - start)
+    return sum(best)
+
+
 def per_sample(reps=9):
     run = leanest.simulate("motorcycle-city", seed=1)
     t = run["t"].to_numpy()
@@ -42,6 +61,7 @@ def per_sample(reps=9):
     print(f"## per sample ({n} samples of a simulated city ride, 100 Hz)")
     print(f"Rust `update` and `update_batch` alternate {reps} times, each the best of 3 passes;")
     print("the medians are given, and the median and range of the per-repetition ratios.")
+    print("Python loops: per 1000-sample chunk the best of 3 passes.")
     print("| estimator | ns/sample |")
     print("|---|---:|")
     for method in ["speed", "blend"]:
@@ -54,13 +74,11 @@ def per_sample(reps=9):
             ours.append(best_of(batch, 3) / n * 1e9)
         ratio = sorted(b / r for b, r in zip(ours, rust))
 
-        def loop():
-            est = leanest.ImuRoll(method=method)
-            up = est.update
-            for k in range(n):
-                up(t[k], gx[k], gz[k], v[k])
+        def make():
+            up = leanest.ImuRoll(method=method).update
+            return lambda k: up(t[k], gx[k], gz[k], v[k])
 
-        one = best_of(loop, 3) / n * 1e9
+        one = loop_best(make, n) / n * 1e9
         print(f"| {method}: Rust `update` alone (same build) | {np.median(rust):.0f} |")
         print(f"| {method}: `ImuRoll.update_batch` | {np.median(ours):.0f} "
               f"({np.median(ratio):.2f}x Rust; {ratio[0]:.2f}-{ratio[-1]:.2f}) |")
@@ -74,14 +92,13 @@ def per_sample(reps=9):
     acc_g = np.column_stack([ax, ay, az]) / 9.80665
     dt = 0.01
 
-    def fusion():
+    def make():
         ahrs = imufusion.Ahrs()
         ahrs.set_sample_period(dt)
         up = ahrs.update_no_magnetometer
-        for k in range(n):
-            up(gyro_deg[k], acc_g[k])
+        return lambda k: up(gyro_deg[k], acc_g[k])
 
-    fus = best_of(fusion, 3) / n * 1e9
+    fus = loop_best(make, n) / n * 1e9
     from importlib.metadata import version
     print(f"| `imufusion.Ahrs.update_no_magnetometer` ({version('imufusion')}, attitude only, "
           f"no roll out), Python loop | {fus:.0f} |")
