@@ -62,27 +62,34 @@ struct State {
     rows: u64,
 }
 
+/// The CLI's check of the time `t` of 1-based row `row` after `prev`
+/// (NaN before the first row).
+fn check_time(t: f64, row: u64, prev: f64) -> Result<(), Failure> {
+    if !t.is_finite() {
+        return fail(format!(
+            "CarObserver, row {row}: time t = {t} is not a finite number of seconds"
+        ));
+    }
+    if prev.is_finite() && t <= prev {
+        return Err(LogError::TimeNotIncreasing {
+            file: "CarObserver".into(),
+            row,
+            line: row + 1,
+            t,
+            prev_row: row - 1,
+            prev_t: prev,
+        }
+        .into());
+    }
+    Ok(())
+}
+
 impl State {
     /// One sample (`v` in [`INPUTS`] order), as `run_observer` steps it.
     fn push(&mut self, v: &[f64; 10]) -> Result<[f64; 7], Failure> {
         let t = v[9];
         let row = self.rows + 1;
-        if !t.is_finite() {
-            return fail(format!(
-                "CarObserver, row {row}: time t = {t} is not a finite number of seconds"
-            ));
-        }
-        if self.prev.is_finite() && t <= self.prev {
-            return Err(LogError::TimeNotIncreasing {
-                file: "CarObserver".into(),
-                row,
-                line: row + 1,
-                t,
-                prev_row: row - 1,
-                prev_t: self.prev,
-            }
-            .into());
-        }
+        check_time(t, row, self.prev)?;
         let dt = if self.prev.is_finite() {
             t - self.prev
         } else {
@@ -279,6 +286,13 @@ impl CarObserver {
             let st: &mut State = &mut s;
             py.detach(|| {
                 protect(|| {
+                    // Every time is checked before the first row is fed, so
+                    // a refused batch changes nothing.
+                    let mut prev = st.prev;
+                    for (k, &t) in slices[9].iter().enumerate() {
+                        check_time(t, st.rows + 1 + k as u64, prev)?;
+                        prev = t;
+                    }
                     let mut out: Vec<Vec<f64>> = (0..8).map(|_| Vec::with_capacity(n)).collect();
                     let mut v = [0.0; 10];
                     for k in 0..n {

@@ -96,3 +96,20 @@ def test_update_refuses_an_infinity_as_the_cli_does():
         est.update(0.0, gyro_x=0.0, gyro_z=0.0, speed=np.inf)
     # Refused, so the next row is row 1 at any time.
     assert est.update(-1.0, gyro_x=0.0, gyro_z=0.0, speed=5.0).valid
+
+
+def test_car_refused_batch_leaves_the_state(car_csv):
+    log = leanest.read_log(car_csv).iloc[:2000]
+    names = ["wheel_speed_fl", "wheel_speed_fr", "wheel_speed_rl", "wheel_speed_rr",
+             "drive_torque", "acc_x", "acc_y", "gyro_x", "gyro_z"]
+    t = log["t"].to_numpy()
+    arrays = [log[n].to_numpy() for n in names]
+    obs, ref = leanest.CarObserver(), leanest.CarObserver()
+    obs.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    ref.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    bad = t[1000:].copy()
+    bad[600] = np.nan
+    with pytest.raises(LeanestError, match=r"CarObserver, row 1601: time t = NaN"):
+        obs.update_batch(bad, *[a[1000:] for a in arrays])
+    assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
+                     pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
