@@ -11,7 +11,7 @@
 use std::mem::MaybeUninit;
 
 use leanest::core::roll::RollEstimator;
-use leanest::imu::ImuMethod;
+use leanest::imu::{ImuMethod, OUTPUT_COLUMNS};
 use leanest::io::log::LogError;
 use leanest_pipeline::imu_pipeline::{output_row, ImuColumns};
 
@@ -22,8 +22,8 @@ pub const CHANNELS: [&str; 9] = [
     "gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45", "acc_x", "acc_y", "acc_z", "speed",
 ];
 
-/// Output columns per row (`leanest::imu::OUTPUT_COLUMNS`).
-pub const OUT: usize = 12;
+/// Output columns per row.
+pub const OUT: usize = OUTPUT_COLUMNS.len();
 
 /// Where a row `[t, CHANNELS...]` holds each channel, as
 /// `ImuColumns::from_names` finds them there. A constant, so that the
