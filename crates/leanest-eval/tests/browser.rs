@@ -1,12 +1,13 @@
 //! The report in a real browser: headless Chromium loads it without console
 //! errors, the screenshot shows the charts drawn, and, driven over the
 //! DevTools protocol with real mouse events, a drag zooms every plot, the
-//! cursor moves the dot on the map, and a corner's number jumps the plots.
+//! cursor moves the dot on the map, and a corner's number jumps the plots;
+//! a compare report of two estimates draws both, named in its legend.
 //!
 //! Needs `/usr/bin/chromium` (Debian's `chromium` package; `.ci/run` installs
 //! it). Without it the test is skipped locally and fails under CI (`CI` set).
 
-use leanest_eval::report::{render, ReportInput};
+use leanest_eval::report::{render, Overlay, ReportInput};
 use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
@@ -243,5 +244,75 @@ fn the_report_loads_in_chromium_without_console_errors_and_draws_its_charts() {
         blue as f64 > 0.002 * total as f64,
         "only {blue} of {total} pixels carry chart ink"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The simulated country ride as an "estimate" whose roll is `gain` times
+/// the true roll.
+fn scaled_estimate(name: &str, gain: f64) -> Log {
+    let sc = find("motorcycle-country").unwrap();
+    let ride = simulate(sc, &SimConfig::for_scenario(sc), 1, 50.0, &mut |_| {}).unwrap();
+    let (mut names, mut columns) = (ride.names, ride.columns);
+    let r = names.iter().position(|n| n == "roll_ref").unwrap();
+    columns.push(columns[r].iter().map(|v| gain * v).collect());
+    names.push("roll".into());
+    Log::from_columns(name, names, columns).unwrap()
+}
+
+#[test]
+fn a_compare_report_of_two_estimates_draws_both_named_in_its_legend() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("leanest-browser-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (scaled_estimate("a", 1.0), scaled_estimate("b", 1.1));
+    let html = render(&ReportInput {
+        title: "browser test: compare".into(),
+        est: Some(&a),
+        label: Some("method A".into()),
+        compare: vec![Overlay {
+            label: "method B".into(),
+            log: &b,
+        }],
+        mu: (1.0, 1.0),
+        ..Default::default()
+    });
+    let page = dir.join("compare.html");
+    std::fs::write(&page, html).unwrap();
+    let url = format!("file://{}", page.display());
+    let mut b = cdp::Browser::launch(&browser, &dir.join("profile"), &url, (1200, 3000));
+    let ready = (0..100).any(|_| {
+        let n = b.eval("window.leanest ? window.leanest.charts().length : 0");
+        if n.as_u64().unwrap_or(0) > 0 {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        false
+    });
+    assert!(ready, "the charts were not built");
+    let legend = b.eval(
+        "JSON.stringify([...document.querySelectorAll('#compare-legend .entry')].map(e => e.textContent))",
+    );
+    let legend: Vec<String> = serde_json::from_str(legend.as_str().unwrap()).unwrap();
+    assert_eq!(legend, ["method A", "method B"]);
+    // The series of each panel by its id, without the x axis.
+    let series = b.eval(
+        "JSON.stringify(Object.fromEntries(window.leanest.charts().map(c => \
+         [c.root.parentNode.id, c.series.slice(1).map(s => s.label)])))",
+    );
+    let series: std::collections::BTreeMap<String, Vec<String>> =
+        serde_json::from_str(series.as_str().unwrap()).unwrap();
+    let both = vec!["method A".to_string(), "method B".to_string()];
+    assert_eq!(series["panel-speed"], both, "{series:?}");
+    assert_eq!(
+        series["panel-roll"][..2],
+        both[..],
+        "then the reference: {series:?}"
+    );
+    assert_eq!(series["panel-roll-error"], both, "{series:?}");
+    let errors = b.errors();
+    assert!(errors.is_empty(), "console errors: {errors:#?}");
+    drop(b);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,6 +3,7 @@
 //! and, where the log has it, a distance axis; one panel per quantity; the
 //! `source` of each fix; each row's map position; the laps.
 
+use super::compare;
 use super::rows::{channel, decimate, main_log, roll_any, roll_reference, MAX_ROWS};
 use super::ReportInput;
 use crate::laps::Lap;
@@ -11,7 +12,7 @@ use std::fmt::Write;
 
 /// One line of a panel.
 struct Line {
-    label: &'static str,
+    label: String,
     colour: &'static str,
     y: Vec<f64>,
 }
@@ -66,11 +67,27 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
             out.push(p)
         }
     };
+    // Compare: one line per input in the speed, acceleration and roll
+    // panels, on the first input's rows.
+    let cmp = compare::series(input);
+    let per_input = |get: fn(&compare::Series) -> &Option<Vec<f64>>, f: fn(f64) -> f64| {
+        cmp.iter()
+            .filter_map(|s| {
+                scaled(get(s).clone(), f).map(|y| Line {
+                    label: s.label.clone(),
+                    colour: s.colour,
+                    y,
+                })
+            })
+            .collect::<Vec<_>>()
+    };
     let speed = channel(input, "speed").or_else(|| channel(input, "speed_ref"));
     let mut lines = Vec::new();
-    if let Some(v) = scaled(speed, |v| 3.6 * v) {
+    if !cmp.is_empty() {
+        lines = per_input(|s| &s.speed, |v| 3.6 * v);
+    } else if let Some(v) = scaled(speed, |v| 3.6 * v) {
         lines.push(Line {
-            label: "speed",
+            label: "speed".into(),
             colour: "#1f5fbf",
             y: v,
         });
@@ -87,13 +104,13 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
     let mut lines = Vec::new();
     if let Some(alt) = channel(input, "alt") {
         lines.push(Line {
-            label: "altitude",
+            label: "altitude".into(),
             colour: "#6b4f2a",
             y: alt,
         });
     } else if let (Some(s), Some(sl)) = (channel(input, "s"), slope.as_ref()) {
         lines.push(Line {
-            label: "elevation from the slope (relative)",
+            label: "elevation from the slope (relative)".into(),
             colour: "#6b4f2a",
             y: elevation_from_slope(&s, sl),
         });
@@ -108,7 +125,7 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
     let mut lines = Vec::new();
     if let Some(v) = scaled(slope, |v| 100.0 * v.tan()) {
         lines.push(Line {
-            label: "road slope",
+            label: "road slope".into(),
             colour: "#8a6d3b",
             y: v,
         });
@@ -121,15 +138,35 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
         band: None,
     });
 
+    for (id, title, get) in [
+        (
+            "acc-lat",
+            "Lateral acceleration acc_lat",
+            (|s| &s.acc_lat) as fn(&compare::Series) -> &Option<Vec<f64>>,
+        ),
+        ("acc-long", "Longitudinal acceleration acc_long", |s| {
+            &s.acc_long
+        }),
+    ] {
+        if !cmp.is_empty() {
+            push(Panel {
+                id,
+                title,
+                unit: "g",
+                lines: per_input(get, |v| v / G),
+                band: None,
+            });
+        }
+    }
     let mut lines = Vec::new();
     for (name, label, colour) in [
         ("acc_long", "acc_long", "#2e8b57"),
         ("acc_lat", "acc_lat", "#c0392b"),
     ] {
         let v = channel(input, name).or_else(|| channel(input, &format!("{name}_ref")));
-        if let Some(v) = scaled(v, |v| v / G) {
+        if let Some(v) = scaled(v, |v| v / G).filter(|_| cmp.is_empty()) {
             lines.push(Line {
-                label,
+                label: label.into(),
                 colour,
                 y: v,
             });
@@ -153,27 +190,29 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
     if let (Some(r), Some(sd)) = (est_roll.as_ref(), channel(input, "roll_std")) {
         let edge = |k: f64| r.iter().zip(&sd).map(|(a, b)| (a + k * b) * deg).collect();
         lines.push(Line {
-            label: "roll - 2 roll_std",
+            label: "roll - 2 roll_std".into(),
             colour: "rgba(31,95,191,0.3)",
             y: edge(-2.0),
         });
         lines.push(Line {
-            label: "roll + 2 roll_std",
+            label: "roll + 2 roll_std".into(),
             colour: "rgba(31,95,191,0.3)",
             y: edge(2.0),
         });
         band = Some((0, 1));
     }
-    if let Some(v) = scaled(est_roll.clone(), |v| v * deg) {
+    if !cmp.is_empty() {
+        lines.extend(per_input(|s| &s.roll, f64::to_degrees));
+    } else if let Some(v) = scaled(est_roll.clone(), |v| v * deg) {
         lines.push(Line {
-            label: "roll (estimate)",
+            label: "roll (estimate)".into(),
             colour: "#1f5fbf",
             y: v,
         });
     }
     if let Some(v) = scaled(reference.clone(), |v| v * deg) {
         lines.push(Line {
-            label: "roll (reference)",
+            label: "roll (reference)".into(),
             colour: "#222",
             y: v,
         });
@@ -185,17 +224,33 @@ fn panels(input: &ReportInput) -> Vec<Panel> {
         lines,
         band,
     });
-    if let (Some(r), Some(rr)) = (est_roll, reference) {
-        let err = r.iter().zip(&rr).map(|(a, b)| (a - b) * deg).collect();
+    if let Some(rr) = reference {
+        let err = |r: &[f64]| r.iter().zip(&rr).map(|(a, b)| (a - b) * deg).collect();
+        let lines = if cmp.is_empty() {
+            est_roll
+                .map(|r| Line {
+                    label: "error".into(),
+                    colour: "#c0392b",
+                    y: err(&r),
+                })
+                .into_iter()
+                .collect()
+        } else {
+            cmp.iter()
+                .filter_map(|s| {
+                    s.roll.as_ref().map(|r| Line {
+                        label: s.label.clone(),
+                        colour: s.colour,
+                        y: err(r),
+                    })
+                })
+                .collect()
+        };
         push(Panel {
             id: "roll-error",
             title: "Roll error (estimate - reference)",
             unit: "deg",
-            lines: vec![Line {
-                label: "error",
-                colour: "#c0392b",
-                y: err,
-            }],
+            lines,
             band: None,
         });
     }
@@ -301,7 +356,7 @@ pub(super) fn data_json(
                 o,
                 "{}{{\"label\":{},\"colour\":{},\"y\":",
                 if j > 0 { "," } else { "" },
-                string(l.label),
+                string(&l.label),
                 string(l.colour)
             );
             array(&mut o, &l.y, &idx, 3);

@@ -14,6 +14,7 @@
 //! Drawing is decimated ([`rows`]); numbers never are.
 
 mod assets;
+mod compare;
 mod corner_table;
 mod corners;
 mod interactive;
@@ -24,6 +25,7 @@ pub mod rows;
 pub mod svg;
 mod tables;
 
+pub use compare::overlap;
 pub use corner_table::CORNER_THRESHOLD_DEG;
 pub use corners::{find_corners, Corner};
 pub use motion::CORNERING_DEG;
@@ -60,6 +62,22 @@ pub struct ReportInput<'a> {
     /// track plan); without it laps are timed on a line found from the
     /// track, if it is a circuit.
     pub start_line: Option<((f64, f64), (f64, f64))>,
+    /// Legend name of `est` when other estimates are overlaid (default:
+    /// the method, else the file).
+    pub label: Option<String>,
+    /// Other estimates of the same ride overlaid on `est` (compare); empty
+    /// for the single report.
+    pub compare: Vec<Overlay<'a>>,
+}
+
+/// Another estimate of the same ride, drawn over the report's `est` and
+/// aligned with it by time (see `compare`).
+#[derive(Debug, Clone)]
+pub struct Overlay<'a> {
+    /// Legend name (a method, a rider).
+    pub label: String,
+    /// The estimate.
+    pub log: &'a Log,
 }
 
 fn esc(s: &str) -> String {
@@ -113,6 +131,7 @@ fn body(input: &ReportInput, out: &mut String) {
     // and solver set from the metadata) folds away below the header.
     const SHOWN: usize = 8;
     meta.extend(input.provenance.iter().cloned());
+    meta.extend(compare::header_rows(input));
     if input.params.len() <= SHOWN {
         meta.extend(input.params.iter().cloned());
     }
@@ -158,6 +177,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     let found = plane.as_ref().and_then(|p| lap_table::find_laps(input, p));
     let laps = found.as_ref().map_or(&[][..], |f| &f.0[..]);
     let catalogue = corner_table::catalogue(input, plane.as_ref(), laps);
+    let series = compare::series(input);
     let lean = rows::roll_any(input);
     let drawn = plane
         .as_ref()
@@ -170,7 +190,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
                 out,
                 "<h2>Plots</h2><p class=\"note\">Drag to zoom, wheel to zoom, shift-drag to pan, double-click to reset; the cursor is linked across the plots and the map.</p>\
 <div class=\"controls\"><label><input type=\"radio\" name=\"xaxis\" value=\"t\" checked> time</label>{}<button id=\"reset-zoom\" type=\"button\">reset zoom</button>{}</div>\
-<div id=\"plots\"></div><script type=\"application/json\" id=\"leanest-data\">{json}</script>",
+{}<div id=\"plots\"></div><script type=\"application/json\" id=\"leanest-data\">{json}</script>",
                 if distance {
                     "<label><input type=\"radio\" name=\"xaxis\" value=\"s\"> distance</label>"
                 } else {
@@ -180,6 +200,11 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
                     "<span class=\"swatch\" style=\"background:rgba(230,150,0,0.3)\"></span>steady or fallback<span class=\"swatch\" style=\"background:rgba(120,120,120,0.3)\"></span>standing<span class=\"swatch\"></span>OCP"
                 } else {
                     ""
+                },
+                {
+                    let mut l = String::new();
+                    compare::legend(&series, &mut l);
+                    l
                 }
             );
         }
@@ -197,6 +222,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     gg_section(input, out);
     histogram_section(input, out);
     corner_table::corner_section(&catalogue, laps, out);
+    compare::corner_section(input, &series, &catalogue, laps, out);
 }
 
 fn document(title: &str, body: &str, scripts: bool) -> String {

@@ -141,6 +141,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         warmup: imu_opts.warmup_s,
         start_line: None,
         provenance: Vec::new(),
+        ..Default::default()
     };
     let bike = leanest_eval::report::ReportInput {
         title: format!(
@@ -169,6 +170,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         warmup: 0.0,
         start_line: None,
         provenance: Vec::new(),
+        ..Default::default()
     };
     let html = leanest_eval::report::render_all("leanest demo", &[motorcycle, bike]);
     std::fs::write(&report, html).with_context(|| format!("writing {}", report.display()))?;

@@ -1,8 +1,9 @@
-//! `leanest report`: one self-contained HTML file of an estimate.
+//! `leanest report`: one self-contained HTML file of an estimate, or of
+//! several estimates of the same ride overlaid (compare).
 
 use crate::progress::Ui;
 use anyhow::{anyhow, Context, Result};
-use leanest_eval::report::{render, ReportInput};
+use leanest_eval::report::{overlap, render, Overlay, ReportInput};
 use leanest_io::log::{
     read_metadata, ColumnMapping, Log, Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX,
 };
@@ -18,11 +19,19 @@ if given. The header shows the method and parameters from the estimate's metadat
 Parquet footer or a CSV's EST.csv.json sidecar).\n\n\
 Laps: on the start/finish line of --track-plan (a SpeedAngle .sa file; by default the\n\
 estimate's source file when it is one), else on a line found across the track.\n\n\
-Example:\n  leanest estimate gps ride.sa -o est.csv\n  leanest report est.csv -o report.html"
+Compare: several estimates of the same ride (methods, or riders on the same track) overlay\n\
+in one report, each in its own colour, named by its method (metadata) or file stem. They are\n\
+aligned by time (each on its own clock, t_log where written), the map and corners are the\n\
+first one's, and a table gives each corner's max lean, apex speed and max acc_lat per input\n\
+with the difference from the first.\n\n\
+Example:\n  leanest estimate gps ride.sa -o est.csv\n  leanest report est.csv -o report.html\n\
+  leanest estimate gps ride.fit --method steady -o steady.csv\n  leanest report est.csv steady.csv -o compare.html"
 )]
 pub struct Args {
-    /// Estimate (or any canonical log: a simulated ride reports its own truth).
-    est: PathBuf,
+    /// Estimate (or any canonical log: a simulated ride reports its own
+    /// truth); more than one overlays them, compared with the first.
+    #[arg(required = true, num_args = 1..)]
+    est: Vec<PathBuf>,
     /// Reference log with `*_ref` columns.
     #[arg(long)]
     truth: Option<PathBuf>,
@@ -97,9 +106,67 @@ fn start_line_of(plan: &Path, id: Option<u32>) -> Result<Option<Ends>> {
     Ok(line.map(|l| (l.a, l.b)))
 }
 
+/// Legend names of the inputs: each one's method, the file stem where
+/// it has none or where two inputs share a method.
+fn labels(paths: &[PathBuf], methods: &[Option<String>]) -> Vec<String> {
+    let stem = |p: &PathBuf| {
+        p.file_stem().map_or_else(
+            || p.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        )
+    };
+    paths
+        .iter()
+        .zip(methods)
+        .map(|(p, m)| match m {
+            Some(m) if methods.iter().filter(|o| o.as_ref() == Some(m)).count() == 1 => m.clone(),
+            Some(m) => format!("{m} ({})", stem(p)),
+            None => stem(p),
+        })
+        .collect()
+}
+
+/// The metadata of `path`, if readable; an unreadable sidecar is said, not
+/// fatal (it only labels the report).
+fn metadata_of(path: &Path, ui: &Ui) -> Option<Metadata> {
+    match read_metadata(path) {
+        Ok(m) => m,
+        Err(e) => {
+            ui.warn(&format!(
+                "the metadata of {} is not readable ({e:#}); the header shows no method",
+                path.display()
+            ));
+            None
+        }
+    }
+}
+
 pub fn run(args: Args, ui: Ui) -> Result<()> {
     let id = ColumnMapping::identity();
-    let est = Log::read_path(&args.est, &id).context("reading the estimate")?;
+    let first = &args.est[0];
+    let est = Log::read_path(first, &id)
+        .with_context(|| format!("reading the estimate {}", first.display()))?;
+    let others = args.est[1..]
+        .iter()
+        .map(|p| {
+            let log = Log::read_path(p, &id)
+                .with_context(|| format!("reading the estimate {}", p.display()))?;
+            if overlap(&est, &log).is_none() {
+                let span = |l: &Log| {
+                    let t = l.time_axis();
+                    format!("{:.1}..{:.1} s", t[0], t[t.len() - 1])
+                };
+                return Err(anyhow!(
+                    "{} ({}) and {} ({}) do not overlap in time: compare overlays estimates of the same ride, aligned by t_log (else t)",
+                    first.display(),
+                    span(&est),
+                    p.display(),
+                    span(&log)
+                ));
+            }
+            Ok(log)
+        })
+        .collect::<Result<Vec<_>>>()?;
     let truth = args
         .truth
         .as_ref()
@@ -111,18 +178,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .as_ref()
         .map(|p| std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display())))
         .transpose()?;
-    // The metadata only labels the report: an unreadable sidecar is said,
-    // not fatal.
-    let meta = match read_metadata(&args.est) {
-        Ok(m) => m,
-        Err(e) => {
-            ui.warn(&format!(
-                "the estimate's metadata is not readable ({e:#}); the header shows no method"
-            ));
-            None
-        }
-    };
+    let meta = metadata_of(first, &ui);
     let (method, params, provenance) = meta.as_ref().map(header_of).unwrap_or_default();
+    let mut methods = vec![method.clone()];
+    for p in &args.est[1..] {
+        methods.push(
+            metadata_of(p, &ui)
+                .as_ref()
+                .and_then(|m| m.get(KEY_METHOD).map(str::to_string)),
+        );
+    }
+    let names = labels(&args.est, &methods);
     let is_sa = |p: &Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("sa"));
     let source_sa = meta
         .as_ref()
@@ -156,10 +222,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         },
         None => None,
     };
+    let files: Vec<String> = args.est.iter().map(|p| p.display().to_string()).collect();
+    let compare = others
+        .iter()
+        .zip(&names[1..])
+        .map(|(log, label)| Overlay {
+            label: label.clone(),
+            log,
+        })
+        .collect();
     let html = render(&ReportInput {
         title: args
             .title
-            .unwrap_or_else(|| format!("leanest report: {}", args.est.display())),
+            .unwrap_or_else(|| format!("leanest report: {}", files.join(" vs "))),
         est: Some(&est),
         truth: truth.as_ref(),
         method,
@@ -169,6 +244,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         warmup: args.warmup,
         start_line,
         provenance,
+        label: (args.est.len() > 1).then(|| names[0].clone()),
+        compare,
     });
     std::fs::write(&args.output, html)
         .with_context(|| format!("writing {}", args.output.display()))?;

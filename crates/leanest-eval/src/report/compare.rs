@@ -1,0 +1,376 @@
+//! Compare: several estimates of the same ride (methods, or riders on the
+//! same track) overlaid on the first one.
+//!
+//! **Alignment by time.** Each input is read on its own clock
+//! ([`Log::time_axis`]: `t_log`, the file's clock, where written, else `t`)
+//! and its channels are interpolated linearly onto the first input's rows
+//! at the same instants (NaN outside its range or across a gap). So every
+//! plot row and every corner window means one moment for all inputs, and
+//! the first input's rows, corners and map are the frame of the report.
+//!
+//! **Per-corner differences.** A corner is found on the first input (the
+//! catalogue's rows); on the same window `[start, end]` each input gives
+//! its max |roll|, its apex (minimum) speed and its max |acc_lat|, and the
+//! difference `x_k - x_1` against the first.
+
+use super::corner_table::Entry;
+use super::rows::{main_log, resample};
+use super::{esc, Overlay, ReportInput};
+use crate::laps::Lap;
+use leanest_core::G;
+use leanest_io::log::Log;
+use std::fmt::Write;
+
+/// Line colours of the inputs, in order (the first is the single report's
+/// estimate colour); more inputs than colours reuse them.
+const PALETTE: [&str; 6] = [
+    "#1f5fbf", "#e67e22", "#2e8b57", "#8e44ad", "#c0392b", "#16a085",
+];
+
+/// The colour of input `k`.
+pub(super) fn colour(k: usize) -> &'static str {
+    PALETTE[k % PALETTE.len()]
+}
+
+/// The common time span `[max(starts), min(ends)]` of two logs on their
+/// own clocks ([`Log::time_axis`]), or `None` when they do not overlap.
+pub fn overlap(a: &Log, b: &Log) -> Option<(f64, f64)> {
+    let (ta, tb) = (a.time_axis(), b.time_axis());
+    let lo = ta.first()?.max(*tb.first()?);
+    let hi = ta.last()?.min(*tb.last()?);
+    (hi > lo).then_some((lo, hi))
+}
+
+/// One input's channels on the first input's rows.
+pub(super) struct Series {
+    /// Legend name.
+    pub label: String,
+    /// Line colour.
+    pub colour: &'static str,
+    /// Roll, rad.
+    pub roll: Option<Vec<f64>>,
+    /// Speed, m/s.
+    pub speed: Option<Vec<f64>>,
+    /// Lateral acceleration, m/s².
+    pub acc_lat: Option<Vec<f64>>,
+    /// Longitudinal acceleration, m/s².
+    pub acc_long: Option<Vec<f64>>,
+}
+
+/// Column `name` of `other` on the rows of `main`, aligned by time.
+pub(super) fn aligned(main: &Log, other: &Log, name: &str) -> Option<Vec<f64>> {
+    let c = other.column(name)?;
+    Some(resample(other.time_axis(), c, main.time_axis()))
+}
+
+/// Every input of a compare report, the first one's own channels first;
+/// empty for a single-input report.
+pub(super) fn series(input: &ReportInput) -> Vec<Series> {
+    if input.compare.is_empty() {
+        return Vec::new();
+    }
+    let Some((main, _)) = main_log(input) else {
+        return Vec::new();
+    };
+    let own = |name: &str| main.column(name).map(<[f64]>::to_vec);
+    let mut out = vec![Series {
+        label: first_label(input),
+        colour: colour(0),
+        roll: own("roll"),
+        speed: own("speed"),
+        acc_lat: own("acc_lat"),
+        acc_long: own("acc_long"),
+    }];
+    for (k, Overlay { label, log }) in input.compare.iter().enumerate() {
+        out.push(Series {
+            label: label.clone(),
+            colour: colour(k + 1),
+            roll: aligned(main, log, "roll"),
+            speed: aligned(main, log, "speed"),
+            acc_lat: aligned(main, log, "acc_lat"),
+            acc_long: aligned(main, log, "acc_long"),
+        });
+    }
+    out
+}
+
+/// The first input's legend name: its label, else its method, else its file.
+pub(super) fn first_label(input: &ReportInput) -> String {
+    input
+        .label
+        .clone()
+        .or_else(|| input.method.clone())
+        .or_else(|| input.est.map(|e| e.source().to_string()))
+        .unwrap_or_else(|| "estimate".into())
+}
+
+/// One input's numbers over one corner window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct CornerStats {
+    /// Max |roll|, deg.
+    pub max_lean: Option<f64>,
+    /// Apex (minimum) speed, km/h.
+    pub apex_speed: Option<f64>,
+    /// Max |acc_lat|, g.
+    pub max_acc_lat: Option<f64>,
+}
+
+/// `s`'s numbers on the rows of `t` within `[start, end]` (NaN skipped).
+pub(super) fn corner_stats(t: &[f64], s: &Series, start: f64, end: f64) -> CornerStats {
+    let over = |c: &Option<Vec<f64>>, f: fn(f64) -> f64, pick: fn(f64, f64) -> f64| {
+        c.as_ref().and_then(|c| {
+            t.iter()
+                .zip(c)
+                .filter(|(&ti, v)| ti >= start && ti <= end && v.is_finite())
+                .map(|(_, &v)| f(v))
+                .reduce(pick)
+        })
+    };
+    CornerStats {
+        max_lean: over(&s.roll, |v| v.abs().to_degrees(), f64::max),
+        apex_speed: over(&s.speed, |v| 3.6 * v, f64::min),
+        max_acc_lat: over(&s.acc_lat, |v| v.abs() / G, f64::max),
+    }
+}
+
+/// The header lines of a compare report: the other inputs and how they
+/// are aligned.
+pub(super) fn header_rows(input: &ReportInput) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    if input.compare.is_empty() {
+        return out;
+    }
+    let file = input
+        .est
+        .map_or(String::new(), |e| format!(" ({})", e.source()));
+    out.push(("input 1".into(), format!("{}{file}", first_label(input))));
+    for (k, o) in input.compare.iter().enumerate() {
+        out.push((
+            format!("input {}", k + 2),
+            format!(
+                "{} ({}, {} rows, {:.1} s)",
+                o.label,
+                o.log.source(),
+                o.log.len(),
+                o.log.duration()
+            ),
+        ));
+    }
+    out.push(("alignment".into(), ALIGNMENT.into()));
+    out
+}
+
+/// How the inputs are lined up, said in the report.
+pub(super) const ALIGNMENT: &str = "by time: each input on its own clock (t_log where written, else t), interpolated onto the rows of input 1; the map, corners and laps are those of input 1";
+
+/// The legend above the plots: one swatch and name per input.
+pub(super) fn legend(series: &[Series], out: &mut String) {
+    if series.is_empty() {
+        return;
+    }
+    out.push_str("<div class=\"controls\" id=\"compare-legend\">");
+    for s in series {
+        let _ = write!(
+            out,
+            "<span class=\"entry\"><span class=\"swatch\" style=\"background:{}\"></span>{}</span>",
+            s.colour,
+            esc(&s.label)
+        );
+    }
+    let _ = write!(
+        out,
+        "</div><p class=\"note\">Inputs aligned {ALIGNMENT}.</p>"
+    );
+}
+
+/// The corners of input 1, with each input's max lean, apex speed and max
+/// |acc_lat| on the same window and its difference against input 1.
+pub(super) fn corner_section(
+    input: &ReportInput,
+    series: &[Series],
+    entries: &[Entry],
+    laps: &[Lap],
+    out: &mut String,
+) {
+    let Some((_, t)) = main_log(input) else {
+        return;
+    };
+    if series.len() < 2 || entries.is_empty() {
+        return;
+    }
+    let _ = write!(
+        out,
+        "<h2>Corners compared</h2><p class=\"note\">The corners of input 1 ({}); on the same window every input's max lean [deg], apex (minimum) speed [km/h] and max |acc_lat| [g], and in brackets its difference from input 1. Inputs aligned {ALIGNMENT}.</p><div class=\"scroll\"><table id=\"corners-compared\"><tr><th rowspan=\"2\">#</th>{}",
+        esc(&series[0].label),
+        if laps.is_empty() { "" } else { "<th rowspan=\"2\">lap</th>" }
+    );
+    let n = series.len();
+    for what in ["max lean [deg]", "apex speed [km/h]", "max |acc_lat| [g]"] {
+        let _ = write!(out, "<th colspan=\"{n}\">{what}</th>");
+    }
+    out.push_str("</tr><tr>");
+    for _ in 0..3 {
+        for s in series {
+            let _ = write!(out, "<th>{}</th>", esc(&s.label));
+        }
+    }
+    out.push_str("</tr>");
+    for e in entries {
+        let c = &e.corner;
+        let stats: Vec<CornerStats> = series
+            .iter()
+            .map(|s| corner_stats(t, s, c.start, c.end))
+            .collect();
+        let _ = write!(
+            out,
+            "<tr class=\"jump\" data-t0=\"{}\" data-t1=\"{}\" data-corner=\"{}\"><td>{}</td>",
+            c.start, c.end, e.number, e.number
+        );
+        if !laps.is_empty() {
+            let _ = write!(
+                out,
+                "<td>{}</td>",
+                e.lap.map_or("-".to_string(), |l| l.to_string())
+            );
+        }
+        let metrics: [(fn(&CornerStats) -> Option<f64>, usize); 3] = [
+            (|s| s.max_lean, 1),
+            (|s| s.apex_speed, 1),
+            (|s| s.max_acc_lat, 2),
+        ];
+        for (get, digits) in metrics {
+            let first = get(&stats[0]);
+            for (k, st) in stats.iter().enumerate() {
+                let cell = match (get(st), first) {
+                    (Some(v), _) if k == 0 => format!("{v:.digits$}"),
+                    (Some(v), Some(f)) => format!("{v:.digits$} ({})", signed(v - f, digits)),
+                    (Some(v), None) => format!("{v:.digits$}"),
+                    (None, _) => "-".into(),
+                };
+                let _ = write!(out, "<td>{cell}</td>");
+            }
+        }
+        out.push_str("</tr>");
+    }
+    out.push_str("</table></div>");
+}
+
+/// `d` with its sign and `digits` decimals; one that rounds to zero is
+/// `+0.0`, not `-0.0`.
+fn signed(d: f64, digits: usize) -> String {
+    let s = format!("{d:+.digits$}");
+    if s[1..].chars().all(|c| c == '0' || c == '.') {
+        s.replacen('-', "+", 1)
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ride of `n` rows at 10 Hz on clock `t_log = t0 + t`: two corners
+    /// (right then left) of a 0.5 rad sine lean, speed dipping in each.
+    fn ride(name: &str, t0: f64, n: usize, lean_gain: f64) -> Log {
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.1).collect();
+        let t_log: Vec<f64> = t.iter().map(|x| x + t0).collect();
+        let roll: Vec<f64> = t_log
+            .iter()
+            .map(|x| lean_gain * 0.5 * (std::f64::consts::TAU * x / 20.0).sin())
+            .collect();
+        let speed: Vec<f64> = roll.iter().map(|r| 20.0 - 10.0 * r.abs()).collect();
+        let acc_lat: Vec<f64> = roll.iter().map(|r| G * r.tan()).collect();
+        Log::from_columns(
+            name,
+            ["t", "t_log", "roll", "speed", "acc_lat"]
+                .map(String::from)
+                .to_vec(),
+            vec![t, t_log, roll, speed, acc_lat],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn overlap_is_the_common_span_on_each_logs_clock() {
+        let a = ride("a", 100.0, 201, 1.0); // 100..120 s
+        let b = ride("b", 110.0, 201, 1.0); // 110..130 s
+        let c = ride("c", 200.0, 11, 1.0);
+        let (lo, hi) = overlap(&a, &b).unwrap();
+        assert!((lo - 110.0).abs() < 1e-9 && (hi - 120.0).abs() < 1e-9);
+        assert_eq!(overlap(&a, &c), None);
+    }
+
+    #[test]
+    fn alignment_reads_the_other_at_the_same_instant() {
+        // b starts 3.05 s later on the shared clock (its rows fall between
+        // a's): its roll at a's row i is the same function at a's time.
+        let a = ride("a", 100.0, 401, 1.0);
+        let b = ride("b", 103.05, 301, 1.0);
+        let r = aligned(&a, &b, "roll").unwrap();
+        let ta = a.time_axis();
+        for (i, (&ti, &v)) in ta.iter().zip(&r).enumerate() {
+            if ti < 103.05 || ti > 103.05 + 30.0 {
+                assert!(v.is_nan(), "row {i} at {ti} is outside b");
+            } else {
+                // Linear interpolation of a sine over 0.1 s: error below
+                // h^2/8 * max|f''| = 0.01/8 * 0.5 (2 pi/20)^2.
+                let exact = 0.5 * (std::f64::consts::TAU * ti / 20.0).sin();
+                let bound = 0.01 / 8.0 * 0.5 * (std::f64::consts::TAU / 20.0).powi(2) + 1e-12;
+                assert!((v - exact).abs() <= bound, "row {i}: {v} vs {exact}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_roll_scaled_by_1_1_gives_a_max_lean_ten_percent_larger_per_corner() {
+        let a = ride("a", 50.0, 601, 1.0);
+        let b = ride("b", 50.0, 601, 1.1);
+        let input = ReportInput {
+            est: Some(&a),
+            compare: vec![Overlay {
+                label: "b".into(),
+                log: &b,
+            }],
+            ..Default::default()
+        };
+        let s = series(&input);
+        assert_eq!(s.len(), 2);
+        let t = a.t();
+        // Corners of a 20 s period sine: each half period.
+        let mut seen = 0;
+        for (start, end) in [(0.5, 9.5), (10.5, 19.5), (20.5, 29.5)] {
+            let (x, y) = (
+                corner_stats(t, &s[0], start, end),
+                corner_stats(t, &s[1], start, end),
+            );
+            let (lx, ly) = (x.max_lean.unwrap(), y.max_lean.unwrap());
+            assert!((ly - lx - 0.1 * lx).abs() < 1e-9 * lx, "{lx} {ly}");
+            // acc_lat = g tan(roll): larger, not by 10 %.
+            assert!(y.max_acc_lat.unwrap() > 1.1 * x.max_acc_lat.unwrap());
+            // speed = 20 - 10 |roll| (m/s): the apex is 10 * 0.1 * |roll|max slower.
+            let dv = 3.6 * 10.0 * 0.1 * lx.to_radians();
+            assert!((x.apex_speed.unwrap() - y.apex_speed.unwrap() - dv).abs() < 1e-9);
+            seen += 1;
+        }
+        assert_eq!(seen, 3);
+    }
+
+    #[test]
+    fn a_difference_that_rounds_to_zero_has_no_minus() {
+        assert_eq!(signed(-0.001, 2), "+0.00");
+        assert_eq!(signed(-0.01, 2), "-0.01");
+        assert_eq!(signed(1.25, 1), "+1.2");
+    }
+
+    #[test]
+    fn a_single_input_has_no_compare_series() {
+        let a = ride("a", 0.0, 11, 1.0);
+        let input = ReportInput {
+            est: Some(&a),
+            ..Default::default()
+        };
+        assert!(series(&input).is_empty());
+        assert!(header_rows(&input).is_empty());
+    }
+}
