@@ -282,3 +282,70 @@ fn the_csv_estimates_sidecar_carries_the_method_into_the_reports_header() {
     assert!(text.contains("<th>mass</th>"), "and its parameters");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn report_compares_a_csv_and_a_parquet_estimate_and_refuses_logs_that_do_not_overlap() {
+    let d = dir("compare");
+    let (truth, ride) = criterium_log(&d, 2);
+    let leanest = || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_leanest"));
+        c.args(["--quiet", "--no-config"]);
+        c
+    };
+    let (a, b) = (d.join("a.csv"), d.join("b.parquet"));
+    for (out, vehicle) in [(&a, "road-bike"), (&b, "city-bike")] {
+        let status = leanest()
+            .args(["estimate", "gps"])
+            .arg(&ride)
+            .arg("-o")
+            .arg(out)
+            .args(["--method", "steady", "--vehicle", vehicle])
+            .status()
+            .expect("run leanest");
+        assert!(status.success());
+    }
+    let html = d.join("compare.html");
+    let out = leanest()
+        .arg("report")
+        .arg(&a)
+        .arg(&b)
+        .arg("-o")
+        .arg(&html)
+        .output()
+        .expect("run leanest");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&html).unwrap();
+    // Both say `steady` in their metadata: the file stems tell them apart.
+    assert!(
+        text.contains("<span class=\"swatch\" style=\"background:#1f5fbf\"></span>steady (a)</span>")
+            && text.contains("</span>steady (b)</span>"),
+        "the legend names both inputs"
+    );
+    assert!(text.contains("<th>input 2</th><td>steady (b) ("));
+    assert!(text.contains("<th>alignment</th><td>by time"));
+    assert!(text.contains("id=\"corners-compared\""));
+    // The same ride 10,000 s later (no t_log, so its t is its clock).
+    let names = vec!["t".to_string(), "roll".to_string()];
+    let t: Vec<f64> = truth.t().iter().map(|t| t + 10_000.0).collect();
+    let roll = truth.column("roll_ref").expect("roll").to_vec();
+    let late = d.join("late.csv");
+    Log::from_columns("late", names, vec![t, roll])
+        .unwrap()
+        .write_path(&late)
+        .unwrap();
+    let out = leanest()
+        .arg("report")
+        .arg(&a)
+        .arg(&late)
+        .arg("-o")
+        .arg(d.join("no.html"))
+        .output()
+        .expect("run leanest");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("a.csv") && err.contains("late.csv") && err.contains("do not overlap"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
