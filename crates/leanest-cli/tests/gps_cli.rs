@@ -313,12 +313,17 @@ fn report_compares_a_csv_and_a_parquet_estimate_and_refuses_logs_that_do_not_ove
         .arg(&html)
         .output()
         .expect("run leanest");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&html).unwrap();
     // Both say `steady` in their metadata: the file stems tell them apart.
     assert!(
-        text.contains("<span class=\"swatch\" style=\"background:#1f5fbf\"></span>steady (a)</span>")
-            && text.contains("</span>steady (b)</span>"),
+        text.contains(
+            "<span class=\"swatch\" style=\"background:#1f5fbf\"></span>steady (a)</span>"
+        ) && text.contains("</span>steady (b)</span>"),
         "the legend names both inputs"
     );
     assert!(text.contains("<th>input 2</th><td>steady (b) ("));

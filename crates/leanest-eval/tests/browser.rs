@@ -7,7 +7,7 @@
 //! Needs `/usr/bin/chromium` (Debian's `chromium` package; `.ci/run` installs
 //! it). Without it the test is skipped locally and fails under CI (`CI` set).
 
-use leanest_eval::report::{render, Overlay, ReportInput};
+use leanest_eval::report::{render, render_all, Overlay, ReportInput};
 use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
@@ -314,5 +314,54 @@ fn a_compare_report_of_two_estimates_draws_both_named_in_its_legend() {
     let errors = b.errors();
     assert!(errors.is_empty(), "console errors: {errors:#?}");
     drop(b);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_report_of_a_multi_report_page_has_its_own_linked_plots() {
+    let Some(browser) = browser_or_skip() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("leanest-browser-multi-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (scaled_estimate("a", 1.0), scaled_estimate("b", 1.1));
+    let part = |log| ReportInput {
+        title: "part".into(),
+        est: Some(log),
+        mu: (1.0, 1.0),
+        ..Default::default()
+    };
+    let page = dir.join("multi.html");
+    std::fs::write(&page, render_all("two reports", &[part(&a), part(&b)])).unwrap();
+    let url = format!("file://{}", page.display());
+    let mut br = cdp::Browser::launch(&browser, &dir.join("profile"), &url, (1200, 3000));
+    let ready = (0..100).any(|_| {
+        let n = br.eval("window.leanestAll ? window.leanestAll.length : 0");
+        if n.as_u64().unwrap_or(0) == 2 {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        false
+    });
+    assert!(ready, "not both reports were built");
+    let spans = |br: &mut cdp::Browser| -> Vec<Vec<f64>> {
+        let v = br.eval(
+            "JSON.stringify(window.leanestAll.map(p => p.charts().map(c => c.scales.x.max - c.scales.x.min)))",
+        );
+        serde_json::from_str(v.as_str().unwrap()).unwrap()
+    };
+    let full = spans(&mut br);
+    assert!(full.iter().all(|p| p.len() >= 3), "{full:?}");
+    // A corner row of the second report jumps its plots, not the first's.
+    br.eval("document.querySelector('#corners-2 tr.jump').click(), 0");
+    let after = spans(&mut br);
+    assert_eq!(after[0], full[0], "the first report did not move");
+    assert!(
+        after[1].iter().zip(&full[1]).all(|(z, f)| z < &(0.5 * f)),
+        "the second report's plots show the corner: {after:?} of {full:?}"
+    );
+    let errors = br.errors();
+    assert!(errors.is_empty(), "console errors: {errors:#?}");
+    drop(br);
     let _ = std::fs::remove_dir_all(&dir);
 }

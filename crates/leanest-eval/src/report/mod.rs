@@ -252,34 +252,52 @@ pub fn render(input: &ReportInput) -> String {
 }
 
 /// Several reports in one HTML document titled `title`, one after the
-/// other, each with its own header (the demo's motorcycle and bicycle).
-/// The interactive plots are those of the first (one script drives one
-/// set of linked plots); the others keep their tables and static charts.
+/// other, each with its own header and its own linked interactive plots
+/// (the demo's motorcycle and bicycle): each is a `section` whose element
+/// ids end in `-k` for the k-th report after the first, which the script
+/// reads from its `data-suffix`.
 pub fn render_all(title: &str, inputs: &[ReportInput]) -> String {
     let mut out = String::new();
     for (i, input) in inputs.iter().enumerate() {
-        if i > 0 {
-            out.push_str("<hr>");
-            let mut part = String::new();
-            body(input, &mut part);
-            out.push_str(&strip_plots(&part));
+        let sfx = if i == 0 {
+            String::new()
         } else {
-            body(input, &mut out);
-        }
+            out.push_str("<hr>");
+            format!("-{}", i + 1)
+        };
+        let mut part = String::new();
+        body(input, &mut part);
+        let _ = write!(
+            out,
+            "<section class=\"report\" data-suffix=\"{sfx}\">{}</section>",
+            suffixed(&part, &sfx)
+        );
     }
     document(title, &out, true)
 }
 
-/// `html` without its plots section and ids (a second report in one page).
-fn strip_plots(html: &str) -> String {
-    let mut s = html.to_string();
-    if let (Some(a), Some(b)) = (s.find("<h2>Plots</h2>"), s.find("</script>")) {
-        s.replace_range(a..b + "</script>".len(), "");
+/// Element ids the script and the tests find a report's parts by.
+const IDS: [&str; 10] = [
+    "leanest-data",
+    "plots",
+    "reset-zoom",
+    "compare-legend",
+    "map",
+    "map-cursor",
+    "laps",
+    "corners",
+    "corners-compared",
+    "map-marks",
+];
+
+/// `html` with its ids and its x-axis radio group ending in `sfx`.
+fn suffixed(html: &str, sfx: &str) -> String {
+    if sfx.is_empty() {
+        return html.to_string();
     }
-    s.replace("id=\"map\"", "")
-        .replace("id=\"map-cursor\"", "")
-        .replace("id=\"laps\"", "")
-        .replace("id=\"corners\"", "")
-        .replace("class=\"jump", "class=\"still")
-        .replace("corner-mark jump", "corner-mark")
+    let mut s = html.replace("name=\"xaxis\"", &format!("name=\"xaxis{sfx}\""));
+    for id in IDS {
+        s = s.replace(&format!("id=\"{id}\""), &format!("id=\"{id}{sfx}\""));
+    }
+    s
 }

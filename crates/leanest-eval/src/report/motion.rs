@@ -111,7 +111,11 @@ pub(super) fn histogram_section(input: &ReportInput, out: &mut String) {
     let frame_pts = Series {
         label: "",
         colour: "",
-        points: vec![(CORNERING_DEG, 0.0), (hi, peak)],
+        // Room above the tallest bar for the two legend lines.
+        points: vec![
+            (CORNERING_DEG, 0.0),
+            (hi, svg::Frame::legend_room(peak, 0.0, 2)),
+        ],
     };
     let Some(mut f) = svg::Frame::new(
         &[frame_pts],

@@ -256,6 +256,17 @@ impl Frame {
         }
     }
 
+    /// The top of a y range from `bottom` that keeps data up to `top`
+    /// clear of `rows` legend lines: the legend's last line sits
+    /// `d = 14 + 15 (rows - 1)` px (plus a 6 px gap) below the plot's top
+    /// edge, so with `r = d / plot height` the range must reach
+    /// `bottom + (top - bottom) / (1 - r)` (the frame's 3 % padding only adds room).
+    pub fn legend_room(top: f64, bottom: f64, rows: usize) -> f64 {
+        let d = 14.0 + 15.0 * rows.saturating_sub(1) as f64 + 6.0;
+        let r = d / (H - M.2 - M.3);
+        bottom + (top - bottom) / (1.0 - r)
+    }
+
     /// Finish the SVG.
     pub fn finish(mut self) -> String {
         self.out.push_str("</svg>");
@@ -349,6 +360,24 @@ pub fn lean_colour(lean_deg: f64, max: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn data_under_a_legend_room_top_clears_the_legend() {
+        let top = Frame::legend_room(10.0, 0.0, 2);
+        let pts = Series {
+            label: "",
+            colour: "",
+            points: vec![(0.0, 0.0), (1.0, top)],
+        };
+        let axes = Axes {
+            x_label: "x",
+            y_label: "y",
+            equal: false,
+        };
+        let f = Frame::new(&[pts], &axes).unwrap();
+        // Second legend line's baseline, then its 6 px gap.
+        assert!(f.py(10.0) >= M.2 + 14.0 + 15.0 + 6.0, "{}", f.py(10.0));
+    }
 
     #[test]
     fn ticks_are_nice_and_cover_the_range() {

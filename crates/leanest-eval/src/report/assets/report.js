@@ -2,8 +2,13 @@
 // jumps from the tables. Reads the JSON in #leanest-data; no network.
 (function () {
   "use strict";
-  var D = JSON.parse(document.getElementById("leanest-data").textContent);
-  var host = document.getElementById("plots");
+// One report of the page: its elements' ids end in `sfx` ("" for the
+// first, "-2", "-3"... for the next ones of a multi-report page), its
+// tables and map marks are inside `root`.
+function setup(sfx, root) {
+  var byId = function (id) { return document.getElementById(id + sfx); };
+  var D = JSON.parse(byId("leanest-data").textContent);
+  var host = byId("plots");
   var charts = [];
   var xmode = "t";
   var syncing = false;
@@ -71,7 +76,7 @@
     }, true);
   }
 
-  var dot = document.getElementById("map-cursor");
+  var dot = byId("map-cursor");
   function showOnMap(i) {
     if (!dot || !D.mx || i == null || D.mx[i] == null) return;
     dot.setAttribute("cx", D.mx[i]);
@@ -81,7 +86,7 @@
   function make(p) {
     var el = document.createElement("div");
     el.className = "panel";
-    el.id = "panel-" + p.id;
+    el.id = "panel-" + p.id + sfx;
     var h = document.createElement("h3");
     h.textContent = p.title + " [" + p.unit + "]";
     el.appendChild(h);
@@ -99,7 +104,7 @@
       series: series,
       scales: { x: { time: false } },
       axes: [{ label: xlabel() }, { label: p.unit }],
-      cursor: { sync: { key: "leanest" }, drag: { x: true, y: false } },
+      cursor: { sync: { key: "leanest" + sfx }, drag: { x: true, y: false } },
       hooks: {
         drawClear: [sourceBands],
         ready: [wheelAndPan],
@@ -122,10 +127,10 @@
   }
 
   // The x-axis: time or distance.
-  document.querySelectorAll("input[name=xaxis]").forEach(function (r) {
+  root.querySelectorAll("input[name=xaxis" + sfx + "]").forEach(function (r) {
     r.addEventListener("change", function () { xmode = r.value; build(); });
   });
-  var reset = document.getElementById("reset-zoom");
+  var reset = byId("reset-zoom");
   if (reset) reset.addEventListener("click", function () { var a = xs(); setX(a[0], a[a.length - 1]); });
 
   // Rows of the lap and corner tables, and the numbers on the map, jump the plots.
@@ -139,9 +144,9 @@
       var c = charts[0];
       c.setCursor({ left: c.valToPos(xs()[i], "x"), top: 10 });
     }
-    document.querySelectorAll(".selected").forEach(function (e) { e.classList.remove("selected"); });
+    root.querySelectorAll(".selected").forEach(function (e) { e.classList.remove("selected"); });
   }
-  document.querySelectorAll(".jump").forEach(function (el) {
+  root.querySelectorAll(".jump").forEach(function (el) {
     el.addEventListener("click", function () {
       jump(parseFloat(el.getAttribute("data-t0")), parseFloat(el.getAttribute("data-t1")));
       el.classList.add("selected");
@@ -150,7 +155,7 @@
   });
 
   // The map: wheel zooms, drag pans, hover moves the plots' cursor.
-  var map = document.getElementById("map");
+  var map = byId("map");
   if (map) {
     var vb = map.viewBox.baseVal, full = [vb.x, vb.y, vb.width, vb.height];
     var toSvg = function (e) {
@@ -190,8 +195,25 @@
   });
 
   build();
+  return { charts: function () { return charts; }, setX: setX, jump: jump };
+}
+
+  // A single report has no sections; a multi-report page (the demo) has
+  // one per report, each with its own linked plots.
+  var parts = [];
+  var secs = document.querySelectorAll("section.report[data-suffix]");
+  if (!secs.length) {
+    parts.push(setup("", document));
+  } else {
+    secs.forEach(function (sec) {
+      var sfx = sec.getAttribute("data-suffix");
+      if (document.getElementById("leanest-data" + sfx)) parts.push(setup(sfx, sec));
+    });
+  }
   // Milliseconds from navigation to the plots drawn (the browser test reads it).
   document.body.setAttribute("data-built-ms", performance.now().toFixed(0));
-  // For the browser test and the curious: the charts and the zoom.
-  window.leanest = { charts: function () { return charts; }, setX: setX, jump: jump };
+  // For the browser test and the curious: the first report's charts and
+  // zoom, and every report's.
+  window.leanest = parts[0];
+  window.leanestAll = parts;
 })();
