@@ -212,7 +212,12 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     if let Some(m) = &drawn {
         let _ = write!(
             out,
-            "<h2>Track, coloured by lean</h2><p class=\"note\">Wheel to zoom, drag to pan, double-click to reset; hover to move the plots' cursor; click a number to show that corner.</p>{}",
+            "<h2>Track, coloured by lean</h2><p class=\"note\">Wheel to zoom, drag to pan, double-click to reset; hover to move the plots' cursor; click a number to show that corner{}.</p>{}",
+            if catalogue.iter().map(|e| e.number).max().unwrap_or(0) > 40 {
+                "; with this many corners the map numbers only those in the plots' window, none within 16 px of another"
+            } else {
+                ""
+            },
             m.svg
         );
     }

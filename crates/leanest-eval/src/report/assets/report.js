@@ -34,6 +34,28 @@ function setup(sfx, root) {
     syncing = true;
     charts.forEach(function (c) { c.setScale("x", { min: a, max: b }); });
     syncing = false;
+    thinMarks();
+  }
+
+  // Corner numbers on a ride with many: only those in the plots' window,
+  // and none within MARK_GAP screen pixels of one already shown.
+  var MANY_MARKS = 40, MARK_GAP = 16;
+  function thinMarks() {
+    var map = byId("map");
+    if (!map) return;
+    var marks = root.querySelectorAll(".corner-mark");
+    if (marks.length <= MANY_MARKS) return;
+    var lo = -Infinity, hi = Infinity;
+    if (charts.length) { lo = charts[0].scales.x.min; hi = charts[0].scales.x.max; }
+    var ctm = map.getScreenCTM(), gap = ctm && ctm.a > 0 ? MARK_GAP / ctm.a : 0;
+    var kept = [];
+    marks.forEach(function (m) {
+      var c = m.querySelector("circle"), x = +c.getAttribute("cx"), y = +c.getAttribute("cy");
+      var a = onAxis(+m.getAttribute("data-t0")), b = onAxis(+m.getAttribute("data-t1"));
+      var show = b >= lo && a <= hi && kept.every(function (k) { return Math.hypot(k[0] - x, k[1] - y) >= gap; });
+      m.style.display = show ? "" : "none";
+      if (show) kept.push([x, y]);
+    });
   }
 
   function sourceBands(u) {
@@ -128,7 +150,7 @@ function setup(sfx, root) {
 
   // The x-axis: time or distance.
   root.querySelectorAll("input[name=xaxis" + sfx + "]").forEach(function (r) {
-    r.addEventListener("change", function () { xmode = r.value; build(); });
+    r.addEventListener("change", function () { xmode = r.value; build(); thinMarks(); });
   });
   var reset = byId("reset-zoom");
   if (reset) reset.addEventListener("click", function () { var a = xs(); setX(a[0], a[a.length - 1]); });
@@ -168,11 +190,12 @@ function setup(sfx, root) {
       var p = toSvg(e), f = e.deltaY < 0 ? 0.8 : 1.25;
       vb.x = p.x - (p.x - vb.x) * f; vb.y = p.y - (p.y - vb.y) * f;
       vb.width *= f; vb.height *= f;
+      thinMarks();
     }, { passive: false });
     var drag = null;
     map.addEventListener("mousedown", function (e) { drag = toSvg(e); });
     document.addEventListener("mouseup", function () { drag = null; });
-    map.addEventListener("dblclick", function () { vb.x = full[0]; vb.y = full[1]; vb.width = full[2]; vb.height = full[3]; });
+    map.addEventListener("dblclick", function () { vb.x = full[0]; vb.y = full[1]; vb.width = full[2]; vb.height = full[3]; thinMarks(); });
     map.addEventListener("mousemove", function (e) {
       var p = toSvg(e);
       if (drag) { vb.x -= p.x - drag.x; vb.y -= p.y - drag.y; return; }
@@ -195,6 +218,7 @@ function setup(sfx, root) {
   });
 
   build();
+  thinMarks();
   return { charts: function () { return charts; }, setX: setX, jump: jump };
 }
 
