@@ -233,7 +233,7 @@ pub(super) fn corner_section(
                 e.lap.map_or("-".to_string(), |l| l.to_string())
             );
         }
-        let metrics: [(fn(&CornerStats) -> Option<f64>, usize); 3] = [
+        let metrics: [(Metric, usize); 3] = [
             (|s| s.max_lean, 1),
             (|s| s.apex_speed, 1),
             (|s| s.max_acc_lat, 2),
@@ -254,6 +254,9 @@ pub(super) fn corner_section(
     }
     out.push_str("</table></div>");
 }
+
+/// One number of [`CornerStats`].
+type Metric = fn(&CornerStats) -> Option<f64>;
 
 /// `d` with its sign and `digits` decimals; one that rounds to zero is
 /// `+0.0`, not `-0.0`.
@@ -310,7 +313,7 @@ mod tests {
         let r = aligned(&a, &b, "roll").unwrap();
         let ta = a.time_axis();
         for (i, (&ti, &v)) in ta.iter().zip(&r).enumerate() {
-            if ti < 103.05 || ti > 103.05 + 30.0 {
+            if !(103.05..=103.05 + 30.0).contains(&ti) {
                 assert!(v.is_nan(), "row {i} at {ti} is outside b");
             } else {
                 // Linear interpolation of a sine over 0.1 s: error below
