@@ -14,6 +14,7 @@
 //! Drawing is decimated ([`rows`]); numbers never are.
 
 mod assets;
+mod compare;
 mod corner_table;
 mod corners;
 mod interactive;
@@ -24,6 +25,7 @@ pub mod rows;
 pub mod svg;
 mod tables;
 
+pub use compare::overlap;
 pub use corner_table::CORNER_THRESHOLD_DEG;
 pub use corners::{find_corners, Corner};
 pub use motion::CORNERING_DEG;
@@ -60,6 +62,22 @@ pub struct ReportInput<'a> {
     /// track plan); without it laps are timed on a line found from the
     /// track, if it is a circuit.
     pub start_line: Option<((f64, f64), (f64, f64))>,
+    /// Legend name of `est` when other estimates are overlaid (default:
+    /// the method, else the file).
+    pub label: Option<String>,
+    /// Other estimates of the same ride overlaid on `est` (compare); empty
+    /// for the single report.
+    pub compare: Vec<Overlay<'a>>,
+}
+
+/// Another estimate of the same ride, drawn over the report's `est` and
+/// aligned with it by time (see `compare`).
+#[derive(Debug, Clone)]
+pub struct Overlay<'a> {
+    /// Legend name (a method, a rider).
+    pub label: String,
+    /// The estimate.
+    pub log: &'a Log,
 }
 
 fn esc(s: &str) -> String {
@@ -113,6 +131,7 @@ fn body(input: &ReportInput, out: &mut String) {
     // and solver set from the metadata) folds away below the header.
     const SHOWN: usize = 8;
     meta.extend(input.provenance.iter().cloned());
+    meta.extend(compare::header_rows(input));
     if input.params.len() <= SHOWN {
         meta.extend(input.params.iter().cloned());
     }
@@ -158,6 +177,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     let found = plane.as_ref().and_then(|p| lap_table::find_laps(input, p));
     let laps = found.as_ref().map_or(&[][..], |f| &f.0[..]);
     let catalogue = corner_table::catalogue(input, plane.as_ref(), laps);
+    let series = compare::series(input);
     let lean = rows::roll_any(input);
     let drawn = plane
         .as_ref()
@@ -170,7 +190,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
                 out,
                 "<h2>Plots</h2><p class=\"note\">Drag to zoom, wheel to zoom, shift-drag to pan, double-click to reset; the cursor is linked across the plots and the map.</p>\
 <div class=\"controls\"><label><input type=\"radio\" name=\"xaxis\" value=\"t\" checked> time</label>{}<button id=\"reset-zoom\" type=\"button\">reset zoom</button>{}</div>\
-<div id=\"plots\"></div><script type=\"application/json\" id=\"leanest-data\">{json}</script>",
+{}<div id=\"plots\"></div><script type=\"application/json\" id=\"leanest-data\">{json}</script>",
                 if distance {
                     "<label><input type=\"radio\" name=\"xaxis\" value=\"s\"> distance</label>"
                 } else {
@@ -180,6 +200,11 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
                     "<span class=\"swatch\" style=\"background:rgba(230,150,0,0.3)\"></span>steady or fallback<span class=\"swatch\" style=\"background:rgba(120,120,120,0.3)\"></span>standing<span class=\"swatch\"></span>OCP"
                 } else {
                     ""
+                },
+                {
+                    let mut l = String::new();
+                    compare::legend(&series, &mut l);
+                    l
                 }
             );
         }
@@ -187,7 +212,12 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     if let Some(m) = &drawn {
         let _ = write!(
             out,
-            "<h2>Track, coloured by lean</h2><p class=\"note\">Wheel to zoom, drag to pan, double-click to reset; hover to move the plots' cursor; click a number to show that corner.</p>{}",
+            "<h2>Track, coloured by lean</h2><p class=\"note\">Wheel to zoom, drag to pan, double-click to reset; hover to move the plots' cursor; click a number to show that corner{}.</p>{}",
+            if catalogue.iter().map(|e| e.number).max().unwrap_or(0) > 40 {
+                "; with this many corners the map numbers only those in the plots' window, none within 16 px of another"
+            } else {
+                ""
+            },
             m.svg
         );
     }
@@ -197,6 +227,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
     gg_section(input, out);
     histogram_section(input, out);
     corner_table::corner_section(&catalogue, laps, out);
+    compare::corner_section(input, &series, &catalogue, laps, out);
 }
 
 fn document(title: &str, body: &str, scripts: bool) -> String {
@@ -226,34 +257,52 @@ pub fn render(input: &ReportInput) -> String {
 }
 
 /// Several reports in one HTML document titled `title`, one after the
-/// other, each with its own header (the demo's motorcycle and bicycle).
-/// The interactive plots are those of the first (one script drives one
-/// set of linked plots); the others keep their tables and static charts.
+/// other, each with its own header and its own linked interactive plots
+/// (the demo's motorcycle and bicycle): each is a `section` whose element
+/// ids end in `-k` for the k-th report after the first, which the script
+/// reads from its `data-suffix`.
 pub fn render_all(title: &str, inputs: &[ReportInput]) -> String {
     let mut out = String::new();
     for (i, input) in inputs.iter().enumerate() {
-        if i > 0 {
-            out.push_str("<hr>");
-            let mut part = String::new();
-            body(input, &mut part);
-            out.push_str(&strip_plots(&part));
+        let sfx = if i == 0 {
+            String::new()
         } else {
-            body(input, &mut out);
-        }
+            out.push_str("<hr>");
+            format!("-{}", i + 1)
+        };
+        let mut part = String::new();
+        body(input, &mut part);
+        let _ = write!(
+            out,
+            "<section class=\"report\" data-suffix=\"{sfx}\">{}</section>",
+            suffixed(&part, &sfx)
+        );
     }
     document(title, &out, true)
 }
 
-/// `html` without its plots section and ids (a second report in one page).
-fn strip_plots(html: &str) -> String {
-    let mut s = html.to_string();
-    if let (Some(a), Some(b)) = (s.find("<h2>Plots</h2>"), s.find("</script>")) {
-        s.replace_range(a..b + "</script>".len(), "");
+/// Element ids the script and the tests find a report's parts by.
+const IDS: [&str; 10] = [
+    "leanest-data",
+    "plots",
+    "reset-zoom",
+    "compare-legend",
+    "map",
+    "map-cursor",
+    "laps",
+    "corners",
+    "corners-compared",
+    "map-marks",
+];
+
+/// `html` with its ids and its x-axis radio group ending in `sfx`.
+fn suffixed(html: &str, sfx: &str) -> String {
+    if sfx.is_empty() {
+        return html.to_string();
     }
-    s.replace("id=\"map\"", "")
-        .replace("id=\"map-cursor\"", "")
-        .replace("id=\"laps\"", "")
-        .replace("id=\"corners\"", "")
-        .replace("class=\"jump", "class=\"still")
-        .replace("corner-mark jump", "corner-mark")
+    let mut s = html.replace("name=\"xaxis\"", &format!("name=\"xaxis{sfx}\""));
+    for id in IDS {
+        s = s.replace(&format!("id=\"{id}\""), &format!("id=\"{id}{sfx}\""));
+    }
+    s
 }
