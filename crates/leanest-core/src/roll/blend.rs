@@ -1,23 +1,41 @@
-//! Blended estimator: a five-state Kalman filter that fuses the roll-rate
+//! Blended estimator: a six-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
-//! **State** `x = [phi, b_x, b_z, tau, kappa]`: roll, the residual roll- and
-//! yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
-//! rider's lean lead (s) and the machine's lean gain over the balance
-//! (see the speed measurement).
+//! **State** `x = [phi, b_x, b_z, tau, kappa, b_e]`: roll, the residual
+//! roll- and yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
+//! rider's lean lead (s), the machine's lean gain over the balance (see the
+//! speed measurement) and the accelerometer's elevation offset (below).
 //!
-//! **Process.** Exact kinematics `phi_dot = cos(theta)*wx + sin(theta)*wz`;
-//! with the pitch unknown on board it is taken as `phi_dot = wx - b_x` and the
-//! neglected `sin(theta)*wz + (cos(theta) - 1)*wx` (0.04 rad/s in a 0.3 rad/s
-//! turn on a 8-degree climb) is covered by the roll-rate noise density `q_r`:
+//! **Process.** Exact kinematics (METHODS.md section 0, `R = Rz Rx Ry`:
+//! `cos(theta) wx + sin(theta) wz` eliminates `psi_dot` from the body rates)
 //!
 //! ```text
-//! phi[k] = phi[k-1] + dt*(wx - b_x),   b_x, b_z random walks (density q_b),
+//! phi_dot = cos(theta)*wx + sin(theta)*wz
+//! ```
+//!
+//! By default ([`BlendConfig::grade_time`] 0) the pitch is taken as 0,
+//! `phi_dot = wx - b_x`, and the neglected `sin(theta)*wz +
+//! (cos(theta) - 1)*wx` (3.8 deg/s in a 0.67 rad/s hairpin on a 10 % grade)
+//! is covered by the roll-rate noise density `q_r`. With `grade_time > 0`
+//! the elevation of the body x axis `s = sin(gamma) = cos(phi)*sin(theta)`
+//! comes from [`super::grade`] (accelerometer less wheel speed, HF from the
+//! gyros), less a sixth state `b_e` (the accelerometer's offset as an
+//! elevation, learnt when [`BlendConfig::grade_offset_std`] > 0):
+//!
+//! ```text
+//! phi[k] = phi[k-1] + dt*(cos(theta)*(wx - b_x) + sin(theta)*(wz - b_z)),
+//! sin(theta) = (s - b_e)/cos(phi),
+//! b_x, b_z random walks (density q_b),
 //! tau a random walk (density q_tau: a rider's lead changes over minutes),
 //! kappa a random walk (density q_kappa: a machine's tyre and its rider's
-//! body lean change over minutes, if at all)
-//! F = I - dt e_0 e_1^T,   Q = diag(q_r, q_b, q_b, q_tau, q_kappa)*dt
+//! body lean change over minutes, if at all), b_e a random walk (q_e)
+//! F = I - dt e_0 k^T,  k = (0, cos(theta), sin(theta), 0, 0, (wz - b_z)/cos(phi))
+//! Q = diag(q_r, q_b, q_b, q_tau, q_kappa, q_e)*dt
 //! ```
+//!
+//! With the pitch off `k = e_1` and `b_e` is inert: the filter is the
+//! five-state one to the bit. Why it is off: docs/methods.md section 1.11
+//! (an accelerometer's x offset reads as a grade).
 //!
 //! **Measurements**, each a scalar update (written out for the structure of
 //! `F` and `h` in `super::kalman`), with `R = R_c/dt` from a continuous noise density `R_c` so the filter does
@@ -68,7 +86,9 @@
 //!     upright (where `F` is the identity) into every corner, and the gyro
 //!     ratio reads the machine's lean directly; prior
 //!     0 +- [`BlendConfig::lean_gain_std`], bounded to `+-LEAN_GAIN_MAX`.
-//! * Gyro: `phi_g = atan(wy/wz)` from the least-squares `(wy, wz)`,
+//! * Gyro: `phi_g = atan(cos(theta)*wy/wz)` from the least-squares `(wy, wz)`
+//!   (the steady state on a grade, `wy/wz = tan(phi)/cos(theta)`; `theta` 0
+//!   with the pitch off),
 //!   `h = [1, 0, dphi/dgyro_z, 0, 0]` with `d(wy, wz)/d(gyro_z) = A^-1 e_z` and
 //!   `dphi/d(wy, wz) = (wz, -wy)/(wy^2 + wz^2)`. That Jacobian grows as
 //!   `1/|w|` exactly where the linearisation fails (straight running):
@@ -91,6 +111,7 @@
 //! (`gyro_y`, 45-degree gyros) take their zero rates from the tracker.
 
 use super::calibration::{BiasTracker, GyroZero, TrackerConfig};
+use super::grade::{pitch_from_elevation, GradeFilter, MAX_SIN};
 use super::gyro_lf::{ratio_roll, DEFAULT_EPS};
 use super::kalman::Kalman;
 use super::lead::{LeadEstimator, LeanLeadMode};
@@ -165,6 +186,19 @@ pub struct BlendConfig {
     /// share of `d`. The delay cannot be learnt from the ride (gyro-ratio and
     /// speed only see `tau - d`), so it is given. 0: no compensation.
     pub gyro_delay: f64,
+    /// Time constant `T` of the elevation filter's accelerometer low-pass
+    /// ([`super::grade`]), s; 0: the pitch term `sin(theta) wz` of the roll
+    /// kinematics is left out (the filter before issue 20's mountain fix).
+    pub grade_time: f64,
+    /// Whether the elevation filter takes its HF part from the gyros
+    /// (`cos(phi) cos(theta) wy - sin(phi) wz`) or is a plain low-pass.
+    pub grade_gyro: bool,
+    /// Prior sigma of the elevation offset `b_e` (sixth state): the
+    /// accelerometer's x offset over g plus its misalignment in pitch
+    /// against the gyros. 0: not learnt.
+    pub grade_offset_std: f64,
+    /// Random-walk density of `b_e`, 1/sqrt(s).
+    pub grade_offset_walk: f64,
 }
 
 /// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
@@ -219,6 +253,26 @@ impl Default for BlendConfig {
             // (track 0.43 / 1.21-1.23, country 0.55 / 1.43 deg RMSE).
             lean_gain_walk: 0.0005,
             gyro_delay: 0.0,
+            // Off by default: measured on tune (issue 20, `cargo run
+            // --release -p leanest-eval --example blend_population --
+            // --seeds 20 --per-draw`, 2026-12-24), the pitch term takes the
+            // mountain family's p95 RMSE / peak from 1.63 / 6.4 to
+            // 0.96 / 3.7 deg (grade_time 10, gyro HF), but the phone
+            // accelerometers' x offset (up to 1.15 m/s^2 seen, bias plus
+            // misalignment) reads as a grade and costs the flat families
+            // more (country p95 1.00 -> 1.76 deg, circles 1.43 -> 1.66, city
+            // 0.41 -> 0.52); learning the offset (grade_offset_std 0.05)
+            // fixes country (0.89) but in a slalom the offset's roll error
+            // (integral of wz) looks like the lean lead's, and slalom goes
+            // from 0.88 to 2.22 deg. docs/methods.md section 1.11.
+            grade_time: 0.0,
+            // Tuned: the same runs, grade_time 1 / 2 / 5 low-pass only and
+            // 2 / 5 / 10 / 20 / 40 with the gyro HF on mountain; 10 with the
+            // gyro has the best median (0.45 deg) and p95 (0.96 / 3.7).
+            grade_gyro: true,
+            grade_offset_std: 0.0,
+            // 0 and 1e-4 gave the same tune figures to 0.01 deg (assumed).
+            grade_offset_walk: 1e-4,
         }
     }
 }
@@ -228,10 +282,11 @@ impl Default for BlendConfig {
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman<5>,
+    kf: Kalman<6>,
     /// Bound on a learnt lead, s (`None`: the lead is fixed).
     lead_max: Option<f64>,
     pitch: FrequencySplit,
+    grade: GradeFilter,
     seen: bool,
     lean_limit: f64,
 }
@@ -263,7 +318,12 @@ impl BlendedRoll {
         } else {
             0.0
         };
-        let mut kf = Kalman::new([sr, sb, sb, st, sk]);
+        let se = if cfg.grade_offset_std.is_finite() && cfg.grade_offset_std > 0.0 {
+            cfg.grade_offset_std
+        } else {
+            0.0
+        };
+        let mut kf = Kalman::new([sr, sb, sb, st, sk, se]);
         kf.x[3] = lead.tau();
         BlendedRoll {
             cfg,
@@ -271,6 +331,7 @@ impl BlendedRoll {
             kf,
             lead_max,
             pitch: FrequencySplit::new(DEFAULT_FC_HZ, 0.0),
+            grade: GradeFilter::new(cfg.grade_time, cfg.grade_gyro),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
         }
@@ -283,14 +344,14 @@ impl BlendedRoll {
         self.lean_limit
     }
 
-    /// State `[phi, b_x, b_z, tau, kappa]` (biases relative to the
+    /// State `[phi, b_x, b_z, tau, kappa, b_e]` (biases relative to the
     /// calibrated zero).
-    pub fn state(&self) -> [f64; 5] {
+    pub fn state(&self) -> [f64; 6] {
         self.kf.x
     }
 
     /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 5]; 5] {
+    pub fn covariance(&self) -> [[f64; 6]; 6] {
         self.kf.p
     }
 
@@ -299,12 +360,19 @@ impl BlendedRoll {
         self.kf.x[4]
     }
 
+    /// The elevation filter's `sin(gamma)` (0 with the pitch term off).
+    pub fn grade_sin(&self) -> f64 {
+        self.grade.sin_elevation()
+    }
+
     /// The lean lead in use, s (learnt or fixed).
     pub fn lean_lead(&self) -> f64 {
         self.kf.x[3]
     }
 
-    fn predict(&mut self, wx: Option<f64>, dt: f64) {
+    /// `wx`, `wz` less their calibrated zeros (not the states' biases);
+    /// `(st, ct)` the pitch's sine and cosine.
+    fn predict(&mut self, wx: Option<f64>, wz: Option<f64>, sg: f64, dt: f64) -> (f64, f64) {
         let c = &self.cfg;
         // Without a roll rate the roll is a pure random walk of the rate's size.
         let qr = if wx.is_some() {
@@ -322,10 +390,44 @@ impl BlendedRoll {
         } else {
             0.0
         };
-        self.kf.predict(wx, dt, [qr, qb, qb, qt, qk]);
+        // phi_dot = cos(theta)*(wx - b_x) + sin(theta)*(wz - b_z): the
+        // gradient in (b_x, b_z) is -(ct, st); without a yaw gyro only the
+        // roll gyro's share.
+        let qe = if c.grade_offset_std > 0.0 && c.grade_offset_walk.is_finite() {
+            c.grade_offset_walk * c.grade_offset_walk
+        } else {
+            0.0
+        };
+        let x = self.kf.x;
+        // The elevation less its offset state: sin(theta) = (s - b_e)/cos(phi).
+        let (st, ct) = pitch_from_elevation(sg - x[5], x[0]);
+        // d(phi_dot)/d(b_e) = -(wz - b_z)/cos(phi); 0 when b_e is not learnt,
+        // so the filter without it is the five-state one exactly.
+        let ke = if qe > 0.0 || self.kf.p[5][5] > 1e-12 {
+            1.0 / cos(x[0].clamp(-1.4, 1.4))
+        } else {
+            0.0
+        };
+        let (rate, k) = match (wx, wz) {
+            (Some(wx), Some(wz)) => (
+                Some(ct * (wx - x[1]) + st * (wz - x[2])),
+                [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2])],
+            ),
+            (Some(wx), None) => (Some(ct * (wx - x[1])), [0.0, ct, 0.0, 0.0, 0.0, 0.0]),
+            _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]),
+        };
+        self.kf.predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe]);
+        // An offset outside the bound is no accelerometer's.
+        self.kf.x[5] = self.kf.x[5].clamp(-MAX_SIN, MAX_SIN);
+        (st, ct)
     }
 
-    fn measure(&mut self, c: &super::sample::CleanSample, z: GyroZero) -> Meas {
+    fn measure(
+        &mut self,
+        c: &super::sample::CleanSample,
+        z: GyroZero,
+        (st, ct): (f64, f64),
+    ) -> Meas {
         // Borrow, do not copy, the configuration: it is most of the struct.
         let cfg = &self.cfg;
         let kf = &mut self.kf;
@@ -356,7 +458,10 @@ impl BlendedRoll {
                 // Unknown body pitch theta: wz carries sin(theta)*phi_dot, so
                 // m is off by v*sin(theta)*phi_dot/g (6 degrees of lean at
                 // 50 m/s, 70 deg/s and 3.5 degrees of braking dive).
-                let rate = c.gyro_x.map_or(0.0, |w| w - cfg.zero.x - kf.x[1]);
+                // The roll rate, with the pitch term (module docs).
+                let rate = c
+                    .gyro_x
+                    .map_or(0.0, |w| ct * (w - cfg.zero.x - kf.x[1]) + st * wz);
                 let ep = sm * v * cfg.pitch_std * rate * INV_G;
                 let rc = en * en + er * er + ep * ep;
                 // The lean leads the balance of the path by tau
@@ -367,14 +472,24 @@ impl BlendedRoll {
                     * fp;
                 let tau = kf.x[3];
                 let pred = kf.x[0] - tau * a * rate;
-                let hx = if c.gyro_x.is_some() { tau * a } else { 0.0 };
+                let hx = if c.gyro_x.is_some() {
+                    tau * a * ct
+                } else {
+                    0.0
+                };
+                let hz = sm * v * INV_G
+                    + if c.gyro_x.is_some() {
+                        tau * a * st
+                    } else {
+                        0.0
+                    };
                 let ht = if self.lead_max.is_some() {
                     -a * rate
                 } else {
                     0.0
                 };
                 let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
-                kf.correct([1.0, hx, sm * v * INV_G, ht, hk], z - pred, rc * inv_dt);
+                kf.correct([1.0, hx, hz, ht, hk, 0.0], z - pred, rc * inv_dt);
                 // A plain projection, as the lead's below: a gain outside
                 // the bound is no machine's.
                 kf.x[4] = kf.x[4].clamp(-LEAN_GAIN_MAX, LEAN_GAIN_MAX);
@@ -413,6 +528,8 @@ impl BlendedRoll {
                 (a22 * b1 - a12 * b2) * inv_det,
                 (a11 * b2 - a12 * b1) * inv_det,
             );
+            // Steady state on a grade: wy/wz = tan(phi)/cos(theta).
+            let wy = ct * wy;
             let phi = ratio_roll(wy, wzl);
             out.gyro = Some(phi);
             let tphi = tan(kf.x[0].clamp(-1.4, 1.4));
@@ -429,9 +546,9 @@ impl BlendedRoll {
             // A^-1 is (-a12, a11)/det; dphi/d(wy, wz) is (wz, -wy)/|w|^2,
             // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
-            let dphi = (wzl * (-a12 * inv_det) - wy * (a11 * inv_det)) / om2;
+            let dphi = (wzl * (-a12 * inv_det) * ct - wy * (a11 * inv_det)) / om2;
             kf.correct_gated(
-                [1.0, 0.0, dphi, 0.0, 0.0],
+                [1.0, 0.0, dphi, 0.0, 0.0, 0.0],
                 phi - kf.x[0],
                 rc * inv_dt,
                 cfg.gate,
@@ -476,8 +593,12 @@ impl RollEstimator for BlendedRoll {
         let lead = self.kf.x[3];
         let mut m = Meas::default();
         if c.dt > 0.0 {
-            self.predict(wx, c.dt);
-            m = self.measure(&c, z);
+            let wz = c.gyro_z.map(|w| w - self.cfg.zero.z);
+            let phi = self.kf.x[0];
+            let wy = c.gyro_y.map(|w| w - z.y);
+            let sg = self.grade.update(&c, wy, wz.map(|w| w - self.kf.x[2]), phi);
+            let pitch = self.predict(wx, wz, sg, c.dt);
+            m = self.measure(&c, z, pitch);
         }
         self.seen |= m.speed.is_some() || m.gyro.is_some();
         if !self.kf.x.iter().all(|v| v.is_finite()) {

@@ -39,18 +39,35 @@ impl<const N: usize> Kalman<N> {
     }
 
     /// Propagate over `dt` with the roll rate `wx` (held without one) and
-    /// noise densities `q`.
+    /// noise densities `q`: [`Self::predict_rate`] with `k = e_1`.
+    #[cfg(test)]
+    pub fn predict(&mut self, wx: Option<f64>, dt: f64, q: [f64; N]) {
+        let mut k = [0.0; N];
+        k[1] = 1.0;
+        self.predict_rate(wx.map(|w| w - self.x[1]), k, dt, q);
+    }
+
+    /// Propagate over `dt` with the roll rate `rate` (held without one), a
+    /// function of the states whose gradient is `-k` (`k_0 = 0`: the rate
+    /// does not depend on the roll), and noise densities `q`. With
+    /// `F = I - dt e_0 k^T`:
+    ///
+    /// ```text
+    /// F P F^T = P - dt (e_0 (P k)^T + (P k) e_0^T) + dt^2 (k^T P k) e_0 e_0^T
+    /// ```
     // Index loops mirror the matrix equations in the module docs.
     #[allow(clippy::needless_range_loop)]
     #[inline]
-    pub fn predict(&mut self, wx: Option<f64>, dt: f64, q: [f64; N]) {
-        if let Some(w) = wx {
-            self.x[0] += dt * (w - self.x[1]);
+    pub fn predict_rate(&mut self, rate: Option<f64>, k: [f64; N], dt: f64, q: [f64; N]) {
+        if let Some(r) = rate {
+            self.x[0] += dt * r;
         }
         let p = &mut self.p;
-        p[0][0] += -2.0 * dt * p[0][1] + dt * dt * p[1][1];
+        let pk: [f64; N] = core::array::from_fn(|i| (0..N).map(|j| p[i][j] * k[j]).sum());
+        let kpk: f64 = (0..N).map(|i| k[i] * pk[i]).sum();
+        p[0][0] += -2.0 * dt * pk[0] + dt * dt * kpk;
         for j in 1..N {
-            p[0][j] -= dt * p[1][j];
+            p[0][j] -= dt * pk[j];
             p[j][0] = p[0][j];
         }
         for i in 0..N {
@@ -214,6 +231,50 @@ mod tests {
                 for j in 0..4 {
                     assert_eq!(k.p[i][j].to_bits(), k.p[j][i].to_bits(), "{n}: {i}{j}");
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod rate_tests {
+    use super::*;
+
+    /// `predict_rate` with a general `k` is `F P F^T + Q dt` for
+    /// `F = I - dt e_0 k^T` (the blend's pitch term: `k = (0, cos, sin, ...)`).
+    // Index loops mirror the matrix product.
+    #[allow(clippy::needless_range_loop)]
+    #[test]
+    fn general_rate_predict_is_the_matrix_product() {
+        let mut k = Kalman::new([0.3, 0.03, 0.02, 0.1, 0.05]);
+        k.correct([1.0, 0.1, 2.0, -0.5, 0.3], 0.05, 0.4);
+        let (p0, dt, q) = (k.p, 0.01, [4e-4, 4e-8, 3e-8, 9e-6, 1e-6]);
+        let kv = [0.0, 0.995, 0.1, 0.0, 0.4];
+        let mut f = [[0.0; 5]; 5];
+        for (i, row) in f.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        for j in 0..5 {
+            f[0][j] -= dt * kv[j];
+        }
+        let mut want = [[0.0; 5]; 5];
+        for i in 0..5 {
+            for j in 0..5 {
+                let mut v = 0.0;
+                for a in 0..5 {
+                    for b in 0..5 {
+                        v += f[i][a] * p0[a][b] * f[j][b];
+                    }
+                }
+                want[i][j] = v + if i == j { q[i] * dt } else { 0.0 };
+            }
+        }
+        let x0 = k.x[0];
+        k.predict_rate(Some(0.2), kv, dt, q);
+        assert_eq!(k.x[0], x0 + dt * 0.2);
+        for i in 0..5 {
+            for j in 0..5 {
+                assert!((k.p[i][j] - want[i][j]).abs() < 1e-16, "{i}{j}");
             }
         }
     }

@@ -5,6 +5,8 @@
 //! * [`speed_lf`], [`warping`], [`tyre`]: speed-based LF roll.
 //! * [`lead`]: the lean lead of the speed method, fixed or learnt.
 //! * [`gyro_lf`]: gyro-based LF roll with the 45-degree gyros.
+//! * [`grade`]: the elevation of the body x axis, for the pitch term of the
+//!   roll kinematics.
 //! * [`calibration`]: zero rates from a straight window and on-line;
 //!   [`straight`] finds the opening straight.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
@@ -19,6 +21,7 @@ pub mod blend;
 pub mod boniolo;
 pub mod calibration;
 pub mod error;
+pub mod grade;
 pub mod gyro_lf;
 pub mod hf;
 mod kalman;

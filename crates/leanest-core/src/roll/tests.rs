@@ -165,6 +165,9 @@ fn blend_survives_speed_saturation_at_extreme_lean() {
             * DEG
             * dr;
         let om = 1.2;
+        let v = crate::G * crate::math::tan(phi0) / om;
+        let c0 = cos(phi0);
+        let dv = crate::G * 55.0 * DEG * dr / (c0 * c0 * om);
         (
             kinematics::Attitude {
                 yaw: om * t,
@@ -176,8 +179,13 @@ fn blend_survives_speed_saturation_at_extreme_lean() {
                 roll: dphi,
                 pitch: 0.0,
             },
-            crate::G * crate::math::tan(phi0) / om,
-            Default::default(),
+            v,
+            // The path's acceleration: dv/dt along it, v*om across it.
+            kinematics::Ned {
+                n: dv * cos(om * t) - v * om * sin(om * t),
+                e: dv * sin(om * t) + v * om * cos(om * t),
+                d: 0.0,
+            },
         )
     }
     use crate::kinematics;
@@ -496,4 +504,97 @@ fn blend_learns_the_lean_gain_of_a_fat_tyre() {
     assert!(e < 0.5 * DEG, "learnt: {} deg", e / DEG);
     assert!(e_off > 2.0 * DEG, "off: {} deg", e_off / DEG);
     assert_eq!(off.lean_gain(), 0.0);
+}
+
+/// A 10 % grade, rad.
+const GRADE: f64 = 0.099_668_652_491_162_04; // atan(0.1)
+
+/// Steady right turn climbing a constant grade `GRADE` at lean `PHI`, with
+/// no side slip (the body x axis along the path, as the simulator rides):
+/// `sin(theta) = sin(grade)/cos(phi)`; the body yaw trails the path's
+/// heading by `delta`, `tan(delta) = sin(phi) sin(theta)/cos(theta)`; the
+/// balance of the horizontal centripetal force `v cos(grade) Omega` along
+/// body y gives `tan(phi) = v cos(grade) cos(delta) Omega/g`, and
+/// `cos(grade) cos(delta) = cos(theta)`.
+fn grade_turn(
+    t: f64,
+) -> (
+    kinematics::Attitude,
+    kinematics::AttitudeRates,
+    f64,
+    kinematics::Ned,
+) {
+    let theta = crate::math::asin(sin(GRADE) / cos(PHI));
+    let delta = crate::math::atan2(sin(PHI) * sin(theta), cos(theta));
+    let om = crate::G * crate::math::tan(PHI) / (synth::V * cos(theta));
+    let psi = om * t;
+    let a = synth::V * cos(GRADE) * om;
+    (
+        kinematics::Attitude {
+            yaw: psi - delta,
+            roll: PHI,
+            pitch: theta,
+        },
+        kinematics::AttitudeRates {
+            yaw: om,
+            ..Default::default()
+        },
+        synth::V,
+        kinematics::Ned {
+            n: -sin(psi) * a,
+            e: cos(psi) * a,
+            d: 0.0,
+        },
+    )
+}
+
+#[test]
+fn blend_keeps_the_pitch_term_in_a_turn_on_a_grade() {
+    // With phi_dot = 0 the roll gyro reads wx = -sin(theta) cos(phi) psi_dot
+    // = -sin(grade) psi_dot (2.4 deg/s here). Kinematics that integrate wx
+    // alone can only hold a steady roll by taking that rate for a bias,
+    // b_x -> wx, which they then carry into the next turn, where the rate
+    // flips sign with psi_dot. With phi_dot = cos(theta) wx + sin(theta) wz
+    // and the grade from f_x/g (exact here: constant speed, f_x = g
+    // sin(grade)) the rate is 0 and b_x stays at the gyro's true 0.
+    let (_, rates, _, _) = grade_turn(0.0);
+    let wx = -sin(GRADE) * rates.yaw;
+    assert!(wx.abs() > 2.0 * DEG);
+    // The sampled body rates agree (a check of the motion above).
+    let (s, _) = synth::sample(grade_turn, 1.0, 0.01, NONE);
+    assert!((s.gyro_x - wx).abs() < 1e-12, "{} vs {wx}", s.gyro_x);
+    assert!((s.acc.unwrap().x - crate::G * sin(GRADE)).abs() < 1e-12);
+    // A thin disc, told so: in one steady turn the lean gain and a yaw
+    // bias move the speed reading alike (see the steady-turn test), so
+    // whatever the start leaves in them would stay.
+    // The pitch term is off by default (docs/methods.md section 1.11). The
+    // low-pass elevation is exact here (constant speed, f_x = g
+    // sin(grade)); with the gyros' HF a roll error `dphi` feeds the
+    // elevation rate by -psi_dot*dphi, a coupling that settles over minutes
+    // (0.004 of elevation left after 300 s), not what this test is about.
+    let cfg = BlendConfig {
+        lean_gain_std: 0.0,
+        grade_time: 10.0,
+        grade_gyro: false,
+        ..Default::default()
+    };
+    let mut new = BlendedRoll::new(cfg);
+    let (e_new, last_new) = run(&mut new, grade_turn, 0.01, 30_000, 200.0, NONE);
+    let mut old = BlendedRoll::new(BlendConfig {
+        grade_time: 0.0,
+        ..cfg
+    });
+    let (_, last_old) = run(&mut old, grade_turn, 0.01, 30_000, 200.0, NONE);
+    // Old: b_x absorbs the whole false rate (a random-walk bias absorbs a
+    // constant rate offset; 300 s is many of its time constants).
+    let bx_old = last_old.bias_x.unwrap();
+    assert!(
+        (bx_old - wx).abs() < 0.05 * wx.abs(),
+        "old b_x {bx_old} vs {wx}"
+    );
+    // New: the same measurements, so the same tolerance on a true 0.
+    let bx_new = last_new.bias_x.unwrap();
+    assert!(bx_new.abs() < 0.05 * wx.abs(), "new b_x {bx_new}");
+    assert!(e_new < 0.05 * DEG, "new roll error {} deg", e_new / DEG);
+    assert!((new.grade_sin() - sin(GRADE)).abs() < 1e-9);
 }

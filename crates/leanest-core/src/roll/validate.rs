@@ -24,6 +24,8 @@
 //! | `gate` | > 0 (infinite: no gate) | an innovation gate in sigmas |
 //! | `pitch_std` | finite, in [0, pi/2) | a body pitch, rad |
 //! | `gyro_delay` | finite, in [0, 0.5] s | a datasheet group delay; 0.5 s would be a 0.45 Hz low-pass, no IMU's |
+//! | `grade_time` | finite, >= 0 | the elevation low-pass's time constant, s (0: no pitch term) |
+//! | `grade_offset_std`, `grade_offset_walk` | finite, >= 0 | a prior sigma and a walk density (0: the elevation offset is not learnt) |
 //! | `lean_lead` fixed | finite, in [0, 10] s | a lean that leads the balance; the estimator clamps to this range |
 //! | `lean_lead` learnt: `max` | finite, in (0, 10] s | its bound |
 //! | `lean_lead` learnt: `memory` | finite, > 0 | a forgetting time, s |
@@ -202,6 +204,9 @@ impl BlendConfig {
             self.gyro_delay.is_finite() && (0.0..=MAX_GYRO_DELAY).contains(&self.gyro_delay),
             "a delay in seconds between 0 and 0.5",
         )?;
+        c.non_negative("grade_time", self.grade_time)?;
+        c.non_negative("grade_offset_std", self.grade_offset_std)?;
+        c.non_negative("grade_offset_walk", self.grade_offset_walk)?;
         Ok(self)
     }
 }
