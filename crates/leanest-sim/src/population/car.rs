@@ -1,0 +1,258 @@
+//! The car families: sensor grades, payload, torque offset and roads
+//! drawn for the car scenarios.
+
+use super::roads::{unevenness, OPENING_S};
+use super::{draw_log, pick, salt, sign, u, Span, DEG, RIDER, UNEVENNESS_GD};
+use crate::ride::SimulatedRide;
+use crate::road::{Course, RoadBuilder};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Car sensor grades drawn for the car families (ranges in [`CarGrade::ranges`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CarGrade {
+    /// A phone on the dashboard: accelerometer bias to 0.4 m/s^2, gyro bias
+    /// to 3 deg/s (BMI160 class, as the two-wheelers' phone).
+    Phone,
+    /// The car's own ESC sensor cluster (the existing default channels).
+    Automotive,
+    /// A tactical-grade unit.
+    Tactical,
+}
+
+/// A car grade's ranges: `(noise, bias_max)` of the accelerometer (m/s^2)
+/// and the gyro (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarGradeRanges {
+    /// Accelerometer white noise per sample, m/s^2.
+    pub accel_noise: Span,
+    /// Accelerometer bias bound, m/s^2.
+    pub accel_bias: Span,
+    /// Gyro white noise per sample, rad/s.
+    pub gyro_noise: Span,
+    /// Gyro bias bound, rad/s.
+    pub gyro_bias: Span,
+}
+
+impl CarGrade {
+    /// Name as printed.
+    pub fn name(self) -> &'static str {
+        match self {
+            CarGrade::Phone => "phone",
+            CarGrade::Automotive => "automotive",
+            CarGrade::Tactical => "tactical",
+        }
+    }
+    /// The grade's ranges (phone and tactical as for the two-wheelers;
+    /// automotive around the existing default, widths assumed).
+    pub fn ranges(self) -> CarGradeRanges {
+        let s = Span::new;
+        match self {
+            CarGrade::Phone => CarGradeRanges {
+                accel_noise: s(0.01, 0.03),
+                accel_bias: s(0.05, 0.4),
+                gyro_noise: s(0.001, 0.003),
+                gyro_bias: s(0.5 * DEG, 3.0 * DEG),
+            },
+            CarGrade::Automotive => CarGradeRanges {
+                accel_noise: s(0.005, 0.02),
+                accel_bias: s(0.02, 0.1),
+                gyro_noise: s(0.001, 0.004),
+                gyro_bias: s(0.3 * DEG, 1.5 * DEG),
+            },
+            CarGrade::Tactical => CarGradeRanges {
+                accel_noise: s(0.001, 0.003),
+                accel_bias: s(0.002, 0.01),
+                gyro_noise: s(0.0002, 0.0005),
+                gyro_bias: s(0.02 * DEG, 0.1 * DEG),
+            },
+        }
+    }
+}
+
+/// Drive-torque offset bound the car draws use, N m (issue 20 traces a
+/// 0.19 deg slope bias to a ~12 N m offset; range assumed).
+pub const CAR_TORQUE_BIAS: Span = Span::new(2.0, 20.0);
+/// Payload added to the preset's mass (and sprung mass), kg (assumed: driver
+/// alone to four occupants and luggage; inertias are kept).
+pub const CAR_PAYLOAD: Span = Span::new(0.0, 300.0);
+
+/// A car family: a car scenario's character with the car, its load, its
+/// sensors and the road drawn.
+#[derive(Debug, Clone, Copy)]
+pub struct CarFamily {
+    /// Name (the car scenario's).
+    pub name: &'static str,
+    /// One line on what varies.
+    pub description: &'static str,
+    road: fn(&mut ChaCha8Rng, f64) -> Course,
+}
+
+/// Every car family, in `CAR_SCENARIOS`' order. The car simulator itself is
+/// unchanged: no side slip, no suspension pitch, no tyre load sensitivity.
+pub const CAR_FAMILIES: &[CarFamily] = &[
+    CarFamily {
+        name: "car-hills",
+        description: "6-9 grade changes within +-12 % at 15-25 m/s",
+        road: road_car_hills,
+    },
+    CarFamily {
+        name: "car-banked",
+        description: "5-8 curves of 100-250 m banked 0-8 deg, both directions, 18-24 m/s",
+        road: road_car_banked,
+    },
+    CarFamily {
+        name: "car-mixed",
+        description: "grades to +-10 %, banked curves and speed changes together",
+        road: road_car_mixed,
+    },
+];
+
+/// Look a car family up by name.
+pub fn car_family(name: &str) -> Option<&'static CarFamily> {
+    CAR_FAMILIES.iter().find(|f| f.name == name)
+}
+
+/// One member of a car family.
+#[derive(Debug, Clone)]
+pub struct CarDraw {
+    /// Family name.
+    pub family: &'static str,
+    /// The seed (also the ride's).
+    pub seed: u64,
+    /// Vehicle preset drawn.
+    pub preset: &'static str,
+    /// Payload added, kg.
+    pub payload: f64,
+    /// Sensor grade.
+    pub grade: CarGrade,
+    /// Target-speed factor.
+    pub pace: f64,
+    /// ISO 8608 `Gd(n0)`, m^3.
+    pub unevenness_gd: f64,
+    /// The course.
+    pub course: Course,
+    /// The configuration.
+    pub config: crate::car::CarConfig,
+}
+
+impl CarDraw {
+    /// Drive it at `rate` Hz.
+    pub fn simulate(
+        &self,
+        rate: f64,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<SimulatedRide, crate::car::CarSimError> {
+        let mut ride =
+            crate::car::simulate_course(&self.course, &self.config, self.seed, rate, progress)?;
+        ride.scenario = self.family.to_string();
+        Ok(ride)
+    }
+}
+
+/// The car presets drawn from.
+pub const CAR_PRESETS: &[&str] = &["bmw-320i", "ford-escort", "vw-vanagon"];
+
+impl CarFamily {
+    /// The member of seed `seed` (deterministic).
+    pub fn draw(&self, seed: u64) -> CarDraw {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ salt(self.name));
+        let mut sub = |k: u64| ChaCha8Rng::seed_from_u64(rng.random::<u64>() ^ k);
+        let (mut r_car, mut r_road, mut r_sens) = (sub(1), sub(3), sub(4));
+        let preset = pick(&mut r_car, CAR_PRESETS);
+        let mut vehicle = crate::car::CarParams::preset(preset).expect("known preset");
+        let payload = CAR_PAYLOAD.draw(&mut r_car);
+        vehicle.mass += payload;
+        vehicle.sprung_mass += payload;
+        let pace = RIDER.pace.draw(&mut r_car);
+        let grade = pick(
+            &mut r_sens,
+            &[CarGrade::Phone, CarGrade::Automotive, CarGrade::Tactical],
+        );
+        let g = grade.ranges();
+        let mut sensors = crate::car::CarSensorConfig::default();
+        sensors.accel.noise = g.accel_noise.draw(&mut r_sens);
+        sensors.accel.bias_max = g.accel_bias.draw(&mut r_sens);
+        sensors.gyro.noise = g.gyro_noise.draw(&mut r_sens);
+        sensors.gyro.bias_max = g.gyro_bias.draw(&mut r_sens);
+        sensors.torque.bias_max = CAR_TORQUE_BIAS.draw(&mut r_sens);
+        let mut course = (self.road)(&mut r_road, pace);
+        let unevenness_gd = draw_log(&mut r_road, UNEVENNESS_GD);
+        course.road =
+            course
+                .road
+                .clone()
+                .with_unevenness(unevenness(&mut r_road, &course, unevenness_gd));
+        CarDraw {
+            family: self.name,
+            seed,
+            preset,
+            payload,
+            grade,
+            pace,
+            unevenness_gd,
+            course,
+            config: crate::car::CarConfig {
+                vehicle,
+                sensors,
+                faults: Default::default(),
+            },
+        }
+    }
+}
+
+/// Opening for cars: 12 s level at `v` heading north (as the car
+/// scenarios), then room to brake.
+fn car_opening(v: f64) -> RoadBuilder {
+    RoadBuilder::new(0.0, v)
+        .straight(OPENING_S * v)
+        .straight(v * v / (2.0 * 2.0) + 20.0)
+}
+
+pub(super) fn road_car_hills(rng: &mut ChaCha8Rng, pace: f64) -> Course {
+    let mut b = car_opening(20.0 * pace);
+    for _ in 0..rng.random_range(6..=9) {
+        b = b
+            .grade(u(rng, -12.0, 12.0), u(rng, 60.0, 100.0))
+            .speed(u(rng, 15.0, 25.0) * pace)
+            .straight(u(rng, 250.0, 400.0));
+    }
+    b.grade(0.0, 80.0).straight(300.0).build()
+}
+
+pub(super) fn road_car_banked(rng: &mut ChaCha8Rng, pace: f64) -> Course {
+    let mut b = car_opening(22.0 * pace);
+    for _ in 0..rng.random_range(5..=8) {
+        b = b
+            .speed(u(rng, 18.0, 24.0) * pace)
+            .straight(u(rng, 100.0, 250.0))
+            .turn_banked(
+                u(rng, 100.0, 250.0),
+                sign(rng) * u(rng, 60.0, 180.0),
+                u(rng, 30.0, 50.0),
+                u(rng, 0.0, 8.0),
+            );
+    }
+    b.straight(200.0).build()
+}
+
+pub(super) fn road_car_mixed(rng: &mut ChaCha8Rng, pace: f64) -> Course {
+    let mut b = car_opening(18.0 * pace);
+    for _ in 0..6 {
+        b = b
+            .grade(u(rng, -10.0, 10.0), u(rng, 60.0, 80.0))
+            .speed(u(rng, 12.0, 25.0) * pace)
+            .straight(u(rng, 150.0, 300.0));
+        b = if rng.random_bool(0.6) {
+            b.turn_banked(
+                u(rng, 90.0, 200.0),
+                sign(rng) * u(rng, 60.0, 120.0),
+                u(rng, 30.0, 40.0),
+                u(rng, 0.0, 8.0),
+            )
+        } else {
+            b.turn(u(rng, 90.0, 200.0), sign(rng) * u(rng, 40.0, 90.0), 30.0)
+        };
+    }
+    b.grade(0.0, 60.0).straight(250.0).build()
+}
