@@ -1,8 +1,11 @@
-//! Populations (issue 20): the car families.
+//! Populations (issue 20): the car families draw within their ranges, drive,
+//! and are kinematically consistent with side slip and suspension.
 
 mod populations_common;
 
-use leanest_sim::population::{Split, TEST_SEEDS};
+use leanest_core::kinematics::{attitude_rates, body_to_world, wrap_pi, Attitude, Body};
+use leanest_core::G;
+use leanest_sim::population::{Split, TEST_SEEDS, TUNE_SEEDS};
 use populations_common::{bits, col, unevenness_slope_bound};
 
 // ---------------------------------------------------------------- cars
@@ -61,5 +64,188 @@ fn car_families_draw_deterministically_within_their_ranges_and_drive() {
         assert_eq!(bits(&r1), bits(&r2));
         let dist = col(&r1, "distance_ref");
         assert!(dist[dist.len() - 1] >= d.course.road.length() - 1.0);
+    }
+}
+
+/// `R v` for the project's `Rz Rx Ry` attitude.
+fn to_world(roll: f64, pitch: f64, yaw: f64, v: [f64; 3]) -> [f64; 3] {
+    let att = Attitude { roll, pitch, yaw };
+    body_to_world(
+        att,
+        Body {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+        },
+    )
+    .to_array()
+}
+
+/// Kinematic consistency of the car (issue 20's Tests), every family, with
+/// side slip, suspension roll and pitch, ideal sensors at the 1 kHz fine
+/// step `h`:
+///
+/// - **Gyros.** RK4 over `2h` on the error-free body rates, from the first
+///   attitude, against `roll_ref`, `pitch_ref`, `yaw_ref`. The simulator's
+///   rates are the central differences of its sampled angles (ride.rs), so
+///   each RK4 step errs by `O(h^3 |x'''|)` and a ride of `T` s by about
+///   `T h^2 |x'''| / 3`: under 1e-5 rad for 200 s and `|x'''|` < 0.1 rad/s^3
+///   (roll and pitch jerks of the suspension's 10-16 rad/s modes at
+///   0.01 rad). Bound 1e-4 rad.
+/// - **Accelerometers.** The IMU's position `p_O(s) + R r` (`p_O` from a
+///   three-point Gauss rule on the road tangent over each step, exact to
+///   `O(ds^6)`; `r = (0, 0, -h_s)`) has the central second difference
+///   `(p[k+1] - 2 p[k] + p[k-1]) / h^2`; against `R f + g` at sample `k`. The
+///   path part matches the simulator's step exactly up to
+///   `(h a)^2 / 4` and `h^2 v^2 |a| / 2` (ride.rs takes the forward
+///   acceleration and the mean speed), the lever-arm part to
+///   `h^2 |r| |x''''| / 12` and the angular acceleration's central
+///   difference to `h^2 |r| |w'''| / 6`: a few 1e-5 m/s^2 for the modes
+///   above. Bound 1e-3 m/s^2, skipping the first 10 ms (the ride starts
+///   at rest relative to the road's profile: the wheels take up the
+///   driver's first torque in a step of `a` the stencils cannot resolve)
+///   and the last two samples.
+///
+/// Where the angular acceleration steps within a fine step the two stencils
+/// differ by a bounded amount (the slack in the loop).
+///
+/// It cannot pass without the new motion: each family must show body pitch
+/// over 0.1 deg, and each with curves side slip and body roll over 0.1 deg
+/// and a yaw rate that leaves `v kappa` by over 0.05 deg/s somewhere.
+#[test]
+fn every_car_family_is_kinematically_consistent_with_slip_and_suspension() {
+    use leanest_sim::car::CarSensorConfig;
+    use leanest_sim::population::CAR_FAMILIES;
+    for f in CAR_FAMILIES {
+        let mut d = f.draw(TUNE_SEEDS.start);
+        d.config.sensors = CarSensorConfig::ideal();
+        let r = d
+            .simulate(1000.0, &mut |_| {})
+            .unwrap_or_else(|e| panic!("{}: {e}", f.name));
+        let c = |n: &str| col(&r, n);
+        let (t, roll, pitch, yaw) = (c("t"), c("roll_ref"), c("pitch_ref"), c("yaw_ref"));
+        let (wx, wy, wz) = (c("gyro_x_ref"), c("gyro_y_ref"), c("gyro_z_ref"));
+        let n = t.len();
+        let h = t[1] - t[0];
+        // The measured channels are the truth with ideal sensors.
+        for (m, tr) in [("gyro_x", wx), ("gyro_z", wz)] {
+            assert!(
+                c(m).iter().zip(tr).all(|(a, b)| (a - b).abs() < 1e-12),
+                "{m}"
+            );
+        }
+        for (m, tr) in [("acc_x", "acc_x_ref"), ("acc_y", "acc_y_ref")] {
+            assert!(
+                c(m).iter().zip(c(tr)).all(|(a, b)| (a - b).abs() < 1e-12),
+                "{m}"
+            );
+        }
+        // Gyros against attitude.
+        let rates = |k: usize, a: Attitude| {
+            let w = Body {
+                x: wx[k],
+                y: wy[k],
+                z: wz[k],
+            };
+            let d = attitude_rates(a, w);
+            [d.roll, d.pitch, d.yaw]
+        };
+        let add = |a: Attitude, d: [f64; 3], s: f64| Attitude {
+            roll: a.roll + s * d[0],
+            pitch: a.pitch + s * d[1],
+            yaw: a.yaw + s * d[2],
+        };
+        let mut a = Attitude {
+            roll: roll[0],
+            pitch: pitch[0],
+            yaw: yaw[0],
+        };
+        let mut att_err = 0.0f64;
+        let mut k = 0;
+        while k + 2 < n {
+            let step = 2.0 * h;
+            let k1 = rates(k, a);
+            let k2 = rates(k + 1, add(a, k1, h));
+            let k3 = rates(k + 1, add(a, k2, h));
+            let k4 = rates(k + 2, add(a, k3, step));
+            a = Attitude {
+                roll: a.roll + step / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+                pitch: a.pitch + step / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+                yaw: a.yaw + step / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+            };
+            k += 2;
+            let e = (a.roll - roll[k])
+                .abs()
+                .max((a.pitch - pitch[k]).abs())
+                .max(wrap_pi(a.yaw - yaw[k]).abs());
+            att_err = att_err.max(e);
+        }
+        // Accelerometers against the second difference of position.
+        let road = &d.course.road;
+        let hs = d.config.vehicle.sprung_cg_height;
+        let s = c("distance_ref");
+        let gauss = |a: f64, b: f64| {
+            let (m, w) = (0.5 * (a + b), 0.5 * (b - a));
+            let x = (0.6f64).sqrt() * w;
+            let d = |s: f64| road.tangent(s).to_array();
+            let (d0, d1, d2) = (d(m - x), d(m), d(m + x));
+            [0, 1, 2].map(|i| w / 9.0 * (5.0 * d0[i] + 8.0 * d1[i] + 5.0 * d2[i]))
+        };
+        let arm = |k: usize| to_world(roll[k], pitch[k], yaw[k], [0.0, 0.0, -hs]);
+        let (ax, ay, az) = (c("acc_x_ref"), c("acc_y_ref"), c("acc_z_ref"));
+        // Where the angular acceleration steps inside a sample (the torque
+        // split switches between the driven axle and the brakes, the wheels
+        // spin up at the start: the tyre passes the step to the body's pitch
+        // within a fine step), the second difference weights it by a
+        // triangle and the simulator's central difference of the rate by a
+        // box over the same two steps: they differ by at most `|r| D / 8`
+        // for a step `D`, which the rate's second differences at `k-1..k+1`
+        // bound from above (`sum |w[j+1] - 2 w[j] + w[j-1]| / h >= D`).
+        let jump = |j: usize| {
+            [wx, wy]
+                .iter()
+                .map(|w| (w[j + 1] - 2.0 * w[j] + w[j - 1]).abs() / h)
+                .fold(0.0f64, f64::max)
+        };
+        let step_slack = |k: usize| hs * (jump(k - 1) + jump(k) + jump(k + 1)) / 8.0;
+        let mut acc_err = 0.0f64;
+        for k in 10..n - 2 {
+            let (dp0, dp1) = (gauss(s[k - 1], s[k]), gauss(s[k], s[k + 1]));
+            let (r0, r1, r2) = (arm(k - 1), arm(k), arm(k + 1));
+            let f = to_world(roll[k], pitch[k], yaw[k], [ax[k], ay[k], az[k]]);
+            for i in 0..3 {
+                let d2 = (dp1[i] - dp0[i] + r2[i] - 2.0 * r1[i] + r0[i]) / (h * h);
+                let g = if i == 2 { G } else { 0.0 };
+                acc_err = acc_err.max((d2 - (f[i] + g)).abs() - step_slack(k));
+            }
+        }
+        let max = |n: &str| c(n).iter().fold(0.0f64, |m, x| m.max(x.abs())).to_degrees();
+        let (v, kappa) = (c("speed_ref"), c("curvature_ref"));
+        let yaw_gap = (0..n)
+            .map(|k| (wz[k] - v[k] * kappa[k]).abs())
+            .fold(0.0f64, f64::max)
+            .to_degrees();
+        println!(
+            "{:12} attitude {:.2e} rad, accel {:.2e} m/s^2; max slip {:.3} deg, body pitch {:.3} deg, body roll {:.3} deg, |r - v kappa| {:.3} deg/s",
+            f.name,
+            att_err,
+            acc_err,
+            max("sideslip_ref"),
+            max("body_pitch_ref"),
+            max("body_roll_ref"),
+            yaw_gap
+        );
+        assert!(att_err < 1e-4, "{}: attitude {att_err:.3e} rad", f.name);
+        assert!(
+            acc_err < 1e-3,
+            "{}: accelerometer {acc_err:.3e} m/s^2",
+            f.name
+        );
+        assert!(max("body_pitch_ref") > 0.1, "{}: no body pitch", f.name);
+        if max("curvature_ref") > 0.0 {
+            assert!(max("sideslip_ref") > 0.1, "{}: no side slip", f.name);
+            assert!(max("body_roll_ref") > 0.1, "{}: no body roll", f.name);
+            assert!(yaw_gap > 0.05, "{}: yaw rate is v kappa", f.name);
+        }
     }
 }

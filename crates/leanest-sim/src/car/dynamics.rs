@@ -1,7 +1,8 @@
 //! The car's motion on a road: longitudinal dynamics with four rotating
-//! wheels, and body roll on the suspension. The car follows the road's
-//! centre line exactly (no sideslip, no steering dynamics): lateral
-//! acceleration comes from the road's curvature.
+//! wheels, side slip (see [`super::lateral`]) and the sprung body's roll and
+//! pitch on the suspension. The car's reference point follows the road's
+//! centre line (the driver steers to hold it); the body yaws `beta` off the
+//! path, and rolls and pitches relative to the road.
 //!
 //! Body (total mass `M`, road slope `sigma`):
 //!
@@ -16,28 +17,36 @@
 //! A brake cannot turn a wheel backwards: it locks at 0. Loads: static axle
 //! split plus longitudinal transfer `M v' h_cg / L`.
 //!
-//! Roll: with `R = Rz(psi) Ry(sigma) Rx(phi)` (heading, then slope about the
-//! horizontal lateral axis, then roll about the road tangent),
-//! `phi = chi + rho` (bank plus suspension roll). The specific force at the
-//! sprung-mass centre of gravity, if it did not roll relative to the road, is
+//! **Suspension.** The sprung mass `Ms` (centre of gravity `h` above the
+//! road) is a pendulum about a roll axis and a pitch axis on the road
+//! (CommonRoad's roll-axis heights are 0) through the reference point `O`.
+//! With `f_O` the specific force at `O` in body axes and `f_P` the same
+//! before the body roll (axes of `R_road Rz(-beta) Ry(theta)`, see
+//! [`super::body`]), moments about each axis give
 //!
 //! ```text
-//! f_y = a_lat cos(phi) - v^2 sigma_s sin(phi) - g cos(sigma) sin(phi),   a_lat = v^2 kappa cos(sigma)
+//! (Jxx + Ms h^2) rho''   + Cr rho'   + Kr rho   = -Ms h f_O,y
+//! (Jyy + Ms h^2) theta'' + Cp theta' + Kp theta =  Ms h f_P,x
 //! ```
 //!
-//! (`sigma_s = d sigma/ds`: a crest or dip accelerates the car vertically).
-//! The sprung mass is a pendulum about a roll axis on the road (CommonRoad's
-//! roll-axis heights are 0):
-//!
-//! ```text
-//! (Jxx + Ms h^2) rho'' + Cr rho' + Kr rho = -Ms h f_y
-//! ```
-//!
-//! and the accelerometer at the centre of gravity reads `ay_s = f_y + h rho''`,
-//! so `Jxx rho'' + Cr rho' + Kr rho = -Ms h ay_s` holds exactly (the
-//! equation of `leanest_core::observer::bank`). Integrated by semi-implicit
-//! Euler (natural frequency `sqrt(Kr/Jxx)` ~ 16 rad/s, far below 1/dt).
+//! (the d'Alembert force `-Ms f` at `(0, 0, -h)`; gravity inside `f` tips
+//! the body further, so the steady gradients are `Ms h / (K - Ms g h)` per
+//! unit specific force: [`CarParams::set_roll_gradient`]). Without side slip
+//! and pitch, `f_O,y = a_lat cos(phi) - v^2 sigma_s sin(phi) - g cos(sigma)
+//! sin(phi)` with `phi = chi + rho` and `a_lat = v^2 kappa cos(sigma)`
+//! ([`lateral_specific_force`]), and the accelerometer's
+//! `ay = f_O,y + h rho''` makes `Jxx rho'' + Cr rho' + Kr rho = -Ms h ay`
+//! exact (the equation of `leanest_core::observer::bank`); side slip, pitch
+//! and the centripetal term `-h wy wz` now break it by a little, as on a
+//! real car. The springs are referred to the road frame under the car, and
+//! that frame's own angular acceleration (`v^2 chi_c''`, `v^2 sigma_ss`) is
+//! not fed back into them: it is small next to the specific-force terms,
+//! and the wheelbase-averaged bank ([`super::body`]) keeps its rate
+//! continuous. Integrated by semi-implicit Euler (natural frequencies
+//! ~ 10-16 rad/s, far below 1/dt).
 
+use super::body::{kinematics, Relative};
+use super::lateral::{self, Slip};
 use super::params::{CarParams, DrivenAxle};
 use super::tyre::{force_ratio, slip};
 use crate::road::Road;
@@ -62,6 +71,14 @@ pub struct CarState {
     pub rho_rate: f64,
     /// `rho''` at the last step, rad/s^2.
     pub rho_accel: f64,
+    /// Body pitch `theta` relative to the road, rad, nose up.
+    pub theta: f64,
+    /// `theta'`, rad/s.
+    pub theta_rate: f64,
+    /// `theta''` at the last step, rad/s^2.
+    pub theta_accel: f64,
+    /// Side slip.
+    pub slip: Slip,
     /// Total tyre force at the last step, N.
     pub fx: f64,
     /// Wheel torques applied at the last step, N m.
@@ -69,6 +86,18 @@ pub struct CarState {
 }
 
 impl CarState {
+    /// The body's pose relative to the road.
+    pub fn relative(&self) -> Relative {
+        Relative {
+            beta: self.slip.beta,
+            beta_rate: self.slip.rate,
+            theta: self.theta,
+            theta_rate: self.theta_rate,
+            rho: self.rho,
+            rho_rate: self.rho_rate,
+        }
+    }
+
     /// Rolling without slip at speed `v`, level, unrolled.
     pub fn rolling(p: &CarParams, v: f64) -> Self {
         CarState {
@@ -80,6 +109,10 @@ impl CarState {
             rho: 0.0,
             rho_rate: 0.0,
             rho_accel: 0.0,
+            theta: 0.0,
+            theta_rate: 0.0,
+            theta_accel: 0.0,
+            slip: Slip::default(),
             fx: 0.0,
             torque: [0.0; 4],
         }
@@ -99,7 +132,8 @@ pub fn road_at(road: &Road, s: f64) -> (f64, f64, f64, f64, f64) {
     )
 }
 
-/// Specific force `f_y` of a non-rolling body at absolute roll `phi` (module docs).
+/// Specific force `f_y` of a non-rolling body at absolute roll `phi`, without
+/// side slip or pitch (module docs).
 pub fn lateral_specific_force(v: f64, kappa: f64, sigma: f64, sigma_s: f64, phi: f64) -> f64 {
     let a_lat = v * v * kappa * sigma.cos();
     a_lat * phi.cos() - v * v * sigma_s * phi.sin() - G * sigma.cos() * phi.sin()
@@ -122,7 +156,7 @@ pub fn distribute(p: &CarParams, total: f64) -> [f64; 4] {
 
 /// Advance the state by `dt` with wheel torques `torque`.
 pub fn step(p: &CarParams, road: &Road, x: &mut CarState, torque: [f64; 4], dt: f64) {
-    let (sigma, sigma_s, chi, _chi_s, kappa) = road_at(road, x.s);
+    let (sigma, _, _, _, kappa) = road_at(road, x.s);
     let re = p.wheel_radius;
     let wb = p.cg_to_front + p.cg_to_rear;
     let weight = p.mass * G * sigma.cos();
@@ -152,17 +186,25 @@ pub fn step(p: &CarParams, road: &Road, x: &mut CarState, torque: [f64; 4], dt: 
     x.accel = accel;
     x.fx = fx_total;
     x.torque = torque;
+    // Suspension and side slip from the state at the start of the step.
+    let k = kinematics(p, road, x.s, v, accel, &x.relative());
+    let h = p.sprung_cg_height;
+    let ms_h = p.sprung_mass * h;
+    let jr = p.roll_inertia + ms_h * h;
+    let rho_acc = (-ms_h * k.f_o[1] - p.roll_damping * x.rho_rate - p.roll_stiffness * x.rho) / jr;
+    let jp = p.pitch_inertia + ms_h * h;
+    let theta_acc =
+        (ms_h * k.f_pitched[0] - p.pitch_damping * x.theta_rate - p.pitch_stiffness * x.theta) / jp;
+    let ds = 0.05;
+    let kappa_s = (road.curvature(x.s + ds) - road.curvature(x.s - ds)) / (2.0 * ds);
+    lateral::step(p, &mut x.slip, v, accel, kappa, kappa_s, [front, rear], dt);
     x.v = (x.v + dt * accel).max(0.0);
     x.s += dt * x.v;
-    // Roll.
-    let h = p.sprung_cg_height;
-    let phi = chi + x.rho;
-    let fy = lateral_specific_force(v, kappa, sigma, sigma_s, phi);
-    let j = p.roll_inertia + p.sprung_mass * h * h;
-    let rho_acc =
-        (-p.sprung_mass * h * fy - p.roll_damping * x.rho_rate - p.roll_stiffness * x.rho) / j;
     x.rho_accel = rho_acc;
-    x.rho_rate += dt * rho_acc;
+    x.rho_rate += dt * x.rho_accel;
     x.rho += dt * x.rho_rate;
+    x.theta_accel = theta_acc;
+    x.theta_rate += dt * x.theta_accel;
+    x.theta += dt * x.theta_rate;
     x.t += dt;
 }

@@ -10,11 +10,13 @@
 //!   lock and spin; [`scenario`]: `car-hills`, `car-banked`,
 //!   `car-mixed`; [`ride`]: the simulation loop into a [`crate::ride::SimulatedRide`].
 
+pub mod body;
 pub mod config;
 pub mod driver;
 pub mod dynamics;
 pub mod error;
 pub mod faults;
+pub mod lateral;
 pub mod params;
 pub mod ride;
 pub mod scenario;

@@ -115,26 +115,129 @@ pub struct CarParams {
     pub driven: DrivenAxle,
     /// Tyre.
     pub tyre: TyreParams,
+    /// Yaw inertia of the whole car about its centre of gravity, kg m^2
+    /// (CommonRoad `I_z`).
+    pub yaw_inertia: f64,
+    /// Sprung-mass pitch inertia about its centre of gravity, kg m^2
+    /// (CommonRoad `I_y_s`).
+    pub pitch_inertia: f64,
+    /// Pitch stiffness about a pitch axis on the road under the centre of
+    /// gravity, N m/rad.
+    pub pitch_stiffness: f64,
+    /// Pitch damping, N m s/rad.
+    pub pitch_damping: f64,
+    /// Front and rear track, m (lateral load transfer).
+    pub track: [f64; 2],
+    /// Front axle's share of the roll stiffness (of the lateral load transfer).
+    pub roll_front_share: f64,
+    /// Cornering stiffness per wheel `C(Fz) = c1 Fz - c2 Fz^2`: `c1`, 1/rad.
+    pub cornering_c1: f64,
+    /// `c2`, 1/(N rad) (load sensitivity; `C` peaks at `Fz = c1 / (2 c2)`).
+    pub cornering_c2: f64,
 }
 
-/// Roll stiffness and damping from per-side springs and dampers at
-/// half-track plus auxiliary torsion stiffness (module docs).
-fn roll_axis(k: [f64; 2], c: [f64; 2], track: [f64; 2], torsion: [f64; 2]) -> (f64, f64) {
-    let kr = 0.5 * (k[0] * track[0].powi(2) + k[1] * track[1].powi(2)) - torsion[0] - torsion[1];
+/// Roll stiffness, damping and the front share of the stiffness from
+/// per-side springs and dampers at half-track plus auxiliary torsion
+/// stiffness (module docs).
+fn roll_axis(k: [f64; 2], c: [f64; 2], track: [f64; 2], torsion: [f64; 2]) -> (f64, f64, f64) {
+    let front = 0.5 * k[0] * track[0].powi(2) - torsion[0];
+    let kr = front + 0.5 * k[1] * track[1].powi(2) - torsion[1];
     let cr = 0.5 * (c[0] * track[0].powi(2) + c[1] * track[1].powi(2));
-    (kr, cr)
+    (kr, cr, front / kr)
+}
+
+/// Preset pitch gradient, degrees per g (within 1-3 deg/g of passenger
+/// cars, Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, ch. 5).
+pub const PRESET_PITCH_GRADIENT_DEG: f64 = 2.0;
+/// Preset pitch damping ratio (assumed, the middle of 0.25-0.5).
+pub const PRESET_PITCH_DAMPING_RATIO: f64 = 0.4;
+/// Preset cornering coefficient `C / Fz` at the static wheel load, 1/rad
+/// (passenger-car radials, of the order of Gillespie's 0.2-0.3 per degree).
+pub const PRESET_CORNERING_COEFFICIENT: f64 = 14.0;
+/// Preset ratio of the load at which `C(Fz)` peaks to the static wheel load
+/// (assumed; the degressive fits of Pacejka, *Tyre and Vehicle Dynamics*,
+/// peak at about twice the nominal load).
+pub const PRESET_CORNERING_PEAK_RATIO: f64 = 2.0;
+
+/// A preset with the suspension pitch and the cornering stiffness that
+/// CommonRoad does not give (the `PRESET_*` constants).
+fn with_defaults(mut p: CarParams) -> CarParams {
+    p.set_pitch_gradient(PRESET_PITCH_GRADIENT_DEG, PRESET_PITCH_DAMPING_RATIO);
+    p.set_cornering(PRESET_CORNERING_COEFFICIENT, PRESET_CORNERING_PEAK_RATIO);
+    p
 }
 
 impl CarParams {
+    /// Static load on one wheel of axle 0 (front) or 1 (rear), N.
+    pub fn static_wheel_load(&self, axle: usize) -> f64 {
+        let wb = self.cg_to_front + self.cg_to_rear;
+        let arm = if axle == 0 {
+            self.cg_to_rear
+        } else {
+            self.cg_to_front
+        };
+        0.5 * self.mass * leanest_core::G * arm / wb
+    }
+
+    /// Gravity's overturning stiffness of the sprung mass about an axis on
+    /// the road, `Ms g h`, N m/rad.
+    fn overturning(&self) -> f64 {
+        self.sprung_mass * leanest_core::G * self.sprung_cg_height
+    }
+
+    /// Set the roll stiffness and damping from a steady roll gradient
+    /// (degrees of body roll per g of lateral specific force) and a damping
+    /// ratio: the roll equation's steady state is
+    /// `rho = Ms h f_y / (Kr - Ms g h)`, so `Kr = Ms g h (1 + 1/G)` with `G`
+    /// in rad per g, and `Cr = 2 zeta sqrt((Kr - Ms g h) (Jxx + Ms h^2))`.
+    pub fn set_roll_gradient(&mut self, deg_per_g: f64, zeta: f64) {
+        let k = self.overturning();
+        self.roll_stiffness = k * (1.0 + 1.0 / deg_per_g.to_radians());
+        let j = self.roll_inertia + self.sprung_mass * self.sprung_cg_height.powi(2);
+        self.roll_damping = 2.0 * zeta * ((self.roll_stiffness - k) * j).sqrt();
+    }
+
+    /// Steady roll gradient, degrees per g (inverse of [`Self::set_roll_gradient`]).
+    pub fn roll_gradient_deg(&self) -> f64 {
+        let k = self.overturning();
+        (k / (self.roll_stiffness - k)).to_degrees()
+    }
+
+    /// Set the pitch stiffness and damping from a steady pitch gradient
+    /// (degrees of nose-up pitch per g of longitudinal specific force) and a
+    /// damping ratio, as [`Self::set_roll_gradient`] with `Jyy`.
+    pub fn set_pitch_gradient(&mut self, deg_per_g: f64, zeta: f64) {
+        let k = self.overturning();
+        self.pitch_stiffness = k * (1.0 + 1.0 / deg_per_g.to_radians());
+        let j = self.pitch_inertia + self.sprung_mass * self.sprung_cg_height.powi(2);
+        self.pitch_damping = 2.0 * zeta * ((self.pitch_stiffness - k) * j).sqrt();
+    }
+
+    /// Steady pitch gradient, degrees per g.
+    pub fn pitch_gradient_deg(&self) -> f64 {
+        let k = self.overturning();
+        (k / (self.pitch_stiffness - k)).to_degrees()
+    }
+
+    /// Set the load-sensitive cornering stiffness `C(Fz) = c1 Fz - c2 Fz^2`
+    /// from the cornering coefficient `C/Fz` (1/rad) at the static wheel
+    /// load `F0` (the mean of the four) and the ratio `q` of the load where
+    /// `C` peaks to `F0`: `c2 = c1 / (2 q F0)`, `c1 = coeff / (1 - 1/(2q))`.
+    pub fn set_cornering(&mut self, coeff: f64, q: f64) {
+        let f0 = 0.25 * self.mass * leanest_core::G;
+        self.cornering_c1 = coeff / (1.0 - 0.5 / q);
+        self.cornering_c2 = self.cornering_c1 / (2.0 * q * f0);
+    }
+
     /// CommonRoad vehicle 2, BMW 320i (rear-wheel drive; drag 0.30 x 1.93 m^2).
     pub fn bmw_320i() -> Self {
-        let (kr, cr) = roll_axis(
+        let (kr, cr, share) = roll_axis(
             [1675.0 * LBF_FT, 1345.0 * LBF_FT],
             [122.3966 * LBF_FT, 112.9981 * LBF_FT],
             [4.55 * FT, 4.475 * FT],
             [-5100.155 * LBFT, -1949.82 * LBFT],
         );
-        CarParams {
+        with_defaults(CarParams {
             name: "bmw-320i".into(),
             mass: 74.91452 * SLUG,
             sprung_mass: 66.17221 * SLUG,
@@ -153,19 +256,27 @@ impl CarParams {
             brake_front_share: 0.66,
             driven: DrivenAxle::Rear,
             tyre: TyreParams::default(),
-        }
+            yaw_inertia: 1321.416 * LBFT,
+            pitch_inertia: 1154.888 * LBFT,
+            pitch_stiffness: 0.0,
+            pitch_damping: 0.0,
+            track: [4.55 * FT, 4.475 * FT],
+            roll_front_share: share,
+            cornering_c1: 0.0,
+            cornering_c2: 0.0,
+        })
     }
 
     /// CommonRoad vehicle 1, Ford Escort (front-wheel drive; drag 0.34 x 1.85 m^2).
     /// CommonRoad publishes this set in SI already.
     pub fn ford_escort() -> Self {
-        let (kr, cr) = roll_axis(
+        let (kr, cr, share) = roll_axis(
             [21898.33, 21898.33],
             [1459.39, 1459.39],
             [1.389888, 1.423416],
             [-12880.27, 0.0],
         );
-        CarParams {
+        with_defaults(CarParams {
             name: "ford-escort".into(),
             mass: 1225.888,
             sprung_mass: 1094.543,
@@ -184,18 +295,26 @@ impl CarParams {
             brake_front_share: 0.76,
             driven: DrivenAxle::Front,
             tyre: TyreParams::default(),
-        }
+            yaw_inertia: 1538.853_371,
+            pitch_inertia: 1342.259_768,
+            pitch_stiffness: 0.0,
+            pitch_damping: 0.0,
+            track: [1.389888, 1.423416],
+            roll_front_share: share,
+            cornering_c1: 0.0,
+            cornering_c2: 0.0,
+        })
     }
 
     /// CommonRoad vehicle 3, VW Vanagon (rear-wheel drive; drag 0.44 x 2.9 m^2).
     pub fn vw_vanagon() -> Self {
-        let (kr, cr) = roll_axis(
+        let (kr, cr, share) = roll_axis(
             [2300.0 * LBF_FT, 2680.0 * LBF_FT],
             [164.8335 * LBF_FT, 189.7866 * LBF_FT],
             [5.165 * FT, 5.065 * FT],
             [-25038.92 * LBFT, -5702.369 * LBFT],
         );
-        CarParams {
+        with_defaults(CarParams {
             name: "vw-vanagon".into(),
             mass: 101.3367 * SLUG,
             sprung_mass: 90.21635 * SLUG,
@@ -214,7 +333,15 @@ impl CarParams {
             brake_front_share: 0.64,
             driven: DrivenAxle::Rear,
             tyre: TyreParams::default(),
-        }
+            yaw_inertia: 1824.078 * LBFT,
+            pitch_inertia: 1625.825 * LBFT,
+            pitch_stiffness: 0.0,
+            pitch_damping: 0.0,
+            track: [5.165 * FT, 5.065 * FT],
+            roll_front_share: share,
+            cornering_c1: 0.0,
+            cornering_c2: 0.0,
+        })
     }
 
     /// Preset names.
@@ -263,6 +390,12 @@ impl CarParams {
             ("vehicle.tyre.peak", t.peak),
             ("vehicle.tyre.slip_stiffness", t.slip_stiffness),
             ("vehicle.tyre.mu_scale", t.mu_scale),
+            ("vehicle.yaw_inertia", self.yaw_inertia),
+            ("vehicle.pitch_inertia", self.pitch_inertia),
+            ("vehicle.pitch_stiffness", self.pitch_stiffness),
+            ("vehicle.track[0]", self.track[0]),
+            ("vehicle.track[1]", self.track[1]),
+            ("vehicle.cornering_c1", self.cornering_c1),
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -276,6 +409,9 @@ impl CarParams {
             ("vehicle.rolling_resistance", self.rolling_resistance),
             ("vehicle.sprung_cg_height", self.sprung_cg_height),
             ("vehicle.cg_height", self.cg_height),
+            ("vehicle.pitch_damping", self.pitch_damping),
+            ("vehicle.cornering_c2", self.cornering_c2),
+            ("vehicle.roll_front_share", self.roll_front_share),
         ];
         for (name, value) in nonneg {
             if !(value.is_finite() && value >= 0.0) {

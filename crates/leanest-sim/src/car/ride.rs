@@ -1,15 +1,31 @@
 //! A car ride: the scenario's course driven, measured, tabulated in the
 //! canonical log's columns plus the truth (`*_ref`).
+//!
+//! Each fine sample `k` is emitted once step `k + 1` is known, so that the
+//! body's angular acceleration (for the IMU's lever arm) is the central
+//! difference `(w[k+1/2] - w[k-1/2]) / dt` of the body rates of the
+//! semi-implicit steps out of and into `k`, and the angle rates and speed
+//! are the means of the semi-implicit steps into and out of `k` (the
+//! central differences of the sampled angles and distance): the gyros are
+//! then the derivative of the sampled attitude and the accelerometers the
+//! second difference of the sampled position, to `O(dt^2)`.
+//!
+//! Truth angles: `slope_ref` and `bank_ref` are the road's (what the
+//! observers estimate); `body_roll_ref`, `body_pitch_ref` and
+//! `sideslip_ref` are the sprung body's roll, pitch and yaw relative to the
+//! road (`rho`, `theta`, `beta` of [`super::body`]); `roll_ref`,
+//! `pitch_ref`, `yaw_ref` are the body's attitude in the project's
+//! `Rz Rx Ry` convention, and `road_roll_ref = roll_ref - bank_ref`.
 
+use super::body::{euler_zxy, imu_specific_force, kinematics};
 use super::config::CarConfig;
 use super::driver::{Driver, DriverLimits};
-use super::dynamics::{distribute, lateral_specific_force, road_at, step, CarState};
+use super::dynamics::{distribute, step, CarState};
 use super::error::CarConfigError;
 use super::scenario::{self, CarScenario, CAR_SCENARIOS};
 use super::sensors::{truth_signals, CarSensors};
 use crate::ride::SimulatedRide;
 use crate::road::Course;
-use leanest_core::G;
 
 /// Internal simulation rate, Hz.
 pub const FINE_RATE: f64 = 1000.0;
@@ -51,7 +67,7 @@ pub const MEASURED: [&str; 11] = [
     "speed",
 ];
 /// Truth columns.
-pub const TRUTH: [&str; 14] = [
+pub const TRUTH: [&str; 23] = [
     "slope_ref",
     "bank_ref",
     "roll_ref",
@@ -66,6 +82,15 @@ pub const TRUTH: [&str; 14] = [
     "fx_ref",
     "drive_torque_ref",
     "acc_y_ref",
+    "body_roll_ref",
+    "body_pitch_ref",
+    "sideslip_ref",
+    "steer_ref",
+    "gyro_x_ref",
+    "gyro_y_ref",
+    "gyro_z_ref",
+    "acc_x_ref",
+    "acc_z_ref",
 ];
 
 /// Simulate the named car scenario (`car-hills`, ...) with optional TOML
@@ -140,6 +165,10 @@ pub fn simulate_course(
     let t_max = length / 2.0 + 120.0;
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); MEASURED.len() + TRUTH.len()];
     let h = p.sprung_cg_height;
+    // The state k+1 and the body rates of the steps into k-1 and k (module docs).
+    let rate_of = |x: &CarState| kinematics(p, road, x.s, x.v, x.accel, &x.relative()).rate;
+    let mut next = x;
+    let mut rates = [rate_of(&x), rate_of(&x)];
     let mut k = 0usize;
     while x.s < length {
         if x.t > t_max || (x.t > 20.0 && x.v < 0.05) {
@@ -148,28 +177,32 @@ pub fn simulate_course(
         let demand = driver.torque(p, course, x.s, x.v, dt);
         let total = cfg.faults.torque_at(x.t).unwrap_or(demand);
         step(p, road, &mut x, distribute(p, total), dt);
-        let (sigma, sigma_s, chi, chi_s, kappa) = road_at(road, x.s);
-        let phi = chi + x.rho;
-        let fy = lateral_specific_force(x.v, kappa, sigma, sigma_s, phi);
-        let acc_y = fy + h * x.rho_accel;
-        let acc_x = x.accel + G * sigma.sin();
-        let yaw_rate = x.v * kappa;
-        let phi_rate = x.v * chi_s + x.rho_rate;
-        let gp = phi_rate - yaw_rate * sigma.sin();
-        let gr = yaw_rate * sigma.cos() * phi.cos() - x.v * sigma_s * phi.sin();
-        sensors.step(&truth_signals(&x, acc_x, acc_y, gp, gr));
-        k += 1;
-        if !k.is_multiple_of(sub) {
+        let w_next = rate_of(&x);
+        let alpha: [f64; 3] = [0, 1, 2].map(|i| (w_next[i] - rates[0][i]) / (2.0 * dt));
+        let cur = std::mem::replace(&mut next, x);
+        rates = [rates[1], w_next];
+        if k == 0 {
+            // the initial state has no step into it
+            k += 1;
             continue;
         }
-        let mut m = sensors.read(x.t);
-        cfg.faults.apply_dropouts(x.t, &mut m[..4]);
-        // Project attitude R = Rz Rx Ry from the car's Rz Ry Rx.
-        let roll = (sigma.cos() * phi.sin()).asin();
-        let pitch = (sigma.sin() / roll.cos()).clamp(-1.0, 1.0).asin();
-        let yaw = leanest_core::kinematics::wrap_pi(
-            road.heading(x.s) - (roll.sin() * pitch.sin()).atan2(pitch.cos()),
-        );
+        let mut rel = cur.relative();
+        rel.beta_rate = 0.5 * (cur.slip.rate + x.slip.rate);
+        rel.theta_rate = 0.5 * (cur.theta_rate + x.theta_rate);
+        rel.rho_rate = 0.5 * (cur.rho_rate + x.rho_rate);
+        let kin = kinematics(p, road, cur.s, 0.5 * (cur.v + x.v), x.accel, &rel);
+        let f = imu_specific_force(&kin, alpha, h);
+        let w = kin.rate;
+        sensors.step(&truth_signals(&cur, f[0], f[1], w[0], w[2]));
+        k += 1;
+        if !(k - 1).is_multiple_of(sub) {
+            continue;
+        }
+        let t = cur.t;
+        let mut m = sensors.read(t);
+        cfg.faults.apply_dropouts(t, &mut m[..4]);
+        let (sigma, chi, kappa) = (road.slope(cur.s), road.bank(cur.s), road.curvature(cur.s));
+        let (roll, pitch, yaw) = euler_zxy(&kin.attitude);
         // A channel lost as NaN leaves the speed column to the others; one
         // that reads 0 is indistinguishable from a stopped wheel here and
         // still enters the mean, as it would in a real car's ECU.
@@ -183,7 +216,7 @@ pub fn simulate_course(
             f64::NAN
         };
         let row: [f64; MEASURED.len() + TRUTH.len()] = [
-            x.t,
+            t,
             m[0],
             m[1],
             m[2],
@@ -200,20 +233,29 @@ pub fn simulate_course(
             roll - chi,
             pitch,
             yaw,
-            x.v,
-            x.accel,
-            x.v * x.v * kappa * sigma.cos(),
+            cur.v,
+            cur.accel,
+            cur.v * cur.v * kappa * sigma.cos(),
             kappa,
-            x.s,
-            x.fx,
-            x.torque.iter().sum(),
-            acc_y,
+            cur.s,
+            cur.fx,
+            cur.torque.iter().sum(),
+            f[1],
+            cur.rho,
+            cur.theta,
+            cur.slip.beta,
+            cur.slip.steer,
+            w[0],
+            w[1],
+            w[2],
+            f[0],
+            f[2],
         ];
         for (c, v) in cols.iter_mut().zip(row) {
             c.push(v);
         }
-        if k.is_multiple_of(sub * 1000) {
-            progress((x.s / length).min(1.0));
+        if (k - 1).is_multiple_of(sub * 1000) {
+            progress((cur.s / length).min(1.0));
         }
     }
     progress(1.0);

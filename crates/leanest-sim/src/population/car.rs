@@ -77,6 +77,28 @@ pub const CAR_TORQUE_BIAS: Span = Span::new(2.0, 20.0);
 /// alone to four occupants and luggage; inertias are kept).
 pub const CAR_PAYLOAD: Span = Span::new(0.0, 300.0);
 
+/// Steady body roll per g of lateral specific force, degrees (typical
+/// passenger cars 3-7 deg/g: Gillespie, *Fundamentals of Vehicle Dynamics*,
+/// 1992, ch. 8; the BMW's CommonRoad springs give 6.5). Drawn for the
+/// unladen car; the payload then adds to it.
+pub const CAR_ROLL_GRADIENT_DEG: Span = Span::new(3.0, 7.0);
+/// Steady body pitch per g of longitudinal specific force, degrees
+/// (passenger cars 1-3 deg/g under braking: Gillespie ch. 5; anti-dive and
+/// anti-squat geometry not modelled).
+pub const CAR_PITCH_GRADIENT_DEG: Span = Span::new(1.0, 3.0);
+/// Damping ratio of the body's roll and of its pitch (assumed; passenger
+/// cars' ride damping ratios are 0.2-0.4, Gillespie ch. 5, and roll is
+/// damped a little more by the anti-roll bars' share).
+pub const CAR_BODY_DAMPING_RATIO: Span = Span::new(0.2, 0.5);
+/// Cornering coefficient `C / Fz` at the static wheel load, 1/rad
+/// (passenger-car radials: Gillespie's 0.2-0.3 per degree is 11-17 /rad;
+/// widths assumed).
+pub const CAR_CORNERING_COEFFICIENT: Span = Span::new(10.0, 18.0);
+/// Load at which a wheel's cornering stiffness `c1 Fz - c2 Fz^2` peaks,
+/// relative to the static wheel load (assumed around Pacejka's degressive
+/// fits, which peak near twice the nominal load).
+pub const CAR_CORNERING_PEAK_RATIO: Span = Span::new(1.5, 2.5);
+
 /// A car family: a car scenario's character with the car, its load, its
 /// sensors and the road drawn.
 #[derive(Debug, Clone, Copy)]
@@ -88,8 +110,10 @@ pub struct CarFamily {
     road: fn(&mut ChaCha8Rng, f64) -> Course,
 }
 
-/// Every car family, in `CAR_SCENARIOS`' order. The car simulator itself is
-/// unchanged: no side slip, no suspension pitch, no tyre load sensitivity.
+/// Every car family, in `CAR_SCENARIOS`' order: roll and pitch gradients,
+/// body damping and load-sensitive cornering stiffness are drawn per car
+/// (the constants above), with side slip and suspension pitch and roll in
+/// the car simulator.
 pub const CAR_FAMILIES: &[CarFamily] = &[
     CarFamily {
         name: "car-hills",
@@ -162,6 +186,16 @@ impl CarFamily {
         let preset = pick(&mut r_car, CAR_PRESETS);
         let mut vehicle = crate::car::CarParams::preset(preset).expect("known preset");
         let payload = CAR_PAYLOAD.draw(&mut r_car);
+        // Suspension and tyres of the unladen car (their own stream, so the
+        // other draws are those of the car without them).
+        let mut r_susp = sub(5);
+        let zeta = [0, 1].map(|_| CAR_BODY_DAMPING_RATIO.draw(&mut r_susp));
+        vehicle.set_roll_gradient(CAR_ROLL_GRADIENT_DEG.draw(&mut r_susp), zeta[0]);
+        vehicle.set_pitch_gradient(CAR_PITCH_GRADIENT_DEG.draw(&mut r_susp), zeta[1]);
+        vehicle.set_cornering(
+            CAR_CORNERING_COEFFICIENT.draw(&mut r_susp),
+            CAR_CORNERING_PEAK_RATIO.draw(&mut r_susp),
+        );
         vehicle.mass += payload;
         vehicle.sprung_mass += payload;
         let pace = RIDER.pace.draw(&mut r_car);

@@ -89,10 +89,12 @@
 //! - the lean as a dynamic pendulum: the lean is the balance of the path's
 //!   specific force, led and smoothed, so it never over- or undershoots;
 //! - in the car families ([`CAR_FAMILIES`]: preset, payload 0-300 kg,
-//!   sensor grade, drive-torque offset bound 2-20 N m, road and pace drawn),
-//!   side slip, suspension pitch from longitudinal load transfer and tyre
-//!   load sensitivity: the car simulator has none of them yet (it has roll
-//!   on the suspension from the lateral specific force);
+//!   sensor grade, drive-torque offset bound 2-20 N m, road and pace, roll
+//!   gradient 3-7 deg/g, pitch gradient 1-3 deg/g, body damping ratios
+//!   0.2-0.5, cornering coefficient 10-18 /rad peaking at 1.5-2.5 times the
+//!   static load; see `population/car.rs`), the combined-slip friction
+//!   ellipse, left-right wheel-speed differences in turns, and the
+//!   suspension's anti-dive and anti-squat geometry;
 //! - road roughness below 20 m wavelength, and the vibration it causes.
 //!
 //! docs/populations.md has the tables, the tests and what the kinematic
@@ -105,8 +107,9 @@ mod roads;
 mod sensors;
 
 pub use car::{
-    car_family, CarDraw, CarFamily, CarGrade, CarGradeRanges, CAR_FAMILIES, CAR_PAYLOAD,
-    CAR_PRESETS, CAR_TORQUE_BIAS,
+    car_family, CarDraw, CarFamily, CarGrade, CarGradeRanges, CAR_BODY_DAMPING_RATIO,
+    CAR_CORNERING_COEFFICIENT, CAR_CORNERING_PEAK_RATIO, CAR_FAMILIES, CAR_PAYLOAD,
+    CAR_PITCH_GRADIENT_DEG, CAR_PRESETS, CAR_ROLL_GRADIENT_DEG, CAR_TORQUE_BIAS,
 };
 pub use machines::{Machine, MachineClass, MachineRanges};
 pub use riders::{RiderRanges, RIDER};

@@ -177,6 +177,11 @@ impl Road {
         &self.curvature
     }
     /// Slope profile (without the unevenness).
+    /// The bank profile.
+    pub fn bank_profile(&self) -> &Profile {
+        &self.bank
+    }
+    /// The slope profile (without unevenness).
     pub fn slope_profile(&self) -> &Profile {
         &self.slope
     }
