@@ -272,3 +272,77 @@ fn every_observer_holds_or_flags_through_dropouts_lock_and_spin_and_recovers() {
         assert!(share > 0.95, "{m:?}: valid {share}");
     }
 }
+
+/// Steady cornering on a level curve: the side slip settles on the
+/// single-track model's `beta = lr kappa - M lf v^2 kappa / (L Cr)` with the
+/// rear axle's load-sensitive stiffness at the steady loads (car/lateral.rs),
+/// and the yaw rate on `v kappa`. Tolerance: the slip's and roll's modes are
+/// damped (zeta ~ 0.3 at 20 m/s, ~ 10 rad/s), so after 15 s their transients
+/// are below 1e-12 of the step; what is left is the slow speed drift.
+#[test]
+fn steady_side_slip_is_the_single_track_solution() {
+    use leanest_sim::car::lateral::{axle_stiffness, lateral_transfer};
+    let p = CarParams::bmw_320i();
+    let r = 150.0f64;
+    let course = RoadBuilder::new(0.0, 20.0).turn(r, 340.0, 0.1).build();
+    let mut x = CarState::rolling(&p, 20.0);
+    x.s = 10.0;
+    let drag = 0.5 * p.air_density * p.drag_area * 400.0;
+    let hold = p.wheel_radius * (drag + p.mass * G * p.rolling_resistance);
+    for _ in 0..15_000 {
+        step(&p, &course.road, &mut x, distribute(&p, hold), 1e-3);
+    }
+    let kappa = 1.0 / r;
+    let (lf, lr) = (p.cg_to_front, p.cg_to_rear);
+    let wb = lf + lr;
+    let transfer = p.mass * x.accel * p.cg_height / wb;
+    let rear = (p.mass * G * lf / wb + transfer) / 2.0;
+    let cr = axle_stiffness(&p, rear, lateral_transfer(&p, x.v * x.v * kappa)[1]);
+    let beta = lr * kappa - p.mass * lf * x.v * x.v * kappa / (wb * cr);
+    assert!(beta < 0.0, "nose in at 20 m/s: {beta}");
+    assert!(
+        (x.slip.beta - beta).abs() < 1e-4 * beta.abs(),
+        "{} vs {beta}",
+        x.slip.beta
+    );
+    assert!(x.slip.rate.abs() < 1e-6, "{}", x.slip.rate);
+    // Load sensitivity: the transfer lowers the rear axle's stiffness.
+    assert!(cr < axle_stiffness(&p, rear, 0.0));
+}
+
+/// Steady pitch on a constant grade at constant speed: `Kp theta = Ms h f_x`
+/// with `f_x = cos(theta) (a + g sin(sigma)) + sin(theta) g cos(sigma)` (the
+/// specific force along the pitched body x), solved by fixed point; and the
+/// gradient helpers invert each other.
+#[test]
+fn steady_pitch_on_a_grade_is_the_static_solution() {
+    let mut p = CarParams::bmw_320i();
+    p.set_roll_gradient(5.0, 0.3);
+    assert!((p.roll_gradient_deg() - 5.0).abs() < 1e-9);
+    assert!((p.pitch_gradient_deg() - 2.0).abs() < 1e-9);
+    let course = RoadBuilder::new(0.0, 20.0)
+        .grade(8.0, 0.0)
+        .straight(3000.0)
+        .build();
+    let sigma = 0.08f64.atan();
+    let mut x = CarState::rolling(&p, 20.0);
+    let drag = 0.5 * p.air_density * p.drag_area * 400.0;
+    let need = drag + p.mass * G * (sigma.sin() + p.rolling_resistance * sigma.cos());
+    for _ in 0..20_000 {
+        step(
+            &p,
+            &course.road,
+            &mut x,
+            distribute(&p, p.wheel_radius * need),
+            1e-3,
+        );
+    }
+    let ms_h = p.sprung_mass * p.sprung_cg_height;
+    let mut theta = 0.0f64;
+    for _ in 0..100 {
+        let fx = theta.cos() * (x.accel + G * sigma.sin()) + theta.sin() * G * sigma.cos();
+        theta = ms_h * fx / p.pitch_stiffness;
+    }
+    assert!(theta > 0.0, "nose up on the climb");
+    assert!((x.theta - theta).abs() < 1e-6, "{} vs {theta}", x.theta);
+}

@@ -19,6 +19,14 @@
 //! coefficient (0.012, Wong, Theory of Ground Vehicles); change them in TOML.
 //! The tyre's longitudinal magic-formula coefficients are CommonRoad's
 //! (ADAMS handbook) pure-slip values, the same for the three cars.
+//!
+//! Yaw inertia `I_z`, sprung pitch inertia `I_y_s` and the tracks are
+//! CommonRoad's too. NOT in CommonRoad, and set by the `PRESET_*` constants
+//! (the population draws its own, `population::car`): the pitch stiffness
+//! and damping, from a pitch gradient and damping ratio
+//! ([`CarParams::set_pitch_gradient`]), and the lateral tyre's
+//! load-sensitive cornering stiffness `C(Fz) = c1 Fz - c2 Fz^2` per wheel
+//! ([`CarParams::set_cornering`]); see `super::lateral`.
 
 use super::error::CarConfigError;
 use leanest_core::observer::CarModel;
@@ -295,8 +303,8 @@ impl CarParams {
             brake_front_share: 0.76,
             driven: DrivenAxle::Front,
             tyre: TyreParams::default(),
-            yaw_inertia: 1538.853_371,
-            pitch_inertia: 1342.259_768,
+            yaw_inertia: 1538.853371,
+            pitch_inertia: 1342.259768,
             pitch_stiffness: 0.0,
             pitch_damping: 0.0,
             track: [1.389888, 1.423416],
