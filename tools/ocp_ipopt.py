@@ -26,12 +26,19 @@ the |.| terms) costing rho h s^2, whose minimum over s is the penalty.
 `--formulation penalty` passes the max() terms as written. The drive
 power's change of scale at W_n = 0 (power_max above, brake_power_max
 below) is blended over the first `brake_engage` of the brake range
-(model.rs drive; twice differentiable); `--smooth-power
-EPS` replaces it by a hyperbola, as a diagnostic of a DIFFERENT problem
-(its cost check fails).
+(model.rs drive; twice differentiable).
 
     python3 tools/ocp_ipopt.py DUMP.json --check      # cost at the Rust solution
     python3 tools/ocp_ipopt.py DUMP.json -o OUT.json  # solve (warm and cold)
+    python3 tools/ocp_ipopt.py DUMP.json -o OUT.json --starts rust \
+        --mu-init 1e-9 --bound-push 1e-10               # is our solution a minimum?
+
+`--max-wall-time S` bounds each start (IPOPT's status is then
+Maximum_WallTime_Exceeded, with its last iterate). Started at a solution
+(`--starts rust`), IPOPT's default bound_push 1e-2 moves every penalty
+slack, which starts on its bound, by up to 1e-2, and its default initial
+barrier 0.1 pushes the iterate too: enough to leave for a neighbouring
+minimum. `--mu-init 1e-9 --bound-push 1e-10` keep the start.
 
 `--check` evaluates the NLP's own objective and dynamics at the Rust
 solution and exits 1 unless the cost equals the Rust cost to 1e-9
@@ -75,14 +82,7 @@ def acc_long(x, slope, p):
     """v_dot, model.rs acc_long."""
     v = x[V]
     m = p["mass"]
-    eps = p.get("_smooth_power", 0.0)
-    if eps > 0:
-        # Diagnostic only (--smooth-power): NOT the Rust problem.
-        a, b = p["power_max"], p["brake_power_max"]
-        w = x[POWER]
-        force = 0.5 * (a + b) * w - 0.5 * (b - a) * (ca.sqrt(w * w + eps * eps) - eps)
-    else:
-        force = drive(x[POWER], p)
+    force = drive(x[POWER], p)
     return (
         force / v
         - m * p["gravity"] * (p["rolling_resistance"] * ca.cos(slope) + ca.sin(slope))
@@ -205,11 +205,10 @@ def terminal_cost(x, p):
 class Nlp:
     """The discretised problem of one dump as CasADi functions."""
 
-    def __init__(self, prob, expand=True, slack=True, smooth_power=0.0):
+    def __init__(self, prob, expand=True, slack=True):
         t0 = time.perf_counter()
         self.prob = prob
         p = dict(prob["params"])
-        p["_smooth_power"] = smooth_power
         self.p = p
         h = float(prob["mesh"])
         kap = [float(c) for c in prob["curvature"]]
@@ -307,6 +306,25 @@ class Nlp:
                 # A start at a solution: a small barrier does not push the
                 # iterate off it before the first step.
                 **({"mu_init": opts.mu_init} if opts.mu_init else {}),
+                # A bounded run ends with IPOPT's own status
+                # (Maximum_WallTime_Exceeded) instead of running on.
+                **({"max_wall_time": opts.max_wall_time} if opts.max_wall_time else {}),
+                # IPOPT moves a start into its bounds' interior by
+                # bound_push (default 1e-2): the slacks of the penalties
+                # start at max(0, z), on their bounds, so a start at a
+                # solution is moved by up to 1e-2 in every slack, enough
+                # to leave for a neighbouring minimum (issue 17, the Edge
+                # 500 slowest turn). A tiny push keeps the start.
+                **(
+                    {
+                        "bound_push": opts.bound_push,
+                        "bound_frac": opts.bound_push,
+                        "slack_bound_push": opts.bound_push,
+                        "slack_bound_frac": opts.bound_push,
+                    }
+                    if opts.bound_push
+                    else {}
+                ),
             },
         }
         self.solver = ca.nlpsol("ipopt", "ipopt", nlp, o)
@@ -408,18 +426,18 @@ def main(argv=None):
     ap.add_argument("--print-level", type=int, default=0)
     ap.add_argument("--adaptive", action="store_true", help="IPOPT's adaptive barrier update")
     ap.add_argument("--mu-init", type=float, default=None, help="IPOPT's initial barrier parameter (default its 0.1)")
+    ap.add_argument("--max-wall-time", type=float, default=None, help="IPOPT's wall-time limit per start, s")
+    ap.add_argument(
+        "--bound-push",
+        type=float,
+        default=None,
+        help="IPOPT's bound_push and bound_frac (and the slacks'); default its 1e-2. Small (1e-10) with --starts rust",
+    )
     ap.add_argument(
         "--formulation",
         choices=["slack", "penalty"],
         default="slack",
         help="penalties as smooth slack constraints (the same problem; default) or as written",
-    )
-    ap.add_argument(
-        "--smooth-power",
-        type=float,
-        default=0.0,
-        metavar="EPS",
-        help="diagnostic, NOT the Rust problem: round the power scale's switch at W_n = 0 over EPS",
     )
     ap.add_argument("--no-expand", action="store_true", help="keep the MX graph (slower)")
     opts = ap.parse_args(argv)
@@ -439,7 +457,6 @@ def main(argv=None):
             prob,
             expand=not opts.no_expand,
             slack=opts.formulation == "slack",
-            smooth_power=opts.smooth_power,
         )
         res = {"name": prob["name"], "index": i, "nodes": nlp.nk + 1, "check": check(nlp)}
         c = res["check"]

@@ -7,6 +7,7 @@
 
 use leanest_track::ocp::compare::{casadi_available, compare, corner_300m, run_ipopt};
 use leanest_track::ocp::dump::ProblemDump;
+use leanest_track::ocp::model::PHI;
 use leanest_track::ocp::Params;
 
 fn corner() -> ProblemDump {
@@ -152,4 +153,83 @@ fn ipopt_confirms_our_minimum_on_the_corner() {
     assert_eq!(r.ipopt_status, "Solve_Succeeded", "{r:?}");
     assert!(r.rel_cost_diff.abs() <= 1e-6, "{r:?}");
     assert!(r.max_roll_diff_deg <= 0.01, "{r:?}");
+}
+
+/// The slowest turn of the shared Edge 500 ride (window 52, the 100 m
+/// through its 20-deg corner, `tests/data/edge500_slowest_turn.json`, cut
+/// from `estimate gps --dump-problem` with `x_0` our solution's state
+/// there), where IPOPT started at our solution used to end 4.7 % lower
+/// (issue 17). Not a stop short of a minimum, but two minima of the same
+/// problem, each confirmed by the other solver:
+///
+/// - Started at our minimum with its bounds' push small (`--bound-push`;
+///   IPOPT's default 1e-2 moves every penalty slack, which start at
+///   `max(0, z)`, on their bounds, by up to 1e-2), IPOPT converges where
+///   it starts: cost to 1e-6 relative, roll to 0.01 deg.
+/// - With the default push it leaves for a lower minimum (the rider
+///   straightens up for a moment to get under the no-pedalling cap and
+///   pedal sooner), and ours started from IPOPT's answer stays in it to
+///   the same tolerances.
+#[test]
+fn both_minima_of_the_edge500_slowest_turn_are_minima_of_both() {
+    if !casadi_or_skip() {
+        return;
+    }
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/edge500_slowest_turn.json");
+    let text = std::fs::read_to_string(&path).expect("fixture");
+    let set: leanest_track::ocp::dump::ProblemSet = serde_json::from_str(&text).expect("dump");
+    let mut d = set.problems.into_iter().next().expect("one problem");
+    d.params.solver.newton_tolerance = 1e-10;
+    d.params.solver.newton_iterations = 1000;
+    d.solve().expect("solve");
+    let ours = d.rust.clone().expect("solved");
+    assert!(ours.converged, "{}", ours.status);
+    let run = |name: &str, extra: &[&str]| {
+        let mut args = vec!["--starts", "rust", "--max-iter", "300", "--mu-init", "1e-9"];
+        args.extend_from_slice(extra);
+        let out = run_ipopt(
+            std::slice::from_ref(&d),
+            &tmp(&format!("{name}.json")),
+            &tmp(&format!("{name}-out.json")),
+            &args,
+        )
+        .expect("script");
+        let p = out.problems.into_iter().next().expect("answer");
+        let rows = compare(&d, &p);
+        (rows[0].clone(), p.runs["rust"].solution.clone())
+    };
+    let (kept, _) = run("e500-kept", &["--bound-push", "1e-10"]);
+    println!("kept: {kept:?}");
+    assert_eq!(kept.ipopt_status, "Solve_Succeeded", "{kept:?}");
+    assert!(kept.rel_cost_diff.abs() <= 1e-6, "{kept:?}");
+    assert!(kept.max_roll_diff_deg <= 0.01, "{kept:?}");
+
+    let (moved, answer) = run("e500-moved", &[]);
+    println!("moved: {moved:?}");
+    assert_eq!(moved.ipopt_status, "Solve_Succeeded", "{moved:?}");
+    // Not above ours: both are minima, IPOPT's start is ours perturbed.
+    assert!(moved.rel_cost_diff <= 1e-6, "{moved:?}");
+    let mut from = d.clone();
+    from.warm_start = answer;
+    from.solve().expect("solve");
+    let back = from.rust.expect("solved");
+    assert!(back.converged, "{}", back.status);
+    let rel = (back.cost - moved.ipopt_cost).abs() / moved.ipopt_cost;
+    assert!(
+        rel <= 1e-6,
+        "ours from IPOPT's answer {} vs {}",
+        back.cost,
+        moved.ipopt_cost
+    );
+    let roll = back
+        .solution
+        .as_ref()
+        .expect("solution")
+        .xs
+        .iter()
+        .zip(&from.warm_start.xs)
+        .map(|(a, b)| (a[PHI] - b[PHI]).abs().to_degrees())
+        .fold(0.0, f64::max);
+    assert!(roll <= 0.01, "roll {roll} deg from IPOPT's answer");
 }

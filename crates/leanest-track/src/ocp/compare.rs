@@ -7,6 +7,9 @@
 //! upright, zero controls), both costs and their relative difference, the
 //! largest roll and speed differences along the track, iterations, times
 //! and their ratio and both exit statuses; [`table`] prints them.
+//! [`with_from_ipopt`] adds ours re-solved from IPOPT's answer: where the
+//! two end in different local minima, whether each is a minimum the
+//! other solver stays in.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -282,6 +285,25 @@ pub struct Row {
     pub tight_s: f64,
     /// `(ipopt - tight) / |tight|`.
     pub rel_cost_diff_tight: f64,
+    /// Ours re-solved from IPOPT's answer as its guess ([`with_from_ipopt`]):
+    /// status.
+    pub from_ipopt_status: String,
+    /// Its cost: IPOPT's where IPOPT's answer is a minimum ours stays in.
+    pub from_ipopt_cost: f64,
+    /// `(from_ipopt - ipopt) / |ipopt|`.
+    pub rel_cost_diff_from_ipopt: f64,
+}
+
+/// `row` with ours re-solved from IPOPT's answer (`solved`, a dump whose
+/// warm start was that answer). Two solvers that end in different local
+/// minima of one problem each stay in the other's: the difference is
+/// then their paths', not a stop short of a minimum (a stop short would
+/// show as ours going on to a lower cost from IPOPT's answer, or IPOPT's
+/// cost below ours from it).
+pub fn with_from_ipopt(row: &mut Row, solved: &super::dump::RustSolve) {
+    row.from_ipopt_status = solved.status.clone();
+    row.from_ipopt_cost = solved.cost;
+    row.rel_cost_diff_from_ipopt = (solved.cost - row.ipopt_cost) / row.ipopt_cost.abs();
 }
 
 /// `rows` with the Rust solver's outcome at a tight tolerance.
@@ -340,6 +362,9 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
                 tight_cost: nan,
                 tight_s: nan,
                 rel_cost_diff_tight: nan,
+                from_ipopt_status: String::new(),
+                from_ipopt_cost: nan,
+                rel_cost_diff_from_ipopt: nan,
             }
         })
         .collect()
@@ -348,11 +373,11 @@ pub fn compare(dump: &ProblemDump, ipopt: &IpoptProblem) -> Vec<Row> {
 /// The rows as a markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | IPOPT defect | rel. diff | max roll diff deg | max speed diff m/s | time ratio | ours tight: it, ms, J | rel. diff to tight |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|\n",
+        "| problem | km | IPOPT start | ours: status, it, ms | IPOPT: status, it, solve s (total s) | J ours | J IPOPT | IPOPT defect | rel. diff | max roll diff deg | max speed diff m/s | time ratio | ours tight: it, ms, J | rel. diff to tight | ours from IPOPT's answer: status, J | its rel. diff to IPOPT |\n|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---|---:|\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.0e} | {:.1e} | {:.1e} | {:.1e} | {:.0}x | {}, {}, {:.1}, {:.9} | {:.1e} |\n",
+            "| {} | {:.2} | {} | {}, {}, {:.1} | {}, {}, {:.2} ({:.2}) | {:.9} | {:.9} | {:.0e} | {:.1e} | {:.1e} | {:.1e} | {:.0}x | {}, {}, {:.1}, {:.9} | {:.1e} | {}, {:.9} | {:.1e} |\n",
             r.problem,
             r.length_m / 1000.0,
             r.start,
@@ -375,6 +400,9 @@ pub fn table(rows: &[Row]) -> String {
             1000.0 * r.tight_s,
             r.tight_cost,
             r.rel_cost_diff_tight,
+            r.from_ipopt_status,
+            r.from_ipopt_cost,
+            r.rel_cost_diff_from_ipopt,
         ));
     }
     s

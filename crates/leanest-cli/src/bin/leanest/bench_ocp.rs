@@ -69,6 +69,16 @@ pub struct Args {
     /// starts from that solution: whether both call it a minimum.
     #[arg(long, default_value_t = 0.0)]
     pub newton_tolerance: f64,
+    /// IPOPT's wall-time limit per start, s: a run that reaches it ends
+    /// with the status `Maximum_WallTime_Exceeded` and its last iterate,
+    /// so every row is produced (0: no limit).
+    #[arg(long, default_value_t = 600.0)]
+    pub max_wall_s: f64,
+    /// IPOPT's `bound_push` and `bound_frac` (and its slacks'). Its
+    /// default 1e-2 moves a start at a solution (`--starts rust`) by up
+    /// to 1e-2 in every penalty slack; 1e-10 keeps it there.
+    #[arg(long)]
+    pub bound_push: Option<f64>,
     /// IPOPT's initial barrier parameter (its default 0.1 when not
     /// given). Started at a solution (`--starts rust`), 1e-9 keeps the
     /// barrier from pushing the iterate off it before the first step.
@@ -271,9 +281,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         let out = args.out_dir.join(format!("ipopt-{i}.json"));
         let max_iter = args.max_iter.to_string();
         let mu_init = args.mu_init.map(|m| m.to_string());
+        let bound_push = args.bound_push.map(|m| m.to_string());
+        let max_wall = args.max_wall_s.to_string();
         let mut script_args = vec!["--starts", &args.starts, "--max-iter", &max_iter];
         if let Some(m) = &mu_init {
             script_args.extend(["--mu-init", m.as_str()]);
+        }
+        if let Some(b) = &bound_push {
+            script_args.extend(["--bound-push", b.as_str()]);
+        }
+        if args.max_wall_s > 0.0 {
+            script_args.extend(["--max-wall-time", max_wall.as_str()]);
         }
         let answer = compare::run_ipopt(std::slice::from_ref(d), &dump, &out, &script_args)?;
         let a = answer.problems.first().context("no answer")?;
@@ -286,6 +304,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         tight.params.solver.newton_iterations = 1000;
         tight.solve()?;
         compare::with_tight(&mut got, tight.rust.as_ref().context("solved")?);
+        // Ours from each of IPOPT's answers: whether that answer is a
+        // minimum ours stays in (the same settings as the compared solve).
+        for row in &mut got {
+            let Some(run) = a.runs.get(&row.start) else {
+                continue;
+            };
+            let mut from = d.clone();
+            from.warm_start = run.solution.clone();
+            from.solve()?;
+            compare::with_from_ipopt(row, from.rust.as_ref().context("solved")?);
+        }
         rows.extend(got);
     }
     if args.json {
