@@ -141,3 +141,42 @@ fn bad_input_is_an_error() {
     assert!(ClothoidSpline::fit(&[[0.0, 0.0]], FitMethod::interpolate()).is_err());
     assert!(ClothoidSpline::fit(&[[0.0, 0.0], [1.0, f64::NAN]], FitMethod::smooth()).is_err());
 }
+
+/// Dense noisy fixes (10 Hz at 10 m/s: 1 m apart, each off the path by up
+/// to ±0.4 m, uniform and independent): the raw chords are longer than
+/// the circle by `E[e^2] / (2 L)` a chord, `e` the difference of two
+/// offsets (variance 2 · 0.4^2 / 3 = 0.107 m^2), i.e. 5 %, which a curve
+/// of fixed length could only put into loops. Over chords of at least
+/// 4.7 m (the fit's sigma at 10 Hz, `1.5 sqrt(10)`) the excess is
+/// 0.107 / 9.4 / 4.7 = 0.24 % and the cut corners 4.7^2 / (24 · 60^2) =
+/// 0.03 %: the fitted length must be within 1 % of the circle's, and the
+/// curvature within 20 % of 1/60 everywhere (a loop would reverse it).
+#[test]
+fn dense_noisy_fixes_do_not_lengthen_the_curve() {
+    let r = 60.0;
+    let n = (2.0 * PI * r).round() as usize;
+    let pts: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let a = i as f64 / r;
+            let h = (i as f64 * 12.9898).sin() * 43758.5453;
+            let off = 0.8 * (h - h.floor() - 0.5);
+            [(r + off) * a.sin(), r - (r + off) * a.cos()]
+        })
+        .collect();
+    let cfg = leanest_track::clothoid::SmoothConfig {
+        sigma: 1.5 * 10f64.sqrt(),
+        ..Default::default()
+    };
+    let sp = ClothoidSpline::fit(&pts, FitMethod::Smooth(cfg)).unwrap();
+    let want = (n - 1) as f64;
+    assert!(
+        (sp.length() / want - 1.0).abs() < 0.01,
+        "length {} against {want}",
+        sp.length()
+    );
+    for k in 5..95 {
+        let s = sp.length() * k as f64 / 100.0;
+        let c = sp.curvature(s) * r;
+        assert!((c - 1.0).abs() < 0.2, "curvature x R {c} at {s}");
+    }
+}

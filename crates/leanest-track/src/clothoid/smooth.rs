@@ -173,6 +173,57 @@ fn cost(rows: &[Row]) -> f64 {
     rows.iter().map(|r| r.0 * r.0).sum()
 }
 
+/// The fit's starting stations: the chord lengths of the polyline through
+/// the fixes thinned to points at least `min_chord` m apart (the chain of
+/// kept points and their stations), each fix placed at its projection on
+/// its kept chord.
+///
+/// Why thin: the curve's length is fixed by the total (`k` segments of
+/// `h`), and the chords of noisy fixes are longer than the path. Two fixes
+/// `L` apart whose errors differ by `e` across the path make a chord
+/// `sqrt(L^2 + e^2) ≈ L + e^2 / (2 L)`: at 10 Hz (`L` about 1 m, `e` a few
+/// decimetres) that is a few per cent of the ride, which the fit can only
+/// put into loops of the curve (seen: a 33 m loop, 82 deg of roll error,
+/// on a 10 Hz criterium whose raw chords were 3.7 % longer than the
+/// path). Chords of at least the fix error `sigma` keep `e^2 / (2 L)` to a
+/// fraction of `e`; a corner of radius `R` loses `L^3 / (24 R^2)` a chord
+/// (0.5 % of it at `L` = 5 m, `R` = 15 m), so `L` stays at most half a knot
+/// spacing, the fit's own resolution. At 1 Hz at riding speed the fixes
+/// are farther apart than that and nothing changes.
+fn initial_stations(points: &[[f64; 2]], min_chord: f64) -> (Vec<([f64; 2], f64)>, Vec<f64>) {
+    let dist = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]).hypot(b[1] - a[1]);
+    let n = points.len();
+    let mut chain = vec![(points[0], 0.0)];
+    let mut kept = vec![0];
+    for (i, &p) in points.iter().enumerate().skip(1) {
+        let (last, sl) = chain[chain.len() - 1];
+        let d = dist(last, p);
+        if d >= min_chord || (i == n - 1 && d > 0.0) {
+            chain.push((p, sl + d));
+            kept.push(i);
+        }
+    }
+    let mut s = vec![0.0; n];
+    for w in 0..kept.len() {
+        let (a, sa) = chain[w];
+        s[kept[w]] = sa;
+        let Some(&(b, sb)) = chain.get(w + 1) else {
+            // Fixes after the last kept one sit on it.
+            for x in &mut s[kept[w] + 1..] {
+                *x = sa;
+            }
+            break;
+        };
+        let len = sb - sa;
+        for i in kept[w] + 1..kept[w + 1] {
+            let p = points[i];
+            let along = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / len;
+            s[i] = sa + along.clamp(0.0, len);
+        }
+    }
+    (chain, s)
+}
+
 /// Fit the smoothing spline (see the module docs).
 pub(super) fn smooth(
     points: &[[f64; 2]],
@@ -197,12 +248,9 @@ pub(super) fn smooth(
             got: points.len(),
         });
     }
-    // Chord-length stations and their total.
-    let mut s = vec![0.0; points.len()];
-    for i in 1..points.len() {
-        let (a, b) = (points[i - 1], points[i]);
-        s[i] = s[i - 1] + (b[0] - a[0]).hypot(b[1] - a[1]);
-    }
+    // Chord-length stations over the thinned polyline, and their total,
+    // which fixes the curve's length (`k` segments of `h`).
+    let (chain, mut s) = initial_stations(points, cfg.sigma.min(0.5 * cfg.knot_spacing));
     let total = s[s.len() - 1];
     if total < 2.0 * cfg.knot_spacing.min(1.0) {
         return Err(ClothoidError::TooFewPoints { needed: 3, got: 1 });
@@ -211,10 +259,12 @@ pub(super) fn smooth(
     let h = total / k as f64;
     let along = |q: f64| -> [f64; 2] {
         let q = q.clamp(0.0, total);
-        let i = s.partition_point(|&x| x <= q).clamp(1, s.len() - 1);
-        let (a, b) = (points[i - 1], points[i]);
-        let d = s[i] - s[i - 1];
-        let f = if d > 0.0 { (q - s[i - 1]) / d } else { 0.0 };
+        let i = chain
+            .partition_point(|c| c.1 <= q)
+            .clamp(1, chain.len() - 1);
+        let ((a, sa), (b, sb)) = (chain[i - 1], chain[i]);
+        let d = sb - sa;
+        let f = if d > 0.0 { (q - sa) / d } else { 0.0 };
         [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
     };
     let mut v = vec![0.0; NV * (k + 1)];

@@ -102,20 +102,14 @@ pub fn describe(d: &Draw) -> String {
     )
 }
 
-/// Score both methods on one simulated draw.
-fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitError> {
-    let fail = |reason: String| SplitError::Draw {
-        family: d.family.to_string(),
-        seed: d.seed,
-        reason,
-    };
-    let col = |n: &str| ride.column(n).ok_or_else(|| fail(format!("no column {n}")));
+/// The simulated log's fixes as the CSV reader takes them (`gnss_speed`
+/// as the speed: a GPS-only file has no wheel speed; NaN course and speed,
+/// a positions-only receiver's, become absent).
+pub fn fixes_of(ride: &SimulatedRide, name: &str) -> Result<Ride, String> {
+    let col = |n: &str| ride.column(n).ok_or_else(|| format!("no column {n}"));
     let (t, lat, lon, alt) = (col("t")?, col("lat")?, col("lon")?, col("alt")?);
     let (gs, course) = (col("gnss_speed")?, col("course")?);
-    let (roll, cog, dist) = (col("roll_ref")?, col("roll_cog_ref")?, col("distance_ref")?);
     let finite = |x: f64| x.is_finite().then_some(x);
-    // The log's fixes, as the CSV reader takes them (`gnss_speed` as the
-    // speed: a GPS-only file has no wheel speed).
     let raw: Vec<RideRecord> = (0..t.len())
         .filter(|&i| lat[i].is_finite() && lon[i].is_finite())
         .map(|i| RideRecord {
@@ -125,7 +119,20 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
             ..RideRecord::at(t[i], lat[i], lon[i])
         })
         .collect();
-    let fixes = Ride::from_records(d.family, raw, vec![]).map_err(|e| fail(e.to_string()))?;
+    Ride::from_records(name, raw, vec![]).map_err(|e| e.to_string())
+}
+
+/// Score both methods on one simulated draw.
+fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitError> {
+    let fail = |reason: String| SplitError::Draw {
+        family: d.family.to_string(),
+        seed: d.seed,
+        reason,
+    };
+    let col = |n: &str| ride.column(n).ok_or_else(|| fail(format!("no column {n}")));
+    let t = col("t")?;
+    let (roll, cog, dist) = (col("roll_ref")?, col("roll_cog_ref")?, col("distance_ref")?);
+    let fixes = fixes_of(ride, d.family).map_err(fail)?;
     let km = dist.last().copied().unwrap_or(0.0) / 1000.0;
     let latency = d.config.sensors.gnss.latency;
     let params = preset(vehicle_preset(d.machine.class))

@@ -1,0 +1,373 @@
+//! Diagnostic of the GPS-only roll over population draws (issue 20): where
+//! the error of `bench gps --split` comes from, per family and receiver.
+//!
+//! ```text
+//! cargo run --release -p leanest-eval --example gps_population -- \
+//!     [--draws 20] [--families bicycle-descent,..] [--ocp] [--per-draw] \
+//!     [--sigma M] [--lambda M3] [--knot M] [--lead S]
+//! ```
+//!
+//! Only tune seeds are ridden: this tool is for deciding things. Per draw,
+//! RMSE in deg against the machine's `roll_ref` at the fix's stamp (the
+//! split bench's headline) unless said otherwise, over the fixes the
+//! pipeline keeps:
+//!
+//! - `steady` (and `ocp` with `--ocp`): the method as the bench runs it;
+//! - `spl.2/.35/.5`: the plain smoothing-spline baseline at that cut-off, Hz;
+//! - `path`: `atan(v^2 k / g)` from the estimate's speed and curvature
+//!   against the same from the truth's at the instant the fix describes
+//!   (stamp minus the drawn latency): the curvature and speed estimate's
+//!   own error, nothing of the rider or the receiver's delay;
+//! - `ideal`: the truth's `atan(v^2 k / g)` at the stamp against `roll_ref`:
+//!   what a perfect path fit with no lead scores, i.e. the rider's drawn
+//!   lead and smoothing (and the body lean's share);
+//! - `ideal-lat`: the same at the described instant: the receiver's
+//!   latency added (a perfect fit of the fixes as logged);
+//! - `best-d`: the shift `d` (s) that minimises the RMSE of the truth's
+//!   `atan(v^2 k / g)` at `stamp + d` against `roll_ref`: the lead a
+//!   perfect estimator would need (latency + rider lead, in effect).
+//!
+//! The truth is only read here, to measure; nothing of it reaches the
+//! estimate.
+
+use leanest_core::series::interp_clamped;
+use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
+use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
+use leanest_sim::population::{family, Draw, Split, FAMILIES};
+use leanest_track::baseline::spline_lean;
+use leanest_track::clothoid::{FitMethod, SmoothConfig};
+use leanest_track::plane::local_track;
+use leanest_track::steady::steady_roll;
+use leanest_track::vehicle::preset;
+
+type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
+
+struct Args {
+    draws: usize,
+    families: Vec<String>,
+    ocp: bool,
+    per_draw: bool,
+    smooth: SmoothConfig,
+    lead: f64,
+    dump: Option<(String, u64)>,
+    /// Extra settings to score the steady method with, each
+    /// `sigma,lambda,knot,lead` (printed as `v1`, `v2`, ..).
+    variants: Vec<(SmoothConfig, f64)>,
+}
+
+fn parse() -> Res<Args> {
+    let mut a = Args {
+        draws: 20,
+        families: FAMILIES
+            .iter()
+            .filter(|f| f.name.starts_with("bicycle-"))
+            .map(|f| f.name.to_string())
+            .collect(),
+        ocp: false,
+        per_draw: false,
+        smooth: SmoothConfig::default(),
+        lead: 0.0,
+        dump: None,
+        variants: Vec::new(),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        let mut val = || it.next().ok_or_else(|| format!("{k} needs a value"));
+        match k.as_str() {
+            "--draws" => a.draws = val()?.parse()?,
+            "--families" => a.families = val()?.split(',').map(String::from).collect(),
+            "--ocp" => a.ocp = true,
+            "--per-draw" => a.per_draw = true,
+            "--sigma" => a.smooth.sigma = val()?.parse()?,
+            "--lambda" => a.smooth.lambda = val()?.parse()?,
+            "--knot" => a.smooth.knot_spacing = val()?.parse()?,
+            "--lead" => a.lead = val()?.parse()?,
+            "--variant" => {
+                let v: Vec<f64> = val()?
+                    .split(',')
+                    .map(str::parse)
+                    .collect::<Result<_, _>>()?;
+                let [sigma, lambda, knot, lead] = v[..] else {
+                    return Err("--variant sigma,lambda,knot,lead".into());
+                };
+                let cfg = SmoothConfig {
+                    sigma,
+                    lambda,
+                    knot_spacing: knot,
+                    ..SmoothConfig::default()
+                };
+                a.variants.push((cfg, lead));
+            }
+            "--dump" => {
+                let v = val()?;
+                let (f, s) = v.split_once(':').ok_or("--dump FAMILY:SEED")?;
+                a.dump = Some((f.to_string(), s.parse()?));
+            }
+            other => return Err(format!("unknown argument {other}").into()),
+        }
+    }
+    Ok(a)
+}
+
+/// The columns of a draw's row, in print order.
+const COLS: [&str; 10] = [
+    "steady",
+    "ocp",
+    "spl.2",
+    "spl.35",
+    "spl.5",
+    "path",
+    "ideal",
+    "ideal-lat",
+    "best-d",
+    "km",
+];
+
+fn rmse(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len()).max(1);
+    (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n as f64)
+        .sqrt()
+        .to_degrees()
+}
+
+fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
+    let ride = d.simulate(RATE_HZ, &mut |_| ())?;
+    let col = |n: &str| ride.column(n).ok_or_else(|| format!("no column {n}"));
+    let (t, roll) = (col("t")?, col("roll_ref")?);
+    let (v_ref, k_ref) = (col("speed_ref")?, col("curvature_ref")?);
+    let dist = col("distance_ref")?;
+    let latency = d.config.sensors.gnss.latency;
+    let fixes = fixes_of(&ride, d.family)?;
+    let mut params = preset(vehicle_preset(d.machine.class)).ok_or("no preset")?;
+    params.lean_lead = args.lead;
+    let mut opts = GpsOptions {
+        method: GpsMethod::Steady,
+        params,
+        fit: FitMethod::Smooth(args.smooth),
+        ..GpsOptions::default()
+    };
+    let est = estimate(&fixes, &opts)?;
+    let ts: Vec<f64> = est.t.iter().map(|x| x + fixes.time_origin).collect();
+    let at = |c: &[f64], dt: f64| -> Vec<f64> {
+        ts.iter().map(|&x| interp_clamped(t, c, x + dt)).collect()
+    };
+    let truth = at(roll, 0.0);
+    let balance = |dt: f64| -> Vec<f64> {
+        at(v_ref, dt)
+            .iter()
+            .zip(at(k_ref, dt))
+            .map(|(v, k)| steady_roll(*v, k))
+            .collect()
+    };
+    if args.dump.is_some() {
+        // The fixes around the worst error, for a bug hunt (any seed).
+        let worst = (0..ts.len())
+            .max_by(|&a, &b| {
+                (est.roll[a] - truth[a])
+                    .abs()
+                    .total_cmp(&(est.roll[b] - truth[b]).abs())
+            })
+            .unwrap_or(0);
+        let pts = &local_track(&fixes).points;
+        let chord = |min: f64| {
+            let (mut len, mut last) = (0.0, pts[0]);
+            for p in pts {
+                let d = (p[0] - last[0]).hypot(p[1] - last[1]);
+                if d >= min {
+                    len += d;
+                    last = *p;
+                }
+            }
+            len
+        };
+        println!(
+            "truth {:.1} m, chords {:.1} / thinned 2 m {:.1} / 5 m {:.1} / 10 m {:.1}, fit s end {:.1}",
+            dist.last().unwrap_or(&0.0) - interp_clamped(t, dist, ts[0]),
+            chord(0.0),
+            chord(2.0),
+            chord(5.0),
+            chord(10.0),
+            est.s.last().unwrap_or(&0.0)
+        );
+        println!("i t s speed curvature roll_est roll_ref source lat lon");
+        for i in worst.saturating_sub(15)..(worst + 15).min(ts.len()) {
+            println!(
+                "{i} {:.2} {:.2} {:.2} {:.5} {:.1} {:.1} {} {:.7} {:.7}",
+                est.t[i],
+                est.s[i],
+                est.speed[i],
+                est.curvature[i],
+                est.roll[i].to_degrees(),
+                truth[i].to_degrees(),
+                est.source[i],
+                est.lat[i],
+                est.lon[i]
+            );
+        }
+    }
+    let ocp = if args.ocp {
+        opts.method = GpsMethod::Ocp;
+        rmse(&estimate(&fixes, &opts)?.roll, &truth)
+    } else {
+        f64::NAN
+    };
+    let local = local_track(&fixes);
+    let tf: Vec<f64> = fixes.records.iter().map(|r| r.t).collect();
+    let spl = |c: f64| rmse(&spline_lean(&tf, &local.points, c), &truth);
+    let path_est: Vec<f64> = est
+        .speed
+        .iter()
+        .zip(&est.curvature)
+        .map(|(v, k)| steady_roll(*v, *k))
+        .collect();
+    let mut best = (f64::INFINITY, 0.0);
+    for k in -10..=30 {
+        let dd = f64::from(k) * 0.05;
+        let r = rmse(&balance(dd), &truth);
+        if r < best.0 {
+            best = (r, dd);
+        }
+    }
+    let mut out = vec![
+        rmse(&est.roll, &truth),
+        ocp,
+        spl(0.2),
+        spl(0.35),
+        spl(0.5),
+        rmse(&path_est, &balance(-latency)),
+        rmse(&balance(0.0), &truth),
+        rmse(&balance(-latency), &truth),
+        best.1,
+        dist.last().copied().unwrap_or(0.0) / 1000.0,
+    ];
+    for (cfg, lead) in &args.variants {
+        opts.method = GpsMethod::Steady;
+        opts.fit = FitMethod::Smooth(*cfg);
+        opts.params.lean_lead = *lead;
+        out.push(rmse(&estimate(&fixes, &opts)?.roll, &truth));
+    }
+    Ok(out)
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.retain(|v| v.is_finite());
+    if x.is_empty() {
+        return f64::NAN;
+    }
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    if n % 2 == 1 {
+        x[n / 2]
+    } else {
+        0.5 * (x[n / 2 - 1] + x[n / 2])
+    }
+}
+
+fn p95(mut x: Vec<f64>) -> f64 {
+    x.retain(|v| v.is_finite());
+    if x.is_empty() {
+        return f64::NAN;
+    }
+    x.sort_by(f64::total_cmp);
+    x[((0.95 * x.len() as f64).ceil() as usize).clamp(1, x.len()) - 1]
+}
+
+fn main() -> Res<()> {
+    let args = parse()?;
+    let seeds = Split::Tune.seeds(args.draws);
+    let mut jobs = Vec::new();
+    if let Some((f, s)) = &args.dump {
+        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
+        let d = fam.draw(*s);
+        println!("{:?}", score(&d, &args)?);
+        return Ok(());
+    }
+    for f in &args.families {
+        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
+        for &s in &seeds {
+            jobs.push(fam.draw(s));
+        }
+    }
+    let results: Vec<(usize, Res<Vec<f64>>)> = std::thread::scope(|sc| {
+        let hs: Vec<_> = (0..2)
+            .map(|w| {
+                let (jobs, args) = (&jobs, &args);
+                sc.spawn(move || {
+                    (w..jobs.len())
+                        .step_by(2)
+                        .map(|i| (i, score(&jobs[i], args)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .flat_map(|h| h.join().unwrap_or_default())
+            .collect()
+    });
+    let mut rows: Vec<(String, &Draw, Vec<f64>)> = Vec::new();
+    for (i, r) in results {
+        let d = &jobs[i];
+        let g = &d.config.sensors.gnss;
+        let grade = format!(
+            "{} {}",
+            d.gnss.name(),
+            if g.doppler { "dop" } else { "pos" }
+        );
+        match r {
+            Ok(v) => rows.push((grade, d, v)),
+            Err(e) => eprintln!("{} {}: {e}", d.family, d.seed),
+        }
+    }
+    rows.sort_by_key(|r| (r.1.family, r.1.seed));
+    if args.per_draw {
+        println!("family seed grade lat lead smooth | {}", COLS.join(" "));
+        for (g, d, v) in &rows {
+            let c = &d.config;
+            let cells: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
+            println!(
+                "{} {} {g} {:.2} {:.2} {:.2} | {}",
+                d.family,
+                d.seed,
+                c.sensors.gnss.latency,
+                c.rider.lean_lead,
+                c.rider.lean_smoothing,
+                cells.join(" ")
+            );
+        }
+    }
+    let mut groups: Vec<String> = Vec::new();
+    for (g, d, _) in &rows {
+        for k in [
+            d.family.to_string(),
+            format!("{} {g}", d.family),
+            format!("all {g}"),
+        ] {
+            if !groups.contains(&k) {
+                groups.push(k);
+            }
+        }
+    }
+    groups.sort();
+    println!(
+        "median (p95) per group: {} v1..v{}",
+        COLS.join(" "),
+        args.variants.len()
+    );
+    for k in &groups {
+        let sel: Vec<&Vec<f64>> = rows
+            .iter()
+            .filter(|(g, d, _)| {
+                *k == d.family || *k == format!("{} {g}", d.family) || *k == format!("all {g}")
+            })
+            .map(|r| &r.2)
+            .collect();
+        let cells: Vec<String> = (0..sel.first().map_or(0, |v| v.len()))
+            .map(|c| {
+                let x: Vec<f64> = sel.iter().map(|v| v[c]).collect();
+                format!("{:.2}({:.2})", median(x.clone()), p95(x))
+            })
+            .collect();
+        println!("{k:40} n={:2} {}", sel.len(), cells.join(" "));
+    }
+    Ok(())
+}
