@@ -41,12 +41,33 @@ pub const VEHICLES: &[&str] = &[
     "motorcycle-track",
 ];
 
+/// The lean lead of the bicycle presets, s: how far ahead of a fix's
+/// time stamp the path is read ([`Params::lean_lead`]). Not the rider's
+/// lead alone: a fix is stamped after the instant it describes by the
+/// receiver's latency (0.05-1.0 s across bike computers, phones and
+/// loggers, docs/populations.md) and a bike computer's own position
+/// filter lags further, so a GPS-only user who knows neither gets the
+/// population's typical rider lead (0-0.3 s) plus its typical delay.
+/// `--lean-lead` replaces it with a measured one (`estimate gps
+/// --reference imu` measures lead and latency on a ride with an IMU).
+// Tuned: `cargo run --release -p leanest-eval --example gps_population --
+// --variant ...` (tune seeds 1000-1019, bicycle families, steady): at 0,
+// 0.2, 0.3, 0.4, 0.6 s the 1 Hz Doppler bike computers' median RMSE fell
+// 6.50 / 5.20 / 4.62 / 4.12 / 3.60 deg (criterium) while the 10 Hz
+// loggers' rose above 0.3 s (2.77 / 2.54 / 2.41 / 2.82 / 3.79 deg); 0.4 s
+// is the best of the 1 Hz receivers taken together (the target).
+pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
+
 /// The road bike of Zignoli 2025: every parameter the paper's
-/// ([`Params::default`]), thin-disc tyres (a 25 mm tyre's 12.5 mm
+/// ([`Params::default`]) but the lean lead ([`BICYCLE_LEAN_LEAD`]),
+/// thin-disc tyres (a 25 mm tyre's 12.5 mm
 /// cross-section adds 0.47 deg at 40 deg of lean, a tenth of the
 /// method's error) and a 2 m/s walking pace.
 pub fn road_bike() -> Params {
-    Params::default()
+    Params {
+        lean_lead: BICYCLE_LEAN_LEAD,
+        ..Params::default()
+    }
 }
 
 /// A mountain bike: 76 kg rider and a 13 kg full-suspension bike; the
@@ -66,7 +87,7 @@ pub fn mtb() -> Params {
             min_speed: 1.5,
             ..SegmentSettings::default()
         },
-        ..Params::default()
+        ..road_bike()
     }
 }
 
@@ -85,7 +106,7 @@ pub fn city_bike() -> Params {
         power_max: 600.0,
         acc_lat_max: 0.8 * 9.81,
         tyre_radius: 0.02,
-        ..Params::default()
+        ..road_bike()
     }
 }
 
@@ -222,7 +243,11 @@ mod tests {
             let p = preset(name).expect(name);
             p.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
         }
-        assert_eq!(preset("road-bike"), Some(Params::default()));
+        let road = preset("road-bike").map(|p| Params {
+            lean_lead: 0.0,
+            ..p
+        });
+        assert_eq!(road, Some(Params::default()));
         assert!(preset("tricycle").is_none());
     }
 

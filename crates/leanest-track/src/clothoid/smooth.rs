@@ -57,11 +57,20 @@ pub struct SmoothConfig {
 
 impl Default for SmoothConfig {
     fn default() -> Self {
-        // λ and h chosen on the simulated criterium (tests/clothoid_sim.rs).
+        // h chosen on the simulated criterium (tests/clothoid_sim.rs).
         SmoothConfig {
             knot_spacing: 10.0,
             sigma: 1.5,
-            lambda: 1.0e3,
+            // Tuned: `cargo run --release -p leanest-eval --example
+            // gps_population -- --variant ...` (tune seeds 1000-1019,
+            // bicycle families, steady, positions-only receivers): at
+            // 1e3 / 4e3 / 1.6e4 / 6.4e4 the 1 Hz phones' median RMSE was
+            // 7.14 / 5.62 / 5.43 / 6.06 deg, the 10 Hz loggers' 3.30 /
+            // 3.84 / 4.50 / 5.31 (their sigma is already widened per
+            // second, `ocp::pipeline::per_second`), the bike computers'
+            // (which smooth their own fixes) 8.39 / 8.16 / 8.15 / 8.44 on
+            // the descent.
+            lambda: 4.0e3,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,

@@ -1,5 +1,6 @@
 //! `bench gps --split`: the GPS-only roll (`ocp`, the default, and
-//! `steady`) on each family's draws (default: the bicycle families),
+//! `steady`, beside the plain smoothing-spline baseline `spline`,
+//! [`SPLINE_CUTOFF_HZ`]) on each family's draws (default: the bicycle families),
 //! exactly as `estimate gps` runs on the draw's fixes: the Doppler course
 //! fit when the drawn receiver logs course and speed, else the position
 //! fit; the default course-fit settings (no antenna mount, the default
@@ -30,7 +31,9 @@ use std::time::Instant;
 use leanest_pipeline::gps::{estimate, GpsOptions};
 use leanest_sim::population::{family, Draw, MachineClass, FAMILIES};
 use leanest_sim::ride::SimulatedRide;
+use leanest_track::baseline::spline_lean;
 use leanest_track::ocp::pipeline::GpsMethod;
+use leanest_track::plane::local_track;
 use leanest_track::ride::{Ride, RideRecord};
 use leanest_track::vehicle::preset;
 
@@ -56,6 +59,14 @@ pub fn vehicle_preset(class: MachineClass) -> &'static str {
 /// The methods run.
 pub const METHODS: [(&str, GpsMethod); 2] =
     [("ocp", GpsMethod::Ocp), ("steady", GpsMethod::Steady)];
+
+/// Cut-off of the plain smoothing-spline baseline ([`spline_lean`],
+/// scored as method `spline`), Hz.
+// Tuned: `cargo run --release -p leanest-eval --example gps_population`
+// (tune seeds 1000-1019, the bicycle families): median RMSE 5.46 / 5.28 /
+// 5.29 deg (criterium) at 0.2 / 0.35 / 0.5 Hz, 5.00 / 4.86 / 4.95
+// (descent), 5.54 / 5.37 / 5.46 (mountain).
+pub const SPLINE_CUTOFF_HZ: f64 = 0.35;
 
 /// The metrics, in table order.
 pub fn metrics() -> Vec<Metric> {
@@ -122,7 +133,7 @@ pub fn fixes_of(ride: &SimulatedRide, name: &str) -> Result<Ride, String> {
     Ride::from_records(name, raw, vec![]).map_err(|e| e.to_string())
 }
 
-/// Score both methods on one simulated draw.
+/// Score both methods and the spline baseline on one simulated draw.
 fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitError> {
     let fail = |reason: String| SplitError::Draw {
         family: d.family.to_string(),
@@ -139,30 +150,18 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
         .ok_or_else(|| fail("unknown vehicle preset".into()))?;
     let what = describe(d);
     let mut out = Vec::new();
-    for (name, method) in METHODS {
-        let opts = GpsOptions {
-            method,
-            params,
-            ..GpsOptions::default()
-        };
-        let clock = Instant::now();
-        let est = estimate(&fixes, &opts).map_err(|e| fail(format!("{name}: {e}")))?;
-        let secs = clock.elapsed().as_secs_f64();
+    let score = |name: &str, e: &[f64], ts: &[f64], secs: f64, fixes_n: usize| {
         // Each estimate row at its log time; the truth there and at the
         // instant the fix describes.
-        let (mut e, mut r_stamp, mut r_desc, mut r_cog) = (vec![], vec![], vec![], vec![]);
-        for (k, &te) in est.t.iter().enumerate() {
-            let ts = te + fixes.time_origin;
-            e.push(est.roll[k]);
-            r_stamp.push(interp_clamped(t, roll, ts));
-            r_desc.push(interp_clamped(t, roll, ts - latency));
-            r_cog.push(interp_clamped(t, cog, ts));
-        }
+        let at = |c: &[f64], dt: f64| -> Vec<f64> {
+            ts.iter().map(|&x| interp_clamped(t, c, x + dt)).collect()
+        };
+        let (r_stamp, r_desc, r_cog) = (at(roll, 0.0), at(roll, -latency), at(cog, 0.0));
         let none = || fail(format!("{name}: no fix scored"));
-        let (rmse, peak) = rmse_peak(&e, &r_stamp).ok_or_else(none)?;
-        let (desc, _) = rmse_peak(&e, &r_desc).ok_or_else(none)?;
-        let (cog_rmse, _) = rmse_peak(&e, &r_cog).ok_or_else(none)?;
-        out.push(DrawScore {
+        let (rmse, peak) = rmse_peak(e, &r_stamp).ok_or_else(none)?;
+        let (desc, _) = rmse_peak(e, &r_desc).ok_or_else(none)?;
+        let (cog_rmse, _) = rmse_peak(e, &r_cog).ok_or_else(none)?;
+        Ok::<_, SplitError>(DrawScore {
             family: d.family.to_string(),
             seed: d.seed,
             draw: what.clone(),
@@ -178,11 +177,31 @@ fn score_ride(ride: &SimulatedRide, d: &Draw) -> Result<Vec<DrawScore>, SplitErr
                     "doppler".into(),
                     f64::from(u8::from(d.config.sensors.gnss.doppler)),
                 ),
-                ("fixes".into(), est.t.len() as f64),
+                ("fixes".into(), fixes_n as f64),
                 ("km".into(), km),
             ],
-        });
+        })
+    };
+    for (name, method) in METHODS {
+        let opts = GpsOptions {
+            method,
+            params,
+            ..GpsOptions::default()
+        };
+        let clock = Instant::now();
+        let est = estimate(&fixes, &opts).map_err(|e| fail(format!("{name}: {e}")))?;
+        let secs = clock.elapsed().as_secs_f64();
+        let ts: Vec<f64> = est.t.iter().map(|x| x + fixes.time_origin).collect();
+        out.push(score(name, &est.roll, &ts, secs, est.t.len())?);
     }
+    // The plain baseline a user would write: the fixes smoothed against
+    // time, differentiated twice, `atan(a_lat / g)`.
+    let clock = Instant::now();
+    let tf: Vec<f64> = fixes.records.iter().map(|r| r.t).collect();
+    let lean = spline_lean(&tf, &local_track(&fixes).points, SPLINE_CUTOFF_HZ);
+    let secs = clock.elapsed().as_secs_f64();
+    let ts: Vec<f64> = tf.iter().map(|x| x + fixes.time_origin).collect();
+    out.push(score("spline", &lean, &ts, secs, tf.len())?);
     Ok(out)
 }
 
@@ -238,7 +257,7 @@ pub fn run(
         split: opts.split.name().into(),
         seeds,
         notes: vec![
-            "Every method as `estimate gps --vehicle PRESET` runs it on the draw's fixes (PRESET from the machine class: road-bike, mtb, motorcycle); no lean lead, smoothing, antenna mount or latency is told; the Doppler course fit when the receiver logs course, else the position fit.".into(),
+            "Every method as `estimate gps --vehicle PRESET` runs it on the draw's fixes (PRESET from the machine class: road-bike, mtb, motorcycle); no lean lead, smoothing, antenna mount or latency is told; the Doppler course fit when the receiver logs course, else the position fit. `spline`: the plain baseline, the fixes smoothed against time (quintic smoothing spline, cut-off 0.35 Hz), differentiated twice, atan(a_lat / g).".into(),
             "Scored at every fix the pipeline keeps (standing fixes included, roll 0), against the machine's `roll_ref` at the fix's time stamp unless the table says otherwise. `FAMILY 1 Hz`: that family's draws with a 1 Hz receiver (bike computer or phone), split into those that log Doppler course and speed (`Doppler`) and those that log positions only (`positions`). `n`: draws in the group.".into(),
         ],
         metrics,
