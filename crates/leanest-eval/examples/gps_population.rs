@@ -190,7 +190,8 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
             est.s.last().unwrap_or(&0.0)
         );
         println!("i t s speed curvature roll_est roll_ref source lat lon");
-        for i in worst.saturating_sub(15)..(worst + 15).min(ts.len()) {
+        let (a, b) = (worst.saturating_sub(15), (worst + 15).min(ts.len()));
+        for (i, tr) in truth.iter().enumerate().take(b).skip(a) {
             println!(
                 "{i} {:.2} {:.2} {:.2} {:.5} {:.1} {:.1} {} {:.7} {:.7}",
                 est.t[i],
