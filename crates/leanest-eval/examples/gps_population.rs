@@ -199,7 +199,7 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
                 est.speed[i],
                 est.curvature[i],
                 est.roll[i].to_degrees(),
-                truth[i].to_degrees(),
+                tr.to_degrees(),
                 est.source[i],
                 est.lat[i],
                 est.lon[i]
