@@ -10,7 +10,10 @@
 //!
 //! All share the zero-offset calibration on the opening straight and the
 //! absolute-roll source of [`crate::observer::roll_source`]. The gains are
-//! set from physical bounds in [`Tuning`].
+//! set from physical bounds in [`Tuning`]. The three sliding-mode cascades
+//! get their drive torque through the online [`TorqueCalibration`] against
+//! the accelerometer (unknown payload and torque offset, found from the
+//! data) unless [`Tuning::torque_cal`] is `None`.
 
 use super::accel::AccelSlope;
 use super::bank::{static_bank, BankEstimator};
@@ -21,6 +24,7 @@ use super::model::{CarModel, CarSample};
 use super::roll_source::{AbsoluteRoll, StraightZero};
 use super::slope::{SlopeCascade, SlopeEstimate};
 use super::super_twisting::SuperTwisting;
+use super::torque_cal::{TorqueCalTuning, TorqueCalibration};
 use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
 
 /// Which estimator to run.
@@ -95,6 +99,9 @@ pub struct Tuning {
     pub cal_time: f64,
     /// Kalman noise settings.
     pub kalman: KalmanTuning,
+    /// Online torque gain and offset against the accelerometer for the
+    /// sliding-mode cascades (`None`: the raw torque, as the paper).
+    pub torque_cal: Option<TorqueCalTuning>,
 }
 
 impl Default for Tuning {
@@ -120,6 +127,7 @@ impl Default for Tuning {
             accel_fc: 0.5,
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
+            torque_cal: Some(TorqueCalTuning::default()),
         }
     }
 }
@@ -180,7 +188,9 @@ pub struct CarObserver {
     zero: StraightZero,
     roll: AbsoluteRoll,
     inner: Inner,
+    cal: Option<TorqueCalibration>,
     slope: f64,
+    speed: f64,
 }
 
 impl CarObserver {
@@ -223,12 +233,22 @@ impl CarObserver {
                 f64::INFINITY,
             ),
         };
+        let sliding = matches!(
+            method,
+            CarMethod::Smo | CarMethod::SuperTwisting | CarMethod::Levant
+        );
+        let cal = tuning
+            .torque_cal
+            .filter(|_| sliding)
+            .map(|t| TorqueCalibration::new(model, t));
         CarObserver {
             model,
             zero: StraightZero::new(tuning.cal_time),
             roll: AbsoluteRoll::new(tuning.roll_fc),
             inner,
+            cal,
             slope: 0.0,
+            speed: f64::NAN,
         }
     }
 
@@ -251,7 +271,11 @@ impl CarObserver {
     pub fn update(&mut self, s: &CarSample, dt: f64) -> CarEstimate {
         let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
         let re = self.model.wheel_radius;
-        let (w, tq) = (s.wheel_speed, s.drive_torque);
+        let w = s.wheel_speed;
+        let tq = match &self.cal {
+            Some(c) if self.speed.is_finite() => c.corrected(s.drive_torque, self.speed),
+            _ => s.drive_torque,
+        };
         let sliding = |e: SlopeEstimate| (e.slope, e.speed, e.accel, e.fx, e.valid, e.status);
         let (slope, speed, accel, fx, valid, status) = match &mut self.inner {
             Inner::Smo(c, _) => sliding(c.update(w, tq, dt)),
@@ -304,6 +328,14 @@ impl CarObserver {
             }
         };
         self.slope = slope;
+        self.speed = speed;
+        if let Some(c) = &mut self.cal {
+            // Only where the force balance holds (wheels rolling, not
+            // locked or spinning) and the accelerometer's zero is known.
+            if self.zero.is_done() && valid && status == WheelStatus::Ok {
+                c.learn(s.drive_torque, ax, speed, accel, dt);
+            }
+        }
         let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
         let bank = match &mut self.inner {
             Inner::Smo(_, b) => b.update(phi, ay, dt).bank,

@@ -12,6 +12,8 @@
 //! * [`slope`]: the three-step slope cascade.
 //! * [`roll_source`]: where the absolute roll the bank estimator needs comes
 //!   from (made explicit: roll-rate gyro HF + lateral kinematics LF).
+//! * [`torque_cal`]: the drive torque's gain and offset learnt online
+//!   against the accelerometer (unknown payload, torque offset).
 //! * [`bank`]: the two-step bank estimator.
 //! * [`accel`], [`kalman`]: slope baselines (accelerometer inclinometer,
 //!   Lingman & Schmidtbauer Kalman filter for slope and mass).
@@ -34,6 +36,7 @@ pub mod model;
 pub mod roll_source;
 pub mod slope;
 pub mod super_twisting;
+pub mod torque_cal;
 pub mod wheels;
 
 #[cfg(test)]
@@ -51,4 +54,5 @@ pub use model::{CarModel, CarSample};
 pub use roll_source::{AbsoluteRoll, StraightZero};
 pub use slope::{SlopeCascade, SlopeEstimate};
 pub use super_twisting::SuperTwisting;
+pub use torque_cal::{TorqueCalTuning, TorqueCalibration};
 pub use wheels::{WheelCheck, WheelLimits, WheelMonitor, WheelStatus};

@@ -1,0 +1,179 @@
+//! Online calibration of the drive-torque channel against the longitudinal
+//! accelerometer: a torque offset and a gain (which also absorbs the
+//! unknown payload), found from the data, without a level straight.
+//!
+//! **Why.** The torque-based slope reads every error of the longitudinal
+//! force balance as slope. With the preset's mass `M` but a true mass
+//! `M' = M + p` and a torque channel `T = (1 + s) T_true + b`, the slope
+//! ratio of [`crate::observer::slope`] is off by
+//! `(p/M - s) (sin sigma + Crr + vx'/g) - b / (Re M g)`: on a 10 % grade a
+//! 150 kg payload in a 1400 kg car is 0.6 deg, a 12 N m offset 0.17 deg
+//! (measured on `tune`, `examples/car_decompose.rs`: the payload is most of
+//! the levant error on hills and mixed roads, the torque channel on banked
+//! ones).
+//!
+//! **Measurement equation.** An accelerometer on the body reads the specific
+//! force, i.e. every force but gravity per unit mass. Body equation
+//! `M' vx' = Fx - D - M' g (sin sigma + Crr cos sigma)` and summed wheel
+//! equation `Fx = (T_true - 4 Jw omega') / Re` give
+//!
+//! ```text
+//! acc_x = vx' + g sin sigma = (T_true/Re - D(v) - k vx') / M' - g Crr cos sigma,   k = 4 Jw / Re^2
+//! ```
+//!
+//! The slope cancels: the accelerometer and the torque agree about the
+//! force balance whatever the road does. With the nominal regressor
+//! `x = (T/Re - D(v)) / M` (m/s^2, the specific force the preset predicts
+//! from the measured torque) and the measurement
+//! `y = acc_x + (k/M) vx' + g Crr` (`vx'` from the slope cascade; `cos sigma
+//! = 1` costs `Crr sigma^2 / 2`, 7e-5 m/s^2 at 12 %):
+//!
+//! ```text
+//! y = a x + c + n,      a = M / ((1 + s) M'),   c = -a b / (Re M)
+//! a' = w_a,  c' = w_c                           (slow random walks)
+//! ```
+//!
+//! a linear Kalman filter on `theta = [a, c]` with `H = [x, 1]`, prior
+//! `a = 1`, `c = 0`.
+//!
+//! **Observability.** The information about `theta` over a stretch is
+//! `sum H^T H / R = sum [x^2 x; x 1] / R`, singular only if `x` is
+//! constant throughout: `a` and `c` separate as soon as the tractive force
+//! varies (a grade change, a speed change). On a stretch of constant force
+//! only `a x + c` at that `x` is observed, which is exactly what the slope
+//! needs there. The accelerometer's own zero must be known: it comes from
+//! [`crate::observer::roll_source::StraightZero`] as for every other method,
+//! and an accelerometer bias left in it goes into `c` (`b_a / g` of slope,
+//! as for the accelerometer baseline). A torque offset and an accelerometer
+//! bias are indistinguishable from these two sensors (both constant).
+//!
+//! **Use.** The cascade is then given the torque that makes its nominal
+//! model predict the calibrated specific force,
+//! `T_eff = Re (M (a x + c) + D(v))`, so its `u` carries the corrected
+//! drive and its slope state only the slope. This keeps the torque's high
+//! frequencies (no accelerometer noise, no suspension pitch in transients)
+//! and takes the accelerometer's low frequencies.
+
+use super::model::CarModel;
+
+/// Noise settings of the [`TorqueCalibration`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueCalTuning {
+    /// Measurement noise of `y - a x - c` per sample, m/s^2 (1 sigma):
+    /// sensor noise plus the unmodelled (tyre slip, driveline) per sample.
+    pub r: f64,
+    /// Random walk of the gain `a`, 1/sqrt(s).
+    pub q_gain: f64,
+    /// Random walk of the offset `c`, m/s^2/sqrt(s).
+    pub q_offset: f64,
+    /// Prior 1 sigma of the gain (payload to ~25 % of the mass, 2 % scale).
+    pub gain_sigma: f64,
+    /// Prior 1 sigma of the offset, m/s^2 (20 N m on a 1200 kg car
+    /// through 0.3 m is 0.055 m/s^2).
+    pub offset_sigma: f64,
+}
+
+impl Default for TorqueCalTuning {
+    fn default() -> Self {
+        TorqueCalTuning {
+            r: 0.1,
+            q_gain: 1e-3,
+            q_offset: 5e-4,
+            gain_sigma: 0.25,
+            offset_sigma: 0.1,
+        }
+    }
+}
+
+/// Torque gain and offset from the accelerometer (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueCalibration {
+    model: CarModel,
+    tuning: TorqueCalTuning,
+    theta: [f64; 2],
+    p: [[f64; 2]; 2],
+}
+
+impl TorqueCalibration {
+    /// Calibration for `model` (its mass is the nominal `M`) with `tuning`.
+    pub fn new(model: CarModel, tuning: TorqueCalTuning) -> Self {
+        let (sa, sc) = (tuning.gain_sigma, tuning.offset_sigma);
+        TorqueCalibration {
+            model,
+            tuning,
+            theta: [1.0, 0.0],
+            p: [[sa * sa, 0.0], [0.0, sc * sc]],
+        }
+    }
+
+    /// The gain `a` and offset `c` (m/s^2) found so far.
+    pub fn params(&self) -> (f64, f64) {
+        (self.theta[0], self.theta[1])
+    }
+
+    /// The regressor `x = (T/Re - D(v)) / M`, m/s^2.
+    fn regressor(&self, torque: f64, speed: f64) -> f64 {
+        let m = &self.model;
+        (torque / m.wheel_radius - m.drag(speed)) / m.mass
+    }
+
+    /// Learn from one sample: torque `torque` (N m), calibrated `acc_x`
+    /// (m/s^2), speed (m/s) and the cascade's `accel` `vx'` (m/s^2),
+    /// `dt` s after the previous one. Non-finite inputs only let the random
+    /// walks grow.
+    pub fn learn(&mut self, torque: f64, acc_x: f64, speed: f64, accel: f64, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        let t = &self.tuning;
+        let h = dt.min(0.1);
+        self.p[0][0] += t.q_gain * t.q_gain * h;
+        self.p[1][1] += t.q_offset * t.q_offset * h;
+        let x = self.regressor(torque, speed);
+        let m = &self.model;
+        let k = 4.0 * m.wheel_inertia / (m.wheel_radius * m.wheel_radius);
+        let y = acc_x + k / m.mass * accel + m.rolling_resistance * crate::G;
+        if !(x.is_finite() && y.is_finite()) {
+            return;
+        }
+        let hv = [x, 1.0];
+        let ph = [
+            self.p[0][0] * hv[0] + self.p[0][1],
+            self.p[1][0] * hv[0] + self.p[1][1],
+        ];
+        let s = hv[0] * ph[0] + ph[1] + t.r * t.r;
+        if !(s.is_finite() && s > 0.0) {
+            return;
+        }
+        let innov = y - (self.theta[0] * x + self.theta[1]);
+        let kg = [ph[0] / s, ph[1] / s];
+        let (th, p) = (self.theta, self.p);
+        for i in 0..2 {
+            self.theta[i] += kg[i] * innov;
+            for j in 0..2 {
+                // P - K (H P), with H P = ph^T (P symmetric).
+                self.p[i][j] -= kg[i] * ph[j];
+            }
+        }
+        let sym = 0.5 * (self.p[0][1] + self.p[1][0]);
+        self.p[0][1] = sym;
+        self.p[1][0] = sym;
+        if !self.theta.iter().all(|v| v.is_finite()) || self.p[0][0] < 0.0 || self.p[1][1] < 0.0 {
+            (self.theta, self.p) = (th, p);
+        }
+    }
+
+    /// The torque that makes the nominal model predict the calibrated
+    /// specific force, `T_eff = Re (M (a x + c) + D(v))`, N m.
+    pub fn corrected(&self, torque: f64, speed: f64) -> f64 {
+        let m = &self.model;
+        let x = self.regressor(torque, speed);
+        let f = m.mass * (self.theta[0] * x + self.theta[1]) + m.drag(speed);
+        let te = m.wheel_radius * f;
+        if te.is_finite() {
+            te
+        } else {
+            torque
+        }
+    }
+}

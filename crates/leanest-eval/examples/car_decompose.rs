@@ -1,0 +1,129 @@
+//! What dominates the car slope error, measured on the `tune` half (issue
+//! 20): each draw is scored as the bench scores it, then again with one
+//! error source removed at a time, so the drop is that source's share.
+//!
+//! ```sh
+//! cargo run --release -p leanest-eval --example car_decompose -- [DRAWS] [METHOD]
+//! ```
+//!
+//! Variants (diagnostic only: the truth is handed over here to *measure*,
+//! never to an estimator's default):
+//! * `as drawn`: the bench's case (preset model, drawn payload unknown);
+//! * `mass known`: the model is given the drawn payload;
+//! * `torque exact`: the drive-torque channel without offset and scale error;
+//! * `both`: mass known and torque exact (what is left: transients, tyre slip,
+//!   sensor noise; drag and rolling resistance are not drawn, so their error
+//!   is zero by construction).
+//!
+//! * `calibrated`: as drawn, with the online torque calibration
+//!   ([`leanest_core::observer::TorqueCalibration`], the default); the
+//!   four variants above run without it (`torque_cal: None`).
+//!
+//! Prints the median over each family's draws of the slope RMSE and of the
+//! mean slope error (the bias), deg.
+
+use leanest_core::observer::{CarMethod, Tuning};
+use leanest_eval::bench::car::SCORE_FROM;
+use leanest_pipeline::car::run_observer;
+use leanest_sim::ride::SimulatedRide;
+use leanest_sim::car::CarParams;
+use leanest_sim::population::{CarDraw, Split, CAR_FAMILIES};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// `(rmse, bias)` in deg for each variant of one draw.
+fn one(d: &CarDraw, method: CarMethod) -> Vec<(f64, f64)> {
+    let nominal = CarParams::preset(d.preset).expect("preset").model();
+    let truth = d.config.vehicle.model();
+    let mut exact = d.clone();
+    exact.config.sensors.torque.bias_max = 0.0;
+    exact.config.sensors.torque.scale_max = 0.0;
+    let ride = d.simulate(100.0, &mut |_| ()).expect("sim");
+    let ride_exact = exact.simulate(100.0, &mut |_| ()).expect("sim");
+    let cal = Tuning::default();
+    let raw = Tuning {
+        torque_cal: None,
+        ..cal
+    };
+    let mut out = Vec::new();
+    for (r, m) in [
+        (&ride, nominal),
+        (&ride, truth),
+        (&ride_exact, nominal),
+        (&ride_exact, truth),
+    ] {
+        out.push(err(r, m, method, raw));
+    }
+    out.push(err(&ride, nominal, CarMethod::Accel, raw));
+    out.push(err(&ride, nominal, method, cal));
+    out.push(err(&ride_exact, truth, method, cal));
+    out
+}
+
+/// Slope `(rmse, mean error)`, deg, after [`SCORE_FROM`].
+fn err(
+    r: &SimulatedRide,
+    m: leanest_core::observer::CarModel,
+    method: CarMethod,
+    t: Tuning,
+) -> (f64, f64) {
+    let get = |n: &str| r.column(n);
+    let tr = run_observer(&get, m, method, t, false).expect("run");
+    let truth = r.column("slope_ref").expect("slope_ref");
+    let from = tr.t.partition_point(|&x| x < SCORE_FROM);
+    let e: Vec<f64> = tr.slope[from..]
+        .iter()
+        .zip(&truth[from..])
+        .map(|(a, b)| (a - b).to_degrees())
+        .collect();
+    let n = e.len().max(1) as f64;
+    let mean = e.iter().sum::<f64>() / n;
+    let rms = (e.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+    (rms, mean)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let n: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20);
+    let method = args
+        .get(1)
+        .and_then(|m| CarMethod::from_name(m))
+        .unwrap_or(CarMethod::Levant);
+    let labels = [
+        "as drawn",
+        "mass known",
+        "torque exact",
+        "both",
+        "accel (as drawn)",
+        "calibrated",
+        "calibrated, both",
+    ];
+    for fam in CAR_FAMILIES {
+        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
+        let res: Vec<Vec<(f64, f64)>> = std::thread::scope(|sc| {
+            let half = draws.len().div_ceil(2);
+            let hs: Vec<_> = draws
+                .chunks(half.max(1))
+                .map(|c| sc.spawn(move || c.iter().map(|d| one(d, method)).collect::<Vec<_>>()))
+                .collect();
+            hs.into_iter().flat_map(|h| h.join().expect("thread")).collect()
+        });
+        println!("{} ({} draws, {}):", fam.name, res.len(), method.name());
+        for (i, l) in labels.iter().enumerate() {
+            let rm = median(res.iter().map(|r| r[i].0).collect());
+            let bm = median(res.iter().map(|r| r[i].1.abs()).collect());
+            println!("  {l:<18} slope RMSE {rm:.3}  |bias| {bm:.3}");
+        }
+    }
+}
