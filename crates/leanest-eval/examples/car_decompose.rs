@@ -4,7 +4,12 @@
 //!
 //! ```sh
 //! cargo run --release -p leanest-eval --example car_decompose -- [DRAWS] [METHOD]
+//! cargo run --release -p leanest-eval --example car_decompose -- sweep DRAWS METHOD F1 F2 ..
 //! ```
+//!
+//! `sweep` scores the default (calibrated) method with `slope_accel` times
+//! each factor instead (median / p95 of the slope RMSE per family); `kx`
+//! (same arguments) with each value as the tyres' `slip_stiffness`.
 //!
 //! Variants (diagnostic only: the truth is handed over here to *measure*,
 //! never to an estimator's default):
@@ -93,8 +98,68 @@ fn err(
     (rms, mean)
 }
 
+/// `sweep`: the calibrated method's slope RMSE median / p95 per family at
+/// `slope_accel` times each factor (the Levant gain), on tune.
+fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
+    let d = Tuning::default();
+    for fam in CAR_FAMILIES {
+        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
+        let one = |dr: &CarDraw| -> Vec<f64> {
+            let m = CarParams::preset(dr.preset).expect("preset").model();
+            let ride = dr.simulate(100.0, &mut |_| ()).expect("sim");
+            factors
+                .iter()
+                .map(|f| {
+                    let t = if what == "kx" {
+                        Tuning {
+                            slip_stiffness: *f,
+                            ..d
+                        }
+                    } else {
+                        Tuning {
+                            slope_accel: f * d.slope_accel,
+                            ..d
+                        }
+                    };
+                    err(&ride, m, method, t).0
+                })
+                .collect()
+        };
+        let res: Vec<Vec<f64>> = std::thread::scope(|sc| {
+            let half = draws.len().div_ceil(2).max(1);
+            let hs: Vec<_> = draws
+                .chunks(half)
+                .map(|c| sc.spawn(move || c.iter().map(one).collect::<Vec<_>>()))
+                .collect();
+            hs.into_iter().flat_map(|h| h.join().expect("thread")).collect()
+        });
+        let mut line = format!("{:<11}", fam.name);
+        for (i, f) in factors.iter().enumerate() {
+            let mut v: Vec<f64> = res.iter().map(|r| r[i]).collect();
+            v.sort_by(|a, b| a.total_cmp(b));
+            let p95 = v[(0.95 * v.len() as f64).ceil() as usize - 1];
+            line += &format!(" x{f}: {:.3} / {:.3} |", median(v), p95);
+        }
+        println!("{line}");
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let what = args.first().cloned().unwrap_or_default();
+    if what == "sweep" || what == "kx" {
+        let n = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20);
+        let method = args
+            .get(2)
+            .and_then(|m| CarMethod::from_name(m))
+            .unwrap_or(CarMethod::Levant);
+        let f: Vec<f64> = args[3.min(args.len())..]
+            .iter()
+            .filter_map(|a| a.parse().ok())
+            .collect();
+        sweep(n, method, if f.is_empty() { &[1.0, 2.0, 4.0] } else { &f }, &what);
+        return;
+    }
     let n: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20);
     let method = args
         .get(1)

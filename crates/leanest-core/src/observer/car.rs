@@ -102,6 +102,19 @@ pub struct Tuning {
     /// Online torque gain and offset against the accelerometer for the
     /// sliding-mode cascades (`None`: the raw torque, as the paper).
     pub torque_cal: Option<TorqueCalTuning>,
+    /// Longitudinal slip stiffness of the tyres per unit load, `Kx =
+    /// dFx/dk / Fz`, for the sliding-mode cascades' slip correction (0:
+    /// none). A driving or braking wheel turns faster or slower than the
+    /// car, `omega Re = v (1 + k)`, and `k` follows the force: the slope
+    /// read from the wheel speed's derivative is off by `v k' / g` while
+    /// the force changes (measured on `tune` with ideal sensors and the
+    /// true mass, `car-hills` seed 1000: 0.21 deg RMSE from wheel speeds,
+    /// 0.12 from the true speed). With load shares equal to the force
+    /// shares every wheel has `k = Fx / (Kx M g)`; with the drive on one
+    /// axle carrying a share `f` of the load the mean over the four wheels
+    /// is `Fx / (2 f Kx M g)`, the same at `f = 1/2`. So
+    /// `v = Re omega / (1 + Fx / (Kx M g))` with `Fx = T_eff / Re`.
+    pub slip_stiffness: f64,
 }
 
 impl Default for Tuning {
@@ -128,6 +141,11 @@ impl Default for Tuning {
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
             torque_cal: Some(TorqueCalTuning::default()),
+            // A typical passenger-car tyre, CommonRoad's `p_kx1` = 22.3
+            // (Pacejka fits of road tyres span about 15-30): population
+            // typical, not the drawn car's. The simulator gives every
+            // car this tyre, so on its rides the value is exact and flatters.
+            slip_stiffness: 22.3,
         }
     }
 }
@@ -191,6 +209,7 @@ pub struct CarObserver {
     cal: Option<TorqueCalibration>,
     slope: f64,
     speed: f64,
+    slip_stiffness: f64,
 }
 
 impl CarObserver {
@@ -249,6 +268,11 @@ impl CarObserver {
             cal,
             slope: 0.0,
             speed: f64::NAN,
+            slip_stiffness: if sliding && tuning.slip_stiffness.is_finite() {
+                tuning.slip_stiffness.max(0.0)
+            } else {
+                0.0
+            },
         }
     }
 
@@ -267,15 +291,30 @@ impl CarObserver {
         self
     }
 
+    /// Wheel speeds with the tyres' slip taken out, `omega / (1 + k)`,
+    /// `k = (T / Re) / (Kx M g)` clamped to +-5 % (the linear tyre; a
+    /// larger slip is the wheel monitor's lock or spin). See
+    /// [`Tuning::slip_stiffness`].
+    fn slip_corrected(&self, w: [f64; 4], torque: f64) -> [f64; 4] {
+        let m = &self.model;
+        let k = torque / (m.wheel_radius * self.slip_stiffness * m.mass * crate::G);
+        if self.slip_stiffness > 0.0 && k.is_finite() {
+            let f = 1.0 / (1.0 + k.clamp(-0.05, 0.05));
+            w.map(|x| x * f)
+        } else {
+            w
+        }
+    }
+
     /// One sample `s`, taken `dt` s after the previous one.
     pub fn update(&mut self, s: &CarSample, dt: f64) -> CarEstimate {
         let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
         let re = self.model.wheel_radius;
-        let w = s.wheel_speed;
         let tq = match &self.cal {
             Some(c) if self.speed.is_finite() => c.corrected(s.drive_torque, self.speed),
             _ => s.drive_torque,
         };
+        let w = self.slip_corrected(s.wheel_speed, tq);
         let sliding = |e: SlopeEstimate| (e.slope, e.speed, e.accel, e.fx, e.valid, e.status);
         let (slope, speed, accel, fx, valid, status) = match &mut self.inner {
             Inner::Smo(c, _) => sliding(c.update(w, tq, dt)),
