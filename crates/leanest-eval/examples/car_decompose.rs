@@ -9,7 +9,9 @@
 //!
 //! `sweep` scores the default (calibrated) method with `slope_accel` times
 //! each factor instead (median / p95 of the slope RMSE per family); `kx`
-//! (same arguments) with each value as the tyres' `slip_stiffness`.
+//! (same arguments) with each value as the tyres' `slip_stiffness`; `walk`
+//! with the torque calibration's random walks (`q_gain`, `q_offset`)
+//! times each factor.
 //!
 //! Variants (diagnostic only: the truth is handed over here to *measure*,
 //! never to an estimator's default):
@@ -27,12 +29,12 @@
 //! Prints the median over each family's draws of the slope RMSE and of the
 //! mean slope error (the bias), deg.
 
-use leanest_core::observer::{CarMethod, Tuning};
+use leanest_core::observer::{CarMethod, TorqueCalTuning, Tuning};
 use leanest_eval::bench::car::SCORE_FROM;
 use leanest_pipeline::car::run_observer;
-use leanest_sim::ride::SimulatedRide;
 use leanest_sim::car::CarParams;
 use leanest_sim::population::{CarDraw, Split, CAR_FAMILIES};
+use leanest_sim::ride::SimulatedRide;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
@@ -115,6 +117,16 @@ fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
                             slip_stiffness: *f,
                             ..d
                         }
+                    } else if what == "walk" {
+                        let c = d.torque_cal.unwrap_or_default();
+                        Tuning {
+                            torque_cal: Some(TorqueCalTuning {
+                                q_gain: f * c.q_gain,
+                                q_offset: f * c.q_offset,
+                                ..c
+                            }),
+                            ..d
+                        }
                     } else {
                         Tuning {
                             slope_accel: f * d.slope_accel,
@@ -131,7 +143,9 @@ fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
                 .chunks(half)
                 .map(|c| sc.spawn(move || c.iter().map(one).collect::<Vec<_>>()))
                 .collect();
-            hs.into_iter().flat_map(|h| h.join().expect("thread")).collect()
+            hs.into_iter()
+                .flat_map(|h| h.join().expect("thread"))
+                .collect()
         });
         let mut line = format!("{:<11}", fam.name);
         for (i, f) in factors.iter().enumerate() {
@@ -147,7 +161,7 @@ fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let what = args.first().cloned().unwrap_or_default();
-    if what == "sweep" || what == "kx" {
+    if what == "sweep" || what == "kx" || what == "walk" {
         let n = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20);
         let method = args
             .get(2)
@@ -157,7 +171,12 @@ fn main() {
             .iter()
             .filter_map(|a| a.parse().ok())
             .collect();
-        sweep(n, method, if f.is_empty() { &[1.0, 2.0, 4.0] } else { &f }, &what);
+        sweep(
+            n,
+            method,
+            if f.is_empty() { &[1.0, 2.0, 4.0] } else { &f },
+            &what,
+        );
         return;
     }
     let n: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20);
@@ -182,7 +201,9 @@ fn main() {
                 .chunks(half.max(1))
                 .map(|c| sc.spawn(move || c.iter().map(|d| one(d, method)).collect::<Vec<_>>()))
                 .collect();
-            hs.into_iter().flat_map(|h| h.join().expect("thread")).collect()
+            hs.into_iter()
+                .flat_map(|h| h.join().expect("thread"))
+                .collect()
         });
         println!("{} ({} draws, {}):", fam.name, res.len(), method.name());
         for (i, l) in labels.iter().enumerate() {

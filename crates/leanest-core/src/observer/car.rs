@@ -130,7 +130,12 @@ impl Default for Tuning {
             // 0.633 / 0.199 / 0.596. Doubling either bound gains at most
             // 0.03 deg of median RMSE and raises the chattering (TV grows
             // with the gain, README "Car slope and bank"), not measured on
-            // tune yet: kept. The other fields are not yet re-checked on tune.
+            // tune yet: kept. Re-checked with the torque calibration and the
+            // slip term (`car_decompose -- sweep 20 levant 1 2 4`, levant
+            // median hills / banked / mixed): slope_accel x1 0.103 / 0.075 /
+            // 0.093, x2 0.097 / 0.081 / 0.091, x4 0.109 / 0.102 / 0.103: x2
+            // is a tie on the sum and chatters more, kept. The other fields
+            // are not yet re-checked on tune.
             slope_rate: 0.05,
             slope_accel: 0.05,
             smo_tau: 0.3,
@@ -141,6 +146,13 @@ impl Default for Tuning {
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
             torque_cal: Some(TorqueCalTuning::default()),
+            // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
+            // run --release -p leanest-eval --example car_decompose -- kx 20
+            // levant 0 15 22.3 30`): levant slope RMSE median hills /
+            // banked / mixed 0.224 / 0.134 / 0.164 deg without (0), 0.134 /
+            // 0.091 / 0.106 at 15, 0.103 / 0.075 / 0.093 at 22.3, 0.120 /
+            // 0.081 / 0.099 at 30 (before the calibration's `k vx'` moved
+            // into its regressor, which changed these by <= 0.002).
             // A typical passenger-car tyre, CommonRoad's `p_kx1` = 22.3
             // (Pacejka fits of road tyres span about 15-30): population
             // typical, not the drawn car's. The simulator gives every
@@ -209,6 +221,7 @@ pub struct CarObserver {
     cal: Option<TorqueCalibration>,
     slope: f64,
     speed: f64,
+    accel: f64,
     slip_stiffness: f64,
 }
 
@@ -268,6 +281,7 @@ impl CarObserver {
             cal,
             slope: 0.0,
             speed: f64::NAN,
+            accel: 0.0,
             slip_stiffness: if sliding && tuning.slip_stiffness.is_finite() {
                 tuning.slip_stiffness.max(0.0)
             } else {
@@ -311,15 +325,17 @@ impl CarObserver {
         let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
         let re = self.model.wheel_radius;
         let tq = match &self.cal {
-            Some(c) if self.speed.is_finite() => c.corrected(s.drive_torque, self.speed),
+            Some(c) if self.speed.is_finite() => {
+                c.corrected(s.drive_torque, self.speed, self.accel)
+            }
             _ => s.drive_torque,
         };
         let w = self.slip_corrected(s.wheel_speed, tq);
         let sliding = |e: SlopeEstimate| (e.slope, e.speed, e.accel, e.fx, e.valid, e.status);
         let (slope, speed, accel, fx, valid, status) = match &mut self.inner {
-            Inner::Smo(c, _) => sliding(c.update(w, tq, dt)),
-            Inner::St(c, _) => sliding(c.update(w, tq, dt)),
-            Inner::L3(c, _) => sliding(c.update(w, tq, dt)),
+            Inner::Smo(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
+            Inner::St(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
+            Inner::L3(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
             Inner::Accel(a, mon) => {
                 let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
                 let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
@@ -368,6 +384,7 @@ impl CarObserver {
         };
         self.slope = slope;
         self.speed = speed;
+        self.accel = if accel.is_finite() { accel } else { 0.0 };
         if let Some(c) = &mut self.cal {
             // Only where the force balance holds (wheels rolling, not
             // locked or spinning) and the accelerometer's zero is known.

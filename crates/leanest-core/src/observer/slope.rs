@@ -112,7 +112,20 @@ impl<D: Differentiator> SlopeCascade<D> {
     /// Feed wheel speeds FL, FR, RL, RR (rad/s) and the total wheel torque
     /// (N m) sampled `dt` s after the previous sample.
     pub fn update(&mut self, wheels: [f64; 4], torque: f64, dt: f64) -> SlopeEstimate {
-        let check = self.monitor.update(wheels, torque, dt);
+        self.update_corrected(wheels, torque, torque, dt)
+    }
+
+    /// [`SlopeCascade::update`] with the model fed `torque` (N m, e.g. the
+    /// [`crate::observer::TorqueCalibration`]'s) while the wheel monitor
+    /// judges lock and spin by the sign of the measured `raw` torque.
+    pub fn update_corrected(
+        &mut self,
+        wheels: [f64; 4],
+        raw: f64,
+        torque: f64,
+        dt: f64,
+    ) -> SlopeEstimate {
+        let check = self.monitor.update(wheels, raw, dt);
         self.out.status = check.status;
         let usable = matches!(check.status, WheelStatus::Ok | WheelStatus::Dropout);
         if !usable || !torque.is_finite() {

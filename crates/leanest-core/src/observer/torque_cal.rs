@@ -23,18 +23,19 @@
 //!
 //! The slope cancels: the accelerometer and the torque agree about the
 //! force balance whatever the road does. With the nominal regressor
-//! `x = (T/Re - D(v)) / M` (m/s^2, the specific force the preset predicts
-//! from the measured torque) and the measurement
-//! `y = acc_x + (k/M) vx' + g Crr` (`vx'` from the slope cascade; `cos sigma
-//! = 1` costs `Crr sigma^2 / 2`, 7e-5 m/s^2 at 12 %):
+//! `x = (T/Re - D(v) - k vx') / M` (m/s^2, the specific force the preset
+//! predicts from the measured torque; `vx'` from the slope cascade) and the
+//! measurement `y = acc_x + g Crr` (`cos sigma = 1` costs
+//! `Crr sigma^2 / 2`, 7e-5 m/s^2 at 12 %):
 //!
 //! ```text
 //! y = a x + c + n,      a = M / ((1 + s) M'),   c = -a b / (Re M)
 //! a' = w_a,  c' = w_c                           (slow random walks)
 //! ```
 //!
-//! a linear Kalman filter on `theta = [a, c]` with `H = [x, 1]`, prior
-//! `a = 1`, `c = 0`.
+//! (exact but for the torque scale `s` acting on `D + k vx'` too, 2 % of
+//! a small term), a linear Kalman filter on `theta = [a, c]` with
+//! `H = [x, 1]`, prior `a = 1`, `c = 0`.
 //!
 //! **Observability.** The information about `theta` over a stretch is
 //! `sum H^T H / R = sum [x^2 x; x 1] / R`, singular only if `x` is
@@ -49,7 +50,7 @@
 //!
 //! **Use.** The cascade is then given the torque that makes its nominal
 //! model predict the calibrated specific force,
-//! `T_eff = Re (M (a x + c) + D(v))`, so its `u` carries the corrected
+//! `T_eff = Re (M (a x + c) + D(v) + k vx')`, so its `u` carries the corrected
 //! drive and its slope state only the slope. This keeps the torque's high
 //! frequencies (no accelerometer noise, no suspension pitch in transients)
 //! and takes the accelerometer's low frequencies.
@@ -74,6 +75,13 @@ pub struct TorqueCalTuning {
 }
 
 impl Default for TorqueCalTuning {
+    // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo run
+    // --release -p leanest-eval --example car_decompose -- walk 20 levant
+    // 0.1 1 10`): levant slope RMSE median hills / banked / mixed 0.103 /
+    // 0.074 / 0.092 deg with both walks x0.1, 0.102 / 0.074 / 0.092 at
+    // these, 0.101 / 0.075 / 0.092 x10: flat over two decades, kept. `r`
+    // only scales the walks' memory with them; the priors are the drawn
+    // ranges' sizes, not tuned.
     fn default() -> Self {
         TorqueCalTuning {
             r: 0.1,
@@ -111,10 +119,16 @@ impl TorqueCalibration {
         (self.theta[0], self.theta[1])
     }
 
-    /// The regressor `x = (T/Re - D(v)) / M`, m/s^2.
-    fn regressor(&self, torque: f64, speed: f64) -> f64 {
+    /// `k = 4 Jw / Re^2`, kg.
+    fn spin_mass(&self) -> f64 {
         let m = &self.model;
-        (torque / m.wheel_radius - m.drag(speed)) / m.mass
+        4.0 * m.wheel_inertia / (m.wheel_radius * m.wheel_radius)
+    }
+
+    /// The regressor `x = (T/Re - D(v) - k vx') / M`, m/s^2.
+    fn regressor(&self, torque: f64, speed: f64, accel: f64) -> f64 {
+        let m = &self.model;
+        (torque / m.wheel_radius - m.drag(speed) - self.spin_mass() * accel) / m.mass
     }
 
     /// Learn from one sample: torque `torque` (N m), calibrated `acc_x`
@@ -129,10 +143,8 @@ impl TorqueCalibration {
         let h = dt.min(0.1);
         self.p[0][0] += t.q_gain * t.q_gain * h;
         self.p[1][1] += t.q_offset * t.q_offset * h;
-        let x = self.regressor(torque, speed);
-        let m = &self.model;
-        let k = 4.0 * m.wheel_inertia / (m.wheel_radius * m.wheel_radius);
-        let y = acc_x + k / m.mass * accel + m.rolling_resistance * crate::G;
+        let x = self.regressor(torque, speed, accel);
+        let y = acc_x + self.model.rolling_resistance * crate::G;
         if !(x.is_finite() && y.is_finite()) {
             return;
         }
@@ -164,16 +176,114 @@ impl TorqueCalibration {
     }
 
     /// The torque that makes the nominal model predict the calibrated
-    /// specific force, `T_eff = Re (M (a x + c) + D(v))`, N m.
-    pub fn corrected(&self, torque: f64, speed: f64) -> f64 {
+    /// specific force at speed `speed` (m/s) and acceleration `accel`
+    /// (m/s^2, the cascade's last), `T_eff = Re (M (a x + c) + D(v) + k
+    /// vx')`, N m.
+    pub fn corrected(&self, torque: f64, speed: f64, accel: f64) -> f64 {
         let m = &self.model;
-        let x = self.regressor(torque, speed);
-        let f = m.mass * (self.theta[0] * x + self.theta[1]) + m.drag(speed);
+        let x = self.regressor(torque, speed, accel);
+        let f =
+            m.mass * (self.theta[0] * x + self.theta[1]) + m.drag(speed) + self.spin_mass() * accel;
         let te = m.wheel_radius * f;
         if te.is_finite() {
             te
         } else {
             torque
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observer::tests::bmw;
+    use crate::G;
+
+    /// A car heavier than its model by `payload` with a torque channel
+    /// `(1 + scale) T + bias`, driven with a varying force over a varying
+    /// grade: exact accelerometer and torque readings.
+    fn drive(cal: &mut TorqueCalibration, payload: f64, scale: f64, bias: f64, varying: bool) {
+        let m = bmw();
+        let mt = CarModel {
+            mass: m.mass + payload,
+            ..m
+        };
+        let k = 4.0 * m.wheel_inertia / (m.wheel_radius * m.wheel_radius);
+        let dt = 0.01;
+        for i in 0..60_000 {
+            let t = i as f64 * dt;
+            let (v, dv) = if varying {
+                (20.0 + 3.0 * (0.2 * t).sin(), 0.6 * (0.2 * t).cos())
+            } else {
+                (20.0, 0.0)
+            };
+            let sigma = 0.06 * (0.05 * t).sin();
+            let grade = sigma.sin() + m.rolling_resistance * sigma.cos();
+            // Me' v' = T/Re - D - M' g grade, Me' = M' + k.
+            let t_true = m.wheel_radius * ((mt.mass + k) * dv + m.drag(v) + mt.mass * G * grade);
+            let acc_x = dv + G * sigma.sin();
+            cal.learn((1.0 + scale) * t_true + bias, acc_x, v, dv, dt);
+        }
+    }
+
+    #[test]
+    fn payload_and_torque_offset_are_found_where_the_force_varies() {
+        let m = bmw();
+        let mut cal = TorqueCalibration::new(m, TorqueCalTuning::default());
+        let (payload, scale, bias) = (200.0, 0.02, 15.0);
+        drive(&mut cal, payload, scale, bias, true);
+        let (a, c) = cal.params();
+        let a_true = m.mass / ((1.0 + scale) * (m.mass + payload));
+        let c_true = -a_true * bias / (m.wheel_radius * m.mass);
+        // Exact data, no noise: the model's one approximation is the torque
+        // scale acting on `D + k vx'` as well, which lands in the offset:
+        // `s D(20 m/s) / M` = 0.0026 m/s^2. The neglected cos(sigma) of the
+        // rolling resistance (<= 2e-5 m/s^2) is far smaller. 0.2 % of the
+        // gain and 4e-3 m/s^2 of the offset are far below the 17 % and
+        // 0.04 m/s^2 the calibration removes.
+        assert!((a - a_true).abs() < 2e-3, "a {a} vs {a_true}");
+        assert!((c - c_true).abs() < 4e-3, "c {c} vs {c_true}");
+        // The corrected torque is what the nominal model needs: at a speed
+        // driven (the scale on the drag is then learnt too), T_eff / Re - D
+        // - k vx' over the nominal mass is the true specific force plus
+        // g Crr, to 2e-3 m/s^2 (0.01 deg of slope).
+        let (v, t_true, dv) = (20.0, 600.0, 0.4);
+        let k = 4.0 * m.wheel_inertia / (m.wheel_radius * m.wheel_radius);
+        let te = cal.corrected((1.0 + scale) * t_true + bias, v, dv);
+        let want = (t_true / m.wheel_radius - m.drag(v) - k * dv) / (m.mass + payload);
+        let got = (te / m.wheel_radius - m.drag(v) - k * dv) / m.mass;
+        assert!((got - want).abs() < 2e-3, "{got} vs {want}");
+    }
+
+    #[test]
+    fn at_constant_speed_the_forces_driven_are_predicted() {
+        let m = bmw();
+        let mut cal = TorqueCalibration::new(m, TorqueCalTuning::default());
+        // Constant speed on a slowly varying grade: the force does vary
+        // with the grade, but little; the prediction at the forces driven
+        // must be right whatever a and c split into.
+        drive(&mut cal, 250.0, 0.0, 20.0, false);
+        let mt_mass = m.mass + 250.0;
+        for sigma in [-0.05f64, 0.0, 0.05] {
+            let grade = sigma.sin() + m.rolling_resistance * sigma.cos();
+            let t_true = m.wheel_radius * (m.drag(20.0) + mt_mass * G * grade);
+            let te = cal.corrected(t_true + 20.0, 20.0, 0.0);
+            let want = (t_true / m.wheel_radius - m.drag(20.0)) / mt_mass;
+            let got = (te / m.wheel_radius - m.drag(20.0)) / m.mass;
+            // 2e-3 m/s^2 is 0.01 deg of slope.
+            assert!((got - want).abs() < 2e-3, "sigma {sigma}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn bad_samples_change_nothing_but_the_walks() {
+        let m = bmw();
+        let mut cal = TorqueCalibration::new(m, TorqueCalTuning::default());
+        let before = cal.params();
+        cal.learn(f64::NAN, 0.1, 20.0, 0.0, 0.01);
+        cal.learn(300.0, f64::NAN, 20.0, 0.0, 0.01);
+        cal.learn(300.0, 0.1, 20.0, 0.0, f64::NAN);
+        assert_eq!(cal.params(), before);
+        assert!(cal.corrected(f64::NAN, 20.0, 0.0).is_nan());
     }
 }
