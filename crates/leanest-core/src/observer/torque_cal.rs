@@ -160,11 +160,11 @@ impl TorqueCalibration {
         let innov = y - (self.theta[0] * x + self.theta[1]);
         let kg = [ph[0] / s, ph[1] / s];
         let (th, p) = (self.theta, self.p);
-        for i in 0..2 {
-            self.theta[i] += kg[i] * innov;
-            for j in 0..2 {
-                // P - K (H P), with H P = ph^T (P symmetric).
-                self.p[i][j] -= kg[i] * ph[j];
+        for (i, k) in kg.iter().enumerate() {
+            self.theta[i] += k * innov;
+            // P - K (H P), with H P = ph^T (P symmetric).
+            for (pij, phj) in self.p[i].iter_mut().zip(ph) {
+                *pij -= k * phj;
             }
         }
         let sym = 0.5 * (self.p[0][1] + self.p[1][0]);
