@@ -10,7 +10,10 @@
 //!
 //! All share the zero-offset calibration on the opening straight and the
 //! absolute-roll source of [`crate::observer::roll_source`]. The gains are
-//! set from physical bounds in [`Tuning`].
+//! set from physical bounds in [`Tuning`]. The three sliding-mode cascades
+//! get their drive torque through the online [`TorqueCalibration`] against
+//! the accelerometer (unknown payload and torque offset, found from the
+//! data) unless [`Tuning::torque_cal`] is `None`.
 
 use super::accel::AccelSlope;
 use super::bank::{static_bank, BankEstimator};
@@ -21,6 +24,7 @@ use super::model::{CarModel, CarSample};
 use super::roll_source::{AbsoluteRoll, StraightZero};
 use super::slope::{SlopeCascade, SlopeEstimate};
 use super::super_twisting::SuperTwisting;
+use super::torque_cal::{TorqueCalTuning, TorqueCalibration};
 use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
 
 /// Which estimator to run.
@@ -95,6 +99,22 @@ pub struct Tuning {
     pub cal_time: f64,
     /// Kalman noise settings.
     pub kalman: KalmanTuning,
+    /// Online torque gain and offset against the accelerometer for the
+    /// sliding-mode cascades (`None`: the raw torque, as the paper).
+    pub torque_cal: Option<TorqueCalTuning>,
+    /// Longitudinal slip stiffness of the tyres per unit load, `Kx =
+    /// dFx/dk / Fz`, for the sliding-mode cascades' slip correction (0:
+    /// none). A driving or braking wheel turns faster or slower than the
+    /// car, `omega Re = v (1 + k)`, and `k` follows the force: the slope
+    /// read from the wheel speed's derivative is off by `v k' / g` while
+    /// the force changes (measured on `tune` with ideal sensors and the
+    /// true mass, `car-hills` seed 1000: 0.21 deg RMSE from wheel speeds,
+    /// 0.12 from the true speed). With load shares equal to the force
+    /// shares every wheel has `k = Fx / (Kx M g)`; with the drive on one
+    /// axle carrying a share `f` of the load the mean over the four wheels
+    /// is `Fx / (2 f Kx M g)`, the same at `f = 1/2`. So
+    /// `v = Re omega / (1 + Fx / (Kx M g))` with `Fx = T_eff / Re`.
+    pub slip_stiffness: f64,
 }
 
 impl Default for Tuning {
@@ -110,7 +130,12 @@ impl Default for Tuning {
             // 0.633 / 0.199 / 0.596. Doubling either bound gains at most
             // 0.03 deg of median RMSE and raises the chattering (TV grows
             // with the gain, README "Car slope and bank"), not measured on
-            // tune yet: kept. The other fields are not yet re-checked on tune.
+            // tune yet: kept. Re-checked with the torque calibration and the
+            // slip term (`car_decompose -- sweep 20 levant 1 2 4`, levant
+            // median hills / banked / mixed): slope_accel x1 0.103 / 0.075 /
+            // 0.093, x2 0.097 / 0.081 / 0.091, x4 0.109 / 0.102 / 0.103: x2
+            // is a tie on the sum and chatters more, kept. The other fields
+            // are not yet re-checked on tune.
             slope_rate: 0.05,
             slope_accel: 0.05,
             smo_tau: 0.3,
@@ -120,6 +145,19 @@ impl Default for Tuning {
             accel_fc: 0.5,
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
+            torque_cal: Some(TorqueCalTuning::default()),
+            // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
+            // run --release -p leanest-eval --example car_decompose -- kx 20
+            // levant 0 15 22.3 30`): levant slope RMSE median hills /
+            // banked / mixed 0.224 / 0.134 / 0.164 deg without (0), 0.134 /
+            // 0.091 / 0.106 at 15, 0.103 / 0.075 / 0.093 at 22.3, 0.120 /
+            // 0.081 / 0.099 at 30 (before the calibration's `k vx'` moved
+            // into its regressor, which changed these by <= 0.002).
+            // A typical passenger-car tyre, CommonRoad's `p_kx1` = 22.3
+            // (Pacejka fits of road tyres span about 15-30): population
+            // typical, not the drawn car's. The simulator gives every
+            // car this tyre, so on its rides the value is exact and flatters.
+            slip_stiffness: 22.3,
         }
     }
 }
@@ -180,7 +218,11 @@ pub struct CarObserver {
     zero: StraightZero,
     roll: AbsoluteRoll,
     inner: Inner,
+    cal: Option<TorqueCalibration>,
     slope: f64,
+    speed: f64,
+    accel: f64,
+    slip_stiffness: f64,
 }
 
 impl CarObserver {
@@ -223,12 +265,28 @@ impl CarObserver {
                 f64::INFINITY,
             ),
         };
+        let sliding = matches!(
+            method,
+            CarMethod::Smo | CarMethod::SuperTwisting | CarMethod::Levant
+        );
+        let cal = tuning
+            .torque_cal
+            .filter(|_| sliding)
+            .map(|t| TorqueCalibration::new(model, t));
         CarObserver {
             model,
             zero: StraightZero::new(tuning.cal_time),
             roll: AbsoluteRoll::new(tuning.roll_fc),
             inner,
+            cal,
             slope: 0.0,
+            speed: f64::NAN,
+            accel: 0.0,
+            slip_stiffness: if sliding && tuning.slip_stiffness.is_finite() {
+                tuning.slip_stiffness.max(0.0)
+            } else {
+                0.0
+            },
         }
     }
 
@@ -247,16 +305,37 @@ impl CarObserver {
         self
     }
 
+    /// Wheel speeds with the tyres' slip taken out, `omega / (1 + k)`,
+    /// `k = (T / Re) / (Kx M g)` clamped to +-5 % (the linear tyre; a
+    /// larger slip is the wheel monitor's lock or spin). See
+    /// [`Tuning::slip_stiffness`].
+    fn slip_corrected(&self, w: [f64; 4], torque: f64) -> [f64; 4] {
+        let m = &self.model;
+        let k = torque / (m.wheel_radius * self.slip_stiffness * m.mass * crate::G);
+        if self.slip_stiffness > 0.0 && k.is_finite() {
+            let f = 1.0 / (1.0 + k.clamp(-0.05, 0.05));
+            w.map(|x| x * f)
+        } else {
+            w
+        }
+    }
+
     /// One sample `s`, taken `dt` s after the previous one.
     pub fn update(&mut self, s: &CarSample, dt: f64) -> CarEstimate {
         let [gx, gz, ax, ay] = self.zero.update([s.gyro_x, s.gyro_z, s.acc_x, s.acc_y], dt);
         let re = self.model.wheel_radius;
-        let (w, tq) = (s.wheel_speed, s.drive_torque);
+        let tq = match &self.cal {
+            Some(c) if self.speed.is_finite() => {
+                c.corrected(s.drive_torque, self.speed, self.accel)
+            }
+            _ => s.drive_torque,
+        };
+        let w = self.slip_corrected(s.wheel_speed, tq);
         let sliding = |e: SlopeEstimate| (e.slope, e.speed, e.accel, e.fx, e.valid, e.status);
         let (slope, speed, accel, fx, valid, status) = match &mut self.inner {
-            Inner::Smo(c, _) => sliding(c.update(w, tq, dt)),
-            Inner::St(c, _) => sliding(c.update(w, tq, dt)),
-            Inner::L3(c, _) => sliding(c.update(w, tq, dt)),
+            Inner::Smo(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
+            Inner::St(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
+            Inner::L3(c, _) => sliding(c.update_corrected(w, s.drive_torque, tq, dt)),
             Inner::Accel(a, mon) => {
                 let chk = mon.update(s.wheel_speed, s.drive_torque, dt);
                 let usable = matches!(chk.status, WheelStatus::Ok | WheelStatus::Dropout);
@@ -304,6 +383,15 @@ impl CarObserver {
             }
         };
         self.slope = slope;
+        self.speed = speed;
+        self.accel = if accel.is_finite() { accel } else { 0.0 };
+        if let Some(c) = &mut self.cal {
+            // Only where the force balance holds (wheels rolling, not
+            // locked or spinning) and the accelerometer's zero is known.
+            if self.zero.is_done() && valid && status == WheelStatus::Ok {
+                c.learn(s.drive_torque, ax, speed, accel, dt);
+            }
+        }
         let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
         let bank = match &mut self.inner {
             Inner::Smo(_, b) => b.update(phi, ay, dt).bank,
