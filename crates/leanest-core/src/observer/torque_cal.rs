@@ -72,6 +72,14 @@ pub struct TorqueCalTuning {
     /// Prior 1 sigma of the offset, m/s^2 (20 N m on a 1200 kg car
     /// through 0.3 m is 0.055 m/s^2).
     pub offset_sigma: f64,
+    /// Body pitch on the suspension per unit longitudinal specific force,
+    /// rad per g (nose up when driving). The accelerometer sits on the
+    /// sprung body, so it reads `acc_x = f + g sin(theta_b) ~ f (1 + G_p)`
+    /// with `theta_b = G_p f / g`: without this the calibration would
+    /// learn the squat into the gain and give `G_p f / g` of slope back
+    /// (0.2 deg climbing a 10 % grade at 2 deg/g). A population-typical
+    /// value, not this car's: passenger cars are 1-3 deg/g.
+    pub pitch_gradient: f64,
 }
 
 impl Default for TorqueCalTuning {
@@ -89,9 +97,19 @@ impl Default for TorqueCalTuning {
             q_offset: 5e-4,
             gain_sigma: 0.25,
             offset_sigma: 0.1,
+            pitch_gradient: PITCH_GRADIENT,
         }
     }
 }
+
+/// Default [`TorqueCalTuning::pitch_gradient`]: 2 deg/g, the middle of the
+/// 1-3 deg/g passenger-car range (`docs/populations.md`).
+// Tuned: bench car --split tune --draws 20 (2026-12-24, simulator with
+// suspension pitch): levant slope RMSE median hills / banked / mixed
+// 0.208 / 0.132 / 0.179 deg at 0, 0.125 / 0.121 / 0.122 at 2 deg/g,
+// 0.121 / 0.119 / 0.121 at 3 deg/g; the range's middle is kept, since 3
+// gains under 0.005 deg and a real car may sit anywhere in the range.
+pub const PITCH_GRADIENT: f64 = 2.0 * core::f64::consts::PI / 180.0;
 
 /// Torque gain and offset from the accelerometer (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,7 +162,7 @@ impl TorqueCalibration {
         self.p[0][0] += t.q_gain * t.q_gain * h;
         self.p[1][1] += t.q_offset * t.q_offset * h;
         let x = self.regressor(torque, speed, accel);
-        let y = acc_x + self.model.rolling_resistance * crate::G;
+        let y = acc_x / (1.0 + t.pitch_gradient) + self.model.rolling_resistance * crate::G;
         if !(x.is_finite() && y.is_finite()) {
             return;
         }
@@ -201,7 +219,8 @@ mod tests {
 
     /// A car heavier than its model by `payload` with a torque channel
     /// `(1 + scale) T + bias`, driven with a varying force over a varying
-    /// grade: exact accelerometer and torque readings.
+    /// grade: exact torque readings, and an accelerometer on a body that
+    /// squats by the default [`PITCH_GRADIENT`] (its steady pitch).
     fn drive(cal: &mut TorqueCalibration, payload: f64, scale: f64, bias: f64, varying: bool) {
         let m = bmw();
         let mt = CarModel {
@@ -221,7 +240,12 @@ mod tests {
             let grade = sigma.sin() + m.rolling_resistance * sigma.cos();
             // Me' v' = T/Re - D - M' g grade, Me' = M' + k.
             let t_true = m.wheel_radius * ((mt.mass + k) * dv + m.drag(v) + mt.mass * G * grade);
-            let acc_x = dv + G * sigma.sin();
+            // The body's pitch `theta_b = G_p f / g` on top of the road's
+            // slope: `acc_x = f cos(theta_b) + g cos(sigma) sin(theta_b)`,
+            // which is `f (1 + G_p)` to second order in the angles.
+            let f = dv + G * sigma.sin();
+            let theta_b = PITCH_GRADIENT * f / G;
+            let acc_x = f * theta_b.cos() + G * sigma.cos() * theta_b.sin();
             cal.learn((1.0 + scale) * t_true + bias, acc_x, v, dv, dt);
         }
     }
