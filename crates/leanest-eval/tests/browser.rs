@@ -7,7 +7,7 @@
 //! Needs `/usr/bin/chromium` (Debian's `chromium` package; `.ci/run` installs
 //! it). Without it the test is skipped locally and fails under CI (`CI` set).
 
-use leanest_eval::report::{render, render_all, Overlay, ReportInput};
+use leanest_eval::report::{choose, render, render_all, AlignMode, Overlay, ReportInput};
 use leanest_io::log::Log;
 use leanest_sim::config::SimConfig;
 use leanest_sim::ride::simulate;
@@ -274,6 +274,7 @@ fn a_compare_report_of_two_estimates_draws_both_named_in_its_legend() {
         compare: vec![Overlay {
             label: "method B".into(),
             log: &b,
+            align: choose(&a, &b, AlignMode::Auto).unwrap(),
         }],
         mu: (1.0, 1.0),
         ..Default::default()

@@ -8,11 +8,18 @@
 //! plot row and every corner window means one moment for all inputs, and
 //! the first input's rows, corners and map are the frame of the report.
 //!
+//! **Alignment by distance** ([`super::by_distance`]): for riders or
+//! sessions on the same road with different clocks, input k is read at the
+//! places input 1 was, by projecting its positions on input 1's track.
+//! [`AlignMode::Auto`] takes time when the clock spans overlap by at least
+//! [`MOST`] of the shorter one, else distance.
+//!
 //! **Per-corner differences.** A corner is found on the first input (the
 //! catalogue's rows); on the same window `[start, end]` each input gives
 //! its max |roll|, its apex (minimum) speed and its max |acc_lat|, and the
 //! difference `x_k - x_1` against the first.
 
+use super::by_distance::{self, distance_map, DistanceMap};
 use super::corner_table::Entry;
 use super::rows::{main_log, resample};
 use super::{esc, Overlay, ReportInput};
@@ -41,6 +48,110 @@ pub fn overlap(a: &Log, b: &Log) -> Option<(f64, f64)> {
     (hi > lo).then_some((lo, hi))
 }
 
+/// Share of the shorter clock span two inputs must have in common for
+/// [`AlignMode::Auto`] to align them by time ("most of").
+pub const MOST: f64 = 0.5;
+
+/// How to line up the inputs of a compare report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AlignMode {
+    /// Time when the clocks overlap by [`MOST`] of the shorter span, else
+    /// distance.
+    #[default]
+    Auto,
+    /// By clock.
+    Time,
+    /// By position along input 1's track.
+    Distance,
+}
+
+/// How one input was lined up with input 1, and why (for the header).
+#[derive(Debug, Clone)]
+pub enum Alignment {
+    /// By clock.
+    Time {
+        /// Why, for the header.
+        why: String,
+    },
+    /// By position along input 1's track.
+    Distance {
+        /// Input k's rows at input 1's.
+        map: DistanceMap,
+        /// Why, for the header.
+        why: String,
+    },
+}
+
+/// Share of the shorter of the two clock spans that they have in common.
+fn overlap_share(a: &Log, b: &Log) -> f64 {
+    let span = |l: &Log| {
+        let t = l.time_axis();
+        t.last().zip(t.first()).map_or(0.0, |(z, a)| z - a)
+    };
+    let shorter = span(a).min(span(b));
+    match overlap(a, b) {
+        Some((lo, hi)) if shorter > 0.0 => ((hi - lo) / shorter).min(1.0),
+        Some(_) => 1.0,
+        None => 0.0,
+    }
+}
+
+/// Line `other` up with `main` as `mode` says. Errors (clocks that do not
+/// overlap when asked for time, no positions, not the same road) name
+/// both logs.
+pub fn choose(main: &Log, other: &Log, mode: AlignMode) -> Result<Alignment, String> {
+    let share = overlap_share(main, other);
+    let clocks = format!("the clocks overlap {:.0} % of the shorter span", 100.0 * share);
+    let by_distance = |why: String| {
+        let map = distance_map(main, other)?;
+        Ok(Alignment::Distance { map, why })
+    };
+    match mode {
+        AlignMode::Time if share > 0.0 => Ok(Alignment::Time {
+            why: format!("asked; {clocks}"),
+        }),
+        AlignMode::Time => Err(format!(
+            "{} and {} do not overlap in time: align them by distance instead",
+            main.source(),
+            other.source()
+        )),
+        AlignMode::Distance => by_distance(format!("asked; {clocks}")),
+        AlignMode::Auto if share >= MOST => Ok(Alignment::Time {
+            why: format!("{clocks} (at least {:.0} %)", 100.0 * MOST),
+        }),
+        AlignMode::Auto => by_distance(format!("{clocks} (under {:.0} %)", 100.0 * MOST)),
+    }
+}
+
+impl Alignment {
+    /// The header's sentence for this input.
+    pub fn describe(&self) -> String {
+        match self {
+            Alignment::Time { why } => format!(
+                "by time ({why}): on its own clock (t_log where written, else t), interpolated onto the rows of input 1"
+            ),
+            Alignment::Distance { map, why } => {
+                let covered = map.at.iter().filter(|x| x.is_some()).count();
+                let laps = if map.closed {
+                    format!(
+                        "; input 1's track is closed: matched in order from where each starts (input k's lap n on input 1's lap n), only input k's first pass over input 1's whole track is compared ({} passes seen)",
+                        map.passes
+                    )
+                } else {
+                    String::new()
+                };
+                format!(
+                    "by distance ({why}): its positions ({}) projected on input 1's track, searched forward from the previous match, median distance to the track {:.1} m (at most {:.0}), interpolated in distance onto {covered} of the {} rows of input 1 (the rest are gaps){laps}",
+                    map.positions,
+                    map.median_residual,
+                    by_distance::GATE_M,
+                    map.at.len()
+                )
+            }
+        }
+    }
+}
+
 /// One input's channels on the first input's rows.
 pub(super) struct Series {
     /// Legend name.
@@ -57,10 +168,13 @@ pub(super) struct Series {
     pub acc_long: Option<Vec<f64>>,
 }
 
-/// Column `name` of `other` on the rows of `main`, aligned by time.
-pub(super) fn aligned(main: &Log, other: &Log, name: &str) -> Option<Vec<f64>> {
+/// Column `name` of `other` on the rows of `main`, aligned by `how`.
+pub(super) fn aligned(main: &Log, other: &Log, how: &Alignment, name: &str) -> Option<Vec<f64>> {
     let c = other.column(name)?;
-    Some(resample(other.time_axis(), c, main.time_axis()))
+    Some(match how {
+        Alignment::Time { .. } => resample(other.time_axis(), c, main.time_axis()),
+        Alignment::Distance { map, .. } => by_distance::read(c, &map.at),
+    })
 }
 
 /// Every input of a compare report, the first one's own channels first;
@@ -81,14 +195,14 @@ pub(super) fn series(input: &ReportInput) -> Vec<Series> {
         acc_lat: own("acc_lat"),
         acc_long: own("acc_long"),
     }];
-    for (k, Overlay { label, log }) in input.compare.iter().enumerate() {
+    for (k, Overlay { label, log, align }) in input.compare.iter().enumerate() {
         out.push(Series {
             label: label.clone(),
             colour: colour(k + 1),
-            roll: aligned(main, log, "roll"),
-            speed: aligned(main, log, "speed"),
-            acc_lat: aligned(main, log, "acc_lat"),
-            acc_long: aligned(main, log, "acc_long"),
+            roll: aligned(main, log, align, "roll"),
+            speed: aligned(main, log, align, "speed"),
+            acc_lat: aligned(main, log, align, "acc_lat"),
+            acc_long: aligned(main, log, align, "acc_long"),
         });
     }
     out
@@ -155,16 +269,39 @@ pub(super) fn header_rows(input: &ReportInput) -> Vec<(String, String)> {
                 o.log.duration()
             ),
         ));
+        out.push((
+            format!("alignment of input {}", k + 2),
+            o.align.describe(),
+        ));
     }
-    out.push(("alignment".into(), ALIGNMENT.into()));
+    out.push(("frame".into(), FRAME.into()));
     out
 }
 
-/// How the inputs are lined up, said in the report.
-pub(super) const ALIGNMENT: &str = "by time: each input on its own clock (t_log where written, else t), interpolated onto the rows of input 1; the map, corners and laps are those of input 1";
+/// What the inputs share, said in the report.
+pub(super) const FRAME: &str = "the rows, map, corners and laps are those of input 1";
 
+/// The alignment in one phrase for the notes under the legend and table.
+fn alignment_note(input: &ReportInput) -> String {
+    let time = input
+        .compare
+        .iter()
+        .all(|o| matches!(o.align, Alignment::Time { .. }));
+    let dist = input
+        .compare
+        .iter()
+        .all(|o| matches!(o.align, Alignment::Distance { .. }));
+    let how = if time {
+        "by time"
+    } else if dist {
+        "by distance along the track of input 1"
+    } else {
+        "by time or distance (see the header)"
+    };
+    format!("{how}; {FRAME}")
+}
 /// The legend above the plots: one swatch and name per input.
-pub(super) fn legend(series: &[Series], out: &mut String) {
+pub(super) fn legend(input: &ReportInput, series: &[Series], out: &mut String) {
     if series.is_empty() {
         return;
     }
@@ -179,7 +316,8 @@ pub(super) fn legend(series: &[Series], out: &mut String) {
     }
     let _ = write!(
         out,
-        "</div><p class=\"note\">Inputs aligned {ALIGNMENT}.</p>"
+        "</div><p class=\"note\">Inputs aligned {}.</p>",
+        esc(&alignment_note(input))
     );
 }
 
@@ -200,8 +338,9 @@ pub(super) fn corner_section(
     }
     let _ = write!(
         out,
-        "<h2>Corners compared</h2><p class=\"note\">The corners of input 1 ({}); on the same window every input's max lean [deg], apex (minimum) speed [km/h] and max |acc_lat| [g], and in brackets its difference from input 1. Inputs aligned {ALIGNMENT}.</p><div class=\"scroll\"><table id=\"corners-compared\"><tr><th rowspan=\"2\">#</th>{}",
+        "<h2>Corners compared</h2><p class=\"note\">The corners of input 1 ({}); on the same window every input's max lean [deg], apex (minimum) speed [km/h] and max |acc_lat| [g], and in brackets its difference from input 1. Inputs aligned {}.</p><div class=\"scroll\"><table id=\"corners-compared\"><tr><th rowspan=\"2\">#</th>{}",
         esc(&series[0].label),
+        esc(&alignment_note(input)),
         if laps.is_empty() { "" } else { "<th rowspan=\"2\">lap</th>" }
     );
     let n = series.len();
@@ -310,7 +449,9 @@ mod tests {
         // a's): its roll at a's row i is the same function at a's time.
         let a = ride("a", 100.0, 401, 1.0);
         let b = ride("b", 103.05, 301, 1.0);
-        let r = aligned(&a, &b, "roll").unwrap();
+        let how = choose(&a, &b, AlignMode::Auto).unwrap();
+        assert!(matches!(how, Alignment::Time { .. }));
+        let r = aligned(&a, &b, &how, "roll").unwrap();
         let ta = a.time_axis();
         for (i, (&ti, &v)) in ta.iter().zip(&r).enumerate() {
             if !(103.05..=103.05 + 30.0).contains(&ti) {
@@ -334,6 +475,7 @@ mod tests {
             compare: vec![Overlay {
                 label: "b".into(),
                 log: &b,
+                align: choose(&a, &b, AlignMode::Time).unwrap(),
             }],
             ..Default::default()
         };

@@ -14,6 +14,7 @@
 //! Drawing is decimated ([`rows`]); numbers never are.
 
 mod assets;
+pub mod by_distance;
 mod compare;
 mod corner_table;
 mod corners;
@@ -25,7 +26,7 @@ pub mod rows;
 pub mod svg;
 mod tables;
 
-pub use compare::overlap;
+pub use compare::{choose, overlap, AlignMode, Alignment};
 pub use corner_table::CORNER_THRESHOLD_DEG;
 pub use corners::{find_corners, Corner};
 pub use motion::CORNERING_DEG;
@@ -71,13 +72,16 @@ pub struct ReportInput<'a> {
 }
 
 /// Another estimate of the same ride, drawn over the report's `est` and
-/// aligned with it by time (see `compare`).
+/// aligned with it by time or by distance along its track (see
+/// [`choose`]).
 #[derive(Debug, Clone)]
 pub struct Overlay<'a> {
     /// Legend name (a method, a rider).
     pub label: String,
     /// The estimate.
     pub log: &'a Log,
+    /// How it is lined up with `est`.
+    pub align: Alignment,
 }
 
 fn esc(s: &str) -> String {
@@ -203,7 +207,7 @@ fn plots_and_tables(input: &ReportInput, out: &mut String) {
                 },
                 {
                     let mut l = String::new();
-                    compare::legend(&series, &mut l);
+                    compare::legend(input, &series, &mut l);
                     l
                 }
             );

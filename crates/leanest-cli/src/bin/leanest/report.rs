@@ -3,7 +3,7 @@
 
 use crate::progress::Ui;
 use anyhow::{anyhow, Context, Result};
-use leanest_eval::report::{overlap, render, Overlay, ReportInput};
+use leanest_eval::report::{choose, render, AlignMode, Alignment, Overlay, ReportInput};
 use leanest_io::log::{
     read_metadata, ColumnMapping, Log, Metadata, KEY_METHOD, KEY_SOURCE, KEY_VERSION, PARAM_PREFIX,
 };
@@ -20,10 +20,13 @@ Parquet footer or a CSV's EST.csv.json sidecar).\n\n\
 Laps: on the start/finish line of --track-plan (a SpeedAngle .sa file; by default the\n\
 estimate's source file when it is one), else on a line found across the track.\n\n\
 Compare: several estimates of the same ride (methods, or riders on the same track) overlay\n\
-in one report, each in its own colour, named by its method (metadata) or file stem. They are\n\
-aligned by time (each on its own clock, t_log where written), the map and corners are the\n\
-first one's, and a table gives each corner's max lean, apex speed and max acc_lat per input\n\
-with the difference from the first.\n\n\
+in one report, each in its own colour, named by its method (metadata) or file stem. --align\n\
+time reads each on its own clock (t_log where written); --align distance reads each at the\n\
+places the first one was (its positions projected on the first one's track, for riders or\n\
+sessions with different clocks; a ride more than 30 m off that track is refused); the default\n\
+auto takes time when the clocks overlap by half the shorter span, else distance, and the\n\
+header says which and why. The map and corners are the first one's, and a table gives each\n\
+corner's max lean, apex speed and max acc_lat per input with the difference from the first.\n\n\
 Example:\n  leanest estimate gps ride.sa -o est.csv\n  leanest report est.csv -o report.html\n\
   leanest estimate gps ride.fit --method steady -o steady.csv\n  leanest report est.csv steady.csv -o compare.html"
 )]
@@ -61,6 +64,29 @@ pub struct Args {
     /// the logger's timer crossed first, its start/finish).
     #[arg(long, value_name = "N")]
     start_line: Option<u32>,
+    /// How compared inputs are lined up with the first: by clock, by
+    /// position along its track, or auto (time when the clocks overlap by
+    /// half the shorter span, else distance).
+    #[arg(long, value_enum, default_value_t = Align::Auto)]
+    align: Align,
+}
+
+/// `--align`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum Align {
+    Auto,
+    Time,
+    Distance,
+}
+
+impl From<Align> for AlignMode {
+    fn from(a: Align) -> AlignMode {
+        match a {
+            Align::Auto => AlignMode::Auto,
+            Align::Time => AlignMode::Time,
+            Align::Distance => AlignMode::Distance,
+        }
+    }
 }
 
 /// The method, its parameters and the estimate's provenance from its
@@ -151,22 +177,22 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .map(|p| {
             let log = Log::read_path(p, &id)
                 .with_context(|| format!("reading the estimate {}", p.display()))?;
-            if overlap(&est, &log).is_none() {
-                let span = |l: &Log| {
-                    let t = l.time_axis();
-                    format!("{:.1}..{:.1} s", t[0], t[t.len() - 1])
-                };
-                return Err(anyhow!(
-                    "{} ({}) and {} ({}) do not overlap in time: compare overlays estimates of the same ride, aligned by t_log (else t)",
-                    first.display(),
-                    span(&est),
-                    p.display(),
-                    span(&log)
-                ));
-            }
             Ok(log)
         })
         .collect::<Result<Vec<_>>>()?;
+    let aligns = others
+        .iter()
+        .zip(&args.est[1..])
+        .map(|(log, p)| {
+            choose(&est, log, args.align.into()).map_err(|e| {
+                anyhow!(
+                    "comparing {} with {}: {e}",
+                    first.display(),
+                    p.display()
+                )
+            })
+        })
+        .collect::<Result<Vec<Alignment>>>()?;
     let truth = args
         .truth
         .as_ref()
@@ -226,9 +252,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     let compare = others
         .iter()
         .zip(&names[1..])
-        .map(|(log, label)| Overlay {
+        .zip(aligns)
+        .map(|((log, label), align)| Overlay {
             label: label.clone(),
             log,
+            align,
         })
         .collect();
     let html = render(&ReportInput {

@@ -1,0 +1,493 @@
+//! Alignment by position: another ride on the same road (another rider,
+//! another session, another clock) read at the places input 1 was.
+//!
+//! **Distance coordinate.** Input 1's fixes, on a local plane (east,
+//! north: lat/lon on the tangent plane at its first fix, else
+//! `pos_e_ref`/`pos_n_ref`), make a polyline `P_0 .. P_{M-1}` with the
+//! cumulative chord length `S_j`; a row of input 1 between fixes takes `s`
+//! linearly in time between them.
+//!
+//! **Projection.** Each fix `q` of input k goes to the nearest point of a
+//! segment `P_j P_{j+1}`: `u = clamp((q - P_j)·(P_{j+1} - P_j) / |P_{j+1} -
+//! P_j|², 0, 1)`, `s = S_j + u |P_{j+1} - P_j|`, residual `|q - P_j - u
+//! (P_{j+1} - P_j)|`. The first fix is placed on the *earliest* pass of
+//! input 1 within [`GATE_M`]; after that only segments from the previous
+//! match forward to `s_prev + W` are searched, `W = WINDOW_M + 2 |q -
+//! q_prev|` (twice the straight line since the last match bounds the road
+//! travelled on any but a hairpin-dense road), and `s` never decreases. So a
+//! figure-eight's crossing, whose other branch is a half loop away, is
+//! never within reach, and a circuit's lap n of input k meets lap n of
+//! input 1. Past input 1's end on a closed track (end within [`GATE_M`] of
+//! start) the search wraps to the start: input k's later passes are
+//! matched (for the residual) but not drawn: only its first pass over input
+//! 1's track is compared.
+//!
+//! **Values.** Input k's channels are interpolated linearly in `s` onto
+//! input 1's rows, only between two consecutive rows of input k both on the
+//! first pass and less than [`MAX_GAP_S`] apart: elsewhere NaN, a gap.
+
+use leanest_core::geodesy::{Geodetic, LocalNed};
+use leanest_io::log::Log;
+
+/// Largest distance of a fix from input 1's track to match it, and the
+/// largest median residual of a ride on the same road, m: a road's width
+/// plus the GPS error of both rides. Chosen, not tuned.
+pub const GATE_M: f64 = 30.0;
+
+/// Forward reach of the search beyond what the rider could travel, m.
+/// Chosen: above GPS scatter along the road, far below a lap or loop.
+const WINDOW_M: f64 = 50.0;
+
+/// Longest time between two rows of input k to interpolate across, s
+/// (above the 1 s of the sparsest GNSS we read).
+const MAX_GAP_S: f64 = 5.0;
+
+/// Input k on input 1's rows, by distance.
+#[derive(Debug, Clone)]
+pub struct DistanceMap {
+    /// For each row of input 1: the row `j` of input k and the fraction
+    /// `f` towards row `j + 1` at the same distance, or `None` (a gap).
+    pub at: Vec<Option<(usize, f64)>>,
+    /// Median distance of input k's fixes from input 1's track, m.
+    pub median_residual: f64,
+    /// Which positions were used ("lat/lon" or "pos_e_ref/pos_n_ref").
+    pub positions: &'static str,
+    /// Whether input 1's track is closed (a circuit).
+    pub closed: bool,
+    /// Passes of input k over input 1's track seen (1 without wrapping).
+    pub passes: usize,
+}
+
+/// Each row of `a` and `b` on one plane, NaN without a fix; and the
+/// columns used.
+fn planes(a: &Log, b: &Log) -> Option<(Plane, Plane, &'static str)> {
+    let cols = |l: &Log, x: &str, y: &str| Some((l.column(x)?.to_vec(), l.column(y)?.to_vec()));
+    if let (Some((la, oa)), Some((lb, ob))) = (cols(a, "lat", "lon"), cols(b, "lat", "lon")) {
+        let i = (0..la.len()).find(|&i| la[i].is_finite() && oa[i].is_finite());
+        if let Some(i) = i {
+            let ned = LocalNed::new(Geodetic {
+                lat_deg: la[i],
+                lon_deg: oa[i],
+                alt: 0.0,
+            });
+            let on = |lat: &[f64], lon: &[f64]| -> Plane {
+                lat.iter()
+                    .zip(lon)
+                    .map(|(&la, &lo)| {
+                        if la.is_finite() && lo.is_finite() {
+                            let p = ned.to_ned(Geodetic {
+                                lat_deg: la,
+                                lon_deg: lo,
+                                alt: 0.0,
+                            });
+                            [p.e, p.n]
+                        } else {
+                            [f64::NAN; 2]
+                        }
+                    })
+                    .collect()
+            };
+            return Some((on(&la, &oa), on(&lb, &ob), "lat/lon"));
+        }
+    }
+    let (ea, na) = cols(a, "pos_e_ref", "pos_n_ref")?;
+    let (eb, nb) = cols(b, "pos_e_ref", "pos_n_ref")?;
+    let zip = |e: Vec<f64>, n: Vec<f64>| e.into_iter().zip(n).map(|(e, n)| [e, n]).collect();
+    Some((zip(ea, na), zip(eb, nb), "pos_e_ref/pos_n_ref"))
+}
+
+/// Positions on a local plane, m (east, north).
+type Plane = Vec<[f64; 2]>;
+
+fn finite(p: &[f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite()
+}
+
+/// Nearest point of segment `a b` to `q`: (residual, distance from `a`,
+/// the unclamped `u`).
+fn project(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64, f64) {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let raw = if l2 > 0.0 {
+        ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2
+    } else {
+        0.0
+    };
+    let u = raw.clamp(0.0, 1.0);
+    let (px, py) = (a[0] + u * dx, a[1] + u * dy);
+    ((q[0] - px).hypot(q[1] - py), u * l2.sqrt(), raw)
+}
+
+/// Along-track overshoot beyond which a fix is before input 1's start or
+/// past its end (its foot is the end point, not on the track), m.
+const END_SLACK_M: f64 = 0.01;
+
+/// Input 1's polyline: its fix vertices and cumulative lengths.
+struct Track {
+    p: Vec<[f64; 2]>,
+    s: Vec<f64>,
+}
+
+impl Track {
+    fn new(plane: &Plane) -> Track {
+        let p: Vec<[f64; 2]> = plane.iter().copied().filter(finite).collect();
+        let mut s = Vec::with_capacity(p.len());
+        let mut acc = 0.0;
+        for (i, q) in p.iter().enumerate() {
+            if i > 0 {
+                acc += (q[0] - p[i - 1][0]).hypot(q[1] - p[i - 1][1]);
+            }
+            s.push(acc);
+        }
+        Track { p, s }
+    }
+    fn segments(&self) -> usize {
+        self.p.len().saturating_sub(1)
+    }
+    /// Residual and `s` of `q` on segment `j`.
+    fn on(&self, q: [f64; 2], j: usize) -> (f64, f64) {
+        let (d, along, _) = project(q, self.p[j], self.p[j + 1]);
+        (d, self.s[j] + along)
+    }
+    /// Whether `q`'s nearest point on segment `j` is an end of the track
+    /// that `q` lies before or beyond.
+    fn outside(&self, q: [f64; 2], j: usize) -> bool {
+        let (_, _, raw) = project(q, self.p[j], self.p[j + 1]);
+        let l = self.s[j + 1] - self.s[j];
+        (j == 0 && raw * l < -END_SLACK_M)
+            || (j + 1 == self.segments() && (raw - 1.0) * l > END_SLACK_M)
+    }
+    fn length(&self) -> f64 {
+        self.s.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// Where a fix matched: segment, `s`, residual.
+#[derive(Clone, Copy)]
+struct Hit {
+    seg: usize,
+    s: f64,
+    d: f64,
+}
+
+/// The earliest pass of `track` within [`GATE_M`] of `q` (the best
+/// segment of the first run of segments within it), else the nearest.
+fn acquire(track: &Track, q: [f64; 2]) -> (Option<Hit>, f64) {
+    let mut best: Option<Hit> = None;
+    let mut nearest = f64::INFINITY;
+    for j in 0..track.segments() {
+        let (d, s) = track.on(q, j);
+        nearest = nearest.min(d);
+        if d <= GATE_M {
+            if best.is_none_or(|b| d < b.d) {
+                best = Some(Hit { seg: j, s, d });
+            }
+        } else if best.is_some() {
+            break;
+        }
+    }
+    (best, nearest)
+}
+
+/// Map input `b`'s rows onto input `a`'s by distance along `a`'s track.
+/// Errors say why (no positions, not the same road), naming both logs.
+pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
+    let names = format!("{} and {}", a.source(), b.source());
+    let (pa, pb, positions) = planes(a, b).ok_or_else(|| {
+        format!("{names}: aligning by distance needs positions in both (lat/lon, or pos_e_ref/pos_n_ref)")
+    })?;
+    let track = Track::new(&pa);
+    if track.segments() == 0 || track.length() <= 0.0 {
+        return Err(format!("{}: fewer than two distinct fixes, no track to align on", a.source()));
+    }
+    let closed = {
+        let (f, l) = (track.p[0], track.p[track.p.len() - 1]);
+        (f[0] - l[0]).hypot(f[1] - l[1]) <= GATE_M && track.length() > 4.0 * GATE_M
+    };
+    // s of each row of b on its first pass (NaN elsewhere), and residuals.
+    let mut sb = vec![f64::NAN; pb.len()];
+    let mut residuals = Vec::new();
+    let mut last: Option<(Hit, [f64; 2])> = None;
+    let mut pass = 0usize;
+    for (r, q) in pb.iter().enumerate().filter(|(_, q)| finite(q)) {
+        let q = *q;
+        let Some((prev, q_prev)) = last else {
+            let (hit, nearest) = acquire(&track, q);
+            match hit {
+                Some(h) => {
+                    residuals.push(h.d);
+                    if !track.outside(q, h.seg) {
+                        sb[r] = h.s;
+                    }
+                    last = Some((h, q));
+                }
+                None => residuals.push(nearest),
+            }
+            continue;
+        };
+        let reach = prev.s + WINDOW_M + 2.0 * (q[0] - q_prev[0]).hypot(q[1] - q_prev[1]);
+        let mut best: Option<(Hit, bool)> = None;
+        let mut consider = |j: usize, wrapped: bool| {
+            let (d, s) = track.on(q, j);
+            let s = if wrapped { s } else { s.max(prev.s) };
+            if best.is_none_or(|(b, _)| d < b.d) {
+                best = Some((Hit { seg: j, s, d }, wrapped));
+            }
+        };
+        let mut j = prev.seg;
+        while j < track.segments() && track.s[j] <= reach {
+            consider(j, false);
+            j += 1;
+        }
+        if closed && reach > track.length() {
+            let mut j = 0;
+            while j < track.segments() && track.s[j] <= reach - track.length() {
+                consider(j, true);
+                j += 1;
+            }
+        }
+        let Some((hit, wrapped)) = best else { continue };
+        // Past the end of an open track: beyond input 1, not a residual.
+        if !closed && hit.seg + 1 == track.segments() && hit.s >= track.length() && hit.d > GATE_M {
+            continue;
+        }
+        residuals.push(hit.d);
+        if hit.d <= GATE_M {
+            if wrapped {
+                pass += 1;
+            }
+            if pass == 0 && !track.outside(q, hit.seg) {
+                sb[r] = hit.s;
+            }
+            last = Some((hit, q));
+        }
+    }
+    if residuals.is_empty() {
+        return Err(format!("{names}: no fix of {} near the track of {}", b.source(), a.source()));
+    }
+    residuals.sort_by(f64::total_cmp);
+    let median = residuals[residuals.len() / 2];
+    if median > GATE_M {
+        return Err(format!(
+            "{names} are not on the same road: the fixes of {} lie a median {median:.0} m from the track of {} (at most {GATE_M:.0} m to align by distance)",
+            b.source(),
+            a.source()
+        ));
+    }
+    let tb = b.time_axis();
+    fill_between_fixes(&mut sb, tb, &pb);
+    let sa = {
+        let mut s = vec![f64::NAN; pa.len()];
+        let mut k = 0;
+        for (i, q) in pa.iter().enumerate() {
+            if finite(q) {
+                s[i] = track.s[k];
+                k += 1;
+            }
+        }
+        fill_between_fixes(&mut s, a.time_axis(), &pa);
+        s
+    };
+    Ok(DistanceMap {
+        at: lookup(&sa, &sb, tb),
+        median_residual: median,
+        positions,
+        closed,
+        passes: pass + 1,
+    })
+}
+
+/// Rows without a fix between two fixes with an `s`, less than
+/// [`MAX_GAP_S`] apart, take `s` linearly in time.
+fn fill_between_fixes(s: &mut [f64], t: &[f64], p: &Plane) {
+    let mut prev: Option<usize> = None;
+    for i in 0..s.len() {
+        if !finite(&p[i]) {
+            continue;
+        }
+        if let Some(k) = prev {
+            if s[k].is_finite() && s[i].is_finite() && t[i] - t[k] <= MAX_GAP_S {
+                for m in k + 1..i {
+                    s[m] = s[k] + (s[i] - s[k]) * (t[m] - t[k]) / (t[i] - t[k]);
+                }
+            }
+        }
+        prev = Some(i);
+    }
+}
+
+/// For each `sa` (non-decreasing where finite), the rows `j, j + 1` of
+/// `sb` (non-decreasing where finite) around it and the fraction between.
+fn lookup(sa: &[f64], sb: &[f64], tb: &[f64]) -> Vec<Option<(usize, f64)>> {
+    let mut out = vec![None; sa.len()];
+    let mut j = 0;
+    for (i, &s) in sa.iter().enumerate() {
+        if !s.is_finite() {
+            continue;
+        }
+        while j + 1 < sb.len() && !(sb[j + 1] >= s) {
+            j += 1;
+        }
+        if j + 1 >= sb.len() {
+            break;
+        }
+        let (s0, s1) = (sb[j], sb[j + 1]);
+        if s0.is_finite() && s0 <= s && tb[j + 1] - tb[j] <= MAX_GAP_S {
+            let f = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+            out[i] = Some((j, f));
+        }
+    }
+    out
+}
+
+/// Column `c` of input k at the rows `at` of a [`DistanceMap`].
+pub fn read(c: &[f64], at: &[Option<(usize, f64)>]) -> Vec<f64> {
+    at.iter()
+        .map(|x| match *x {
+            Some((j, f)) if j + 1 < c.len() => c[j] + f * (c[j + 1] - c[j]),
+            Some((j, _)) => c[j],
+            None => f64::NAN,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{PI, TAU};
+
+    /// Roll as a function of the distance along the road, rad.
+    const L: f64 = 200.0;
+    fn roll_at(a: f64) -> f64 {
+        0.5 * (TAU * a / L).sin()
+    }
+
+    /// A log on clock `t0 + t`, rows every `dt` s at the arc positions
+    /// `a(t)`, placed by `at(a)` (east, north), roll `roll_at(a)`.
+    fn log(name: &str, t0: f64, dt: f64, n: usize, a: impl Fn(f64) -> f64, at: impl Fn(f64) -> [f64; 2]) -> Log {
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+        let arc: Vec<f64> = t.iter().map(|&t| a(t)).collect();
+        let p: Vec<[f64; 2]> = arc.iter().map(|&a| at(a)).collect();
+        Log::from_columns(
+            name,
+            ["t", "t_log", "pos_e_ref", "pos_n_ref", "roll", "arc"]
+                .map(String::from)
+                .to_vec(),
+            vec![
+                t.clone(),
+                t.iter().map(|x| x + t0).collect(),
+                p.iter().map(|p| p[0]).collect(),
+                p.iter().map(|p| p[1]).collect(),
+                arc.iter().map(|&a| roll_at(a)).collect(),
+                arc,
+            ],
+        )
+        .unwrap()
+    }
+
+    /// A 270 degree arc of radius `R`, centre `(cx, 0)`.
+    const R: f64 = 80.0;
+    fn arc_at(cx: f64) -> impl Fn(f64) -> [f64; 2] {
+        move |a| [cx + R * (a / R).cos(), R * (a / R).sin()]
+    }
+
+    #[test]
+    fn another_rider_on_another_clock_and_rate_is_read_at_the_same_places() {
+        let len = 1.5 * PI * R;
+        let (v1, v2) = (15.0, 12.0);
+        let a = log("a.csv", 0.0, 0.1, (len / v1 / 0.1) as usize + 1, |t| v1 * t, arc_at(0.0));
+        let dt2 = 1.0 / 7.0;
+        let b = log("b.csv", 1000.0, dt2, (len / v2 / dt2) as usize + 1, |t| v2 * t, arc_at(0.0));
+        let m = distance_map(&a, &b).unwrap();
+        assert!(!m.closed && m.passes == 1);
+        assert!(m.median_residual < 0.01, "{}", m.median_residual);
+        let roll = read(b.column("roll").unwrap(), &m.at);
+        // Error at input 1's vertex i: linear interpolation over b's spacing
+        // h in arc length, h^2/8 max|f''|, plus the arc-against-chord offset
+        // of the distance coordinate over the n chords of a's between b's
+        // rows and the vertex, each R (theta - 2 sin(theta/2)), times max|f'|.
+        let (h, c) = (v2 * dt2, v1 * 0.1);
+        let theta = c / R;
+        let delta = R * (theta - 2.0 * (theta / 2.0).sin());
+        let n = (h / c).ceil() + 1.0;
+        let k = TAU / L;
+        let bound = h * h / 8.0 * 0.5 * k * k + n * delta * 0.5 * k + 1e-9;
+        let b_end = b.column("arc").unwrap().last().copied().unwrap();
+        let arc_a = a.column("arc").unwrap();
+        let mut covered = 0;
+        for (i, (&r, &s)) in roll.iter().zip(arc_a).enumerate() {
+            if s < b_end - 1e-6 {
+                assert!(r.is_finite(), "row {i} at {s} m is within b");
+                assert!((r - roll_at(s)).abs() <= bound, "row {i}: {r} vs {} (bound {bound})", roll_at(s));
+                covered += 1;
+            } else if s > b_end + 1e-6 {
+                assert!(r.is_nan(), "row {i} at {s} m is beyond b's last row at {b_end} m");
+            }
+        }
+        assert!(covered as f64 > 0.95 * a.len() as f64);
+    }
+
+    #[test]
+    fn a_ride_on_another_road_is_refused_naming_both() {
+        let len = 1.5 * PI * R;
+        let a = log("a.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, arc_at(0.0));
+        let b = log("b.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, arc_at(100.0));
+        let e = distance_map(&a, &b).unwrap_err();
+        assert!(e.contains("a.csv") && e.contains("b.csv") && e.contains("not on the same road"), "{e}");
+    }
+
+    /// Lemniscate of Bernoulli of half width `A` (crossing itself at right
+    /// angles at the origin), sampled by arc length: (points, arc).
+    const A: f64 = 100.0;
+    fn lemniscate() -> (Vec<[f64; 2]>, Vec<f64>) {
+        let n = 200_000;
+        let p: Vec<[f64; 2]> = (0..=n)
+            .map(|i| {
+                let u = TAU * i as f64 / n as f64;
+                let d = 1.0 + u.sin().powi(2);
+                [A * u.cos() / d, A * u.sin() * u.cos() / d]
+            })
+            .collect();
+        let mut s = vec![0.0];
+        for w in p.windows(2) {
+            s.push(s.last().unwrap() + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        (p, s)
+    }
+
+    #[test]
+    fn a_figure_eight_is_followed_through_its_crossing() {
+        let (p, s) = lemniscate();
+        let len = *s.last().unwrap();
+        // Point at arc `a`, moved `off` m to the left of the direction of travel.
+        let at = |off: f64| {
+            let (p, s) = (p.clone(), s.clone());
+            move |a: f64| {
+                let j = s.partition_point(|&x| x < a).clamp(1, s.len() - 1);
+                let (q0, q1) = (p[j - 1], p[j]);
+                let f = (a - s[j - 1]) / (s[j] - s[j - 1]);
+                let (dx, dy) = (q1[0] - q0[0], q1[1] - q0[1]);
+                let l = dx.hypot(dy);
+                [q0[0] + f * dx - off * dy / l, q0[1] + f * dy + off * dx / l]
+            }
+        };
+        // Another rider 3 m to the side: near the crossing the other branch
+        // is nearer than its own for a nearest-point search.
+        let a = log("a.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, at(0.0));
+        let b = log("b.csv", 5000.0, 0.1, (len / 12.0 / 0.1) as usize, |t| 12.0 * t, at(3.0));
+        let m = distance_map(&a, &b).unwrap();
+        assert!((m.median_residual - 3.0).abs() < 0.1, "{}", m.median_residual);
+        let (arc_a, arc_b) = (a.column("arc").unwrap(), b.column("arc").unwrap());
+        let mut covered = 0;
+        for (i, x) in m.at.iter().enumerate() {
+            if let Some((j, f)) = *x {
+                let sb = arc_b[j] + f * (arc_b[(j + 1).min(arc_b.len() - 1)] - arc_b[j]);
+                // On the 3 m offset line the chord foot moves by at most
+                // off * theta per chord; 1 m is generous, a jump is a half loop.
+                assert!((sb - arc_a[i]).abs() < 1.0, "row {i}: b at {sb} m, a at {} m", arc_a[i]);
+                covered += 1;
+            }
+        }
+        assert!(covered as f64 > 0.95 * a.len() as f64, "{covered} of {}", a.len());
+    }
+}
