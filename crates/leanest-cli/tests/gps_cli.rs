@@ -327,7 +327,7 @@ fn report_compares_a_csv_and_a_parquet_estimate_and_refuses_logs_that_do_not_ove
         "the legend names both inputs"
     );
     assert!(text.contains("<th>input 2</th><td>steady (b) ("));
-    assert!(text.contains("<th>alignment</th><td>by time"));
+    assert!(text.contains("<th>alignment of input 2</th><td>by time (the clocks overlap 100 %"));
     assert!(text.contains("id=\"corners-compared\""));
     // The same ride 10,000 s later (no t_log, so its t is its clock).
     let names = vec!["t".to_string(), "roll".to_string()];
@@ -338,19 +338,92 @@ fn report_compares_a_csv_and_a_parquet_estimate_and_refuses_logs_that_do_not_ove
         .unwrap()
         .write_path(&late)
         .unwrap();
+    for (align, says) in [("time", "do not overlap"), ("auto", "needs positions")] {
+        let out = leanest()
+            .arg("report")
+            .arg(&a)
+            .arg(&late)
+            .args(["--align", align])
+            .arg("-o")
+            .arg(d.join("no.html"))
+            .output()
+            .expect("run leanest");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(
+            err.contains("a.csv") && err.contains("late.csv") && err.contains(says),
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn report_aligns_by_distance_two_rides_on_clocks_that_do_not_overlap() {
+    let d = dir("compare-distance");
+    let (_, ride) = criterium_log(&d, 3);
+    let leanest = || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_leanest"));
+        c.args(["--quiet", "--no-config"]);
+        c
+    };
+    let a = d.join("a.csv");
+    let status = leanest()
+        .args(["estimate", "gps"])
+        .arg(&ride)
+        .arg("-o")
+        .arg(&a)
+        .args(["--method", "steady"])
+        .status()
+        .expect("run leanest");
+    assert!(status.success());
+    // The same ride a session later: every clock 10,000 s on, roll 10 % larger.
+    let est = Log::read_path(&a, &ColumnMapping::identity()).unwrap();
+    assert!(est.has("lat") && est.has("lon"), "{:?}", est.names());
+    let cols: Vec<Vec<f64>> = est
+        .names()
+        .iter()
+        .zip(est.columns())
+        .map(|(n, c)| match n.as_str() {
+            "t" | "t_log" => c.iter().map(|t| t + 10_000.0).collect(),
+            "roll" => c.iter().map(|r| 1.1 * r).collect(),
+            _ => c.clone(),
+        })
+        .collect();
+    let later = d.join("later.csv");
+    Log::from_columns("later", est.names().to_vec(), cols)
+        .unwrap()
+        .write_path(&later)
+        .unwrap();
+    let html = d.join("compare.html");
     let out = leanest()
         .arg("report")
         .arg(&a)
-        .arg(&late)
+        .arg(&later)
         .arg("-o")
-        .arg(d.join("no.html"))
+        .arg(&html)
         .output()
         .expect("run leanest");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
     assert!(
-        err.contains("a.csv") && err.contains("late.csv") && err.contains("do not overlap"),
-        "{err}"
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        text.contains(
+            "<th>alignment of input 2</th><td>by distance (the clocks overlap 0 % of the shorter span (under 50 %)): its positions (lat/lon)"
+        ),
+        "the header says distance and why"
+    );
+    assert!(text.contains("median distance to the track 0.0 m"));
+    assert!(text.contains("id=\"corners-compared\""));
+    // The same places: each corner's max lean is 10 % larger, never absent.
+    let table = &text[text.find("id=\"corners-compared\"").unwrap()..];
+    let table = &table[..table.find("</table>").unwrap()];
+    assert!(
+        table.contains("<td>") && !table.contains("<td>-</td>"),
+        "{table}"
     );
     let _ = std::fs::remove_dir_all(&d);
 }

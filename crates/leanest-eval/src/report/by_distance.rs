@@ -198,7 +198,10 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
     })?;
     let track = Track::new(&pa);
     if track.segments() == 0 || track.length() <= 0.0 {
-        return Err(format!("{}: fewer than two distinct fixes, no track to align on", a.source()));
+        return Err(format!(
+            "{}: fewer than two distinct fixes, no track to align on",
+            a.source()
+        ));
     }
     let closed = {
         let (f, l) = (track.p[0], track.p[track.p.len() - 1]);
@@ -263,7 +266,11 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
         }
     }
     if residuals.is_empty() {
-        return Err(format!("{names}: no fix of {} near the track of {}", b.source(), a.source()));
+        return Err(format!(
+            "{names}: no fix of {} near the track of {}",
+            b.source(),
+            a.source()
+        ));
     }
     residuals.sort_by(f64::total_cmp);
     let median = residuals[residuals.len() / 2];
@@ -325,7 +332,7 @@ fn lookup(sa: &[f64], sb: &[f64], tb: &[f64]) -> Vec<Option<(usize, f64)>> {
         if !s.is_finite() {
             continue;
         }
-        while j + 1 < sb.len() && !(sb[j + 1] >= s) {
+        while j + 1 < sb.len() && (sb[j + 1].is_nan() || sb[j + 1] < s) {
             j += 1;
         }
         if j + 1 >= sb.len() {
@@ -364,7 +371,14 @@ mod tests {
 
     /// A log on clock `t0 + t`, rows every `dt` s at the arc positions
     /// `a(t)`, placed by `at(a)` (east, north), roll `roll_at(a)`.
-    fn log(name: &str, t0: f64, dt: f64, n: usize, a: impl Fn(f64) -> f64, at: impl Fn(f64) -> [f64; 2]) -> Log {
+    fn log(
+        name: &str,
+        t0: f64,
+        dt: f64,
+        n: usize,
+        a: impl Fn(f64) -> f64,
+        at: impl Fn(f64) -> [f64; 2],
+    ) -> Log {
         let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
         let arc: Vec<f64> = t.iter().map(|&t| a(t)).collect();
         let p: Vec<[f64; 2]> = arc.iter().map(|&a| at(a)).collect();
@@ -395,9 +409,23 @@ mod tests {
     fn another_rider_on_another_clock_and_rate_is_read_at_the_same_places() {
         let len = 1.5 * PI * R;
         let (v1, v2) = (15.0, 12.0);
-        let a = log("a.csv", 0.0, 0.1, (len / v1 / 0.1) as usize + 1, |t| v1 * t, arc_at(0.0));
+        let a = log(
+            "a.csv",
+            0.0,
+            0.1,
+            (len / v1 / 0.1) as usize + 1,
+            |t| v1 * t,
+            arc_at(0.0),
+        );
         let dt2 = 1.0 / 7.0;
-        let b = log("b.csv", 1000.0, dt2, (len / v2 / dt2) as usize + 1, |t| v2 * t, arc_at(0.0));
+        let b = log(
+            "b.csv",
+            1000.0,
+            dt2,
+            (len / v2 / dt2) as usize + 1,
+            |t| v2 * t,
+            arc_at(0.0),
+        );
         let m = distance_map(&a, &b).unwrap();
         assert!(!m.closed && m.passes == 1);
         assert!(m.median_residual < 0.01, "{}", m.median_residual);
@@ -418,10 +446,17 @@ mod tests {
         for (i, (&r, &s)) in roll.iter().zip(arc_a).enumerate() {
             if s < b_end - 1e-6 {
                 assert!(r.is_finite(), "row {i} at {s} m is within b");
-                assert!((r - roll_at(s)).abs() <= bound, "row {i}: {r} vs {} (bound {bound})", roll_at(s));
+                assert!(
+                    (r - roll_at(s)).abs() <= bound,
+                    "row {i}: {r} vs {} (bound {bound})",
+                    roll_at(s)
+                );
                 covered += 1;
             } else if s > b_end + 1e-6 {
-                assert!(r.is_nan(), "row {i} at {s} m is beyond b's last row at {b_end} m");
+                assert!(
+                    r.is_nan(),
+                    "row {i} at {s} m is beyond b's last row at {b_end} m"
+                );
             }
         }
         assert!(covered as f64 > 0.95 * a.len() as f64);
@@ -430,10 +465,27 @@ mod tests {
     #[test]
     fn a_ride_on_another_road_is_refused_naming_both() {
         let len = 1.5 * PI * R;
-        let a = log("a.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, arc_at(0.0));
-        let b = log("b.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, arc_at(100.0));
+        let a = log(
+            "a.csv",
+            0.0,
+            0.1,
+            (len / 15.0 / 0.1) as usize,
+            |t| 15.0 * t,
+            arc_at(0.0),
+        );
+        let b = log(
+            "b.csv",
+            0.0,
+            0.1,
+            (len / 15.0 / 0.1) as usize,
+            |t| 15.0 * t,
+            arc_at(100.0),
+        );
         let e = distance_map(&a, &b).unwrap_err();
-        assert!(e.contains("a.csv") && e.contains("b.csv") && e.contains("not on the same road"), "{e}");
+        assert!(
+            e.contains("a.csv") && e.contains("b.csv") && e.contains("not on the same road"),
+            "{e}"
+        );
     }
 
     /// Lemniscate of Bernoulli of half width `A` (crossing itself at right
@@ -473,10 +525,28 @@ mod tests {
         };
         // Another rider 3 m to the side: near the crossing the other branch
         // is nearer than its own for a nearest-point search.
-        let a = log("a.csv", 0.0, 0.1, (len / 15.0 / 0.1) as usize, |t| 15.0 * t, at(0.0));
-        let b = log("b.csv", 5000.0, 0.1, (len / 12.0 / 0.1) as usize, |t| 12.0 * t, at(3.0));
+        let a = log(
+            "a.csv",
+            0.0,
+            0.1,
+            (len / 15.0 / 0.1) as usize,
+            |t| 15.0 * t,
+            at(0.0),
+        );
+        let b = log(
+            "b.csv",
+            5000.0,
+            0.1,
+            (len / 12.0 / 0.1) as usize,
+            |t| 12.0 * t,
+            at(3.0),
+        );
         let m = distance_map(&a, &b).unwrap();
-        assert!((m.median_residual - 3.0).abs() < 0.1, "{}", m.median_residual);
+        assert!(
+            (m.median_residual - 3.0).abs() < 0.1,
+            "{}",
+            m.median_residual
+        );
         let (arc_a, arc_b) = (a.column("arc").unwrap(), b.column("arc").unwrap());
         let mut covered = 0;
         for (i, x) in m.at.iter().enumerate() {
@@ -484,10 +554,18 @@ mod tests {
                 let sb = arc_b[j] + f * (arc_b[(j + 1).min(arc_b.len() - 1)] - arc_b[j]);
                 // On the 3 m offset line the chord foot moves by at most
                 // off * theta per chord; 1 m is generous, a jump is a half loop.
-                assert!((sb - arc_a[i]).abs() < 1.0, "row {i}: b at {sb} m, a at {} m", arc_a[i]);
+                assert!(
+                    (sb - arc_a[i]).abs() < 1.0,
+                    "row {i}: b at {sb} m, a at {} m",
+                    arc_a[i]
+                );
                 covered += 1;
             }
         }
-        assert!(covered as f64 > 0.95 * a.len() as f64, "{covered} of {}", a.len());
+        assert!(
+            covered as f64 > 0.95 * a.len() as f64,
+            "{covered} of {}",
+            a.len()
+        );
     }
 }

@@ -101,7 +101,10 @@ fn overlap_share(a: &Log, b: &Log) -> f64 {
 /// both logs.
 pub fn choose(main: &Log, other: &Log, mode: AlignMode) -> Result<Alignment, String> {
     let share = overlap_share(main, other);
-    let clocks = format!("the clocks overlap {:.0} % of the shorter span", 100.0 * share);
+    let clocks = format!(
+        "the clocks overlap {:.0} % of the shorter span",
+        100.0 * share
+    );
     let by_distance = |why: String| {
         let map = distance_map(main, other)?;
         Ok(Alignment::Distance { map, why })
@@ -269,10 +272,7 @@ pub(super) fn header_rows(input: &ReportInput) -> Vec<(String, String)> {
                 o.log.duration()
             ),
         ));
-        out.push((
-            format!("alignment of input {}", k + 2),
-            o.align.describe(),
-        ));
+        out.push((format!("alignment of input {}", k + 2), o.align.describe()));
     }
     out.push(("frame".into(), FRAME.into()));
     out

@@ -184,13 +184,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .iter()
         .zip(&args.est[1..])
         .map(|(log, p)| {
-            choose(&est, log, args.align.into()).map_err(|e| {
-                anyhow!(
-                    "comparing {} with {}: {e}",
-                    first.display(),
-                    p.display()
-                )
-            })
+            choose(&est, log, args.align.into())
+                .map_err(|e| anyhow!("comparing {} with {}: {e}", first.display(), p.display()))
         })
         .collect::<Result<Vec<Alignment>>>()?;
     let truth = args
