@@ -318,9 +318,10 @@ class Nlp:
                 **(
                     {
                         "bound_push": opts.bound_push,
-                        "bound_frac": opts.bound_push,
+                        # IPOPT wants the fractions in (0, 0.5].
+                        "bound_frac": min(opts.bound_push, 0.5),
                         "slack_bound_push": opts.bound_push,
-                        "slack_bound_frac": opts.bound_push,
+                        "slack_bound_frac": min(opts.bound_push, 0.5),
                     }
                     if opts.bound_push
                     else {}

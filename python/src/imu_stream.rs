@@ -166,8 +166,10 @@ impl Stream {
 
     /// Check a whole batch as [`Stream::push`] checks each row (times
     /// finite and increasing from the stream's last, no infinite value),
-    /// before any row is fed; the first bad row is the error. Every
-    /// channel has `ts.len()` values.
+    /// before any row is fed. The error names the first bad time, else the
+    /// first row with an infinite value (feeding row by row would name
+    /// whichever of the two comes first). Every channel has `ts.len()`
+    /// values.
     pub fn check_batch(&self, ts: &[f64], channels: &[Channel<'_>]) -> Result<(), Failure> {
         let first = self.rows + 1;
         // `t > prev` fails for NaN and, with `t < inf`, for both infinities.

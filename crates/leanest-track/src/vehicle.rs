@@ -248,6 +248,16 @@ mod tests {
             ..p
         });
         assert_eq!(road, Some(Params::default()));
+        for name in ["road-bike", "mtb", "city-bike"] {
+            assert_eq!(
+                preset(name).map(|p| p.lean_lead),
+                Some(BICYCLE_LEAN_LEAD),
+                "{name}"
+            );
+        }
+        for name in ["motorcycle", "motorcycle-track"] {
+            assert_eq!(preset(name).map(|p| p.lean_lead), Some(0.0), "{name}");
+        }
         assert!(preset("tricycle").is_none());
     }
 

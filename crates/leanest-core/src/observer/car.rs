@@ -131,7 +131,8 @@ impl Default for Tuning {
             // 0.03 deg of median RMSE and raises the chattering (TV grows
             // with the gain, README "Car slope and bank"), not measured on
             // tune yet: kept. Re-checked with the torque calibration and the
-            // slip term (`car_decompose -- sweep 20 levant 1 2 4`, levant
+            // slip term, on the simulator before side slip and suspension,
+            // not yet on the one with them (`car_decompose -- sweep 20 levant 1 2 4`, levant
             // median hills / banked / mixed): slope_accel x1 0.103 / 0.075 /
             // 0.093, x2 0.097 / 0.081 / 0.091, x4 0.109 / 0.102 / 0.103: x2
             // is a tie on the sum and chatters more, kept. The other fields

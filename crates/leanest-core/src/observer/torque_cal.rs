@@ -83,7 +83,8 @@ pub struct TorqueCalTuning {
 }
 
 impl Default for TorqueCalTuning {
-    // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo run
+    // Tuned: bench car --split tune --draws 20 (2026-12-24, on the
+    // simulator before side slip and suspension; not re-checked since, `cargo run
     // --release -p leanest-eval --example car_decompose -- walk 20 levant
     // 0.1 1 10`): levant slope RMSE median hills / banked / mixed 0.103 /
     // 0.074 / 0.092 deg with both walks x0.1, 0.102 / 0.074 / 0.092 at

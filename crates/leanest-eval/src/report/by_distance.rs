@@ -24,7 +24,7 @@
 //!
 //! **Values.** Input k's channels are interpolated linearly in `s` onto
 //! input 1's rows, only between two consecutive rows of input k both on the
-//! first pass and less than [`MAX_GAP_S`] apart: elsewhere NaN, a gap.
+//! first pass and less than `MAX_GAP_S` (5 s) apart: elsewhere NaN, a gap.
 
 use leanest_core::geodesy::{Geodetic, LocalNed};
 use leanest_io::log::Log;

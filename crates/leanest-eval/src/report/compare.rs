@@ -55,8 +55,8 @@ pub const MOST: f64 = 0.5;
 /// How to line up the inputs of a compare report.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AlignMode {
-    /// Time when the clocks overlap by [`MOST`] of the shorter span, else
-    /// distance.
+    /// Time when the clocks overlap by at least half (`MOST`) of the
+    /// shorter span, else distance.
     #[default]
     Auto,
     /// By clock.
@@ -90,9 +90,9 @@ fn overlap_share(a: &Log, b: &Log) -> f64 {
     };
     let shorter = span(a).min(span(b));
     match overlap(a, b) {
+        // `overlap` needs `hi > lo`, so both spans are positive here.
         Some((lo, hi)) if shorter > 0.0 => ((hi - lo) / shorter).min(1.0),
-        Some(_) => 1.0,
-        None => 0.0,
+        _ => 0.0,
     }
 }
 

@@ -312,8 +312,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             };
             let mut from = d.clone();
             from.warm_start = run.solution.clone();
-            from.solve()?;
-            compare::with_from_ipopt(row, from.rust.as_ref().context("solved")?);
+            // A bad answer (IPOPT stopped at its wall-time cap, say) must
+            // not cost the other rows: its failure is this row's status.
+            match from.solve() {
+                Ok(()) => compare::with_from_ipopt(row, from.rust.as_ref().context("solved")?),
+                Err(e) => row.from_ipopt_status = format!("failed: {e:#}"),
+            }
         }
         rows.extend(got);
     }
