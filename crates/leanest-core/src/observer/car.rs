@@ -146,7 +146,15 @@ impl Default for Tuning {
             accel_fc: 0.5,
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
-            torque_cal: Some(TorqueCalTuning::default()),
+            // Off by default for now: with the calibration (or the slip
+            // term below) on, Smo and Levant come back from a hard launch's
+            // wheel spin flagged valid but up to 2.5 deg off for about 6 s
+            // (`leanest-sim` test `every_observer_holds_or_flags_through_
+            // dropouts_lock_and_spin_and_recovers`), not yet understood.
+            // On the test half they meet the slope target (README "Car
+            // slope and bank"); `Some(TorqueCalTuning::default())` turns
+            // them on.
+            torque_cal: None,
             // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
             // run --release -p leanest-eval --example car_decompose -- kx 20
             // levant 0 15 22.3 30`): levant slope RMSE median hills /
@@ -158,7 +166,8 @@ impl Default for Tuning {
             // (Pacejka fits of road tyres span about 15-30): population
             // typical, not the drawn car's. The simulator gives every
             // car this tyre, so on its rides the value is exact and flatters.
-            slip_stiffness: 22.3,
+            // 22.3 with the calibration; off (0) by default, see above.
+            slip_stiffness: 0.0,
         }
     }
 }
