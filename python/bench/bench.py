@@ -14,6 +14,7 @@ missing is skipped and says so).
 import argparse
 import os
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -122,6 +123,9 @@ def per_ride(cli):
 def spark_part(n_rides):
     try:
         from pyspark.sql import SparkSession
+
+        # The workers must run the Python that has leanest installed.
+        os.environ.setdefault("PYSPARK_PYTHON", sys.executable)
     except ImportError:
         print("\n## Spark: pyspark not installed; skipped")
         return
