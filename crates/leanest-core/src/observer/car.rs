@@ -146,15 +146,16 @@ impl Default for Tuning {
             accel_fc: 0.5,
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
-            // Off by default for now: with the calibration (or the slip
-            // term below) on, Smo and Levant come back from a hard launch's
-            // wheel spin flagged valid but up to 2.5 deg off for about 6 s
-            // (`leanest-sim` test `every_observer_holds_or_flags_through_
-            // dropouts_lock_and_spin_and_recovers`), not yet understood.
-            // On the test half they meet the slope target (README "Car
-            // slope and bank"); `Some(TorqueCalTuning::default())` turns
-            // them on.
-            torque_cal: None,
+            // On by default. It had been off because Smo and Levant came
+            // back from a hard launch's wheel spin flagged valid but up to
+            // 2.5 deg off (`leanest-sim` test `every_observer_holds_or_
+            // flags_through_dropouts_lock_and_spin_and_recovers`). That was
+            // not the calibration: the slope held through the 5.5 s fault
+            // was 2.9 deg stale and the cascade was still reaching when the
+            // monitor's fixed settle ended; the default run passed by
+            // 0.2 deg. The cascades now wait until they slide again
+            // ([`crate::observer::reconverge`]).
+            torque_cal: Some(TorqueCalTuning::default()),
             // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
             // run --release -p leanest-eval --example car_decompose -- kx 20
             // levant 0 15 22.3 30`): levant slope RMSE median hills /
@@ -166,8 +167,7 @@ impl Default for Tuning {
             // (Pacejka fits of road tyres span about 15-30): population
             // typical, not the drawn car's. The simulator gives every
             // car this tyre, so on its rides the value is exact and flatters.
-            // 22.3 with the calibration; off (0) by default, see above.
-            slip_stiffness: 0.0,
+            slip_stiffness: 22.3,
         }
     }
 }
@@ -313,6 +313,11 @@ impl CarObserver {
         }
         self.slope = slope;
         self
+    }
+
+    /// The online torque calibration, if this method runs one.
+    pub fn torque_calibration(&self) -> Option<&TorqueCalibration> {
+        self.cal.as_ref()
     }
 
     /// Wheel speeds with the tyres' slip taken out, `omega / (1 + k)`,

@@ -10,6 +10,7 @@
 //! * [`wheels`]: four wheel speeds to one reference speed, with dropout,
 //!   lock and spin detection.
 //! * [`slope`]: the three-step slope cascade.
+//! * [`reconverge`]: when a cascade slides again after a wheel fault.
 //! * [`roll_source`]: where the absolute roll the bank estimator needs comes
 //!   from (made explicit: roll-rate gyro HF + lateral kinematics LF).
 //! * [`torque_cal`]: the drive torque's gain and offset learnt online
@@ -33,6 +34,7 @@ pub mod differentiator;
 pub mod kalman;
 pub mod levant3;
 pub mod model;
+pub mod reconverge;
 pub mod roll_source;
 pub mod slope;
 pub mod super_twisting;

@@ -26,10 +26,13 @@
 //! standstill, no data) or the torque is missing, the estimate holds its last
 //! value and is flagged invalid; it never becomes NaN. At the first usable
 //! sample after that, the speed state restarts at the measurement and the
-//! slope state carries on from the held value.
+//! slope state carries on from the held value, and the estimate stays
+//! flagged until the observer is sliding again
+//! ([`crate::observer::reconverge`]).
 
 use super::differentiator::Differentiator;
 use super::model::CarModel;
+use super::reconverge::Reconvergence;
 use super::wheels::{WheelLimits, WheelMonitor, WheelStatus};
 
 /// One output of the slope cascade.
@@ -60,14 +63,17 @@ pub struct SlopeCascade<D: Differentiator> {
     started: bool,
     /// Restart the speed state at the next usable sample.
     resync: bool,
+    /// Whether the observer slides again after a fault.
+    reconverge: Reconvergence,
 }
 
 impl<D: Differentiator> SlopeCascade<D> {
     /// A cascade for `model` using the differentiator `diff` (rad/s units).
     pub fn new(model: CarModel, diff: D) -> Self {
+        let limits = WheelLimits::new(model.wheel_radius);
         SlopeCascade {
             model,
-            monitor: WheelMonitor::new(WheelLimits::new(model.wheel_radius)),
+            monitor: WheelMonitor::new(limits),
             diff,
             out: SlopeEstimate {
                 slope: 0.0,
@@ -79,6 +85,7 @@ impl<D: Differentiator> SlopeCascade<D> {
             },
             started: false,
             resync: false,
+            reconverge: Reconvergence::new(limits.settle),
         }
     }
 
@@ -131,6 +138,7 @@ impl<D: Differentiator> SlopeCascade<D> {
         if !usable || !torque.is_finite() {
             self.out.valid = false;
             self.resync |= self.started;
+            self.reconverge.fault();
             return self.out;
         }
         let m = self.model;
@@ -143,6 +151,7 @@ impl<D: Differentiator> SlopeCascade<D> {
             self.diff.reset(check.omega, d);
         }
         self.resync = false;
+        let residual = check.omega - self.diff.state().value;
         let u = m.wheel_drive(self.diff.state().value, torque);
         let d = self.diff.update_with(check.omega, u, dt);
         let re = m.wheel_radius;
@@ -157,7 +166,8 @@ impl<D: Differentiator> SlopeCascade<D> {
         if slope.is_finite() {
             self.out.slope = slope;
         }
-        self.out.valid = check.valid && slope.is_finite();
+        let sliding = self.reconverge.update(residual, check.valid, dt);
+        self.out.valid = sliding && slope.is_finite();
         self.out
     }
 

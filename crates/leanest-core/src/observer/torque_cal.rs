@@ -138,6 +138,11 @@ impl TorqueCalibration {
         (self.theta[0], self.theta[1])
     }
 
+    /// The covariance of `[a, c]` (units of [`TorqueCalibration::params`]).
+    pub fn covariance(&self) -> [[f64; 2]; 2] {
+        self.p
+    }
+
     /// `k = 4 Jw / Re^2`, kg.
     fn spin_mass(&self) -> f64 {
         let m = &self.model;

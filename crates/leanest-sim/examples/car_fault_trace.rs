@@ -1,0 +1,102 @@
+//! Trace a car observer's cascade through the fault ride of the
+//! `car_physics` fault test (`car-hills` seed 1 with a hard brake at 40 s
+//! and a hard launch at 70 s): slope, validity, wheel status, torque
+//! calibration and its covariance.
+//!
+//! `cargo run --release -p leanest-sim --example car_fault_trace -- smo [cal|slip|both|none] [t0 t1 step]`
+
+use leanest_core::observer::{CarMethod, CarObserver, CarSample, TorqueCalTuning, Tuning};
+use leanest_sim::car::{simulate_named, CarParams};
+
+const FAULTS: &str = "
+[[faults.dropouts]]
+wheel = 0
+start = 25.0
+duration = 2.0
+nan = true
+[[faults.dropouts]]
+wheel = 3
+start = 50.0
+duration = 1.0
+[[faults.torque]]
+start = 40.0
+duration = 1.0
+torque = -9000.0
+[[faults.torque]]
+start = 70.0
+duration = 1.5
+torque = 5000.0
+";
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let method = CarMethod::from_name(args.first().map_or("smo", |s| s)).expect("method");
+    let mode = args.get(1).map_or("both", |s| s.as_str());
+    let num = |i: usize, d: f64| args.get(i).and_then(|s| s.parse().ok()).unwrap_or(d);
+    let (t0, t1, step) = (num(2, 65.0), num(3, 80.0), num(4, 0.25));
+    let faults = if args.get(5).map(String::as_str) == Some("clean") {
+        None
+    } else {
+        Some(FAULTS)
+    };
+    let mut tuning = Tuning::default();
+    tuning.torque_cal = matches!(mode, "cal" | "both").then(TorqueCalTuning::default);
+    tuning.slip_stiffness = if matches!(mode, "slip" | "both") { 22.3 } else { 0.0 };
+    let ride = simulate_named("car-hills", faults, 1, 100.0, &mut |_| {}).expect("ride");
+    let col = |n: &str| ride.column(n).expect(n).to_vec();
+    let (t, tq, ax, ay, gx, gz) = (
+        col("t"),
+        col("drive_torque"),
+        col("acc_x"),
+        col("acc_y"),
+        col("gyro_x"),
+        col("gyro_z"),
+    );
+    let (sref, vref) = (col("slope_ref"), col("speed_ref"));
+    let w = [
+        col("wheel_speed_fl"),
+        col("wheel_speed_fr"),
+        col("wheel_speed_rl"),
+        col("wheel_speed_rr"),
+    ];
+    let mut obs = CarObserver::new(CarParams::bmw_320i().model(), method, tuning);
+    let mut next = t0;
+    println!("t slope ref err valid status v v_ref accel torque a c sa sc");
+    for k in 0..t.len() {
+        let dt = if k == 0 { 0.0 } else { t[k] - t[k - 1] };
+        let s = CarSample {
+            wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
+            drive_torque: tq[k],
+            acc_x: ax[k],
+            acc_y: ay[k],
+            gyro_x: gx[k],
+            gyro_z: gz[k],
+        };
+        let e = obs.update(&s, dt);
+        if t[k] + 1e-9 >= next && t[k] <= t1 {
+            next += step;
+            let (a, c, sa, sc) = obs.torque_calibration().map_or((1.0, 0.0, 0.0, 0.0), |c| {
+                let (a, c0) = c.params();
+                let p = c.covariance();
+                (a, c0, p[0][0].sqrt(), p[1][1].sqrt())
+            });
+            println!(
+                "{:6.2} {:7.3} {:7.3} {:6.3} {} {:?} {:6.2} {:6.2} {:6.2} {:7.0} {:.4} {:.4} {:.4} {:.4}",
+                t[k],
+                e.slope.to_degrees(),
+                sref[k].to_degrees(),
+                (e.slope - sref[k]).to_degrees(),
+                e.valid as u8,
+                e.status,
+                e.speed,
+                vref[k],
+                e.accel,
+                tq[k],
+                a,
+                c,
+                sa,
+                sc
+            );
+        }
+    }
+}
