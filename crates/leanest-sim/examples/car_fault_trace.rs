@@ -41,7 +41,11 @@ fn main() {
     };
     let mut tuning = Tuning::default();
     tuning.torque_cal = matches!(mode, "cal" | "both").then(TorqueCalTuning::default);
-    tuning.slip_stiffness = if matches!(mode, "slip" | "both") { 22.3 } else { 0.0 };
+    tuning.slip_stiffness = if matches!(mode, "slip" | "both") {
+        22.3
+    } else {
+        0.0
+    };
     let ride = simulate_named("car-hills", faults, 1, 100.0, &mut |_| {}).expect("ride");
     let col = |n: &str| ride.column(n).expect(n).to_vec();
     let (t, tq, ax, ay, gx, gz) = (

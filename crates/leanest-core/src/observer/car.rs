@@ -152,9 +152,11 @@ impl Default for Tuning {
             // flags_through_dropouts_lock_and_spin_and_recovers`). That was
             // not the calibration: the slope held through the 5.5 s fault
             // was 2.9 deg stale and the cascade was still reaching when the
-            // monitor's fixed settle ended; the default run passed by
-            // 0.2 deg. The cascades now wait until they slide again
-            // ([`crate::observer::reconverge`]).
+            // monitor's fixed settle ended. Without the two terms that
+            // overshoot passed only because the clean ride's worst error,
+            // the test's yardstick, was larger (smo 1.23, levant 1.01 deg
+            // against 0.83 / 0.52 with them). The cascades now wait until
+            // they slide again (`observer::reconverge`).
             torque_cal: Some(TorqueCalTuning::default()),
             // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
             // run --release -p leanest-eval --example car_decompose -- kx 20
