@@ -39,12 +39,14 @@ fn main() {
     } else {
         Some(FAULTS)
     };
-    let mut tuning = Tuning::default();
-    tuning.torque_cal = matches!(mode, "cal" | "both").then(TorqueCalTuning::default);
-    tuning.slip_stiffness = if matches!(mode, "slip" | "both") {
-        22.3
-    } else {
-        0.0
+    let tuning = Tuning {
+        torque_cal: matches!(mode, "cal" | "both").then(TorqueCalTuning::default),
+        slip_stiffness: if matches!(mode, "slip" | "both") {
+            22.3
+        } else {
+            0.0
+        },
+        ..Tuning::default()
     };
     let ride = simulate_named("car-hills", faults, 1, 100.0, &mut |_| {}).expect("ride");
     let col = |n: &str| ride.column(n).expect(n).to_vec();
