@@ -84,12 +84,35 @@ fn check_time(t: f64, row: u64, prev: f64) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The CLI's error for the first infinite channel of `v` (in [`INPUTS`]
+/// order) at 1-based row `row`: a file cannot carry an infinity, so the
+/// stream refuses one too (NaN is a missing sample, as in a file).
+fn check_values(v: &[f64; 10], row: u64) -> Result<(), Failure> {
+    match v[..9].iter().position(|x| x.is_infinite()) {
+        Some(i) => Err(value_error(INPUTS[i], v[i], row)),
+        None => Ok(()),
+    }
+}
+
+/// The CLI's error for an infinite value of `column` at 1-based row `row`.
+fn value_error(column: &str, value: f64, row: u64) -> Failure {
+    LogError::NonFinite {
+        file: "CarObserver".into(),
+        row,
+        line: row + 1,
+        column: column.into(),
+        text: value.to_string(),
+    }
+    .into()
+}
+
 impl State {
     /// One sample (`v` in [`INPUTS`] order), as `run_observer` steps it.
     fn push(&mut self, v: &[f64; 10]) -> Result<[f64; 7], Failure> {
         let t = v[9];
         let row = self.rows + 1;
         check_time(t, row, self.prev)?;
+        check_values(v, row)?;
         let dt = if self.prev.is_finite() {
             t - self.prev
         } else {
@@ -286,12 +309,24 @@ impl CarObserver {
             let st: &mut State = &mut s;
             py.detach(|| {
                 protect(|| {
-                    // Every time is checked before the first row is fed, so
-                    // a refused batch changes nothing.
+                    // Every time and value is checked before the first row
+                    // is fed, so a refused batch changes nothing. As for
+                    // `ImuRoll`, the error names the first bad time, else
+                    // the earliest row with an infinite value.
                     let mut prev = st.prev;
                     for (k, &t) in slices[9].iter().enumerate() {
                         check_time(t, st.rows + 1 + k as u64, prev)?;
                         prev = t;
+                    }
+                    let bad = slices[..9]
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, c)| {
+                            c.iter().position(|x| x.is_infinite()).map(|k| (k, i, c[k]))
+                        })
+                        .min_by_key(|&(k, i, _)| (k, i));
+                    if let Some((k, i, x)) = bad {
+                        return Err(value_error(INPUTS[i], x, st.rows + 1 + k as u64));
                     }
                     let mut out: Vec<Vec<f64>> = (0..8).map(|_| Vec::with_capacity(n)).collect();
                     let mut v = [0.0; 10];

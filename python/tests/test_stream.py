@@ -113,3 +113,29 @@ def test_car_refused_batch_leaves_the_state(car_csv):
         obs.update_batch(bad, *[a[1000:] for a in arrays])
     assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
                      pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
+
+
+def test_car_refuses_an_infinity_as_the_cli_does(car_csv):
+    # A file cannot carry an infinite channel value, so neither can the
+    # stream: the batch is refused naming column and row, and changes nothing.
+    log = leanest.read_log(car_csv).iloc[:2000]
+    names = ["wheel_speed_fl", "wheel_speed_fr", "wheel_speed_rl", "wheel_speed_rr",
+             "drive_torque", "acc_x", "acc_y", "gyro_x", "gyro_z"]
+    t = log["t"].to_numpy()
+    arrays = [log[n].to_numpy() for n in names]
+    obs, ref = leanest.CarObserver(), leanest.CarObserver()
+    obs.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    ref.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    late = [a[1000:].copy() for a in arrays]
+    late[8][700] = -np.inf  # gyro_z, row 1701
+    late[4][800] = np.inf  # drive_torque, a later row: the earliest is named
+    with pytest.raises(LeanestError,
+                       match=r"CarObserver, row 1701 .*column `gyro_z`: `-inf` is not a finite"):
+        obs.update_batch(t[1000:], *late)
+    assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
+                     pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
+    one = leanest.CarObserver()
+    with pytest.raises(LeanestError, match=r"CarObserver, row 1 .*column `acc_y`: `inf`"):
+        one.update(0.0, *[10.0] * 4, 0.0, 0.0, np.inf, 0.0, 0.0)
+    # Refused, so the next row is row 1 at any time.
+    one.update(-1.0, *[10.0] * 4, 0.0, 0.0, 0.0, 0.0, 0.0)
