@@ -1,9 +1,11 @@
 //! Populations (issue 20): the car families draw within their ranges, drive,
 //! and are kinematically consistent with side slip and suspension.
 
+mod common;
 mod populations_common;
 
-use leanest_core::kinematics::{attitude_rates, body_to_world, wrap_pi, Attitude, Body};
+use common::attitude_error;
+use leanest_core::kinematics::{body_to_world, Attitude, Body};
 use leanest_core::G;
 use leanest_sim::population::{Split, TEST_SEEDS, TUNE_SEEDS};
 use populations_common::{bits, col, unevenness_slope_bound};
@@ -141,45 +143,7 @@ fn every_car_family_is_kinematically_consistent_with_slip_and_suspension() {
             );
         }
         // Gyros against attitude.
-        let rates = |k: usize, a: Attitude| {
-            let w = Body {
-                x: wx[k],
-                y: wy[k],
-                z: wz[k],
-            };
-            let d = attitude_rates(a, w);
-            [d.roll, d.pitch, d.yaw]
-        };
-        let add = |a: Attitude, d: [f64; 3], s: f64| Attitude {
-            roll: a.roll + s * d[0],
-            pitch: a.pitch + s * d[1],
-            yaw: a.yaw + s * d[2],
-        };
-        let mut a = Attitude {
-            roll: roll[0],
-            pitch: pitch[0],
-            yaw: yaw[0],
-        };
-        let mut att_err = 0.0f64;
-        let mut k = 0;
-        while k + 2 < n {
-            let step = 2.0 * h;
-            let k1 = rates(k, a);
-            let k2 = rates(k + 1, add(a, k1, h));
-            let k3 = rates(k + 1, add(a, k2, h));
-            let k4 = rates(k + 2, add(a, k3, step));
-            a = Attitude {
-                roll: a.roll + step / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-                pitch: a.pitch + step / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-                yaw: a.yaw + step / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
-            };
-            k += 2;
-            let e = (a.roll - roll[k])
-                .abs()
-                .max((a.pitch - pitch[k]).abs())
-                .max(wrap_pi(a.yaw - yaw[k]).abs());
-            att_err = att_err.max(e);
-        }
+        let att_err = attitude_error(&r);
         // Accelerometers against the second difference of position.
         let road = &d.course.road;
         let hs = d.config.vehicle.sprung_cg_height;
