@@ -98,7 +98,9 @@ def test_update_refuses_an_infinity_as_the_cli_does():
     assert est.update(-1.0, gyro_x=0.0, gyro_z=0.0, speed=5.0).valid
 
 
-def test_car_refused_batch_leaves_the_state(car_csv):
+def two_car_streams(car_csv):
+    """The first 2000 rows of the car log as (t, channels), and two
+    observers fed its first 1000 rows alike."""
     log = leanest.read_log(car_csv).iloc[:2000]
     names = ["wheel_speed_fl", "wheel_speed_fr", "wheel_speed_rl", "wheel_speed_rr",
              "drive_torque", "acc_x", "acc_y", "gyro_x", "gyro_z"]
@@ -107,33 +109,35 @@ def test_car_refused_batch_leaves_the_state(car_csv):
     obs, ref = leanest.CarObserver(), leanest.CarObserver()
     obs.update_batch(t[:1000], *[a[:1000] for a in arrays])
     ref.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    return t, arrays, obs, ref
+
+
+def same_rest(t, arrays, obs, ref):
+    """Both observers give the same bits on rows 1000 on."""
+    assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
+                     pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
+
+
+def test_car_refused_batch_leaves_the_state(car_csv):
+    t, arrays, obs, ref = two_car_streams(car_csv)
     bad = t[1000:].copy()
     bad[600] = np.nan
     with pytest.raises(LeanestError, match=r"CarObserver, row 1601: time t = NaN"):
         obs.update_batch(bad, *[a[1000:] for a in arrays])
-    assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
-                     pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
+    same_rest(t, arrays, obs, ref)
 
 
 def test_car_refuses_an_infinity_as_the_cli_does(car_csv):
     # A file cannot carry an infinite channel value, so neither can the
     # stream: the batch is refused naming column and row, and changes nothing.
-    log = leanest.read_log(car_csv).iloc[:2000]
-    names = ["wheel_speed_fl", "wheel_speed_fr", "wheel_speed_rl", "wheel_speed_rr",
-             "drive_torque", "acc_x", "acc_y", "gyro_x", "gyro_z"]
-    t = log["t"].to_numpy()
-    arrays = [log[n].to_numpy() for n in names]
-    obs, ref = leanest.CarObserver(), leanest.CarObserver()
-    obs.update_batch(t[:1000], *[a[:1000] for a in arrays])
-    ref.update_batch(t[:1000], *[a[:1000] for a in arrays])
+    t, arrays, obs, ref = two_car_streams(car_csv)
     late = [a[1000:].copy() for a in arrays]
     late[8][700] = -np.inf  # gyro_z, row 1701
     late[4][800] = np.inf  # drive_torque, a later row: the earliest is named
     with pytest.raises(LeanestError,
                        match=r"CarObserver, row 1701 .*column `gyro_z`: `-inf` is not a finite"):
         obs.update_batch(t[1000:], *late)
-    assert_same_bits(pd.DataFrame(obs.update_batch(t[1000:], *[a[1000:] for a in arrays])),
-                     pd.DataFrame(ref.update_batch(t[1000:], *[a[1000:] for a in arrays])))
+    same_rest(t, arrays, obs, ref)
     one = leanest.CarObserver()
     with pytest.raises(LeanestError, match=r"CarObserver, row 1 .*column `acc_y`: `inf`"):
         one.update(0.0, *[10.0] * 4, 0.0, 0.0, np.inf, 0.0, 0.0)
