@@ -21,7 +21,7 @@
 
 use super::by_distance::{self, distance_map, DistanceMap};
 use super::corner_table::Entry;
-use super::rows::{main_log, resample};
+use super::rows::{channel, main_log, resample};
 use super::{esc, Overlay, ReportInput};
 use crate::laps::Lap;
 use leanest_core::G;
@@ -180,8 +180,50 @@ pub(super) fn aligned(main: &Log, other: &Log, how: &Alignment, name: &str) -> O
     })
 }
 
-/// Every input of a compare report, the first one's own channels first;
-/// empty for a single-input report.
+/// Channel `name` of input `k` on the first input's rows, with the
+/// single report's fallback (its speed and
+/// acceleration panels): the input's own `name`, else the truth's (`--truth`),
+/// else the same two for `name_ref` (a simulated ride carries its own truth).
+///
+/// The truth is input 1's reference, on input 1's clock: for another input
+/// it stands in only when that input is aligned by time, so that the
+/// truth's row at input 1's instant is the same instant of input k's ride.
+/// Aligned by distance, input k is another ride and gets no truth of input 1.
+/// Outside input k's own time span the fallback is NaN (a gap).
+fn with_fallback(
+    input: &ReportInput,
+    main: &Log,
+    other: Option<(&Log, &Alignment)>,
+    name: &str,
+) -> Option<Vec<f64>> {
+    let get = |name: &str| match other {
+        // Input 1: exactly the single report's lookup.
+        None => channel(input, name),
+        Some((log, how)) => aligned(main, log, how, name).or_else(|| match (how, input.truth) {
+            (Alignment::Time { .. }, Some(truth)) => truth.column(name).map(|c| {
+                // Only where input k has rows: before its start or after
+                // its end the truth is no reading of input k.
+                let at = super::axis(input, main);
+                let own = log.time_axis();
+                let (lo, hi) = (own.first().copied(), own.last().copied());
+                let mut v = resample(super::axis(input, truth), c, at);
+                for (x, &ti) in v.iter_mut().zip(at) {
+                    if !(lo.is_some_and(|lo| ti >= lo) && hi.is_some_and(|hi| ti <= hi)) {
+                        *x = f64::NAN;
+                    }
+                }
+                v
+            }),
+            _ => None,
+        }),
+    };
+    get(name).or_else(|| get(&format!("{name}_ref")))
+}
+
+/// Every input of a compare report, the first one's channels first; empty
+/// for a single-input report. Roll is each input's own estimate (the
+/// reference is drawn as its own line); speed and accelerations fall back
+/// to the truth as in the single report (`with_fallback`).
 pub(super) fn series(input: &ReportInput) -> Vec<Series> {
     if input.compare.is_empty() {
         return Vec::new();
@@ -189,23 +231,24 @@ pub(super) fn series(input: &ReportInput) -> Vec<Series> {
     let Some((main, _)) = main_log(input) else {
         return Vec::new();
     };
-    let own = |name: &str| main.column(name).map(<[f64]>::to_vec);
+    let first = |name: &str| with_fallback(input, main, None, name);
     let mut out = vec![Series {
         label: first_label(input),
         colour: colour(0),
-        roll: own("roll"),
-        speed: own("speed"),
-        acc_lat: own("acc_lat"),
-        acc_long: own("acc_long"),
+        roll: main.column("roll").map(<[f64]>::to_vec),
+        speed: first("speed"),
+        acc_lat: first("acc_lat"),
+        acc_long: first("acc_long"),
     }];
     for (k, Overlay { label, log, align }) in input.compare.iter().enumerate() {
+        let get = |name: &str| with_fallback(input, main, Some((log, align)), name);
         out.push(Series {
             label: label.clone(),
             colour: colour(k + 1),
             roll: aligned(main, log, align, "roll"),
-            speed: aligned(main, log, align, "speed"),
-            acc_lat: aligned(main, log, align, "acc_lat"),
-            acc_long: aligned(main, log, align, "acc_long"),
+            speed: get("speed"),
+            acc_lat: get("acc_lat"),
+            acc_long: get("acc_long"),
         });
     }
     out
@@ -433,6 +476,31 @@ mod tests {
         .unwrap()
     }
 
+    /// `a` with `b` overlaid, aligned by time, and `truth` if given.
+    fn time_pair<'a>(a: &'a Log, b: &'a Log, truth: Option<&'a Log>) -> ReportInput<'a> {
+        ReportInput {
+            est: Some(a),
+            truth,
+            compare: vec![Overlay {
+                label: "b".into(),
+                log: b,
+                align: choose(a, b, AlignMode::Time).unwrap(),
+            }],
+            ..Default::default()
+        }
+    }
+
+    /// The columns `(from, to)` of `log`, renamed, with its `t` and `t_log`.
+    fn keep(log: &Log, name: &str, cols: &[(&str, &str)]) -> Log {
+        let mut names = vec!["t".to_string(), "t_log".to_string()];
+        let mut data = vec![log.t().to_vec(), log.time_axis().to_vec()];
+        for (from, to) in cols {
+            names.push(to.to_string());
+            data.push(log.column(from).unwrap().to_vec());
+        }
+        Log::from_columns(name, names, data).unwrap()
+    }
+
     #[test]
     fn overlap_is_the_common_span_on_each_logs_clock() {
         let a = ride("a", 100.0, 201, 1.0); // 100..120 s
@@ -470,15 +538,7 @@ mod tests {
     fn a_roll_scaled_by_1_1_gives_a_max_lean_ten_percent_larger_per_corner() {
         let a = ride("a", 50.0, 601, 1.0);
         let b = ride("b", 50.0, 601, 1.1);
-        let input = ReportInput {
-            est: Some(&a),
-            compare: vec![Overlay {
-                label: "b".into(),
-                log: &b,
-                align: choose(&a, &b, AlignMode::Time).unwrap(),
-            }],
-            ..Default::default()
-        };
+        let input = time_pair(&a, &b, None);
         let s = series(&input);
         assert_eq!(s.len(), 2);
         let t = a.t();
@@ -506,6 +566,57 @@ mod tests {
         assert_eq!(signed(-0.001, 2), "+0.00");
         assert_eq!(signed(-0.01, 2), "-0.01");
         assert_eq!(signed(1.25, 1), "+1.2");
+    }
+
+    #[test]
+    fn estimates_without_speed_take_the_truths_as_the_single_report_does() {
+        // Two roll-only estimates (an IMU method's output) of the ride `a`,
+        // with `a` as the truth: speed and accelerations come from its
+        // `_ref` columns for both, read at the same instants.
+        let full = ride("truth", 100.0, 301, 1.0);
+        let truth = keep(
+            &full,
+            "truth",
+            &[("speed", "speed_ref"), ("acc_lat", "acc_lat_ref")],
+        );
+        let speed = full.column("speed").unwrap();
+        let roll_only =
+            |name: &str, t0: f64| keep(&ride(name, t0, 201, 1.0), name, &[("roll", "roll")]);
+        // Input 2 starts 5 s after input 1 on the shared clock.
+        let (a, b) = (roll_only("a", 100.0), roll_only("b", 105.0));
+        let mut input = time_pair(&a, &b, Some(&truth));
+        let s = series(&input);
+        let (v1, v2) = (s[0].speed.as_ref().unwrap(), s[1].speed.as_ref().unwrap());
+        // The truth's rows are input 1's (same clock, 0.1 s apart).
+        assert!(v1.iter().zip(speed).all(|(x, y)| (x - y).abs() < 1e-9));
+        for (i, &ti) in a.time_axis().iter().enumerate() {
+            if ti < 105.0 {
+                assert!(v2[i].is_nan(), "row {i}: input 2 has not started");
+            } else {
+                // On the same instant, the truth (rows coincide up to rounding).
+                assert!((v2[i] - v1[i]).abs() < 1e-9, "row {i}");
+            }
+        }
+        assert!(s
+            .iter()
+            .all(|x| x.acc_lat.is_some() && x.acc_long.is_none()));
+        assert!(s[1].roll.is_some());
+        // Aligned by distance input 2 is another ride: input 1's truth is
+        // not its own, so it gets none.
+        if let Some(o) = input.compare.first_mut() {
+            o.align = Alignment::Distance {
+                map: DistanceMap {
+                    at: vec![None; a.len()],
+                    positions: "test",
+                    median_residual: 0.0,
+                    closed: false,
+                    passes: 1,
+                },
+                why: String::new(),
+            };
+        }
+        let s = series(&input);
+        assert!(s[0].speed.is_some() && s[1].speed.is_none() && s[1].acc_lat.is_none());
     }
 
     #[test]
