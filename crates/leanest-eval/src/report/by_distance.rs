@@ -26,6 +26,7 @@
 //! input 1's rows, only between two consecutive rows of input k both on the
 //! first pass and less than `MAX_GAP_S` (5 s) apart: elsewhere NaN, a gap.
 
+use super::segment_grid::SegmentGrid;
 use leanest_core::geodesy::{Geodetic, LocalNed};
 use leanest_io::log::Log;
 
@@ -97,6 +98,10 @@ fn planes(a: &Log, b: &Log) -> Option<(Plane, Plane, &'static str)> {
 }
 
 /// Positions on a local plane, m (east, north).
+/// Cell of the grid that finds the segments within [`GATE_M`] of a fix:
+/// about the search radius, so that a query reads at most 3 x 3 cells.
+const ACQUIRE_CELL_M: f64 = WINDOW_M;
+
 type Plane = Vec<[f64; 2]>;
 
 fn finite(p: &[f64; 2]) -> bool {
@@ -146,6 +151,8 @@ impl Track {
     }
     /// Residual and `s` of `q` on segment `j`.
     fn on(&self, q: [f64; 2], j: usize) -> (f64, f64) {
+        #[cfg(test)]
+        EVALUATIONS.with(|c| c.set(c.get() + 1));
         let (d, along, _) = project(q, self.p[j], self.p[j + 1]);
         (d, self.s[j] + along)
     }
@@ -162,6 +169,12 @@ impl Track {
     }
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Distances of a fix to a segment measured on this thread (tests).
+    static EVALUATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
 /// Where a fix matched: segment, `s`, residual.
 #[derive(Clone, Copy)]
 struct Hit {
@@ -171,22 +184,34 @@ struct Hit {
 }
 
 /// The earliest pass of `track` within [`GATE_M`] of `q` (the best
-/// segment of the first run of segments within it), else the nearest.
-fn acquire(track: &Track, q: [f64; 2]) -> (Option<Hit>, f64) {
+/// segment of the first run of consecutive segments within it), or `None`.
+///
+/// Only the segments `grid` lists near `q` are measured: every segment
+/// within [`GATE_M`] is among them, and the others are farther, so the
+/// run and its best segment are those of a scan of all segments in order.
+/// A fix on another road thus costs a few cells, not the whole track: the
+/// refusal of a ride on another road is `O(N + M)`, not `O(N M)`.
+fn acquire(track: &Track, grid: &SegmentGrid, q: [f64; 2]) -> Option<Hit> {
     let mut best: Option<Hit> = None;
-    let mut nearest = f64::INFINITY;
-    for j in 0..track.segments() {
+    let mut prev_j = None;
+    for j in grid.near(q, GATE_M) {
         let (d, s) = track.on(q, j);
-        nearest = nearest.min(d);
-        if d <= GATE_M {
-            if best.is_none_or(|b| d < b.d) {
-                best = Some(Hit { seg: j, s, d });
+        if d > GATE_M {
+            if best.is_some() {
+                break;
             }
-        } else if best.is_some() {
+            continue;
+        }
+        // A segment left out of the list between two is beyond the gate.
+        if best.is_some() && prev_j.is_some_and(|p: usize| p + 1 != j) {
             break;
         }
+        if best.is_none_or(|b| d < b.d) {
+            best = Some(Hit { seg: j, s, d });
+        }
+        prev_j = Some(j);
     }
-    (best, nearest)
+    best
 }
 
 /// Map input `b`'s rows onto input `a`'s by distance along `a`'s track.
@@ -207,6 +232,7 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
         let (f, l) = (track.p[0], track.p[track.p.len() - 1]);
         (f[0] - l[0]).hypot(f[1] - l[1]) <= GATE_M && track.length() > 4.0 * GATE_M
     };
+    let grid = SegmentGrid::new(&track.p, ACQUIRE_CELL_M);
     // s of each row of b on its first pass (NaN elsewhere), and residuals.
     let mut sb = vec![f64::NAN; pb.len()];
     let mut residuals = Vec::new();
@@ -215,8 +241,7 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
     for (r, q) in pb.iter().enumerate().filter(|(_, q)| finite(q)) {
         let q = *q;
         let Some((prev, q_prev)) = last else {
-            let (hit, nearest) = acquire(&track, q);
-            match hit {
+            match acquire(&track, &grid, q) {
                 Some(h) => {
                     residuals.push(h.d);
                     if !track.outside(q, h.seg) {
@@ -224,7 +249,9 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
                     }
                     last = Some((h, q));
                 }
-                None => residuals.push(nearest),
+                // Over the gate: counted as such (its exact distance only
+                // changes a median that is over the gate anyway).
+                None => residuals.push(f64::INFINITY),
             }
             continue;
         };
@@ -275,8 +302,17 @@ pub fn distance_map(a: &Log, b: &Log) -> Result<DistanceMap, String> {
     residuals.sort_by(f64::total_cmp);
     let median = residuals[residuals.len() / 2];
     if median > GATE_M {
+        let over = residuals.iter().filter(|&&d| d > GATE_M).count();
+        let how_far = if median.is_finite() {
+            format!("a median {median:.0} m")
+        } else {
+            format!(
+                "a median over {GATE_M:.0} m ({:.0} % of them over it)",
+                100.0 * over as f64 / residuals.len() as f64
+            )
+        };
         return Err(format!(
-            "{names} are not on the same road: the fixes of {} lie a median {median:.0} m from the track of {} (at most {GATE_M:.0} m to align by distance)",
+            "{names} are not on the same road: the fixes of {} lie {how_far} from the track of {} (at most {GATE_M:.0} m to align by distance)",
             b.source(),
             a.source()
         ));
@@ -485,6 +521,32 @@ mod tests {
         assert!(
             e.contains("a.csv") && e.contains("b.csv") && e.contains("not on the same road"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn a_long_ride_on_another_road_is_refused_in_linear_time() {
+        // Two 30 km straight rides at 10 Hz, 15 m/s (20,000 fixes each),
+        // 40 m apart: every fix of b is beyond the gate, and a scan of all
+        // of a's segments per fix would measure 4e8 distances. The grid
+        // reads at most 3 x 3 cells of 50 m per fix, each listing the
+        // segments (1.5 m long) whose box touches it: at most 50 / 1.5 + 2
+        // per cell on a straight road crossing three cells along it.
+        let n = 20_000;
+        let a = log("a.csv", 0.0, 0.1, n, |t| 15.0 * t, |s| [s, 0.0]);
+        let b = log("b.csv", 0.0, 0.1, n, |t| 15.0 * t, |s| [s, 40.0]);
+        EVALUATIONS.with(|c| c.set(0));
+        let e = distance_map(&a, &b).unwrap_err();
+        let evals = EVALUATIONS.with(|c| c.get());
+        assert!(
+            e.contains("a.csv") && e.contains("b.csv") && e.contains("not on the same road"),
+            "{e}"
+        );
+        assert!(e.contains("100 % of them over it"), "{e}");
+        let per_fix = 3.0 * (50.0 / 1.5 + 2.0);
+        assert!(
+            (evals as f64) <= per_fix * n as f64,
+            "{evals} distances measured for {n} fixes"
         );
     }
 

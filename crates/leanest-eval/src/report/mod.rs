@@ -23,6 +23,7 @@ mod lap_table;
 mod map;
 mod motion;
 pub mod rows;
+mod segment_grid;
 pub mod svg;
 mod tables;
 
