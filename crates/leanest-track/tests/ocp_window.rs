@@ -270,13 +270,15 @@ fn equivalence() {
 /// guess: with one direct iteration allowed (too few on 1 km of the
 /// synthetic road, which needs about a dozen) the answer is the
 /// continuation's alone (`direct_iterations = 0`), node for node, and
-/// costs that one iteration more.
+/// costs that one iteration more (from the one start: the cap-free
+/// second start would stall once more).
 #[test]
 fn stalled_direct_solve_falls_back_to_the_continuation() {
     let track = Track::synthetic(1000.0, 0.5).unwrap();
     let with = |direct_iterations: usize| {
         let mut p = Params::default();
         p.solver.direct_iterations = direct_iterations;
+        p.solver.cap_free_start = false;
         windowed(&track, &p).solution
     };
     let (cont, stalled, direct) = (with(0), with(1), with(40));

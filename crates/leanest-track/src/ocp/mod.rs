@@ -27,6 +27,7 @@ pub mod compare;
 pub mod continuation;
 pub mod cost;
 pub mod dump;
+pub mod homotopy;
 pub mod integrate;
 pub mod model;
 pub mod params;
@@ -37,6 +38,7 @@ pub mod rider;
 pub mod segments;
 pub mod solution;
 pub mod solver;
+pub mod starts;
 pub mod summary;
 pub mod window;
 

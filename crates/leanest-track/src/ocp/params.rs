@@ -223,6 +223,12 @@ pub struct SolverSettings {
     /// over the pendulum's and the speed's settling length (tens of
     /// metres), is not kept.
     pub window_overlap: f64,
+    /// Whether each window is also solved from the warm start with its
+    /// roll held under the no-pedalling band, the lower-cost answer kept
+    /// ([`super::starts`]): the cap's minima depend on the start, and on
+    /// the 300 m corner this one is 38 % lower. It doubles the solve
+    /// where the guess leans past the band.
+    pub cap_free_start: bool,
 }
 
 impl Default for Params {
@@ -286,6 +292,7 @@ impl Default for SolverSettings {
             window: 1000.0,
             direct_iterations: 40,
             window_overlap: 200.0,
+            cap_free_start: true,
         }
     }
 }

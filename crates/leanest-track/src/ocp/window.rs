@@ -18,8 +18,9 @@
 //!   `[s_{i+1}, s_{i+1} + D]` is discarded. The stitched trajectory is
 //!   dynamically exact: its state at `s_{i+1}` is the kept part's last step.
 //! * Each window is solved at the no-pedalling cap directly or, if that
-//!   stalls, by the continuation over the cap ([`super::continuation`]);
-//!   the ride is converged only if every window is.
+//!   stalls, by the continuation over the cap ([`super::continuation`]),
+//!   from the guess and from its cap-free copy, the cheaper kept
+//!   ([`super::starts`]); the ride is converged only if every window is.
 //!
 //! **Why the stitched solution is the whole-ride optimum up to
 //! `O(exp(-D / l))`.** About the optimum the Gauss-Newton problem is a
@@ -48,12 +49,13 @@
 //! which is what the windowed and whole-ride solutions differ by in
 //! practice (tests/ocp_window.rs).
 
-use super::continuation::solve_stages;
+use super::homotopy::curvature_homotopy;
 use super::model::{Control, State};
 use super::params::{Params, SolverSettings};
 use super::problem::Track;
 use super::solution::{Convergence, Solution};
 use super::solver::{trajectory_cost, warm_start};
+use super::starts::solve_starts;
 use super::{Divergence, OcpError};
 
 /// One window of a windowed solve.
@@ -148,49 +150,6 @@ pub fn window_nodes(nk: usize, mesh: f64, s: &SolverSettings) -> Vec<(usize, usi
         }
         out.push((a, a + stride, a + stride + overlap));
         a += stride;
-    }
-}
-
-/// Curvature scales of [`curvature_homotopy`]; the last is the track itself.
-const CURVATURE_HOMOTOPY: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
-
-/// Solve `track` from the initial state `x0` through a homotopy in its
-/// curvature: the steady warm start of the track with its curvature scaled
-/// by [`CURVATURE_HOMOTOPY`]'s first factor, then each solution as the
-/// guess for the next factor, ending on the track itself (so the result
-/// solves the actual problem; only its starting point differs). The
-/// iterations of every stage are counted (each stage may use the full
-/// iteration budget, so a window solved this way can take up to four
-/// times `max_iterations`; the failed attempts before it are not counted).
-fn curvature_homotopy(
-    track: &Track,
-    p: &Params,
-    x0: State,
-    progress: &mut dyn FnMut(usize, f64),
-) -> Result<super::solver::Stage, OcpError> {
-    let mut guess: Option<(Vec<State>, Vec<Control>)> = None;
-    let mut done = 0;
-    let mut last = None;
-    for c in CURVATURE_HOMOTOPY {
-        let scaled = Track {
-            curvature: track.curvature.iter().map(|k| k * c).collect(),
-            ..track.clone()
-        };
-        let g = guess.take().unwrap_or_else(|| {
-            let (mut gx, gu) = warm_start(&scaled, p);
-            gx[0] = x0;
-            (gx, gu)
-        });
-        let mut prog = |it: usize, j: f64| progress(done + it, j);
-        let (xs, us, mut conv) = solve_stages(&scaled, p, g, &mut prog)?;
-        done += conv.iterations;
-        conv.iterations = done;
-        guess = Some((xs, us));
-        last = Some(conv);
-    }
-    match (guess, last) {
-        (Some((xs, us)), Some(conv)) => Ok((xs, us, conv)),
-        _ => Err(OcpError::Diverged(Divergence::NoHomotopyStage)),
     }
 }
 
@@ -349,8 +308,8 @@ fn solve_guess(
     let x0 = plain.0[0];
     // The carried guess jumps to the steady state where the overlap
     // ends; if its rollout fails, the plain steady state is retried.
-    let solved = match solve_stages(sub, p, (gx, gu), progress) {
-        Err(OcpError::Diverged(_)) if carried => solve_stages(sub, p, plain, progress),
+    let solved = match solve_starts(sub, p, (gx, gu), progress) {
+        Err(OcpError::Diverged(_)) if carried => solve_starts(sub, p, plain, progress),
         other => other,
     };
     // Both guesses diverged (typically their rollout: a hairpin the
@@ -497,6 +456,7 @@ fn solve_span(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ocp::continuation::solve_stages;
 
     fn settings(window: f64, window_overlap: f64) -> SolverSettings {
         SolverSettings {
