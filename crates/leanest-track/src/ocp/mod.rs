@@ -9,7 +9,8 @@
 //! Gauss-Newton method whose step is a backward Riccati recursion over the
 //! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a ride
 //! warm-started from the steady state, at the no-pedalling cap directly or,
-//! where that stalls, by a continuation over it ([`continuation`]), in
+//! where that stalls, by a continuation over it ([`continuation`]), from
+//! the steady start and a cap-free one, the cheaper kept ([`starts`]), in
 //! overlapping windows of about 1 km
 //! ([`window`]) so that the iterations, and the time per km, do not grow
 //! with the ride's length.

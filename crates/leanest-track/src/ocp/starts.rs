@@ -79,16 +79,16 @@ pub(super) fn solve_starts(
     let done = first.as_ref().map_or(0, |s| s.2.iterations);
     let mut prog = |it: usize, j: f64| progress(done + it, j);
     let other = solve_stages(track, p, second, &mut prog);
-    let key = |s: &Stage| (!s.2.converged, trajectory_cost(track, &s.0, &s.1, p));
+    let cost = |s: &Stage| trajectory_cost(track, &s.0, &s.1, p);
     match (first, other) {
         (Ok(a), Ok(b)) => {
             let total = a.2.iterations + b.2.iterations;
-            let (ka, kb) = (key(&a), key(&b));
-            let mut best = if kb.0 < ka.0 || (kb.0 == ka.0 && kb.1 < ka.1) {
-                b
-            } else {
-                a
+            let b_better = match (a.2.converged, b.2.converged) {
+                (false, true) => true,
+                (true, false) => false,
+                _ => cost(&b) < cost(&a),
             };
+            let mut best = if b_better { b } else { a };
             best.2.iterations = total;
             Ok(best)
         }
