@@ -10,6 +10,10 @@ fn newton_finishes_at_a_stationary_point() {
     let track = corner_300m(0.5).expect("track");
     let mut p = Params::default();
     p.solver.newton_tolerance = 1e-10;
+    // One start: from the steady and the cap-free start the two solves
+    // may keep different minima (ocp::starts), and this compares the
+    // stops of one path.
+    p.solver.cap_free_start = false;
     let mut costs = Vec::new();
     let sol = solve(&track, &p, &mut |it, j| costs.push((it, j))).expect("solved");
     let c = sol.convergence;
