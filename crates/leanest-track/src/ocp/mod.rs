@@ -9,7 +9,8 @@
 //! Gauss-Newton method whose step is a backward Riccati recursion over the
 //! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a ride
 //! warm-started from the steady state, at the no-pedalling cap directly or,
-//! where that stalls, by a continuation over it ([`continuation`]), in
+//! where that stalls, by a continuation over it ([`continuation`]), from
+//! the steady start and a cap-free one, the cheaper kept ([`starts`]), in
 //! overlapping windows of about 1 km
 //! ([`window`]) so that the iterations, and the time per km, do not grow
 //! with the ride's length.
@@ -27,6 +28,7 @@ pub mod compare;
 pub mod continuation;
 pub mod cost;
 pub mod dump;
+pub mod homotopy;
 pub mod integrate;
 pub mod model;
 pub mod params;
@@ -37,6 +39,7 @@ pub mod rider;
 pub mod segments;
 pub mod solution;
 pub mod solver;
+pub mod starts;
 pub mod summary;
 pub mod window;
 
