@@ -142,7 +142,16 @@ impl Default for Tuning {
             smo_tau: 0.3,
             roll_accel: 0.3,
             roll_jerk: 1.0,
-            roll_fc: 0.3,
+            // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
+            // run --release -p leanest-eval --example car_bank_decompose --
+            // fc 20 levant 0.25 0.35 0.5 0.7 1`, with the side-slip model):
+            // levant bank RMSE median hills / banked / mixed 0.034 / 0.221 /
+            // 0.203 deg at x0.25, 0.029 / 0.191 / 0.201 at x0.5 (this),
+            // 0.027 / 0.189 / 0.209 at x0.7, 0.027 / 0.210 / 0.224 at the
+            // old 0.3 Hz. Lower lets less of the lateral kinematics' slip
+            // error through, higher less of the gyro's drift (hills p95
+            // 0.118 / 0.053 / 0.046 / 0.045).
+            roll_fc: 0.15,
             accel_fc: 0.5,
             cal_time: 9.0,
             kalman: KalmanTuning::default(),
@@ -286,7 +295,7 @@ impl CarObserver {
         CarObserver {
             model,
             zero: StraightZero::new(tuning.cal_time),
-            roll: AbsoluteRoll::new(tuning.roll_fc),
+            roll: AbsoluteRoll::new(tuning.roll_fc).with_side_slip(&model),
             inner,
             cal,
             slope: 0.0,

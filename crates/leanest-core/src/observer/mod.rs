@@ -12,6 +12,8 @@
 //! * [`slope`]: the three-step slope cascade.
 //! * [`roll_source`]: where the absolute roll the bank estimator needs comes
 //!   from (made explicit: roll-rate gyro HF + lateral kinematics LF).
+//! * [`side_slip`]: the lateral velocity's rate `(v beta)'` of a
+//!   single-track model, which the lateral kinematics would read as roll.
 //! * [`torque_cal`]: the drive torque's gain and offset learnt online
 //!   against the accelerometer (unknown payload, torque offset).
 //! * [`bank`]: the two-step bank estimator.
@@ -34,6 +36,7 @@ pub mod kalman;
 pub mod levant3;
 pub mod model;
 pub mod roll_source;
+pub mod side_slip;
 pub mod slope;
 pub mod super_twisting;
 pub mod torque_cal;
@@ -52,6 +55,7 @@ pub use kalman::{KalmanSlope, KalmanTuning};
 pub use levant3::Levant3;
 pub use model::{CarModel, CarSample};
 pub use roll_source::{AbsoluteRoll, StraightZero};
+pub use side_slip::LateralVelocity;
 pub use slope::{SlopeCascade, SlopeEstimate};
 pub use super_twisting::SuperTwisting;
 pub use torque_cal::{TorqueCalTuning, TorqueCalibration};

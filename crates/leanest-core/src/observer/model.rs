@@ -43,6 +43,12 @@ pub struct CarModel {
     pub roll_stiffness: f64,
     /// Roll damping `Cr`, N m s/rad.
     pub roll_damping: f64,
+    /// Distance `lr` from the centre of gravity back to the rear axle, m
+    /// (for the side slip of [`crate::observer::side_slip`]).
+    pub cg_to_rear: f64,
+    /// Rear axle's cornering stiffness per unit of its static load, `kr =
+    /// Cr / Fzr`, 1/rad (0: no side-slip model).
+    pub rear_cornering: f64,
 }
 
 impl CarModel {
@@ -100,6 +106,8 @@ impl CarModel {
             self.roll_arm,
             self.roll_inertia,
             self.roll_damping,
+            self.cg_to_rear,
+            self.rear_cornering,
         ];
         pos.iter().all(|x| x.is_finite() && *x > 0.0)
             && nonneg.iter().all(|x| x.is_finite() && *x >= 0.0)

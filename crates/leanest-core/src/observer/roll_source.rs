@@ -9,15 +9,19 @@
 //!   `p = phi' - psi' sin(sigma)`, `r = psi' cos(sigma) cos(phi) - sigma' sin(phi)`,
 //!   so `phi' ~= p + r tan(sigma)`.
 //! * **LF: lateral kinematics.** The lateral specific force at the centre of
-//!   gravity is `ay_s = v psi' cos(sigma) cos(phi) - g cos(sigma) sin(phi)`
-//!   (horizontal speed `v cos(sigma)` times the heading rate; no sideslip
-//!   rate), and `v psi' cos(sigma) cos(phi) ~= v r` (dropping the small
-//!   `sigma' sin(phi)` of `r`), so `sin(phi) = (v r - ay_s) / (g cos(sigma))`. This needs no
+//!   gravity is `ay_s = (v beta)' + v psi' cos(sigma) cos(phi) - g cos(sigma)
+//!   sin(phi)` (the lateral velocity's rate, side slip `beta`, plus the
+//!   horizontal speed `v cos(sigma)` times the heading rate), and
+//!   `v psi' cos(sigma) cos(phi) ~= v r` (dropping the small
+//!   `sigma' sin(phi)` of `r`), so
+//!   `sin(phi) = (v r + (v beta)' - ay_s) / (g cos(sigma))`. `(v beta)'`
+//!   comes from the single-track model of [`crate::observer::side_slip`]
+//!   (the car's rear axle and tyres; zero without them). This needs no
 //!   steady state and no suspension model, only speed, yaw rate and the
 //!   lateral accelerometer. Its errors: accelerometer and yaw-gyro biases
 //!   (`b_a / g`, `v b_r / g`), the roll acceleration `h phi''` the CG-mounted
-//!   accelerometer also feels, and on a real car the sideslip rate `v beta'`
-//!   (the simulator has no sideslip: a real car will do worse in transients).
+//!   accelerometer also feels, and what the single-track model gets wrong of
+//!   the slip (the tyres' real cornering stiffness, load transfer).
 //!
 //! Complementary blend with cut-off `fc`, `a = exp(-2 pi fc dt)`:
 //! `phi[k] = a (phi[k-1] + dt phi'_gyro) + (1 - a) phi_LF` — exactly
@@ -28,6 +32,8 @@
 //! their means over the opening straight, level, constant-speed stretch
 //! every scenario starts with (`cal_time` s), as Boniolo et al. did.
 
+use super::model::CarModel;
+use super::side_slip::LateralVelocity;
 use crate::math::{asin, cos, exp, tan};
 
 /// Means of the zero-reading channels over the opening straight.
@@ -98,6 +104,7 @@ pub struct AbsoluteRoll {
     wc: f64,
     phi: f64,
     started: bool,
+    slip: Option<LateralVelocity>,
 }
 
 impl AbsoluteRoll {
@@ -112,7 +119,15 @@ impl AbsoluteRoll {
             wc: 2.0 * core::f64::consts::PI * fc,
             phi: 0.0,
             started: false,
+            slip: None,
         }
+    }
+
+    /// The same blend with the side slip's `(v beta)'` of `model`'s
+    /// single-track model taken out of the lateral kinematics (module docs).
+    pub fn with_side_slip(mut self, model: &CarModel) -> Self {
+        self.slip = Some(LateralVelocity::new(model));
+        self
     }
 
     /// The LF roll `asin((v r - ay_s) / (g cos(sigma)))`, or NaN.
@@ -139,7 +154,11 @@ impl AbsoluteRoll {
         dt: f64,
     ) -> f64 {
         let slope = if slope.is_finite() { slope } else { 0.0 };
-        let lf = Self::kinematic(speed, gyro_z, acc_y, slope);
+        let dvy = match &mut self.slip {
+            Some(s) => s.update(speed, gyro_z, dt),
+            None => 0.0,
+        };
+        let lf = Self::kinematic(speed, gyro_z, acc_y - dvy, slope);
         if !self.started {
             if lf.is_finite() {
                 self.phi = lf;

@@ -18,6 +18,8 @@ pub(super) fn bmw() -> CarModel {
         roll_inertia: 207.3,
         roll_stiffness: 51_300.0,
         roll_damping: 3_250.0,
+        cg_to_rear: 1.4,
+        rear_cornering: 13.3,
     }
 }
 

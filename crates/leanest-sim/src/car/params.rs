@@ -379,6 +379,20 @@ impl CarParams {
             roll_inertia: self.roll_inertia,
             roll_stiffness: self.roll_stiffness,
             roll_damping: self.roll_damping,
+            cg_to_rear: self.cg_to_rear,
+            rear_cornering: self.rear_cornering_coefficient(),
+        }
+    }
+
+    /// The rear axle's cornering stiffness per unit of its static load at
+    /// zero lateral transfer, `(c1 Fz - c2 Fz^2) / Fz` with `Fz` one rear
+    /// wheel's static load, 1/rad.
+    pub fn rear_cornering_coefficient(&self) -> f64 {
+        let fz = self.static_wheel_load(1);
+        if fz > 0.0 {
+            super::lateral::wheel_stiffness(self, fz) / fz
+        } else {
+            0.0
         }
     }
 
