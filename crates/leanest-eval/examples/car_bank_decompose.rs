@@ -144,8 +144,26 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
         err(&ride, &none, roll_true, method, tu),
         err(&ride, &none, slip_true, method, tu),
         err(&ride, &slip, off, method, tu),
-        err(&ride, &slip, CarModel { rear_cornering: 0.0, ..roll_true }, method, tu),
-        err(&ride, &ideal, CarModel { rear_cornering: 0.0, ..roll_true }, method, tu),
+        err(
+            &ride,
+            &slip,
+            CarModel {
+                rear_cornering: 0.0,
+                ..roll_true
+            },
+            method,
+            tu,
+        ),
+        err(
+            &ride,
+            &ideal,
+            CarModel {
+                rear_cornering: 0.0,
+                ..roll_true
+            },
+            method,
+            tu,
+        ),
         err(&ride, &none, nominal, method, fc(0.5)),
         err(&ride, &none, nominal, method, fc(2.0)),
         err(&ride, &none, nominal, CarMethod::Accel, tu),
@@ -270,10 +288,7 @@ fn main() {
         let avg = median(res.iter().map(|r| r.1).collect());
         println!("  wheelbase-averaged bank against bank_ref: RMSE {avg:.3}");
         for r in &res {
-            print!(
-                " {:.1}/{:.1}:{:.2}",
-                r.2, r.3, r.0[0][0]
-            );
+            print!(" {:.1}/{:.1}:{:.2}", r.2, r.3, r.0[0][0]);
         }
         println!("  (drawn/preset gradient deg/g: bank RMSE as drawn)");
     }
