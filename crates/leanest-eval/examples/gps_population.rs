@@ -4,7 +4,7 @@
 //! ```text
 //! cargo run --release -p leanest-eval --example gps_population -- \
 //!     [--draws 20] [--families bicycle-descent,..] [--ocp] [--per-draw] \
-//!     [--sigma M] [--lambda M3] [--knot M] [--lead S]
+//!     [--sigma M|0] [--lambda M3] [--knot M] [--lead S]
 //! ```
 //!
 //! Only tune seeds are ridden: this tool is for deciding things. Per draw,
@@ -25,7 +25,10 @@
 //!   latency added (a perfect fit of the fixes as logged);
 //! - `best-d`: the shift `d` (s) that minimises the RMSE of the truth's
 //!   `atan(v^2 k / g)` at `stamp + d` against `roll_ref`: the lead a
-//!   perfect estimator would need (latency + rider lead, in effect).
+//!   perfect estimator would need (latency + rider lead, in effect);
+//! - `sig-hat`: the fixes' noise as the position fit reads it
+//!   (`clothoid::fix_noise`), m; the per-draw rows also print the drawn
+//!   white error and the receiver's smoothing gain.
 //!
 //! The truth is only read here, to measure; nothing of it reaches the
 //! estimate.
@@ -35,7 +38,7 @@ use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
 use leanest_sim::population::{family, Draw, Split, FAMILIES};
 use leanest_track::baseline::spline_lean;
-use leanest_track::clothoid::{FitMethod, SmoothConfig};
+use leanest_track::clothoid::{fix_noise, FitMethod, SmoothConfig};
 use leanest_track::plane::local_track;
 use leanest_track::steady::steady_roll;
 use leanest_track::vehicle::preset;
@@ -78,7 +81,14 @@ fn parse() -> Res<Args> {
             "--families" => a.families = val()?.split(',').map(String::from).collect(),
             "--ocp" => a.ocp = true,
             "--per-draw" => a.per_draw = true,
-            "--sigma" => a.smooth.sigma = val()?.parse()?,
+            "--sigma" => {
+                // A fixed sigma, or 0: read from the fixes (the default).
+                a.smooth.sigma = val()?.parse()?;
+                a.smooth.sigma_from_fixes = a.smooth.sigma <= 0.0;
+                if a.smooth.sigma_from_fixes {
+                    a.smooth.sigma = SmoothConfig::default().sigma;
+                }
+            }
             "--lambda" => a.smooth.lambda = val()?.parse()?,
             "--knot" => a.smooth.knot_spacing = val()?.parse()?,
             "--lead" => a.lead = val()?.parse()?,
@@ -90,8 +100,10 @@ fn parse() -> Res<Args> {
                 let [sigma, lambda, knot, lead] = v[..] else {
                     return Err("--variant sigma,lambda,knot,lead".into());
                 };
+                // sigma 0: read from the fixes.
                 let cfg = SmoothConfig {
-                    sigma,
+                    sigma: if sigma > 0.0 { sigma } else { 1.5 },
+                    sigma_from_fixes: sigma <= 0.0,
                     lambda,
                     knot_spacing: knot,
                     ..SmoothConfig::default()
@@ -110,7 +122,7 @@ fn parse() -> Res<Args> {
 }
 
 /// The columns of a draw's row, in print order.
-const COLS: [&str; 10] = [
+const COLS: [&str; 11] = [
     "steady",
     "ocp",
     "spl.2",
@@ -121,6 +133,7 @@ const COLS: [&str; 10] = [
     "ideal-lat",
     "best-d",
     "km",
+    "sig-hat",
 ];
 
 fn rmse(a: &[f64], b: &[f64]) -> f64 {
@@ -240,6 +253,7 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
         rmse(&balance(-latency), &truth),
         best.1,
         dist.last().copied().unwrap_or(0.0) / 1000.0,
+        fix_noise(&local.points, &tf, 1.0).unwrap_or(f64::NAN),
     ];
     for (cfg, lead) in &args.variants {
         opts.method = GpsMethod::Steady;
@@ -321,17 +335,22 @@ fn main() -> Res<()> {
     }
     rows.sort_by_key(|r| (r.1.family, r.1.seed));
     if args.per_draw {
-        println!("family seed grade lat lead smooth | {}", COLS.join(" "));
+        println!(
+            "family seed grade lat lead smooth white alpha | {}",
+            COLS.join(" ")
+        );
         for (g, d, v) in &rows {
             let c = &d.config;
             let cells: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
             println!(
-                "{} {} {g} {:.2} {:.2} {:.2} | {}",
+                "{} {} {g} {:.2} {:.2} {:.2} {:.2} {:.2} | {}",
                 d.family,
                 d.seed,
                 c.sensors.gnss.latency,
                 c.rider.lean_lead,
                 c.rider.lean_smoothing,
+                c.sensors.gnss.horizontal_white,
+                c.sensors.gnss.smoothing_alpha,
                 cells.join(" ")
             );
         }

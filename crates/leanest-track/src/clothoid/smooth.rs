@@ -38,8 +38,21 @@ use crate::error::{check, Allowed, ParamError};
 pub struct SmoothConfig {
     /// Arc length between curvature knots `h`, m.
     pub knot_spacing: f64,
-    /// Standard deviation of a fix's position error `σ`, m.
+    /// Standard deviation of a fix's position error `σ`, m (with
+    /// `sigma_from_fixes`, the fallback for a ride too short to read it).
     pub sigma: f64,
+    /// Read `σ` from the fixes themselves ([`super::fix_noise`]) instead
+    /// of taking `sigma`. Applied by the GPS pipeline
+    /// (`ocp::pipeline::estimate`), which has the fixes' times;
+    /// `ClothoidSpline::fit` takes `sigma` as given.
+    pub sigma_from_fixes: bool,
+    /// Shortest chord between the fit's starting stations, m (see
+    /// `initial_stations`), at most half the knot spacing; 0: `sigma`.
+    /// The pipeline keeps it at the configured `sigma` when it reads
+    /// `sigma` from the fixes: the read noise is that of fixes a second
+    /// apart, not the white error between neighbouring fixes that makes
+    /// the chords long.
+    pub min_chord: f64,
     /// Curvature-rate penalty `λ`, m³ (larger: smoother curvature).
     pub lambda: f64,
     /// Continuity weight `W` (dimensionless).
@@ -61,16 +74,21 @@ impl Default for SmoothConfig {
         SmoothConfig {
             knot_spacing: 10.0,
             sigma: 1.5,
+            sigma_from_fixes: true,
+            min_chord: 0.0,
+            // The road prior `1/q` of [`super::noise`] (curvature rate
+            // white with intensity `q`), with `sigma` read from the fixes.
             // Tuned: `cargo run --release -p leanest-eval --example
-            // gps_population -- --variant ...` (tune seeds 1000-1019,
-            // bicycle families, steady, positions-only receivers): at
-            // 1e3 / 4e3 / 1.6e4 / 6.4e4 the 1 Hz phones' median RMSE was
-            // 7.14 / 5.62 / 5.43 / 6.06 deg, the 10 Hz loggers' 3.30 /
-            // 3.84 / 4.50 / 5.31 (their sigma is already widened per
-            // second, `ocp::pipeline::per_second`), the bike computers'
-            // (which smooth their own fixes) 8.39 / 8.16 / 8.15 / 8.44 on
-            // the descent.
-            lambda: 4.0e3,
+            // gps_population -- --lead 0.4 --variant 0,LAMBDA,10,0.4`
+            // (tune seeds 1000-1019, bicycle families, steady; median
+            // RMSE of the positions-only receivers, deg): at 4e3 / 1.6e4 /
+            // 3.2e4 / 6.4e4 / 1.28e5 the 1 Hz phones 6.16 / 5.20 / 5.05 /
+            // 5.08 / 5.39, the 10 Hz loggers 3.62 / 3.63 / 3.70 / 3.86 /
+            // 4.13, the bike computers (which smooth their own fixes, so
+            // read a small noise) 7.15 / 6.99 / 6.90 / 6.82 / 6.78. With
+            // the fixed `sigma` 1.5 and `lambda` 4e3 before: 5.30 / 3.89 /
+            // 6.78.
+            lambda: 3.2e4,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
@@ -259,7 +277,13 @@ pub(super) fn smooth(
     }
     // Chord-length stations over the thinned polyline, and their total,
     // which fixes the curve's length (`k` segments of `h`).
-    let (chain, mut s) = initial_stations(points, cfg.sigma.min(0.5 * cfg.knot_spacing));
+    check("min_chord", cfg.min_chord, Allowed::NonNegative)?;
+    let chord = if cfg.min_chord > 0.0 {
+        cfg.min_chord
+    } else {
+        cfg.sigma
+    };
+    let (chain, mut s) = initial_stations(points, chord.min(0.5 * cfg.knot_spacing));
     let total = s[s.len() - 1];
     if total < 2.0 * cfg.knot_spacing.min(1.0) {
         return Err(ClothoidError::TooFewPoints { needed: 3, got: 1 });

@@ -27,6 +27,7 @@ pub mod compare;
 pub mod continuation;
 pub mod cost;
 pub mod dump;
+mod fix_fit;
 pub mod integrate;
 pub mod model;
 pub mod params;

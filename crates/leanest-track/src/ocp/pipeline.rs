@@ -15,7 +15,9 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::{pendulum_lean, steady_roll};
 
-use super::segments::{median_interval, split};
+use super::fix_fit::gps_speeds;
+pub use super::fix_fit::{fit_for_fixes, per_second};
+use super::segments::split;
 use super::summary::{FallbackReport, SegmentReport, Summary};
 use super::window::solve_windowed_reporting;
 use super::{rider_lean, Convergence, OcpError, Params, Solution, Track};
@@ -151,60 +153,6 @@ fn steady_lean(
 /// shows what it earns).
 const ANTENNA_PASSES: usize = 1;
 
-/// Speed at every fix: the device's where logged (`logged`, NaN where
-/// not), else `ds/dt` between the fixes [`INDEPENDENT_FIX_INTERVAL`]
-/// before and after it (at least the neighbours): at 1 Hz the two
-/// neighbours, at 10 Hz the fixes 1 s away, whose stations' errors are
-/// independent, rather than 0.1 s away, where the same station error is
-/// divided by a tenth of the time.
-fn gps_speeds(logged: &[f64], s: &[f64], t: &[f64]) -> Vec<f64> {
-    let n = s.len();
-    (0..n)
-        .map(|i| match logged.get(i) {
-            Some(v) if v.is_finite() => *v,
-            _ => {
-                let reach = INDEPENDENT_FIX_INTERVAL;
-                let a = t[..i]
-                    .partition_point(|&x| x < t[i] - reach)
-                    .min(i.saturating_sub(1));
-                let b = (i + t[i..].partition_point(|&x| x <= t[i] + reach))
-                    .saturating_sub(1)
-                    .max((i + 1).min(n - 1));
-                if t[b] > t[a] {
-                    (s[b] - s[a]) / (t[b] - t[a])
-                } else {
-                    0.0
-                }
-            }
-        })
-        .collect()
-}
-
-/// The fix interval at which a fix's position error is independent of the
-/// next one's, s. The smoothing fit's `sigma` and `lambda` were chosen for
-/// 1 Hz loggers ([`crate::clothoid::SmoothConfig`]); GNSS position errors
-/// (multipath, the atmosphere, the receiver's own filter) are correlated
-/// over seconds, so ten fixes a second are not ten times the information
-/// of one. Read at face value they weigh the positions ten times against
-/// the curvature penalty and the fit follows the receiver's wander.
-const INDEPENDENT_FIX_INTERVAL: f64 = 1.0;
-
-/// `fit` for fixes `dt` s apart: a fix closer than
-/// `INDEPENDENT_FIX_INTERVAL` to the next carries a share `dt / T` of an
-/// independent fix's information, i.e. its error is
-/// `sigma sqrt(T / dt)`. This keeps the fit's balance of positions against
-/// the curvature penalty per second of ride, so a 10 Hz log is smoothed
-/// over the same time as a 1 Hz one; at 1 Hz and slower nothing changes.
-pub fn per_second(fit: FitMethod, dt: f64) -> FitMethod {
-    match fit {
-        FitMethod::Smooth(mut cfg) if dt > 0.0 && dt < INDEPENDENT_FIX_INTERVAL => {
-            cfg.sigma *= (INDEPENDENT_FIX_INTERVAL / dt).sqrt();
-            FitMethod::Smooth(cfg)
-        }
-        other => other,
-    }
-}
-
 /// Run the pipeline on `ride`. A solve that hits the iteration limit is
 /// returned with `convergence.converged == false` and a warning: callers
 /// must report it. `progress(iterations, share)` is called as the OCP
@@ -257,7 +205,7 @@ fn run(
     params.validate()?;
     let local = local_track(ride);
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
-    let fit = per_second(fit, median_interval(&t));
+    let fit = fit_for_fixes(fit, &local.points, &t);
 
     let spline = ClothoidSpline::fit(&local.points, fit)?;
     let mut warnings = Vec::new();

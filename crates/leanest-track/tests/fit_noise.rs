@@ -1,0 +1,170 @@
+//! The position fit's smoothing follows the fixes' own noise
+//! (`clothoid::noise`, `ocp::pipeline::fit_for_fixes`).
+
+use leanest_track::clothoid::{Clothoid, ClothoidSpline, FitMethod, SmoothConfig};
+use leanest_track::ocp::pipeline::fit_for_fixes;
+
+/// Deterministic standard normals (Box-Muller on a hashed counter).
+fn normals(n: usize, seed: u64) -> Vec<f64> {
+    let u = |k: u64| {
+        let mut x =
+            k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
+        x ^= x >> 31;
+        x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        x ^= x >> 29;
+        ((x >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    (0..n as u64)
+        .map(|k| (-2.0 * u(2 * k).ln()).sqrt() * (std::f64::consts::TAU * u(2 * k + 1)).cos())
+        .collect()
+}
+
+/// A road of straights and arcs entered and left by clothoids: `(length,
+/// end curvature)` pieces, curvature linear over each.
+fn road() -> Vec<Clothoid> {
+    let pieces = [
+        (150.0, 0.0),
+        (30.0, 1.0 / 40.0),
+        (60.0, 1.0 / 40.0),
+        (30.0, 0.0),
+        (120.0, 0.0),
+        (25.0, -1.0 / 25.0),
+        (40.0, -1.0 / 25.0),
+        (25.0, 0.0),
+        (200.0, 0.0),
+        (40.0, 1.0 / 60.0),
+        (90.0, 1.0 / 60.0),
+        (40.0, 0.0),
+        (150.0, 0.0),
+    ];
+    let mut out: Vec<Clothoid> = Vec::new();
+    let (mut x, mut y, mut th, mut k) = (0.0, 0.0, 0.0, 0.0);
+    for _ in 0..3 {
+        for &(len, k1) in &pieces {
+            let c = Clothoid {
+                x0: x,
+                y0: y,
+                theta0: th,
+                kappa0: k,
+                dkappa: (k1 - k) / len,
+                length: len,
+            };
+            (x, y, th) = c.end_pose();
+            k = k1;
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Point and curvature of `road` at arc length `s`.
+fn at(road: &[Clothoid], mut s: f64) -> ([f64; 2], f64) {
+    for c in road {
+        if s <= c.length {
+            return (c.position(s), c.curvature(s));
+        }
+        s -= c.length;
+    }
+    let c = &road[road.len() - 1];
+    (c.position(c.length), c.curvature(c.length))
+}
+
+/// Curvature RMSE (1/m) of `fit` on fixes `pts` of truth curvature `k`,
+/// the first and last tenth left out (the free ends).
+fn curvature_rmse(pts: &[[f64; 2]], k: &[f64], fit: FitMethod) -> f64 {
+    let sp = ClothoidSpline::fit(pts, fit).expect("fit");
+    let n = pts.len();
+    let idx = n / 10..n - n / 10;
+    let m = idx.len() as f64;
+    (idx.map(|i| (sp.curvature(sp.fix_s()[i]) - k[i]).powi(2))
+        .sum::<f64>()
+        / m)
+        .sqrt()
+}
+
+/// On a known road at 10 m/s with known noise, the smoothing the
+/// pipeline sets up from the fixes (noise read from them, then shared per
+/// second) stands in the same place relative to the best smoothing for
+/// 1 Hz fixes with white errors of 0.5 and 3 m and for 10 Hz fixes whose
+/// errors are correlated over the second (one 1 Hz error, linearly
+/// interpolated): over a grid of `sigma` at 1/8 .. 8 times the chosen one
+/// (factors of 2, so `lambda sigma^2` by 4 a step), the best grid point's
+/// index differs by at most one step between the three.
+///
+/// Why: the fit is the posterior mean for a road prior `1/lambda` and the
+/// fix noise `sigma` (`clothoid::noise`), so with `sigma` right the best
+/// smoothing is the same multiple of the chosen one whatever the noise and
+/// rate; the read noise is within about 15 % of the drawn one (the
+/// `clothoid::noise` tests), a quarter of a grid step. Where that multiple
+/// lies is the road prior's, chosen on the simulator's roads, not on this
+/// one (printed; here the best is at 4-8 times). A fixed `sigma` of 1.5 m
+/// fails it: the best sigma is about 2 m at 0.5 m of noise and about
+/// 20 m at 3 m, 3.5 grid steps apart.
+#[test]
+fn the_smoothing_follows_the_fixes_noise_at_1_and_10_hz() {
+    let road = road();
+    let total: f64 = road.iter().map(|c| c.length).sum();
+    let mut rows = Vec::new();
+    for (rate, sigma, correlated) in [(1.0, 0.5, false), (1.0, 3.0, false), (10.0, 1.0, true)] {
+        let dt = 1.0 / rate;
+        let n = (total / 10.0 / dt) as usize;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+        let secs = (n as f64 * dt) as usize + 2;
+        let (ex, ey) = (normals(secs * 10 + n, 7), normals(secs * 10 + n, 8));
+        let err = |e: &[f64], i: usize| {
+            if correlated {
+                let u = t[i];
+                let j = u.floor() as usize;
+                let f = u - j as f64;
+                sigma * (e[j] * (1.0 - f) + e[j + 1] * f)
+            } else {
+                sigma * e[i]
+            }
+        };
+        let mut pts = Vec::with_capacity(n);
+        let mut k = Vec::with_capacity(n);
+        for i in 0..n {
+            let (p, kk) = at(&road, 10.0 * t[i]);
+            pts.push([p[0] + err(&ex, i), p[1] + err(&ey, i)]);
+            k.push(kk);
+        }
+        let chosen = fit_for_fixes(FitMethod::smooth(), &pts, &t);
+        let FitMethod::Smooth(c) = chosen else {
+            panic!("not a smoothing fit")
+        };
+        let got = curvature_rmse(&pts, &k, chosen);
+        let grid: Vec<f64> = [0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0]
+            .iter()
+            .map(|f| {
+                let cfg = SmoothConfig {
+                    sigma: c.sigma * f,
+                    min_chord: c.min_chord,
+                    ..c
+                };
+                curvature_rmse(&pts, &k, FitMethod::Smooth(cfg))
+            })
+            .collect();
+        let best = grid.iter().copied().fold(f64::INFINITY, f64::min);
+        eprintln!(
+            "rate {rate} sigma {sigma}: sigma fit {:.3}, chosen {got:.5}, grid {grid:.5?}",
+            c.sigma
+        );
+        rows.push((rate, sigma, got, best, grid));
+    }
+    let best_at: Vec<usize> = rows
+        .iter()
+        .map(|r| {
+            (0..r.4.len())
+                .min_by(|&a, &b| r.4[a].total_cmp(&r.4[b]))
+                .unwrap_or(0)
+        })
+        .collect();
+    let (lo, hi) = (best_at.iter().min(), best_at.iter().max());
+    assert!(
+        hi.zip(lo).is_some_and(|(h, l)| h - l <= 1),
+        "best grid points {best_at:?} of {rows:?}"
+    );
+    for (_, _, got, best, _) in &rows {
+        assert!(got.is_finite() && best.is_finite() && got >= best);
+    }
+}
