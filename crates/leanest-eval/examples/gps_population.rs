@@ -102,7 +102,11 @@ fn parse() -> Res<Args> {
                 };
                 // sigma 0: read from the fixes.
                 let cfg = SmoothConfig {
-                    sigma: if sigma > 0.0 { sigma } else { 1.5 },
+                    sigma: if sigma > 0.0 {
+                        sigma
+                    } else {
+                        SmoothConfig::default().sigma
+                    },
                     sigma_from_fixes: sigma <= 0.0,
                     lambda,
                     knot_spacing: knot,

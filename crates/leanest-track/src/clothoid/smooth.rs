@@ -73,7 +73,11 @@ impl Default for SmoothConfig {
         // h chosen on the simulated criterium (tests/clothoid_sim.rs).
         SmoothConfig {
             knot_spacing: 10.0,
-            sigma: 1.5,
+            // The fallback where the fixes are too few to read it: it
+            // keeps a direct fit's `lambda sigma^2` at the 9e3 m^5 of the
+            // fixed 1.5 m and 4e3 before (typical of the read noise: 1 Hz
+            // phones 0.6-1.1 m, 10 Hz loggers 0.3-0.4 m on tune).
+            sigma: 0.53,
             sigma_from_fixes: true,
             min_chord: 0.0,
             // The road prior `1/q` of [`super::noise`] (curvature rate

@@ -81,7 +81,7 @@ pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMetho
         FitMethod::Smooth(mut cfg) if cfg.sigma_from_fixes => {
             if let Some(sigma) = fix_noise(points, t, INDEPENDENT_FIX_INTERVAL) {
                 if cfg.min_chord <= 0.0 {
-                    cfg.min_chord = cfg.sigma * independent_share(median_interval(t));
+                    cfg.min_chord = STATION_CHORD * independent_share(median_interval(t));
                 }
                 cfg.sigma = sigma.clamp(MIN_SIGMA, MAX_SIGMA);
             }
@@ -91,6 +91,12 @@ pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMetho
     };
     per_second(fit, median_interval(t))
 }
+
+/// The shortest chord between the fit's starting stations at 1 Hz when the
+/// noise is read from the fixes, m (widened per second like `sigma`): the
+/// fixed `sigma` the fit had before, kept because the noise read at 1 s is
+/// not the white error between neighbouring fixes that lengthens chords.
+const STATION_CHORD: f64 = 1.5;
 
 /// Bounds of the noise read from the fixes, m: below a decimetre the fixes
 /// are a survey receiver's or a synthetic track's, where the read noise is
