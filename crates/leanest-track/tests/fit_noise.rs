@@ -123,8 +123,8 @@ fn the_smoothing_follows_the_fixes_noise_at_1_and_10_hz() {
         };
         let mut pts = Vec::with_capacity(n);
         let mut k = Vec::with_capacity(n);
-        for i in 0..n {
-            let (p, kk) = at(&road, 10.0 * t[i]);
+        for (i, ti) in t.iter().enumerate() {
+            let (p, kk) = at(&road, 10.0 * ti);
             pts.push([p[0] + err(&ex, i), p[1] + err(&ey, i)]);
             k.push(kk);
         }
