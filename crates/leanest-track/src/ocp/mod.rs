@@ -28,6 +28,7 @@ pub mod compare;
 pub mod continuation;
 pub mod cost;
 pub mod dump;
+mod fix_fit;
 pub mod homotopy;
 pub mod integrate;
 pub mod model;
