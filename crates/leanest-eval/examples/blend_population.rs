@@ -6,8 +6,13 @@
 //! ```text
 //! cargo run --release -p leanest-eval --example blend_population -- \
 //!     [--seeds 10] [--families motorcycle-mountain,motorcycle-track] \
-//!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv]
+//!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
+//!     [--grade-time SECONDS] [--blend-speed-only]
 //! ```
+//!
+//! `--grade-time` turns on the blend's pitch term (`EstimatorOptions::
+//! grade_time`); `--blend-speed-only` scores only the blend and the speed
+//! method (the AHRS baselines do not depend on it).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
 //! deciding things, and decisions are made on the tune half. `--warping
@@ -20,6 +25,7 @@ use std::io::Write;
 
 use leanest_core::roll::WarpingFunction;
 use leanest_eval::bench::imu::fit_on_ride;
+use leanest_eval::bench::real::percentile;
 use leanest_eval::evaluate::Metrics;
 use leanest_pipeline::imu_pipeline::warping_fit::FitOptions;
 use leanest_pipeline::imu_pipeline::{EstimatorOptions, ImuMethod, Pipeline, OUTPUT_COLUMNS};
@@ -49,6 +55,8 @@ struct Args {
     warping: String,
     per_draw: bool,
     dump: Option<(String, u64, String)>,
+    grade_time: f64,
+    methods: usize,
 }
 
 fn parse() -> Res<Args> {
@@ -62,6 +70,8 @@ fn parse() -> Res<Args> {
         warping: "ideal".into(),
         per_draw: false,
         dump: None,
+        grade_time: 0.0,
+        methods: METHODS.len(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -71,6 +81,8 @@ fn parse() -> Res<Args> {
             "--families" => a.families = val()?.split(',').map(str::to_string).collect(),
             "--warping" => a.warping = val()?,
             "--per-draw" => a.per_draw = true,
+            "--grade-time" => a.grade_time = val()?.parse()?,
+            "--blend-speed-only" => a.methods = 2,
             "--dump" => {
                 let v = val()?;
                 let p: Vec<&str> = v.splitn(3, ':').collect();
@@ -183,6 +195,7 @@ fn main() -> Res<()> {
     let opts = |m: ImuMethod| EstimatorOptions {
         method: m,
         warping: w,
+        grade_time: a.grade_time,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {
@@ -202,9 +215,10 @@ fn main() -> Res<()> {
         return Ok(());
     }
     println!(
-        "tune seeds {:?}, warping {}, warm-up {WARMUP_S} s; RMSE / peak error, deg",
+        "tune seeds {:?}, warping {}, grade_time {} s, warm-up {WARMUP_S} s; RMSE / peak error, deg",
         Split::Tune.seeds(a.seeds).first()..Split::Tune.seeds(a.seeds).last(),
-        a.warping
+        a.warping,
+        a.grade_time
     );
     for name in &a.families {
         let fam = family(name).ok_or_else(|| format!("no family '{name}'"))?;
@@ -218,7 +232,7 @@ fn main() -> Res<()> {
             let draw = fam.draw(seed);
             let ride = draw.simulate(RATE_HZ, &mut |_| {})?;
             let mut line = format!("  {seed} {:<8}", draw.imu.name());
-            for (k, m) in METHODS.iter().enumerate() {
+            for (k, m) in METHODS.iter().enumerate().take(a.methods) {
                 let s = score(&ride, &run(&ride, opts(*m))?)?;
                 line += &format!(" {}={:.2}/{:.1}", m.name(), s.0, s.1);
                 scores[k].push(s);
@@ -234,19 +248,25 @@ fn main() -> Res<()> {
             "{name} ({} draws; blend RMSE worse than speed on {blend_worse})",
             a.seeds
         );
-        println!("  {:<9} {:>15} {:>15}", "method", "median", "worst");
-        for (k, m) in METHODS.iter().enumerate() {
+        println!(
+            "  {:<9} {:>15} {:>15} {:>15}",
+            "method", "median", "p95", "worst"
+        );
+        for (k, m) in METHODS.iter().enumerate().take(a.methods) {
             let mut r: Vec<f64> = scores[k].iter().map(|s| s.0).collect();
             let mut p: Vec<f64> = scores[k].iter().map(|s| s.1).collect();
             let (rw, pw) = (
                 r.iter().copied().fold(f64::NAN, f64::max),
                 p.iter().copied().fold(f64::NAN, f64::max),
             );
+            let (r95, p95) = (percentile(r.clone(), 0.95), percentile(p.clone(), 0.95));
             println!(
-                "  {:<9} {:>7.2} / {:>5.1} {:>7.2} / {:>5.1}",
+                "  {:<9} {:>7.2} / {:>5.1} {:>7.2} / {:>5.1} {:>7.2} / {:>5.1}",
                 m.name(),
                 median(&mut r),
                 median(&mut p),
+                r95,
+                p95,
                 rw,
                 pw
             );

@@ -30,6 +30,10 @@ pub enum ImuOptionsError {
     /// The gyros' filter delay is outside 0 to 0.5 s.
     #[error("gyro_delay {0}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)")]
     GyroDelay(f64),
+    /// The elevation filter's time constant is not a number of seconds
+    /// from 0 to 600.
+    #[error("grade_time {0}: give the elevation filter's time constant in seconds, 0 (no pitch term) to 600")]
+    GradeTime(f64),
     /// The estimator configuration the options give has a field outside
     /// its physical range (a fixed lean lead outside 0 to 10 s, say).
     #[error("{0}")]
@@ -45,6 +49,9 @@ impl crate::imu_pipeline::EstimatorOptions {
         }
         if !(self.gyro_delay.is_finite() && (0.0..=0.5).contains(&self.gyro_delay)) {
             return Err(ImuOptionsError::GyroDelay(self.gyro_delay));
+        }
+        if !(self.grade_time.is_finite() && (0.0..=600.0).contains(&self.grade_time)) {
+            return Err(ImuOptionsError::GradeTime(self.grade_time));
         }
         // The configurations `build` makes, checked field by field (their
         // zero rates come from the calibration, finite by construction).

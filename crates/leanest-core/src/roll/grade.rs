@@ -57,8 +57,26 @@
 //! r = cos(phi) cos(theta) wy - sin(phi) wz
 //! ```
 //!
-//! (0 in a steady turn on a constant grade, as it must be). An accelerometer
-//! offset `b` reads as a grade `b/g`.
+//! (0 in a steady turn on a constant grade, as it must be).
+//!
+//! **Offset.** An accelerometer offset `b` along x (its bias, plus `alpha
+//! f_z` for an axis tilted by `alpha` towards z) reads as a grade `b/g`:
+//! `f_x = dv/dt + g sin(gamma) + b`, and from `f_x` and `v` alone a constant
+//! `b` and a constant grade are the same thing. A phone's is up to 2 m/s^2
+//! (20 %) in the simulator's population. Where the grade is known they
+//! separate: on a level window (the opening calibration straight, which the
+//! paper's protocol rides on the level, or standstills) `b = mean f_x -
+//! dv/dt`, with `dv/dt` the least-squares slope of the wheel speed over the
+//! window (never a difference of two counted samples), see [`LevelWindow`].
+//! Its error is the window's mean grade plus `sigma_f/sqrt(N)` of the
+//! accelerometer's noise; the tilt's share changes from `-alpha g` on the
+//! level to `-alpha g/cos(phi)` in a balanced turn, a residual of
+//! `alpha g (1/cos(phi) - 1)`: 1.6 % of grade at 45 degrees for a 3 degree
+//! holder tilt, which no window can take out.
+//!
+//! **Bound.** Elevations past [`MAX_GRADE`] are clipped before they become a
+//! pitch: no road the families or a rider see is steeper, and a larger
+//! value is an offset or a transient, not a slope.
 
 use super::sample::{CleanSample, INV_G};
 use crate::math::{cos, sin, sqrt};
@@ -66,6 +84,61 @@ use crate::math::{cos, sin, sqrt};
 /// Largest `|sin(gamma)|` and `|sin(theta)|` kept: a 58 % grade, past any
 /// road; a larger value is a transient of the accelerometer, not a slope.
 pub const MAX_SIN: f64 = 0.5;
+
+/// Largest `|sin(gamma)|` taken as the road's elevation in the pitch term:
+/// 15 %, past the families' 10 % and a short steep ramp's (assumed).
+pub const MAX_GRADE: f64 = 0.15;
+
+/// The accelerometer's x offset over a level window (module docs,
+/// "Offset"): the mean of `f_x` less the least-squares slope of the wheel
+/// speed, over `g`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LevelWindow {
+    n: f64,
+    sum_f: f64,
+    // Speed regression sums, with times relative to the first speed.
+    t0: Option<f64>,
+    m: f64,
+    st: f64,
+    sv: f64,
+    stt: f64,
+    stv: f64,
+}
+
+impl LevelWindow {
+    /// One sample at time `t` (s): specific force along x (m/s^2), and the
+    /// wheel speed (m/s) if there is one.
+    pub fn push(&mut self, t: f64, fx: Option<f64>, v: Option<f64>) {
+        if let Some(f) = fx.filter(|f| f.is_finite()) {
+            self.n += 1.0;
+            self.sum_f += f;
+        }
+        if let Some(v) = v.filter(|v| v.is_finite()) {
+            let t = t - *self.t0.get_or_insert(t);
+            self.m += 1.0;
+            self.st += t;
+            self.sv += v;
+            self.stt += t * t;
+            self.stv += t * v;
+        }
+    }
+
+    /// `b/g` (an elevation), `None` without an accelerometer sample. Without
+    /// two speed samples apart in time the speed is taken as constant.
+    pub fn offset(&self) -> Option<f64> {
+        if self.n == 0.0 {
+            return None;
+        }
+        let den = self.m * self.stt - self.st * self.st;
+        let slope = if self.m >= 2.0 && den > 0.0 {
+            (self.m * self.stv - self.st * self.sv) / den
+        } else {
+            0.0
+        };
+        let b = (self.sum_f / self.n - slope) * INV_G;
+        b.is_finite().then(|| b.clamp(-MAX_SIN, MAX_SIN))
+    }
+}
 
 /// The elevation filter (see module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,11 +152,12 @@ pub struct GradeFilter {
 }
 
 /// `(sin(theta), cos(theta))` of the pitch at roll `phi` for the elevation
-/// `sin(gamma) = cos(phi) sin(theta)`, bounded by [`MAX_SIN`].
+/// `sin(gamma) = cos(phi) sin(theta)`, the elevation bounded by
+/// [`MAX_GRADE`] and the pitch by [`MAX_SIN`].
 pub fn pitch_from_elevation(sin_gamma: f64, phi: f64) -> (f64, f64) {
     // cos(phi) >= cos(1.4): the bound below keeps the ratio finite.
     let c = cos(phi.clamp(-1.4, 1.4));
-    let s = (sin_gamma / c).clamp(-MAX_SIN, MAX_SIN);
+    let s = (sin_gamma.clamp(-MAX_GRADE, MAX_GRADE) / c).clamp(-MAX_SIN, MAX_SIN);
     (s, sqrt(1.0 - s * s))
 }
 
@@ -165,7 +239,8 @@ mod tests {
         let (s, c) = pitch_from_elevation(0.1, 0.6);
         assert!((s - 0.1 / cos(0.6)).abs() < 1e-15);
         assert!((s * s + c * c - 1.0).abs() < 1e-15);
-        assert_eq!(pitch_from_elevation(0.9, 0.0).0, MAX_SIN);
+        assert_eq!(pitch_from_elevation(0.9, 0.0).0, MAX_GRADE);
+        assert_eq!(pitch_from_elevation(0.9, 1.4).0, MAX_SIN);
     }
 
     /// Accelerating up a constant grade with the speed counted in steps of
@@ -198,6 +273,92 @@ mod tests {
         assert!(worst < bound, "{worst} vs {bound}");
         // ...and the step is visible: not a filter that ignores the speed.
         assert!(worst > 0.1 * bound, "{worst}");
+    }
+
+    /// Uniform noise of standard deviation `sigma` (deterministic: a
+    /// xorshift stream), so a bound in sigmas holds for this stream.
+    fn noise(state: &mut u64, sigma: f64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        let u = (*state >> 11) as f64 / (1u64 << 53) as f64;
+        (2.0 * u - 1.0) * sigma * sqrt(3.0)
+    }
+
+    /// Accelerating at `a` on a level window with an offset `b`, noise
+    /// `sigma` and the speed counted in steps of `q`: the mean of `f_x` is
+    /// `a + b` within `sigma/sqrt(N)`, and the least-squares slope of the
+    /// counted speed is `a` within `1.5 q/L` (a staircase error within
+    /// `q/2` of its mean over a window of length `L`: `|sum (t - t_m) e| /
+    /// sum (t - t_m)^2 <= (q/2) (L^2/4)/(L^3/12)`). A difference of the two
+    /// end samples, or none, would be off by up to `q/L` or `a`.
+    #[test]
+    fn a_level_window_measures_the_offset_under_acceleration() {
+        let (a, b, sigma, q, dt, l) = (0.5, 1.2, 0.05, 0.19, 0.01, 10.0);
+        let mut w = LevelWindow::default();
+        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
+        let n = (l / dt) as usize + 1;
+        for k in 0..n {
+            let t = k as f64 * dt;
+            let v = 8.0 + a * t;
+            w.push(
+                100.0 + t,
+                Some(a + b + noise(&mut rng, sigma)),
+                Some((v / q).floor() * q),
+            );
+        }
+        let err = (w.offset().unwrap() - b / G).abs();
+        let bound = (1.5 * q / l + 4.0 * sigma / sqrt(n as f64)) / G;
+        assert!(err < bound, "{err} vs {bound}");
+        assert!(a / G > 10.0 * bound, "the acceleration would show");
+        assert_eq!(LevelWindow::default().offset(), None);
+    }
+
+    /// The offset measured on a level opening, then a ramp to a constant
+    /// 8 % grade at constant speed: the filter's `s` less the offset is the
+    /// grade within the offset's `4 sigma/(g sqrt(N))` plus the low-pass's
+    /// noise, `5 sigma sqrt(dt/(2 T))/g` (a first-order filter's output
+    /// variance `sigma^2 dt/(2 T)` of white input). Uncorrected it would be
+    /// off by `b/g`, 12 %.
+    #[test]
+    fn the_offset_from_a_level_window_leaves_the_grade() {
+        let (b, sigma, dt, t_c, v) = (1.2_f64, 0.05, 0.01, 2.0, 12.0);
+        let mut f = GradeFilter::new(t_c, false);
+        let mut w = LevelWindow::default();
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let (open, ramp, grade) = (10.0, 10.0, 0.08);
+        let mut offset = None;
+        let (mut worst, mut raw): (f64, f64) = (0.0, 0.0);
+        for k in 0..8000 {
+            let t = k as f64 * dt;
+            let sg = grade * ((t - open) / ramp).clamp(0.0, 1.0);
+            let fx = G * sg + b + noise(&mut rng, sigma);
+            let c = CleanSample {
+                dt,
+                acc: Some(Body {
+                    x: fx,
+                    y: 0.0,
+                    z: -G,
+                }),
+                speed: Some(v),
+                ..Default::default()
+            };
+            let s = f.update(&c, None, None, 0.0);
+            if t <= open {
+                w.push(t, Some(fx), Some(v));
+            } else if offset.is_none() {
+                offset = w.offset();
+            }
+            if t > open + ramp + 10.0 * t_c {
+                let o = offset.unwrap();
+                worst = worst.max((s - o - sg).abs());
+                raw = raw.max((s - sg).abs());
+            }
+        }
+        let n = (open / dt) as f64 + 1.0;
+        let bound = (4.0 * sigma / sqrt(n) + 5.0 * sigma * sqrt(dt / (2.0 * t_c))) / G;
+        assert!(worst < bound, "{worst} vs {bound}");
+        assert!(raw > 0.9 * b / G, "{raw}");
     }
 
     #[test]

@@ -18,6 +18,7 @@
 //! [`ImuSample`] with its real `dt`, no allocation, never a NaN.
 
 pub mod blend;
+mod blend_config;
 pub mod boniolo;
 pub mod calibration;
 pub mod error;

@@ -26,6 +26,7 @@
 //! | `gyro_delay` | finite, in [0, 0.5] s | a datasheet group delay; 0.5 s would be a 0.45 Hz low-pass, no IMU's |
 //! | `grade_time` | finite, >= 0 | the elevation low-pass's time constant, s (0: no pitch term) |
 //! | `grade_offset_std`, `grade_offset_walk` | finite, >= 0 | a prior sigma and a walk density (0: the elevation offset is not learnt) |
+//! | `grade_offset` | finite, within +-0.5 | the accelerometer's x offset over g from a level window |
 //! | `lean_lead` fixed | finite, in [0, 10] s | a lean that leads the balance; the estimator clamps to this range |
 //! | `lean_lead` learnt: `max` | finite, in (0, 10] s | its bound |
 //! | `lean_lead` learnt: `memory` | finite, > 0 | a forgetting time, s |
@@ -207,6 +208,12 @@ impl BlendConfig {
         c.non_negative("grade_time", self.grade_time)?;
         c.non_negative("grade_offset_std", self.grade_offset_std)?;
         c.non_negative("grade_offset_walk", self.grade_offset_walk)?;
+        c.rule(
+            "grade_offset",
+            self.grade_offset,
+            self.grade_offset.is_finite() && self.grade_offset.abs() <= super::grade::MAX_SIN,
+            "an elevation offset (accelerometer x offset over g) within +-0.5",
+        )?;
         Ok(self)
     }
 }

@@ -158,6 +158,12 @@ pub struct EstimatorOptions {
     /// Group delay of the gyros' own low-pass, s, which the blend
     /// compensates ([`leanest_core::roll::BlendConfig::gyro_delay`]; 0: none).
     pub gyro_delay: f64,
+    /// Time constant of the blend's elevation filter, s
+    /// ([`leanest_core::roll::BlendConfig::grade_time`]; 0: no pitch term).
+    /// The pitch term needs the accelerometer's x offset from a level
+    /// window, so it is used only when the calibration found or was given
+    /// one ([`Self::build_level`]).
+    pub grade_time: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -169,6 +175,7 @@ impl Default for EstimatorOptions {
             calibration: CalibrationWindow::default(),
             lean_lead: LeanLeadMode::default(),
             gyro_delay: 0.0,
+            grade_time: BlendConfig::default().grade_time,
         }
     }
 }
@@ -259,17 +266,40 @@ impl EstimatorOptions {
 
     /// The blend's configuration these options give, from the zero rates
     /// `zero` (check it with [`BlendConfig::validated`]).
+    /// Without a level window (no accelerometer offset known) the pitch
+    /// term is off: `grade_time` 0.
     pub fn blend_config(&self, zero: GyroZero) -> BlendConfig {
         BlendConfig {
             zero,
             warping: self.warping,
             lean_lead: self.lean_lead,
             gyro_delay: self.gyro_delay,
+            grade_time: 0.0,
             ..BlendConfig::default()
         }
     }
 
-    /// The estimator, started from the calibrated zero rates `zero`.
+    /// The estimator, started from the calibrated zero rates `zero` and,
+    /// for the blend, the accelerometer's x offset over g measured on a
+    /// level window (`None`: none, and no pitch term;
+    /// [`leanest_core::roll::grade`], "Offset").
+    pub fn build_level(
+        &self,
+        zero: GyroZero,
+        grade_offset: Option<f64>,
+    ) -> Box<dyn RollEstimator + Send> {
+        match (self.method, grade_offset) {
+            (ImuMethod::Blend, Some(b)) => Box::new(BlendedRoll::new(BlendConfig {
+                grade_time: self.grade_time,
+                grade_offset: b,
+                ..self.blend_config(zero)
+            })),
+            _ => self.build(zero),
+        }
+    }
+
+    /// The estimator, started from the calibrated zero rates `zero` (no
+    /// level window: the blend without its pitch term).
     pub fn build(&self, zero: GyroZero) -> Box<dyn RollEstimator + Send> {
         let split = self.split_config(zero);
         match self.method {

@@ -9,7 +9,14 @@
 //! the estimator, so the output still starts at the first sample, and the
 //! buffer is dropped. After that, memory is constant whatever the log's
 //! length.
+//!
+//! The same buffer gives the accelerometer's x offset for the blend's pitch
+//! term ([`leanest_core::roll::grade`], "Offset") on a level window: the
+//! opening straight (the paper's protocol rides it on the level) when one
+//! was detected or given, else the standstills. A log with neither gets no
+//! pitch term: its offset, as large as a 20 % grade on a phone, is unknown.
 
+use leanest_core::roll::grade::LevelWindow;
 use leanest_core::roll::{GyroZero, ImuSample, RollEstimate, RollEstimator};
 
 use super::calibration::{CalibrationSource, CalibrationWindow, StraightDetector, WindowReport};
@@ -304,7 +311,7 @@ impl Pipeline {
         choice: Choice,
         out: &mut dyn FnMut(&[f64; 12]) -> Result<(), ImuError>,
     ) -> Result<(), ImuError> {
-        let State::Calibrating { buf, .. } = &mut self.state else {
+        let State::Calibrating { buf, straight, .. } = &mut self.state else {
             return Ok(());
         };
         let buf = std::mem::take(buf);
@@ -313,6 +320,22 @@ impl Pipeline {
             Choice::Standstill(ws) => ws.iter().any(|w| t >= w.start && t <= w.end),
             Choice::Online | Choice::None => false,
         };
+        // The level window for the accelerometer (module docs): the opening
+        // straight if the detector found one long enough, else the choice's.
+        let min_s = match self.opts.calibration {
+            CalibrationWindow::Auto { min_s, .. } => min_s,
+            _ => f64::INFINITY,
+        };
+        let opening = straight.flatten().filter(|end| end - t0 >= min_s);
+        let in_level = |t: f64| match opening {
+            Some(end) if matches!(choice, Choice::Standstill(_)) => t >= t0 && t <= end,
+            _ => in_choice(t),
+        };
+        let mut level = LevelWindow::default();
+        for (t, s) in buf.iter().filter(|(t, _)| in_level(*t)) {
+            let c = s.clean();
+            level.push(*t, c.acc.map(|a| a.x), c.speed);
+        }
         let mut sum = [0.0; 5];
         let mut n = [0usize; 5];
         for (_, s) in buf.iter().filter(|(t, _)| in_choice(*t)) {
@@ -383,7 +406,7 @@ impl Pipeline {
         let mut est = if online {
             self.opts.build_online()
         } else {
-            self.opts.build(zero)
+            self.opts.build_level(zero, level.offset())
         };
         for (t, s) in &buf {
             out(&output_row(*t, &est.update(s)))?;

@@ -68,6 +68,14 @@ pub struct Args {
     /// 22.5 ms at 10 Hz); the blend advances its roll by it (0: none).
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     gyro_delay: f64,
+    /// Time constant of the blend's elevation filter, s: turns on the
+    /// pitch term of the roll kinematics (`phi_dot = cos(theta) wx +
+    /// sin(theta) wz`, for turns on a grade), with the accelerometer's x
+    /// offset taken from the level opening straight or the standstills
+    /// (none found: no pitch term). 0: off (the default); 10 is what the
+    /// tune half chose.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
+    grade_time: f64,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -173,6 +181,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         calibration: CalibrationWindow::default(),
         lean_lead: args.lean_lead,
         gyro_delay: args.gyro_delay,
+        grade_time: args.grade_time,
     };
     opts.validate().map_err(|e| match e {
         ImuOptionsError::Cutoff(fc) => anyhow!(
@@ -180,6 +189,9 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ),
         ImuOptionsError::GyroDelay(d) => anyhow!(
             "--gyro-delay {d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
+        ),
+        ImuOptionsError::GradeTime(t) => anyhow!(
+            "--grade-time {t}: give the elevation filter's time constant in seconds, 0 (off) to 600 (10: the tune half's choice)"
         ),
         ImuOptionsError::Config(c) if c.field.starts_with("warping") => {
             anyhow!("--warping: {c}")
@@ -189,6 +201,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if let Some(w) = &args.calibration {
         opts.calibration = parse_window(w)?;
     }
+    if args.grade_time > 0.0 && !matches!(args.method, ImuMethod::Blend) {
+        ui.warn(&format!(
+            "--grade-time is used by the blend only; {} ignores it",
+            args.method.name()
+        ));
+    }
     if args.gyro_delay > 0.0 && !matches!(args.method, ImuMethod::Blend) {
         ui.warn(&format!(
             "--gyro-delay is used by the blend only; {} ignores it",
@@ -197,16 +215,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     }
     let mut writer = LogWriter::create(&args.output, &OUTPUT_COLUMNS)?;
     // What made these numbers travels with them (Parquet footer, or the CSV's sidecar).
-    writer.add_metadata(
-        &Metadata::new()
-            .source(args.log.display().to_string())
-            .method(args.method.name())
-            .param("fc_hz", args.fc)
-            .param("warping", format!("{:?}", opts.warping))
-            .param("calibration", format!("{:?}", opts.calibration))
-            .param("lean_lead", format!("{:?}", opts.lean_lead))
-            .param("gyro_delay", opts.gyro_delay),
-    );
+    let mut meta = Metadata::new()
+        .source(args.log.display().to_string())
+        .method(args.method.name())
+        .param("fc_hz", args.fc)
+        .param("warping", format!("{:?}", opts.warping))
+        .param("calibration", format!("{:?}", opts.calibration))
+        .param("lean_lead", format!("{:?}", opts.lean_lead))
+        .param("gyro_delay", opts.gyro_delay);
+    // Only when on, so a default run's metadata is what it was.
+    if opts.grade_time > 0.0 {
+        meta = meta.param("grade_time", opts.grade_time);
+    }
+    writer.add_metadata(&meta);
     let bar = ui.bar(args.method.name());
     let summary = if let Some(name) = &args.preset {
         let (log, total) = load_preset(name, &args, ui)?;

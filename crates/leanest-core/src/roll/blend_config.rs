@@ -1,0 +1,170 @@
+//! Tuning of the blended estimator ([`super::blend`]): the configuration
+//! and its defaults, with the bench runs that chose them.
+
+use super::calibration::{GyroZero, TrackerConfig};
+use super::gyro_lf::DEFAULT_EPS;
+use super::lead::LeanLeadMode;
+use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
+use super::warping::WarpingFunction;
+
+/// Bound on the lean gain `|kappa|`: twice the largest tyre term
+/// `ct/(h - ct)` of a sport rear (0.095 m crown on a 0.5 m CoG), so only a
+/// runaway estimate is ever clipped.
+pub const LEAN_GAIN_MAX: f64 = 0.5;
+
+/// Tuning of [`BlendedRoll`](super::BlendedRoll) (densities per square-root second).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlendConfig {
+    /// Calibrated zero rates.
+    pub zero: GyroZero,
+    /// Speed-method warping.
+    pub warping: WarpingFunction,
+    /// Straight-running detector and zero tracker for the other gyros.
+    pub tracker: TrackerConfig,
+    /// Roll-rate noise density `sqrt(q_r)`, rad/s/sqrt(Hz).
+    pub roll_rate_noise: f64,
+    /// Bias random-walk density `sqrt(q_b)`, rad/s/sqrt(s).
+    pub bias_walk: f64,
+    /// Speed measurement density `sigma_m` (unit of `v*wz/g` times sqrt(s)).
+    pub speed_noise: f64,
+    /// Relative model error of the speed method `rel` (times sqrt(s)).
+    pub speed_relative: f64,
+    /// Largest usable `|dphi/dm|`.
+    pub max_sensitivity: f64,
+    /// Gyro-ratio rate-error density `sigma_g`, rad/s*sqrt(s).
+    pub gyro_noise: f64,
+    /// Regularising yaw rate `eps`, rad/s.
+    pub eps: f64,
+    /// Weight `tau_p` of the pitch-rate indicator, s.
+    pub pitch_weight: f64,
+    /// Straight-running pseudo-measurement density, rad/s*sqrt(s).
+    pub straight_noise: f64,
+    /// Initial roll sigma, rad, and bias sigma, rad/s.
+    pub initial_std: [f64; 2],
+    /// Innovation gate of the gyro-ratio measurement, sigmas.
+    pub gate: f64,
+    /// Time by which the lean leads the steady-turn balance, s. Riders do
+    /// lead (countersteering tips the machine before the path bends), but by
+    /// an amount that depends on rider and machine, so the default learns it
+    /// (prior 0 +- `lean_lead_std`, bounded by [`super::LeadConfig::max`]; the
+    /// config's other fields belong to the speed method's estimator).
+    /// `Fixed(t)` holds it at `t`.
+    pub lean_lead: LeanLeadMode,
+    /// Prior sigma of a learnt lead, s.
+    pub lean_lead_std: f64,
+    /// Random-walk density `sqrt(q_tau)` of a learnt lead, s/sqrt(s).
+    pub lean_lead_walk: f64,
+    /// Typical body pitch (braking dive, slope), rad.
+    pub pitch_std: f64,
+    /// Prior sigma of the lean gain `kappa` (machine lean over the balance,
+    /// `phi = phi_s + kappa*sin(phi_s)`; module docs). 0: not learnt, the
+    /// warping is taken as the machine's.
+    pub lean_gain_std: f64,
+    /// Random-walk density `sqrt(q_kappa)` of the lean gain, 1/sqrt(s).
+    pub lean_gain_walk: f64,
+    /// Group delay `d` of the gyros' own low-pass (the IMU's digital filter,
+    /// from its datasheet; see [`lowpass_delay`]), s. The filter integrates
+    /// the gyro, so its roll is the roll `d` ago; the output is advanced by
+    /// `d*(wx - b_x)`, the first-order Taylor step. The state is left in the
+    /// gyro's time frame: the learnt lead absorbs the speed measurement's
+    /// share of `d`. The delay cannot be learnt from the ride (gyro-ratio and
+    /// speed only see `tau - d`), so it is given. 0: no compensation.
+    pub gyro_delay: f64,
+    /// Time constant `T` of the elevation filter's accelerometer low-pass
+    /// ([`super::grade`]), s; 0: the pitch term `sin(theta) wz` of the roll
+    /// kinematics is left out (the filter before issue 20's mountain fix).
+    pub grade_time: f64,
+    /// Whether the elevation filter takes its HF part from the gyros
+    /// (`cos(phi) cos(theta) wy - sin(phi) wz`) or is a plain low-pass.
+    pub grade_gyro: bool,
+    /// Prior sigma of the elevation offset `b_e` (sixth state): the
+    /// accelerometer's x offset over g plus its misalignment in pitch
+    /// against the gyros. 0: not learnt.
+    pub grade_offset_std: f64,
+    /// Random-walk density of `b_e`, 1/sqrt(s).
+    pub grade_offset_walk: f64,
+    /// The accelerometer's x offset as an elevation, where `b_e` starts
+    /// (and stays, with `grade_offset_std` 0). On a level window the
+    /// specific force along x is `f_x = dv/dt + b`, so `b/g = (mean f_x -
+    /// dv/dt)/g` there; `leanest-pipeline` measures it on the opening
+    /// straight or the standstills ([`super::grade`], "Offset"). Used only
+    /// with `grade_time > 0`; 0: the accelerometer is taken as exact.
+    pub grade_offset: f64,
+}
+
+/// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
+/// and order 1 or 2, s: `1/(2 pi fc)` and `sqrt(2)/(2 pi fc)` (the slope of
+/// the phase at 0, `-sum(1/p_k)` over the poles `p_k`). 0 for any other
+/// order or a cut-off that is not positive and finite.
+pub fn lowpass_delay(fc_hz: f64, order: u32) -> f64 {
+    if !(fc_hz.is_finite() && fc_hz > 0.0) {
+        return 0.0;
+    }
+    let wc = 2.0 * core::f64::consts::PI * fc_hz;
+    match order {
+        1 => 1.0 / wc,
+        2 => core::f64::consts::SQRT_2 / wc,
+        _ => 0.0,
+    }
+}
+
+impl Default for BlendConfig {
+    fn default() -> Self {
+        BlendConfig {
+            zero: GyroZero::default(),
+            warping: WarpingFunction::Ideal,
+            tracker: TrackerConfig::default(),
+            // The noise densities and gates below (to `pitch_std`) were
+            // chosen on the home scenarios before the tune/test split; not
+            // yet re-checked on tune (`bench imu --split tune`).
+            roll_rate_noise: 0.02,
+            bias_walk: 2e-4,
+            speed_noise: 0.02,
+            speed_relative: 0.03,
+            max_sensitivity: DEFAULT_MAX_SENSITIVITY,
+            gyro_noise: 0.02,
+            eps: DEFAULT_EPS,
+            pitch_weight: 1.0,
+            straight_noise: 0.02,
+            initial_std: [0.3, 0.03],
+            gate: 5.0,
+            lean_lead: LeanLeadMode::default(),
+            lean_lead_std: 0.1,
+            // 0.05 s of drift over the speed method's 300 s memory.
+            lean_lead_walk: 0.003,
+            pitch_std: 0.06,
+            // The spread of ct/(h - ct) over machines, 0.02 (road bicycle)
+            // to 0.25 (sport rear), less a hang-off: assumed, not tuned.
+            lean_gain_std: 0.15,
+            // A tyre does not change during a ride and a rider's style
+            // slowly: 0.009 of drift over 300 s (assumed).
+            // Tuned: cargo run --release -p leanest-eval --example
+            // blend_population -- --seeds 12 (2026-12-24): 0.002 and 0.0005
+            // give the same tune-half medians and worsts to 0.02 deg
+            // (track 0.43 / 1.21-1.23, country 0.55 / 1.43 deg RMSE).
+            lean_gain_walk: 0.0005,
+            gyro_delay: 0.0,
+            // Off by default: measured on tune (issue 20, `cargo run
+            // --release -p leanest-eval --example blend_population --
+            // --seeds 20 --per-draw`, 2026-12-24), the pitch term takes the
+            // mountain family's p95 RMSE / peak from 1.63 / 6.4 to
+            // 0.96 / 3.7 deg (grade_time 10, gyro HF), but the phone
+            // accelerometers' x offset (up to 1.15 m/s^2 seen, bias plus
+            // misalignment) reads as a grade and costs the flat families
+            // more (country p95 1.00 -> 1.76 deg, circles 1.43 -> 1.66, city
+            // 0.41 -> 0.52); learning the offset (grade_offset_std 0.05)
+            // fixes country (0.89) but in a slalom the offset's roll error
+            // (integral of wz) looks like the lean lead's, and slalom goes
+            // from 0.88 to 2.22 deg. docs/methods.md section 1.11.
+            grade_time: 0.0,
+            // Tuned: the same runs, grade_time 1 / 2 / 5 low-pass only and
+            // 2 / 5 / 10 / 20 / 40 with the gyro HF on mountain; 10 with the
+            // gyro has the best median (0.45 deg) and p95 (0.96 / 3.7).
+            grade_gyro: true,
+            grade_offset_std: 0.0,
+            // 0 and 1e-4 gave the same tune figures to 0.01 deg (assumed).
+            grade_offset_walk: 1e-4,
+            grade_offset: 0.0,
+        }
+    }
+}
