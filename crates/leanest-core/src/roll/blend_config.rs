@@ -156,6 +156,18 @@ impl Default for BlendConfig {
             // fixes country (0.89) but in a slalom the offset's roll error
             // (integral of wz) looks like the lean lead's, and slalom goes
             // from 0.88 to 2.22 deg. docs/methods.md section 1.11.
+            // With the offset measured on the level opening straight
+            // (`grade_offset`, leanest-pipeline; `cargo run --release -p
+            // leanest-eval --example blend_population -- --seeds 10
+            // --grade-time 10 --blend-speed-only`, 2026-12-24, tune seeds
+            // 1000-1009) p95 RMSE / peak, default -> pitch term: track
+            // 1.23 / 4.4 -> 1.11 / 3.7, country 0.71 / 3.4 -> 0.64 / 2.5,
+            // circles 1.32 / 3.4 -> 1.12 / 3.7, slalom 0.88 / 3.2 ->
+            // 1.13 / 3.3, city 0.41 / 2.6 -> 0.48 / 3.3, mountain
+            // 1.10 / 6.6 -> 0.92 / 3.4; the slalom's phone draws get worse
+            // (0.45 -> 0.87 on 1003: the holder tilt's share of the offset
+            // changes with lean, and the gyro HF integrates the gyros'
+            // misalignment over T), so it stays off.
             grade_time: 0.0,
             // Tuned: the same runs, grade_time 1 / 2 / 5 low-pass only and
             // 2 / 5 / 10 / 20 / 40 with the gyro HF on mountain; 10 with the

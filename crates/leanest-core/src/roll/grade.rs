@@ -355,7 +355,7 @@ mod tests {
                 raw = raw.max((s - sg).abs());
             }
         }
-        let n = (open / dt) as f64 + 1.0;
+        let n = (open / dt).round() + 1.0;
         let bound = (4.0 * sigma / sqrt(n) + 5.0 * sigma * sqrt(dt / (2.0 * t_c))) / G;
         assert!(worst < bound, "{worst} vs {bound}");
         assert!(raw > 0.9 * b / G, "{raw}");
