@@ -66,6 +66,9 @@ pub fn imu_options(
         calibration: CalibrationWindow::default(),
         lean_lead: lean_lead(lead)?,
         gyro_delay,
+        // The pitch term needs a level window measured before the ride
+        // (`estimate imu --grade-time`); a stream has none, so it is off.
+        grade_time: 0.0,
     };
     opts.validate().or_else(|e| match e {
         ImuOptionsError::Cutoff(fc) => fail(format!(
@@ -73,6 +76,11 @@ pub fn imu_options(
         )),
         ImuOptionsError::GyroDelay(d) => fail(format!(
             "gyro_delay={d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
+        )),
+        // Unreachable here (grade_time is 0 above), kept so a future
+        // grade_time= argument gets its message.
+        ImuOptionsError::GradeTime(t) => fail(format!(
+            "grade_time={t}: give the pitch term's time constant in seconds, 0 to 600 (0: off)"
         )),
         ImuOptionsError::Config(c) if c.field.starts_with("warping") => {
             fail(format!("warping=: {c}"))
