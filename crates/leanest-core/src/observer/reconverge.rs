@@ -21,9 +21,9 @@
 //! short mean `r_bar` (a first-order low-pass of time constant
 //! [`RESIDUAL_TAU`]) stays within a few of its own normal standard
 //! deviations `s`. While the slope state is off by `delta` beyond the
-//! correction's reach, `r` builds at `g delta` per second with one sign
-//! and `r_bar` leaves that band (0.05-0.18 m/s against a normal
-//! `s` under 0.005 m/s on the fault ride). So after a recovery the
+//! correction's reach, `r` (a wheel speed, rad/s) builds at `g delta / Re`
+//! per second with one sign and `r_bar` leaves that band (0.05-0.18 rad/s
+//! against a normal `s` under 0.005 rad/s on the fault ride). So after a recovery the
 //! cascade stays flagged until `|r_bar| <= K s` has held for `settle`
 //! seconds: the monitor's own allowance for the differentiators to
 //! converge, now counted from the sliding surface, where the first-order
@@ -53,6 +53,11 @@ pub const BAND_SIGMAS: f64 = 4.0;
 /// Memory of the normal level `s`, s: long against `r_bar`'s own 0.25 s so
 /// that `s` is a level, not a copy of the last excursion.
 pub const LEVEL_TIME: f64 = 10.0;
+
+/// Smallest normal level `s`, rad/s of wheel speed: far under any chatter
+/// seen (under 0.005 rad/s on the fault ride, 2e-4 in the unit tests), so
+/// it only matters where `s` was learnt as 0.
+pub const LEVEL_FLOOR: f64 = 1e-5;
 
 /// Relative growth of `s` per second while the cascade waits to re-enter
 /// (the rule of [`crate::observer::CarMethod::Kalman`]'s own hold-off).
@@ -109,7 +114,10 @@ impl Reconvergence {
         }
         if self.waiting {
             self.level2 *= (1.0 + LEVEL_RELAX * h) * (1.0 + LEVEL_RELAX * h);
-            let band = BAND_SIGMAS * BAND_SIGMAS * self.level2;
+            // Floored: a level learnt as exactly 0 (valid on the first
+            // sample after a reset, residual 0) would otherwise lock the
+            // cascade out for good, as relaxing multiplies.
+            let band = BAND_SIGMAS * BAND_SIGMAS * self.level2.max(LEVEL_FLOOR * LEVEL_FLOOR);
             self.in_band = if m2 <= band { self.in_band + h } else { 0.0 };
             if monitor_valid && self.in_band >= self.settle {
                 self.waiting = false;
@@ -166,7 +174,7 @@ mod tests {
         // ln(0.05 / 8e-4) tau = 1.0 s after the drift ends, plus 1.5 s,
         // while the level relaxes by 10 %/s meanwhile: 4.0-5.0 s.
         let t = first_valid_after_fault(0.01, 0.05, 2.0);
-        assert!(t > 2.0 + 1.5 && t < 5.0, "{t}");
+        assert!(t > 4.0 && t < 5.0, "{t}");
     }
 
     #[test]

@@ -21,7 +21,9 @@
 //! beta = kappa (lr - M lf v^2 / (L Cr)) = kappa (lr - v^2 / (kr g))
 //! ```
 //!
-//! (the mass and `lf` cancel: the payload need not be known). With
+//! (the mass and `lf` cancel for a linear tyre; with the load-sensitive
+//! tyre `kr` falls with the axle load, so the payload enters through it,
+//! and the preset's unladen `kr` is used). With
 //! `kappa = r / v` (yaw rate `r`), `v beta = r (lr - v^2 / (kr g))`.
 //! The slip's own dynamics are a damped oscillator at `sqrt(Cr L / Iz)` ~ 10
 //! rad/s (`leanest_sim::car::lateral`): the quasi-steady `v beta` is passed
@@ -78,8 +80,11 @@ impl LateralVelocity {
         let target = self.steady(speed, yaw_rate);
         if !target.is_finite() {
             // Not held: a held rate would keep tilting the roll source for
-            // as long as the yaw rate or the speed is missing.
+            // as long as the yaw rate or the speed is missing. Restarted
+            // at the first good sample: the lag's jump to a target that
+            // moved meanwhile is no rate the accelerometer saw.
             self.rate = 0.0;
+            self.started = false;
             return 0.0;
         }
         if !self.started {

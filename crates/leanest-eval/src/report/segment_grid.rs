@@ -8,29 +8,48 @@
 //! farther ones). With the cell about the radius asked, a query reads a
 //! few cells whatever the polyline's length: `O(1)` per query on a road,
 //! against `O(M)` for a scan of all `M` segments.
+//!
+//! A segment whose box spans more than [`MAX_SPAN_CELLS`] cells on an axis
+//! (a glitch fix at 0 N 0 E makes one thousands of km long) is not listed
+//! in cells but kept aside and returned by every query: listing it would
+//! take (length / cell)^2 cells, and returning it always keeps the answer a
+//! superset.
 
 use std::collections::HashMap;
+
+/// Widest box, in cells per axis, that a segment is listed in cell by cell.
+const MAX_SPAN_CELLS: i64 = 16;
 
 /// Segments of a polyline by grid cell.
 pub(super) struct SegmentGrid {
     cell: f64,
     cells: HashMap<(i64, i64), Vec<usize>>,
+    /// Segments too long to list by cell: in every answer.
+    long: Vec<usize>,
 }
 
 impl SegmentGrid {
     /// The grid of the segments of `p` (finite points), cells `cell` m wide.
     pub(super) fn new(p: &[[f64; 2]], cell: f64) -> SegmentGrid {
         let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        let mut long = Vec::new();
         for (j, w) in p.windows(2).enumerate() {
             let ix = Self::span(w[0][0].min(w[1][0]), w[0][0].max(w[1][0]), cell);
             let iy = Self::span(w[0][1].min(w[1][1]), w[0][1].max(w[1][1]), cell);
+            // Saturating: a far glitch's index is near i64::MAX.
+            if ix.1.saturating_sub(ix.0) > MAX_SPAN_CELLS
+                || iy.1.saturating_sub(iy.0) > MAX_SPAN_CELLS
+            {
+                long.push(j);
+                continue;
+            }
             for x in ix.0..=ix.1 {
                 for y in iy.0..=iy.1 {
                     cells.entry((x, y)).or_default().push(j);
                 }
             }
         }
-        SegmentGrid { cell, cells }
+        SegmentGrid { cell, cells, long }
     }
 
     /// Cell indices covering `[lo, hi]` on one axis.
@@ -43,7 +62,7 @@ impl SegmentGrid {
     pub(super) fn near(&self, q: [f64; 2], r: f64) -> Vec<usize> {
         let ix = Self::span(q[0] - r, q[0] + r, self.cell);
         let iy = Self::span(q[1] - r, q[1] + r, self.cell);
-        let mut out = Vec::new();
+        let mut out = self.long.clone();
         for x in ix.0..=ix.1 {
             for y in iy.0..=iy.1 {
                 if let Some(js) = self.cells.get(&(x, y)) {
@@ -60,6 +79,23 @@ impl SegmentGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_glitch_fix_far_away_is_kept_aside_not_listed_by_cell() {
+        // A road with one fix at 0 N 0 E, 5000 km away on the plane: its
+        // two segments would cover (5e6 / 50)^2 cells.
+        let mut p: Vec<[f64; 2]> = (0..20).map(|i| [10.0 * i as f64, 0.0]).collect();
+        p[10] = [-5.0e6, -5.0e6];
+        let g = SegmentGrid::new(&p, 50.0);
+        assert_eq!(g.long, vec![9, 10]);
+        assert!(g.cells.len() < 20, "{} cells", g.cells.len());
+        let near = g.near([15.0, 0.0], 50.0);
+        assert!(near.contains(&1) && near.contains(&9) && near.contains(&10));
+        // Far past f64's useful range: the index saturates, no endless loop.
+        p[10] = [1e300, 1e300];
+        let g = SegmentGrid::new(&p, 50.0);
+        assert_eq!(g.long, vec![9, 10]);
+    }
 
     #[test]
     fn every_segment_within_the_radius_is_found() {
