@@ -97,11 +97,11 @@ fn planes(a: &Log, b: &Log) -> Option<(Plane, Plane, &'static str)> {
     Some((zip(ea, na), zip(eb, nb), "pos_e_ref/pos_n_ref"))
 }
 
-/// Positions on a local plane, m (east, north).
 /// Cell of the grid that finds the segments within [`GATE_M`] of a fix:
 /// about the search radius, so that a query reads at most 3 x 3 cells.
 const ACQUIRE_CELL_M: f64 = WINDOW_M;
 
+/// Positions on a local plane, m (east, north).
 type Plane = Vec<[f64; 2]>;
 
 fn finite(p: &[f64; 2]) -> bool {

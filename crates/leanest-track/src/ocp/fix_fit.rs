@@ -79,10 +79,13 @@ fn independent_share(dt: f64) -> f64 {
 pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMethod {
     let fit = match fit {
         FitMethod::Smooth(mut cfg) if cfg.sigma_from_fixes => {
+            // The stations' chord does not depend on whether the noise
+            // could be read: a ride too short to read it keeps the chord
+            // of a long one, not the fallback sigma's.
+            if cfg.min_chord <= 0.0 {
+                cfg.min_chord = STATION_CHORD * independent_share(median_interval(t));
+            }
             if let Some(sigma) = fix_noise(points, t, INDEPENDENT_FIX_INTERVAL) {
-                if cfg.min_chord <= 0.0 {
-                    cfg.min_chord = STATION_CHORD * independent_share(median_interval(t));
-                }
                 cfg.sigma = sigma.clamp(MIN_SIGMA, MAX_SIGMA);
             }
             FitMethod::Smooth(cfg)
