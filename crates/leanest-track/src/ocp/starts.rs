@@ -59,8 +59,9 @@ pub(super) fn cap_free(
 }
 
 /// Solve `track` from `guess` and from its [`cap_free`] copy (module
-/// docs), keeping the better answer; the iterations of both add up.
-/// Errs only when both solves err (with the steady start's error).
+/// docs), keeping the better answer; the iterations of both add up
+/// (a second solve that errs does not report its own, so they are left
+/// out). Errs only when both solves err (with the steady start's error).
 pub(super) fn solve_starts(
     track: &Track,
     p: &Params,
