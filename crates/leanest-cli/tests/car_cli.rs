@@ -158,3 +158,144 @@ fn bench_car_sweep_scores_every_method_at_every_bound() {
         .expect("run leanest");
     assert!(!bad.status.success());
 }
+
+/// `leanest estimate car` on `ride` with `flags`: the output log.
+fn estimate_with(ride: &PathBuf, out: &PathBuf, flags: &[&str]) -> Log {
+    let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "estimate", "car"])
+        .arg(ride)
+        .arg("-o")
+        .arg(out)
+        .args(flags)
+        .output()
+        .expect("run leanest");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Log::read_path(out, &leanest_io::log::ColumnMapping::identity()).expect("read")
+}
+
+/// Mean of `f(k)` over the rows after 10 s that both runs call valid.
+fn mean_valid(a: &Log, b: &Log, f: impl Fn(usize) -> f64) -> f64 {
+    let (t, va, vb) = (
+        a.column("t").expect("t"),
+        a.column("valid").expect("valid"),
+        b.column("valid").expect("valid"),
+    );
+    let rows: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] > 10.0 && va[k] == 1.0 && vb[k] == 1.0)
+        .collect();
+    assert!(rows.len() > t.len() / 2, "too few valid rows");
+    rows.iter().map(|&k| f(k)).sum::<f64>() / rows.len() as f64
+}
+
+#[test]
+fn no_torque_cal_lets_a_torque_scale_error_through_as_derived() {
+    // A torque sensor reading 10 % high adds dFx = 0.1 T / Re to the force
+    // balance M v' = Fx - drag - M g (sin sigma + Crr cos sigma), so a
+    // cascade that takes the torque as given reads a slope higher by
+    // d sigma = 0.1 T / (Re M g) (small angles). The cascade passes a
+    // steady input with unit gain, so over the ride the mean slope
+    // difference between the scaled and the clean log is the mean of that
+    // term. The calibration learns the gain against acc_x and takes most
+    // of it out again.
+    let d = dir("torque-cal");
+    let mut ride =
+        leanest_sim::car::simulate_named("car-hills", None, 1, 100.0, &mut |_| {}).expect("sim");
+    let clean = d.join("clean.csv");
+    Log::from_columns("ride", ride.names.clone(), ride.columns.clone())
+        .expect("log")
+        .write_path(&clean)
+        .expect("write");
+    let it = ride
+        .names
+        .iter()
+        .position(|n| n == "drive_torque")
+        .expect("torque");
+    let torque = ride.columns[it].clone();
+    for x in ride.columns[it].iter_mut() {
+        *x *= 1.1;
+    }
+    let scaled = d.join("scaled.csv");
+    Log::from_columns("ride", ride.names.clone(), ride.columns.clone())
+        .expect("log")
+        .write_path(&scaled)
+        .expect("write");
+    let car = leanest_sim::car::CarParams::preset("bmw-320i").expect("preset");
+    let mg_re = car.mass * 9.81 * car.wheel_radius;
+    let off = ["--no-torque-cal", "--method", "levant"];
+    let a = estimate_with(&clean, &d.join("a.csv"), &off);
+    let b = estimate_with(&scaled, &d.join("b.csv"), &off);
+    let (sa, sb) = (a.column("slope").expect("s"), b.column("slope").expect("s"));
+    let got = mean_valid(&a, &b, |k| sb[k] - sa[k]);
+    let want = mean_valid(&a, &b, |k| 0.1 * torque[k] / mg_re);
+    assert!(
+        want.abs() > 2e-3 && (got - want).abs() < 0.1 * want.abs(),
+        "mean slope shift {got:.5} rad, derived {want:.5}"
+    );
+    let on = ["--method", "levant"];
+    let c = estimate_with(&clean, &d.join("c.csv"), &on);
+    let e = estimate_with(&scaled, &d.join("e.csv"), &on);
+    let (sc, se) = (c.column("slope").expect("s"), e.column("slope").expect("s"));
+    let cal = mean_valid(&c, &e, |k| se[k] - sc[k]);
+    eprintln!("slope shift {got:.5} rad without calibration (derived {want:.5}), {cal:.5} with");
+    assert!(
+        cal.abs() < 0.5 * want.abs(),
+        "calibrated shift {cal:.5} rad"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn slip_stiffness_zero_leaves_the_wheel_speed_uncorrected_as_derived() {
+    // The slip term reads the car's speed as Re omega / (1 + k) with
+    // k = T / (Re Kx M g) (the raw torque with --no-torque-cal). With
+    // Kx = 0 the cascade takes Re omega itself, so its speed is higher by
+    // v k (to first order in k); the speed state follows its measurement
+    // with unit gain, so the means over the ride agree.
+    let d = dir("slip");
+    let ride = d.join("hills.csv");
+    write_ride("car-hills", &ride);
+    let log = Log::read_path(&ride, &leanest_io::log::ColumnMapping::identity()).expect("read");
+    let torque = log.column("drive_torque").expect("torque");
+    let car = leanest_sim::car::CarParams::preset("bmw-320i").expect("preset");
+    let kx = 20.0;
+    let mg_re = car.mass * 9.81 * car.wheel_radius;
+    let with = estimate_with(
+        &ride,
+        &d.join("with.csv"),
+        &["--no-torque-cal", "--slip-stiffness", "20"],
+    );
+    let raw = estimate_with(
+        &ride,
+        &d.join("raw.csv"),
+        &["--no-torque-cal", "--slip-stiffness", "0"],
+    );
+    let (vw, vr) = (
+        with.column("speed").expect("v"),
+        raw.column("speed").expect("v"),
+    );
+    let got = mean_valid(&with, &raw, |k| vr[k] - vw[k]);
+    let want = mean_valid(&with, &raw, |k| {
+        vw[k] * (torque[k] / (mg_re * kx)).clamp(-0.05, 0.05)
+    });
+    eprintln!("speed shift {got:.5} m/s (derived {want:.5})");
+    assert!(
+        want.abs() > 1e-3 && (got - want).abs() < 0.1 * want.abs(),
+        "mean speed shift {got:.5} m/s, derived {want:.5}"
+    );
+    // And the slope changes: the term is not a no-op.
+    let (sw, sr) = (
+        with.column("slope").expect("s"),
+        raw.column("slope").expect("s"),
+    );
+    assert!(sw.iter().zip(sr).any(|(a, b)| (a - b).abs() > 1e-4));
+    // A negative stiffness is refused with a clear message.
+    let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "estimate", "car"])
+        .arg(&ride)
+        .args(["-o", "/dev/null", "--slip-stiffness=-1"])
+        .output()
+        .expect("run leanest");
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains(">= 0"));
+    let _ = std::fs::remove_dir_all(&d);
+}

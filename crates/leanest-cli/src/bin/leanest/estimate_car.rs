@@ -48,6 +48,7 @@ impl From<MethodArg> for CarMethod {
 gyro_x, gyro_z (rad/s); the log must open with >= 10 s straight, level, constant speed (zero offsets).\n\
 Output: t, slope, bank, roll (rad), speed (m/s), accel (m/s^2), fx (N), valid (1/0: 0 = held, wheel lock/spin/dropout/standstill).\n\
 Without drive_torque the torque is substituted from acc_x (a note says so).\n\
+Defaults of the sliding-mode methods (smo, super-twisting, levant): torque calibration on (--no-torque-cal), slip term on (--slip-stiffness 0 = off).\n\
 Vehicles: bmw-320i (default; ford-escort with --preset comma2k19), ford-escort, vw-vanagon, or a TOML file of [vehicle] keys.\n\
 Example:\n  leanest simulate car-hills -o hills.csv\n  leanest estimate car hills.csv -o est.csv --method super-twisting\n  \
 leanest evaluate est.csv --truth hills.csv --warmup 10\n  \
@@ -77,6 +78,25 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     mount: Option<String>,
+    /// Turn off the online torque calibration (gain and offset learnt
+    /// against acc_x, with its suspension-squat term): the sliding-mode
+    /// methods then take drive_torque as given, as the paper does.
+    #[arg(long)]
+    no_torque_cal: bool,
+    /// Tyres' longitudinal slip stiffness per unit load Kx (dFx/dk / Fz)
+    /// for the sliding-mode methods' slip correction
+    /// v = Re omega / (1 + Fx / (Kx M g)); 0 turns it off.
+    #[arg(long, value_name = "KX", value_parser = non_negative,
+          default_value_t = Tuning::default().slip_stiffness)]
+    slip_stiffness: f64,
+}
+
+/// A finite number >= 0.
+fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("'{s}' is not a finite number >= 0")),
+    }
 }
 
 /// The vehicle closest to a preset's car: comma2k19 was recorded mostly in
@@ -111,6 +131,10 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         car::vehicle(&vehicle_name, Some(&text)).with_context(|| format!("in {}", vehicle_name))?
     };
     let mut tuning = Tuning::default();
+    if args.no_torque_cal {
+        tuning.torque_cal = None;
+    }
+    tuning.slip_stiffness = args.slip_stiffness;
     let log = match &args.preset {
         Some(name) => {
             let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
