@@ -10,7 +10,7 @@
 //! block-tridiagonal KKT system ([`riccati`], [`solver`]) solves a ride
 //! warm-started from the steady state, at the no-pedalling cap directly or,
 //! where that stalls, by a continuation over it ([`continuation`]), from
-//! the steady start and a cap-free one, the cheaper kept ([`starts`]), in
+//! the steady start and a cap-free one, the cheaper kept (`ocp/starts.rs`), in
 //! overlapping windows of about 1 km
 //! ([`window`]) so that the iterations, and the time per km, do not grow
 //! with the ride's length.
@@ -29,7 +29,7 @@ pub mod continuation;
 pub mod cost;
 pub mod dump;
 mod fix_fit;
-pub mod homotopy;
+mod homotopy;
 pub mod integrate;
 pub mod model;
 pub mod params;
@@ -40,7 +40,7 @@ pub mod rider;
 pub mod segments;
 pub mod solution;
 pub mod solver;
-pub mod starts;
+mod starts;
 pub mod summary;
 pub mod window;
 

@@ -225,7 +225,7 @@ pub struct SolverSettings {
     pub window_overlap: f64,
     /// Whether each window is also solved from the warm start with its
     /// roll held under the no-pedalling band, the lower-cost answer kept
-    /// ([`super::starts`]): the cap's minima depend on the start, and on
+    /// (`ocp/starts.rs`): the cap's minima depend on the start, and on
     /// the 300 m corner this one is 38 % lower. It doubles the solve
     /// where the guess leans past the band.
     pub cap_free_start: bool,

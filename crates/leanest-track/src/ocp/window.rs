@@ -20,7 +20,7 @@
 //! * Each window is solved at the no-pedalling cap directly or, if that
 //!   stalls, by the continuation over the cap ([`super::continuation`]),
 //!   from the guess and from its cap-free copy, the cheaper kept
-//!   ([`super::starts`]); the ride is converged only if every window is.
+//!   (`ocp/starts.rs`); the ride is converged only if every window is.
 //!
 //! **Why the stitched solution is the whole-ride optimum up to
 //! `O(exp(-D / l))`.** About the optimum the Gauss-Newton problem is a
