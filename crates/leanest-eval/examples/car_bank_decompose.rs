@@ -41,22 +41,12 @@ use leanest_core::observer::{CarMethod, CarModel, Tuning};
 use leanest_eval::bench::car::SCORE_FROM;
 use leanest_pipeline::car::run_observer;
 use leanest_sim::car::CarParams;
-use leanest_sim::population::{CarDraw, Split, CAR_FAMILIES};
+use leanest_sim::population::{CarDraw, CAR_FAMILIES};
 use leanest_sim::ride::SimulatedRide;
 use std::collections::HashMap;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+mod common;
+use common::{median, par_map, sweep_line, tune_draws};
 
 fn rms_from(t: &[f64], e: impl Iterator<Item = f64>) -> f64 {
     let from = t.partition_point(|&x| x < SCORE_FROM);
@@ -189,7 +179,7 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
 fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
     let tu = Tuning::default();
     for fam in CAR_FAMILIES {
-        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
+        let draws = tune_draws(fam, n);
         let one = |d: &CarDraw| -> Vec<f64> {
             let m = CarParams::preset(d.preset).expect("preset").model();
             let ride = d.simulate(100.0, &mut |_| ()).expect("sim");
@@ -213,24 +203,11 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
                 })
                 .collect()
         };
-        let res: Vec<Vec<f64>> = std::thread::scope(|sc| {
-            let half = draws.len().div_ceil(2).max(1);
-            let hs: Vec<_> = draws
-                .chunks(half)
-                .map(|c| sc.spawn(move || c.iter().map(one).collect::<Vec<_>>()))
-                .collect();
-            hs.into_iter()
-                .flat_map(|h| h.join().expect("thread"))
-                .collect()
-        });
-        let mut line = format!("{:<11}", fam.name);
-        for (i, x) in xs.iter().enumerate() {
-            let mut v: Vec<f64> = res.iter().map(|r| r[i]).collect();
-            v.sort_by(|a, b| a.total_cmp(b));
-            let p95 = v[(0.95 * v.len() as f64).ceil() as usize - 1];
-            line += &format!(" {what} {x}: {:.3} / {:.3} |", median(v), p95);
-        }
-        println!("{line}");
+        let res = par_map(&draws, one);
+        println!(
+            "{}",
+            sweep_line(fam.name, &res, |i| format!("{what} {}", xs[i]))
+        );
     }
 }
 
@@ -267,17 +244,7 @@ fn main() {
         "accel, as drawn",
     ];
     for fam in CAR_FAMILIES {
-        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
-        let res: Vec<_> = std::thread::scope(|sc| {
-            let half = draws.len().div_ceil(2).max(1);
-            let hs: Vec<_> = draws
-                .chunks(half)
-                .map(|c| sc.spawn(move || c.iter().map(|d| one(d, method)).collect::<Vec<_>>()))
-                .collect();
-            hs.into_iter()
-                .flat_map(|h| h.join().expect("thread"))
-                .collect()
-        });
+        let res = par_map(&tune_draws(fam, n), |d| one(d, method));
         println!("{} ({} draws, {}):", fam.name, res.len(), method.name());
         for (i, l) in labels.iter().enumerate() {
             let b = median(res.iter().map(|r| r.0[i][0]).collect());

@@ -33,21 +33,11 @@ use leanest_core::observer::{CarMethod, TorqueCalTuning, Tuning};
 use leanest_eval::bench::car::SCORE_FROM;
 use leanest_pipeline::car::run_observer;
 use leanest_sim::car::CarParams;
-use leanest_sim::population::{CarDraw, Split, CAR_FAMILIES};
+use leanest_sim::population::{CarDraw, CAR_FAMILIES};
 use leanest_sim::ride::SimulatedRide;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+mod common;
+use common::{median, par_map, sweep_line, tune_draws};
 
 /// `(rmse, bias)` in deg for each variant of one draw.
 fn one(d: &CarDraw, method: CarMethod) -> Vec<(f64, f64)> {
@@ -105,7 +95,7 @@ fn err(
 fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
     let d = Tuning::default();
     for fam in CAR_FAMILIES {
-        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
+        let draws = tune_draws(fam, n);
         let one = |dr: &CarDraw| -> Vec<f64> {
             let m = CarParams::preset(dr.preset).expect("preset").model();
             let ride = dr.simulate(100.0, &mut |_| ()).expect("sim");
@@ -137,24 +127,11 @@ fn sweep(n: usize, method: CarMethod, factors: &[f64], what: &str) {
                 })
                 .collect()
         };
-        let res: Vec<Vec<f64>> = std::thread::scope(|sc| {
-            let half = draws.len().div_ceil(2).max(1);
-            let hs: Vec<_> = draws
-                .chunks(half)
-                .map(|c| sc.spawn(move || c.iter().map(one).collect::<Vec<_>>()))
-                .collect();
-            hs.into_iter()
-                .flat_map(|h| h.join().expect("thread"))
-                .collect()
-        });
-        let mut line = format!("{:<11}", fam.name);
-        for (i, f) in factors.iter().enumerate() {
-            let mut v: Vec<f64> = res.iter().map(|r| r[i]).collect();
-            v.sort_by(|a, b| a.total_cmp(b));
-            let p95 = v[(0.95 * v.len() as f64).ceil() as usize - 1];
-            line += &format!(" x{f}: {:.3} / {:.3} |", median(v), p95);
-        }
-        println!("{line}");
+        let res = par_map(&draws, one);
+        println!(
+            "{}",
+            sweep_line(fam.name, &res, |i| format!("x{}", factors[i]))
+        );
     }
 }
 
@@ -194,17 +171,7 @@ fn main() {
         "calibrated, both",
     ];
     for fam in CAR_FAMILIES {
-        let draws: Vec<CarDraw> = Split::Tune.seeds(n).iter().map(|&s| fam.draw(s)).collect();
-        let res: Vec<Vec<(f64, f64)>> = std::thread::scope(|sc| {
-            let half = draws.len().div_ceil(2);
-            let hs: Vec<_> = draws
-                .chunks(half.max(1))
-                .map(|c| sc.spawn(move || c.iter().map(|d| one(d, method)).collect::<Vec<_>>()))
-                .collect();
-            hs.into_iter()
-                .flat_map(|h| h.join().expect("thread"))
-                .collect()
-        });
+        let res = par_map(&tune_draws(fam, n), |d| one(d, method));
         println!("{} ({} draws, {}):", fam.name, res.len(), method.name());
         for (i, l) in labels.iter().enumerate() {
             let rm = median(res.iter().map(|r| r[i].0).collect());

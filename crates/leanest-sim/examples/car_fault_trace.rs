@@ -8,25 +8,8 @@
 use leanest_core::observer::{CarMethod, CarObserver, CarSample, TorqueCalTuning, Tuning};
 use leanest_sim::car::{simulate_named, CarParams};
 
-const FAULTS: &str = "
-[[faults.dropouts]]
-wheel = 0
-start = 25.0
-duration = 2.0
-nan = true
-[[faults.dropouts]]
-wheel = 3
-start = 50.0
-duration = 1.0
-[[faults.torque]]
-start = 40.0
-duration = 1.0
-torque = -9000.0
-[[faults.torque]]
-start = 70.0
-duration = 1.5
-torque = 5000.0
-";
+/// The `car_physics` fault tests' faults.
+const FAULTS: &str = include_str!("../tests/data/car_faults.toml");
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -126,26 +126,9 @@ fn toml_overrides_reach_the_vehicle_and_bad_keys_are_refused() {
 }
 
 /// Faults on `car-hills`: FL lost (NaN) 25-27 s, RR reading 0 50-51 s, a
-/// hard brake 40-41 s and a hard launch 70-71.5 s.
-const FAULTS: &str = "
-[[faults.dropouts]]
-wheel = 0
-start = 25.0
-duration = 2.0
-nan = true
-[[faults.dropouts]]
-wheel = 3
-start = 50.0
-duration = 1.0
-[[faults.torque]]
-start = 40.0
-duration = 1.0
-torque = -9000.0
-[[faults.torque]]
-start = 70.0
-duration = 1.5
-torque = 5000.0
-";
+/// hard brake 40-41 s and a hard launch 70-71.5 s (shared with the
+/// `car_fault_trace` example).
+const FAULTS: &str = include_str!("data/car_faults.toml");
 
 fn in_window(t: f64, a: f64, b: f64) -> bool {
     t >= a && t < b
