@@ -7,6 +7,7 @@
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- [DRAWS] [METHOD]
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- fc DRAWS METHOD F1 F2 ..
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- grad DRAWS METHOD G1 G2 ..
+//! cargo run --release -p leanest-eval --example car_bank_decompose -- kr DRAWS METHOD K1 K2 ..
 //! ```
 //!
 //! `fc` and `grad`: see [`sweep`].
@@ -92,7 +93,10 @@ fn err(
 
 fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
     let nominal = CarParams::preset(d.preset).expect("preset").model();
-    let truth = d.config.vehicle.model();
+    let truth = CarModel {
+        rear_cornering: d.config.vehicle.rear_cornering_coefficient(),
+        ..d.config.vehicle.model()
+    };
     let ride = d.simulate(100.0, &mut |_| ()).expect("sim");
     let col = |n: &str| ride.column(n).expect(n).to_vec();
     let t = col("t");
@@ -185,7 +189,8 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
 /// `fc`: as drawn with `roll_fc` times each factor; `grad`: as drawn with
 /// the model's roll stiffness set to each steady roll gradient (deg/g,
 /// `Kr = Ms g h (1 + 1/G)` as the simulator's `set_roll_gradient`, for the
-/// preset's sprung mass). Bank RMSE median / p95 per family.
+/// preset's sprung mass); `kr`: as drawn with the model's rear cornering
+/// coefficient set to each value (1/rad). Bank RMSE median / p95 per family.
 fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
     let tu = Tuning::default();
     for fam in CAR_FAMILIES {
@@ -202,6 +207,12 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
                             ..tu
                         };
                         err(&ride, &none, m, method, t)[0]
+                    } else if what == "kr" {
+                        let g = CarModel {
+                            rear_cornering: x,
+                            ..m
+                        };
+                        err(&ride, &none, g, method, tu)[0]
                     } else {
                         let k = m.sprung_mass * leanest_core::G * m.roll_arm;
                         let g = CarModel {
@@ -236,7 +247,7 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if let Some(what) = args.first().filter(|a| *a == "fc" || *a == "grad") {
+    if let Some(what) = args.first().filter(|a| *a == "fc" || *a == "grad" || *a == "kr") {
         let n = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20);
         let method = args
             .get(2)

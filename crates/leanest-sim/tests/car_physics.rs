@@ -346,3 +346,80 @@ fn steady_pitch_on_a_grade_is_the_static_solution() {
     assert!(theta > 0.0, "nose up on the climb");
     assert!((x.theta - theta).abs() < 1e-6, "{} vs {theta}", x.theta);
 }
+
+/// The observers' single-track side slip
+/// ([`leanest_core::observer::LateralVelocity::steady`], `v beta = r (lr -
+/// v^2 / (kr g))`) against the simulator's own truth (`sideslip_ref`) in a
+/// steady level curve, read from a simulated ride's columns, with the car's
+/// own rear cornering coefficient `kr` at its static load.
+///
+/// What the observers' model leaves out, and so the tolerance: the
+/// simulator's rear axle has its lateral load transfer `dF`, which lowers
+/// its stiffness to `kr' = (C(F + dF) + C(F - dF)) / (2 F)` (module docs of
+/// `leanest_sim::car::lateral`). So the two differ by exactly
+/// `truth - model = r v^2 / g (1 / kr - 1 / kr')`; the rest is `gyro_z_ref` being the yaw
+/// rate in the rolled and pitched body's axes, `r cos(roll) cos(pitch)`
+/// (roll under 2 deg here: relative 1e-3), and the 1 kHz integration's
+/// `O(dt)`. So: with `kr'` the two agree to 1 %, with `kr` they differ by
+/// the transfer's share to within that 1 %.
+#[test]
+fn the_observers_steady_side_slip_matches_the_simulators_truth() {
+    use leanest_core::observer::{CarModel, LateralVelocity};
+    use leanest_sim::car::lateral::{axle_stiffness, lateral_transfer};
+    let p = CarParams::bmw_320i();
+    let r = 150.0f64;
+    let v = 20.0;
+    let course = RoadBuilder::new(0.0, v)
+        .straight(100.0)
+        .turn(r, 300.0, 30.0)
+        .straight(100.0)
+        .build();
+    let mut cfg = CarConfig::new(p.clone());
+    cfg.sensors = CarSensorConfig::ideal();
+    let ride = simulate_course(&course, &cfg, 1, 100.0, &mut |_| {}).expect("ride");
+    let col = |n: &str| ride.column(n).unwrap_or_else(|| panic!("{n}"));
+    let (s, beta, speed, gz, kappa) = (
+        col("distance_ref"),
+        col("sideslip_ref"),
+        col("speed_ref"),
+        col("gyro_z_ref"),
+        col("curvature_ref"),
+    );
+    let kr = p.rear_cornering_coefficient();
+    let exact = CarModel {
+        rear_cornering: kr,
+        ..p.model()
+    };
+    let lr = p.cg_to_rear;
+    let fz = p.static_wheel_load(1);
+    // Steady: a third of the way into the arc to two thirds (the
+    // oscillator at ~10 rad/s, zeta ~ 0.3, has settled seconds before).
+    let arc = r * 300f64.to_radians();
+    let (a, b) = (100.0 + 30.0 + arc / 3.0, 100.0 + 30.0 + 2.0 * arc / 3.0);
+    let mut n = 0;
+    for i in 0..s.len() {
+        if !(s[i] > a && s[i] < b) {
+            continue;
+        }
+        n += 1;
+        let (vi, ri) = (speed[i], gz[i]);
+        let truth = vi * beta[i];
+        let model = LateralVelocity::new(&exact).steady(vi, ri);
+        let dfz = lateral_transfer(&p, vi * vi * kappa[i])[1];
+        let kr_t = axle_stiffness(&p, fz, dfz) / (2.0 * fz);
+        assert!(kr_t < kr);
+        let with_transfer = ri * (lr - vi * vi / (kr_t * G));
+        let share = ri * vi * vi / G * (1.0 / kr - 1.0 / kr_t);
+        assert!(
+            (truth - with_transfer).abs() < 0.01 * truth.abs(),
+            "s {:.0}: truth {truth:.5} m/s, single track with the transfer {with_transfer:.5}",
+            s[i]
+        );
+        assert!(
+            ((truth - model) - share).abs() < 0.01 * truth.abs(),
+            "s {:.0}: truth {truth:.5}, observers' model {model:.5}, transfer's share {share:.5}",
+            s[i]
+        );
+    }
+    assert!(n > 100, "{n} steady samples");
+}

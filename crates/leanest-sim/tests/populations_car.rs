@@ -16,7 +16,8 @@ use populations_common::{bits, col, unevenness_slope_bound};
 fn car_families_draw_deterministically_within_their_ranges_and_drive() {
     use leanest_sim::car::CAR_SCENARIOS;
     use leanest_sim::population::{
-        car_family, CAR_FAMILIES, CAR_PAYLOAD, CAR_PRESETS, CAR_TORQUE_BIAS,
+        car_family, CAR_CORNERING_COEFFICIENT, CAR_CORNERING_PEAK_RATIO, CAR_FAMILIES,
+        CAR_PAYLOAD, CAR_PRESETS, CAR_SLIP_STIFFNESS, CAR_TORQUE_BIAS,
     };
     assert_eq!(CAR_FAMILIES.len(), CAR_SCENARIOS.len());
     for sc in CAR_SCENARIOS {
@@ -30,6 +31,17 @@ fn car_families_draw_deterministically_within_their_ranges_and_drive() {
             assert!(CAR_PAYLOAD.contains(a.payload));
             assert!((a.config.vehicle.mass - base.mass - a.payload).abs() < 1e-9);
             assert!(a.config.vehicle.check().is_ok());
+            // The tyre: `set_cornering`'s inverse. `C(Fz) = c1 Fz - c2 Fz^2`
+            // peaks at `Fz = c1 / (2 c2)`, drawn as `q F0` for the unladen
+            // car's mean wheel load `F0`; at `F0` its coefficient is
+            // `c1 - c2 F0`.
+            let v = &a.config.vehicle;
+            let f0 = 0.25 * base.mass * G;
+            let q = v.cornering_c1 / (2.0 * v.cornering_c2 * f0);
+            let coeff = v.cornering_c1 - v.cornering_c2 * f0;
+            assert!(CAR_CORNERING_PEAK_RATIO.contains(q), "peak ratio {q}");
+            assert!(CAR_CORNERING_COEFFICIENT.contains(coeff), "coefficient {coeff}");
+            assert!(CAR_SLIP_STIFFNESS.contains(v.tyre.slip_stiffness));
             let s = &a.config.sensors;
             assert!(s.check(1e-3).is_ok());
             let g = a.grade.ranges();

@@ -169,15 +169,16 @@ impl Default for Tuning {
             torque_cal: Some(TorqueCalTuning::default()),
             // Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo
             // run --release -p leanest-eval --example car_decompose -- kx 20
-            // levant 0 15 22.3 30`): levant slope RMSE median hills /
-            // banked / mixed 0.224 / 0.134 / 0.164 deg without (0), 0.134 /
-            // 0.091 / 0.106 at 15, 0.103 / 0.075 / 0.093 at 22.3, 0.120 /
-            // 0.081 / 0.099 at 30 (before the calibration's `k vx'` moved
-            // into its regressor, which changed these by <= 0.002).
-            // A typical passenger-car tyre, CommonRoad's `p_kx1` = 22.3
-            // (Pacejka fits of road tyres span about 15-30): population
-            // typical, not the drawn car's. The simulator gives every
-            // car this tyre, so on its rides the value is exact and flatters.
+            // levant 15 18 22.3 26 30`, every car with its own drawn
+            // slip stiffness, 15-30, `leanest_sim::population`): levant
+            // slope RMSE median / p95, hills / banked / mixed, deg: 15:
+            // 0.164 / 0.237, 0.127 / 0.202, 0.128 / 0.195; 18: 0.136 /
+            // 0.224, 0.123 / 0.190, 0.123 / 0.170; 22.3 (this): 0.128 /
+            // 0.216, 0.124 / 0.187, 0.125 / 0.162; 26: 0.134 / 0.215,
+            // 0.125 / 0.188, 0.125 / 0.168; 30: 0.141 / 0.215, 0.126 /
+            // 0.190, 0.128 / 0.172. The best sum of medians; a typical
+            // passenger-car tyre (CommonRoad's `p_kx1` 22.3), not the
+            // drawn car's.
             slip_stiffness: 22.3,
         }
     }

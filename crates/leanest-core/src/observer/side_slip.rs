@@ -22,8 +22,8 @@
 //! ```
 //!
 //! (the mass and `lf` cancel for a linear tyre; with the load-sensitive
-//! tyre `kr` falls with the axle load, so the payload enters through it,
-//! and the preset's unladen `kr` is used). With
+//! tyre `kr` falls with the axle load, so the payload enters through it;
+//! a car's tyres are not known, so [`TYPICAL_REAR_CORNERING`] is used). With
 //! `kappa = r / v` (yaw rate `r`), `v beta = r (lr - v^2 / (kr g))`.
 //! The slip's own dynamics are a damped oscillator at `sqrt(Cr L / Iz)` ~ 10
 //! rad/s (`leanest_sim::car::lateral`): the quasi-steady `v beta` is passed
@@ -39,6 +39,20 @@ use crate::math::exp;
 /// natural frequency `sqrt(Cr L / Iz)` of the side slip's oscillator for a
 /// passenger car (about 10 rad/s; assumed, not tuned).
 pub const SLIP_BANDWIDTH: f64 = 10.0;
+
+/// Rear cornering coefficient `kr` a car's model gets when its tyres' is
+/// not known, 1/rad: population-typical, not any one car's (passenger-car
+/// radials have 11-17 /rad, Gillespie, *Fundamentals of Vehicle
+/// Dynamics*, 1992, ch. 6).
+// Tuned: bench car --split tune --draws 20 (2026-12-24, `cargo run
+// --release -p leanest-eval --example car_bank_decompose -- kr 20 levant
+// 10 12 14 16 18`, every car with its own drawn tyre): levant bank RMSE
+// median / p95, hills / banked / mixed, deg: 10: 0.030 / 0.054, 0.193 /
+// 0.626, 0.215 / 0.387; 12 (this): 0.029 / 0.054, 0.184 / 0.630, 0.200 /
+// 0.373; 14: 0.029 / 0.054, 0.185 / 0.643, 0.200 / 0.376; 16: 0.029 /
+// 0.053, 0.196 / 0.659, 0.206 / 0.383; 18: 0.029 / 0.054, 0.221 / 0.674,
+// 0.215 / 0.395. 12 and 14 are a tie on the medians; 12 has the lower p95.
+pub const TYPICAL_REAR_CORNERING: f64 = 12.0;
 
 /// Rate of the lateral velocity `(v beta)'` from the steady-state
 /// single-track model (see module docs).

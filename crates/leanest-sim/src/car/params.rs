@@ -365,7 +365,13 @@ impl CarParams {
         }
     }
 
-    /// What the observers need to know of this car.
+    /// What the observers need to know of this car: its masses, geometry,
+    /// drag and suspension, but not its tyre. A user knows the car's
+    /// make and springs, not the cornering stiffness of the tyres fitted,
+    /// so `rear_cornering` is the observers' population-typical
+    /// [`leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING`], not
+    /// this car's [`Self::rear_cornering_coefficient`] (set that on the
+    /// returned model where it was measured).
     pub fn model(&self) -> CarModel {
         CarModel {
             mass: self.mass,
@@ -380,7 +386,7 @@ impl CarParams {
             roll_stiffness: self.roll_stiffness,
             roll_damping: self.roll_damping,
             cg_to_rear: self.cg_to_rear,
-            rear_cornering: self.rear_cornering_coefficient(),
+            rear_cornering: leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING,
         }
     }
 

@@ -90,14 +90,33 @@ pub const CAR_PITCH_GRADIENT_DEG: Span = Span::new(1.0, 3.0);
 /// cars' ride damping ratios are 0.2-0.4, Gillespie ch. 5, and roll is
 /// damped a little more by the anti-roll bars' share).
 pub const CAR_BODY_DAMPING_RATIO: Span = Span::new(0.2, 0.5);
-/// Cornering coefficient `C / Fz` at the static wheel load, 1/rad
-/// (passenger-car radials: Gillespie's 0.2-0.3 per degree is 11-17 /rad;
-/// widths assumed).
+/// Cornering coefficient `C / Fz` of one wheel at the static wheel load,
+/// 1/rad. Source: Gillespie, *Fundamentals of Vehicle Dynamics* (1992),
+/// ch. 6, gives passenger-car radials about 0.2-0.3 per degree of slip
+/// angle (11-17 /rad) and bias-ply tyres less; Pacejka's Magic Formula
+/// fits of passenger-car tyres (*Tyre and Vehicle Dynamics*, 2012, the
+/// 205/60R15 example's `PKY1 sin(2 atan(1/PKY2))` at the nominal load) sit
+/// near the top of that. Range 10-18: Gillespie's span, widened a little
+/// downwards for worn or touring tyres (the widening is assumed).
 pub const CAR_CORNERING_COEFFICIENT: Span = Span::new(10.0, 18.0);
-/// Load at which a wheel's cornering stiffness `c1 Fz - c2 Fz^2` peaks,
-/// relative to the static wheel load (assumed around Pacejka's degressive
-/// fits, which peak near twice the nominal load).
+/// Load sensitivity of the cornering stiffness: the load at which a
+/// wheel's `c1 Fz - c2 Fz^2` peaks, relative to the static wheel load. It
+/// plays the Magic Formula's `PKY2` (the load, in nominal loads, where the
+/// cornering stiffness `PKY1 Fz0 sin(2 atan(Fz / (PKY2 Fz0)))` peaks);
+/// published passenger-car fits have `PKY2` of about 1.5-2.5 (Pacejka,
+/// *Tyre and Vehicle Dynamics*, 2012, ch. 4 and its appendix tyre;
+/// the range's ends are assumed).
 pub const CAR_CORNERING_PEAK_RATIO: Span = Span::new(1.5, 2.5);
+/// Longitudinal slip stiffness per unit load `Kx = (dFx/dk) / Fz` of the
+/// tyres (the Magic Formula's `PKX1`, all four wheels alike). Sources:
+/// CommonRoad's pure-slip set (the ADAMS handbook tyre) has 22.3, the
+/// 205/60R15 example tyre of Pacejka, *Tyre and Vehicle Dynamics* (2012),
+/// about 21.7 (its `PKX1`); the brush model (Pacejka ch. 3) puts the
+/// longitudinal stiffness at the order of the cornering stiffness, a
+/// little above it (the carcass is stiffer along than across), so at
+/// least the coefficient's range above. Range 15-30: around those two
+/// fits, with room above for low-profile tyres (the ends are assumed).
+pub const CAR_SLIP_STIFFNESS: Span = Span::new(15.0, 30.0);
 
 /// A car family: a car scenario's character with the car, its load, its
 /// sensors and the road drawn.
@@ -111,7 +130,8 @@ pub struct CarFamily {
 }
 
 /// Every car family, in `CAR_SCENARIOS`' order: roll and pitch gradients,
-/// body damping and load-sensitive cornering stiffness are drawn per car
+/// body damping, the load-sensitive cornering stiffness and the
+/// longitudinal slip stiffness are drawn per car
 /// (the constants above), with side slip and suspension pitch and roll in
 /// the car simulator.
 pub const CAR_FAMILIES: &[CarFamily] = &[
@@ -196,6 +216,9 @@ impl CarFamily {
             CAR_CORNERING_COEFFICIENT.draw(&mut r_susp),
             CAR_CORNERING_PEAK_RATIO.draw(&mut r_susp),
         );
+        // Drawn last on this stream, so the draws before it are those of
+        // the cars before the longitudinal tyre was drawn.
+        vehicle.tyre.slip_stiffness = CAR_SLIP_STIFFNESS.draw(&mut r_susp);
         vehicle.mass += payload;
         vehicle.sprung_mass += payload;
         let pace = RIDER.pace.draw(&mut r_car);
