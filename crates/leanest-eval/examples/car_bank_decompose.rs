@@ -247,7 +247,10 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if let Some(what) = args.first().filter(|a| *a == "fc" || *a == "grad" || *a == "kr") {
+    if let Some(what) = args
+        .first()
+        .filter(|a| *a == "fc" || *a == "grad" || *a == "kr")
+    {
         let n = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20);
         let method = args
             .get(2)

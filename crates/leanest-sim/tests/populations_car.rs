@@ -16,8 +16,8 @@ use populations_common::{bits, col, unevenness_slope_bound};
 fn car_families_draw_deterministically_within_their_ranges_and_drive() {
     use leanest_sim::car::CAR_SCENARIOS;
     use leanest_sim::population::{
-        car_family, CAR_CORNERING_COEFFICIENT, CAR_CORNERING_PEAK_RATIO, CAR_FAMILIES,
-        CAR_PAYLOAD, CAR_PRESETS, CAR_SLIP_STIFFNESS, CAR_TORQUE_BIAS,
+        car_family, CAR_CORNERING_COEFFICIENT, CAR_CORNERING_PEAK_RATIO, CAR_FAMILIES, CAR_PAYLOAD,
+        CAR_PRESETS, CAR_SLIP_STIFFNESS, CAR_TORQUE_BIAS,
     };
     assert_eq!(CAR_FAMILIES.len(), CAR_SCENARIOS.len());
     for sc in CAR_SCENARIOS {
@@ -40,7 +40,10 @@ fn car_families_draw_deterministically_within_their_ranges_and_drive() {
             let q = v.cornering_c1 / (2.0 * v.cornering_c2 * f0);
             let coeff = v.cornering_c1 - v.cornering_c2 * f0;
             assert!(CAR_CORNERING_PEAK_RATIO.contains(q), "peak ratio {q}");
-            assert!(CAR_CORNERING_COEFFICIENT.contains(coeff), "coefficient {coeff}");
+            assert!(
+                CAR_CORNERING_COEFFICIENT.contains(coeff),
+                "coefficient {coeff}"
+            );
             assert!(CAR_SLIP_STIFFNESS.contains(v.tyre.slip_stiffness));
             let s = &a.config.sensors;
             assert!(s.check(1e-3).is_ok());

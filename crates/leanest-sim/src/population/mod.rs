@@ -109,7 +109,8 @@ mod sensors;
 pub use car::{
     car_family, CarDraw, CarFamily, CarGrade, CarGradeRanges, CAR_BODY_DAMPING_RATIO,
     CAR_CORNERING_COEFFICIENT, CAR_CORNERING_PEAK_RATIO, CAR_FAMILIES, CAR_PAYLOAD,
-    CAR_PITCH_GRADIENT_DEG, CAR_PRESETS, CAR_ROLL_GRADIENT_DEG, CAR_SLIP_STIFFNESS, CAR_TORQUE_BIAS,
+    CAR_PITCH_GRADIENT_DEG, CAR_PRESETS, CAR_ROLL_GRADIENT_DEG, CAR_SLIP_STIFFNESS,
+    CAR_TORQUE_BIAS,
 };
 pub use machines::{Machine, MachineClass, MachineRanges};
 pub use riders::{RiderRanges, RIDER};
