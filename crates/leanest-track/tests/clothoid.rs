@@ -165,6 +165,10 @@ fn dense_noisy_fixes_do_not_lengthen_the_curve() {
         .collect();
     let cfg = leanest_track::clothoid::SmoothConfig {
         sigma: 1.5 * 10f64.sqrt(),
+        // Fixes 1 m apart with a per-second sigma: their errors are not
+        // independent at the fit's sigma, so no cross-validation (the
+        // pipeline turns it off below 0.9 s between fixes too).
+        lambda_from_fixes: false,
         ..Default::default()
     };
     let sp = ClothoidSpline::fit(&pts, FitMethod::Smooth(cfg)).unwrap();

@@ -1,7 +1,7 @@
 //! The position fit's smoothing follows the fixes' own noise
 //! (`clothoid::noise`, `ocp::pipeline::fit_for_fixes`).
 
-use leanest_track::clothoid::{Clothoid, ClothoidSpline, FitMethod, SmoothConfig};
+use leanest_track::clothoid::{Clothoid, ClothoidSpline, FitMethod, LambdaSource, SmoothConfig};
 use leanest_track::ocp::pipeline::fit_for_fixes;
 
 /// Deterministic standard normals (Box-Muller on a hashed counter).
@@ -82,9 +82,9 @@ fn curvature_rmse(pts: &[[f64; 2]], k: &[f64], fit: FitMethod) -> f64 {
         .sqrt()
 }
 
-/// On a known road at 10 m/s with known noise, the smoothing the
+/// On a known road at 10 m/s with known noise, the prior smoothing the
 /// pipeline sets up from the fixes (noise read from them, then shared per
-/// second), against a grid of `sigma` at 1/8 .. 32 times the chosen one
+/// second; cross-validation off), against a grid of `sigma` at 1/8 .. 32 times the chosen one
 /// (factors of 2, so `lambda sigma^2` by 4 a step), for 1 Hz fixes with
 /// white errors of 0.5 and 3 m and for 10 Hz fixes whose errors are
 /// correlated over the second (one 1 Hz error, linearly interpolated).
@@ -99,6 +99,10 @@ fn curvature_rmse(pts: &[[f64; 2]], k: &[f64], fit: FitMethod) -> f64 {
 /// `sigma` from the fixes is not enough there (a data-driven `lambda`,
 /// e.g. generalised cross-validation, is the open next step).
 ///
+/// Cross-validation (`lambda_from_fixes`, `clothoid::gcv`, which also
+/// shortens the curve by the fixes' noise) is then asked for on each case:
+/// asserted below.
+///
 /// Why it should: the fit is the posterior mean for a road prior
 /// `1/lambda` and the fix noise `sigma` (`clothoid::noise`), so with
 /// `sigma` right the best smoothing would be the same multiple of the
@@ -110,6 +114,7 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
     let road = road();
     let total: f64 = road.iter().map(|c| c.length).sum();
     let mut rows = Vec::new();
+    let mut gcv_rows = Vec::new();
     for (rate, sigma, correlated) in [(1.0, 0.5, false), (1.0, 3.0, false), (10.0, 1.0, true)] {
         let dt = 1.0 / rate;
         let n = (total / 10.0 / dt) as usize;
@@ -137,7 +142,12 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
         let FitMethod::Smooth(c) = chosen else {
             panic!("not a smoothing fit")
         };
-        let got = curvature_rmse(&pts, &k, chosen);
+        // The prior's smoothing (no cross-validation) and its grid.
+        let c = SmoothConfig {
+            lambda_from_fixes: false,
+            ..c
+        };
+        let got = curvature_rmse(&pts, &k, FitMethod::Smooth(c));
         let grid: Vec<f64> = [0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0]
             .iter()
             .map(|f| {
@@ -150,6 +160,19 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
             })
             .collect();
         let best = grid.iter().copied().fold(f64::INFINITY, f64::min);
+        let gcv_cfg = SmoothConfig {
+            lambda_from_fixes: true,
+            ..c
+        };
+        let sp = ClothoidSpline::fit(&pts, FitMethod::Smooth(gcv_cfg)).expect("fit");
+        let gcv = curvature_rmse(&pts, &k, FitMethod::Smooth(gcv_cfg));
+        eprintln!(
+            "GCV: lambda x{:.1} ({:?}), rmse {gcv:.5}, iterations {}",
+            sp.lambda() / c.lambda,
+            sp.lambda_source(),
+            sp.iterations()
+        );
+        gcv_rows.push((gcv, best, sp.lambda_source(), chosen));
         eprintln!(
             "rate {rate} sigma {sigma}: sigma fit {:.3}, chosen {got:.5}, grid {grid:.5?}",
             c.sigma
@@ -179,4 +202,21 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
     for (_, _, got, best, _) in &rows {
         assert!(got.is_finite() && best.is_finite());
     }
+    // Cross-validation (`clothoid::gcv`), asked for on every case: at 1 Hz
+    // (white errors) its curvature error is within 15 % of the prior
+    // grid's best (the grid's steps change the error by 5-40 % near its
+    // best, so this is within about one step; with 3 m of noise the
+    // noise-shortened curve beats the whole grid: measured 0.0037 against
+    // 0.0063 1/m); the 10 Hz fixes' correlated errors make the criterion
+    // fall to the least smoothing, so the prior is kept, and the pipeline
+    // does not ask for it there at all.
+    for (g, best, source, _) in &gcv_rows[..2] {
+        assert_eq!(*source, LambdaSource::CrossValidation);
+        assert!(*g <= 1.15 * best, "GCV {g} against the grid's best {best}");
+    }
+    assert_eq!(gcv_rows[2].2, LambdaSource::PriorKept);
+    let FitMethod::Smooth(ten_hz) = gcv_rows[2].3 else {
+        panic!("not a smoothing fit")
+    };
+    assert!(!ten_hz.lambda_from_fixes);
 }

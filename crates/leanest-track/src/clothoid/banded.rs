@@ -35,7 +35,12 @@ impl Banded {
         self.band[i * (self.p + 1)]
     }
     /// Solve `N x = b` by Cholesky; `None` if `N` is not positive definite.
-    pub(crate) fn solve(mut self, b: &[f64]) -> Option<Vec<f64>> {
+    pub(crate) fn solve(self, b: &[f64]) -> Option<Vec<f64>> {
+        Some(self.cholesky()?.solve(b))
+    }
+    /// The Cholesky factor `L` of `N = L Lᵀ`, in the same band storage;
+    /// `None` if `N` is not positive definite.
+    pub(crate) fn cholesky(mut self) -> Option<Cholesky> {
         let (n, p) = (self.n, self.p);
         for i in 0..n {
             for k in (1..=p.min(i)).rev() {
@@ -58,22 +63,66 @@ impl Banded {
             }
             *self.at(i, 0) = d.sqrt();
         }
+        Some(Cholesky(self))
+    }
+}
+
+/// The Cholesky factor `L` (lower, band storage) of a banded `N = L Lᵀ`.
+pub(crate) struct Cholesky(Banded);
+
+impl Cholesky {
+    /// Solve `N x = b`.
+    pub(crate) fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let Banded { n, p, ref band } = self.0;
         let mut x = b.to_vec();
         for i in 0..n {
             let mut s = x[i];
             for k in 1..=p.min(i) {
-                s -= self.band[i * (p + 1) + k] * x[i - k];
+                s -= band[i * (p + 1) + k] * x[i - k];
             }
-            x[i] = s / self.band[i * (p + 1)];
+            x[i] = s / band[i * (p + 1)];
         }
         for i in (0..n).rev() {
             let mut s = x[i];
             for k in 1..=p.min(n - 1 - i) {
-                s -= self.band[(i + k) * (p + 1) + k] * x[i + k];
+                s -= band[(i + k) * (p + 1) + k] * x[i + k];
             }
-            x[i] = s / self.band[i * (p + 1)];
+            x[i] = s / band[i * (p + 1)];
         }
-        Some(x)
+        x
+    }
+    /// The entries of `Z = N⁻¹` inside the band (`Z[i][i - k]` at
+    /// `[i (p + 1) + k]`), by the Takahashi recursion, `O(n p²)`: from
+    /// `Z = L⁻ᵀ L⁻¹`, i.e. `Lᵀ Z = L⁻¹` whose upper triangle is
+    /// `diag(1 / L_jj)`,
+    ///
+    /// ```text
+    /// Z_ij = δ_ij / L_jj² - (1 / L_jj) Σ_{m = j+1}^{j+p} L_mj Z_mi     (i ≥ j)
+    /// ```
+    ///
+    /// taken for `j` from `n - 1` down, `i` from `j + p` down to `j`: every
+    /// `Z_mi` it needs has `|m - i| ≤ p` and `min(m, i) > j`, already known.
+    pub(crate) fn inverse_band(&self) -> Vec<f64> {
+        let Banded { n, p, ref band } = self.0;
+        let w = p + 1;
+        let mut z = vec![0.0; n * w];
+        // Z[a][b] for |a - b| ≤ p from the lower storage.
+        let get = |z: &[f64], a: usize, b: usize| {
+            let (a, b) = if a >= b { (a, b) } else { (b, a) };
+            z[a * w + (a - b)]
+        };
+        for j in (0..n).rev() {
+            let ljj = band[j * w];
+            let top = (j + p).min(n - 1);
+            for i in (j..=top).rev() {
+                let mut s = if i == j { 1.0 / ljj } else { 0.0 };
+                for m in j + 1..=top {
+                    s -= band[m * w + (m - j)] * get(&z, m, i);
+                }
+                z[i * w + (i - j)] = s / ljj;
+            }
+        }
+        z
     }
 }
 
@@ -107,6 +156,35 @@ mod tests {
             let got = m.solve(&b).unwrap();
             for (g, e) in got.iter().zip(&x) {
                 assert!((g - e).abs() < 1e-12, "{g} {e}");
+            }
+        }
+    }
+    #[test]
+    fn inverse_band_matches_the_dense_inverse() {
+        // Columns of N^-1 by solves against unit vectors.
+        let (n, p) = (30usize, 3usize);
+        let mut m = Banded::zeros(n, p);
+        for i in 0..n {
+            for k in 0..=p.min(i) {
+                let v = if k == 0 {
+                    3.0 + (i % 5) as f64
+                } else {
+                    0.7 / k as f64 - 0.2 * (i % 3) as f64
+                };
+                m.add(i, i - k, v);
+            }
+        }
+        let ch = m.cholesky().unwrap();
+        let z = ch.inverse_band();
+        for c in 0..n {
+            let mut e = vec![0.0; n];
+            e[c] = 1.0;
+            let col = ch.solve(&e);
+            for (r, &x) in col.iter().enumerate() {
+                if r >= c && r - c <= p {
+                    let got = z[r * (p + 1) + (r - c)];
+                    assert!((got - x).abs() < 1e-12, "Z[{r}][{c}] {got} {x}");
+                }
             }
         }
     }

@@ -10,6 +10,7 @@ pub mod course;
 pub mod curve;
 pub mod fresnel;
 pub mod g1;
+pub mod gcv;
 mod interpolate;
 pub mod noise;
 mod smooth;
@@ -21,7 +22,7 @@ pub use curve::Clothoid;
 pub use g1::g1_hermite;
 pub use noise::fix_noise;
 pub use smooth::SmoothConfig;
-pub use spline::{ClothoidSpline, FitMethod};
+pub use spline::{ClothoidSpline, FitMethod, LambdaSource};
 pub use stations::refine_stations;
 
 /// Why a clothoid or a clothoid spline could not be built.

@@ -24,11 +24,17 @@
 //! re-projected onto the curve (one Newton step along the tangent), so the
 //! residual becomes the distance of each fix to the curve, not to a fixed
 //! station. Levenberg–Marquardt damping keeps the first steps safe.
+//!
+//! With `lambda_from_fixes` the curve's length is first shortened by the
+//! fixes' noise (`shorten_by_the_noise`) and `λ` is chosen by generalised
+//! cross-validation of the fit's linearised smoother ([`super::gcv`]):
+//! refit at the chosen `λ` from the last fit, search again, until the
+//! factor is within 10 % of 1 (at most 4 refits).
 
 use super::banded::Banded;
 use super::curve::Clothoid;
 use super::fresnel::moments;
-use super::spline::ClothoidSpline;
+use super::spline::{ClothoidSpline, LambdaSource};
 use super::ClothoidError;
 use crate::error::{check, Allowed, ParamError};
 
@@ -53,8 +59,17 @@ pub struct SmoothConfig {
     /// apart, not the white error between neighbouring fixes that makes
     /// the chords long.
     pub min_chord: f64,
-    /// Curvature-rate penalty `λ`, m³ (larger: smoother curvature).
+    /// Curvature-rate penalty `λ`, m³ (larger: smoother curvature); with
+    /// `lambda_from_fixes`, the prior the search starts from and falls
+    /// back to.
     pub lambda: f64,
+    /// Choose `λ` per fit by generalised cross-validation of the fit's own
+    /// linearised smoother ([`super::gcv`]) instead of taking `lambda`,
+    /// after shortening the curve by the noise `sigma`. Both take the
+    /// fixes' errors as independent with standard deviation `sigma`: turn
+    /// it off for dense fixes with a per-second `sigma` (the GPS pipeline
+    /// does below 0.9 s between fixes).
+    pub lambda_from_fixes: bool,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
@@ -93,6 +108,7 @@ impl Default for SmoothConfig {
             // the fixed `sigma` 1.5 and `lambda` 4e3 before: 5.30 / 3.89 /
             // 6.78.
             lambda: 3.2e4,
+            lambda_from_fixes: true,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
@@ -102,15 +118,25 @@ impl Default for SmoothConfig {
 
 const NV: usize = 4;
 
-struct Problem<'a> {
-    z: &'a [[f64; 2]],
-    h: f64,
-    k: usize,
-    cfg: SmoothConfig,
+/// One fit's data and knots; `rows` lays out its residuals as the fixes'
+/// first (one each, in order), then per segment two position continuity
+/// rows, one heading continuity row and one curvature-rate penalty row.
+pub(super) struct Problem<'a> {
+    pub(super) z: &'a [[f64; 2]],
+    pub(super) h: f64,
+    pub(super) k: usize,
+    pub(super) cfg: SmoothConfig,
 }
 
 /// One residual: value and up to 8 Jacobian entries `(unknown, ∂r/∂unknown)`.
-type Row = (f64, [(usize, f64); 8], usize);
+pub(super) type Row = (f64, [(usize, f64); 8], usize);
+
+/// Residual rows per segment after the fixes' ([`Problem`]); the last is
+/// the penalty's.
+pub(super) const ROWS_PER_SEGMENT: usize = 4;
+
+/// Half-bandwidth of the normal matrix.
+pub(super) const BAND: usize = 7;
 
 impl Problem<'_> {
     fn segment(&self, v: &[f64], j: usize) -> Clothoid {
@@ -167,7 +193,7 @@ impl Problem<'_> {
         }
         (-sn * rx.0 + cs * ry.0, e, 5)
     }
-    fn rows(&self, v: &[f64], s: &[f64], out: &mut Vec<Row>) {
+    pub(super) fn rows(&self, v: &[f64], s: &[f64], out: &mut Vec<Row>) {
         out.clear();
         let inv = 1.0 / self.cfg.sigma;
         for (zi, &si) in self.z.iter().zip(s) {
@@ -255,6 +281,34 @@ fn initial_stations(points: &[[f64; 2]], min_chord: f64) -> (Vec<([f64; 2], f64)
     (chain, s)
 }
 
+/// The stations `s` and the chain's scaled so the chain's length is that
+/// of the path under fixes with independent errors `sigma` per axis.
+///
+/// Why: a chord between two such fixes, of length `L` along the path,
+/// has an error across it of variance `2 σ²`, so it is `sqrt(L² + e²) ≈ L
+/// + σ² / L` long on average: 9 % too long at 1 Hz with 3 m of noise 10 m
+/// apart. The fit's curve has the chain's length, and it can only put the
+/// excess into wiggles, which a criterion that lets the data choose the
+/// smoothing (`lambda_from_fixes`) then rewards with less smoothing. Each
+/// chord `c` counts as `sqrt(c² - 2 σ²)` (at least half of `c`). Only with
+/// `lambda_from_fixes`, whose pipeline use is at 1 Hz and slower, where
+/// `σ` is the independent error between neighbours.
+fn shorten_by_the_noise(chain: &mut [([f64; 2], f64)], s: &mut [f64], sigma: f64) {
+    let raw = chain[chain.len() - 1].1;
+    let debiased: f64 = chain
+        .windows(2)
+        .map(|w| {
+            let c = w[1].1 - w[0].1;
+            (c * c - 2.0 * sigma * sigma).max(0.25 * c * c).sqrt()
+        })
+        .sum();
+    if raw > 0.0 && debiased > 0.0 {
+        let rho = debiased / raw;
+        chain.iter_mut().for_each(|c| c.1 *= rho);
+        s.iter_mut().for_each(|x| *x *= rho);
+    }
+}
+
 /// Fit the smoothing spline (see the module docs).
 pub(super) fn smooth(
     points: &[[f64; 2]],
@@ -287,7 +341,10 @@ pub(super) fn smooth(
     } else {
         cfg.sigma
     };
-    let (chain, mut s) = initial_stations(points, chord.min(0.5 * cfg.knot_spacing));
+    let (mut chain, mut s) = initial_stations(points, chord.min(0.5 * cfg.knot_spacing));
+    if cfg.lambda_from_fixes {
+        shorten_by_the_noise(&mut chain, &mut s, cfg.sigma);
+    }
     let total = s[s.len() - 1];
     if total < 2.0 * cfg.knot_spacing.min(1.0) {
         return Err(ClothoidError::TooFewPoints { needed: 3, got: 1 });
@@ -315,95 +372,28 @@ pub(super) fn smooth(
         prev_th = Some(th);
         v[NV * j..NV * j + 3].copy_from_slice(&[p[0], p[1], th]);
     }
-    let prob = Problem {
+    let mut prob = Problem {
         z: points,
         h,
         k,
         cfg: *cfg,
     };
-    let n = v.len();
-    let mut rows = Vec::new();
-    prob.rows(&v, &s, &mut rows);
-    let mut c0 = cost(&rows);
-    let mut mu = 1e-3;
-    let mut iterations = 0;
-    let mut converged = false;
-    // Step scale: positions in m, headings times h, curvatures times h².
-    let scale: Vec<f64> = (0..n)
-        .map(|i| match i % NV {
-            2 => h,
-            3 => h * h,
-            _ => 1.0,
-        })
-        .collect();
-    for it in 0..cfg.max_iter {
-        iterations = it + 1;
-        let mut nm = Banded::zeros(n, 7);
-        let mut g = vec![0.0; n];
-        for (r, e, m) in &rows {
-            for a in 0..*m {
-                let (ia, va) = e[a];
-                g[ia] += va * r;
-                for &(ib, vb) in &e[..=a] {
-                    nm.add(ia, ib, va * vb);
-                }
-            }
-        }
-        let diag: Vec<f64> = (0..n).map(|i| nm.diag(i)).collect();
-        let mut accepted = false;
-        let mut step_norm = f64::INFINITY;
-        for _ in 0..12 {
-            let mut damped = nm.clone();
-            for (i, d) in diag.iter().enumerate() {
-                damped.add(i, i, mu * d.max(1e-12));
-            }
-            let rhs: Vec<f64> = g.iter().map(|x| -x).collect();
-            let step = damped.solve(&rhs).ok_or(ClothoidError::Singular)?;
-            let trial: Vec<f64> = v.iter().zip(&step).map(|(a, b)| a + b).collect();
-            let mut trows = Vec::new();
-            prob.rows(&trial, &s, &mut trows);
-            let c1 = cost(&trows);
-            if c1.is_finite() && c1 <= c0 {
-                step_norm = step
-                    .iter()
-                    .zip(&scale)
-                    .fold(0.0f64, |a, (d, w)| a.max((d * w).abs()));
-                v = trial;
-                mu = (mu / 3.0).max(1e-12);
-                accepted = true;
+    let (mut iterations, mut converged) = gauss_newton(&prob, &mut v, &mut s, total)?;
+    let mut source = LambdaSource::Config;
+    if cfg.lambda_from_fixes {
+        source = LambdaSource::PriorKept;
+        for _ in 0..MAX_ROUNDS {
+            let Some(f) = super::gcv::best_factor(&prob, &v, &s, cfg.lambda) else {
+                break;
+            };
+            source = LambdaSource::CrossValidation;
+            if f.ln().abs() < SETTLED {
                 break;
             }
-            mu *= 10.0;
-        }
-        if !accepted {
-            // No decrease even with heavy damping: a minimum only if the
-            // gradient vanishes (to rounding of the cost).
-            let gmax = g
-                .iter()
-                .zip(&scale)
-                .fold(0.0f64, |a, (x, w)| a.max((x / w).abs()));
-            converged = gmax <= 1e-9 * c0.max(1.0);
-            break;
-        }
-        // Re-project every fix onto the curve along the tangent.
-        let mut moved: f64 = 0.0;
-        for (zi, si) in points.iter().zip(s.iter_mut()) {
-            let (j, u) = prob.seg_of(*si);
-            let c = prob.segment(&v, j);
-            let p = c.position(u);
-            let (sn, cs) = c.heading(u).sin_cos();
-            let ds = ((zi[0] - p[0]) * cs + (zi[1] - p[1]) * sn).clamp(-h, h);
-            let new = (*si + ds).clamp(0.0, total);
-            moved = moved.max((new - *si).abs());
-            *si = new;
-        }
-        prob.rows(&v, &s, &mut rows);
-        let c1 = cost(&rows);
-        let stalled = (c0 - c1).abs() <= 1e-5 * c0.max(1e-300);
-        c0 = c1;
-        if (step_norm <= cfg.tolerance && moved <= cfg.tolerance) || stalled {
-            converged = true;
-            break;
+            prob.cfg.lambda *= f;
+            let (it, conv) = gauss_newton(&prob, &mut v, &mut s, total)?;
+            iterations += it;
+            converged = conv;
         }
     }
     let segments: Vec<Clothoid> = (0..k).map(|j| prob.segment(&v, j)).collect();
@@ -426,6 +416,111 @@ pub(super) fn smooth(
         .collect();
     Ok(
         ClothoidSpline::from_parts(segments, s, offsets, max_gap, iterations)
-            .with_convergence(converged),
+            .with_convergence(converged)
+            .with_lambda(prob.cfg.lambda, source),
     )
+}
+
+/// Most refits of the `λ` search: each linearises at the last fit.
+const MAX_ROUNDS: usize = 4;
+/// The search has settled when the next factor's log is below this
+/// (10 %, a sixtieth of the cut-off wavenumber's change per octave).
+const SETTLED: f64 = 0.1;
+
+/// Levenberg–Marquardt from `v` with the fixes at stations `s` (both
+/// updated in place), the fixes re-projected after each step: iterations
+/// and whether the stopping test passed.
+fn gauss_newton(
+    prob: &Problem<'_>,
+    v: &mut Vec<f64>,
+    s: &mut [f64],
+    total: f64,
+) -> Result<(usize, bool), ClothoidError> {
+    let (cfg, h, points) = (&prob.cfg, prob.h, prob.z);
+    let n = v.len();
+    let mut rows = Vec::new();
+    prob.rows(v, s, &mut rows);
+    let mut c0 = cost(&rows);
+    let mut mu = 1e-3;
+    let mut iterations = 0;
+    let mut converged = false;
+    // Step scale: positions in m, headings times h, curvatures times h².
+    let scale: Vec<f64> = (0..n)
+        .map(|i| match i % NV {
+            2 => h,
+            3 => h * h,
+            _ => 1.0,
+        })
+        .collect();
+    for it in 0..cfg.max_iter {
+        iterations = it + 1;
+        let mut nm = Banded::zeros(n, BAND);
+        let mut g = vec![0.0; n];
+        for (r, e, m) in &rows {
+            for a in 0..*m {
+                let (ia, va) = e[a];
+                g[ia] += va * r;
+                for &(ib, vb) in &e[..=a] {
+                    nm.add(ia, ib, va * vb);
+                }
+            }
+        }
+        let diag: Vec<f64> = (0..n).map(|i| nm.diag(i)).collect();
+        let mut accepted = false;
+        let mut step_norm = f64::INFINITY;
+        for _ in 0..12 {
+            let mut damped = nm.clone();
+            for (i, d) in diag.iter().enumerate() {
+                damped.add(i, i, mu * d.max(1e-12));
+            }
+            let rhs: Vec<f64> = g.iter().map(|x| -x).collect();
+            let step = damped.solve(&rhs).ok_or(ClothoidError::Singular)?;
+            let trial: Vec<f64> = v.iter().zip(&step).map(|(a, b)| a + b).collect();
+            let mut trows = Vec::new();
+            prob.rows(&trial, s, &mut trows);
+            let c1 = cost(&trows);
+            if c1.is_finite() && c1 <= c0 {
+                step_norm = step
+                    .iter()
+                    .zip(&scale)
+                    .fold(0.0f64, |a, (d, w)| a.max((d * w).abs()));
+                *v = trial;
+                mu = (mu / 3.0).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu *= 10.0;
+        }
+        if !accepted {
+            // No decrease even with heavy damping: a minimum only if the
+            // gradient vanishes (to rounding of the cost).
+            let gmax = g
+                .iter()
+                .zip(&scale)
+                .fold(0.0f64, |a, (x, w)| a.max((x / w).abs()));
+            converged = gmax <= 1e-9 * c0.max(1.0);
+            break;
+        }
+        // Re-project every fix onto the curve along the tangent.
+        let mut moved: f64 = 0.0;
+        for (zi, si) in points.iter().zip(s.iter_mut()) {
+            let (j, u) = prob.seg_of(*si);
+            let c = prob.segment(v, j);
+            let p = c.position(u);
+            let (sn, cs) = c.heading(u).sin_cos();
+            let ds = ((zi[0] - p[0]) * cs + (zi[1] - p[1]) * sn).clamp(-h, h);
+            let new = (*si + ds).clamp(0.0, total);
+            moved = moved.max((new - *si).abs());
+            *si = new;
+        }
+        prob.rows(v, s, &mut rows);
+        let c1 = cost(&rows);
+        let stalled = (c0 - c1).abs() <= 1e-5 * c0.max(1e-300);
+        c0 = c1;
+        if (step_norm <= cfg.tolerance && moved <= cfg.tolerance) || stalled {
+            converged = true;
+            break;
+        }
+    }
+    Ok((iterations, converged))
 }

@@ -41,6 +41,19 @@ impl Default for FitMethod {
     }
 }
 
+/// Where a smoothing fit's curvature-rate penalty `λ` came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum LambdaSource {
+    /// The configured `lambda` (interpolation: not applicable, also this).
+    Config,
+    /// Chosen by generalised cross-validation ([`super::gcv`]).
+    CrossValidation,
+    /// Cross-validation was asked for but its criterion was degenerate
+    /// (no finite minimum, flat, or a minimum at the least smoothing,
+    /// which correlated fix errors produce): the configured `lambda` kept.
+    PriorKept,
+}
+
 /// Clothoid segments joined end to end, parametrised by the total arc length
 /// `s ∈ [0, length()]`; queries outside are clamped to the ends.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -58,6 +71,10 @@ pub struct ClothoidSpline {
     iterations: usize,
     /// Whether the smoothing fit met its stopping test (true for interpolation).
     converged: bool,
+    /// The smoothing fit's `λ`, m³ (0 for interpolation).
+    lambda: f64,
+    /// Where `lambda` came from.
+    lambda_source: LambdaSource,
 }
 
 impl ClothoidSpline {
@@ -100,7 +117,27 @@ impl ClothoidSpline {
             max_gap,
             iterations,
             converged: true,
+            lambda: 0.0,
+            lambda_source: LambdaSource::Config,
         }
+    }
+
+    /// Record the smoothing fit's `λ` and where it came from.
+    pub(crate) fn with_lambda(mut self, lambda: f64, source: LambdaSource) -> Self {
+        self.lambda = lambda;
+        self.lambda_source = source;
+        self
+    }
+
+    /// The smoothing fit's curvature-rate penalty `λ`, m³ (0 for
+    /// interpolation).
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// Where [`Self::lambda`] came from.
+    pub fn lambda_source(&self) -> LambdaSource {
+        self.lambda_source
     }
 
     /// Set the convergence flag.

@@ -85,6 +85,12 @@ pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMetho
             if cfg.min_chord <= 0.0 {
                 cfg.min_chord = STATION_CHORD * independent_share(median_interval(t));
             }
+            // Cross-validation takes the fixes' errors as independent;
+            // closer than the independent interval they are not, and it
+            // would follow their wander (`clothoid::gcv`).
+            if median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL {
+                cfg.lambda_from_fixes = false;
+            }
             if let Some(sigma) = fix_noise(points, t, INDEPENDENT_FIX_INTERVAL) {
                 cfg.sigma = sigma.clamp(MIN_SIGMA, MAX_SIGMA);
             }

@@ -8,7 +8,7 @@ use leanest_core::series::interp_clamped;
 
 use crate::antenna::path_velocity;
 use crate::clothoid::{
-    refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod,
+    refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod, LambdaSource,
 };
 use crate::handling::RoadSlope;
 use crate::plane::local_track;
@@ -213,6 +213,13 @@ fn run(
         warnings.push(format!(
             "clothoid smoothing fit stopped at its iteration cap ({} iterations) before converging",
             spline.iterations()
+        ));
+    }
+    if spline.lambda_source() == LambdaSource::PriorKept {
+        warnings.push(format!(
+            "position fit: cross-validation of the smoothing was degenerate (correlated or \
+             pre-smoothed fixes?); kept the prior lambda {:.3e} m^3",
+            spline.lambda()
         ));
     }
     // Arc length of each fix, forced non-decreasing (projections can step back).
