@@ -108,7 +108,14 @@ impl Default for SmoothConfig {
             // the fixed `sigma` 1.5 and `lambda` 4e3 before: 5.30 / 3.89 /
             // 6.78.
             lambda: 3.2e4,
-            lambda_from_fixes: true,
+            // Off: tried on tune (`leanest bench gps --split tune --draws
+            // 20`, loaded machine; 1 Hz OCP median / p95 deg, prior ->
+            // cross-validation): descent 5.22 / 9.22 -> 5.50 / 8.91,
+            // criterium 4.63 / 10.73 -> 4.61 / 10.73, mountain 3.35 / 9.39
+            // -> 3.44 / 9.91; positions-only receivers 6.93 / 5.05 / 5.54
+            // -> 6.75 / 4.97 / 5.53, Doppler ones (stations only) 4.24 /
+            // 3.33 / 2.86 -> 4.28 / 3.46 / 3.03. No help overall; +8 % CPU.
+            lambda_from_fixes: false,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
