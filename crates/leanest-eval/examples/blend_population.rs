@@ -7,11 +7,12 @@
 //! cargo run --release -p leanest-eval --example blend_population -- \
 //!     [--seeds 10] [--families motorcycle-mountain,motorcycle-track] \
 //!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
-//!     [--grade-time SECONDS] [--blend-speed-only]
+//!     [--grade-time SECONDS] [--tilt-share W] [--blend-speed-only]
 //! ```
 //!
 //! `--grade-time` turns on the blend's pitch term (`EstimatorOptions::
-//! grade_time`); `--blend-speed-only` scores only the blend and the speed
+//! grade_time`), `--tilt-share` the share of its level offset taken as the
+//! accelerometer's tilt (`grade_tilt_share`); `--blend-speed-only` scores only the blend and the speed
 //! method (the AHRS baselines do not depend on it).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
@@ -56,6 +57,7 @@ struct Args {
     per_draw: bool,
     dump: Option<(String, u64, String)>,
     grade_time: f64,
+    tilt_share: f64,
     methods: usize,
 }
 
@@ -71,6 +73,7 @@ fn parse() -> Res<Args> {
         per_draw: false,
         dump: None,
         grade_time: 0.0,
+        tilt_share: EstimatorOptions::default().grade_tilt_share,
         methods: METHODS.len(),
     };
     let mut it = std::env::args().skip(1);
@@ -82,6 +85,7 @@ fn parse() -> Res<Args> {
             "--warping" => a.warping = val()?,
             "--per-draw" => a.per_draw = true,
             "--grade-time" => a.grade_time = val()?.parse()?,
+            "--tilt-share" => a.tilt_share = val()?.parse()?,
             "--blend-speed-only" => a.methods = 2,
             "--dump" => {
                 let v = val()?;
@@ -196,6 +200,7 @@ fn main() -> Res<()> {
         method: m,
         warping: w,
         grade_time: a.grade_time,
+        grade_tilt_share: a.tilt_share,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {
@@ -215,10 +220,11 @@ fn main() -> Res<()> {
         return Ok(());
     }
     println!(
-        "tune seeds {:?}, warping {}, grade_time {} s, warm-up {WARMUP_S} s; RMSE / peak error, deg",
+        "tune seeds {:?}, warping {}, grade_time {} s, tilt share {}, warm-up {WARMUP_S} s; RMSE / peak error, deg",
         Split::Tune.seeds(a.seeds).first()..Split::Tune.seeds(a.seeds).last(),
         a.warping,
-        a.grade_time
+        a.grade_time,
+        a.tilt_share
     );
     for name in &a.families {
         let fam = family(name).ok_or_else(|| format!("no family '{name}'"))?;

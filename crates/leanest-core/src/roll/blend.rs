@@ -182,7 +182,10 @@ impl BlendedRoll {
             kf,
             lead_max,
             pitch: FrequencySplit::new(DEFAULT_FC_HZ, 0.0),
-            grade: GradeFilter::new(cfg.grade_time, cfg.grade_gyro),
+            // The tilt's estimate from the level offset (grade docs):
+            // alpha_hat = -w c/g.
+            grade: GradeFilter::new(cfg.grade_time, cfg.grade_gyro)
+                .with_tilt(-cfg.grade_tilt_share * cfg.grade_offset),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
         }

@@ -90,6 +90,12 @@ pub struct BlendConfig {
     /// straight or the standstills ([`super::grade`], "Offset"). Used only
     /// with `grade_time > 0`; 0: the accelerometer is taken as exact.
     pub grade_offset: f64,
+    /// The share `w` of the level window's offset taken as the
+    /// accelerometer's tilt towards z rather than its bias, 0 to 1
+    /// ([`super::grade`], "The tilt share"): the offset is then
+    /// `grade_offset (1 - w (1 + f_z/g))`, larger in a turn by `w (1/cos(phi) - 1)`.
+    /// 0: a constant offset.
+    pub grade_tilt_share: f64,
 }
 
 /// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
@@ -177,6 +183,7 @@ impl Default for BlendConfig {
             // 0 and 1e-4 gave the same tune figures to 0.01 deg (assumed).
             grade_offset_walk: 1e-4,
             grade_offset: 0.0,
+            grade_tilt_share: 0.0,
         }
     }
 }

@@ -59,20 +59,61 @@
 //!
 //! (0 in a steady turn on a constant grade, as it must be).
 //!
-//! **Offset.** An accelerometer offset `b` along x (its bias, plus `alpha
-//! f_z` for an axis tilted by `alpha` towards z) reads as a grade `b/g`:
-//! `f_x = dv/dt + g sin(gamma) + b`, and from `f_x` and `v` alone a constant
-//! `b` and a constant grade are the same thing. A phone's is up to 2 m/s^2
-//! (20 %) in the simulator's population. Where the grade is known they
-//! separate: on a level window (the opening calibration straight, which the
-//! paper's protocol rides on the level, or standstills) `b = mean f_x -
-//! dv/dt`, with `dv/dt` the least-squares slope of the wheel speed over the
-//! window (never a difference of two counted samples), see [`LevelWindow`].
-//! Its error is the window's mean grade plus `sigma_f/sqrt(N)` of the
-//! accelerometer's noise; the tilt's share changes from `-alpha g` on the
-//! level to `-alpha g/cos(phi)` in a balanced turn, a residual of
-//! `alpha g (1/cos(phi) - 1)`: 1.6 % of grade at 45 degrees for a 3 degree
-//! holder tilt, which no window can take out.
+//! **Offset.** An accelerometer's x channel reads, in the project's FRD
+//! convention (z down, `f_z = -g` at rest on the level),
+//!
+//! ```text
+//! f_x,meas = f_x + b + alpha f_z        (+ beta f_y, 0 in a balanced turn)
+//! ```
+//!
+//! with `b` its bias and `alpha` its axis's tilt towards z: a sensing axis
+//! `x_s = (cos(a), 0, -sin(a))` pitched up by `a` about the sensor's y axis
+//! reads `f . x_s = cos(a) f_x - sin(a) f_z`, so `alpha = -sin(a)` to first
+//! order (the simulator tilts each channel's axis on its own, so the roll
+//! gyro's own tilt is a separate, unrelated error). The offset is a grade
+//! to the filter: `f_x,meas = dv/dt + g sin(gamma) + b + alpha f_z`, and
+//! from `f_x` and `v` alone a constant offset and a constant grade are the
+//! same thing. A phone's is up to 2 m/s^2 (20 %) in the simulator's
+//! population.
+//!
+//! *What a level window measures.* Where the grade is known they separate:
+//! on a level window (the opening calibration straight, which the paper's
+//! protocol rides on the level, or standstills) the least-squares slope of
+//! the wheel speed gives `dv/dt` (never a difference of two counted
+//! samples) and
+//!
+//! ```text
+//! c = mean f_x,meas - dv/dt = b + alpha mean f_z = b - alpha g,
+//! ```
+//!
+//! see [`LevelWindow`]. Its error is the window's mean grade plus
+//! `sigma_f/sqrt(N)` of the accelerometer's noise. `f_z` is `-g` there
+//! (roughness averages out), so **a level window gives the one sum `c` and
+//! cannot tell `b` from `alpha`**. They matter apart in turns: balanced,
+//! `f_z = -g/cos(phi)`, so the offset becomes `b - alpha g/cos(phi) = c -
+//! alpha g (1/cos(phi) - 1)`: 2.2 % of grade at 45 degrees for a 3 degree
+//! tilt (`alpha g = 0.51 m/s^2`), applied as a constant `c` or missed.
+//! What separates them is a window where `f_z` differs from `-g` and the
+//! grade is known: turns on the level (a steering pad, a car park circle),
+//! or, statistically, a long ride whose grade is uncorrelated with
+//! `1/cos(phi)`. Neither is in a log's opening, and a grade correlated with
+//! lean (a mountain road's hairpins are where it climbs) would bias an
+//! on-line fit, so the split is a prior:
+//!
+//! *The tilt share.* With independent priors `b ~ N(0, s_b^2)` and
+//! `alpha ~ N(0, s_a^2)` the posterior means given `c` are
+//!
+//! ```text
+//! alpha_hat = -w c/g,   b_hat = (1 - w) c,   w = g^2 s_a^2/(s_b^2 + g^2 s_a^2),
+//! ```
+//!
+//! so the offset at any moment is `b_hat + alpha_hat f_z = c (1 - w (1 +
+//! f_z/g))`: `c` on the level, `c (1 + w (1/cos(phi) - 1))` in a balanced
+//! turn. The filter subtracts the varying part `alpha_hat (f_z/g + 1)` from
+//! `f_x/g` sample by sample ([`GradeFilter::with_tilt`]); the constant `c/g`
+//! is the blend's offset state. `w` (`BlendConfig::grade_tilt_share`) is a
+//! population's ratio, not a ride's: a phone's bias 0.05-0.4 m/s^2 and
+//! tilt 1-3 degrees (0.17-0.51 m/s^2) put it between 0.15 and 0.99.
 //!
 //! **Bound.** Elevations past [`MAX_GRADE`] are clipped before they become a
 //! pitch: no road the families or a rider see is steeper, and a larger
@@ -145,6 +186,7 @@ impl LevelWindow {
 pub struct GradeFilter {
     time: f64,
     gyro: bool,
+    tilt: f64,
     w: f64,
     s: f64,
     v: Option<f64>,
@@ -173,10 +215,25 @@ impl GradeFilter {
                 0.0
             },
             gyro,
+            tilt: 0.0,
             w: 0.0,
             s: 0.0,
             v: None,
             started: false,
+        }
+    }
+
+    /// The same filter with the accelerometer's tilt `alpha_hat` (module
+    /// docs, "The tilt share"): `alpha_hat (f_z/g + 1)` is taken off `f_x/g`
+    /// before the low-pass. Not finite: 0.
+    pub fn with_tilt(self, alpha_hat: f64) -> Self {
+        GradeFilter {
+            tilt: if alpha_hat.is_finite() {
+                alpha_hat.clamp(-MAX_SIN, MAX_SIN)
+            } else {
+                0.0
+            },
+            ..self
         }
     }
 
@@ -197,7 +254,8 @@ impl GradeFilter {
             self.w += v * k;
             self.v = Some(v);
         }
-        let fx = c.acc.map(|a| a.x * INV_G);
+        // The tilt's share beyond its level value (0 on the level).
+        let fx = c.acc.map(|a| a.x * INV_G - self.tilt * (a.z * INV_G + 1.0));
         if !self.started {
             if let Some(f) = fx {
                 // Start at rest on the grade the accelerometer reads.
@@ -359,6 +417,61 @@ mod tests {
         let bound = (4.0 * sigma / sqrt(n) + 5.0 * sigma * sqrt(dt / (2.0 * t_c))) / G;
         assert!(worst < bound, "{worst} vs {bound}");
         assert!(raw > 0.9 * b / G, "{raw}");
+    }
+
+    /// A level opening straight, then a balanced level turn at 45 degrees
+    /// (`f_z = -g/cos(phi)`), noise-free with a tilted x axis (`alpha`, no
+    /// bias): with the offset `c` from the level window and the tilt share
+    /// 1 the turn reads level (to the low-pass's `exp(-t/T)` start, 1e-6
+    /// after 20 T); with share 0 it reads `alpha (1 + f_z/g)`, the tilt's
+    /// change from the level (module docs). With a bias `b` instead and
+    /// share 1 the error is `b (1 + f_z/g)`: the share is a prior, not a
+    /// measurement, and a level window cannot tell which is true.
+    #[test]
+    fn the_tilt_share_carries_the_level_offset_into_a_turn() {
+        let (dt, t_c, v, open) = (0.01, 2.0, 12.0, 10.0);
+        let phi: f64 = 45f64.to_radians();
+        let fz_turn = -G / cos(phi);
+        let run = |b: f64, alpha: f64, share: f64| {
+            let mut w = LevelWindow::default();
+            let mut f: Option<GradeFilter> = None;
+            let mut s = 0.0;
+            for k in 0..6000 {
+                let t = k as f64 * dt;
+                let fz = if t <= open { -G } else { fz_turn };
+                let c = CleanSample {
+                    dt,
+                    acc: Some(Body {
+                        x: b + alpha * fz,
+                        y: 0.0,
+                        z: fz,
+                    }),
+                    speed: Some(v),
+                    ..Default::default()
+                };
+                if t <= open {
+                    w.push(t, c.acc.map(|a| a.x), c.speed);
+                    continue;
+                }
+                let off = w.offset().unwrap();
+                let g =
+                    f.get_or_insert_with(|| GradeFilter::new(t_c, false).with_tilt(-share * off));
+                s = g.update(&c, None, None, phi) - off;
+            }
+            s
+        };
+        let alpha = -3f64.to_radians().sin();
+        let tilt_level = alpha * (1.0 + fz_turn / G);
+        assert!(
+            run(0.0, alpha, 1.0).abs() < 1e-6,
+            "{}",
+            run(0.0, alpha, 1.0)
+        );
+        assert!((run(0.0, alpha, 0.0) - tilt_level).abs() < 1e-6);
+        assert!(tilt_level.abs() > 0.02, "{tilt_level}: 2 % of grade");
+        let b = 0.5;
+        let e = run(b, 0.0, 1.0) - b / G * (1.0 + fz_turn / G);
+        assert!(e.abs() < 1e-6, "{e}");
     }
 
     #[test]

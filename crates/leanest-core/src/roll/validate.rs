@@ -27,6 +27,7 @@
 //! | `grade_time` | finite, >= 0 | the elevation low-pass's time constant, s (0: no pitch term) |
 //! | `grade_offset_std`, `grade_offset_walk` | finite, >= 0 | a prior sigma and a walk density (0: the elevation offset is not learnt) |
 //! | `grade_offset` | finite, within +-0.5 | the accelerometer's x offset over g from a level window |
+//! | `grade_tilt_share` | 0 to 1 | a share of the level offset (0: all bias, 1: all tilt) |
 //! | `lean_lead` fixed | finite, in [0, 10] s | a lean that leads the balance; the estimator clamps to this range |
 //! | `lean_lead` learnt: `max` | finite, in (0, 10] s | its bound |
 //! | `lean_lead` learnt: `memory` | finite, > 0 | a forgetting time, s |
@@ -213,6 +214,12 @@ impl BlendConfig {
             self.grade_offset,
             self.grade_offset.is_finite() && self.grade_offset.abs() <= super::grade::MAX_SIN,
             "an elevation offset (accelerometer x offset over g) within +-0.5",
+        )?;
+        c.rule(
+            "grade_tilt_share",
+            self.grade_tilt_share,
+            (0.0..=1.0).contains(&self.grade_tilt_share),
+            "a share from 0 (all bias) to 1 (all tilt)",
         )?;
         Ok(self)
     }

@@ -164,6 +164,9 @@ pub struct EstimatorOptions {
     /// window, so it is used only when the calibration found or was given
     /// one ([`Self::build_level`]).
     pub grade_time: f64,
+    /// Share of the level window's accelerometer offset taken as a tilt
+    /// ([`leanest_core::roll::BlendConfig::grade_tilt_share`]).
+    pub grade_tilt_share: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -176,6 +179,7 @@ impl Default for EstimatorOptions {
             lean_lead: LeanLeadMode::default(),
             gyro_delay: 0.0,
             grade_time: BlendConfig::default().grade_time,
+            grade_tilt_share: BlendConfig::default().grade_tilt_share,
         }
     }
 }
@@ -275,6 +279,8 @@ impl EstimatorOptions {
             lean_lead: self.lean_lead,
             gyro_delay: self.gyro_delay,
             grade_time: 0.0,
+            // Inert without grade_time; here so validation checks it.
+            grade_tilt_share: self.grade_tilt_share,
             ..BlendConfig::default()
         }
     }

@@ -33,13 +33,24 @@ pub struct Args {
     /// Also write the markdown tables to FILE.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
+    /// With --split: the blend's pitch term at this time constant, s, as
+    /// `estimate imu --grade-time` (0: off) [default: estimate imu's].
+    #[arg(long, value_name = "SECONDS", requires = "split")]
+    grade_time: Option<f64>,
     #[command(flatten)]
     split: SplitArgs,
 }
 
 pub fn run(args: Args, ui: Ui) -> Result<()> {
+    if let Some(t) = args.grade_time {
+        if !(t.is_finite() && (0.0..=600.0).contains(&t)) {
+            anyhow::bail!(
+                "--grade-time {t}: give the elevation filter's time constant in seconds, 0 (off) to 600"
+            );
+        }
+    }
     if bench_split::run(
-        System::Imu,
+        System::Imu(args.grade_time),
         &args.split,
         args.threads,
         args.json,

@@ -45,8 +45,9 @@ pub struct SplitArgs {
 /// Which system.
 #[derive(Debug, Clone, Copy)]
 pub enum System {
-    /// `bench imu`.
-    Imu,
+    /// `bench imu`, with the blend's pitch term's time constant (`None`:
+    /// `estimate imu`'s default).
+    Imu(Option<f64>),
     /// `bench gps`.
     Gps,
     /// `bench car`.
@@ -73,7 +74,7 @@ pub fn run(
         threads: threads.max(1),
     };
     let name = match system {
-        System::Imu => "imu",
+        System::Imu(_) => "imu",
         System::Gps => "gps",
         System::Car => "car",
     };
@@ -84,7 +85,8 @@ pub fn run(
     };
     let start = std::time::Instant::now();
     let report: SplitReport = match system {
-        System::Imu => split::imu::run(&opts, &progress),
+        System::Imu(Some(t)) => split::imu::run_grade(&opts, t, &progress),
+        System::Imu(None) => split::imu::run(&opts, &progress),
         System::Gps => split::gps::run(&opts, &progress),
         System::Car => split::car::run(&opts, &progress),
     }

@@ -37,8 +37,19 @@ pub const WARPING_FAMILY: &str = "motorcycle-circles";
 
 /// The methods run, given the fitted warping: `(label, options)`.
 pub fn entries(fitted: WarpingFunction) -> Vec<(&'static str, EstimatorOptions)> {
+    entries_with(fitted, EstimatorOptions::default().grade_time)
+}
+
+/// [`entries`] with the blend's pitch term at `grade_time` s
+/// ([`EstimatorOptions::grade_time`], `estimate imu --grade-time`; the other
+/// methods do not use it).
+pub fn entries_with(
+    fitted: WarpingFunction,
+    grade_time: f64,
+) -> Vec<(&'static str, EstimatorOptions)> {
     let with = |m: ImuMethod| EstimatorOptions {
         method: m,
+        grade_time,
         ..EstimatorOptions::default()
     };
     let steady = |m: ImuMethod| EstimatorOptions {
@@ -142,6 +153,23 @@ pub fn run(
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<SplitReport, SplitError> {
     run_entries(opts, &entries, progress)
+}
+
+/// [`run`] with the blend's pitch term at `grade_time` s
+/// ([`entries_with`]); the report's notes say which.
+pub fn run_grade(
+    opts: &SplitOptions,
+    grade_time: f64,
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
+) -> Result<SplitReport, SplitError> {
+    let mut r = run_entries(opts, &|w| entries_with(w, grade_time), progress)?;
+    if grade_time != EstimatorOptions::default().grade_time {
+        r.notes.push(format!(
+            "The blend rows with `--grade-time {grade_time}` (its pitch term; `estimate imu`'s default is {}).",
+            EstimatorOptions::default().grade_time
+        ));
+    }
+    Ok(r)
 }
 
 /// The entries made by `make` from the fitted warping, with [`run`]'s
