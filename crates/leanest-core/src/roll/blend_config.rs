@@ -183,6 +183,14 @@ impl Default for BlendConfig {
             // 0 and 1e-4 gave the same tune figures to 0.01 deg (assumed).
             grade_offset_walk: 1e-4,
             grade_offset: 0.0,
+            // Tuned: cargo run --release -p leanest-eval --example
+            // blend_population -- --seeds 10 --grade-time 10
+            // --blend-speed-only --tilt-share 1 (2026-12-24, tune seeds
+            // 1000-1009; 0.5 on track, country, circles, slalom), against
+            // share 0 above: every family's p95 within 0.02 deg / 0.1 deg
+            // (slalom 1.14 / 3.3 with share 1, 1.13 / 3.3 with 0; mountain
+            // 0.91 / 3.4, 0.92 / 3.4), so the tilt is not what the slalom
+            // loses, and the simpler constant offset stays.
             grade_tilt_share: 0.0,
         }
     }

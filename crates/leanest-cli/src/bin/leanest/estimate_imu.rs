@@ -182,6 +182,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         lean_lead: args.lean_lead,
         gyro_delay: args.gyro_delay,
         grade_time: args.grade_time,
+        ..ImuOptions::default()
     };
     opts.validate().map_err(|e| match e {
         ImuOptionsError::Cutoff(fc) => anyhow!(
