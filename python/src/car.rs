@@ -180,6 +180,7 @@ impl CarObserver {
                 method: m,
                 vehicle: params,
                 tuning: Tuning::default(),
+                ..CarOptions::default()
             };
             opts.validate()?;
             let mut tuning = Tuning::default();
@@ -191,7 +192,7 @@ impl CarObserver {
             }
             Ok(CarObserver {
                 state: Mutex::new(State {
-                    obs: observer::CarObserver::new(opts.vehicle.model(), m, tuning),
+                    obs: observer::CarObserver::new(opts.model(), m, tuning),
                     prev: f64::NAN,
                     rows: 0,
                 }),
@@ -382,6 +383,7 @@ pub fn estimate_car<'py>(
             method: m,
             vehicle: params,
             tuning,
+            ..CarOptions::default()
         };
         let meta = Metadata::new()
             .source(source.clone())

@@ -299,3 +299,38 @@ fn slip_stiffness_zero_leaves_the_wheel_speed_uncorrected_as_derived() {
     assert!(String::from_utf8_lossy(&o.stderr).contains(">= 0"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn rear_cornering_zero_turns_the_side_slip_term_off() {
+    // The roll source reads the bank from a_y - v r - (v beta)', with the
+    // single-track model's steady v beta = r (lr - v^2 / (kr g)); on a
+    // banked road's curves at speed the skipped (v beta)' is a bank error
+    // of (v beta)' / g. With the default, population-typical kr the bank
+    // is closer to the road's; with `--rear-cornering 0` the term is off
+    // and the old, larger error comes back (README car tables: tune
+    // median 0.36 -> 0.19 deg on banked roads).
+    let d = dir("rear-cornering");
+    let ride = d.join("banked.csv");
+    write_ride("car-banked", &ride);
+    let log = Log::read_path(&ride, &leanest_io::log::ColumnMapping::identity()).expect("read");
+    let truth = log.column("bank_ref").expect("bank_ref");
+    let on = estimate_with(&ride, &d.join("on.csv"), &["--method", "levant"]);
+    let off = estimate_with(
+        &ride,
+        &d.join("off.csv"),
+        &["--method", "levant", "--rear-cornering", "0"],
+    );
+    let (bon, boff) = (on.column("bank").expect("b"), off.column("bank").expect("b"));
+    let rms = |b: &[f64]| mean_valid(&on, &off, |k| (b[k] - truth[k]).powi(2)).sqrt();
+    let (e_on, e_off) = (rms(bon), rms(boff));
+    eprintln!("bank RMSE {e_on:.5} rad with the term, {e_off:.5} without");
+    assert!(e_on < e_off, "bank RMSE {e_on:.5} with, {e_off:.5} without");
+    let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+        .args(["--quiet", "estimate", "car"])
+        .arg(&ride)
+        .args(["-o", "/dev/null", "--rear-cornering=nan"])
+        .output()
+        .expect("run leanest");
+    assert!(!o.status.success());
+    let _ = std::fs::remove_dir_all(&d);
+}

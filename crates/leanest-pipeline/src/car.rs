@@ -26,6 +26,13 @@ pub struct CarOptions {
     pub vehicle: CarParams,
     /// Observer gains and the opening zero-offset calibration time.
     pub tuning: Tuning,
+    /// The rear axle's cornering stiffness per unit load `kr` (1/rad) the
+    /// roll source's side-slip term assumes; 0 turns the term off. The
+    /// default is the population-typical
+    /// [`leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING`], not
+    /// the vehicle file's tyre (which the bench's drawn cars carry and the
+    /// observers must not be told); give a measured value here.
+    pub rear_cornering: f64,
 }
 
 impl Default for CarOptions {
@@ -35,14 +42,24 @@ impl Default for CarOptions {
             method: CarMethod::Levant,
             vehicle: CarParams::bmw_320i(),
             tuning: Tuning::default(),
+            rear_cornering: leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING,
         }
     }
 }
 
 impl CarOptions {
+    /// The observers' vehicle model: the vehicle's, with
+    /// [`Self::rear_cornering`].
+    pub fn model(&self) -> CarModel {
+        CarModel {
+            rear_cornering: self.rear_cornering,
+            ..self.vehicle.model()
+        }
+    }
+
     /// Check the vehicle model (masses, radii and stiffnesses positive).
     pub fn validate(&self) -> Result<(), CarError> {
-        if self.vehicle.model().is_valid() {
+        if self.model().is_valid() {
             Ok(())
         } else {
             Err(CarError::Model)
@@ -127,7 +144,7 @@ pub fn vehicle(spec: &str, file_text: Option<&str>) -> Result<CarParams, CarErro
 /// Slope and bank over `log` with `opts`.
 pub fn estimate(log: &Log, opts: &CarOptions) -> Result<CarEstimate, CarError> {
     opts.validate()?;
-    let model = opts.vehicle.model();
+    let model = opts.model();
     let with_torque;
     let mut log = log;
     let mut torque_substituted = false;

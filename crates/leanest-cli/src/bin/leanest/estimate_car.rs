@@ -89,6 +89,13 @@ pub struct Args {
     #[arg(long, value_name = "KX", value_parser = non_negative,
           default_value_t = Tuning::default().slip_stiffness)]
     slip_stiffness: f64,
+    /// Rear axle's cornering stiffness per unit load kr (1/rad) for the
+    /// roll source's side-slip term v beta = r (lr - v^2 / (kr g)); 0 turns
+    /// it off. The default is a population-typical value, not the vehicle
+    /// file's tyre.
+    #[arg(long, value_name = "KR", value_parser = non_negative,
+          default_value_t = leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING)]
+    rear_cornering: f64,
 }
 
 /// A finite number >= 0.
@@ -166,6 +173,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         method,
         vehicle,
         tuning,
+        rear_cornering: args.rear_cornering,
     };
     // Said before the run, as the library substitutes it (a log without
     // drive_torque but with acc_x).
