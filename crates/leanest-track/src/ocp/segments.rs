@@ -9,8 +9,9 @@
 //! failure used to abort the ride.
 //!
 //! So the fixes are split first, and each moving segment is solved on its
-//! own, starting upright (the warm start's initial state has no lean and
-//! no lateral offset):
+//! own, starting on the path in the steady turn at its first fix (the
+//! warm start's first node: the balance `phi = v^2 k / g`, upright after a
+//! stop, [`super::solver`]):
 //!
 //! * **Slow**: a fix whose speed is below [`SegmentSettings::min_speed`]
 //!   (about 2 m/s for a bicycle: walking pace, where nobody balances by

@@ -6,7 +6,15 @@
 //!    pendulum's equilibrium `phi = v^2 k / g` and the power that holds the
 //!    GPS speed's acceleration. Rolled out through the dynamics with the
 //!    Riccati feedback of a sweep about that guess, so the first iterate is
-//!    dynamically exact and close to it.
+//!    dynamically exact and close to it. The guess's first node is the
+//!    segment's fixed initial state: the steady turn at its first fix
+//!    (`n = alpha = phi_dot = 0`, the pendulum's `phi` on the path's
+//!    steer, the power that holds the speed), an equilibrium of the
+//!    dynamics. The ride did not start where the segment starts (a
+//!    recording that opens at 27 m/s in a 0.66 g corner), and from
+//!    upright the model had to countersteer at its steering bound for the
+//!    first 20 m to tip the pendulum over. After a stop the balance is
+//!    upright (`v^2 k / g` at walking pace is a degree or two).
 //! 2. **Iterate**: sweep ([`super::riccati`]), roll out `u + alpha k + K dx`
 //!    for `alpha = 1, 1/2, ...` until the cost falls by at least a tenth of
 //!    the predicted `-(d1 alpha + d2 alpha^2 / 2)`; if no step is accepted the
@@ -113,13 +121,12 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
         let mut x = State::zeros();
         x[V] = v;
         x[DELTA] = (kappa * p.wheelbase / p.steer_max).clamp(-1.0, 1.0);
-        x[PHI] = v * v * kappa / p.gravity;
+        // The pendulum's equilibrium on the (possibly clamped) steer:
+        // `g phi = v^2 delta_n delta_max / L`, which is `v^2 k / g` unclamped.
+        x[PHI] = v * v * x[DELTA] * p.steer_max / (p.wheelbase * p.gravity);
         x[POWER] = drive_inverse(force * v, p).clamp(-1.0, 1.0);
         xs.push(x);
     }
-    let mut x0 = State::zeros();
-    x0[V] = vr[0];
-    xs[0] = x0;
     let us = (0..nk)
         .map(|k| {
             let dt = h / xs[k][V];
