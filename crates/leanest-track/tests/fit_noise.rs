@@ -138,7 +138,7 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
             pts.push([p[0] + err(&ex, i), p[1] + err(&ey, i)]);
             k.push(kk);
         }
-        let chosen = fit_for_fixes(FitMethod::smooth(), &pts, &t);
+        let chosen = fit_for_fixes(FitMethod::smooth(), &pts, &t, false);
         let FitMethod::Smooth(c) = chosen else {
             panic!("not a smoothing fit")
         };
@@ -219,4 +219,35 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
         panic!("not a smoothing fit")
     };
     assert!(!ten_hz.lambda_from_fixes);
+}
+
+/// With the receiver's Doppler course the position fit only sets the
+/// stations, and cross-validation's smoothing (chosen for the curvature)
+/// made those receivers worse on tune: `fit_for_fixes` turns it and the
+/// noise shortening off there, and leaves the config's choice for 1 Hz
+/// fixes of positions only.
+#[test]
+fn cross_validation_is_for_positions_only() {
+    let road = road();
+    let n = 300;
+    let t: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let (ex, ey) = (normals(n, 3), normals(n, 4));
+    let pts: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let (p, _) = at(&road, 10.0 * t[i]);
+            [p[0] + ex[i], p[1] + ey[i]]
+        })
+        .collect();
+    let asked = SmoothConfig {
+        lambda_from_fixes: true,
+        shorten_by_noise: true,
+        ..SmoothConfig::default()
+    };
+    let settings =
+        |with_courses| match fit_for_fixes(FitMethod::Smooth(asked), &pts, &t, with_courses) {
+            FitMethod::Smooth(c) => (c.lambda_from_fixes, c.shorten_by_noise),
+            other => panic!("not a smoothing fit: {other:?}"),
+        };
+    assert_eq!(settings(false), (true, true));
+    assert_eq!(settings(true), (false, false));
 }

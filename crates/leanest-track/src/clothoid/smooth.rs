@@ -68,8 +68,13 @@ pub struct SmoothConfig {
     /// after shortening the curve by the noise `sigma`. Both take the
     /// fixes' errors as independent with standard deviation `sigma`: turn
     /// it off for dense fixes with a per-second `sigma` (the GPS pipeline
-    /// does below 0.9 s between fixes).
+    /// does below 0.9 s between fixes, and where the ride has the
+    /// receiver's Doppler course, whose stations alone come from this fit).
     pub lambda_from_fixes: bool,
+    /// Shorten the curve by the noise `sigma` (`shorten_by_the_noise`)
+    /// even without `lambda_from_fixes`, which always does. The GPS
+    /// pipeline turns it off where it turns `lambda_from_fixes` off.
+    pub shorten_by_noise: bool,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
@@ -115,7 +120,15 @@ impl Default for SmoothConfig {
             // -> 3.44 / 9.91; positions-only receivers 6.93 / 5.05 / 5.54
             // -> 6.75 / 4.97 / 5.53, Doppler ones (stations only) 4.24 /
             // 3.33 / 2.86 -> 4.28 / 3.46 / 3.03. No help overall; +8 % CPU.
+            // For positions-only rides alone (the pipeline now keeps it
+            // off where the ride has Doppler course; same bench, loaded
+            // machine, `--markdown /tmp/gcv_tune.md`): Doppler receivers
+            // unchanged, positions-only 6.75 / 4.97 / 5.53 as above, but
+            // the 1 Hz medians 5.22 / 4.63 / 3.35 -> 5.50 / 4.61 / 3.35
+            // and p95 9.22 / 10.73 / 9.39 -> 8.91 / 10.73 / 9.91: still
+            // worse on the descent median and the mountain p95, so off.
             lambda_from_fixes: false,
+            shorten_by_noise: false,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
@@ -298,8 +311,8 @@ fn initial_stations(points: &[[f64; 2]], min_chord: f64) -> (Vec<([f64; 2], f64)
 /// excess into wiggles, which a criterion that lets the data choose the
 /// smoothing (`lambda_from_fixes`) then rewards with less smoothing. Each
 /// chord `c` counts as `sqrt(c² - 2 σ²)` (at least half of `c`). Only with
-/// `lambda_from_fixes`, whose pipeline use is at 1 Hz and slower, where
-/// `σ` is the independent error between neighbours.
+/// `lambda_from_fixes` or `shorten_by_noise`, whose pipeline use is at 1 Hz
+/// and slower, where `σ` is the independent error between neighbours.
 fn shorten_by_the_noise(chain: &mut [([f64; 2], f64)], s: &mut [f64], sigma: f64) {
     let raw = chain[chain.len() - 1].1;
     let debiased: f64 = chain
@@ -349,7 +362,7 @@ pub(super) fn smooth(
         cfg.sigma
     };
     let (mut chain, mut s) = initial_stations(points, chord.min(0.5 * cfg.knot_spacing));
-    if cfg.lambda_from_fixes {
+    if cfg.lambda_from_fixes || cfg.shorten_by_noise {
         shorten_by_the_noise(&mut chain, &mut s, cfg.sigma);
     }
     let total = s[s.len() - 1];

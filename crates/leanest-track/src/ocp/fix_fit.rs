@@ -76,7 +76,18 @@ fn independent_share(dt: f64) -> f64 {
 /// where the ride is too short to read it), then [`per_second`] shares it
 /// among the fixes of a second. The fit's smoothing `λ σ²` per fix then
 /// follows the receiver (module docs of [`crate::clothoid::noise`]).
-pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMethod {
+///
+/// `with_courses`: the ride has the receiver's Doppler course, so the
+/// curvature comes from the courses and this fit only sets the stations
+/// (which the receiver's speeds then refine): cross-validation and the
+/// noise shortening are turned off there, as they are for fixes closer than
+/// the independent interval.
+pub fn fit_for_fixes(
+    fit: FitMethod,
+    points: &[[f64; 2]],
+    t: &[f64],
+    with_courses: bool,
+) -> FitMethod {
     let fit = match fit {
         FitMethod::Smooth(mut cfg) if cfg.sigma_from_fixes => {
             // The stations' chord does not depend on whether the noise
@@ -88,8 +99,9 @@ pub fn fit_for_fixes(fit: FitMethod, points: &[[f64; 2]], t: &[f64]) -> FitMetho
             // Cross-validation takes the fixes' errors as independent;
             // closer than the independent interval they are not, and it
             // would follow their wander (`clothoid::gcv`).
-            if median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL {
+            if median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL || with_courses {
                 cfg.lambda_from_fixes = false;
+                cfg.shorten_by_noise = false;
             }
             if let Some(sigma) = fix_noise(points, t, INDEPENDENT_FIX_INTERVAL) {
                 cfg.sigma = sigma.clamp(MIN_SIGMA, MAX_SIGMA);

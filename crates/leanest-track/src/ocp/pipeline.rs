@@ -205,7 +205,7 @@ fn run(
     params.validate()?;
     let local = local_track(ride);
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
-    let fit = fit_for_fixes(fit, &local.points, &t);
+    let fit = fit_for_fixes(fit, &local.points, &t, courses.is_some());
 
     let spline = ClothoidSpline::fit(&local.points, fit)?;
     let mut warnings = Vec::new();
