@@ -128,6 +128,11 @@ impl Default for SmoothConfig {
             // and p95 9.22 / 10.73 / 9.39 -> 8.91 / 10.73 / 9.91: still
             // worse on the descent median and the mountain p95, so off.
             lambda_from_fixes: false,
+            // Off: the shortening alone, positions-only rides (same bench,
+            // `--markdown /tmp/gcv_tune.md`, loaded machine): positions-only
+            // 6.93 / 5.05 / 5.54 -> 6.74 / 5.10 / 5.52, 1 Hz medians 5.22 /
+            // 4.63 / 3.35 -> 5.22 / 4.62 / 3.35, p95 9.22 / 10.73 / 9.39 ->
+            // 9.08 / 10.73 / 9.48: within the draws' noise either way.
             shorten_by_noise: false,
             continuity: 1.0e3,
             max_iter: 100,
