@@ -7,12 +7,13 @@
 //! cargo run --release -p leanest-eval --example blend_population -- \
 //!     [--seeds 10] [--families motorcycle-mountain,motorcycle-track] \
 //!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
-//!     [--grade-time SECONDS] [--tilt-share W] [--blend-speed-only]
+//!     [--grade-time SECONDS] [--tilt-share W] [--rate-scale RAD_S] [--blend-speed-only]
 //! ```
 //!
 //! `--grade-time` turns on the blend's pitch term (`EstimatorOptions::
 //! grade_time`), `--tilt-share` the share of its level offset taken as the
-//! accelerometer's tilt (`grade_tilt_share`); `--blend-speed-only` scores only the blend and the speed
+//! accelerometer's tilt (`grade_tilt_share`), `--rate-scale` the roll rate
+//! gating its gyro part (`grade_rate_scale`); `--blend-speed-only` scores only the blend and the speed
 //! method (the AHRS baselines do not depend on it).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
@@ -58,6 +59,7 @@ struct Args {
     dump: Option<(String, u64, String)>,
     grade_time: f64,
     tilt_share: f64,
+    rate_scale: f64,
     methods: usize,
 }
 
@@ -74,6 +76,7 @@ fn parse() -> Res<Args> {
         dump: None,
         grade_time: 0.0,
         tilt_share: EstimatorOptions::default().grade_tilt_share,
+        rate_scale: EstimatorOptions::default().grade_rate_scale,
         methods: METHODS.len(),
     };
     let mut it = std::env::args().skip(1);
@@ -86,6 +89,7 @@ fn parse() -> Res<Args> {
             "--per-draw" => a.per_draw = true,
             "--grade-time" => a.grade_time = val()?.parse()?,
             "--tilt-share" => a.tilt_share = val()?.parse()?,
+            "--rate-scale" => a.rate_scale = val()?.parse()?,
             "--blend-speed-only" => a.methods = 2,
             "--dump" => {
                 let v = val()?;
@@ -201,6 +205,7 @@ fn main() -> Res<()> {
         warping: w,
         grade_time: a.grade_time,
         grade_tilt_share: a.tilt_share,
+        grade_rate_scale: a.rate_scale,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {

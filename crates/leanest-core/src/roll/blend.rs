@@ -185,7 +185,8 @@ impl BlendedRoll {
             // The tilt's estimate from the level offset (grade docs):
             // alpha_hat = -w c/g.
             grade: GradeFilter::new(cfg.grade_time, cfg.grade_gyro)
-                .with_tilt(-cfg.grade_tilt_share * cfg.grade_offset),
+                .with_tilt(-cfg.grade_tilt_share * cfg.grade_offset)
+                .with_rate_scale(cfg.grade_rate_scale),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
         }
@@ -450,7 +451,13 @@ impl RollEstimator for BlendedRoll {
             let wz = c.gyro_z.map(|w| w - self.cfg.zero.z);
             let phi = self.kf.x[0];
             let wy = c.gyro_y.map(|w| w - z.y);
-            let sg = self.grade.update(&c, wy, wz.map(|w| w - self.kf.x[2]), phi);
+            let sg = self.grade.update_gated(
+                &c,
+                wx.map(|w| w - self.kf.x[1]),
+                wy,
+                wz.map(|w| w - self.kf.x[2]),
+                phi,
+            );
             let pitch = self.predict(wx, wz, sg, c.dt);
             m = self.measure(&c, z, pitch);
         }

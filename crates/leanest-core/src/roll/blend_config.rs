@@ -96,6 +96,10 @@ pub struct BlendConfig {
     /// `grade_offset (1 - w (1 + f_z/g))`, larger in a turn by `w (1/cos(phi) - 1)`.
     /// 0: a constant offset.
     pub grade_tilt_share: f64,
+    /// Roll rate `w_0` (rad/s) at which the elevation filter's gyro HF is
+    /// halved ([`super::grade`], "The gate"): the gyros' misalignment reads
+    /// the roll rate as a pitch rate. 0: no gate.
+    pub grade_rate_scale: f64,
 }
 
 /// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
@@ -174,6 +178,14 @@ impl Default for BlendConfig {
             // (0.45 -> 0.87 on 1003: the holder tilt's share of the offset
             // changes with lean, and the gyro HF integrates the gyros'
             // misalignment over T), so it stays off.
+            // Measured since (grade docs, "The roll rate in the pitch
+            // gyro"): the slalom's loss is the phone holder's tilt of the
+            // pitch and yaw gyros towards x, which reads the roll rate as a
+            // pitch rate (seed 1003: -0.041 and 0.12 of wx); the gate
+            // `grade_rate_scale` 0.8 takes slalom back to 0.93 / 3.3 and
+            // keeps mountain at 0.86 / 3.5, but city's p95 peak goes
+            // 2.6 -> 3.2 and slalom's RMSE 0.88 -> 0.93, and track (1.22)
+            // misses 1.0 either way, so it is still off by default.
             grade_time: 0.0,
             // Tuned: the same runs, grade_time 1 / 2 / 5 low-pass only and
             // 2 / 5 / 10 / 20 / 40 with the gyro HF on mountain; 10 with the
@@ -192,6 +204,19 @@ impl Default for BlendConfig {
             // 0.91 / 3.4, 0.92 / 3.4), so the tilt is not what the slalom
             // loses, and the simpler constant offset stays.
             grade_tilt_share: 0.0,
+            // Tuned: cargo run --release -p leanest-eval --example
+            // blend_population -- --seeds 10 --grade-time 10
+            // --blend-speed-only --rate-scale W (2026-12-24, tune seeds
+            // 1000-1009, machine loaded), p95 RMSE / peak, deg, for W = 0
+            // (no gate) / 0.2 / 0.5 / 0.8: slalom 1.13 / 0.87 / 0.89 / 0.93
+            // (peaks 3.3), mountain 0.92 / 0.81 / 0.84 / 0.86 (3.4-3.5),
+            // track 1.11 / 1.52 / 1.33 / 1.22 (peaks 3.7 / 5.2 / 4.6 / 4.2;
+            // a track's quick dive under braking comes with lean, so the
+            // gate costs it the HF it needs). 0.8: track no worse than the
+            // term off (1.23 / 4.4), slalom and mountain fixed. At 0.8,
+            // country 0.64 / 2.6, circles 1.12 / 3.4, city 0.44 / 3.2.
+            // Inert while grade_time is 0.
+            grade_rate_scale: 0.8,
         }
     }
 }

@@ -59,6 +59,36 @@
 //!
 //! (0 in a steady turn on a constant grade, as it must be).
 //!
+//! **The roll rate in the pitch gyro.** A gyro channel's axis tilted
+//! towards x (a phone's holder: 1 to 7 degrees measured on the slalom's tune
+//! phone draws, `wy,meas - wy = -0.041 wx` and `wz,meas - wz = 0.12 wx` on
+//! seed 1003) reads `m_y wx` and `m_z wx` of the roll rate, so `r` carries
+//! `(cos(phi) m_y - sin(phi) m_z) wx` and its integral, above `1/T`,
+//!
+//! ```text
+//! ds = m_y phi + m_z (cos(phi) - 1),
+//! ```
+//!
+//! an elevation error that follows the lean. The pitch term then adds
+//! `ds/cos(phi) wz` to the roll rate, and in a balanced turn `phi wz > 0`
+//! on either side, so the `m_y` part rectifies into a roll drift: a
+//! slalom's continuous lean reversals are the worst case (tune seed 1003:
+//! the elevation's RMS error 0.019 with the measured gyros, 0.002 with the
+//! true ones, correlation with `phi` -0.66).
+//!
+//! *The gate.* `m` is unknown (a prior `m ~ N(0, s_m^2)`); the road's own
+//! elevation rate has a prior `N(0, s_r^2)`. The least-squares estimate
+//! of the road's rate from `r` is then the shrinkage
+//!
+//! ```text
+//! r_hat = r s_r^2/(s_r^2 + s_m^2 wx^2) = r/(1 + (wx/w_0)^2),   w_0 = s_r/s_m,
+//! ```
+//!
+//! so the HF is trusted while the lean holds (a hairpin's steady part,
+//! where the grade changes) and not while it reverses; the error's rate is
+//! at most `|m| w_0/2`, whatever the roll rate. `w_0`:
+//! `BlendConfig::grade_rate_scale`.
+//!
 //! **Offset.** An accelerometer's x channel reads, in the project's FRD
 //! convention (z down, `f_z = -g` at rest on the level),
 //!
@@ -187,6 +217,7 @@ pub struct GradeFilter {
     time: f64,
     gyro: bool,
     tilt: f64,
+    rate_scale: f64,
     w: f64,
     s: f64,
     v: Option<f64>,
@@ -216,6 +247,7 @@ impl GradeFilter {
             },
             gyro,
             tilt: 0.0,
+            rate_scale: 0.0,
             w: 0.0,
             s: 0.0,
             v: None,
@@ -237,6 +269,20 @@ impl GradeFilter {
         }
     }
 
+    /// The same filter with the gyro HF gated by the roll rate (module
+    /// docs, "The gate"): `r` is scaled by `1/(1 + (wx/w_0)^2)`,
+    /// `w_0 = rate_scale` (rad/s). Not positive and finite: no gate.
+    pub fn with_rate_scale(self, rate_scale: f64) -> Self {
+        GradeFilter {
+            rate_scale: if rate_scale.is_finite() && rate_scale > 0.0 {
+                rate_scale
+            } else {
+                0.0
+            },
+            ..self
+        }
+    }
+
     /// The estimate `sin(gamma)`.
     pub fn sin_elevation(&self) -> f64 {
         self.s
@@ -245,6 +291,19 @@ impl GradeFilter {
     /// One sample: `wy`, `wz` bias-corrected body rates (if known), `phi`
     /// the roll of the moment. Returns `sin(gamma)`.
     pub fn update(&mut self, c: &CleanSample, wy: Option<f64>, wz: Option<f64>, phi: f64) -> f64 {
+        self.update_gated(c, None, wy, wz, phi)
+    }
+
+    /// [`Self::update`] with the bias-corrected roll rate `wx` for the gate
+    /// ([`Self::with_rate_scale`]; `None`: no gate this sample).
+    pub fn update_gated(
+        &mut self,
+        c: &CleanSample,
+        wx: Option<f64>,
+        wy: Option<f64>,
+        wz: Option<f64>,
+        phi: f64,
+    ) -> f64 {
         if self.time == 0.0 {
             return 0.0;
         }
@@ -268,7 +327,14 @@ impl GradeFilter {
         let r = match (self.gyro, wy, wz) {
             (true, Some(wy), Some(wz)) => {
                 let (_, ct) = pitch_from_elevation(self.s, phi);
-                cos(phi) * ct * wy - sin(phi) * wz
+                let r = cos(phi) * ct * wy - sin(phi) * wz;
+                match wx {
+                    Some(wx) if self.rate_scale > 0.0 => {
+                        let u = wx / self.rate_scale;
+                        r / (1.0 + u * u)
+                    }
+                    _ => r,
+                }
             }
             _ => 0.0,
         };
@@ -472,6 +538,44 @@ mod tests {
         let b = 0.5;
         let e = run(b, 0.0, 1.0) - b / G * (1.0 + fz_turn / G);
         assert!(e.abs() < 1e-6, "{e}");
+    }
+
+    /// A slalom on the level whose pitch gyro reads `m wx` of the roll rate
+    /// (module docs, "The roll rate in the pitch gyro"): ungated, the
+    /// elevation follows `m phi` (amplitude `m A`, `omega T >> 1`); gated,
+    /// the rate error is at most `|m| w_0/2` and, `wx` alternating, its
+    /// integral over any stretch is at most a half period's.
+    #[test]
+    fn the_gate_keeps_the_roll_rate_out_of_the_elevation() {
+        let (m, amp, om, t_c, w0, dt) = (0.04, 0.6, 2.0, 10.0, 0.1, 0.001);
+        let run = |gate: f64| {
+            let mut f = GradeFilter::new(t_c, true).with_rate_scale(gate);
+            let mut worst: f64 = 0.0;
+            for k in 0..30_000 {
+                let t = k as f64 * dt;
+                let (phi, wx) = (amp * sin(om * t), amp * om * cos(om * t));
+                let c = CleanSample {
+                    dt,
+                    acc: Some(Body {
+                        x: 0.0,
+                        y: 0.0,
+                        z: -G,
+                    }),
+                    speed: Some(10.0),
+                    ..Default::default()
+                };
+                let s = f.update_gated(&c, Some(wx), Some(m * wx), Some(0.0), phi);
+                worst = worst.max(s.abs());
+            }
+            worst
+        };
+        let open = run(0.0);
+        assert!(open > 0.8 * m * amp, "{open}");
+        let bound = core::f64::consts::PI / om * m * w0 / 2.0;
+        let gated = run(w0);
+        assert!(gated < bound, "{gated} vs {bound}");
+        // ...and the HF is scaled, not cut: some of it passes.
+        assert!(gated > 0.05 * bound, "{gated}");
     }
 
     #[test]

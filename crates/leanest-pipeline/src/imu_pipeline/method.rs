@@ -167,6 +167,9 @@ pub struct EstimatorOptions {
     /// Share of the level window's accelerometer offset taken as a tilt
     /// ([`leanest_core::roll::BlendConfig::grade_tilt_share`]).
     pub grade_tilt_share: f64,
+    /// Roll rate at which the elevation filter's gyro part is halved, rad/s
+    /// ([`leanest_core::roll::BlendConfig::grade_rate_scale`]).
+    pub grade_rate_scale: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -180,6 +183,7 @@ impl Default for EstimatorOptions {
             gyro_delay: 0.0,
             grade_time: BlendConfig::default().grade_time,
             grade_tilt_share: BlendConfig::default().grade_tilt_share,
+            grade_rate_scale: BlendConfig::default().grade_rate_scale,
         }
     }
 }
@@ -298,6 +302,7 @@ impl EstimatorOptions {
             (ImuMethod::Blend, Some(b)) => Box::new(BlendedRoll::new(BlendConfig {
                 grade_time: self.grade_time,
                 grade_offset: b,
+                grade_rate_scale: self.grade_rate_scale,
                 ..self.blend_config(zero)
             })),
             _ => self.build(zero),
