@@ -69,7 +69,7 @@ pub fn imu_options(
         // The pitch term needs a level window measured before the ride
         // (`estimate imu --grade-time`); a stream has none, so it is off.
         grade_time: 0.0,
-        grade_tilt_share: ImuOptions::default().grade_tilt_share,
+        ..ImuOptions::default()
     };
     opts.validate().or_else(|e| match e {
         ImuOptionsError::Cutoff(fc) => fail(format!(

@@ -320,7 +320,10 @@ fn rear_cornering_zero_turns_the_side_slip_term_off() {
         &d.join("off.csv"),
         &["--method", "levant", "--rear-cornering", "0"],
     );
-    let (bon, boff) = (on.column("bank").expect("b"), off.column("bank").expect("b"));
+    let (bon, boff) = (
+        on.column("bank").expect("b"),
+        off.column("bank").expect("b"),
+    );
     let rms = |b: &[f64]| mean_valid(&on, &off, |k| (b[k] - truth[k]).powi(2)).sqrt();
     let (e_on, e_off) = (rms(bon), rms(boff));
     eprintln!("bank RMSE {e_on:.5} rad with the term, {e_off:.5} without");

@@ -138,7 +138,13 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
             pts.push([p[0] + err(&ex, i), p[1] + err(&ey, i)]);
             k.push(kk);
         }
-        let chosen = fit_for_fixes(FitMethod::smooth(), &pts, &t, false);
+        // Cross-validation asked for: the pipeline's gate keeps it at 1 Hz
+        // and drops it for fixes closer than the independent interval.
+        let asked = SmoothConfig {
+            lambda_from_fixes: true,
+            ..SmoothConfig::default()
+        };
+        let chosen = fit_for_fixes(FitMethod::Smooth(asked), &pts, &t, false);
         let FitMethod::Smooth(c) = chosen else {
             panic!("not a smoothing fit")
         };
@@ -219,6 +225,12 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
         panic!("not a smoothing fit")
     };
     assert!(!ten_hz.lambda_from_fixes);
+    for row in &gcv_rows[..2] {
+        let FitMethod::Smooth(one_hz) = row.3 else {
+            panic!("not a smoothing fit")
+        };
+        assert!(one_hz.lambda_from_fixes);
+    }
 }
 
 /// With the receiver's Doppler course the position fit only sets the

@@ -59,7 +59,7 @@ pub const LOWEST: f64 = 1.0 / 256.0;
 /// wavenumber `(λ σ² Δs)^(-1/6)` 6.3 times lower than the prior's.
 pub const HIGHEST: f64 = 65536.0;
 /// Golden-section steps inside the grid's best two cells (0.618^12 of
-/// two octaves: 0.013 of an octave).
+/// two octaves: 0.006 of an octave).
 const GOLDEN_STEPS: usize = 12;
 /// A criterion whose range over the grid is below this share of its
 /// least is flat.
@@ -150,6 +150,9 @@ fn accumulate(nm: &mut Banded, g: &mut [f64], (r, e, m): &Row, f: f64) {
 /// `v` (fixes at stations `s`), kept within [`LOWEST`] .. [`HIGHEST`] times
 /// `prior`; `None` when the criterion is degenerate (module docs).
 pub(super) fn best_factor(prob: &Problem<'_>, v: &[f64], s: &[f64], prior: f64) -> Option<f64> {
+    if !(prob.cfg.lambda > 0.0 && prior > 0.0) {
+        return None;
+    }
     let lin = Linear::new(prob, v, s);
     let base = (prior / prob.cfg.lambda).log2();
     let (lo, hi) = (base + LOWEST.log2(), base + HIGHEST.log2());
@@ -165,7 +168,9 @@ pub(super) fn best_factor(prob: &Problem<'_>, v: &[f64], s: &[f64], prior: f64) 
         .enumerate()
         .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
     let worst = grid.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    if worst - bv <= FLAT * bv || bx <= lo + 0.5 {
+    // A minimum at the least smoothing that has a score (the grid drops
+    // points with under one degree of freedom left) is interpolation's.
+    if worst - bv <= FLAT * bv || best == 0 {
         return None;
     }
     // Golden section on [best - 1, best + 1] (clamped to the grid).
