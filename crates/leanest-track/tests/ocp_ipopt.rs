@@ -144,7 +144,20 @@ fn ipopt_confirms_our_minimum_on_the_corner() {
         // IPOPT's default barrier start (0.1) pushes the iterate off the
         // solution it starts at (into a neighbouring minimum 0.8 % lower,
         // 1.1 deg of roll away): a start at a solution needs a small one.
-        &["--starts", "rust", "--max-iter", "200", "--mu-init", "1e-9"],
+        // So does its bound push (default 1e-2 on every penalty slack):
+        // along the arc the rider holds the power on the no-pedalling cap,
+        // 1e-6 past it, and a slack pushed 1e-2 into the interior leaves
+        // for a neighbouring minimum 4e-4 lower, 0.16 deg of roll away.
+        &[
+            "--starts",
+            "rust",
+            "--max-iter",
+            "200",
+            "--mu-init",
+            "1e-9",
+            "--bound-push",
+            "1e-10",
+        ],
     )
     .expect("script");
     let rows = compare(&d, &out.problems[0]);

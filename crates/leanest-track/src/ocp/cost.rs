@@ -41,6 +41,9 @@ pub struct Quadratic {
     pub g: SVector<f64, NZ>,
     /// Gauss-Newton Hessian.
     pub h: SMatrix<f64, NZ, NZ>,
+    /// Which penalties are on (bit i for the i-th of the five, in the
+    /// order of the module docs' formula).
+    pub active: u8,
 }
 
 impl Quadratic {
@@ -49,6 +52,7 @@ impl Quadratic {
             cost: 0.0,
             g: SVector::zeros(),
             h: SMatrix::zeros(),
+            active: 0,
         }
     }
     /// Add the residual `r` with gradient `j`, whose nonzeros are among
@@ -67,15 +71,6 @@ impl Quadratic {
                 }
             }
         }
-    }
-}
-
-/// `(z)+` with its derivative's switch.
-fn plus(z: f64) -> (f64, f64) {
-    if z > 0.0 {
-        (z, 1.0)
-    } else {
-        (0.0, 0.0)
     }
 }
 
@@ -108,6 +103,28 @@ pub fn stage_cost_sc(
     stage_sc(x, u, road, v_ref, h, p, false, sc).cost
 }
 
+/// [`stage_sc`] with each penalty's piece given: bit i of `pieces` on
+/// means the i-th penalty is the quadratic `rho h z^2` whatever the sign
+/// of z, off means zero ([`Quadratic::active`] of a base point). `(z)+^2`
+/// is only C1 at `z = 0`, and a finite difference of its gradient that
+/// crosses the kink mixes the two pieces' Hessians; with the pieces of the
+/// base point held, it is the Hessian of the piece the base point lies
+/// in (which, for `z != 0`, is the exact Hessian there).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn stage_pieces_sc(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    sc: (f64, f64),
+    pieces: u8,
+) -> Quadratic {
+    stage_impl(x, u, road, v_ref, h, p, true, sc, Some(pieces))
+}
+
 /// [`stage`] with `sc = (sin, cos)` of `x`'s heading known. Always inlined,
 /// so each caller's constant `with_model` prunes the model it does not use.
 #[inline(always)]
@@ -121,6 +138,24 @@ pub fn stage_sc(
     p: &Params,
     with_model: bool,
     sc: (f64, f64),
+) -> Quadratic {
+    stage_impl(x, u, road, v_ref, h, p, with_model, sc, None)
+}
+
+/// [`stage_sc`], with the penalties' pieces held when `pieces` is given
+/// ([`stage_pieces_sc`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stage_impl(
+    x: &State,
+    u: &Control,
+    road: &Road,
+    v_ref: f64,
+    h: f64,
+    p: &Params,
+    with_model: bool,
+    sc: (f64, f64),
+    pieces: Option<u8>,
 ) -> Quadratic {
     let w = &p.weights;
     let mut q = Quadratic::new();
@@ -156,9 +191,23 @@ pub fn stage_sc(
         q.add(sq * c, &(dsq * c), &SQ, with_model);
     }
     let pen = (w.penalty * h).sqrt();
+    // `(z)+` of the `bit`-th penalty, or its held piece.
+    let mut active = 0u8;
+    let mut piece = |bit: u8, z: f64| {
+        let on = match pieces {
+            Some(m) => m & (1 << bit) != 0,
+            None => z > 0.0,
+        };
+        if on {
+            active |= 1 << bit;
+            (z, 1.0)
+        } else {
+            (0.0, 0.0)
+        }
+    };
     // Bounds |delta_n| <= 1 and |W_n| <= 1.
-    for i in [DELTA, POWER] {
-        let (z, on) = plus(x[i].abs() - 1.0);
+    for (bit, i) in [(0, DELTA), (1, POWER)] {
+        let (z, on) = piece(bit, x[i].abs() - 1.0);
         if on == 0.0 {
             continue;
         }
@@ -168,7 +217,7 @@ pub fn stage_sc(
     }
     // No pedalling above the roll limit: W_n <= cap(phi).
     let (cap, dcap) = power_cap(x[PHI], p);
-    let (z, on) = plus(x[POWER] - cap);
+    let (z, on) = piece(2, x[POWER] - cap);
     if on > 0.0 {
         let mut j = SVector::<f64, NZ>::zeros();
         j[POWER] = pen * on;
@@ -177,7 +226,7 @@ pub fn stage_sc(
     }
     // |ay| <= ay_max, ay = v^2 delta_n delta_max / L.
     let ay = acc_lat(x, p);
-    let (z, on) = plus(ay.abs() / p.acc_lat_max - 1.0);
+    let (z, on) = piece(3, ay.abs() / p.acc_lat_max - 1.0);
     if on > 0.0 {
         let mut j = SVector::<f64, NZ>::zeros();
         let c = pen * on * ay.signum() / p.acc_lat_max;
@@ -187,7 +236,7 @@ pub fn stage_sc(
     }
     // |ax| <= ax_max.
     let ax = acc_long(x, road, p);
-    let (z, on) = plus(ax.abs() / p.acc_long_max - 1.0);
+    let (z, on) = piece(4, ax.abs() / p.acc_long_max - 1.0);
     if on > 0.0 {
         let mut j = SVector::<f64, NZ>::zeros();
         let c = pen * on * ax.signum() / p.acc_long_max;
@@ -196,6 +245,7 @@ pub fn stage_sc(
         j[POWER] = c * ddw / (p.mass * x[V]);
         q.add(pen * z, &j, &[V, POWER], with_model);
     }
+    q.active = active;
     q
 }
 
@@ -211,4 +261,75 @@ pub fn terminal(x: &State, p: &Params) -> (f64, SVector<f64, NX>, SMatrix<f64, N
         h[(i, i)] = 2.0 * wt;
     }
     (cost, g, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The forward difference of the stage gradient in `W_n`, with the
+    /// penalties' pieces held at the base point's or not.
+    fn fd_ww(w: f64, held: bool) -> (f64, f64) {
+        let p = Params::default();
+        let road = Road::new(0.0, 0.0);
+        let mut x = State::zeros();
+        x[V] = 10.0;
+        x[POWER] = w;
+        let u = Control::zeros();
+        let sc = (0.0, 1.0);
+        let base = stage_sc(&x, &u, &road, 10.0, 0.5, &p, true, sc);
+        let mut xe = x;
+        xe[POWER] += f64::EPSILON.sqrt() * (1.0 + w.abs());
+        let de = xe[POWER] - w;
+        let ge = if held {
+            stage_pieces_sc(&xe, &u, &road, 10.0, 0.5, &p, sc, base.active)
+        } else {
+            stage_sc(&xe, &u, &road, 10.0, 0.5, &p, true, sc)
+        };
+        ((ge.g[POWER] - base.g[POWER]) / de, base.h[(POWER, POWER)])
+    }
+
+    /// At `W_n = 1 -+ 1e-10` the bound `W_n <= 1` and the cap (upright:
+    /// `W_n <= 1`) are `1e-10` from their kink, and `W_n` enters the stage
+    /// cost through them only (`|ax|` is 1.4 m/s^2, under its bound). Both
+    /// penalties are linear in `W_n`, so each piece's exact Hessian is its
+    /// Gauss-Newton one: `2 rho h` per penalty on, 0 off. The difference
+    /// that holds the pieces is that (to rounding); the one that does not
+    /// crosses the kink from the off side and picks up nearly `4 rho h`.
+    #[test]
+    fn held_pieces_give_one_pieces_hessian() {
+        let rho_h = Params::default().weights.penalty * 0.5;
+        let (off_held, off_gn) = fd_ww(1.0 - 1e-10, true);
+        assert_eq!(off_gn, 0.0);
+        assert!(off_held.abs() < 1e-6 * rho_h, "{off_held}");
+        let (off_free, _) = fd_ww(1.0 - 1e-10, false);
+        assert!(off_free > 3.9 * rho_h, "{off_free}");
+        let (on_held, on_gn) = fd_ww(1.0 + 1e-10, true);
+        assert!((on_gn - 4.0 * rho_h).abs() < 1e-9 * rho_h, "{on_gn}");
+        assert!((on_held - on_gn).abs() < 1e-6 * rho_h, "{on_held} {on_gn}");
+    }
+
+    /// A held-on piece continues the quadratic past its kink, a held-off
+    /// one is zero past it; without holding, the pieces follow the sign.
+    #[test]
+    fn held_pieces_continue_past_the_kink() {
+        let p = Params::default();
+        let road = Road::new(0.0, 0.0);
+        let mut x = State::zeros();
+        // Slow enough for |ay| = v^2 delta_n delta_max / L under its bound.
+        x[V] = 3.0;
+        x[DELTA] = 0.999;
+        let u = Control::zeros();
+        let sc = (0.0, 1.0);
+        let free = stage_sc(&x, &u, &road, 3.0, 0.5, &p, true, sc);
+        assert_eq!(free.active, 0);
+        let on = stage_pieces_sc(&x, &u, &road, 3.0, 0.5, &p, sc, 1);
+        let rho_h = p.weights.penalty * 0.5;
+        assert!((on.cost - free.cost - rho_h * 1e-6).abs() < 1e-12 * rho_h);
+        x[DELTA] = 1.001;
+        let past = stage_sc(&x, &u, &road, 3.0, 0.5, &p, true, sc);
+        assert_eq!(past.active & 1, 1);
+        let off = stage_pieces_sc(&x, &u, &road, 3.0, 0.5, &p, sc, 0);
+        assert!((past.cost - off.cost - rho_h * 1e-6).abs() < 1e-12 * rho_h);
+    }
 }

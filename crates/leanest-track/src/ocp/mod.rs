@@ -37,6 +37,7 @@ pub mod pipeline;
 pub mod problem;
 pub mod riccati;
 pub mod rider;
+mod saddle;
 pub mod segments;
 pub mod solution;
 pub mod solver;

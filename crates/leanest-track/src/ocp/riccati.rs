@@ -51,7 +51,7 @@ use std::ops::AddAssign;
 
 use nalgebra::{SMatrix, SVector};
 
-use super::cost::{stage_sc, terminal, Quadratic, NZ};
+use super::cost::{stage_pieces_sc, stage_sc, terminal, Quadratic, NZ};
 use super::integrate::{step_jac_sc, Interval};
 use super::model::{Control, JacU, JacX, State, ALPHA, NU, NX};
 use super::params::Params;
@@ -88,9 +88,17 @@ pub enum Hessian {
     Exact,
 }
 
-/// Why a sweep failed.
+/// Why a sweep failed: the stage whose `Quu` (with the damping) was not
+/// positive definite, or whose cost-to-go was not finite.
 #[derive(Debug, Clone, Copy)]
-pub struct Indefinite;
+pub struct Indefinite {
+    /// The stage k.
+    pub stage: usize,
+    /// Its `Quu` without the damping mu.
+    pub quu: SMatrix<f64, NU, NU>,
+    /// Its gradient `qu`.
+    pub qu: SVector<f64, NU>,
+}
 
 /// Cholesky factor `L L^T` of a symmetric 2 x 2 matrix (the controls'
 /// `Quu`), written out: nalgebra's general factorisation and triangular
@@ -141,6 +149,10 @@ impl Chol2 {
 
 /// The exact gradient `G(z) = g_k(z) + [A_k B_k]^T(z) lambda` of `l_k +
 /// lambda^T F_k` at `z = (x, u)`, with the stage's cost model and Jacobians.
+///
+/// With `pieces` the penalties stay on the pieces of the base point
+/// ([`stage_pieces_sc`]), so that a difference of two gradients is the
+/// Hessian of one smooth piece.
 fn lagrangian_gradient(
     x: &State,
     u: &Control,
@@ -148,10 +160,14 @@ fn lagrangian_gradient(
     v_ref: f64,
     lambda: &SVector<f64, NX>,
     p: &Params,
+    pieces: Option<u8>,
 ) -> (SVector<f64, NZ>, Quadratic, JacX, JacU) {
     let sc = x[ALPHA].sin_cos();
     let (_, a, b) = step_jac_sc(x, u, iv, p, sc);
-    let q = stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc);
+    let q = match pieces {
+        Some(m) => stage_pieces_sc(x, u, &iv.start, v_ref, iv.h, p, sc, m),
+        None => stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc),
+    };
     let mut g = q.g;
     g.fixed_rows_mut::<NX>(0).add_assign(a.transpose() * lambda);
     g.fixed_rows_mut::<NU>(NX)
@@ -181,7 +197,7 @@ pub fn sweep(
         let iv = &ivs[k];
         // The reference speed of the exact cost the rollouts evaluate.
         let v_ref = speed_ref(track, k, p);
-        let (g0, mut q, a, b) = lagrangian_gradient(&xs[k], &us[k], iv, v_ref, &pv, p);
+        let (g0, mut q, a, b) = lagrangian_gradient(&xs[k], &us[k], iv, v_ref, &pv, p, None);
         if hessian == Hessian::Exact {
             let mut hz = SMatrix::<f64, NZ, NZ>::zeros();
             for i in 0..NZ {
@@ -191,7 +207,7 @@ pub fn sweep(
                 *zi += f64::EPSILON.sqrt() * (1.0 + z0.abs());
                 // The step as represented, (z + e) - z.
                 let de = *zi - z0;
-                let (ge, ..) = lagrangian_gradient(&xe, &ue, iv, v_ref, &pv, p);
+                let (ge, ..) = lagrangian_gradient(&xe, &ue, iv, v_ref, &pv, p, Some(q.active));
                 hz.set_column(i, &((ge - g0) / de));
             }
             q.h = (hz + hz.transpose()) * 0.5;
@@ -213,7 +229,11 @@ pub fn sweep(
         let qx = gx + a.transpose() * pv;
         let qu = gu + b.transpose() * pv;
         gradient = gradient.max(qu.amax());
-        let chol = Chol2::new(&quu).ok_or(Indefinite)?;
+        let chol = Chol2::new(&quu).ok_or(Indefinite {
+            stage: k,
+            quu: quu0,
+            qu,
+        })?;
         let ff = -chol.solve(&qu);
         let fb = -chol.solve(&qux);
         let quu_ff = quu0 * ff;
@@ -227,7 +247,11 @@ pub fn sweep(
         pv = qx + fb.transpose() * (quu_ff + qu) + qux.transpose() * ff;
         pm = pn;
         if !pm.iter().all(|v| v.is_finite()) {
-            return Err(Indefinite);
+            return Err(Indefinite {
+                stage: k,
+                quu: quu0,
+                qu,
+            });
         }
         gains[k] = Gain { ff, fb };
     }

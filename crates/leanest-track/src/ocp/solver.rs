@@ -47,6 +47,7 @@ use super::model::{
 use super::params::Params;
 use super::problem::Track;
 use super::riccati::{sweep, Gain, Hessian};
+use super::saddle::negative_curvature_step;
 use super::solution::{Convergence, Solution};
 use super::{Divergence, OcpError};
 
@@ -148,7 +149,7 @@ pub(super) fn warm_start(track: &Track, p: &Params) -> (Vec<State>, Vec<Control>
 /// rejected without rolling out the rest, with the same outcome as the
 /// full rollout.
 #[allow(clippy::too_many_arguments)]
-fn rollout(
+pub(super) fn rollout(
     track: &Track,
     ivs: &[Interval],
     xs: &[State],
@@ -277,6 +278,24 @@ pub(super) fn solve_stage(
     for it in 1.. {
         let sw = match sweep(track, &ivs, &xs, &us, p, mu, hessian, &mut gains) {
             Ok(s) => s,
+            // Indefinite without (next to) any damping: no minimum here,
+            // and a direction of negative curvature leads down from it.
+            Err(e) if hessian == Hessian::Exact && mu <= 1e-7 => {
+                newton_steps += 1;
+                if newton_steps > p.solver.newton_iterations {
+                    break;
+                }
+                match negative_curvature_step(track, &ivs, &xs, &us, &mut gains, &e, j, p) {
+                    Some((nx, nu, nj)) => {
+                        (xs, us, j) = (nx, nu, nj);
+                        last.cost = j;
+                        last.iterations = it;
+                        progress(it, j);
+                    }
+                    None => mu = 1e-6,
+                }
+                continue;
+            }
             Err(_) => {
                 mu = (mu * 10.0).max(1e-6);
                 if mu > 1e8 {
@@ -391,5 +410,72 @@ mod tests {
         assert!(xs.iter().all(|x| x[N] == 0.0 && x[ALPHA] == 0.0));
         // delta = L k / delta_max on a circle.
         assert!((xs[10][DELTA] - 0.02 * 1.4 / 0.52).abs() < 1e-12);
+    }
+
+    /// The 300 m corner finished with Newton steps: the no-pedalling cap
+    /// is active along the arc (the rider holds `W_n` on `cap(phi)` in
+    /// the cap's band), and the Newton finish of the direct solve reaches
+    /// a point where the exact sweep without damping is positive definite
+    /// at every stage, i.e. the reduced Hessian is (`super::saddle`): a
+    /// certified strict minimum, no higher than the Gauss-Newton stop on
+    /// the same path (Newton steps only lower J). When the penalties'
+    /// Hessians were differenced across their kinks, a spurious negative
+    /// pivot at a cap-riding stage left that finish uncertified, and the
+    /// kept certified answer (3.927) was above the Gauss-Newton one (3.911).
+    #[test]
+    fn the_corner_minimum_on_the_cap_is_certified() {
+        use crate::ocp::compare::corner_300m;
+        use crate::ocp::cost::stage_sc;
+        use crate::ocp::dump::ProblemDump;
+        let t = corner_300m(0.5).expect("track");
+        let mut d = ProblemDump::from_track("corner", &t, &Params::default());
+        d.params.solver.max_iterations = 1000;
+        d.solve().expect("solve");
+        let shipped = d.rust.clone().expect("solved");
+        d.params.solver.newton_tolerance = 1e-10;
+        d.params.solver.newton_iterations = 1000;
+        d.solve().expect("solve");
+        let tight = d.rust.clone().expect("solved");
+        assert!(
+            shipped.converged && tight.converged,
+            "{} {}",
+            shipped.status,
+            tight.status
+        );
+        assert!(
+            tight.cost <= shipped.cost,
+            "{} > {}",
+            tight.cost,
+            shipped.cost
+        );
+        let (xs, us) = tight.solution.expect("solution").vectors();
+        let p = d.params;
+        let ivs: Vec<Interval> = (0..t.intervals()).map(|k| t.interval(k)).collect();
+        let on_cap = (0..t.intervals())
+            .filter(|&k| {
+                let q = stage_sc(
+                    &xs[k],
+                    &us[k],
+                    &ivs[k].start,
+                    speed_ref(&t, k, &p),
+                    0.5,
+                    &p,
+                    false,
+                    xs[k][ALPHA].sin_cos(),
+                );
+                q.active & 4 != 0
+            })
+            .count();
+        assert!(on_cap > 10, "{on_cap} stages on the cap");
+        let mut gains = vec![
+            Gain {
+                ff: Default::default(),
+                fb: Default::default(),
+            };
+            t.intervals()
+        ];
+        let sw = sweep(&t, &ivs, &xs, &us, &p, 0.0, Hessian::Exact, &mut gains)
+            .expect("positive definite");
+        assert!(-(sw.d1 + 0.5 * sw.d2) <= 1e-10 * tight.cost.max(1.0));
     }
 }
