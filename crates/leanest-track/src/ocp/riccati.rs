@@ -38,7 +38,14 @@
 //! gradient `G(z) = g_k(z) + [A_k B_k]^T(z) p_{k+1}` (both of which the
 //! stage already computes), step `sqrt(eps_mach) (1 + |z_i|)`,
 //! symmetrised: its error, of order `1e-8` relative, slows the quadratic
-//! convergence only below that level. It costs nine more Jacobian
+//! convergence only below that level. The penalties `rho h (z)+^2` are
+//! only C1 at `z = 0`, and a solution holds some of them within `1e-6`
+//! of it (the rider's power on the no-pedalling cap): a difference step
+//! that crosses the kink mixes the two pieces' Hessians, which gave
+//! negative pivots where both pieces are positive definite. So the
+//! perturbed gradients keep the base point's pieces
+//! ([`super::cost::stage_pieces_sc`]): `H` is the Hessian of the piece the
+//! point lies in, the exact one while no `z` is exactly 0. It costs nine more Jacobian
 //! evaluations a stage, so the solver takes these steps only to finish
 //! ([`super::solver`]).
 //!

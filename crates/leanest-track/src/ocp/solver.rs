@@ -31,6 +31,10 @@
 //!    (`g` the gradients `qu`, `H` the `Quu`), is the second-order
 //!    estimate of `J - J*`: a test of optimality. Without
 //!    `newton_tolerance` (0) the Gauss-Newton test is the stop.
+//!    Where the undamped exact sweep finds a stage's `Quu` indefinite,
+//!    the reduced Hessian is indefinite and the point no minimum: a step
+//!    along that stage's negative curvature ([`super::saddle`]) leads
+//!    down from it before the Newton steps go on.
 //! 4. **Stop** when the Newton step's predicted decrease falls below
 //!    `newton_tolerance * max(J, 1)` with the Hessian positive definite
 //!    and (next to) unregularised (`mu <= 1e-7`, a shift that changes the
