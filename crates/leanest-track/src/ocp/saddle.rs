@@ -53,7 +53,8 @@ pub(super) fn negative_curvature_step(
     let eig = at.quu.symmetric_eigen();
     let i = eig.eigenvalues.imin();
     let lambda = eig.eigenvalues[i];
-    if !(lambda < 0.0) {
+    // Not negative (or NaN): no direction of negative curvature.
+    if lambda.is_nan() || lambda >= 0.0 {
         return None;
     }
     let mut d: Control = eig.eigenvectors.column(i).into_owned();

@@ -33,7 +33,7 @@
 //!    `newton_tolerance` (0) the Gauss-Newton test is the stop.
 //!    Where the undamped exact sweep finds a stage's `Quu` indefinite,
 //!    the reduced Hessian is indefinite and the point no minimum: a step
-//!    along that stage's negative curvature ([`super::saddle`]) leads
+//!    along that stage's negative curvature (`ocp/saddle.rs`) leads
 //!    down from it before the Newton steps go on.
 //! 4. **Stop** when the Newton step's predicted decrease falls below
 //!    `newton_tolerance * max(J, 1)` with the Hessian positive definite
