@@ -7,13 +7,16 @@
 //! cargo run --release -p leanest-eval --example blend_population -- \
 //!     [--seeds 10] [--families motorcycle-mountain,motorcycle-track] \
 //!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
-//!     [--grade-time SECONDS] [--tilt-share W] [--rate-scale RAD_S] [--blend-speed-only]
+//!     [--grade-time SECONDS] [--tilt-share W] [--rate-scale RAD_S] [--offset-std S]
+//!     [--blend-speed-only]
 //! ```
 //!
-//! `--grade-time` turns on the blend's pitch term (`EstimatorOptions::
-//! grade_time`), `--tilt-share` the share of its level offset taken as the
+//! `--grade-time` sets the blend's pitch term (`EstimatorOptions::
+//! grade_time`; default `estimate imu`'s, 0: off), `--tilt-share` the share of its level offset taken as the
 //! accelerometer's tilt (`grade_tilt_share`), `--rate-scale` the roll rate
-//! gating its gyro part (`grade_rate_scale`); `--blend-speed-only` scores only the blend and the speed
+//! gating its gyro part (`grade_rate_scale`), `--offset-std` the prior
+//! sigma of its offset state around the level value (`grade_offset_std`);
+//! `--blend-speed-only` scores only the blend and the speed
 //! method (the AHRS baselines do not depend on it).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
@@ -60,6 +63,7 @@ struct Args {
     grade_time: f64,
     tilt_share: f64,
     rate_scale: f64,
+    offset_std: f64,
     methods: usize,
 }
 
@@ -74,9 +78,10 @@ fn parse() -> Res<Args> {
         warping: "ideal".into(),
         per_draw: false,
         dump: None,
-        grade_time: 0.0,
+        grade_time: EstimatorOptions::default().grade_time,
         tilt_share: EstimatorOptions::default().grade_tilt_share,
         rate_scale: EstimatorOptions::default().grade_rate_scale,
+        offset_std: EstimatorOptions::default().grade_offset_std,
         methods: METHODS.len(),
     };
     let mut it = std::env::args().skip(1);
@@ -90,6 +95,7 @@ fn parse() -> Res<Args> {
             "--grade-time" => a.grade_time = val()?.parse()?,
             "--tilt-share" => a.tilt_share = val()?.parse()?,
             "--rate-scale" => a.rate_scale = val()?.parse()?,
+            "--offset-std" => a.offset_std = val()?.parse()?,
             "--blend-speed-only" => a.methods = 2,
             "--dump" => {
                 let v = val()?;
@@ -206,6 +212,7 @@ fn main() -> Res<()> {
         grade_time: a.grade_time,
         grade_tilt_share: a.tilt_share,
         grade_rate_scale: a.rate_scale,
+        grade_offset_std: a.offset_std,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {

@@ -154,7 +154,12 @@ impl Default for BlendConfig {
             // (track 0.43 / 1.21-1.23, country 0.55 / 1.43 deg RMSE).
             lean_gain_walk: 0.0005,
             gyro_delay: 0.0,
-            // Off by default: measured on tune (issue 20, `cargo run
+            // Off in the core's default, which has no measured offset
+            // (`grade_offset` 0 takes the accelerometer as exact, which the
+            // first run below shows is wrong on a phone); `estimate imu`
+            // turns it on at 10 s with the offset from the level window
+            // (leanest-pipeline `DEFAULT_GRADE_TIME`, chosen there on tune).
+            // History: measured on tune (issue 20, `cargo run
             // --release -p leanest-eval --example blend_population --
             // --seeds 20 --per-draw`, 2026-12-24), the pitch term takes the
             // mountain family's p95 RMSE / peak from 1.63 / 6.4 to
@@ -185,7 +190,8 @@ impl Default for BlendConfig {
             // `grade_rate_scale` 0.8 takes slalom back to 0.93 / 3.3 and
             // keeps mountain at 0.86 / 3.5, but city's p95 peak goes
             // 2.6 -> 3.2 and slalom's RMSE 0.88 -> 0.93, and track (1.22)
-            // misses 1.0 either way, so it is still off by default.
+            // misses 1.0 either way; on the rule "the default meets more of
+            // issue 20's targets on tune" the gated term wins (pipeline).
             grade_time: 0.0,
             // Tuned: the same runs, grade_time 1 / 2 / 5 low-pass only and
             // 2 / 5 / 10 / 20 / 40 with the gyro HF on mountain; 10 with the
@@ -215,7 +221,7 @@ impl Default for BlendConfig {
             // gate costs it the HF it needs). 0.8: track no worse than the
             // term off (1.23 / 4.4), slalom and mountain fixed. At 0.8,
             // country 0.64 / 2.6, circles 1.12 / 3.4, city 0.44 / 3.2.
-            // Inert while grade_time is 0.
+            // Inert while grade_time is 0 (on in `estimate imu`).
             grade_rate_scale: 0.8,
         }
     }

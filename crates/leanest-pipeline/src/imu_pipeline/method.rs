@@ -159,8 +159,8 @@ pub struct EstimatorOptions {
     /// compensates ([`leanest_core::roll::BlendConfig::gyro_delay`]; 0: none).
     pub gyro_delay: f64,
     /// Time constant of the blend's elevation filter, s
-    /// ([`leanest_core::roll::BlendConfig::grade_time`]; 0: no pitch term).
-    /// The pitch term needs the accelerometer's x offset from a level
+    /// ([`leanest_core::roll::BlendConfig::grade_time`]; 0: no pitch term;
+    /// default [`DEFAULT_GRADE_TIME`]). The pitch term needs the accelerometer's x offset from a level
     /// window, so it is used only when the calibration found or was given
     /// one ([`Self::build_level`]).
     pub grade_time: f64,
@@ -170,6 +170,10 @@ pub struct EstimatorOptions {
     /// Roll rate at which the elevation filter's gyro part is halved, rad/s
     /// ([`leanest_core::roll::BlendConfig::grade_rate_scale`]).
     pub grade_rate_scale: f64,
+    /// Prior sigma of the blend's elevation-offset state around the level
+    /// window's value ([`leanest_core::roll::BlendConfig::grade_offset_std`];
+    /// 0: held at it).
+    pub grade_offset_std: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -181,12 +185,31 @@ impl Default for EstimatorOptions {
             calibration: CalibrationWindow::default(),
             lean_lead: LeanLeadMode::default(),
             gyro_delay: 0.0,
-            grade_time: BlendConfig::default().grade_time,
+            grade_time: DEFAULT_GRADE_TIME,
             grade_tilt_share: BlendConfig::default().grade_tilt_share,
             grade_rate_scale: BlendConfig::default().grade_rate_scale,
+            grade_offset_std: BlendConfig::default().grade_offset_std,
         }
     }
 }
+
+/// The blend's elevation time constant `estimate imu` uses, s: the pitch
+/// term on, with the accelerometer's x offset from the level window
+/// ([`EstimatorOptions::build_level`]; none found: off). The core's
+/// [`BlendConfig`] keeps 0, since it is not given that offset.
+///
+/// Tuned: `leanest bench imu --split tune --draws 20 --grade-time 0`
+/// against the same with `--grade-time 10` (2026-12-25, tune seeds
+/// 1000-1019, machine loaded, 134 s CPU each), blend p95 RMSE / peak, deg,
+/// off -> on: track 1.23 / 4.4 -> 1.22 / 4.2, country 1.00 / 3.4 -> 0.77 /
+/// 2.6, circles 1.43 / 3.7 -> 1.12 / 3.9, slalom 0.88 / 3.2 -> 0.93 / 3.3,
+/// city 0.41 / 2.6 -> 0.41 / 3.2, mountain 1.63 / 6.4 -> 0.86 / 3.5. The
+/// rule: the default is the setting that meets more of issue 20's targets
+/// (p95 RMSE <= 1.0 deg, p95 peak <= 4 deg per motorcycle family) on tune.
+/// On: 9 of 12 (misses track's two and circles' RMSE); off: 7 of 12, and
+/// every target off meets, on meets too. The gyros' part is gated at
+/// `grade_rate_scale` 0.8 rad/s ([`BlendConfig`], tuned there).
+pub const DEFAULT_GRADE_TIME: f64 = 10.0;
 
 /// A baseline fed with the calibrated zero rates removed, as a user of that
 /// filter would do after the same opening straight.
@@ -303,6 +326,7 @@ impl EstimatorOptions {
                 grade_time: self.grade_time,
                 grade_offset: b,
                 grade_rate_scale: self.grade_rate_scale,
+                grade_offset_std: self.grade_offset_std,
                 ..self.blend_config(zero)
             })),
             _ => self.build(zero),

@@ -11,6 +11,7 @@ use leanest_pipeline::imu::{
     OUTPUT_COLUMNS,
 };
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
+use leanest_pipeline::imu_pipeline::DEFAULT_GRADE_TIME;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
@@ -72,10 +73,10 @@ pub struct Args {
     /// pitch term of the roll kinematics (`phi_dot = cos(theta) wx +
     /// sin(theta) wz`, for turns on a grade), with the accelerometer's x
     /// offset taken from the level opening straight or the standstills
-    /// (none found: no pitch term). 0: off (the default); 10 is what the
-    /// tune half chose.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
-    grade_time: f64,
+    /// (none found: no pitch term). 0: off [default: 10, the tune half's
+    /// choice; the blend only].
+    #[arg(long, value_name = "SECONDS")]
+    grade_time: Option<f64>,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -181,7 +182,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         calibration: CalibrationWindow::default(),
         lean_lead: args.lean_lead,
         gyro_delay: args.gyro_delay,
-        grade_time: args.grade_time,
+        grade_time: args.grade_time.unwrap_or(DEFAULT_GRADE_TIME),
         ..ImuOptions::default()
     };
     opts.validate().map_err(|e| match e {
@@ -202,7 +203,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if let Some(w) = &args.calibration {
         opts.calibration = parse_window(w)?;
     }
-    if args.grade_time > 0.0 && !matches!(args.method, ImuMethod::Blend) {
+    // Only when given: the default is on, and the other methods ignore it.
+    if args.grade_time.is_some_and(|t| t > 0.0) && !matches!(args.method, ImuMethod::Blend) {
         ui.warn(&format!(
             "--grade-time is used by the blend only; {} ignores it",
             args.method.name()
@@ -224,8 +226,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .param("calibration", format!("{:?}", opts.calibration))
         .param("lean_lead", format!("{:?}", opts.lean_lead))
         .param("gyro_delay", opts.gyro_delay);
-    // Only when on, so a default run's metadata is what it was.
-    if opts.grade_time > 0.0 {
+    // The blend's only (a speed run's metadata stays what it was).
+    if matches!(args.method, ImuMethod::Blend) {
         meta = meta.param("grade_time", opts.grade_time);
     }
     writer.add_metadata(&meta);
