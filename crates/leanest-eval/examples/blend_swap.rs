@@ -20,6 +20,8 @@
 //! * `x-share`: the roll gyro less its shares of the true pitch and yaw
 //!   rates (a least-squares fit of `meas_x - ref_x - bias_x` on both, with
 //!   a constant): its cross-axis misalignment alone removed.
+//! * `z-scale`: the yaw gyro less its scale error `s_z wz` alone;
+//!   `y-scale+share`: the pitch gyro less `s_y wy + m_yz wz`.
 //! * `gyro=ref`: every gyro the true rate plus its true bias (no scale,
 //!   misalignment, noise or filter delay).
 //! * `acc=ref`: the accelerometers' true specific force.
@@ -143,7 +145,7 @@ fn main() -> Res<()> {
         ..EstimatorOptions::default()
     };
     println!("grade_time {grade_time}; RMSE/peak deg; m_y m_z: pitch and yaw gyros' share of wx; m_xy m_xz: roll gyro's of wy, wz");
-    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share gyro=ref acc=ref speed=ref all=ref");
+    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share z-scale y-scale+share gyro=ref acc=ref speed=ref all=ref");
     let gyros = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45"];
     for name in &fams {
         let fam = family(name).ok_or("no family")?;
@@ -233,6 +235,27 @@ fn main() -> Res<()> {
             for i in 0..wx.len() {
                 xs2.columns[kx][i] -= mxy * wy[i] + mxz * wz[i];
             }
+            // The yaw gyro's scale error alone, and the pitch gyro's scale
+            // and yaw share, removed (least squares on the true rates).
+            let kyr = idx(&ride, "gyro_y")?;
+            let kzr = idx(&ride, "gyro_z")?;
+            let err_of = |km: usize, g: &str| -> Res<Vec<f64>> {
+                let (kr, kb) = (
+                    idx(&ride, &format!("{g}_ref"))?,
+                    idx(&ride, &format!("{g}_bias_ref"))?,
+                );
+                Ok((0..wx.len())
+                    .map(|i| ride.columns[km][i] - ride.columns[kr][i] - ride.columns[kb][i])
+                    .collect())
+            };
+            let (_, sz) = slope2(wy, wz, &err_of(kzr, "gyro_z")?);
+            let (myz, sy) = slope2(wz, wy, &err_of(kyr, "gyro_y")?);
+            let mut zsc = ride.clone();
+            let mut ysc = ride.clone();
+            for i in 0..wx.len() {
+                zsc.columns[kzr][i] -= sz * wz[i];
+                ysc.columns[kyr][i] -= sy * wy[i] + myz * wz[i];
+            }
             let acc = |r: &SimulatedRide| -> Res<SimulatedRide> {
                 let mut a = r.clone();
                 for c in ["acc_x", "acc_y", "acc_z"] {
@@ -252,13 +275,15 @@ fn main() -> Res<()> {
                 yz,
                 xr,
                 xs2,
+                zsc,
+                ysc,
                 gr.clone(),
                 acc(&ride)?,
                 spd(&ride)?,
                 spd(&acc(&gr)?)?,
             ];
             let mut line = format!(
-                "{name} {seed} {:<10} {:+.3} {:+.3} {:+.3} {:+.3} |",
+                "{name} {seed} {:<10} {:+.3} {:+.3} {:+.3} {:+.3} s_z {sz:+.3} s_y {sy:+.3} m_yz {myz:+.3} |",
                 draw.imu.name(),
                 shares[1],
                 shares[2],

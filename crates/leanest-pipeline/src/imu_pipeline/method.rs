@@ -188,6 +188,14 @@ impl Default for EstimatorOptions {
             grade_time: DEFAULT_GRADE_TIME,
             grade_tilt_share: BlendConfig::default().grade_tilt_share,
             grade_rate_scale: BlendConfig::default().grade_rate_scale,
+            // 0 (held at the level value). Tuned: cargo run --release -p
+            // leanest-eval --example blend_population -- --seeds 20
+            // --blend-speed-only --offset-std S (2026-12-25, tune, loaded):
+            // learning it lets it take the roll gyro's share of the yaw rate
+            // (the same rate error, `~ wz`), p95 RMSE / peak 0 -> 0.02:
+            // track 1.22 / 4.2 -> 1.12 / 3.8, circles 1.12 / 3.9 -> 1.06 /
+            // 3.7, country 0.77 -> 0.75, city 0.41 / 3.2 -> 0.44 / 3.3, but
+            // slalom 0.93 -> 1.08 misses its target (0.05: 1.78 / 4.4).
             grade_offset_std: BlendConfig::default().grade_offset_std,
         }
     }
