@@ -16,6 +16,7 @@ pub mod error;
 pub mod handling;
 pub mod ocp;
 pub mod plane;
+pub mod receiver_smoothing;
 pub mod ride;
 pub mod steady;
 pub mod vehicle;

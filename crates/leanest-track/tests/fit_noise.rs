@@ -171,6 +171,12 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
             ..c
         };
         let sp = ClothoidSpline::fit(&pts, FitMethod::Smooth(gcv_cfg)).expect("fit");
+        if sp.lambda_source() == LambdaSource::PriorKept && !c.shorten_by_noise {
+            // Keeping the prior is the plain fit, not shortened by the noise.
+            let plain = ClothoidSpline::fit(&pts, FitMethod::Smooth(c)).expect("fit");
+            assert_eq!(sp.length(), plain.length());
+            assert_eq!(sp.lambda(), c.lambda);
+        }
         let gcv = curvature_rmse(&pts, &k, FitMethod::Smooth(gcv_cfg));
         eprintln!(
             "GCV: lambda x{:.1} ({:?}), rmse {gcv:.5}, iterations {}",
@@ -262,4 +268,23 @@ fn cross_validation_is_for_positions_only() {
         };
     assert_eq!(settings(false), (true, true));
     assert_eq!(settings(true), (false, false));
+    // The gate holds with a stated sigma too (it once sat inside the
+    // `sigma_from_fixes` arm), and at 10 Hz.
+    let stated = SmoothConfig {
+        sigma_from_fixes: false,
+        ..asked
+    };
+    let gated = |t: &[f64], with_courses| match fit_for_fixes(
+        FitMethod::Smooth(stated),
+        &pts,
+        t,
+        with_courses,
+    ) {
+        FitMethod::Smooth(c) => (c.lambda_from_fixes, c.shorten_by_noise),
+        other => panic!("not a smoothing fit: {other:?}"),
+    };
+    assert_eq!(gated(&t, false), (true, true));
+    assert_eq!(gated(&t, true), (false, false));
+    let dense: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+    assert_eq!(gated(&dense, false), (false, false));
 }

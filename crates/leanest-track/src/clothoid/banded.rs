@@ -101,7 +101,10 @@ impl Cholesky {
     /// ```
     ///
     /// taken for `j` from `n - 1` down, `i` from `j + p` down to `j`: every
-    /// `Z_mi` it needs has `|m - i| ≤ p` and `min(m, i) > j`, already known.
+    /// `Z_mi` it needs has `|m - i| ≤ p` and either `min(m, i) > j` (a
+    /// later column, already known) or, for `i = j`, is `Z_mj` with `m > j`,
+    /// which this column's earlier steps (`i` from `j + p` down to `j + 1`)
+    /// have just given.
     pub(crate) fn inverse_band(&self) -> Vec<f64> {
         let Banded { n, p, ref band } = self.0;
         let w = p + 1;

@@ -75,6 +75,10 @@ pub struct SmoothConfig {
     /// even without `lambda_from_fixes`, which always does. The GPS
     /// pipeline turns it off where it turns `lambda_from_fixes` off.
     pub shorten_by_noise: bool,
+    /// Undo a receiver's own position smoothing before the fit, where the
+    /// fixes show one ([`crate::receiver_smoothing`]). Applied by the GPS
+    /// pipeline, to fixes about a second apart.
+    pub undo_receiver_smoothing: bool,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
@@ -113,6 +117,7 @@ impl Default for SmoothConfig {
             // the fixed `sigma` 1.5 and `lambda` 4e3 before: 5.30 / 3.89 /
             // 6.78.
             lambda: 3.2e4,
+            undo_receiver_smoothing: false,
             // Off: tried on tune (`leanest bench gps --split tune --draws
             // 20`, loaded machine; 1 Hz OCP median / p95 deg, prior ->
             // cross-validation): descent 5.22 / 9.22 -> 5.50 / 8.91,
@@ -420,6 +425,17 @@ pub(super) fn smooth(
             iterations += it;
             converged = conv;
         }
+    }
+    if source == LambdaSource::PriorKept && !cfg.shorten_by_noise {
+        // The shortening was for the cross-validated fit; keeping the
+        // prior means the plain fit, at its own length.
+        let plain = SmoothConfig {
+            lambda_from_fixes: false,
+            ..*cfg
+        };
+        let fit = smooth(points, &plain)?;
+        let lambda = fit.lambda();
+        return Ok(fit.with_lambda(lambda, LambdaSource::PriorKept));
     }
     let segments: Vec<Clothoid> = (0..k).map(|j| prob.segment(&v, j)).collect();
     let mut max_gap: f64 = 0.0;

@@ -4,6 +4,7 @@
 //! independent (`INDEPENDENT_FIX_INTERVAL`).
 
 use crate::clothoid::{fix_noise, FitMethod};
+use crate::receiver_smoothing::{self, SmoothingEstimate};
 
 use super::segments::median_interval;
 
@@ -96,16 +97,23 @@ pub fn fit_for_fixes(
             if cfg.min_chord <= 0.0 {
                 cfg.min_chord = STATION_CHORD * independent_share(median_interval(t));
             }
-            // Cross-validation takes the fixes' errors as independent;
-            // closer than the independent interval they are not, and it
-            // would follow their wander (`clothoid::gcv`).
-            if median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL || with_courses {
-                cfg.lambda_from_fixes = false;
-                cfg.shorten_by_noise = false;
-            }
             if let Some(sigma) = fix_noise(points, t, INDEPENDENT_FIX_INTERVAL) {
                 cfg.sigma = sigma.clamp(MIN_SIGMA, MAX_SIGMA);
             }
+            FitMethod::Smooth(cfg)
+        }
+        other => other,
+    };
+    // Cross-validation takes the fixes' errors as independent; closer
+    // than the independent interval they are not, and it would follow
+    // their wander (`clothoid::gcv`). This holds whether or not `sigma`
+    // was read from the fixes.
+    let fit = match fit {
+        FitMethod::Smooth(mut cfg)
+            if median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL || with_courses =>
+        {
+            cfg.lambda_from_fixes = false;
+            cfg.shorten_by_noise = false;
             FitMethod::Smooth(cfg)
         }
         other => other,
@@ -126,3 +134,24 @@ const STATION_CHORD: f64 = 1.5;
 const MIN_SIGMA: f64 = 0.1;
 /// See [`MIN_SIGMA`].
 const MAX_SIGMA: f64 = 20.0;
+
+/// The fixes `points` at times `t` with their receiver's own smoothing
+/// undone ([`receiver_smoothing`]), and what was read: `None` unless the
+/// fit asks for it (`undo_receiver_smoothing`), the fixes are about a
+/// second apart (the tracker the module models is a 1 Hz bike
+/// computer's) and they show a smoothing.
+pub fn undo_receiver_smoothing(
+    fit: FitMethod,
+    points: &[[f64; 2]],
+    t: &[f64],
+) -> Option<(Vec<[f64; 2]>, SmoothingEstimate)> {
+    let FitMethod::Smooth(cfg) = fit else {
+        return None;
+    };
+    if !cfg.undo_receiver_smoothing || median_interval(t) < 0.9 * INDEPENDENT_FIX_INTERVAL {
+        return None;
+    }
+    let e = receiver_smoothing::estimate(points, t)?;
+    e.is_smoothed()
+        .then(|| (receiver_smoothing::invert_points(points, t, e.alpha), e))
+}

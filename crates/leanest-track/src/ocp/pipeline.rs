@@ -16,7 +16,7 @@ use crate::ride::Ride;
 use crate::steady::{pendulum_lean, steady_roll};
 
 use super::fix_fit::gps_speeds;
-pub use super::fix_fit::{fit_for_fixes, per_second};
+pub use super::fix_fit::{fit_for_fixes, per_second, undo_receiver_smoothing};
 use super::segments::split;
 use super::summary::{FallbackReport, SegmentReport, Summary};
 use super::window::solve_windowed_reporting;
@@ -205,9 +205,13 @@ fn run(
     params.validate()?;
     let local = local_track(ride);
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
-    let fit = fit_for_fixes(fit, &local.points, &t, courses.is_some());
+    // A bike computer's own smoothing moves its turns outwards and late;
+    // the fit then sees its raw fixes (`receiver_smoothing`).
+    let unsmoothed = undo_receiver_smoothing(fit, &local.points, &t);
+    let points: &[[f64; 2]] = unsmoothed.as_ref().map_or(&local.points, |u| &u.0);
+    let fit = fit_for_fixes(fit, points, &t, courses.is_some());
 
-    let spline = ClothoidSpline::fit(&local.points, fit)?;
+    let spline = ClothoidSpline::fit(points, fit)?;
     let mut warnings = Vec::new();
     if !spline.converged() {
         warnings.push(format!(
