@@ -189,11 +189,10 @@ impl Gains {
             // The (D-1)-fold integral of white noise of density rq:
             // Q_ij = rq dt^(2n+1-i-j) / ((n-i)! (n-j)! (2n+1-i-j)), n = D - 1.
             let n = D - 1;
-            for i in 0..D {
-                for j in 0..D {
+            for (i, row) in pn.iter_mut().enumerate().take(D) {
+                for (j, x) in row.iter_mut().enumerate().take(D) {
                     let e = 2 * n + 1 - i - j;
-                    pn[i][j] +=
-                        rq * dt.powi(e as i32) / (factorial(n - i) * factorial(n - j) * e as f64);
+                    *x += rq * dt.powi(e as i32) / (factorial(n - i) * factorial(n - j) * e as f64);
                 }
             }
             pn[D][D] += rg * dt;
@@ -236,9 +235,9 @@ impl Gains {
 /// The state transition over `dt`: the path's Taylor series, a still drift.
 fn transition(dt: f64) -> [[f64; N]; N] {
     let mut f = [[0.0; N]; N];
-    for i in 0..D {
-        for j in i..D {
-            f[i][j] = dt.powi((j - i) as i32) / factorial(j - i);
+    for (i, row) in f.iter_mut().enumerate().take(D) {
+        for (j, x) in row.iter_mut().enumerate().take(D).skip(i) {
+            *x = dt.powi((j - i) as i32) / factorial(j - i);
         }
     }
     f[D][D] = 1.0;

@@ -77,7 +77,8 @@ pub struct SmoothConfig {
     pub shorten_by_noise: bool,
     /// Undo a receiver's own position smoothing before the fit, where the
     /// fixes show one ([`crate::receiver_smoothing`]). Applied by the GPS
-    /// pipeline, to fixes about a second apart.
+    /// pipeline, to fixes about a second apart. Off by default: its read
+    /// of the smoothing takes phones for smoothed on tune (module docs).
     pub undo_receiver_smoothing: bool,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
