@@ -8,9 +8,10 @@
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- fc DRAWS METHOD F1 F2 ..
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- grad DRAWS METHOD G1 G2 ..
 //! cargo run --release -p leanest-eval --example car_bank_decompose -- kr DRAWS METHOD K1 K2 ..
+//! cargo run --release -p leanest-eval --example car_bank_decompose -- q DRAWS METHOD Q1 Q2 ..
 //! ```
 //!
-//! `fc` and `grad`: see [`sweep`].
+//! `fc`, `grad` and `kr`: see [`sweep`]; `q`: see [`gradient_fit`].
 //!
 //! Variants (`(v beta)'` is the side slip's share of the roll source's
 //! lateral kinematics `v r - ay = g sin(phi) - (v beta)'`, see
@@ -54,6 +55,55 @@ fn rms_from(t: &[f64], e: impl Iterator<Item = f64>) -> f64 {
     let e: Vec<f64> = e.skip(from).collect();
     let n = e.len().max(1) as f64;
     (e.iter().map(|x| x * x).sum::<f64>() / n).sqrt()
+}
+
+/// `q`: as drawn with [`Tuning::roll_gradient_noise`] at each value (0:
+/// the model's gradient); bank RMSE median / p95 per family, then the
+/// median |learnt - drawn| roll gradient (deg/g) against the model's.
+fn gradient_fit(n: usize, method: CarMethod, qs: &[f64]) {
+    let tu = Tuning::default();
+    for fam in CAR_FAMILIES {
+        let draws = tune_draws(fam, n);
+        let one = |d: &CarDraw| -> Vec<[f64; 2]> {
+            let m = CarParams::preset(d.preset).expect("preset").model();
+            let ride = d.simulate(100.0, &mut |_| ()).expect("sim");
+            let truth = d.config.vehicle.roll_gradient_deg();
+            let get = |c: &str| ride.column(c);
+            qs.iter()
+                .map(|&q| {
+                    let t = Tuning {
+                        roll_gradient_noise: q,
+                        ..tu
+                    };
+                    let tr = run_observer(&get, m, method, t, false).expect("run");
+                    let bank = ride.column("bank_ref").expect("bank_ref");
+                    let e = rms_from(
+                        &tr.t,
+                        tr.bank.iter().zip(bank).map(|(a, b)| (a - b).to_degrees()),
+                    );
+                    if std::env::var("GRAD_DEBUG").is_ok() {
+                        eprintln!(
+                            "{} {} q {q}: drawn {truth:.2} model {:.2} learnt {:.2} bank {e:.3}",
+                            d.family,
+                            d.seed,
+                            m.sprung_mass * m.roll_arm * leanest_core::G
+                                / (m.roll_stiffness - m.sprung_mass * m.roll_arm * leanest_core::G)
+                                * 57.29578,
+                            tr.roll_gradient
+                        );
+                    }
+                    [e, (tr.roll_gradient - truth).abs()]
+                })
+                .collect()
+        };
+        let res = par_map(&draws, one);
+        let bank: Vec<Vec<f64>> = res.iter().map(|r| r.iter().map(|x| x[0]).collect()).collect();
+        println!("{}", sweep_line(fam.name, &bank, |i| format!("q {}", qs[i])));
+        for (i, q) in qs.iter().enumerate() {
+            let g = median(res.iter().map(|r| r[i][1]).collect());
+            println!("  q {q}: median |G - G_drawn| {g:.2} deg/g");
+        }
+    }
 }
 
 /// `(bank rmse, roll rmse, bank mean error)`, deg.
@@ -226,7 +276,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if let Some(what) = args
         .first()
-        .filter(|a| *a == "fc" || *a == "grad" || *a == "kr")
+        .filter(|a| *a == "fc" || *a == "grad" || *a == "kr" || *a == "q")
     {
         let n = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(20);
         let method = args
@@ -237,7 +287,11 @@ fn main() {
             .iter()
             .filter_map(|a| a.parse().ok())
             .collect();
-        sweep(n, method, what, &xs);
+        if what == "q" {
+            gradient_fit(n, method, &xs);
+        } else {
+            sweep(n, method, what, &xs);
+        }
         return;
     }
     let n: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20);

@@ -7,7 +7,7 @@
 //! inclinometers with sliding-mode differentiators, never the circular
 //! `M v'` torque.
 
-use leanest_core::observer::{CarModel, CarObserver, CarSample, Tuning};
+use leanest_core::observer::{roll_gradient, CarColumns, CarModel, CarObserver, Tuning};
 use leanest_io::log::{Log, LogError};
 use leanest_sim::car::{vehicle_from, CarConfigError, CarParams};
 use thiserror::Error;
@@ -33,6 +33,12 @@ pub struct CarOptions {
     /// the vehicle file's tyre (which the bench's drawn cars carry and the
     /// observers must not be told); give a measured value here.
     pub rear_cornering: f64,
+    /// The body's steady roll gradient, deg/g, for the bank estimator:
+    /// `None` learns it from the drive
+    /// ([`leanest_core::observer::roll_gradient`]) from the tuning's prior
+    /// (population-typical by default); `Some(G)` fixes it at `G` (the
+    /// vehicle's own springs: [`CarParams::roll_gradient_deg`]).
+    pub roll_gradient: Option<f64>,
 }
 
 impl Default for CarOptions {
@@ -43,6 +49,7 @@ impl Default for CarOptions {
             vehicle: CarParams::bmw_320i(),
             tuning: Tuning::default(),
             rear_cornering: leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING,
+            roll_gradient: None,
         }
     }
 }
@@ -57,8 +64,26 @@ impl CarOptions {
         }
     }
 
+    /// The observers' tuning: [`Self::tuning`] with a fixed
+    /// [`Self::roll_gradient`] applied.
+    pub fn observer_tuning(&self) -> Tuning {
+        match self.roll_gradient {
+            Some(g) => Tuning {
+                roll_gradient_prior: g,
+                roll_gradient_noise: 0.0,
+                ..self.tuning
+            },
+            None => self.tuning,
+        }
+    }
+
     /// Check the vehicle model (masses, radii and stiffnesses positive).
     pub fn validate(&self) -> Result<(), CarError> {
+        if let Some(g) = self.roll_gradient {
+            if !(g.is_finite() && g > 0.0) {
+                return Err(CarError::RollGradient(g));
+            }
+        }
         if self.model().is_valid() {
             Ok(())
         } else {
@@ -76,6 +101,9 @@ pub enum CarError {
     /// The vehicle parameters are unusable.
     #[error("vehicle parameters are not usable (a mass, radius or stiffness is not positive)")]
     Model,
+    /// A fixed roll gradient that is not a positive number.
+    #[error("roll gradient {0} deg/g is not a positive number")]
+    RollGradient(f64),
     /// A vehicle preset or file that does not give parameters.
     #[error(transparent)]
     Vehicle(#[from] CarConfigError),
@@ -103,6 +131,11 @@ pub struct CarTrace {
     pub fx: Vec<f64>,
     /// 1 valid, 0 held or flagged.
     pub valid: Vec<f64>,
+    /// The body's steady roll gradient the bank estimator used at the
+    /// end, deg/g: learnt from the drive
+    /// ([`leanest_core::observer::roll_gradient`]), or the model's where
+    /// that is off.
+    pub roll_gradient: f64,
 }
 
 /// Names of the columns of a [`CarTrace`], `t` first.
@@ -158,7 +191,7 @@ pub fn estimate(log: &Log, opts: &CarOptions) -> Result<CarEstimate, CarError> {
         }
     }
     let get = |n: &str| log.column(n);
-    let trace = run_observer(&get, model, opts.method, opts.tuning, false)?;
+    let trace = run_observer(&get, model, opts.method, opts.observer_tuning(), false)?;
     Ok(CarEstimate {
         trace,
         torque_substituted,
@@ -209,21 +242,9 @@ pub fn run_observer<'a>(
     if !model.is_valid() {
         return Err(CarError::Model);
     }
-    let need = |n: &'static str| get(n).ok_or(CarError::Missing(n));
-    let t = need("t")?;
-    let w = [
-        need("wheel_speed_fl")?,
-        need("wheel_speed_fr")?,
-        need("wheel_speed_rl")?,
-        need("wheel_speed_rr")?,
-    ];
-    let tq = need("drive_torque")?;
-    let (ax, ay, gx, gz) = (
-        need("acc_x")?,
-        need("acc_y")?,
-        need("gyro_x")?,
-        need("gyro_z")?,
-    );
+    let t = get("t").ok_or(CarError::Missing("t"))?;
+    let cols = CarColumns::from_fn(get).map_err(CarError::Missing)?;
+    let w = cols.wheel_speed;
     let mut obs = CarObserver::new(model, method, tuning);
     if wrong_start {
         let v0 = w
@@ -239,14 +260,7 @@ pub fn run_observer<'a>(
     for k in 0..t.len() {
         let dt = if prev.is_finite() { t[k] - prev } else { 0.0 };
         prev = t[k];
-        let s = CarSample {
-            wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
-            drive_torque: tq[k],
-            acc_x: ax[k],
-            acc_y: ay[k],
-            gyro_x: gx[k],
-            gyro_z: gz[k],
-        };
+        let s = cols.sample(k);
         let e = obs.update(&s, dt);
         out.t.push(t[k]);
         out.slope.push(e.slope);
@@ -257,5 +271,13 @@ pub fn run_observer<'a>(
         out.fx.push(e.fx);
         out.valid.push(if e.valid { 1.0 } else { 0.0 });
     }
+    out.roll_gradient = obs.roll_gradient().map_or_else(
+        || {
+            roll_gradient::gradient_from_compliance(
+                model.sprung_mass * model.roll_arm / model.roll_stiffness,
+            )
+        },
+        |g| g.gradient_deg(),
+    );
     Ok(out)
 }

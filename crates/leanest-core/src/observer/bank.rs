@@ -58,6 +58,15 @@ impl<D: Differentiator> BankEstimator<D> {
         }
     }
 
+    /// Replace the model's roll stiffness `Kr`, N m/rad (a learnt one: see
+    /// [`crate::observer::roll_gradient`]); not finite or not positive:
+    /// kept.
+    pub fn set_roll_stiffness(&mut self, kr: f64) {
+        if kr.is_finite() && kr > 0.0 {
+            self.model.roll_stiffness = kr;
+        }
+    }
+
     /// One step with absolute roll `roll` (rad) and lateral specific force
     /// `acc_y` (m/s^2). Non-finite inputs hold the last estimate.
     pub fn update(&mut self, roll: f64, acc_y: f64, dt: f64) -> BankEstimate {

@@ -21,6 +21,7 @@ use super::differentiator::FirstOrderSmo;
 use super::kalman::{KalmanSlope, KalmanTuning};
 use super::levant3::Levant3;
 use super::model::{CarModel, CarSample};
+use super::roll_gradient::RollGradient;
 use super::roll_source::{AbsoluteRoll, StraightZero};
 use super::slope::{SlopeCascade, SlopeEstimate};
 use super::super_twisting::SuperTwisting;
@@ -69,6 +70,9 @@ impl CarMethod {
     }
 }
 
+/// The sliding-mode cascades' default [`Tuning::slip_stiffness`].
+pub const DEFAULT_SLIP_STIFFNESS: f64 = 22.3;
+
 /// Gains and cut-offs, from the bounds of the signals they differentiate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tuning {
@@ -115,6 +119,16 @@ pub struct Tuning {
     /// is `Fx / (2 f Kx M g)`, the same at `f = 1/2`. So
     /// `v = Re omega / (1 + Fx / (Kx M g))` with `Fx = T_eff / Re`.
     pub slip_stiffness: f64,
+    /// Density `q` of the roll rate the roll-gradient line does not
+    /// explain, (rad/s)^2 s: how far the body's roll gradient learnt from
+    /// the drive ([`crate::observer::roll_gradient`]) may move from the
+    /// model's. 0: the prior below, fixed.
+    pub roll_gradient_noise: f64,
+    /// The bank estimator's prior roll gradient, deg/g, where the fit
+    /// starts (clamped to
+    /// [`GRADIENT_RANGE_DEG`](crate::observer::roll_gradient::GRADIENT_RANGE_DEG));
+    /// not finite: the model's own `Ms h / Kr`.
+    pub roll_gradient_prior: f64,
 }
 
 impl Default for Tuning {
@@ -179,7 +193,17 @@ impl Default for Tuning {
             // 0.190, 0.128 / 0.172. The best sum of medians; a typical
             // passenger-car tyre (CommonRoad's `p_kx1` 22.3), not the
             // drawn car's.
-            slip_stiffness: 22.3,
+            slip_stiffness: DEFAULT_SLIP_STIFFNESS,
+            // The fit's residual density: ten times the phone gyro's white
+            // noise (0.003 rad/s per sample at 100 Hz: 9e-8 (rad/s)^2 s),
+            // for the road's roll unevenness. Tuned: bench car --split tune
+            // --draws 20 (2026-12-25, `car_bank_decompose -- q 20 levant 0
+            // 1e-7 1e-6`): the tune roads have almost no speed change
+            // inside a constant-radius stretch, so the medians are the
+            // same at every q (0.029 / 0.184 / 0.200 hills / banked /
+            // mixed); not chosen by them.
+            roll_gradient_noise: 1e-6,
+            roll_gradient_prior: crate::observer::roll_gradient::TYPICAL_GRADIENT_DEG,
         }
     }
 }
@@ -245,6 +269,7 @@ pub struct CarObserver {
     speed: f64,
     accel: f64,
     slip_stiffness: f64,
+    gradient: Option<RollGradient>,
 }
 
 impl CarObserver {
@@ -304,6 +329,11 @@ impl CarObserver {
             slope: 0.0,
             speed: f64::NAN,
             accel: 0.0,
+            gradient: Some(RollGradient::with_prior(
+                &model,
+                tuning.roll_gradient_prior,
+                tuning.roll_gradient_noise,
+            )),
             slip_stiffness: if sliding && tuning.slip_stiffness.is_finite() {
                 tuning.slip_stiffness.max(0.0)
             } else {
@@ -325,6 +355,12 @@ impl CarObserver {
         }
         self.slope = slope;
         self
+    }
+
+    /// The roll-gradient fit (fixed at its prior where
+    /// [`Tuning::roll_gradient_noise`] is 0).
+    pub fn roll_gradient(&self) -> Option<&RollGradient> {
+        self.gradient.as_ref()
     }
 
     /// The online torque calibration, if this method runs one.
@@ -420,11 +456,28 @@ impl CarObserver {
             }
         }
         let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
+        let mut bank_model = self.model;
+        if let Some(g) = &mut self.gradient {
+            if self.zero.is_done() {
+                let sl = if slope.is_finite() { slope } else { 0.0 };
+                let rate = gx + gz * crate::math::tan(sl);
+                g.update(rate, gz, speed, sl, dt);
+            }
+            let k = g.compliance();
+            bank_model.roll_stiffness = self.model.sprung_mass * self.model.roll_arm / k;
+        }
+        let kr = bank_model.roll_stiffness;
         let bank = match &mut self.inner {
-            Inner::Smo(_, b) => b.update(phi, ay, dt).bank,
-            Inner::St(_, b) | Inner::L3(_, b) => b.update(phi, ay, dt).bank,
+            Inner::Smo(_, b) => {
+                b.set_roll_stiffness(kr);
+                b.update(phi, ay, dt).bank
+            }
+            Inner::St(_, b) | Inner::L3(_, b) => {
+                b.set_roll_stiffness(kr);
+                b.update(phi, ay, dt).bank
+            }
             Inner::Accel(..) | Inner::Kalman(..) => {
-                let b = static_bank(&self.model, phi, ay);
+                let b = static_bank(&bank_model, phi, ay);
                 if b.is_finite() {
                     b
                 } else {

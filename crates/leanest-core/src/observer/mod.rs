@@ -13,6 +13,8 @@
 //! * [`reconverge`]: when a cascade slides again after a wheel fault.
 //! * [`roll_source`]: where the absolute roll the bank estimator needs comes
 //!   from (made explicit: roll-rate gyro HF + lateral kinematics LF).
+//! * [`roll_gradient`]: the body's roll gradient learnt from speed changes
+//!   inside curves, for the bank estimator's roll model.
 //! * [`side_slip`]: the lateral velocity's rate `(v beta)'` of a
 //!   single-track model, which the lateral kinematics would read as roll.
 //! * [`torque_cal`]: the drive torque's gain and offset learnt online
@@ -37,6 +39,7 @@ pub mod kalman;
 pub mod levant3;
 pub mod model;
 pub mod reconverge;
+pub mod roll_gradient;
 pub mod roll_source;
 pub mod side_slip;
 pub mod slope;
@@ -51,11 +54,12 @@ mod tests;
 
 pub use accel::AccelSlope;
 pub use bank::{static_bank, BankEstimate, BankEstimator};
-pub use car::{CarEstimate, CarMethod, CarObserver, Tuning};
+pub use car::{CarEstimate, CarMethod, CarObserver, Tuning, DEFAULT_SLIP_STIFFNESS};
 pub use differentiator::{Derivative, Differentiator, FirstOrderSmo};
 pub use kalman::{KalmanSlope, KalmanTuning};
 pub use levant3::Levant3;
-pub use model::{CarModel, CarSample};
+pub use model::{CarColumns, CarModel, CarSample};
+pub use roll_gradient::RollGradient;
 pub use roll_source::{AbsoluteRoll, StraightZero};
 pub use side_slip::LateralVelocity;
 pub use slope::{SlopeCascade, SlopeEstimate};

@@ -153,3 +153,67 @@ impl Default for CarSample {
         }
     }
 }
+
+/// A car log's sensor columns, borrowed: one [`CarSample`] per row.
+#[derive(Debug, Clone, Copy)]
+pub struct CarColumns<'a> {
+    /// `wheel_speed_fl`, `_fr`, `_rl`, `_rr`, rad/s.
+    pub wheel_speed: [&'a [f64]; 4],
+    /// `drive_torque`, N m.
+    pub drive_torque: &'a [f64],
+    /// `acc_x`, m/s^2.
+    pub acc_x: &'a [f64],
+    /// `acc_y`, m/s^2.
+    pub acc_y: &'a [f64],
+    /// `gyro_x`, rad/s.
+    pub gyro_x: &'a [f64],
+    /// `gyro_z`, rad/s.
+    pub gyro_z: &'a [f64],
+}
+
+impl<'a> CarColumns<'a> {
+    /// The canonical column names, in field order.
+    pub const NAMES: [&'static str; 9] = [
+        "wheel_speed_fl",
+        "wheel_speed_fr",
+        "wheel_speed_rl",
+        "wheel_speed_rr",
+        "drive_torque",
+        "acc_x",
+        "acc_y",
+        "gyro_x",
+        "gyro_z",
+    ];
+
+    /// The columns fetched by name; the first missing one's name as the
+    /// error.
+    pub fn from_fn(
+        get: &dyn Fn(&str) -> Option<&'a [f64]>,
+    ) -> Result<CarColumns<'a>, &'static str> {
+        let mut c: [&'a [f64]; 9] = [&[]; 9];
+        for (slot, name) in c.iter_mut().zip(Self::NAMES) {
+            *slot = get(name).ok_or(name)?;
+        }
+        Ok(CarColumns {
+            wheel_speed: [c[0], c[1], c[2], c[3]],
+            drive_torque: c[4],
+            acc_x: c[5],
+            acc_y: c[6],
+            gyro_x: c[7],
+            gyro_z: c[8],
+        })
+    }
+
+    /// Row `k` (a row past a column's end reads NaN there).
+    pub fn sample(&self, k: usize) -> CarSample {
+        let at = |c: &[f64]| c.get(k).copied().unwrap_or(f64::NAN);
+        CarSample {
+            wheel_speed: self.wheel_speed.map(at),
+            drive_torque: at(self.drive_torque),
+            acc_x: at(self.acc_x),
+            acc_y: at(self.acc_y),
+            gyro_x: at(self.gyro_x),
+            gyro_z: at(self.gyro_z),
+        }
+    }
+}

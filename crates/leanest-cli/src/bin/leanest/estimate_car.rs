@@ -96,6 +96,15 @@ pub struct Args {
     #[arg(long, value_name = "KR", value_parser = non_negative,
           default_value_t = leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING)]
     rear_cornering: f64,
+    /// Fix the body's steady roll gradient the bank estimator takes the
+    /// suspension's roll out with, deg/g, or `vehicle` for the vehicle's
+    /// own springs. By default it is learnt from speed changes inside
+    /// constant-radius curves, from a population-typical 5.5 deg/g.
+    #[arg(long, value_name = "G|vehicle", conflicts_with = "no_roll_gradient_fit")]
+    roll_gradient: Option<String>,
+    /// Do not learn the roll gradient: keep the typical 5.5 deg/g.
+    #[arg(long)]
+    no_roll_gradient_fit: bool,
 }
 
 /// A finite number >= 0.
@@ -142,6 +151,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         tuning.torque_cal = None;
     }
     tuning.slip_stiffness = args.slip_stiffness;
+    if args.no_roll_gradient_fit {
+        tuning.roll_gradient_noise = 0.0;
+    }
+    let roll_gradient = match args.roll_gradient.as_deref() {
+        None => None,
+        Some("vehicle") => Some(vehicle.roll_gradient_deg()),
+        Some(g) => match g.parse::<f64>() {
+            Ok(x) if x.is_finite() && x > 0.0 => Some(x),
+            _ => anyhow::bail!("--roll-gradient '{g}' is neither a positive number (deg/g) nor 'vehicle'"),
+        },
+    };
     let log = match &args.preset {
         Some(name) => {
             let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
@@ -174,6 +194,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         vehicle,
         tuning,
         rear_cornering: args.rear_cornering,
+        roll_gradient,
     };
     // Said before the run, as the library substitutes it (a log without
     // drive_torque but with acc_x).
