@@ -337,3 +337,42 @@ fn rear_cornering_zero_turns_the_side_slip_term_off() {
     assert!(!o.status.success());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn roll_gradient_flags_fix_or_keep_the_bank_estimators_roll_model() {
+    // The named car-banked scenario's BMW has its preset's springs, 7.3
+    // deg/g, so `--roll-gradient vehicle` is its true roll model; a fixed
+    // 3 deg/g reads `(7.3 - 3) deg/g * a_y / g` of suspension roll as bank
+    // in every curve, a larger error. The default starts from the typical
+    // 5.5 deg/g.
+    let d = dir("roll-gradient");
+    let ride = d.join("banked.csv");
+    write_ride("car-banked", &ride);
+    let log = Log::read_path(&ride, &leanest_io::log::ColumnMapping::identity()).expect("read");
+    let truth = log.column("bank_ref").expect("bank_ref");
+    let run = |name: &str, flags: &[&str]| estimate_with(&ride, &d.join(name), flags);
+    let own = run("own.csv", &["--roll-gradient", "vehicle"]);
+    let soft = run("soft.csv", &["--roll-gradient", "3"]);
+    let fixed = run("fixed.csv", &[]);
+    let rms = |a: &Log| {
+        let b = a.column("bank").expect("bank");
+        mean_valid(a, &own, |k| (b[k] - truth[k]).powi(2)).sqrt()
+    };
+    let (e_own, e_soft, e_fixed) = (rms(&own), rms(&soft), rms(&fixed));
+    eprintln!("bank RMSE {e_own:.5} own springs, {e_soft:.5} at 3 deg/g, {e_fixed:.5} at 5.5");
+    assert!(
+        e_own < e_fixed && e_fixed < e_soft,
+        "{e_own} {e_fixed} {e_soft}"
+    );
+    for bad in ["--roll-gradient=-1", "--roll-gradient=stiff"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .args(["--quiet", "estimate", "car"])
+            .arg(&ride)
+            .args(["-o", "/dev/null", bad])
+            .output()
+            .expect("run leanest");
+        assert!(!o.status.success(), "{bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--roll-gradient"));
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

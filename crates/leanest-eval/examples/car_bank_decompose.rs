@@ -97,8 +97,14 @@ fn gradient_fit(n: usize, method: CarMethod, qs: &[f64]) {
                 .collect()
         };
         let res = par_map(&draws, one);
-        let bank: Vec<Vec<f64>> = res.iter().map(|r| r.iter().map(|x| x[0]).collect()).collect();
-        println!("{}", sweep_line(fam.name, &bank, |i| format!("q {}", qs[i])));
+        let bank: Vec<Vec<f64>> = res
+            .iter()
+            .map(|r| r.iter().map(|x| x[0]).collect())
+            .collect();
+        println!(
+            "{}",
+            sweep_line(fam.name, &bank, |i| format!("q {}", qs[i]))
+        );
         for (i, q) in qs.iter().enumerate() {
             let g = median(res.iter().map(|r| r[i][1]).collect());
             println!("  q {q}: median |G - G_drawn| {g:.2} deg/g");

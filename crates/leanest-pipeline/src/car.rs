@@ -257,12 +257,12 @@ pub fn run_observer<'a>(
     }
     let mut out = CarTrace::default();
     let mut prev = f64::NAN;
-    for k in 0..t.len() {
-        let dt = if prev.is_finite() { t[k] - prev } else { 0.0 };
-        prev = t[k];
+    for (k, &tk) in t.iter().enumerate() {
+        let dt = if prev.is_finite() { tk - prev } else { 0.0 };
+        prev = tk;
         let s = cols.sample(k);
         let e = obs.update(&s, dt);
-        out.t.push(t[k]);
+        out.t.push(tk);
         out.slope.push(e.slope);
         out.bank.push(e.bank);
         out.roll.push((e.slope.cos() * e.roll.sin()).asin());

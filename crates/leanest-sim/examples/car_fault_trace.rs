@@ -5,7 +5,9 @@
 //!
 //! `cargo run --release -p leanest-sim --example car_fault_trace -- smo [cal|slip|both|none] [t0 t1 step]`
 
-use leanest_core::observer::{CarMethod, CarObserver, CarSample, TorqueCalTuning, Tuning};
+use leanest_core::observer::{
+    CarColumns, CarMethod, CarObserver, TorqueCalTuning, Tuning, DEFAULT_SLIP_STIFFNESS,
+};
 use leanest_sim::car::{simulate_named, CarParams};
 
 /// The `car_physics` fault tests' faults.
@@ -25,7 +27,7 @@ fn main() {
     let tuning = Tuning {
         torque_cal: matches!(mode, "cal" | "both").then(TorqueCalTuning::default),
         slip_stiffness: if matches!(mode, "slip" | "both") {
-            22.3
+            DEFAULT_SLIP_STIFFNESS
         } else {
             0.0
         },
@@ -33,34 +35,16 @@ fn main() {
     };
     let ride = simulate_named("car-hills", faults, 1, 100.0, &mut |_| {}).expect("ride");
     let col = |n: &str| ride.column(n).expect(n).to_vec();
-    let (t, tq, ax, ay, gx, gz) = (
-        col("t"),
-        col("drive_torque"),
-        col("acc_x"),
-        col("acc_y"),
-        col("gyro_x"),
-        col("gyro_z"),
-    );
+    let t = col("t");
+    let tq = col("drive_torque");
+    let cols = CarColumns::from_fn(&|n| ride.column(n)).expect("car columns");
     let (sref, vref) = (col("slope_ref"), col("speed_ref"));
-    let w = [
-        col("wheel_speed_fl"),
-        col("wheel_speed_fr"),
-        col("wheel_speed_rl"),
-        col("wheel_speed_rr"),
-    ];
     let mut obs = CarObserver::new(CarParams::bmw_320i().model(), method, tuning);
     let mut next = t0;
     println!("t slope ref err valid status v v_ref accel torque a c sa sc");
     for k in 0..t.len() {
         let dt = if k == 0 { 0.0 } else { t[k] - t[k - 1] };
-        let s = CarSample {
-            wheel_speed: [w[0][k], w[1][k], w[2][k], w[3][k]],
-            drive_torque: tq[k],
-            acc_x: ax[k],
-            acc_y: ay[k],
-            gyro_x: gx[k],
-            gyro_z: gz[k],
-        };
+        let s = cols.sample(k);
         let e = obs.update(&s, dt);
         if t[k] + 1e-9 >= next && t[k] <= t1 {
             next += step;

@@ -58,6 +58,7 @@ fn the_roll_gradient_is_learnt_from_speed_changes_in_a_curve() {
     // From the model's own gradient, so the fit has the whole way to go.
     let from_model = Tuning {
         roll_gradient_prior: f64::NAN,
+        roll_gradient_noise: leanest_core::observer::roll_gradient::FIT_NOISE,
         ..Tuning::default()
     };
     let (fit_rmse, g) = run(from_model);

@@ -194,15 +194,17 @@ impl Default for Tuning {
             // passenger-car tyre (CommonRoad's `p_kx1` 22.3), not the
             // drawn car's.
             slip_stiffness: DEFAULT_SLIP_STIFFNESS,
-            // The fit's residual density: ten times the phone gyro's white
-            // noise (0.003 rad/s per sample at 100 Hz: 9e-8 (rad/s)^2 s),
-            // for the road's roll unevenness. Tuned: bench car --split tune
-            // --draws 20 (2026-12-25, `car_bank_decompose -- q 20 levant 0
-            // 1e-7 1e-6`): the tune roads have almost no speed change
-            // inside a constant-radius stretch, so the medians are the
-            // same at every q (0.029 / 0.184 / 0.200 hills / banked /
-            // mixed); not chosen by them.
-            roll_gradient_noise: 1e-6,
+            // Off by default. Tuned: bench car --split tune --draws 20
+            // (2026-12-25): with the fit on at q = 1e-6 (ten times the
+            // phone gyro's white-noise density, 9e-8 (rad/s)^2 s) levant's
+            // bank RMSE median went from 0.133 (fixed at the prior) to
+            // 0.257 on car-banked (kalman 0.378), while super-twisting,
+            // whose chattering slope keeps the slope-rate gate shut, kept
+            // 0.133: the gate lets through stretches whose roll the line
+            // does not explain. Not diagnosed; the sim test
+            // `car_roll_gradient` shows the fit itself on a curve with speed
+            // changes.
+            roll_gradient_noise: 0.0,
             roll_gradient_prior: crate::observer::roll_gradient::TYPICAL_GRADIENT_DEG,
         }
     }

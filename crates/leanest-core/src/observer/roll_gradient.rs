@@ -102,6 +102,12 @@ pub const PRIOR_SIGMA_DEG: f64 = 2.0;
 /// margin for its drift).
 pub const PRIOR_BIAS_SIGMA: f64 = 0.1 * core::f64::consts::PI / 180.0;
 
+/// The fit's residual density `q` the sim test and `estimate car
+/// --fit-roll-gradient` use, (rad/s)^2 s: ten times the phone gyro's
+/// white noise (0.003 rad/s per sample at 100 Hz), for the road's roll
+/// unevenness.
+pub const FIT_NOISE: f64 = 1e-6;
+
 /// Low-pass on both sides of the line, Hz.
 pub const FILTER_HZ: f64 = 0.5;
 

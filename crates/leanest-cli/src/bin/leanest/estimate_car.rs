@@ -98,13 +98,14 @@ pub struct Args {
     rear_cornering: f64,
     /// Fix the body's steady roll gradient the bank estimator takes the
     /// suspension's roll out with, deg/g, or `vehicle` for the vehicle's
-    /// own springs. By default it is learnt from speed changes inside
-    /// constant-radius curves, from a population-typical 5.5 deg/g.
-    #[arg(long, value_name = "G|vehicle", conflicts_with = "no_roll_gradient_fit")]
+    /// own springs. By default a population-typical 5.5 deg/g.
+    #[arg(long, value_name = "G|vehicle", conflicts_with = "fit_roll_gradient")]
     roll_gradient: Option<String>,
-    /// Do not learn the roll gradient: keep the typical 5.5 deg/g.
+    /// Learn the roll gradient from speed changes inside constant-radius
+    /// curves, from the typical 5.5 deg/g (experimental: worse on the
+    /// tune half's banked roads).
     #[arg(long)]
-    no_roll_gradient_fit: bool,
+    fit_roll_gradient: bool,
 }
 
 /// A finite number >= 0.
@@ -151,15 +152,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         tuning.torque_cal = None;
     }
     tuning.slip_stiffness = args.slip_stiffness;
-    if args.no_roll_gradient_fit {
-        tuning.roll_gradient_noise = 0.0;
+    if args.fit_roll_gradient {
+        tuning.roll_gradient_noise = leanest_core::observer::roll_gradient::FIT_NOISE;
     }
     let roll_gradient = match args.roll_gradient.as_deref() {
         None => None,
         Some("vehicle") => Some(vehicle.roll_gradient_deg()),
         Some(g) => match g.parse::<f64>() {
             Ok(x) if x.is_finite() && x > 0.0 => Some(x),
-            _ => anyhow::bail!("--roll-gradient '{g}' is neither a positive number (deg/g) nor 'vehicle'"),
+            _ => anyhow::bail!(
+                "--roll-gradient '{g}' is neither a positive number (deg/g) nor 'vehicle'"
+            ),
         },
     };
     let log = match &args.preset {
