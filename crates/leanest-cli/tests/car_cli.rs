@@ -364,6 +364,35 @@ fn roll_gradient_flags_fix_or_keep_the_bank_estimators_roll_model() {
         e_own < e_fixed && e_fixed < e_soft,
         "{e_own} {e_fixed} {e_soft}"
     );
+    // The output says which roll model and tuning it was made with.
+    let meta = |name: &str| {
+        leanest_io::log::read_metadata(&d.join(name))
+            .expect("readable sidecar")
+            .expect("a sidecar beside the CSV")
+    };
+    let (m_soft, m_fixed) = (meta("soft.csv"), meta("fixed.csv"));
+    // The gradient goes through the model's roll stiffness and back, so it
+    // comes out to rounding.
+    let gradient = |m: &leanest_io::log::Metadata| -> f64 {
+        m.get("leanest.param.roll_gradient_deg_per_g")
+            .expect("the roll gradient in the metadata")
+            .parse()
+            .expect("a number")
+    };
+    let typical = leanest_core::observer::roll_gradient::TYPICAL_GRADIENT_DEG;
+    assert!((gradient(&m_soft) - 3.0).abs() < 1e-9);
+    assert!((gradient(&m_fixed) - typical).abs() < 1e-9);
+    assert_eq!(
+        m_fixed.get("leanest.param.roll_gradient_fit"),
+        Some("false")
+    );
+    assert_eq!(m_fixed.get("leanest.param.torque_cal"), Some("true"));
+    for key in ["slip_stiffness", "rear_cornering", "cal_time", "mass"] {
+        assert!(
+            m_fixed.get(&format!("leanest.param.{key}")).is_some(),
+            "{key}"
+        );
+    }
     for bad in ["--roll-gradient=-1", "--roll-gradient=stiff"] {
         let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
             .args(["--quiet", "estimate", "car"])
