@@ -366,7 +366,7 @@ fn roll_gradient_flags_fix_or_keep_the_bank_estimators_roll_model() {
     );
     // The output says which roll model and tuning it was made with.
     let meta = |name: &str| {
-        leanest_io::log::read_metadata(&d.join(name))
+        leanest_io::log::read_metadata(d.join(name))
             .expect("readable sidecar")
             .expect("a sidecar beside the CSV")
     };
