@@ -181,6 +181,7 @@ def estimate_imu(
     calibration: Union[None, str, Tuple[float, float]] = None,
     lean_lead: Union[str, float] = "auto",
     gyro_delay: float = 0.0,
+    grade_time: float = 10.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: Union[None, PathLike, Mapping[str, str]] = None,
@@ -194,7 +195,11 @@ def estimate_imu(
     and the baselines ``naive``, ``inclinometer``, ``madgwick``, ``mahony``,
     ``fusion``. ``calibration``: ``None`` finds it (standstills, else the
     opening straight, else learnt on-line), ``"none"``, ``"START:END"`` or
-    ``(start, end)`` in log seconds.
+    ``(start, end)`` in log seconds. ``grade_time``: the blend's pitch term's
+    time constant in seconds (as ``estimate imu --grade-time``; 0 turns it
+    off); its accelerometer offset is measured on the calibration window,
+    so it is off where there is none. (:class:`ImuRoll`, a stream, keeps it
+    off.)
 
     Returns the columns ``t, roll, roll_hf, roll_lf, roll_lf_speed,
     roll_lf_gyro, gyro_x_bias, gyro_z_bias, roll_std, valid, saturated,
@@ -220,6 +225,7 @@ def estimate_imu(
             calibration=calibration,
             lean_lead=lean_lead,
             gyro_delay=gyro_delay,
+            grade_time=grade_time,
             preset=preset,
             mount=mount,
             mapping=mapping,

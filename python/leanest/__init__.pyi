@@ -29,6 +29,7 @@ def estimate_imu(
     calibration: Union[None, str, Tuple[float, float]] = None,
     lean_lead: Union[str, float] = "auto",
     gyro_delay: float = 0.0,
+    grade_time: float = 10.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: _Mapping = None,

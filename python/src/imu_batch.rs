@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use leanest::imu::{CalibrationWindow, OUTPUT_COLUMNS};
+use leanest::imu::{CalibrationWindow, ImuMethod, OUTPUT_COLUMNS};
 use leanest::io::log::{Log, Metadata};
 use leanest::io::preset::{self, Mount, PresetOptions};
+use leanest_pipeline::imu_pipeline::DEFAULT_GRADE_TIME;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -94,7 +95,7 @@ pub fn input_log(
 
 /// Batch roll over a log (`leanest estimate imu`).
 #[pyfunction]
-#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, preset=None, mount=None, mapping=None))]
+#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, grade_time=DEFAULT_GRADE_TIME, preset=None, mount=None, mapping=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_imu<'py>(
     py: Python<'py>,
@@ -108,6 +109,7 @@ pub fn estimate_imu<'py>(
     calibration: Option<Bound<'py, PyAny>>,
     lean_lead: Option<Bound<'py, PyAny>>,
     gyro_delay: f64,
+    grade_time: f64,
     preset: Option<&str>,
     mount: Option<&str>,
     mapping: Option<Bound<'py, PyAny>>,
@@ -125,6 +127,15 @@ pub fn estimate_imu<'py>(
             gyro_delay,
         )?;
         opts.calibration = calibration_window(calibration.as_ref())?;
+        // As `leanest estimate imu`: the blend's pitch term on by default, its
+        // accelerometer offset measured on the level window (a stream,
+        // `ImuRoll`, has none and keeps it off).
+        opts.grade_time = grade_time;
+        if opts.validate().is_err() {
+            return fail(format!(
+                "grade_time={grade_time}: give the pitch term's time constant in seconds, 0 to 600 (0: off)"
+            ));
+        }
         let mut report = String::new();
         let (mut log, source) = input_log(
             columns.as_ref(),
@@ -147,6 +158,11 @@ pub fn estimate_imu<'py>(
             .param("calibration", format!("{:?}", opts.calibration))
             .param("lean_lead", format!("{:?}", opts.lean_lead))
             .param("gyro_delay", opts.gyro_delay);
+        let meta = if matches!(opts.method, ImuMethod::Blend) {
+            meta.param("grade_time", opts.grade_time)
+        } else {
+            meta
+        };
         let est = py
             .detach(|| protect(|| Ok(leanest::imu::estimate(&log, &opts)?)))
             .context(|| format!("estimating roll over {source}"))?;

@@ -46,6 +46,18 @@ def test_estimate_imu_options_match_cli(cli, work, moto_csv):
     same_metadata(ours.attrs["metadata"], ref.attrs["metadata"])
 
 
+def test_estimate_imu_pitch_term_off_matches_cli(cli, work, moto_csv):
+    # grade_time=0 is `--grade-time 0`: the blend's pitch term off; the
+    # default (10 s, as the CLI's) is covered by the tests above.
+    out = work / "imu-grade0.parquet"
+    cli("estimate", "imu", moto_csv, "-o", out, "--grade-time", 0)
+    ours = leanest.estimate_imu(moto_csv, grade_time=0.0)
+    ref = read_parquet(out)
+    assert_same_bits(ours, ref)
+    same_metadata(ours.attrs["metadata"], ref.attrs["metadata"])
+    assert ours.attrs["metadata"]["leanest.param.grade_time"] == "0"
+
+
 def test_estimate_imu_preset_matches_cli(cli, work, shared):
     log = shared / "phone" / "2016-08-09-Motorbike-SensorLog.csv"
     out = work / "sensorlog.parquet"

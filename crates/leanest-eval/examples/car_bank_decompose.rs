@@ -57,8 +57,8 @@ fn rms_from(t: &[f64], e: impl Iterator<Item = f64>) -> f64 {
     (e.iter().map(|x| x * x).sum::<f64>() / n).sqrt()
 }
 
-/// `q`: as drawn with [`Tuning::roll_gradient_noise`] at each value (0:
-/// the model's gradient); bank RMSE median / p95 per family, then the
+/// `q`: as drawn with [`Tuning::roll_gradient_noise`] at each value, from
+/// the typical prior (0: fixed at the typical gradient); bank RMSE median / p95 per family, then the
 /// median |learnt - drawn| roll gradient (deg/g) against the model's.
 fn gradient_fit(n: usize, method: CarMethod, qs: &[f64]) {
     let tu = Tuning::default();
@@ -164,6 +164,13 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
             .collect()
     };
     let tu = Tuning::default();
+    // The bank estimator takes the tuning's roll gradient prior (the
+    // population-typical 5.5 deg/g) over the model's springs unless the
+    // prior is NaN: the variants with the drawn car's roll model need that.
+    let own = Tuning {
+        roll_gradient_prior: f64::NAN,
+        ..tu
+    };
     let none = HashMap::new();
     let mut slip = HashMap::new();
     slip.insert("gyro_z", slip_yaw(&col("gyro_z")));
@@ -191,7 +198,7 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
     let out = vec![
         err(&ride, &none, off, method, tu),
         err(&ride, &none, nominal, method, tu),
-        err(&ride, &none, roll_true, method, tu),
+        err(&ride, &none, roll_true, method, own),
         err(&ride, &none, slip_true, method, tu),
         err(&ride, &slip, off, method, tu),
         err(
@@ -202,7 +209,7 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
                 ..roll_true
             },
             method,
-            tu,
+            own,
         ),
         err(
             &ride,
@@ -212,7 +219,7 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
                 ..roll_true
             },
             method,
-            tu,
+            own,
         ),
         err(&ride, &none, nominal, method, fc(0.5)),
         err(&ride, &none, nominal, method, fc(2.0)),
@@ -265,7 +272,12 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
                             roll_stiffness: k * (1.0 + 1.0 / x.to_radians()),
                             ..m
                         };
-                        err(&ride, &none, g, method, tu)[0]
+                        // NaN prior: the model's own Kr (not the typical).
+                        let own = Tuning {
+                            roll_gradient_prior: f64::NAN,
+                            ..tu
+                        };
+                        err(&ride, &none, g, method, own)[0]
                     }
                 })
                 .collect()

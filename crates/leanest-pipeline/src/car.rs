@@ -34,10 +34,13 @@ pub struct CarOptions {
     /// observers must not be told); give a measured value here.
     pub rear_cornering: f64,
     /// The body's steady roll gradient, deg/g, for the bank estimator:
-    /// `None` learns it from the drive
-    /// ([`leanest_core::observer::roll_gradient`]) from the tuning's prior
-    /// (population-typical by default); `Some(G)` fixes it at `G` (the
-    /// vehicle's own springs: [`CarParams::roll_gradient_deg`]).
+    /// `None` takes the tuning's prior (the population-typical
+    /// [`leanest_core::observer::roll_gradient::TYPICAL_GRADIENT_DEG`] by
+    /// default, not the vehicle's springs), learnt further from the drive
+    /// only where `Tuning::roll_gradient_noise` > 0 (off by default);
+    /// `Some(G)` fixes it at `G` (the vehicle's own springs:
+    /// [`CarParams::roll_gradient_deg`]), within
+    /// [`leanest_core::observer::roll_gradient::GRADIENT_RANGE_DEG`].
     pub roll_gradient: Option<f64>,
 }
 
@@ -80,7 +83,10 @@ impl CarOptions {
     /// Check the vehicle model (masses, radii and stiffnesses positive).
     pub fn validate(&self) -> Result<(), CarError> {
         if let Some(g) = self.roll_gradient {
-            if !(g.is_finite() && g > 0.0) {
+            // The estimator clamps its gradient to this range; a value
+            // outside it would silently run at the bound.
+            let (lo, hi) = roll_gradient::GRADIENT_RANGE_DEG;
+            if !(g.is_finite() && (lo..=hi).contains(&g)) {
                 return Err(CarError::RollGradient(g));
             }
         }
@@ -101,8 +107,9 @@ pub enum CarError {
     /// The vehicle parameters are unusable.
     #[error("vehicle parameters are not usable (a mass, radius or stiffness is not positive)")]
     Model,
-    /// A fixed roll gradient that is not a positive number.
-    #[error("roll gradient {0} deg/g is not a positive number")]
+    /// A fixed roll gradient outside the estimator's physical range
+    /// ([`roll_gradient::GRADIENT_RANGE_DEG`]).
+    #[error("roll gradient {0} deg/g is outside {lo}-{hi} deg/g (cars' body roll per g of lateral acceleration)", lo = roll_gradient::GRADIENT_RANGE_DEG.0, hi = roll_gradient::GRADIENT_RANGE_DEG.1)]
     RollGradient(f64),
     /// A vehicle preset or file that does not give parameters.
     #[error(transparent)]
@@ -132,9 +139,9 @@ pub struct CarTrace {
     /// 1 valid, 0 held or flagged.
     pub valid: Vec<f64>,
     /// The body's steady roll gradient the bank estimator used at the
-    /// end, deg/g: learnt from the drive
-    /// ([`leanest_core::observer::roll_gradient`]), or the model's where
-    /// that is off.
+    /// end, deg/g: the fixed or prior value (the population-typical one by
+    /// default), or where the fit is on, the one learnt from the drive
+    /// ([`leanest_core::observer::roll_gradient`]).
     pub roll_gradient: f64,
 }
 

@@ -63,9 +63,13 @@ impl crate::imu_pipeline::EstimatorOptions {
                     .map_err(ImuOptionsError::Config)?;
             }
             ImuMethod::Blend => {
-                self.blend_config(zero)
-                    .validated()
-                    .map_err(ImuOptionsError::Config)?;
+                // `build_level` passes the offset's prior on; check it too.
+                leanest_core::roll::BlendConfig {
+                    grade_offset_std: self.grade_offset_std,
+                    ..self.blend_config(zero)
+                }
+                .validated()
+                .map_err(ImuOptionsError::Config)?;
             }
             _ => {}
         }

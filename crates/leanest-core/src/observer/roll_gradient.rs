@@ -4,7 +4,7 @@
 //! suspension's roll out of the body's absolute roll with the roll model
 //! `Kr rho = -Ms h ay_s` (steady part), so `chi = phi + k ay_s` with the
 //! roll compliance `k = Ms h / Kr` (rad per m/s^2). `k` is the car's steady
-//! roll gradient: with `G` the body roll per g of specific force (rad/g,
+//! roll gradient: with `G` the body roll per g of lateral acceleration `a_lat` (rad/g,
 //! `Kr = Ms g h (1 + 1/G)`), `k = G / (g (1 + G))`. A model's `k` that is
 //! off by `dk` reads `dk ay_s` of suspension roll as bank, 0.5 deg at 0.3 g
 //! for 2 deg/g. The payload and the springs fitted move `G` by that much
@@ -247,6 +247,13 @@ impl RollGradient {
         }
         let lat = speed * yaw_rate + self.slip.update(speed, yaw_rate, dt);
         let kappa = yaw_rate / speed;
+        // Finite but absurd inputs (a 1e300 gyro) overflow here; one such
+        // sample must not poison the filters or the sums for the drive.
+        if !(lat.is_finite() && kappa.is_finite()) {
+            self.open_for = 0.0;
+            self.started = false;
+            return self.compliance();
+        }
         if !self.started {
             self.lat = lat;
             self.rate = roll_rate;
@@ -271,6 +278,11 @@ impl RollGradient {
             self.open_for += dt;
         } else {
             self.open_for = 0.0;
+        }
+        if !(x.is_finite() && dkds.is_finite() && self.rate.is_finite()) {
+            self.open_for = 0.0;
+            self.started = false;
+            return self.compliance();
         }
         if self.open_for >= GATE_HOLD && self.q > 0.0 {
             let w = dt / self.q;

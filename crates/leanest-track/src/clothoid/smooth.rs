@@ -65,14 +65,16 @@ pub struct SmoothConfig {
     pub lambda: f64,
     /// Choose `λ` per fit by generalised cross-validation of the fit's own
     /// linearised smoother ([`super::gcv`]) instead of taking `lambda`,
-    /// after shortening the curve by the noise `sigma`. Both take the
+    /// after shortening the curve by the noise `sigma` (where GCV keeps the
+    /// prior, the fit is redone at the plain length). Both take the
     /// fixes' errors as independent with standard deviation `sigma`: turn
     /// it off for dense fixes with a per-second `sigma` (the GPS pipeline
     /// does below 0.9 s between fixes, and where the ride has the
     /// receiver's Doppler course, whose stations alone come from this fit).
     pub lambda_from_fixes: bool,
     /// Shorten the curve by the noise `sigma` (`shorten_by_the_noise`)
-    /// even without `lambda_from_fixes`, which always does. The GPS
+    /// even without `lambda_from_fixes`, which does but for a fit that
+    /// keeps the prior `lambda` (`PriorKept`). The GPS
     /// pipeline turns it off where it turns `lambda_from_fixes` off.
     pub shorten_by_noise: bool,
     /// Undo a receiver's own position smoothing before the fit, where the

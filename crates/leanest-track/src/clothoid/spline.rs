@@ -50,7 +50,8 @@ pub enum LambdaSource {
     CrossValidation,
     /// Cross-validation was asked for but its criterion was degenerate
     /// (no finite minimum, flat, or a minimum at the least smoothing,
-    /// which correlated fix errors produce): the configured `lambda` kept.
+    /// which correlated fix errors produce): the configured `lambda` kept,
+    /// and the curve fitted at its plain (unshortened) length.
     PriorKept,
 }
 

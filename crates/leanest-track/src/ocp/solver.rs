@@ -294,6 +294,10 @@ pub(super) fn solve_stage(
                         (xs, us, j) = (nx, nu, nj);
                         last.cost = j;
                         last.iterations = it;
+                        // The last sweep's optimality measures belong to
+                        // the point before the step: none is known here.
+                        last.predicted_decrease = f64::INFINITY;
+                        last.kkt_residual = f64::INFINITY;
                         progress(it, j);
                     }
                     None => mu = 1e-6,

@@ -98,7 +98,8 @@ pub struct Args {
     rear_cornering: f64,
     /// Fix the body's steady roll gradient the bank estimator takes the
     /// suspension's roll out with, deg/g, or `vehicle` for the vehicle's
-    /// own springs. By default a population-typical 5.5 deg/g.
+    /// own springs (2-12 deg/g). By default a population-typical 5.5 deg/g,
+    /// not the vehicle's springs.
     #[arg(long, value_name = "G|vehicle", conflicts_with = "fit_roll_gradient")]
     roll_gradient: Option<String>,
     /// Learn the roll gradient from speed changes inside constant-radius
@@ -155,13 +156,22 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if args.fit_roll_gradient {
         tuning.roll_gradient_noise = leanest_core::observer::roll_gradient::FIT_NOISE;
     }
+    let (lo, hi) = leanest_core::observer::roll_gradient::GRADIENT_RANGE_DEG;
     let roll_gradient = match args.roll_gradient.as_deref() {
         None => None,
-        Some("vehicle") => Some(vehicle.roll_gradient_deg()),
+        Some("vehicle") => {
+            let g = vehicle.roll_gradient_deg();
+            if !(lo..=hi).contains(&g) {
+                anyhow::bail!(
+                    "--roll-gradient vehicle: {vehicle_name}'s springs give {g:.2} deg/g, outside the estimator's {lo}-{hi} deg/g"
+                );
+            }
+            Some(g)
+        }
         Some(g) => match g.parse::<f64>() {
-            Ok(x) if x.is_finite() && x > 0.0 => Some(x),
+            Ok(x) if (lo..=hi).contains(&x) => Some(x),
             _ => anyhow::bail!(
-                "--roll-gradient '{g}' is neither a positive number (deg/g) nor 'vehicle'"
+                "--roll-gradient '{g}' is neither a number of deg/g in {lo}-{hi} nor 'vehicle'"
             ),
         },
     };

@@ -260,6 +260,16 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             eprintln!("calibration: {w}");
         }
     }
+    // The pitch term measures its accelerometer offset on a level window;
+    // where the zero rates were learnt on-line there was none and it did
+    // not run, whatever the metadata's grade_time says.
+    let level = summary
+        .window
+        .as_ref()
+        .is_some_and(|w| w.source != CalibrationSource::Online);
+    if matches!(args.method, ImuMethod::Blend) && opts.grade_time > 0.0 && !level && !ui.quiet {
+        eprintln!("  note: no level window to measure the accelerometer's offset on: the blend ran without its pitch term");
+    }
     ui.say(&format!(
         "wrote {} ({} rows of {} read, method {}; {} rows saturated, {} rows without information yet)",
         args.output.display(),
