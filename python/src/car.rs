@@ -385,13 +385,18 @@ pub fn estimate_car<'py>(
             tuning,
             ..CarOptions::default()
         };
-        let meta = Metadata::new()
-            .source(source.clone())
-            .method(m.name())
-            .params_of(&opts.vehicle);
         let est = py
             .detach(|| protect(|| Ok(leanest::car::estimate(&log, &opts)?)))
             .context(|| format!("estimating from {source}"))?;
+        // As `leanest estimate car` writes it.
+        let meta = opts
+            .settings(&est.trace)
+            .into_iter()
+            .fold(
+                Metadata::new().source(source.clone()).method(m.name()),
+                |md, (k, v)| md.param(k, v),
+            )
+            .params_of(&opts.vehicle);
         Ok((est.trace, est.torque_substituted, meta, report))
     })?;
     let a = attrs(py, &meta, &TRACE_COLUMNS)?;

@@ -80,6 +80,24 @@ impl CarOptions {
         }
     }
 
+    /// The settings a caller can change and that are not the vehicle's
+    /// parameters, as `(name, value)` pairs for an output's metadata (the
+    /// CLI's and the Python binding's alike), with the roll gradient the
+    /// run used (`trace.roll_gradient`).
+    pub fn settings(&self, trace: &CarTrace) -> Vec<(&'static str, String)> {
+        vec![
+            ("torque_cal", self.tuning.torque_cal.is_some().to_string()),
+            ("slip_stiffness", self.tuning.slip_stiffness.to_string()),
+            ("rear_cornering", self.rear_cornering.to_string()),
+            (
+                "roll_gradient_fit",
+                (self.tuning.roll_gradient_noise > 0.0).to_string(),
+            ),
+            ("roll_gradient_deg_per_g", trace.roll_gradient.to_string()),
+            ("cal_time", self.tuning.cal_time.to_string()),
+        ]
+    }
+
     /// Check the vehicle model (masses, radii and stiffnesses positive).
     pub fn validate(&self) -> Result<(), CarError> {
         if let Some(g) = self.roll_gradient {

@@ -223,15 +223,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     )?;
     // The settings a flag can change go with the output, so a file says how
     // it was made (the vehicle's own parameters follow as `param.*`).
-    let meta = Metadata::new()
-        .source(args.log.display().to_string())
-        .method(method.name())
-        .param("torque_cal", opts.tuning.torque_cal.is_some())
-        .param("slip_stiffness", opts.tuning.slip_stiffness)
-        .param("rear_cornering", opts.rear_cornering)
-        .param("roll_gradient_fit", opts.tuning.roll_gradient_noise > 0.0)
-        .param("roll_gradient_deg_per_g", trace.roll_gradient)
-        .param("cal_time", opts.tuning.cal_time)
+    let meta = opts
+        .settings(&trace)
+        .into_iter()
+        .fold(
+            Metadata::new()
+                .source(args.log.display().to_string())
+                .method(method.name()),
+            |m, (k, v)| m.param(k, v),
+        )
         .params_of(&opts.vehicle);
     out.write_path_with(&args.output, &meta)
         .with_context(|| format!("writing {}", args.output.display()))?;
