@@ -296,13 +296,6 @@ pub fn run_observer<'a>(
         out.fx.push(e.fx);
         out.valid.push(if e.valid { 1.0 } else { 0.0 });
     }
-    out.roll_gradient = obs.roll_gradient().map_or_else(
-        || {
-            roll_gradient::gradient_from_compliance(
-                model.sprung_mass * model.roll_arm / model.roll_stiffness,
-            )
-        },
-        |g| g.gradient_deg(),
-    );
+    out.roll_gradient = obs.roll_gradient().gradient_deg();
     Ok(out)
 }

@@ -52,7 +52,7 @@ fn the_roll_gradient_is_learnt_from_speed_changes_in_a_curve() {
                 n += 1;
             }
         }
-        let g = obs.roll_gradient().copied();
+        let g = *obs.roll_gradient();
         ((sq / n as f64).sqrt().to_degrees(), g)
     };
     // From the model's own gradient, so the fit has the whole way to go.
@@ -62,12 +62,10 @@ fn the_roll_gradient_is_learnt_from_speed_changes_in_a_curve() {
         ..Tuning::default()
     };
     let (fit_rmse, g) = run(from_model);
-    let g = g.expect("the fit");
     let (fixed_rmse, fixed) = run(Tuning {
         roll_gradient_noise: 0.0,
         ..from_model
     });
-    let fixed = fixed.expect("the fixed gradient");
     assert!((fixed.gradient_deg() - prior).abs() < 1e-9);
     let (est, sigma) = (g.gradient_deg(), g.sigma_deg());
     assert!((g.prior_deg() - prior).abs() < 1e-9);

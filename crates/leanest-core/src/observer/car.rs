@@ -122,7 +122,7 @@ pub struct Tuning {
     /// Density `q` of the roll rate the roll-gradient line does not
     /// explain, (rad/s)^2 s: how far the body's roll gradient learnt from
     /// the drive ([`crate::observer::roll_gradient`]) may move from the
-    /// model's. 0: the prior below, fixed.
+    /// prior below. 0: the prior, fixed.
     pub roll_gradient_noise: f64,
     /// The bank estimator's prior roll gradient, deg/g, where the fit
     /// starts (clamped to
@@ -271,7 +271,7 @@ pub struct CarObserver {
     speed: f64,
     accel: f64,
     slip_stiffness: f64,
-    gradient: Option<RollGradient>,
+    gradient: RollGradient,
 }
 
 impl CarObserver {
@@ -331,11 +331,11 @@ impl CarObserver {
             slope: 0.0,
             speed: f64::NAN,
             accel: 0.0,
-            gradient: Some(RollGradient::with_prior(
+            gradient: RollGradient::with_prior(
                 &model,
                 tuning.roll_gradient_prior,
                 tuning.roll_gradient_noise,
-            )),
+            ),
             slip_stiffness: if sliding && tuning.slip_stiffness.is_finite() {
                 tuning.slip_stiffness.max(0.0)
             } else {
@@ -361,8 +361,8 @@ impl CarObserver {
 
     /// The roll-gradient fit (fixed at its prior where
     /// [`Tuning::roll_gradient_noise`] is 0).
-    pub fn roll_gradient(&self) -> Option<&RollGradient> {
-        self.gradient.as_ref()
+    pub fn roll_gradient(&self) -> &RollGradient {
+        &self.gradient
     }
 
     /// The online torque calibration, if this method runs one.
@@ -458,16 +458,16 @@ impl CarObserver {
             }
         }
         let phi = self.roll.update(gx, gz, ay, speed, slope, dt);
-        let mut bank_model = self.model;
-        if let Some(g) = &mut self.gradient {
-            if self.zero.is_done() {
-                let sl = if slope.is_finite() { slope } else { 0.0 };
-                let rate = gx + gz * crate::math::tan(sl);
-                g.update(rate, gz, speed, sl, dt);
-            }
-            let k = g.compliance();
-            bank_model.roll_stiffness = self.model.sprung_mass * self.model.roll_arm / k;
+        if self.zero.is_done() {
+            let sl = if slope.is_finite() { slope } else { 0.0 };
+            let rate = gx + gz * crate::math::tan(sl);
+            self.gradient.update(rate, gz, speed, sl, dt);
         }
+        let bank_model = CarModel {
+            roll_stiffness: self.model.sprung_mass * self.model.roll_arm
+                / self.gradient.compliance(),
+            ..self.model
+        };
         let kr = bank_model.roll_stiffness;
         let bank = match &mut self.inner {
             Inner::Smo(_, b) => {
