@@ -182,6 +182,7 @@ def estimate_imu(
     lean_lead: Union[str, float] = "auto",
     gyro_delay: float = 0.0,
     grade_time: float = 10.0,
+    ratio_share_std: float = 0.03,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: Union[None, PathLike, Mapping[str, str]] = None,
@@ -199,7 +200,9 @@ def estimate_imu(
     time constant in seconds (as ``estimate imu --grade-time``; 0 turns it
     off); its accelerometer offset is measured on the calibration window,
     so it is off where there is none. (:class:`ImuRoll`, a stream, keeps it
-    off.)
+    off.) ``ratio_share_std``: the prior sigma of the blend's gyro-ratio
+    cross-axis shares, learnt from the ride (as ``estimate imu
+    --ratio-share-std``; 0: not learnt).
 
     Returns the columns ``t, roll, roll_hf, roll_lf, roll_lf_speed,
     roll_lf_gyro, gyro_x_bias, gyro_z_bias, roll_std, valid, saturated,
@@ -226,6 +229,7 @@ def estimate_imu(
             lean_lead=lean_lead,
             gyro_delay=gyro_delay,
             grade_time=grade_time,
+            ratio_share_std=ratio_share_std,
             preset=preset,
             mount=mount,
             mapping=mapping,

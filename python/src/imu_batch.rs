@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use leanest::imu::{CalibrationWindow, ImuMethod, OUTPUT_COLUMNS};
 use leanest::io::log::{Log, Metadata};
 use leanest::io::preset::{self, Mount, PresetOptions};
-use leanest_pipeline::imu_pipeline::DEFAULT_GRADE_TIME;
+use leanest_pipeline::imu_pipeline::{DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -95,7 +95,7 @@ pub fn input_log(
 
 /// Batch roll over a log (`leanest estimate imu`).
 #[pyfunction]
-#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, grade_time=DEFAULT_GRADE_TIME, preset=None, mount=None, mapping=None))]
+#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, grade_time=DEFAULT_GRADE_TIME, ratio_share_std=DEFAULT_RATIO_SHARE_STD, preset=None, mount=None, mapping=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_imu<'py>(
     py: Python<'py>,
@@ -110,6 +110,7 @@ pub fn estimate_imu<'py>(
     lean_lead: Option<Bound<'py, PyAny>>,
     gyro_delay: f64,
     grade_time: f64,
+    ratio_share_std: f64,
     preset: Option<&str>,
     mount: Option<&str>,
     mapping: Option<Bound<'py, PyAny>>,
@@ -136,6 +137,13 @@ pub fn estimate_imu<'py>(
                 "grade_time={grade_time}: give the pitch term's time constant in seconds, 0 to 600 (0: off)"
             ));
         }
+        // As `--ratio-share-std`: the blend's gyro-ratio shares' prior.
+        if !(ratio_share_std.is_finite() && (0.0..=0.1).contains(&ratio_share_std)) {
+            return fail(format!(
+                "ratio_share_std={ratio_share_std}: give the shares' prior sigma, 0 (not learnt) to 0.1"
+            ));
+        }
+        opts.ratio_share_std = ratio_share_std;
         let mut report = String::new();
         let (mut log, source) = input_log(
             columns.as_ref(),
@@ -160,6 +168,7 @@ pub fn estimate_imu<'py>(
             .param("gyro_delay", opts.gyro_delay);
         let meta = if matches!(opts.method, ImuMethod::Blend) {
             meta.param("grade_time", opts.grade_time)
+                .param("ratio_share_std", opts.ratio_share_std)
         } else {
             meta
         };

@@ -1,10 +1,12 @@
 //! Blended estimator: a six-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
-//! **State** `x = [phi, b_x, b_z, tau, kappa, b_e]`: roll, the residual
+//! **State** `x = [phi, b_x, b_z, tau, kappa, b_e, a, c]`: roll, the residual
 //! roll- and yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
 //! rider's lean lead (s), the machine's lean gain over the balance (see the
-//! speed measurement) and the accelerometer's elevation offset (below).
+//! speed measurement), the accelerometer's elevation offset (below) and the
+//! gyro ratio's cross-axis shares (the gyro measurement; constants, learnt
+//! when [`BlendConfig::ratio_share_std`] > 0, else inert and 0).
 //!
 //! **Process.** Exact kinematics (METHODS.md section 0, `R = Rz Rx Ry`:
 //! `cos(theta) wx + sin(theta) wz` eliminates `psi_dot` from the body rates)
@@ -102,6 +104,13 @@
 //!   `theta = 0`), so a braking dive switches the gyro method off for its
 //!   duration while a slowly wrong roll (which the same indicator would also
 //!   see, as a constant) does not.
+//!   The ratio is formed of `(wy - a wz, wz - c wy)`: a tilted gyro reads a
+//!   share `a` of the yaw rate as pitch rate (and `c` of the pitch rate as
+//!   yaw rate), which biases the ratio roll by `a cos^2(phi) - c sin^2(phi)`
+//!   in a steady turn, the same in both turn directions. The row gains
+//!   `h_a ~ cos^2(phi)`, `h_c ~ -sin^2(phi)` (derived in
+//!   [`super::ratio_share`]); the roll gyro's integral and the speed
+//!   measurement (through which neither share enters) pin the roll.
 //! * Straight running (the [`BiasTracker`]'s detector): pseudo-measurements
 //!   `wx = b_x`, `wz = b_z` (every rate averages to zero on a straight), with
 //!   density `sigma_straight^2`. This is what makes `b_z` observable at small
@@ -110,12 +119,13 @@
 //! Both measurements use every gyro through `b_z`; the remaining channels
 //! (`gyro_y`, 45-degree gyros) take their zero rates from the tracker.
 
-pub use super::blend_config::{lowpass_delay, BlendConfig, LEAN_GAIN_MAX};
+pub use super::blend_config::{lowpass_delay, BlendConfig, LEAN_GAIN_MAX, RATIO_SHARE_STD};
 use super::calibration::{BiasTracker, GyroZero};
 use super::grade::{pitch_from_elevation, GradeFilter, MAX_SIN};
 use super::gyro_lf::ratio_roll;
 use super::kalman::Kalman;
 use super::lead::LeadEstimator;
+use super::ratio_share::{self, SHARE_MAX};
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::warping::WarpingFunction;
 use crate::math::{cos, sin, sqrt, tan};
@@ -128,7 +138,7 @@ const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman<6>,
+    kf: Kalman<8>,
     /// Bound on a learnt lead, s (`None`: the lead is fixed).
     lead_max: Option<f64>,
     pitch: FrequencySplit,
@@ -169,7 +179,12 @@ impl BlendedRoll {
         } else {
             0.0
         };
-        let mut kf = Kalman::new([sr, sb, sb, st, sk, se]);
+        let sa = if cfg.ratio_share_std.is_finite() && cfg.ratio_share_std > 0.0 {
+            cfg.ratio_share_std
+        } else {
+            0.0
+        };
+        let mut kf = Kalman::new([sr, sb, sb, st, sk, se, sa, sa]);
         kf.x[3] = lead.tau();
         // The calibrated accelerometer offset (config docs); inert without
         // the pitch term, so the filter stays the five-state one there.
@@ -199,15 +214,21 @@ impl BlendedRoll {
         self.lean_limit
     }
 
-    /// State `[phi, b_x, b_z, tau, kappa, b_e]` (biases relative to the
-    /// calibrated zero).
-    pub fn state(&self) -> [f64; 6] {
+    /// State `[phi, b_x, b_z, tau, kappa, b_e, a, c]` (biases relative to
+    /// the calibrated zero).
+    pub fn state(&self) -> [f64; 8] {
         self.kf.x
     }
 
     /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 6]; 6] {
+    pub fn covariance(&self) -> [[f64; 8]; 8] {
         self.kf.p
+    }
+
+    /// The gyro ratio's cross-axis shares `[a, c]` in use
+    /// ([`super::ratio_share`]; 0 when not learnt).
+    pub fn ratio_shares(&self) -> [f64; 2] {
+        [self.kf.x[6], self.kf.x[7]]
     }
 
     /// The lean gain `kappa` in use (module docs; 0 when not learnt).
@@ -266,12 +287,17 @@ impl BlendedRoll {
         let (rate, k) = match (wx, wz) {
             (Some(wx), Some(wz)) => (
                 Some(ct * (wx - x[1]) + st * (wz - x[2])),
-                [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2])],
+                [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2]), 0.0, 0.0],
             ),
-            (Some(wx), None) => (Some(ct * (wx - x[1])), [0.0, ct, 0.0, 0.0, 0.0, 0.0]),
-            _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]),
+            (Some(wx), None) => (
+                Some(ct * (wx - x[1])),
+                [0.0, ct, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ),
+            _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
         };
-        self.kf.predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe]);
+        // The shares are a mount's: constant (no walk).
+        self.kf
+            .predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe, 0.0, 0.0]);
         // An offset outside the bound is no accelerometer's.
         self.kf.x[5] = self.kf.x[5].clamp(-MAX_SIN, MAX_SIN);
         (st, ct)
@@ -344,7 +370,7 @@ impl BlendedRoll {
                     0.0
                 };
                 let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
-                kf.correct([1.0, hx, hz, ht, hk, 0.0], z - pred, rc * inv_dt);
+                kf.correct([1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0], z - pred, rc * inv_dt);
                 // A plain projection, as the lead's below: a gain outside
                 // the bound is no machine's.
                 kf.x[4] = kf.x[4].clamp(-LEAN_GAIN_MAX, LEAN_GAIN_MAX);
@@ -383,8 +409,22 @@ impl BlendedRoll {
                 (a22 * b1 - a12 * b2) * inv_det,
                 (a11 * b2 - a12 * b1) * inv_det,
             );
+            // The cross-axis shares removed (ratio_share): exact at the
+            // true shares, and the rows of the two share states.
+            let learn = cfg.ratio_share_std > 0.0;
+            let sh = if learn {
+                ratio_share::correct(wy, wzl, kf.x[6], kf.x[7], ct)
+            } else {
+                ratio_share::ShareCorrection {
+                    wy,
+                    wz: wzl,
+                    h_a: 0.0,
+                    h_c: 0.0,
+                }
+            };
+            let wzl = sh.wz;
             // Steady state on a grade: wy/wz = tan(phi)/cos(theta).
-            let wy = ct * wy;
+            let wy = ct * sh.wy;
             let phi = ratio_roll(wy, wzl);
             out.gyro = Some(phi);
             let tphi = tan(kf.x[0].clamp(-1.4, 1.4));
@@ -402,12 +442,24 @@ impl BlendedRoll {
             // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
             let dphi = (wzl * (-a12 * inv_det) * ct - wy * (a11 * inv_det)) / om2;
+            // The shares learn in steady turns only (ratio_share, "Gate"):
+            // elsewhere the ratio's errors (dive, roll transients, the
+            // lead) are correlated over seconds, which a constant absorbs.
+            let roll_rate = c.gyro_x.map_or(f64::INFINITY, |w| w - cfg.zero.x - kf.x[1]);
+            let steady = roll_rate.abs() < ratio_share::STEADY_ROLL_RATE
+                && pr.abs() < ratio_share::STEADY_PITCH_RATE;
+            let (ha, hc) = if steady { (sh.h_a, sh.h_c) } else { (0.0, 0.0) };
             kf.correct_gated(
-                [1.0, 0.0, dphi, 0.0, 0.0, 0.0],
+                [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc],
                 phi - kf.x[0],
                 rc * inv_dt,
                 cfg.gate,
             );
+            if learn {
+                // A plain projection, as the lean gain's.
+                kf.x[6] = kf.x[6].clamp(-SHARE_MAX, SHARE_MAX);
+                kf.x[7] = kf.x[7].clamp(-SHARE_MAX, SHARE_MAX);
+            }
         }
         if self.tracker.learning() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;

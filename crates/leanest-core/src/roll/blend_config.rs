@@ -100,7 +100,20 @@ pub struct BlendConfig {
     /// halved ([`super::grade`], "The gate"): the gyros' misalignment reads
     /// the roll rate as a pitch rate. 0: no gate.
     pub grade_rate_scale: f64,
+    /// Prior sigma of the gyro ratio's cross-axis shares `a`, `c` (states
+    /// 6 and 7, [`super::ratio_share`]), around 0 and bounded by
+    /// [`super::ratio_share::SHARE_MAX`]. 0: not learnt, the gyros are
+    /// taken as square.
+    pub ratio_share_std: f64,
 }
+
+/// Prior sigma of the gyro ratio's cross-axis shares when they are learnt
+/// ([`BlendConfig::ratio_share_std`]; assumed from the sensor population,
+/// not tuned). The least-squares pair `(wy, wz)`
+/// averages four gyros, so its share has about 0.7 of one axis's tilt
+/// sigma: 0.03 is a 2.5 degree tilt, the middle of the phone holders'
+/// 1-3 degrees (sim population) and ten times an automotive unit's.
+pub const RATIO_SHARE_STD: f64 = 0.03;
 
 /// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
 /// and order 1 or 2, s: `1/(2 pi fc)` and `sqrt(2)/(2 pi fc)` (the slope of
@@ -223,6 +236,12 @@ impl Default for BlendConfig {
             // country 0.64 / 2.6, circles 1.12 / 3.4, city 0.44 / 3.2.
             // Inert while grade_time is 0 (on in `estimate imu`).
             grade_rate_scale: 0.8,
+            // Off in the core's default: in a turn the shares are as even in
+            // the lean as a yaw-bias error's offset in the balance, and only
+            // straights tell them apart (ratio_share tests), which a stream
+            // of steady turns need not have. `estimate imu` decides
+            // (leanest-pipeline `EstimatorOptions::ratio_share_std`).
+            ratio_share_std: 0.0,
         }
     }
 }

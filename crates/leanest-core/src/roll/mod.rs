@@ -10,7 +10,8 @@
 //! * [`calibration`]: zero rates from a straight window and on-line;
 //!   [`straight`] finds the opening straight.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
-//! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro.
+//! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro;
+//!   [`ratio_share`]: the gyro ratio's cross-axis shares it learns.
 //! * [`validate`]: range checks of [`BlendConfig`] and [`SplitConfig`] for
 //!   configurations built from user input.
 //!
@@ -27,6 +28,7 @@ pub mod gyro_lf;
 pub mod hf;
 mod kalman;
 pub mod lead;
+pub mod ratio_share;
 pub mod sample;
 pub mod speed_lf;
 pub mod straight;

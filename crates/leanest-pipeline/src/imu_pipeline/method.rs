@@ -174,6 +174,10 @@ pub struct EstimatorOptions {
     /// window's value ([`leanest_core::roll::BlendConfig::grade_offset_std`];
     /// 0: held at it).
     pub grade_offset_std: f64,
+    /// Prior sigma of the blend's gyro-ratio cross-axis shares
+    /// ([`leanest_core::roll::BlendConfig::ratio_share_std`]; 0: not
+    /// learnt; default [`DEFAULT_RATIO_SHARE_STD`]).
+    pub ratio_share_std: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -197,6 +201,7 @@ impl Default for EstimatorOptions {
             // 3.7, country 0.77 -> 0.75, city 0.41 / 3.2 -> 0.44 / 3.3, but
             // slalom 0.93 -> 1.08 misses its target (0.05: 1.78 / 4.4).
             grade_offset_std: BlendConfig::default().grade_offset_std,
+            ratio_share_std: DEFAULT_RATIO_SHARE_STD,
         }
     }
 }
@@ -218,6 +223,14 @@ impl Default for EstimatorOptions {
 /// every target off meets, on meets too. The gyros' part is gated at
 /// `grade_rate_scale` 0.8 rad/s ([`BlendConfig`], tuned there).
 pub const DEFAULT_GRADE_TIME: f64 = 10.0;
+
+/// The prior sigma of the blend's gyro-ratio cross-axis shares `estimate
+/// imu` uses ([`leanest_core::roll::ratio_share`]): the pitch gyros' share
+/// of the yaw rate and the yaw gyro's of the pitch rate, which a phone
+/// holder's 1-3 degree tilts make 0.01-0.05 and no calibration window sees.
+/// The core's [`BlendConfig`] keeps 0 (a stream of turns without straights
+/// cannot tell them from a yaw bias).
+pub const DEFAULT_RATIO_SHARE_STD: f64 = leanest_core::roll::blend::RATIO_SHARE_STD;
 
 /// A baseline fed with the calibrated zero rates removed, as a user of that
 /// filter would do after the same opening straight.
@@ -313,6 +326,7 @@ impl EstimatorOptions {
             warping: self.warping,
             lean_lead: self.lean_lead,
             gyro_delay: self.gyro_delay,
+            ratio_share_std: self.ratio_share_std,
             grade_time: 0.0,
             // Inert without grade_time; here so validation checks it.
             grade_tilt_share: self.grade_tilt_share,

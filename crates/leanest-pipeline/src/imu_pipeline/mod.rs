@@ -28,7 +28,9 @@ pub use calibration::{
 };
 pub use channels::ImuColumns;
 pub use error::ImuError;
-pub use method::{EstimatorOptions, ImuMethod, DEFAULT_GRADE_TIME, UNCALIBRATED_BIAS_STD};
+pub use method::{
+    EstimatorOptions, ImuMethod, DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, UNCALIBRATED_BIAS_STD,
+};
 pub use pipeline::{output_row, Pipeline, OUTPUT_COLUMNS};
 pub use runner::{run_stream, RunSummary};
 pub use standstill::{StandstillConfig, StandstillDetector, StandstillWindow};

@@ -37,6 +37,11 @@ pub struct Args {
     /// `estimate imu --grade-time` (0: off) [default: estimate imu's].
     #[arg(long, value_name = "SECONDS", requires = "split")]
     grade_time: Option<f64>,
+    /// With --split: the prior sigma of the blend's gyro-ratio cross-axis
+    /// shares, as `estimate imu --ratio-share-std` (0: not learnt)
+    /// [default: estimate imu's].
+    #[arg(long, value_name = "SIGMA", requires = "split")]
+    ratio_share_std: Option<f64>,
     #[command(flatten)]
     split: SplitArgs,
 }
@@ -49,8 +54,15 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             );
         }
     }
+    if let Some(s) = args.ratio_share_std {
+        if !(s.is_finite() && (0.0..=0.1).contains(&s)) {
+            anyhow::bail!(
+                "--ratio-share-std {s}: give the shares' prior sigma, 0 (not learnt) to 0.1"
+            );
+        }
+    }
     if bench_split::run(
-        System::Imu(args.grade_time),
+        System::Imu(args.grade_time, args.ratio_share_std),
         &args.split,
         args.threads,
         args.json,

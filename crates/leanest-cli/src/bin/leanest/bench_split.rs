@@ -45,9 +45,9 @@ pub struct SplitArgs {
 /// Which system.
 #[derive(Debug, Clone, Copy)]
 pub enum System {
-    /// `bench imu`, with the blend's pitch term's time constant (`None`:
-    /// `estimate imu`'s default).
-    Imu(Option<f64>),
+    /// `bench imu`, with the blend's pitch term's time constant and its
+    /// gyro-ratio shares' prior (`None`: `estimate imu`'s defaults).
+    Imu(Option<f64>, Option<f64>),
     /// `bench gps`.
     Gps,
     /// `bench car`.
@@ -74,7 +74,7 @@ pub fn run(
         threads: threads.max(1),
     };
     let name = match system {
-        System::Imu(_) => "imu",
+        System::Imu(..) => "imu",
         System::Gps => "gps",
         System::Car => "car",
     };
@@ -85,8 +85,16 @@ pub fn run(
     };
     let start = std::time::Instant::now();
     let report: SplitReport = match system {
-        System::Imu(Some(t)) => split::imu::run_grade(&opts, t, &progress),
-        System::Imu(None) => split::imu::run(&opts, &progress),
+        System::Imu(None, None) => split::imu::run(&opts, &progress),
+        System::Imu(t, s) => {
+            let d = leanest_pipeline::imu::ImuOptions::default();
+            split::imu::run_grade(
+                &opts,
+                t.unwrap_or(d.grade_time),
+                s.unwrap_or(d.ratio_share_std),
+                &progress,
+            )
+        }
         System::Gps => split::gps::run(&opts, &progress),
         System::Car => split::car::run(&opts, &progress),
     }

@@ -77,6 +77,12 @@ pub struct Args {
     /// choice; the blend only].
     #[arg(long, value_name = "SECONDS")]
     grade_time: Option<f64>,
+    /// Prior sigma of the blend's gyro-ratio cross-axis shares (the pitch
+    /// gyros' share of the yaw rate and the yaw gyro's of the pitch rate,
+    /// from gyros tilted in their holder), learnt from the ride; 0: not
+    /// learnt [default: estimate imu's; the blend only].
+    #[arg(long, value_name = "SIGMA")]
+    ratio_share_std: Option<f64>,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -183,8 +189,17 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         lean_lead: args.lean_lead,
         gyro_delay: args.gyro_delay,
         grade_time: args.grade_time.unwrap_or(DEFAULT_GRADE_TIME),
+        ratio_share_std: args
+            .ratio_share_std
+            .unwrap_or(ImuOptions::default().ratio_share_std),
         ..ImuOptions::default()
     };
+    if !(opts.ratio_share_std.is_finite() && (0.0..=0.1).contains(&opts.ratio_share_std)) {
+        return Err(anyhow!(
+            "--ratio-share-std {}: give the shares' prior sigma, 0 (not learnt) to 0.1",
+            opts.ratio_share_std
+        ));
+    }
     opts.validate().map_err(|e| match e {
         ImuOptionsError::Cutoff(fc) => anyhow!(
             "--fc {fc}: give a cut-off in Hz > 0 (Boniolo: 0.1-0.4, default 0.15)"
@@ -228,7 +243,9 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         .param("gyro_delay", opts.gyro_delay);
     // The blend's only (a speed run's metadata stays what it was).
     if matches!(args.method, ImuMethod::Blend) {
-        meta = meta.param("grade_time", opts.grade_time);
+        meta = meta
+            .param("grade_time", opts.grade_time)
+            .param("ratio_share_std", opts.ratio_share_std);
     }
     writer.add_metadata(&meta);
     let bar = ui.bar(args.method.name());

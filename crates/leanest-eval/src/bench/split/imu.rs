@@ -37,19 +37,23 @@ pub const WARPING_FAMILY: &str = "motorcycle-circles";
 
 /// The methods run, given the fitted warping: `(label, options)`.
 pub fn entries(fitted: WarpingFunction) -> Vec<(&'static str, EstimatorOptions)> {
-    entries_with(fitted, EstimatorOptions::default().grade_time)
+    let d = EstimatorOptions::default();
+    entries_with(fitted, d.grade_time, d.ratio_share_std)
 }
 
 /// [`entries`] with the blend's pitch term at `grade_time` s
-/// ([`EstimatorOptions::grade_time`], `estimate imu --grade-time`; the other
-/// methods do not use it).
+/// ([`EstimatorOptions::grade_time`], `estimate imu --grade-time`) and its
+/// gyro-ratio shares' prior `ratio_share_std`
+/// ([`EstimatorOptions::ratio_share_std`]); the other methods use neither.
 pub fn entries_with(
     fitted: WarpingFunction,
     grade_time: f64,
+    ratio_share_std: f64,
 ) -> Vec<(&'static str, EstimatorOptions)> {
     let with = |m: ImuMethod| EstimatorOptions {
         method: m,
         grade_time,
+        ratio_share_std,
         ..EstimatorOptions::default()
     };
     let steady = |m: ImuMethod| EstimatorOptions {
@@ -155,18 +159,31 @@ pub fn run(
     run_entries(opts, &entries, progress)
 }
 
-/// [`run`] with the blend's pitch term at `grade_time` s
-/// ([`entries_with`]); the report's notes say which.
+/// [`run`] with the blend's pitch term at `grade_time` s and its
+/// gyro-ratio shares' prior at `ratio_share_std` ([`entries_with`]); the
+/// report's notes say which, when not the defaults.
 pub fn run_grade(
     opts: &SplitOptions,
     grade_time: f64,
+    ratio_share_std: f64,
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<SplitReport, SplitError> {
-    let mut r = run_entries(opts, &|w| entries_with(w, grade_time), progress)?;
-    if grade_time != EstimatorOptions::default().grade_time {
+    let mut r = run_entries(
+        opts,
+        &|w| entries_with(w, grade_time, ratio_share_std),
+        progress,
+    )?;
+    let d = EstimatorOptions::default();
+    if grade_time != d.grade_time {
         r.notes.push(format!(
             "The blend rows with `--grade-time {grade_time}` (its pitch term; `estimate imu`'s default is {}).",
-            EstimatorOptions::default().grade_time
+            d.grade_time
+        ));
+    }
+    if ratio_share_std != d.ratio_share_std {
+        r.notes.push(format!(
+            "The blend rows with `--ratio-share-std {ratio_share_std}` (its gyro-ratio shares' prior; `estimate imu`'s default is {}).",
+            d.ratio_share_std
         ));
     }
     Ok(r)
