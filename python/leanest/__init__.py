@@ -182,7 +182,7 @@ def estimate_imu(
     lean_lead: Union[str, float] = "auto",
     gyro_delay: float = 0.0,
     grade_time: float = 10.0,
-    ratio_share_std: float = 0.03,
+    ratio_share_std: float = 0.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: Union[None, PathLike, Mapping[str, str]] = None,
@@ -202,7 +202,7 @@ def estimate_imu(
     so it is off where there is none. (:class:`ImuRoll`, a stream, keeps it
     off.) ``ratio_share_std``: the prior sigma of the blend's gyro-ratio
     cross-axis shares, learnt from the ride (as ``estimate imu
-    --ratio-share-std``; 0: not learnt).
+    --ratio-share-std``; 0, the default: not learnt; 0.03 turns it on).
 
     Returns the columns ``t, roll, roll_hf, roll_lf, roll_lf_speed,
     roll_lf_gyro, gyro_x_bias, gyro_z_bias, roll_std, valid, saturated,

@@ -30,7 +30,7 @@ def estimate_imu(
     lean_lead: Union[str, float] = "auto",
     gyro_delay: float = 0.0,
     grade_time: float = 10.0,
-    ratio_share_std: float = 0.03,
+    ratio_share_std: float = 0.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: _Mapping = None,

@@ -228,9 +228,24 @@ pub const DEFAULT_GRADE_TIME: f64 = 10.0;
 /// imu` uses ([`leanest_core::roll::ratio_share`]): the pitch gyros' share
 /// of the yaw rate and the yaw gyro's of the pitch rate, which a phone
 /// holder's 1-3 degree tilts make 0.01-0.05 and no calibration window sees.
-/// The core's [`BlendConfig`] keeps 0 (a stream of turns without straights
-/// cannot tell them from a yaw bias).
-pub const DEFAULT_RATIO_SHARE_STD: f64 = leanest_core::roll::blend::RATIO_SHARE_STD;
+/// Off (0), as the core's [`BlendConfig`]; `--ratio-share-std 0.03`
+/// ([`leanest_core::roll::blend::RATIO_SHARE_STD`]) turns it on.
+///
+/// Tuned: `leanest bench imu --split tune --draws 20` against the same with
+/// `--ratio-share-std 0.03` (2026-12-25, tune seeds 1000-1019, machine
+/// loaded, about 130 s CPU each), blend p95 RMSE / peak, deg, off -> on
+/// (gated to steady turns, the shipped estimator): track 1.22 / 4.2 ->
+/// 1.22 / 4.2, country 0.77 / 2.6 -> 0.81 / 2.5, circles 1.12 / 3.9 ->
+/// 1.26 / 5.6, slalom 0.93 / 3.3 -> 0.94 / 3.3, city 0.41 / 3.2 -> 0.41 /
+/// 3.1, mountain 0.86 / 3.5 -> 0.83 / 3.6. On meets 8 of issue 20's 12 tune
+/// targets and loses circles' peak (circles 1000, a phone: 2.2 -> 5.6 deg);
+/// off meets 9. Ungated, the first build: 7 of 12 (circles 1.28 / 5.9,
+/// slalom 1.05). The shares learnt are not the drawn ones: on tactical
+/// draws (true shares ~5e-4) the RMSE rises (circles 1014 0.20 -> 0.26), so
+/// the state takes up errors of the balance that are even in the lean, not
+/// only the gyros' tilt; the yaw bias and the share split one offset
+/// (ratio_share tests).
+pub const DEFAULT_RATIO_SHARE_STD: f64 = 0.0;
 
 /// A baseline fed with the calibrated zero rates removed, as a user of that
 /// filter would do after the same opening straight.
