@@ -174,6 +174,10 @@ pub struct EstimatorOptions {
     /// window's value ([`leanest_core::roll::BlendConfig::grade_offset_std`];
     /// 0: held at it).
     pub grade_offset_std: f64,
+    /// Prior sigma of the blend's gyro-ratio cross-axis shares
+    /// ([`leanest_core::roll::BlendConfig::ratio_share_std`]; 0: not
+    /// learnt; default [`DEFAULT_RATIO_SHARE_STD`]).
+    pub ratio_share_std: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -197,6 +201,7 @@ impl Default for EstimatorOptions {
             // 3.7, country 0.77 -> 0.75, city 0.41 / 3.2 -> 0.44 / 3.3, but
             // slalom 0.93 -> 1.08 misses its target (0.05: 1.78 / 4.4).
             grade_offset_std: BlendConfig::default().grade_offset_std,
+            ratio_share_std: DEFAULT_RATIO_SHARE_STD,
         }
     }
 }
@@ -218,6 +223,29 @@ impl Default for EstimatorOptions {
 /// every target off meets, on meets too. The gyros' part is gated at
 /// `grade_rate_scale` 0.8 rad/s ([`BlendConfig`], tuned there).
 pub const DEFAULT_GRADE_TIME: f64 = 10.0;
+
+/// The prior sigma of the blend's gyro-ratio cross-axis shares `estimate
+/// imu` uses ([`leanest_core::roll::ratio_share`]): the pitch gyros' share
+/// of the yaw rate and the yaw gyro's of the pitch rate, which a phone
+/// holder's 1-3 degree tilts make 0.01-0.05 and no calibration window sees.
+/// Off (0), as the core's [`BlendConfig`]; `--ratio-share-std 0.03`
+/// ([`leanest_core::roll::blend::RATIO_SHARE_STD`]) turns it on.
+///
+/// Tuned: `leanest bench imu --split tune --draws 20` against the same with
+/// `--ratio-share-std 0.03` (2026-12-25, tune seeds 1000-1019, machine
+/// loaded, about 130 s CPU each), blend p95 RMSE / peak, deg, off -> on
+/// (gated to steady turns, the shipped estimator): track 1.22 / 4.2 ->
+/// 1.22 / 4.2, country 0.77 / 2.6 -> 0.81 / 2.5, circles 1.12 / 3.9 ->
+/// 1.26 / 5.6, slalom 0.93 / 3.3 -> 0.94 / 3.3, city 0.41 / 3.2 -> 0.41 /
+/// 3.1, mountain 0.86 / 3.5 -> 0.83 / 3.6. On meets 8 of issue 20's 12 tune
+/// targets and loses circles' peak (circles 1000, a phone: 2.2 -> 5.6 deg);
+/// off meets 9. Ungated, the first build: 7 of 12 (circles 1.28 / 5.9,
+/// slalom 1.05). The shares learnt are not the drawn ones: on tactical
+/// draws (true shares ~5e-4) the RMSE rises (circles 1014 0.20 -> 0.26), so
+/// the state takes up errors of the balance that are even in the lean, not
+/// only the gyros' tilt; the yaw bias and the share split one offset
+/// (ratio_share tests).
+pub const DEFAULT_RATIO_SHARE_STD: f64 = 0.0;
 
 /// A baseline fed with the calibrated zero rates removed, as a user of that
 /// filter would do after the same opening straight.
@@ -313,6 +341,7 @@ impl EstimatorOptions {
             warping: self.warping,
             lean_lead: self.lean_lead,
             gyro_delay: self.gyro_delay,
+            ratio_share_std: self.ratio_share_std,
             grade_time: 0.0,
             // Inert without grade_time; here so validation checks it.
             grade_tilt_share: self.grade_tilt_share,
