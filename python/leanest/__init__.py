@@ -295,6 +295,8 @@ def estimate_car(
     vehicle: Optional[str] = None,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
+    roll_gradient: Union[None, float, str] = None,
+    fit_roll_gradient: bool = False,
 ) -> pd.DataFrame:
     """Car road slope and bank by sliding-mode observers, as ``leanest
     estimate car`` (Jaballah et al. 2009).
@@ -305,7 +307,12 @@ def estimate_car(
     "comma2k19"`` for a comma2k19 segment folder). ``method``: ``smo``,
     ``super-twisting``, ``levant`` (default), ``accel``, ``kalman``.
     ``vehicle``: ``bmw-320i`` (default; ``ford-escort`` with comma2k19),
-    ``ford-escort``, ``vw-vanagon`` or a TOML file.
+    ``ford-escort``, ``vw-vanagon`` or a TOML file. ``roll_gradient``:
+    fix the body's steady roll gradient the bank estimator assumes, deg/g
+    (2-12), or ``"vehicle"`` for the vehicle's own springs
+    (``--roll-gradient``); ``fit_roll_gradient=True`` learns it from the
+    drive (``--fit-roll-gradient``, experimental). Neither: the
+    population-typical prior.
 
     Returns ``t, slope, bank, roll, speed, accel, fx, valid``.
 
@@ -316,7 +323,10 @@ def estimate_car(
     """
     cols, path = (None, os.fspath(data)) if _is_path(data) else (_columns(data), None)
     return _frame(
-        _rs.estimate_car(cols, path, method=method, vehicle=vehicle, preset=preset, mount=mount)
+        _rs.estimate_car(
+            cols, path, method=method, vehicle=vehicle, preset=preset, mount=mount,
+            roll_gradient=roll_gradient, fit_roll_gradient=fit_roll_gradient,
+        )
     )
 
 

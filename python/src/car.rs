@@ -352,9 +352,23 @@ impl CarObserver {
     }
 }
 
+/// `roll_gradient=` as given: a number of deg/g, or a name (`vehicle`).
+enum RollGradientArg {
+    Number(f64),
+    Name(String),
+    /// Neither (its `str`).
+    Other(String),
+}
+
 /// Batch slope and bank over a car log (`leanest estimate car`).
+///
+/// `roll_gradient`: the body's steady roll gradient for the bank estimator,
+/// deg/g (a number, or `"vehicle"` for the vehicle's own springs), as
+/// `--roll-gradient`; `fit_roll_gradient=True` learns it from the drive, as
+/// `--fit-roll-gradient`. Neither: the population-typical prior.
+#[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (columns=None, path=None, *, method="levant", vehicle=None, preset=None, mount=None))]
+#[pyo3(signature = (columns=None, path=None, *, method="levant", vehicle=None, preset=None, mount=None, roll_gradient=None, fit_roll_gradient=false))]
 pub fn estimate_car<'py>(
     py: Python<'py>,
     columns: Option<Bound<'py, PyDict>>,
@@ -363,7 +377,18 @@ pub fn estimate_car<'py>(
     vehicle: Option<&str>,
     preset: Option<&str>,
     mount: Option<&str>,
+    roll_gradient: Option<Bound<'py, PyAny>>,
+    fit_roll_gradient: bool,
 ) -> PyResult<Frame<'py>> {
+    // A number or a name, read before the GIL-free part.
+    let gradient_spec = match &roll_gradient {
+        None => None,
+        Some(g) => Some(match (g.extract::<f64>(), g.extract::<String>()) {
+            (Ok(x), _) => RollGradientArg::Number(x),
+            (_, Ok(name)) => RollGradientArg::Name(name),
+            _ => RollGradientArg::Other(g.to_string()),
+        }),
+    };
     let (trace, substituted, meta, report) = guard(|| {
         let m = self::method(method)?;
         // The CLI's default: the Ford Escort for comma2k19 drives.
@@ -371,8 +396,28 @@ pub fn estimate_car<'py>(
             Some(p) if p.eq_ignore_ascii_case("comma2k19") => "ford-escort",
             _ => "bmw-320i",
         };
-        let params = self::vehicle(vehicle.unwrap_or(default))?;
+        let vehicle_name = vehicle.unwrap_or(default);
+        let params = self::vehicle(vehicle_name)?;
+        if fit_roll_gradient && gradient_spec.is_some() {
+            return fail("roll_gradient and fit_roll_gradient=True conflict: a fixed gradient is not fitted (give one)");
+        }
+        let fixed_gradient = match &gradient_spec {
+            None => None,
+            Some(RollGradientArg::Number(x)) => Some(*x),
+            Some(RollGradientArg::Name(s)) => Some(
+                leanest::car::roll_gradient_of(s, &params, vehicle_name)
+                    .context(|| "roll_gradient".to_string())?,
+            ),
+            Some(RollGradientArg::Other(s)) => {
+                return fail(format!(
+                    "roll_gradient={s}: give deg/g as a number, or 'vehicle'"
+                ))
+            }
+        };
         let mut tuning = Tuning::default();
+        if fit_roll_gradient {
+            tuning.roll_gradient_noise = leanest::core::observer::roll_gradient::FIT_NOISE;
+        }
         let mut report = String::new();
         let (log, source) = input_log(columns.as_ref(), path, preset, mount, None, &mut report)?;
         if preset.is_some() {
@@ -383,6 +428,7 @@ pub fn estimate_car<'py>(
             method: m,
             vehicle: params,
             tuning,
+            roll_gradient: fixed_gradient,
             ..CarOptions::default()
         };
         let est = py

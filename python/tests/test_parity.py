@@ -88,6 +88,32 @@ def test_estimate_car_matches_cli(cli, work, car_csv, method):
     assert_same_bits(leanest.estimate_car(leanest.read_log(car_csv), method=method), ref)
 
 
+@pytest.mark.parametrize("flags, kwargs", [
+    (["--roll-gradient", "7"], {"roll_gradient": 7}),
+    (["--roll-gradient", "vehicle"], {"roll_gradient": "vehicle"}),
+    (["--fit-roll-gradient"], {"fit_roll_gradient": True}),
+])
+def test_estimate_car_roll_gradient_matches_cli(cli, work, car_csv, flags, kwargs):
+    out = work / f"car-grad-{flags[-1].lstrip('-')}.parquet"
+    cli("estimate", "car", car_csv, "-o", out, *flags)
+    ref = read_parquet(out)
+    ours = leanest.estimate_car(car_csv, **kwargs)
+    assert_same_bits(ours, ref)
+    same_metadata(ours.attrs["metadata"], ref.attrs["metadata"])
+    fit = ours.attrs["metadata"]["leanest.param.roll_gradient_fit"]
+    assert fit == ("true" if kwargs.get("fit_roll_gradient") else "false")
+    if kwargs.get("roll_gradient") == 7:
+        assert ours.attrs["metadata"]["leanest.param.roll_gradient_deg_per_g"] == "7"
+
+
+def test_estimate_car_roll_gradient_errors(car_csv):
+    for bad, words in [(1.0, "outside"), ("stiff", "neither"), ([7], "number")]:
+        with pytest.raises(leanest.LeanestError, match=words):
+            leanest.estimate_car(car_csv, roll_gradient=bad)
+    with pytest.raises(leanest.LeanestError, match="conflict"):
+        leanest.estimate_car(car_csv, roll_gradient=7, fit_roll_gradient=True)
+
+
 @pytest.mark.parametrize("method", ["levant", "smo"])
 def test_car_observer_stream_matches_cli(cli, work, car_csv, method):
     out = work / f"car-{method}-stream.parquet"

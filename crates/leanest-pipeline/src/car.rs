@@ -129,6 +129,18 @@ pub enum CarError {
     /// ([`roll_gradient::GRADIENT_RANGE_DEG`]).
     #[error("roll gradient {0} deg/g is outside {lo}-{hi} deg/g (cars' body roll per g of lateral acceleration)", lo = roll_gradient::GRADIENT_RANGE_DEG.0, hi = roll_gradient::GRADIENT_RANGE_DEG.1)]
     RollGradient(f64),
+    /// `vehicle` as the roll gradient, but the vehicle's springs give one
+    /// outside [`roll_gradient::GRADIENT_RANGE_DEG`].
+    #[error("roll gradient 'vehicle': {vehicle}'s springs give {gradient:.2} deg/g, outside the estimator's {lo}-{hi} deg/g", lo = roll_gradient::GRADIENT_RANGE_DEG.0, hi = roll_gradient::GRADIENT_RANGE_DEG.1)]
+    VehicleRollGradient {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Its springs' roll gradient, deg/g.
+        gradient: f64,
+    },
+    /// A roll gradient that is neither a number nor `vehicle`.
+    #[error("roll gradient '{0}' is neither a number of deg/g in {lo}-{hi} nor 'vehicle'", lo = roll_gradient::GRADIENT_RANGE_DEG.0, hi = roll_gradient::GRADIENT_RANGE_DEG.1)]
+    RollGradientSpec(String),
     /// A vehicle preset or file that does not give parameters.
     #[error(transparent)]
     Vehicle(#[from] CarConfigError),
@@ -197,6 +209,32 @@ pub struct CarEstimate {
 /// keys (`file_text`, read by the caller) named `spec` in errors.
 pub fn vehicle(spec: &str, file_text: Option<&str>) -> Result<CarParams, CarError> {
     vehicle_from(spec, file_text).map_err(CarError::Vehicle)
+}
+
+/// The fixed roll gradient, deg/g, that `spec` names (`--roll-gradient`,
+/// Python's `roll_gradient=`): a number, or `vehicle` for `vehicle`'s own
+/// springs ([`CarParams::roll_gradient_deg`]); either within
+/// [`roll_gradient::GRADIENT_RANGE_DEG`]. `label` names the vehicle in
+/// errors as the caller gave it (a preset or a file: a file's
+/// [`CarParams::name`] may be the preset it starts from).
+pub fn roll_gradient_of(spec: &str, vehicle: &CarParams, label: &str) -> Result<f64, CarError> {
+    let (lo, hi) = roll_gradient::GRADIENT_RANGE_DEG;
+    if spec == "vehicle" {
+        let g = vehicle.roll_gradient_deg();
+        return if (lo..=hi).contains(&g) {
+            Ok(g)
+        } else {
+            Err(CarError::VehicleRollGradient {
+                vehicle: label.to_string(),
+                gradient: g,
+            })
+        };
+    }
+    match spec.trim().parse::<f64>() {
+        Ok(g) if (lo..=hi).contains(&g) => Ok(g),
+        Ok(g) if g.is_finite() => Err(CarError::RollGradient(g)),
+        _ => Err(CarError::RollGradientSpec(spec.to_string())),
+    }
 }
 
 /// Slope and bank over `log` with `opts`.
@@ -298,4 +336,38 @@ pub fn run_observer<'a>(
     }
     out.roll_gradient = obs.roll_gradient().gradient_deg();
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn roll_gradient_of_reads_a_number_or_the_vehicles_springs() {
+        let bmw = CarParams::bmw_320i();
+        assert_eq!(roll_gradient_of("7", &bmw, "bmw-320i").unwrap(), 7.0);
+        assert_eq!(
+            roll_gradient_of("vehicle", &bmw, "bmw-320i").unwrap(),
+            bmw.roll_gradient_deg()
+        );
+        assert!(matches!(
+            roll_gradient_of("1.5", &bmw, "bmw-320i"),
+            Err(CarError::RollGradient(g)) if g == 1.5
+        ));
+        assert!(matches!(
+            roll_gradient_of("stiff", &bmw, "bmw-320i"),
+            Err(CarError::RollGradientSpec(_))
+        ));
+        assert!(matches!(
+            roll_gradient_of("inf", &bmw, "bmw-320i"),
+            Err(CarError::RollGradientSpec(_))
+        ));
+        // A car stiff enough to leave the range names itself.
+        let mut stiff = bmw.clone();
+        stiff.set_roll_gradient(1.0, 0.5);
+        let e = roll_gradient_of("vehicle", &stiff, "stiff.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("stiff.toml") && e.contains("1.00 deg/g"), "{e}");
+    }
 }

@@ -156,25 +156,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if args.fit_roll_gradient {
         tuning.roll_gradient_noise = leanest_core::observer::roll_gradient::FIT_NOISE;
     }
-    let (lo, hi) = leanest_core::observer::roll_gradient::GRADIENT_RANGE_DEG;
-    let roll_gradient = match args.roll_gradient.as_deref() {
-        None => None,
-        Some("vehicle") => {
-            let g = vehicle.roll_gradient_deg();
-            if !(lo..=hi).contains(&g) {
-                anyhow::bail!(
-                    "--roll-gradient vehicle: {vehicle_name}'s springs give {g:.2} deg/g, outside the estimator's {lo}-{hi} deg/g"
-                );
-            }
-            Some(g)
-        }
-        Some(g) => match g.parse::<f64>() {
-            Ok(x) if (lo..=hi).contains(&x) => Some(x),
-            _ => anyhow::bail!(
-                "--roll-gradient '{g}' is neither a number of deg/g in {lo}-{hi} nor 'vehicle'"
-            ),
-        },
-    };
+    let roll_gradient = args
+        .roll_gradient
+        .as_deref()
+        .map(|g| car::roll_gradient_of(g, &vehicle, &vehicle_name))
+        .transpose()
+        .context("--roll-gradient")?;
     let log = match &args.preset {
         Some(name) => {
             let mount = args.mount.as_deref().map(Mount::from_axes).transpose()?;
