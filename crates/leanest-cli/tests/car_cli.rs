@@ -405,3 +405,37 @@ fn roll_gradient_flags_fix_or_keep_the_bank_estimators_roll_model() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn help_texts_take_their_defaults_from_the_constants() {
+    let help = |cmd: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+            .args(["estimate", cmd, "--help"])
+            .output()
+            .expect("run leanest");
+        assert!(o.status.success());
+        // Wrapped to the terminal: compare words.
+        String::from_utf8_lossy(&o.stdout)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let car = help("car");
+    let typical = leanest_core::observer::roll_gradient::TYPICAL_GRADIENT_DEG;
+    let (lo, hi) = leanest_core::observer::roll_gradient::GRADIENT_RANGE_DEG;
+    assert!(
+        car.contains(&format!("population-typical {typical} deg/g")),
+        "{car}"
+    );
+    assert!(
+        car.contains(&format!("typical {typical} deg/g (experimental")),
+        "{car}"
+    );
+    assert!(car.contains(&format!("({lo}-{hi} deg/g)")), "{car}");
+    let imu = help("imu");
+    let grade = leanest_pipeline::imu_pipeline::DEFAULT_GRADE_TIME;
+    assert!(
+        imu.contains(&format!("[default: {grade}, the tune")),
+        "{imu}"
+    );
+}

@@ -7,7 +7,7 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
-use leanest_core::observer::{CarMethod, Tuning};
+use leanest_core::observer::{roll_gradient, CarMethod, Tuning};
 use leanest_io::log::{ColumnMapping, Log, Metadata};
 use leanest_io::preset::{self, Mount, PresetOptions};
 use leanest_pipeline::car::{self, CarEstimate, CarOptions, TRACE_COLUMNS};
@@ -96,17 +96,37 @@ pub struct Args {
     #[arg(long, value_name = "KR", value_parser = non_negative,
           default_value_t = leanest_core::observer::side_slip::TYPICAL_REAR_CORNERING)]
     rear_cornering: f64,
-    /// Fix the body's steady roll gradient the bank estimator takes the
-    /// suspension's roll out with, deg/g, or `vehicle` for the vehicle's
-    /// own springs (2-12 deg/g). By default a population-typical 5.5 deg/g,
-    /// not the vehicle's springs.
-    #[arg(long, value_name = "G|vehicle", conflicts_with = "fit_roll_gradient")]
+    // The two helps (`roll_gradient_help`, `fit_roll_gradient_help`) take
+    // the typical gradient and the range from their constants.
+    #[arg(
+        long,
+        value_name = "G|vehicle",
+        conflicts_with = "fit_roll_gradient",
+        help = roll_gradient_help()
+    )]
     roll_gradient: Option<String>,
-    /// Learn the roll gradient from speed changes inside constant-radius
-    /// curves, from the typical 5.5 deg/g (experimental: worse on the
-    /// tune half's banked roads).
-    #[arg(long)]
+    #[arg(long, help = fit_roll_gradient_help())]
     fit_roll_gradient: bool,
+}
+
+/// `--roll-gradient`'s help.
+fn roll_gradient_help() -> String {
+    let (lo, hi) = roll_gradient::GRADIENT_RANGE_DEG;
+    format!(
+        "Fix the body's steady roll gradient the bank estimator takes the suspension's roll out \
+         with, deg/g, or `vehicle` for the vehicle's own springs ({lo}-{hi} deg/g). By default a \
+         population-typical {} deg/g, not the vehicle's springs",
+        roll_gradient::TYPICAL_GRADIENT_DEG
+    )
+}
+
+/// `--fit-roll-gradient`'s help.
+fn fit_roll_gradient_help() -> String {
+    format!(
+        "Learn the roll gradient from speed changes inside constant-radius curves, from the \
+         typical {} deg/g (experimental: worse on the tune half's banked roads)",
+        roll_gradient::TYPICAL_GRADIENT_DEG
+    )
 }
 
 /// A finite number >= 0.
@@ -154,7 +174,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     }
     tuning.slip_stiffness = args.slip_stiffness;
     if args.fit_roll_gradient {
-        tuning.roll_gradient_noise = leanest_core::observer::roll_gradient::FIT_NOISE;
+        tuning.roll_gradient_noise = roll_gradient::FIT_NOISE;
     }
     let roll_gradient = args
         .roll_gradient

@@ -69,13 +69,9 @@ pub struct Args {
     /// 22.5 ms at 10 Hz); the blend advances its roll by it (0: none).
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     gyro_delay: f64,
-    /// Time constant of the blend's elevation filter, s: turns on the
-    /// pitch term of the roll kinematics (`phi_dot = cos(theta) wx +
-    /// sin(theta) wz`, for turns on a grade), with the accelerometer's x
-    /// offset taken from the level opening straight or the standstills
-    /// (none found: no pitch term). 0: off [default: 10, the tune half's
-    /// choice; the blend only].
-    #[arg(long, value_name = "SECONDS")]
+    // The help (`grade_time_help`) takes its default from the constant;
+    // an `Option`, so that only a value given warns with another method.
+    #[arg(long, value_name = "SECONDS", help = grade_time_help())]
     grade_time: Option<f64>,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
@@ -141,6 +137,17 @@ pub fn mapping_from(file: Option<&PathBuf>, flags: &[String]) -> Result<ColumnMa
     Ok(base.with_flags(flags)?)
 }
 
+/// `--grade-time`'s help, with the default from its constant.
+fn grade_time_help() -> String {
+    format!(
+        "Time constant of the blend's elevation filter, s: turns on the pitch term of the roll \
+         kinematics (`phi_dot = cos(theta) wx + sin(theta) wz`, for turns on a grade), with the \
+         accelerometer's x offset taken from the level opening straight or the standstills (none \
+         found: no pitch term). 0: off [default: {DEFAULT_GRADE_TIME}, the tune half's choice; the \
+         blend only]"
+    )
+}
+
 fn count_rows(path: &Path) -> u64 {
     std::fs::File::open(path)
         .map(|f| BufReader::new(f).lines().count().saturating_sub(1) as u64)
@@ -193,7 +200,7 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             "--gyro-delay {d}: give the gyros' filter delay in seconds, 0 to 0.5 (a 10 Hz second-order filter: 0.0225)"
         ),
         ImuOptionsError::GradeTime(t) => anyhow!(
-            "--grade-time {t}: give the elevation filter's time constant in seconds, 0 (off) to 600 (10: the tune half's choice)"
+            "--grade-time {t}: give the elevation filter's time constant in seconds, 0 (off) to 600 ({DEFAULT_GRADE_TIME}: the tune half's choice)"
         ),
         ImuOptionsError::Config(c) if c.field.starts_with("warping") => {
             anyhow!("--warping: {c}")
