@@ -102,6 +102,12 @@ impl SmoothingEstimate {
 /// The raw fixes of an alpha-beta tracker's output `x` (one axis) at
 /// times `t` (module docs), started at the first fix with the velocity of
 /// the first interval.
+///
+/// A fix whose time does not advance on the previous one (`dt <= 0`: a
+/// repeated stamp, the receiver logging its state twice) is not a step of
+/// the tracker: it is passed through as its own raw fix and the tracker's
+/// state is not moved (the repair [`estimate`] makes too, so both see the
+/// same steps). Times are to be finite; a NaN time gives NaN from there.
 pub fn invert(x: &[f64], t: &[f64], alpha: f64) -> Vec<f64> {
     let n = x.len().min(t.len());
     let mut z = Vec::with_capacity(n);
@@ -118,7 +124,8 @@ pub fn invert(x: &[f64], t: &[f64], alpha: f64) -> Vec<f64> {
     for k in 1..n {
         let dt = t[k] - t[k - 1];
         if dt <= 0.0 {
-            // A repeated stamp: the tracker did not step.
+            // A repeated stamp: the tracker did not step (`r / dt` would
+            // be infinite), so neither does its inverse.
             z.push(x[k]);
             continue;
         }
@@ -153,8 +160,10 @@ const N: usize = D + 1;
 /// State: the path's `D` derivatives and the drift `g`; measurement
 /// `p + g` plus unit white noise.
 struct Gains {
-    /// Per fix from the second: the gain `P h / s` and `s`.
-    k: Vec<([f64; N], f64)>,
+    /// Per fix from the second: the gain `P h / s` and `s`; `None` where
+    /// the time does not advance (not a step: [`invert`]), so that fix
+    /// neither moves nor updates the state.
+    k: Vec<Option<([f64; N], f64)>>,
 }
 
 fn factorial(n: usize) -> f64 {
@@ -172,6 +181,10 @@ impl Gains {
         }
         let mut k = Vec::with_capacity(t.len());
         for w in t.windows(2) {
+            if !(w[1] - w[0] > 0.0) {
+                k.push(None);
+                continue;
+            }
             let dt = (w[1] - w[0]).max(1e-3);
             let f = transition(dt);
             let mut fp = [[0.0; N]; N];
@@ -203,7 +216,7 @@ impl Gains {
                     p[i][j] = pn[i][j] - ph[i] * ph[j] / s;
                 }
             }
-            k.push((ph.map(|x| x / s), s));
+            k.push(Some((ph.map(|x| x / s), s)));
         }
         Gains { k }
     }
@@ -215,7 +228,10 @@ impl Gains {
         let mut x = [0.0; N];
         x[0] = z[0];
         let (mut ssq, mut logf, mut terms) = (0.0, 0.0, 0usize);
-        for (k, (gain, s)) in self.k.iter().enumerate() {
+        for (k, step) in self.k.iter().enumerate() {
+            let Some((gain, s)) = step else {
+                continue;
+            };
             let j = k + 1;
             let dt = (t[j] - t[j - 1]).max(1e-3);
             let f = transition(dt);
@@ -251,10 +267,11 @@ const JERK_RATIOS: [f64; 8] = [0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
 const DRIFT_RATIOS: [f64; 4] = [0.0, 0.1, 0.3, 1.0];
 
 /// The receiver smoothing the fixes `points` (local plane, m) at times `t`
-/// show (module docs); `None` for fewer than 30 fixes.
+/// show (module docs); `None` for fewer than 30 fixes or a time that is
+/// not finite. A repeated time stamp is not a step ([`invert`]).
 pub fn estimate(points: &[[f64; 2]], t: &[f64]) -> Option<SmoothingEstimate> {
     let n = points.len().min(t.len());
-    if n < 30 {
+    if n < 30 || t[..n].iter().any(|x| !x.is_finite()) {
         return None;
     }
     let axes = [
@@ -392,5 +409,45 @@ mod tests {
         let e = estimate(&smoothed, &t).unwrap();
         assert!(e.is_smoothed(), "{e:?}");
         assert!((e.alpha - 0.4).abs() <= 0.05 + 1e-9, "{e:?}");
+
+        // Repeated stamps (dt = 0, the receiver logging a fix twice) are
+        // not steps: the same estimate exactly, and the inversion the
+        // same fixes with the repeats passed through, no NaN.
+        let mut t2 = Vec::new();
+        let mut dup = Vec::new();
+        for (k, p) in smoothed.iter().enumerate() {
+            t2.push(t[k]);
+            dup.push(*p);
+            if k % 97 == 50 {
+                t2.push(t[k]);
+                dup.push(*p);
+            }
+        }
+        assert!(dup.len() > smoothed.len());
+        assert_eq!(estimate(&dup, &t2), Some(e));
+        let back = invert_points(&smoothed, &t, e.alpha);
+        let back2 = invert_points(&dup, &t2, e.alpha);
+        let mut j = 0;
+        for (k, b) in back.iter().enumerate() {
+            assert_eq!(back2[j], *b, "fix {k}");
+            j += if k % 97 == 50 { 2 } else { 1 };
+            if k % 97 == 50 {
+                assert_eq!(back2[j - 1], smoothed[k], "repeat of fix {k}");
+            }
+        }
+        // A repeated stamp with a moved position, and a time going back:
+        // finite throughout, and a NaN time is refused.
+        let mut odd = smoothed.clone();
+        let mut t3 = t.clone();
+        t3[100] = t3[99];
+        odd[100][0] += 5.0;
+        t3[200] = t3[199] - 0.5;
+        let e3 = estimate(&odd, &t3).unwrap();
+        assert!(e3.alpha.is_finite() && e3.gain.is_finite(), "{e3:?}");
+        assert!(invert_points(&odd, &t3, e3.alpha)
+            .iter()
+            .all(|p| p[0].is_finite() && p[1].is_finite()));
+        t3[300] = f64::NAN;
+        assert_eq!(estimate(&odd, &t3), None);
     }
 }
