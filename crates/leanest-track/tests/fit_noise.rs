@@ -115,6 +115,8 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
     let total: f64 = road.iter().map(|c| c.length).sum();
     let mut rows = Vec::new();
     let mut gcv_rows = Vec::new();
+    // Cases whose kept prior was checked to be the plain fit (below).
+    let mut prior_kept_checked = Vec::new();
     for (rate, sigma, correlated) in [(1.0, 0.5, false), (1.0, 3.0, false), (10.0, 1.0, true)] {
         let dt = 1.0 / rate;
         let n = (total / 10.0 / dt) as usize;
@@ -176,6 +178,7 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
             let plain = ClothoidSpline::fit(&pts, FitMethod::Smooth(c)).expect("fit");
             assert_eq!(sp.length(), plain.length());
             assert_eq!(sp.lambda(), c.lambda);
+            prior_kept_checked.push(rate);
         }
         let gcv = curvature_rmse(&pts, &k, FitMethod::Smooth(gcv_cfg));
         eprintln!(
@@ -227,6 +230,8 @@ fn the_smoothing_read_from_the_fixes_never_over_smooths() {
         assert!(*g <= 1.15 * best, "GCV {g} against the grid's best {best}");
     }
     assert_eq!(gcv_rows[2].2, LambdaSource::PriorKept);
+    // The kept prior's plain-fit check above ran, on the 10 Hz case.
+    assert_eq!(prior_kept_checked, [10.0], "PriorKept branch not reached");
     let FitMethod::Smooth(ten_hz) = gcv_rows[2].3 else {
         panic!("not a smoothing fit")
     };

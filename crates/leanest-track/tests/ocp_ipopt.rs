@@ -121,13 +121,17 @@ fn ipopt_runs_on_the_corner_and_its_cost_is_ours() {
 }
 
 /// The 300 m corner solved by ours to its local minimum (the second-order
-/// finish, `newton_tolerance` 1e-10) and IPOPT started there: a minimum of
-/// the same smooth problem for both, so IPOPT converges where it starts
-/// and the two agree to IPOPT's own tolerance (1e-8 on the KKT
-/// conditions): the cost to 1e-6 relative, the roll to 0.01 deg. (From
-/// other starts the two can end in different local minima; README.)
+/// finish, `newton_tolerance` 1e-10) and IPOPT started there with its
+/// barrier and bound push nearly off: what this checks is that IPOPT,
+/// iterating from our point, finds it satisfies its KKT conditions (1e-8)
+/// and stays, not that IPOPT finds this minimum from its own start (from
+/// other starts the two can end in different local minima; README). A
+/// neighbouring minimum is 4e-4 lower and 0.16 deg of roll away (below),
+/// so the bounds are the gap this run sees with a margin of about 50x on
+/// the cost (measured 2.0e-11 relative, 12 IPOPT iterations) and 20x on
+/// the roll (4.4e-5 deg), far inside that neighbour.
 #[test]
-fn ipopt_confirms_our_minimum_on_the_corner() {
+fn ipopt_started_at_our_corner_minimum_stays_there() {
     if !casadi_or_skip() {
         return;
     }
@@ -164,8 +168,9 @@ fn ipopt_confirms_our_minimum_on_the_corner() {
     let r = &rows[0];
     println!("{r:?}");
     assert_eq!(r.ipopt_status, "Solve_Succeeded", "{r:?}");
-    assert!(r.rel_cost_diff.abs() <= 1e-6, "{r:?}");
-    assert!(r.max_roll_diff_deg <= 0.01, "{r:?}");
+    assert!(r.ipopt_iterations > 0, "IPOPT did not iterate: {r:?}");
+    assert!(r.rel_cost_diff.abs() <= 1e-9, "{r:?}");
+    assert!(r.max_roll_diff_deg <= 1e-3, "{r:?}");
 }
 
 /// The slowest turn of the shared Edge 500 ride (window 52, the 100 m
