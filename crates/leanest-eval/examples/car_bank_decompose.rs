@@ -37,7 +37,10 @@
 //! of the absolute-roll RMSE (`roll` against `roll_ref`) and of the mean
 //! bank error, deg. Also the median `|chi_c - chi|` RMSE (the wheelbase-
 //! averaged bank the body sits on against the road's own, which no
-//! estimator on the body sees) and the drawn roll gradients.
+//! estimator on the body sees), and per draw, worst first, what was drawn
+//! (vehicle, sensor grade, payload, pace, road unevenness, roll gradient)
+//! with its bank RMSE as drawn, with the drawn roll model, and with the
+//! ideal IMU too.
 
 use leanest_core::observer::{CarMethod, CarModel, Tuning};
 use leanest_eval::bench::car::SCORE_FROM;
@@ -86,9 +89,9 @@ fn gradient_fit(n: usize, method: CarMethod, qs: &[f64]) {
                             "{} {} q {q}: drawn {truth:.2} model {:.2} learnt {:.2} bank {e:.3}",
                             d.family,
                             d.seed,
-                            m.sprung_mass * m.roll_arm * leanest_core::G
-                                / (m.roll_stiffness - m.sprung_mass * m.roll_arm * leanest_core::G)
-                                * 57.29578,
+                            leanest_core::observer::roll_gradient::gradient_from_compliance(
+                                m.roll_compliance()
+                            ),
                             tr.roll_gradient
                         );
                     }
@@ -241,8 +244,9 @@ fn one(d: &CarDraw, method: CarMethod) -> (Vec<[f64; 3]>, f64, f64, f64) {
 
 /// `fc`: as drawn with `roll_fc` times each factor; `grad`: as drawn with
 /// the model's roll stiffness set to each steady roll gradient (deg/g,
-/// `Kr = Ms g h (1 + 1/G)` as the simulator's `set_roll_gradient`, for the
-/// preset's sprung mass); `kr`: as drawn with the model's rear cornering
+/// `Kr = Ms h / k(G)` with `k` of
+/// `leanest_core::observer::roll_gradient::compliance_from_gradient`, the
+/// simulator's `set_roll_gradient`, for the preset's sprung mass); `kr`: as drawn with the model's rear cornering
 /// coefficient set to each value (1/rad). Bank RMSE median / p95 per family.
 fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
     let tu = Tuning::default();
@@ -267,9 +271,9 @@ fn sweep(n: usize, method: CarMethod, what: &str, xs: &[f64]) {
                         };
                         err(&ride, &none, g, method, tu)[0]
                     } else {
-                        let k = m.sprung_mass * leanest_core::G * m.roll_arm;
+                        let k = leanest_core::observer::roll_gradient::compliance_from_gradient(x);
                         let g = CarModel {
-                            roll_stiffness: k * (1.0 + 1.0 / x.to_radians()),
+                            roll_stiffness: m.sprung_mass * m.roll_arm / k,
                             ..m
                         };
                         // NaN prior: the model's own Kr (not the typical).
@@ -340,9 +344,28 @@ fn main() {
         }
         let avg = median(res.iter().map(|r| r.1).collect());
         println!("  wheelbase-averaged bank against bank_ref: RMSE {avg:.3}");
-        for r in &res {
-            print!(" {:.1}/{:.1}:{:.2}", r.2, r.3, r.0[0][0]);
+        // Per draw, worst as drawn first: where the tail comes from.
+        println!("  seed   preset       grade      payload  pace  Gd(n0)   G drawn/preset  bank RMSE as drawn / roll model true / ideal IMU, bias as drawn");
+        let draws = tune_draws(fam, n);
+        let mut order: Vec<usize> = (0..res.len()).collect();
+        order.sort_by(|&a, &b| res[b].0[1][0].total_cmp(&res[a].0[1][0]));
+        for i in order {
+            let (r, d) = (&res[i], &draws[i]);
+            println!(
+                "  {} {:<12} {:<10} {:>5.0} kg {:.2} {:.1e}  {:.1}/{:.1}  {:.3} / {:.3} / {:.3}, {:+.3}",
+                d.seed,
+                d.preset,
+                format!("{:?}", d.grade),
+                d.payload,
+                d.pace,
+                d.unevenness_gd,
+                r.2,
+                r.3,
+                r.0[1][0],
+                r.0[2][0],
+                r.0[6][0],
+                r.0[1][2]
+            );
         }
-        println!("  (drawn/preset gradient deg/g: bank RMSE as drawn)");
     }
 }

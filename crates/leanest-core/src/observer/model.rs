@@ -52,6 +52,13 @@ pub struct CarModel {
 }
 
 impl CarModel {
+    /// Roll compliance `k = Ms h / Kr`, rad per m/s^2 of lateral specific
+    /// force (its steady roll gradient:
+    /// [`crate::observer::roll_gradient::gradient_from_compliance`]).
+    pub fn roll_compliance(&self) -> f64 {
+        self.sprung_mass * self.roll_arm / self.roll_stiffness
+    }
+
     /// Aerodynamic drag `0.5 rho Cx A v^2`, N (signed with `v`).
     pub fn drag(&self, v: f64) -> f64 {
         0.5 * self.air_density * self.drag_area * v * crate::math::fabs(v)

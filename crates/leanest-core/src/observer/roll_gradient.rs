@@ -142,9 +142,14 @@ pub const SLOPE_RATE_GATE: f64 = 0.003;
 const MIN_SPEED: f64 = 5.0;
 
 /// Roll compliance `k = Ms h / Kr = G / (g (1 + G))` of a gradient `G` in
-/// deg/g.
+/// deg/g. (Steady roll `phi = Ms h (a_lat + g phi) / Kr`, so `phi / (a_lat
+/// / g) = G = g k / (1 - g k)`, of which this is the inverse.)
 pub fn compliance_from_gradient(deg_per_g: f64) -> f64 {
-    let g = deg_per_g.to_radians();
+    compliance_of(deg_per_g.to_radians())
+}
+
+/// [`compliance_from_gradient`] of a gradient `g` in rad/g.
+fn compliance_of(g: f64) -> f64 {
     g / (crate::G * (1.0 + g))
 }
 
@@ -191,7 +196,7 @@ impl RollGradient {
     pub fn with_prior(model: &CarModel, prior_deg: f64, q: f64) -> Self {
         let rad = |d: f64| d.to_radians();
         let (lo, hi) = (rad(GRADIENT_RANGE_DEG.0), rad(GRADIENT_RANGE_DEG.1));
-        let k0 = model.sprung_mass * model.roll_arm / model.roll_stiffness;
+        let k0 = model.roll_compliance();
         let g0 = if prior_deg.is_finite() {
             rad(prior_deg)
         } else {
@@ -303,7 +308,7 @@ impl RollGradient {
 
     /// The compliance `k = Ms h / Kr = G / (g (1 + G))`, rad per m/s^2.
     pub fn compliance(&self) -> f64 {
-        self.g / (crate::G * (1.0 + self.g))
+        compliance_of(self.g)
     }
 
     /// The steady roll gradient, deg/g.
