@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 use leanest::car::{CarMethod, CarOptions, TRACE_COLUMNS};
-use leanest::core::observer::{self, CarSample, Tuning};
+use leanest::core::observer::{self, CarColumns, CarSample, Tuning};
 use leanest::io::log::{LogError, Metadata};
 use leanest::sim::car::CarParams;
 use numpy::PyReadonlyArray1;
@@ -16,19 +16,17 @@ use crate::columns::{attrs, float_column, frame, slice_of, Frame};
 use crate::errors::{fail, guard, protect, Context, Failure};
 use crate::imu_batch::input_log;
 
-/// Inputs of one car sample, in `CarObserver.update`'s order.
-const INPUTS: [&str; 10] = [
-    "wheel_speed_fl",
-    "wheel_speed_fr",
-    "wheel_speed_rl",
-    "wheel_speed_rr",
-    "drive_torque",
-    "acc_x",
-    "acc_y",
-    "gyro_x",
-    "gyro_z",
-    "t",
-];
+/// Inputs of one car sample, in `CarObserver.update`'s order: the
+/// observers' columns ([`CarColumns::NAMES`]), then `t`.
+const INPUTS: [&str; 10] = {
+    let mut out = ["t"; 10];
+    let mut i = 0;
+    while i < CarColumns::NAMES.len() {
+        out[i] = CarColumns::NAMES[i];
+        i += 1;
+    }
+    out
+};
 
 /// The vehicle as the CLI finds it: a preset's name, else a TOML file.
 pub fn vehicle(name: &str) -> Result<CarParams, Failure> {

@@ -267,15 +267,11 @@ fn substituted_torque(log: &Log, model: &CarModel) -> Option<Vec<f64>> {
     let speed = match log.column("speed") {
         Some(v) => v.to_vec(),
         None => {
-            let w: Vec<&[f64]> = [
-                "wheel_speed_fl",
-                "wheel_speed_fr",
-                "wheel_speed_rl",
-                "wheel_speed_rr",
-            ]
-            .iter()
-            .filter_map(|n| log.column(n))
-            .collect();
+            // The four wheel speeds lead the observers' column list.
+            let w: Vec<&[f64]> = CarColumns::NAMES[..4]
+                .iter()
+                .filter_map(|n| log.column(n))
+                .collect();
             (0..log.len())
                 .map(|k| {
                     w.iter().map(|c| c[k]).sum::<f64>() / w.len().max(1) as f64 * model.wheel_radius

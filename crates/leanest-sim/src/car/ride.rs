@@ -26,6 +26,7 @@ use super::scenario::{self, CarScenario, CAR_SCENARIOS};
 use super::sensors::{truth_signals, CarSensors};
 use crate::ride::SimulatedRide;
 use crate::road::Course;
+use leanest_core::observer::CarColumns;
 
 /// Internal simulation rate, Hz.
 pub const FINE_RATE: f64 = 1000.0;
@@ -52,20 +53,20 @@ pub enum CarSimError {
     Stalled(f64, f64),
 }
 
-/// Measured columns, canonical names.
-pub const MEASURED: [&str; 11] = [
-    "t",
-    "wheel_speed_fl",
-    "wheel_speed_fr",
-    "wheel_speed_rl",
-    "wheel_speed_rr",
-    "drive_torque",
-    "acc_x",
-    "acc_y",
-    "gyro_x",
-    "gyro_z",
-    "speed",
-];
+/// Measured columns, canonical names: `t`, the observers' inputs
+/// ([`CarColumns::NAMES`], one list for the simulator, the observers and
+/// the bindings) and `speed`.
+pub const MEASURED: [&str; 11] = {
+    let mut out = [""; 11];
+    out[0] = "t";
+    let mut i = 0;
+    while i < CarColumns::NAMES.len() {
+        out[i + 1] = CarColumns::NAMES[i];
+        i += 1;
+    }
+    out[10] = "speed";
+    out
+};
 /// Truth columns.
 pub const TRUTH: [&str; 23] = [
     "slope_ref",
