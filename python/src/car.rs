@@ -379,14 +379,14 @@ pub fn estimate_car<'py>(
     fit_roll_gradient: bool,
 ) -> PyResult<Frame<'py>> {
     // A number or a name, read before the GIL-free part.
-    let gradient_spec = match &roll_gradient {
-        None => None,
-        Some(g) => Some(match (g.extract::<f64>(), g.extract::<String>()) {
-            (Ok(x), _) => RollGradientArg::Number(x),
-            (_, Ok(name)) => RollGradientArg::Name(name),
-            _ => RollGradientArg::Other(g.to_string()),
-        }),
-    };
+    let gradient_spec =
+        roll_gradient
+            .as_ref()
+            .map(|g| match (g.extract::<f64>(), g.extract::<String>()) {
+                (Ok(x), _) => RollGradientArg::Number(x),
+                (_, Ok(name)) => RollGradientArg::Name(name),
+                _ => RollGradientArg::Other(g.to_string()),
+            });
     let (trace, substituted, meta, report) = guard(|| {
         let m = self::method(method)?;
         // The CLI's default: the Ford Escort for comma2k19 drives.

@@ -181,7 +181,8 @@ impl Gains {
         }
         let mut k = Vec::with_capacity(t.len());
         for w in t.windows(2) {
-            if !(w[1] - w[0] > 0.0) {
+            let step = w[1] - w[0];
+            if step.is_nan() || step <= 0.0 {
                 k.push(None);
                 continue;
             }
