@@ -146,9 +146,10 @@ impl State {
 /// Arguments:
 ///     method: smo, super-twisting, levant (default), accel, kalman.
 ///     vehicle: bmw-320i (default), ford-escort, vw-vanagon, or a TOML file.
-///     cal_time: the opening zero-offset calibration, s (default 10: the
-///         drive must open with 10 s straight, level, at constant speed; 0
-///         for none).
+///     cal_time: the opening zero-offset calibration, s (default 9, the
+///         core's `Tuning::cal_time`: the drive must open with about 10 s
+///         straight, level, at constant speed, and the window stays inside
+///         it; 0 for none).
 ///
 /// Inputs (SI): t (s), wheel_speed_fl/fr/rl/rr (rad/s), drive_torque (N m),
 /// acc_x, acc_y (m/s^2), gyro_x, gyro_z (rad/s).
