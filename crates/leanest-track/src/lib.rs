@@ -13,6 +13,7 @@ pub mod antenna;
 pub mod baseline;
 pub mod clothoid;
 pub mod error;
+pub mod fix_smoothing;
 pub mod handling;
 pub mod ocp;
 pub mod plane;

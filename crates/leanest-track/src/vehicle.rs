@@ -58,6 +58,19 @@ pub const VEHICLES: &[&str] = &[
 // is the best of the 1 Hz receivers taken together (the target).
 pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 
+/// The bicycle presets' [`Params::smoothed_fix_lead`], s: the lead added
+/// on a ride whose fixes look smoothed by the receiver (a bike
+/// computer's position filter, [`crate::fix_smoothing`]).
+// Tuned: `ONLY_BC=1 cargo run --release -p leanest-eval --example
+// gps_receiver_lag -- 20 0 0.5 0.9 1.3` (tune seeds 1000-1019, bicycle
+// families, the 19 bike-computer 1 Hz draws; OCP roll RMSE, deg, median /
+// worst): positions only (9 draws) 8.16 / 10.70, 6.24 / 8.20, 5.63 /
+// 7.24, 5.98 / 9.31 at an added 0, 0.5, 0.9, 1.3 s; with Doppler (10)
+// 3.55 / 5.21, 3.39 / 6.87, 5.42 / 9.34, 7.28 / 11.82, so the Doppler
+// rides get none (the pipeline skips them). The 23 phone draws all read
+// raw and are unchanged.
+pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 0.9;
+
 /// The road bike of Zignoli 2025: every parameter the paper's
 /// ([`Params::default`]) but the lean lead ([`BICYCLE_LEAN_LEAD`]),
 /// thin-disc tyres (a 25 mm tyre's 12.5 mm
@@ -66,6 +79,7 @@ pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 pub fn road_bike() -> Params {
     Params {
         lean_lead: BICYCLE_LEAN_LEAD,
+        smoothed_fix_lead: BICYCLE_SMOOTHED_FIX_LEAD,
         ..Params::default()
     }
 }
@@ -245,6 +259,7 @@ mod tests {
         }
         let road = preset("road-bike").map(|p| Params {
             lean_lead: 0.0,
+            smoothed_fix_lead: 0.0,
             ..p
         });
         assert_eq!(road, Some(Params::default()));
@@ -254,9 +269,19 @@ mod tests {
                 Some(BICYCLE_LEAN_LEAD),
                 "{name}"
             );
+            assert_eq!(
+                preset(name).map(|p| p.smoothed_fix_lead),
+                Some(BICYCLE_SMOOTHED_FIX_LEAD),
+                "{name}"
+            );
         }
         for name in ["motorcycle", "motorcycle-track"] {
             assert_eq!(preset(name).map(|p| p.lean_lead), Some(0.0), "{name}");
+            assert_eq!(
+                preset(name).map(|p| p.smoothed_fix_lead),
+                Some(0.0),
+                "{name}"
+            );
         }
         assert!(preset("tricycle").is_none());
     }

@@ -26,6 +26,10 @@ pub const HANG_OFF_FULL: f64 = 20.0 * std::f64::consts::PI / 180.0;
 /// than a second is no longer the same corner at cycling speeds (10 m).
 pub const MAX_LEAN_LEAD: f64 = 1.0;
 
+/// Largest `smoothed_fix_lead` accepted, s: an alpha-beta tracker at
+/// 1 Hz with alpha above 0.3 delays a turn by less than 2.5 s.
+pub const MAX_SMOOTHED_FIX_LEAD: f64 = 2.5;
+
 /// Largest `lean_smoothing` accepted, s: a lean smoothed over more than a
 /// second no longer follows a corner's entry at all.
 pub const MAX_LEAN_SMOOTHING: f64 = 1.0;
@@ -104,6 +108,21 @@ pub struct Params {
     /// measures it for a rider from a ride logged with an IMU (the lag of
     /// the balance of the IMU's own yaw rate and speed behind its roll).
     pub lean_lead: f64,
+    /// Lead added to `lean_lead`, s, on a ride with positions only (no
+    /// Doppler course) whose fixes look smoothed by the receiver
+    /// ([`crate::fix_smoothing::receiver_smoothed`]: about 1 Hz fixes); 0
+    /// by default.
+    ///
+    /// A bike computer's position filter makes the fitted path bend late,
+    /// by more than the receiver's latency the bicycle presets' lead
+    /// already covers: the turns of an alpha-beta tracker's output lag its
+    /// input by 0.4-2.2 s at the frequencies a bicycle turns at 1 Hz
+    /// (`-arg H(e^{iw})/w`, w = 0.1-0.5 rad per fix, alpha 0.3-0.5;
+    /// [`crate::fix_smoothing`] has `H`). It adds to a lead given with
+    /// `--lean-lead`: `--reference imu` measures the rider's lead against
+    /// the IMU's own balance, which no receiver filter delays. A params
+    /// file's `smoothed_fix_lead = 0` turns it off.
+    pub smoothed_fix_lead: f64,
     /// Standard deviation of the Gaussian over which the rider's lean
     /// smooths the model's, s (0, the paper's model, by default).
     ///
@@ -252,6 +271,7 @@ impl Default for Params {
             no_pedal_roll: 15f64.to_radians(),
             no_pedal_width: 3f64.to_radians(),
             lean_lead: 0.0,
+            smoothed_fix_lead: 0.0,
             lean_smoothing: 0.0,
             tyre_radius: 0.0,
             hang_off: 0.0,
@@ -396,6 +416,15 @@ impl Params {
             Allowed::Between {
                 min: -MAX_LEAN_LEAD,
                 max: MAX_LEAN_LEAD,
+                unit: "s",
+            },
+        )?;
+        check(
+            "smoothed_fix_lead",
+            self.smoothed_fix_lead,
+            Allowed::Between {
+                min: 0.0,
+                max: MAX_SMOOTHED_FIX_LEAD,
                 unit: "s",
             },
         )?;

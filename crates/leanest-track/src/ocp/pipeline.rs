@@ -10,6 +10,7 @@ use crate::antenna::path_velocity;
 use crate::clothoid::{
     refine_stations, ClothoidSpline, CourseCurvature, CourseFitConfig, FitMethod, LambdaSource,
 };
+use crate::fix_smoothing;
 use crate::handling::RoadSlope;
 use crate::plane::local_track;
 use crate::ride::Ride;
@@ -193,6 +194,17 @@ pub fn estimate_with_courses(
     run(ride, Some(courses), method, fit, mesh, params, progress)
 }
 
+/// The lead added for the receiver's own smoothing: `smoothed_fix_lead`
+/// when the fixes look smoothed ([`fix_smoothing::receiver_smoothed`]),
+/// else 0.
+fn receiver_lead(params: &Params, points: &[[f64; 2]], t: &[f64]) -> f64 {
+    if params.smoothed_fix_lead > 0.0 && fix_smoothing::receiver_smoothed(points, t) {
+        params.smoothed_fix_lead
+    } else {
+        0.0
+    }
+}
+
 fn run(
     ride: &Ride,
     courses: Option<Courses<'_>>,
@@ -205,6 +217,23 @@ fn run(
     params.validate()?;
     let local = local_track(ride);
     let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
+    // A receiver that smoothed its fixes bends the position fit's path
+    // late: the roll is read further ahead ([`Params::smoothed_fix_lead`]).
+    // Not with a Doppler course: the curvature then comes from the
+    // receiver's velocities, which its position filter does not delay.
+    // Only the reading moves; the OCP solves with the parameters as given
+    // (its check bounds the rider's own lead).
+    let solve_params = params;
+    let extra = if courses.is_none() {
+        receiver_lead(params, &local.points, &t)
+    } else {
+        0.0
+    };
+    let led = Params {
+        lean_lead: params.lean_lead + extra,
+        ..*params
+    };
+    let params = &led;
     // A bike computer's own smoothing moves its turns outwards and late;
     // the fit then sees its raw fixes (`receiver_smoothing`).
     let unsmoothed = undo_receiver_smoothing(fit, &local.points, &t);
@@ -421,7 +450,7 @@ fn run(
             last_share.set(last_share.get().max(share(x)));
             (progress_cell.borrow_mut())(iterations.get(), last_share.get());
         };
-        let w = solve_windowed_reporting(&track, params, &mut prog, &mut reached)?;
+        let w = solve_windowed_reporting(&track, solve_params, &mut prog, &mut reached)?;
         moving_before += s1 - s0;
         done += w.solution.convergence.iterations;
         report.windows = w.windows.len();

@@ -1,0 +1,214 @@
+//! Whether a receiver smoothed its own fixes, read from the fixes alone.
+//!
+//! A bike computer runs its positions through a tracking filter before
+//! logging them (an alpha-beta tracker, alpha 0.3-0.7 at 1 Hz in the
+//! simulated population); a phone logs its raw fixes. The filter delays
+//! the turns: the path fitted to smoothed fixes bends late by about a
+//! second, which the rider's lead prior (0.4 s on the bicycle presets)
+//! does not cover (issue 20's decomposition). Reading the filter's alpha
+//! from the fixes (`receiver_smoothing`) failed; telling smoothed from
+//! raw does not need it.
+//!
+//! **The statistic.** Over runs of evenly spaced moving fixes, per axis,
+//! the ratio of the mean squares of the third and second differences,
+//!
+//! ```text
+//! q = <(Δ³x)²> / <(Δ²x)²>
+//! ```
+//!
+//! For white position noise of variance σ², `Δ²` has variance 6σ² and
+//! `Δ³` 20σ², so `q = 10/3`. For the path itself, at angular frequency ω
+//! and fix interval T, `Δⁿx ≈ (ωT)ⁿ x`, so `q ≈ (ωT)²`, well below 1 for
+//! the turns a bicycle rides at 1 Hz (ωT ≈ 0.1-0.6). A raw receiver's `q`
+//! lies between the two, pulled up by its white noise (0.4-1 m in `Δ²`
+//! terms `6σ²` ≈ 1-6 m²). An alpha-beta tracker,
+//!
+//! ```text
+//! H(z) = (α z² + (β - α) z) / (z² + (α + β - 2) z + 1 - α),   β = α²/(2 - α)
+//! ```
+//!
+//! passes `∫|H|² (2 sin(w/2))⁴ dw / ∫(2 sin(w/2))⁴ dw` = 0.036 / 0.12 / 0.28
+//! of the white noise's power in `Δ²` at α = 0.3 / 0.5 / 0.7 (numerical
+//! quadrature), so the path dominates the differences and `q` falls
+//! toward `(ωT)²`. The filtered noise's own ratio stays near 3.0, so `q`
+//! separates by how much noise is left, not by its shape.
+//!
+//! On the tune draws (`examples/gps_receiver_lag`, 1 Hz bicycle draws of
+//! seeds 1000-1019) bike computers read `q` 0.29-1.03 and phones 1.34-2.74.
+//!
+//! Standing fixes are left out (a run must cover [`MOVING_SPEED`] on
+//! average): at rest only the noise is left, whose ratio is about 3 for
+//! smoothed and raw receivers alike.
+
+/// Threshold on `q` below which the fixes are taken as smoothed by the
+/// receiver.
+// Tuned: `cargo run --release -p leanest-eval --example gps_receiver_lag
+// -- 20` (tune seeds 1000-1019, bicycle families, 1 Hz draws): bike
+// computers 0.29-1.03, phones 1.34-2.74; 1.2 sits between them (their
+// geometric mean, 1.17, rounded).
+pub const SMOOTHED_RATIO: f64 = 1.2;
+
+/// Shortest median fix interval, s, [`receiver_smoothed`] judges.
+pub const MIN_INTERVAL: f64 = 0.5;
+
+/// Longest median fix interval, s, [`receiver_smoothed`] judges.
+pub const MAX_INTERVAL: f64 = 2.0;
+
+/// Mean speed, m/s, a run of fixes must exceed to count as moving.
+pub const MOVING_SPEED: f64 = 2.0;
+
+/// Fewest difference terms (both axes) for a verdict.
+const MIN_TERMS: usize = 60;
+
+/// Largest relative departure of a fix interval from the median interval
+/// for the fixes to count as evenly spaced.
+const SPACING_TOLERANCE: f64 = 0.1;
+
+/// The ratio `q` of the module docs over `points` (local plane, m) at
+/// times `t` (s), or `None` with too few evenly spaced moving runs of four
+/// fixes (fewer than [`MIN_TERMS`] terms).
+pub fn difference_ratio(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
+    let n = points.len().min(t.len());
+    if n < 4 {
+        return None;
+    }
+    let mut dt: Vec<f64> = t[..n].windows(2).map(|w| w[1] - w[0]).collect();
+    dt.retain(|d| d.is_finite() && *d > 0.0);
+    if dt.is_empty() {
+        return None;
+    }
+    dt.sort_by(f64::total_cmp);
+    let step = dt[dt.len() / 2];
+    let even = |i: usize| ((t[i + 1] - t[i]) / step - 1.0).abs() <= SPACING_TOLERANCE;
+    let (mut s2, mut s3, mut terms) = (0.0, 0.0, 0usize);
+    for i in 0..n - 3 {
+        if !(even(i) && even(i + 1) && even(i + 2)) {
+            continue;
+        }
+        let w = &points[i..i + 4];
+        let span = (w[3][0] - w[0][0]).hypot(w[3][1] - w[0][1]);
+        if !(span > MOVING_SPEED * 3.0 * step) {
+            continue;
+        }
+        for ax in 0..2 {
+            let x = [w[0][ax], w[1][ax], w[2][ax], w[3][ax]];
+            let d2 = x[2] - 2.0 * x[1] + x[0];
+            let d3 = x[3] - 3.0 * x[2] + 3.0 * x[1] - x[0];
+            if d2.is_finite() && d3.is_finite() {
+                s2 += d2 * d2;
+                s3 += d3 * d3;
+                terms += 1;
+            }
+        }
+    }
+    (terms >= MIN_TERMS && s2 > 0.0).then(|| s3 / s2)
+}
+
+/// Whether the fixes look smoothed by the receiver: `q` below
+/// [`SMOOTHED_RATIO`]. Too few moving fixes to tell: not smoothed.
+pub fn looks_smoothed(points: &[[f64; 2]], t: &[f64]) -> bool {
+    difference_ratio(points, t).is_some_and(|q| q < SMOOTHED_RATIO)
+}
+
+/// [`looks_smoothed`] for fixes whose median interval lies in
+/// [`MIN_INTERVAL`, `MAX_INTERVAL`], the rates [`SMOOTHED_RATIO`] was
+/// chosen at (1 Hz: the path's `(ωT)²` scales with the interval
+/// squared); other rates: not smoothed.
+pub fn receiver_smoothed(points: &[[f64; 2]], t: &[f64]) -> bool {
+    let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    dt.retain(|d| d.is_finite() && *d > 0.0);
+    if dt.is_empty() {
+        return false;
+    }
+    dt.sort_by(f64::total_cmp);
+    let step = dt[dt.len() / 2];
+    (MIN_INTERVAL..=MAX_INTERVAL).contains(&step) && looks_smoothed(points, t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use rand_distr::StandardNormal;
+
+    /// A weaving ride at 8 m/s (lateral sine, 25 m amplitude, ωT = 0.3 at
+    /// 1 Hz) with white noise `sigma`, optionally through an alpha-beta
+    /// tracker. At sigma 0.5 m the maths of the module docs give
+    /// `q` ≈ (20 + 0.46) / (6 + 5.1) ≈ 1.9 raw (noise terms over both
+    /// axes, 0.25 each, and the path's `(ωT)ⁿ` amplitude 25 m on one), and
+    /// ≈ 0.8 at alpha 0.65 (the noise's power cut to 0.28 / 0.26).
+    fn ride(sigma: f64, alpha: Option<f64>, seed: u64) -> (Vec<[f64; 2]>, Vec<f64>) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut gauss = || -> f64 { rng.sample(StandardNormal) };
+        let t: Vec<f64> = (0..600).map(f64::from).collect();
+        let w = 0.3;
+        let mut pts: Vec<[f64; 2]> = t
+            .iter()
+            .map(|&x| {
+                [
+                    8.0 * x + sigma * gauss(),
+                    25.0 * (w * x).sin() + sigma * gauss(),
+                ]
+            })
+            .collect();
+        if let Some(a) = alpha {
+            let b = a * a / (2.0 - a);
+            let mut st = [pts[0][0], 8.0, pts[0][1], 25.0 * w];
+            for p in pts.iter_mut().skip(1) {
+                for ax in 0..2 {
+                    let (x, u) = (st[2 * ax], st[2 * ax + 1]);
+                    let r = p[ax] - (x + u);
+                    st[2 * ax] = x + u + a * r;
+                    st[2 * ax + 1] = u + b * r;
+                    p[ax] = st[2 * ax];
+                }
+            }
+        }
+        (pts, t)
+    }
+
+    #[test]
+    fn white_noise_alone_reads_ten_thirds() {
+        // A straight line at 6 m/s has no second differences of its own.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let t: Vec<f64> = (0..4000).map(f64::from).collect();
+        let pts: Vec<[f64; 2]> = t
+            .iter()
+            .map(|&x| {
+                [
+                    6.0 * x + rng.random::<f64>() - 0.5,
+                    rng.random::<f64>() - 0.5,
+                ]
+            })
+            .collect();
+        let q = difference_ratio(&pts, &t).expect("enough fixes");
+        // 8000 terms: the ratio's relative spread is about 2/sqrt(8000).
+        assert!((q - 10.0 / 3.0).abs() < 0.15, "q {q}");
+    }
+
+    #[test]
+    fn smoothed_fixes_are_told_from_raw_ones() {
+        for seed in 0..5 {
+            let (raw, t) = ride(0.5, None, seed);
+            let q_raw = difference_ratio(&raw, &t).expect("raw");
+            assert!(!looks_smoothed(&raw, &t), "raw read smoothed, q {q_raw}");
+            for a in [0.35, 0.5, 0.65] {
+                let (sm, t) = ride(0.5, Some(a), seed);
+                let q = difference_ratio(&sm, &t).expect("smoothed");
+                assert!(looks_smoothed(&sm, &t), "alpha {a} read raw, q {q}");
+                assert!(q < q_raw, "alpha {a}: q {q} vs raw {q_raw}");
+            }
+        }
+    }
+
+    #[test]
+    fn standing_fixes_and_short_rides_give_no_verdict() {
+        let t: Vec<f64> = (0..300).map(f64::from).collect();
+        let still: Vec<[f64; 2]> = t.iter().map(|&x| [(x * 1.7).sin(), 0.0]).collect();
+        assert_eq!(difference_ratio(&still, &t), None);
+        assert!(!looks_smoothed(&still, &t));
+        let (pts, t) = ride(0.5, Some(0.4), 1);
+        assert_eq!(difference_ratio(&pts[..20], &t[..20]), None);
+    }
+}
