@@ -87,13 +87,13 @@ pub fn difference_ratio(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
         }
         let w = &points[i..i + 4];
         let span = (w[3][0] - w[0][0]).hypot(w[3][1] - w[0][1]);
-        if !(span > MOVING_SPEED * 3.0 * step) {
+        // NaN spans count as standing.
+        if span.partial_cmp(&(MOVING_SPEED * 3.0 * step)) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
-        for ax in 0..2 {
-            let x = [w[0][ax], w[1][ax], w[2][ax], w[3][ax]];
-            let d2 = x[2] - 2.0 * x[1] + x[0];
-            let d3 = x[3] - 3.0 * x[2] + 3.0 * x[1] - x[0];
+        for (p0, p1, p2, p3) in (0..2).map(|ax| (w[0][ax], w[1][ax], w[2][ax], w[3][ax])) {
+            let d2 = p2 - 2.0 * p1 + p0;
+            let d3 = p3 - 3.0 * p2 + 3.0 * p1 - p0;
             if d2.is_finite() && d3.is_finite() {
                 s2 += d2 * d2;
                 s3 += d3 * d3;
