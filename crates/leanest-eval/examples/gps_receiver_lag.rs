@@ -1,5 +1,17 @@
-//! Scratch: per 1 Hz tune draw, statistics of the fixes that could tell a
-//! smoothed receiver from a raw one, and the OCP RMSE at several leads.
+//! Per 1 Hz bicycle tune draw: statistics of the fixes that could tell a
+//! receiver-smoothed log from a raw one (lag-1 autocorrelations of the
+//! second and third differences, the ratios of the third to the second
+//! and the fourth to the third difference mean squares, ungated; and the
+//! pipeline's own verdict, `leanest_track::fix_smoothing`), beside the
+//! drawn receiver (truth, printed only), and the OCP roll RMSE (deg, vs
+//! `roll_ref` at the stamp) with `Params::smoothed_fix_lead` set to each
+//! value given.
+//!
+//! ```text
+//! [ONLY_BC=1] cargo run --release -p leanest-eval --example gps_receiver_lag -- DRAWS [LEAD..]
+//! ```
+//!
+//! `ONLY_BC` keeps the bike computers only. Lines print as draws finish.
 use leanest_core::series::interp_clamped;
 use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};

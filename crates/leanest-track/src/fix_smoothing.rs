@@ -66,7 +66,7 @@ const SPACING_TOLERANCE: f64 = 0.1;
 
 /// The ratio `q` of the module docs over `points` (local plane, m) at
 /// times `t` (s), or `None` with too few evenly spaced moving runs of four
-/// fixes (fewer than [`MIN_TERMS`] terms).
+/// fixes (fewer than 60 difference terms over both axes).
 pub fn difference_ratio(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
     let n = points.len().min(t.len());
     if n < 4 {
