@@ -33,8 +33,10 @@
 //! toward `(ωT)²`. The filtered noise's own ratio stays near 3.0, so `q`
 //! separates by how much noise is left, not by its shape.
 //!
-//! On the tune draws (`examples/gps_receiver_lag`, 1 Hz bicycle draws of
-//! seeds 1000-1019) bike computers read `q` 0.29-1.03 and phones 1.34-2.74.
+//! On the tune draws (`examples/gps_receiver_lag`, the 42 1 Hz bicycle
+//! draws of seeds 1000-1019) the ratio over all fixes (no gates) reads
+//! 0.29-1.03 for the 19 bike computers and 1.34-2.74 for the 23 phones;
+//! [`receiver_smoothed`] sorts all 42 right.
 //!
 //! Standing fixes are left out (a run must cover [`MOVING_SPEED`] on
 //! average): at rest only the noise is left, whose ratio is about 3 for
@@ -44,8 +46,9 @@
 /// receiver.
 // Tuned: `cargo run --release -p leanest-eval --example gps_receiver_lag
 // -- 20` (tune seeds 1000-1019, bicycle families, 1 Hz draws): bike
-// computers 0.29-1.03, phones 1.34-2.74; 1.2 sits between them (their
-// geometric mean, 1.17, rounded).
+// computers 0.29-1.03, phones 1.34-2.74 (the ratio over all fixes, no
+// gates); 1.2 sits between them (their geometric mean, 1.17, rounded).
+// With the gates the verdict sorts all 42 draws right.
 pub const SMOOTHED_RATIO: f64 = 1.2;
 
 /// Shortest median fix interval, s, [`receiver_smoothed`] judges.

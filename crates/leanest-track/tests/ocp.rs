@@ -541,3 +541,65 @@ fn the_antenna_mount_is_taken_out_of_the_courses() {
         .to_string();
     assert!(err.contains("antenna height"), "{err}");
 }
+
+/// A 1 Hz positions-only ride of `name`, its receiver smoothing its fixes
+/// with `alpha` (1: raw).
+fn one_hz_ride(name: &str, seed: u64, alpha: f64) -> leanest_track::ride::Ride {
+    use leanest_track::ride::{Ride, RideRecord};
+    let scn = leanest_sim::scenario::find(name).expect("scenario");
+    let mut cfg = leanest_sim::config::SimConfig::for_scenario(scn);
+    cfg.sensors.gnss.rate = 1.0;
+    cfg.sensors.gnss.smoothing_alpha = alpha;
+    cfg.sensors.gnss.doppler = false;
+    let sim = leanest_sim::ride::simulate(scn, &cfg, seed, 10.0, &mut |_| {}).expect("simulate");
+    let c = |n: &str| sim.column(n).expect("column");
+    let (t, lat, lon, alt) = (c("t"), c("lat"), c("lon"), c("alt"));
+    let recs = (0..t.len())
+        .filter(|&i| lat[i].is_finite())
+        .map(|i| RideRecord {
+            alt: Some(alt[i]),
+            ..RideRecord::at(t[i], lat[i], lon[i])
+        })
+        .collect();
+    Ride::from_records(name, recs, vec![]).expect("ride")
+}
+
+/// `smoothed_fix_lead` is added to the lead exactly when the fixes look
+/// smoothed: on a bike computer's fixes (alpha 0.4) the roll read with
+/// lead 0.25 plus 0.5 is the roll read with lead 0.75 (sums exact in
+/// binary), on a phone's raw fixes it changes nothing.
+#[test]
+fn smoothed_fixes_are_read_further_ahead() {
+    use leanest_track::clothoid::FitMethod;
+    use leanest_track::fix_smoothing::receiver_smoothed;
+    use leanest_track::ocp::pipeline::{estimate, GpsMethod};
+    use leanest_track::plane::local_track;
+    let steady = |ride: &leanest_track::ride::Ride, lead: f64, extra: f64| {
+        let p = Params {
+            lean_lead: lead,
+            smoothed_fix_lead: extra,
+            ..Params::default()
+        };
+        estimate(
+            ride,
+            GpsMethod::Steady,
+            FitMethod::default(),
+            0.5,
+            &p,
+            &mut |_, _| {},
+        )
+        .expect("estimate")
+        .roll
+    };
+    let verdict = |ride: &leanest_track::ride::Ride| {
+        let t: Vec<f64> = ride.records.iter().map(|r| r.t).collect();
+        receiver_smoothed(&local_track(ride).points, &t)
+    };
+    let smoothed = one_hz_ride("bicycle-criterium", 3, 0.4);
+    assert!(verdict(&smoothed));
+    assert_eq!(steady(&smoothed, 0.25, 0.5), steady(&smoothed, 0.75, 0.0));
+    assert_ne!(steady(&smoothed, 0.25, 0.5), steady(&smoothed, 0.25, 0.0));
+    let raw = one_hz_ride("bicycle-criterium", 3, 1.0);
+    assert!(!verdict(&raw));
+    assert_eq!(steady(&raw, 0.25, 0.5), steady(&raw, 0.25, 0.0));
+}
