@@ -384,6 +384,10 @@ pub fn estimate_car<'py>(
         roll_gradient
             .as_ref()
             .map(|g| match (g.extract::<f64>(), g.extract::<String>()) {
+                // A bool extracts as 1.0 or 0.0: name its type instead.
+                _ if g.is_instance_of::<pyo3::types::PyBool>() => {
+                    RollGradientArg::Other(g.to_string())
+                }
                 (Ok(x), _) => RollGradientArg::Number(x),
                 (_, Ok(name)) => RollGradientArg::Name(name),
                 _ => RollGradientArg::Other(g.to_string()),

@@ -7,7 +7,9 @@ use std::path::PathBuf;
 use leanest::imu::{CalibrationWindow, ImuMethod, OUTPUT_COLUMNS};
 use leanest::io::log::{Log, Metadata};
 use leanest::io::preset::{self, Mount, PresetOptions};
-use leanest_pipeline::imu_pipeline::{DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD};
+use leanest_pipeline::imu_pipeline::{
+    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, MAX_RATIO_SHARE_STD,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -138,9 +140,10 @@ pub fn estimate_imu<'py>(
             ));
         }
         // As `--ratio-share-std`: the blend's gyro-ratio shares' prior.
-        if !(ratio_share_std.is_finite() && (0.0..=0.1).contains(&ratio_share_std)) {
+        if !(ratio_share_std.is_finite() && (0.0..=MAX_RATIO_SHARE_STD).contains(&ratio_share_std))
+        {
             return fail(format!(
-                "ratio_share_std={ratio_share_std}: give the shares' prior sigma, 0 (not learnt) to 0.1"
+                "ratio_share_std={ratio_share_std}: give the shares' prior sigma, 0 (not learnt) to {MAX_RATIO_SHARE_STD}"
             ));
         }
         opts.ratio_share_std = ratio_share_std;

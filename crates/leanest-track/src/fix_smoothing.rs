@@ -34,7 +34,8 @@
 //! separates by how much noise is left, not by its shape.
 //!
 //! On the tune draws (`examples/gps_receiver_lag`, the 42 1 Hz bicycle
-//! draws of seeds 1000-1019) the ratio over all fixes (no gates) reads
+//! draws of seeds 1000-1019) the ratio over all fixes (no gates, the two
+//! axes' ratios averaged, not the pooled, gated `q` shipped) reads
 //! 0.29-1.03 for the 19 bike computers and 1.34-2.74 for the 23 phones;
 //! [`receiver_smoothed`] sorts all 42 right.
 //!
@@ -47,7 +48,7 @@
 // Tuned: `cargo run --release -p leanest-eval --example gps_receiver_lag
 // -- 20` (tune seeds 1000-1019, bicycle families, 1 Hz draws): bike
 // computers 0.29-1.03, phones 1.34-2.74 (the ratio over all fixes, no
-// gates); 1.2 sits between them (their geometric mean, 1.17, rounded).
+// gates, per-axis ratios averaged: not quite the shipped pooled `q`); 1.2 sits between them (their geometric mean, 1.17, rounded).
 // With the gates the verdict sorts all 42 draws right.
 pub const SMOOTHED_RATIO: f64 = 1.2;
 
@@ -75,13 +76,7 @@ pub fn difference_ratio(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
     if n < 4 {
         return None;
     }
-    let mut dt: Vec<f64> = t[..n].windows(2).map(|w| w[1] - w[0]).collect();
-    dt.retain(|d| d.is_finite() && *d > 0.0);
-    if dt.is_empty() {
-        return None;
-    }
-    dt.sort_by(f64::total_cmp);
-    let step = dt[dt.len() / 2];
+    let step = median_step(&t[..n])?;
     let even = |i: usize| ((t[i + 1] - t[i]) / step - 1.0).abs() <= SPACING_TOLERANCE;
     let (mut s2, mut s3, mut terms) = (0.0, 0.0, 0usize);
     for i in 0..n - 3 {
@@ -118,14 +113,14 @@ pub fn looks_smoothed(points: &[[f64; 2]], t: &[f64]) -> bool {
 /// chosen at (1 Hz: the path's `(ωT)²` scales with the interval
 /// squared); other rates: not smoothed.
 pub fn receiver_smoothed(points: &[[f64; 2]], t: &[f64]) -> bool {
-    let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    dt.retain(|d| d.is_finite() && *d > 0.0);
-    if dt.is_empty() {
-        return false;
-    }
-    dt.sort_by(f64::total_cmp);
-    let step = dt[dt.len() / 2];
-    (MIN_INTERVAL..=MAX_INTERVAL).contains(&step) && looks_smoothed(points, t)
+    median_step(t).is_some_and(|step| (MIN_INTERVAL..=MAX_INTERVAL).contains(&step))
+        && looks_smoothed(points, t)
+}
+
+/// The median of the positive fix intervals, s (`None`: no time advances).
+fn median_step(t: &[f64]) -> Option<f64> {
+    let mut scratch = vec![0.0; t.len()];
+    leanest_core::series::median_positive_step(t, &mut scratch).filter(|s| s.is_finite())
 }
 
 #[cfg(test)]
@@ -140,7 +135,7 @@ mod tests {
     /// tracker. At sigma 0.5 m the maths of the module docs give
     /// `q` ≈ (20 + 0.46) / (6 + 5.1) ≈ 1.9 raw (noise terms over both
     /// axes, 0.25 each, and the path's `(ωT)ⁿ` amplitude 25 m on one), and
-    /// ≈ 0.8 at alpha 0.65 (the noise's power cut to 0.28 / 0.26).
+    /// ≈ 0.7 at alpha 0.65 (the noise's power cut to 0.23 / 0.21).
     fn ride(sigma: f64, alpha: Option<f64>, seed: u64) -> (Vec<[f64; 2]>, Vec<f64>) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut gauss = || -> f64 { rng.sample(StandardNormal) };

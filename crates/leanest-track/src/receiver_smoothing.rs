@@ -121,18 +121,22 @@ pub fn invert(x: &[f64], t: &[f64], alpha: f64) -> Vec<f64> {
     } else {
         0.0
     };
+    // The last fix that stepped: a skipped one moves nothing, so the next
+    // step predicts from this one's value over the time since it.
+    let mut last = 0;
     for k in 1..n {
-        let dt = t[k] - t[k - 1];
+        let dt = t[k] - t[last];
         if dt <= 0.0 {
             // A repeated stamp: the tracker did not step (`r / dt` would
             // be infinite), so neither does its inverse.
             z.push(x[k]);
             continue;
         }
-        let xp = x[k - 1] + u * dt;
+        let xp = x[last] + u * dt;
         let r = (x[k] - xp) / alpha;
         z.push(xp + r);
         u += beta * r / dt;
+        last = k;
     }
     z
 }
@@ -180,13 +184,16 @@ impl Gains {
             row[i] = big;
         }
         let mut k = Vec::with_capacity(t.len());
-        for w in t.windows(2) {
-            let step = w[1] - w[0];
+        // Steps run from the last fix that stepped (as in [`invert`]).
+        let mut last = t.first().copied().unwrap_or(0.0);
+        for &tj in t.iter().skip(1) {
+            let step = tj - last;
             if step.is_nan() || step <= 0.0 {
                 k.push(None);
                 continue;
             }
-            let dt = (w[1] - w[0]).max(1e-3);
+            last = tj;
+            let dt = step.max(1e-3);
             let f = transition(dt);
             let mut fp = [[0.0; N]; N];
             for i in 0..N {
@@ -229,12 +236,14 @@ impl Gains {
         let mut x = [0.0; N];
         x[0] = z[0];
         let (mut ssq, mut logf, mut terms) = (0.0, 0.0, 0usize);
+        let mut last = 0;
         for (k, step) in self.k.iter().enumerate() {
             let Some((gain, s)) = step else {
                 continue;
             };
             let j = k + 1;
-            let dt = (t[j] - t[j - 1]).max(1e-3);
+            let dt = (t[j] - t[last]).max(1e-3);
+            last = j;
             let f = transition(dt);
             let xn: [f64; N] = std::array::from_fn(|i| (0..N).map(|m| f[i][m] * x[m]).sum());
             let nu = z[j] - xn[0] - xn[D];
@@ -305,6 +314,10 @@ pub fn estimate(points: &[[f64; 2]], t: &[f64]) -> Option<SmoothingEstimate> {
         }
     }
     let at_one = ll[ll.len() - 1];
+    if !at_one.is_finite() {
+        // No alpha was scored (every step skipped or degenerate).
+        return None;
+    }
     let (i_best, best) =
         ll.iter().enumerate().fold(
             (ll.len() - 1, at_one),

@@ -68,7 +68,11 @@ pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 // 7.24, 5.98 / 9.31 at an added 0, 0.5, 0.9, 1.3 s; with Doppler (10)
 // 3.55 / 5.21, 3.39 / 6.87, 5.42 / 9.34, 7.28 / 11.82, so the Doppler
 // rides get none (the pipeline skips them). The 23 phone draws all read
-// raw and are unchanged.
+// raw and are unchanged. Confirmed on the whole tune bench (`leanest bench
+// gps --split tune --draws 20`, 0 against 0.9 s, OCP RMSE at the stamp,
+// median / p95 of the 1 Hz draws): descent 5.21 / 9.22 -> 5.10 / 7.93,
+// criterium 4.55 / 10.70 -> 4.55 / 6.35, mountain 3.35 / 9.10 -> 3.35 /
+// 6.63; no 10 Hz draw moves.
 pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 0.9;
 
 /// The road bike of Zignoli 2025: every parameter the paper's

@@ -1,4 +1,4 @@
-//! Blended estimator: a six-state Kalman filter that fuses the roll-rate
+//! Blended estimator: an eight-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
 //! **State** `x = [phi, b_x, b_z, tau, kappa, b_e, a, c]`: roll, the residual
@@ -441,7 +441,15 @@ impl BlendedRoll {
             // A^-1 is (-a12, a11)/det; dphi/d(wy, wz) is (wz, -wy)/|w|^2,
             // bounded here since |wz| >= 2 eps.
             let om2 = wy * wy + wzl * wzl;
-            let dphi = (wzl * (-a12 * inv_det) * ct - wy * (a11 * inv_det)) / om2;
+            // The column through the shares' correction
+            // `(wy - a wz, wz - c wy)` when they are learnt.
+            let (cy, cz) = (-a12 * inv_det, a11 * inv_det);
+            let (cy, cz) = if learn {
+                (cy - kf.x[6] * cz, cz - kf.x[7] * cy)
+            } else {
+                (cy, cz)
+            };
+            let dphi = (wzl * cy * ct - wy * cz) / om2;
             // The shares learn in steady turns only (ratio_share, "Gate"):
             // elsewhere the ratio's errors (dive, roll transients, the
             // lead) are correlated over seconds, which a constant absorbs.

@@ -168,7 +168,7 @@ mod tests {
     use crate::G;
 
     /// Lean amplitude (40 degrees) and period (60 s: a roll rate up to
-    /// 0.07 rad/s, steady for the gate over most of it) of the weave below.
+    /// 0.07 rad/s, under the gate about half of each weave) of the weave below.
     const AMP: f64 = 0.698_131_700_797_731_8;
     const PERIOD: f64 = 60.0;
 

@@ -247,6 +247,11 @@ pub const DEFAULT_GRADE_TIME: f64 = 10.0;
 /// (ratio_share tests).
 pub const DEFAULT_RATIO_SHARE_STD: f64 = 0.0;
 
+/// Largest prior sigma of the gyro-ratio shares the CLI and Python take:
+/// 0.1 is the shares' own bound
+/// ([`leanest_core::roll::ratio_share::SHARE_MAX`]), a 5.7 degree tilt.
+pub const MAX_RATIO_SHARE_STD: f64 = 0.1;
+
 /// A baseline fed with the calibrated zero rates removed, as a user of that
 /// filter would do after the same opening straight.
 struct Corrected<E> {

@@ -116,7 +116,7 @@ pub struct Params {
     /// A bike computer's position filter makes the fitted path bend late,
     /// by more than the receiver's latency the bicycle presets' lead
     /// already covers: the turns of an alpha-beta tracker's output lag its
-    /// input by 0.4-2.2 s at the frequencies a bicycle turns at 1 Hz
+    /// input by 0.1-2.2 s at the frequencies a bicycle turns at 1 Hz
     /// (`-arg H(e^{iw})/w`, w = 0.1-0.5 rad per fix, alpha 0.3-0.5;
     /// [`crate::fix_smoothing`] has `H`). It adds to a lead given with
     /// `--lean-lead`: `--reference imu` measures the rider's lead against

@@ -224,7 +224,12 @@ fn run(
     // Only the reading moves; the OCP solves with the parameters as given
     // (its check bounds the rider's own lead).
     let solve_params = params;
-    let extra = if courses.is_none() {
+    // A bike computer's own smoothing moves its turns outwards and late;
+    // the fit then sees its raw fixes (`receiver_smoothing`, opt-in). Its
+    // fixes are then no longer the smoothed ones, so the extra lead below
+    // does not apply on top (it would correct the same delay twice).
+    let unsmoothed = undo_receiver_smoothing(fit, &local.points, &t);
+    let extra = if courses.is_none() && unsmoothed.is_none() {
         receiver_lead(params, &local.points, &t)
     } else {
         0.0
@@ -234,14 +239,17 @@ fn run(
         ..*params
     };
     let params = &led;
-    // A bike computer's own smoothing moves its turns outwards and late;
-    // the fit then sees its raw fixes (`receiver_smoothing`).
-    let unsmoothed = undo_receiver_smoothing(fit, &local.points, &t);
     let points: &[[f64; 2]] = unsmoothed.as_ref().map_or(&local.points, |u| &u.0);
     let fit = fit_for_fixes(fit, points, &t, courses.is_some());
 
     let spline = ClothoidSpline::fit(points, fit)?;
     let mut warnings = Vec::new();
+    if extra > 0.0 {
+        warnings.push(format!(
+            "the fixes look smoothed by the receiver (positions only, ~1 s fixes): the roll is read {extra:.2} s further ahead, {:.2} s in all (smoothed_fix_lead; 0 in a params file turns it off)",
+            params.lean_lead
+        ));
+    }
     if !spline.converged() {
         warnings.push(format!(
             "clothoid smoothing fit stopped at its iteration cap ({} iterations) before converging",

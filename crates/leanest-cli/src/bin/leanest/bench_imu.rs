@@ -4,6 +4,7 @@ use crate::bench_split::{self, SplitArgs, System};
 use crate::progress::Ui;
 use anyhow::{Context, Result};
 use leanest_eval::bench::imu::{run_bench, BenchOptions};
+use leanest_pipeline::imu_pipeline::MAX_RATIO_SHARE_STD;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -39,7 +40,7 @@ pub struct Args {
     grade_time: Option<f64>,
     /// With --split: the prior sigma of the blend's gyro-ratio cross-axis
     /// shares, as `estimate imu --ratio-share-std` (0: not learnt)
-    /// [default: estimate imu's].
+    /// [default: estimate imu's, 0].
     #[arg(long, value_name = "SIGMA", requires = "split")]
     ratio_share_std: Option<f64>,
     #[command(flatten)]
@@ -55,9 +56,9 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
     }
     if let Some(s) = args.ratio_share_std {
-        if !(s.is_finite() && (0.0..=0.1).contains(&s)) {
+        if !(s.is_finite() && (0.0..=MAX_RATIO_SHARE_STD).contains(&s)) {
             anyhow::bail!(
-                "--ratio-share-std {s}: give the shares' prior sigma, 0 (not learnt) to 0.1"
+                "--ratio-share-std {s}: give the shares' prior sigma, 0 (not learnt) to {MAX_RATIO_SHARE_STD}"
             );
         }
     }

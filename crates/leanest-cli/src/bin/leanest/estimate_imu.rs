@@ -11,7 +11,9 @@ use leanest_pipeline::imu::{
     OUTPUT_COLUMNS,
 };
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
-use leanest_pipeline::imu_pipeline::DEFAULT_GRADE_TIME;
+use leanest_pipeline::imu_pipeline::{
+    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, MAX_RATIO_SHARE_STD,
+};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
@@ -73,11 +75,8 @@ pub struct Args {
     // an `Option`, so that only a value given warns with another method.
     #[arg(long, value_name = "SECONDS", help = grade_time_help())]
     grade_time: Option<f64>,
-    /// Prior sigma of the blend's gyro-ratio cross-axis shares (the pitch
-    /// gyros' share of the yaw rate and the yaw gyro's of the pitch rate,
-    /// from gyros tilted in their holder), learnt from the ride; 0: not
-    /// learnt [default: estimate imu's; the blend only].
-    #[arg(long, value_name = "SIGMA")]
+    // The help (`ratio_share_help`) takes its default from the constant.
+    #[arg(long, value_name = "SIGMA", help = ratio_share_help())]
     ratio_share_std: Option<f64>,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
@@ -144,6 +143,15 @@ pub fn mapping_from(file: Option<&PathBuf>, flags: &[String]) -> Result<ColumnMa
 }
 
 /// `--grade-time`'s help, with the default from its constant.
+fn ratio_share_help() -> String {
+    format!(
+        "Prior sigma of the blend's gyro-ratio cross-axis shares (the pitch gyros' share of the \
+         yaw rate and the yaw gyro's of the pitch rate, from gyros tilted in their holder), learnt \
+         from the ride in steady turns; 0: not learnt, up to {MAX_RATIO_SHARE_STD} [default: \
+         {DEFAULT_RATIO_SHARE_STD}, the tune half's choice; the blend only]"
+    )
+}
+
 fn grade_time_help() -> String {
     format!(
         "Time constant of the blend's elevation filter, s: turns on the pitch term of the roll \
@@ -201,9 +209,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             .unwrap_or(ImuOptions::default().ratio_share_std),
         ..ImuOptions::default()
     };
-    if !(opts.ratio_share_std.is_finite() && (0.0..=0.1).contains(&opts.ratio_share_std)) {
+    if !(opts.ratio_share_std.is_finite()
+        && (0.0..=MAX_RATIO_SHARE_STD).contains(&opts.ratio_share_std))
+    {
         return Err(anyhow!(
-            "--ratio-share-std {}: give the shares' prior sigma, 0 (not learnt) to 0.1",
+            "--ratio-share-std {}: give the shares' prior sigma, 0 (not learnt) to {MAX_RATIO_SHARE_STD}",
             opts.ratio_share_std
         ));
     }
