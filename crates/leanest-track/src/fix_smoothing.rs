@@ -117,6 +117,46 @@ pub fn receiver_smoothed(points: &[[f64; 2]], t: &[f64]) -> bool {
         && looks_smoothed(points, t)
 }
 
+/// Below this `q` a smoothed receiver gets the whole
+/// [`crate::ocp::Params::smoothed_fix_lead`] ([`lead_share`]).
+pub const FULL_LEAD_RATIO: f64 = 0.5;
+
+/// At and above this `q` a smoothed receiver gets [`MIN_LEAD_SHARE`] of
+/// the lead ([`lead_share`]).
+pub const LEAST_LEAD_RATIO: f64 = 0.8;
+
+/// The share of the lead the lightest smoothing still gets.
+pub const MIN_LEAD_SHARE: f64 = 0.25;
+
+/// The share of [`crate::ocp::Params::smoothed_fix_lead`] the fixes'
+/// ratio `q` calls for: 1 up to [`FULL_LEAD_RATIO`], falling linearly to
+/// [`MIN_LEAD_SHARE`] at [`LEAST_LEAD_RATIO`] and held there.
+///
+/// Why it falls: a lighter tracker (larger alpha) leaves more of the
+/// noise in the fixes, so `q` rises with alpha (module docs), and it lags
+/// a turn less. Its steady error under a constant acceleration `a` is
+/// `a T^2 (1 - alpha)(2 - alpha) / alpha^2`: 8.8, 3.0 and 1.1 `a T^2` at
+/// alpha 0.35, 0.5 and 0.65, so the delay to undo shrinks several times
+/// across the bike computers' range.
+// Tuned: `ONLY_BC=1 cargo run --release -p leanest-eval --example
+// gps_receiver_lag -- 20 0 0.3 0.6 0.9 1.2 1.5` (tune seeds 1000-1019,
+// the 9 positions-only bike-computer draws): the best flat lead was 1.2 s
+// at q 0.29-0.46 (5 draws), 0.9-1.2 s at q 0.64-0.68 (3) and 0.3 s at q
+// 0.78 (1).
+pub fn lead_share(q: f64) -> f64 {
+    let fall = (q - FULL_LEAD_RATIO) / (LEAST_LEAD_RATIO - FULL_LEAD_RATIO);
+    (1.0 - (1.0 - MIN_LEAD_SHARE) * fall).clamp(MIN_LEAD_SHARE, 1.0)
+}
+
+/// [`lead_share`] of the fixes when [`receiver_smoothed`] says they are
+/// smoothed, else `None`.
+pub fn smoothed_lead_share(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
+    if !receiver_smoothed(points, t) {
+        return None;
+    }
+    difference_ratio(points, t).map(lead_share)
+}
+
 /// The median of the positive fix intervals, s (`None`: no time advances).
 fn median_step(t: &[f64]) -> Option<f64> {
     let mut scratch = vec![0.0; t.len()];
@@ -129,6 +169,20 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use rand_distr::StandardNormal;
+
+    /// The share is whole up to `FULL_LEAD_RATIO`, the floor from
+    /// `LEAST_LEAD_RATIO` on, linear and falling between.
+    #[test]
+    fn lead_share_falls_with_lighter_smoothing() {
+        assert_eq!(lead_share(0.1), 1.0);
+        assert_eq!(lead_share(FULL_LEAD_RATIO), 1.0);
+        assert_eq!(lead_share(LEAST_LEAD_RATIO), MIN_LEAD_SHARE);
+        assert_eq!(lead_share(SMOOTHED_RATIO), MIN_LEAD_SHARE);
+        let mid = lead_share(0.5 * (FULL_LEAD_RATIO + LEAST_LEAD_RATIO));
+        assert!((mid - 0.5 * (1.0 + MIN_LEAD_SHARE)).abs() < 1e-12);
+        let qs: Vec<f64> = (0..=40).map(|k| 0.3 + 0.02 * f64::from(k)).collect();
+        assert!(qs.windows(2).all(|w| lead_share(w[1]) <= lead_share(w[0])));
+    }
 
     /// A weaving ride at 8 m/s (lateral sine, 25 m amplitude, ωT = 0.3 at
     /// 1 Hz) with white noise `sigma`, optionally through an alpha-beta

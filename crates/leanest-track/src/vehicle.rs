@@ -60,20 +60,25 @@ pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 
 /// The bicycle presets' [`Params::smoothed_fix_lead`], s: the lead added
 /// on a ride whose fixes look smoothed by the receiver (a bike
-/// computer's position filter, [`crate::fix_smoothing`]).
+/// computer's position filter, [`crate::fix_smoothing`]), at the heaviest
+/// smoothing; lighter smoothing gets its share
+/// ([`crate::fix_smoothing::lead_share`]).
 // Tuned: `ONLY_BC=1 cargo run --release -p leanest-eval --example
 // gps_receiver_lag -- 20 0 0.5 0.9 1.3` (tune seeds 1000-1019, bicycle
 // families, the 19 bike-computer 1 Hz draws; OCP roll RMSE, deg, median /
-// worst): positions only (9 draws) 8.16 / 10.70, 6.24 / 8.20, 5.63 /
-// 7.24, 5.98 / 9.31 at an added 0, 0.5, 0.9, 1.3 s; with Doppler (10)
-// 3.55 / 5.21, 3.39 / 6.87, 5.42 / 9.34, 7.28 / 11.82, so the Doppler
-// rides get none (the pipeline skips them). The 23 phone draws all read
-// raw and are unchanged. Confirmed on the whole tune bench (`leanest bench
-// gps --split tune --draws 20`, 0 against 0.9 s, OCP RMSE at the stamp,
-// median / p95 of the 1 Hz draws): descent 5.21 / 9.22 -> 5.10 / 7.93,
-// criterium 4.55 / 10.70 -> 4.55 / 6.35, mountain 3.35 / 9.10 -> 3.35 /
-// 6.63; no 10 Hz draw moves.
-pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 0.9;
+// worst, one flat lead): positions only (9 draws) 8.16 / 10.70, 6.24 /
+// 8.20, 5.63 / 7.24, 5.98 / 9.31 at an added 0, 0.5, 0.9, 1.3 s; with
+// Doppler (10) 3.55 / 5.21, 3.39 / 6.87, 5.42 / 9.34, 7.28 / 11.82, so
+// the Doppler rides get none (the pipeline skips them). The 23 phone
+// draws all read raw and are unchanged. With the share by `q`, 1.2 s
+// (the best flat lead of the heavily smoothed draws): positions-only
+// median / worst 5.69 / 6.13 (flat 0.9 s: 5.63 / 7.24). The whole tune
+// bench (`leanest bench gps --split tune --draws 20`, OCP RMSE at the
+// stamp, 1 Hz median / p95), none / flat 0.9 s / 1.2 s shared: descent
+// 5.21 / 9.22, 5.10 / 7.93, 5.10 / 7.93; criterium 4.55 / 10.70, 4.55 /
+// 6.35, 4.55 / 5.92; mountain 3.35 / 9.10, 3.35 / 6.63, 3.35 / 6.13; no
+// 10 Hz draw moves.
+pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 1.2;
 
 /// The road bike of Zignoli 2025: every parameter the paper's
 /// ([`Params::default`]) but the lean lead ([`BICYCLE_LEAN_LEAD`]),

@@ -195,11 +195,12 @@ pub fn estimate_with_courses(
 }
 
 /// The lead added for the receiver's own smoothing: `smoothed_fix_lead`
-/// when the fixes look smoothed ([`fix_smoothing::receiver_smoothed`]),
-/// else 0.
+/// times the share the fixes' smoothing calls for when they look smoothed
+/// ([`fix_smoothing::smoothed_lead_share`]), else 0.
 fn receiver_lead(params: &Params, points: &[[f64; 2]], t: &[f64]) -> f64 {
-    if params.smoothed_fix_lead > 0.0 && fix_smoothing::receiver_smoothed(points, t) {
-        params.smoothed_fix_lead
+    if params.smoothed_fix_lead > 0.0 {
+        fix_smoothing::smoothed_lead_share(points, t)
+            .map_or(0.0, |share| share * params.smoothed_fix_lead)
     } else {
         0.0
     }
