@@ -110,8 +110,9 @@ pub struct Params {
     pub lean_lead: f64,
     /// Lead added to `lean_lead`, s, on a ride with positions only (no
     /// Doppler course) whose fixes look smoothed by the receiver
-    /// ([`crate::fix_smoothing::receiver_smoothed`]: about 1 Hz fixes); 0
-    /// by default.
+    /// ([`crate::fix_smoothing::receiver_smoothed`]: about 1 Hz fixes),
+    /// in full at the heaviest smoothing and in part at lighter
+    /// ([`crate::fix_smoothing::lead_share`]); 0 by default.
     ///
     /// A bike computer's position filter makes the fitted path bend late,
     /// by more than the receiver's latency the bicycle presets' lead

@@ -76,8 +76,9 @@ pub struct Args {
     /// file's `lean_lead`; the vehicle's by default: 0.4 s for the bicycle
     /// presets, a population-typical rider lead plus receiver delay, 0 for
     /// the motorcycles, the paper's model; on a positions-only ride whose
-    /// ~1 s fixes look receiver-smoothed the bicycle presets add 0.9 s,
-    /// `smoothed_fix_lead`, also on top of this flag's value): the roll is
+    /// ~1 s fixes look receiver-smoothed the bicycle presets add up to
+    /// 1.2 s, `smoothed_fix_lead`, the more the heavier the smoothing
+    /// reads, also on top of this flag's value): the roll is
     /// read that far ahead, and with an `[antenna]` mount in
     /// `--course-fit` the antenna's lean and swing are placed by it too.
     /// GPS alone cannot see it: `--reference imu` on a ride logged with an
