@@ -48,8 +48,9 @@
 // Tuned: `cargo run --release -p leanest-eval --example gps_receiver_lag
 // -- 20` (tune seeds 1000-1019, bicycle families, 1 Hz draws): bike
 // computers 0.29-1.03, phones 1.34-2.74 (the ratio over all fixes, no
-// gates, per-axis ratios averaged: not quite the shipped pooled `q`); 1.2 sits between them (their geometric mean, 1.17, rounded).
-// With the gates the verdict sorts all 42 draws right.
+// gates, per-axis ratios averaged: not quite the shipped pooled `q`); 1.2
+// sits between them (their geometric mean, 1.17, rounded). With the gates
+// the verdict sorts all 42 draws right.
 pub const SMOOTHED_RATIO: f64 = 1.2;
 
 /// Shortest median fix interval, s, [`receiver_smoothed`] judges.
@@ -151,10 +152,13 @@ pub fn lead_share(q: f64) -> f64 {
 /// [`lead_share`] of the fixes when [`receiver_smoothed`] says they are
 /// smoothed, else `None`.
 pub fn smoothed_lead_share(points: &[[f64; 2]], t: &[f64]) -> Option<f64> {
-    if !receiver_smoothed(points, t) {
+    // The gates of `receiver_smoothed`, with `q` read once.
+    let step = median_step(t)?;
+    if !(MIN_INTERVAL..=MAX_INTERVAL).contains(&step) {
         return None;
     }
-    difference_ratio(points, t).map(lead_share)
+    let q = difference_ratio(points, t)?;
+    (q < SMOOTHED_RATIO).then(|| lead_share(q))
 }
 
 /// The median of the positive fix intervals, s (`None`: no time advances).
