@@ -22,6 +22,9 @@
 //! speed times this), `tol`, `ntol` (the Gauss-Newton and Newton stops),
 //! `direct`, `maxit` (iteration limits), `cf` (cap-free start, 0/1).
 //! `OCP_BASIN_STAGES=1` also prints every stage's answer;
+//! `OCP_BASIN_RELAXED=1` also solves the dump as
+//! `ProblemDump::solve_relaxed` does (today's starts and the lateral-weight
+//! continuation, the lower kept; `ocp/relaxed.rs`);
 //! `OCP_BASIN_OUT=FILE` writes the last chain's re-solved problem as a
 //! dump whose Rust solution IPOPT can start from (`--starts rust`).
 
@@ -163,6 +166,22 @@ fn main() -> Res<()> {
             let set = ProblemSet::new(vec![fin.clone()]);
             std::fs::write(&out, serde_json::to_string(&set)?)
                 .map_err(|e| format!("{out}: {e}"))?;
+        }
+    }
+    if std::env::var_os("OCP_BASIN_RELAXED").is_some() {
+        let mut d = base.clone();
+        let t0 = std::time::Instant::now();
+        d.solve_relaxed()?;
+        let r = d.rust.as_ref().ok_or("no solve")?;
+        println!(
+            "[relaxed] final: {} J = {:.9}, {} iterations, {:.2} s",
+            r.status,
+            r.cost,
+            r.iterations,
+            t0.elapsed().as_secs_f64()
+        );
+        if let Some(s) = &r.solution {
+            profiles.push(("[relaxed]".into(), s.clone()));
         }
     }
     // Cost per 100 m, and the speed and lateral terms' shares (the stage

@@ -241,6 +241,21 @@ impl ProblemDump {
         self.rust = Some(RustSolve::new(&track, &self.params, &result, elapsed));
         Ok(())
     }
+
+    /// [`ProblemDump::solve`] with the lateral-weight continuation as a
+    /// third path (`ocp/relaxed.rs`): the lower of it and today's answer,
+    /// at several times the iterations. Not what the GPS pipeline runs.
+    pub fn solve_relaxed(&mut self) -> Result<(), OcpError> {
+        self.params.validate()?;
+        let track = self.track();
+        track.validate()?;
+        let guess = self.warm_start.vectors();
+        let t0 = std::time::Instant::now();
+        let result = super::relaxed::solve_relaxed(&track, &self.params, guess, &mut |_, _| {});
+        let elapsed = t0.elapsed();
+        self.rust = Some(RustSolve::new(&track, &self.params, &result, elapsed));
+        Ok(())
+    }
 }
 
 /// A dump file: the problems in the order they were solved.

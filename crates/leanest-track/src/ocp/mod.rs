@@ -35,6 +35,7 @@ pub mod model;
 pub mod params;
 pub mod pipeline;
 pub mod problem;
+mod relaxed;
 pub mod riccati;
 pub mod rider;
 mod saddle;

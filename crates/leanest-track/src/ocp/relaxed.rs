@@ -1,0 +1,144 @@
+//! A third path to a window's minimum: a continuation in the lateral
+//! weight, the lower of it and today's two starts kept (issue 17).
+//!
+//! The no-pedalling cap gives the problem many local minima, and from the
+//! steady warm start ([`super::starts`]) the solve stays in the basin of
+//! its first rollout. On the simulated criterium that rollout coasts
+//! through a chicane past the cap, the speed sags far below the
+//! reference, and the solve makes up for it by riding faster before the
+//! chicane: J = 43.97 where IPOPT, from the same start, converges at 40.43.
+//!
+//! The lateral term of the stage cost is `(n / dw_n)^2`. With `dw_n`
+//! scaled by `s`, a lateral offset costs `1/s^2` as much, so the rider may
+//! widen the line through a chicane, which lowers the balance roll
+//! `v^2 k / g` (the path's curvature falls as its radius grows) under the
+//! cap at the same speed: the relaxed problem has fewer minima that trade
+//! speed for coasting, and its solve reaches one that keeps the speed.
+//! Each stage `s = 4, 2`, then the problem itself (`s = 1`), starts from
+//! the last stage's answer, a homotopy that follows that low-speed-error
+//! minimum as the line is pulled back onto the path (each stage a
+//! two-start solve, [`super::starts::solve_starts`], so the cap-free copy
+//! of the relaxed answer is tried too: on the descent that copy is what
+//! reaches the low minimum). Nothing guarantees the followed minimum is the
+//! lowest of the final problem (a homotopy path can fold), so the answer
+//! of today's two starts is solved too and the lower cost at the requested
+//! problem is kept (a converged answer before an unconverged one): the
+//! result is never above today's, and it is a stationary point of the same
+//! cost, checked by the same stopping test.
+//!
+//! Measured on `bench ocp`'s dumps (`examples/ocp_basin.rs`, chain
+//! `lat=4;lat=2`, machine loaded): criterium 43.97 -> 32.49 (IPOPT warm
+//! 40.43), descent 79.32 -> 77.16 (IPOPT warm, 900 s: 77.30). The price is
+//! the relaxed stages' iterations: 99 -> 419 on the criterium, 103 -> 887
+//! on the descent (the `s = 4` stage alone takes 622), which would bring
+//! the speed ratio against IPOPT from 143x / 161x to about 34x / 18x, under
+//! the 50x the issue asks for. So it is not the default; it is
+//! [`super::dump::ProblemDump::solve_relaxed`] for `bench ocp` and the
+//! diagnostics.
+
+use super::model::{Control, State};
+use super::params::Params;
+use super::problem::Track;
+use super::solver::{trajectory_cost, Stage};
+use super::starts::solve_starts;
+use super::{Divergence, OcpError};
+
+/// Scales of the lateral weight's scale `dw_n` the continuation passes
+/// through before the problem itself (`dw_n` times 1). Tried on the two
+/// simulated `bench ocp` dumps only (criterium, descent): 4 then 2 reached
+/// the low minimum on both; 2 alone, 4 alone and either with the stages'
+/// tolerance loosened 10-100x did not (80.1-81.9 on the descent).
+pub const LATERAL_RELAXATION: [f64; 2] = [4.0, 2.0];
+
+/// The better of two answers at the requested problem: a converged one
+/// before an unconverged one, then the lower cost.
+fn better(track: &Track, p: &Params, a: Stage, b: Stage) -> Stage {
+    let cost = |s: &Stage| trajectory_cost(track, &s.0, &s.1, p);
+    let b_better = match (a.2.converged, b.2.converged) {
+        (false, true) => true,
+        (true, false) => false,
+        _ => cost(&b) < cost(&a),
+    };
+    if b_better {
+        b
+    } else {
+        a
+    }
+}
+
+/// Solve `track` from `guess` (whose first state is the fixed initial
+/// state) as [`solve_starts`] does, and along the lateral-weight
+/// continuation [`LATERAL_RELAXATION`] (module docs); the better answer is
+/// kept and the iterations of every solve add up. Errs only when today's
+/// solve errs and the continuation does too.
+pub(super) fn solve_relaxed(
+    track: &Track,
+    p: &Params,
+    guess: (Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Stage, OcpError> {
+    let today = solve_starts(track, p, guess.clone(), progress);
+    let mut done = today.as_ref().map_or(0, |s| s.2.iterations);
+    let mut g = guess;
+    let mut chain: Result<Stage, OcpError> = Err(OcpError::Diverged(Divergence::NoStage));
+    for s in LATERAL_RELAXATION
+        .iter()
+        .copied()
+        .chain(std::iter::once(1.0))
+    {
+        let mut ps = *p;
+        ps.weights.lateral *= s;
+        let mut prog = |it: usize, j: f64| progress(done + it, j);
+        match solve_starts(track, &ps, g.clone(), &mut prog) {
+            Ok((xs, us, conv)) => {
+                done += conv.iterations;
+                // The stage's answer starts at x0 already; the next
+                // stage's projection under its cap keeps it there.
+                g = (xs.clone(), us.clone());
+                chain = Ok((xs, us, conv));
+            }
+            Err(e) => {
+                chain = Err(e);
+                break;
+            }
+        }
+    }
+    match (today, chain) {
+        (Ok(a), Ok(b)) => {
+            let mut best = better(track, p, a, b);
+            best.2.iterations = done;
+            Ok(best)
+        }
+        (Ok(mut a), Err(_)) => {
+            a.2.iterations = done;
+            Ok(a)
+        }
+        (Err(_), Ok(mut b)) => {
+            b.2.iterations = done;
+            Ok(b)
+        }
+        (Err(e), Err(_)) => Err(e),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ocp::compare::corner_300m;
+    use crate::ocp::solver::warm_start;
+
+    /// On the 300 m corner the continuation's answer is converged, no
+    /// higher than today's two starts, and its iterations include theirs.
+    #[test]
+    fn the_relaxed_solve_is_never_above_todays() {
+        let p = Params::default();
+        let t = corner_300m(0.5).expect("track");
+        let g = warm_start(&t, &p);
+        let cost = |s: &Stage| trajectory_cost(&t, &s.0, &s.1, &p);
+        let today = solve_starts(&t, &p, g.clone(), &mut |_, _| {}).expect("today");
+        let relaxed = solve_relaxed(&t, &p, g, &mut |_, _| {}).expect("relaxed");
+        assert!(relaxed.2.converged);
+        assert!(cost(&relaxed) <= cost(&today));
+        assert!(relaxed.2.iterations > today.2.iterations);
+    }
+}
