@@ -16,10 +16,16 @@
 //! speed for coasting, and its solve reaches one that keeps the speed.
 //! Each stage `s = 4, 2`, then the problem itself (`s = 1`), starts from
 //! the last stage's answer, a homotopy that follows that low-speed-error
-//! minimum as the line is pulled back onto the path (each stage a
-//! two-start solve, [`super::starts::solve_starts`], so the cap-free copy
-//! of the relaxed answer is tried too: on the descent that copy is what
-//! reaches the low minimum). Nothing guarantees the followed minimum is the
+//! minimum as the line is pulled back onto the path. Each stage is solved
+//! as a window of the ride is (the two starts of [`super::starts`], so the
+//! cap-free copy of the relaxed answer is tried too, and the curvature
+//! homotopy if both diverge). That is the mechanism on the criterium
+//! (stages 27.93, 29.10, then 32.49). On the descent it is not: there the
+//! `s = 4` stage ends in a poor minimum (J = 281.7 at its own weights,
+//! against 79.3 for today's answer at the unrelaxed ones, after 622
+//! iterations), `s = 2` at 90.33, and the last stage's cap-free copy of
+//! that answer is what reaches 77.16: a lucky path, not a derived one.
+//! Nothing guarantees the followed minimum is the
 //! lowest of the final problem (a homotopy path can fold), so the answer
 //! of today's two starts is solved too and the lower cost at the requested
 //! problem is kept (a converged answer before an unconverged one): the
@@ -40,7 +46,7 @@ use super::model::{Control, State};
 use super::params::Params;
 use super::problem::Track;
 use super::solver::{trajectory_cost, Stage};
-use super::starts::solve_starts;
+use super::window::solve_one_window;
 use super::{Divergence, OcpError};
 
 /// Scales of the lateral weight's scale `dw_n` the continuation passes
@@ -67,7 +73,8 @@ fn better(track: &Track, p: &Params, a: Stage, b: Stage) -> Stage {
 }
 
 /// Solve `track` from `guess` (whose first state is the fixed initial
-/// state) as [`solve_starts`] does, and along the lateral-weight
+/// state) as a window of the ride is solved (the two starts of
+/// [`super::starts`], then the curvature homotopy if both diverge), and along the lateral-weight
 /// continuation [`LATERAL_RELAXATION`] (module docs); the better answer is
 /// kept and the iterations of every solve add up. Errs only when today's
 /// solve errs and the continuation does too.
@@ -77,7 +84,7 @@ pub(super) fn solve_relaxed(
     guess: (Vec<State>, Vec<Control>),
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Stage, OcpError> {
-    let today = solve_starts(track, p, guess.clone(), progress);
+    let today = solve_one_window(track, p, guess.clone(), progress);
     let mut done = today.as_ref().map_or(0, |s| s.2.iterations);
     let mut g = guess;
     let mut chain: Result<Stage, OcpError> = Err(OcpError::Diverged(Divergence::NoStage));
@@ -89,7 +96,7 @@ pub(super) fn solve_relaxed(
         let mut ps = *p;
         ps.weights.lateral *= s;
         let mut prog = |it: usize, j: f64| progress(done + it, j);
-        match solve_starts(track, &ps, g.clone(), &mut prog) {
+        match solve_one_window(track, &ps, g.clone(), &mut prog) {
             Ok((xs, us, conv)) => {
                 done += conv.iterations;
                 // The stage's answer starts at x0 already; the next
@@ -135,7 +142,7 @@ mod tests {
         let t = corner_300m(0.5).expect("track");
         let g = warm_start(&t, &p);
         let cost = |s: &Stage| trajectory_cost(&t, &s.0, &s.1, &p);
-        let today = solve_starts(&t, &p, g.clone(), &mut |_, _| {}).expect("today");
+        let today = solve_one_window(&t, &p, g.clone(), &mut |_, _| {}).expect("today");
         let relaxed = solve_relaxed(&t, &p, g, &mut |_, _| {}).expect("relaxed");
         assert!(relaxed.2.converged);
         assert!(cost(&relaxed) <= cost(&today));
