@@ -32,9 +32,17 @@
 //! result is never above today's, and it is a stationary point of the same
 //! cost, checked by the same stopping test.
 //!
-//! Measured on `bench ocp`'s dumps (`examples/ocp_basin.rs`, chain
-//! `lat=4;lat=2`, machine loaded): criterium 43.97 -> 32.49 (IPOPT warm
-//! 40.43), descent 79.32 -> 77.16 (IPOPT warm, 900 s: 77.30). The price is
+//! Measured on `bench ocp`'s dumps (`examples/ocp_basin.rs` with
+//! `OCP_BASIN_RELAXED=1`, machine loaded): criterium 43.97 -> 32.49
+//! (IPOPT warm converged at 40.43), descent 79.32 -> 77.16 (IPOPT warm,
+//! 900 s, converged at 77.30). Finished with second-order steps to
+//! `newton_tolerance` 1e-10 (chain `lat=4;lat=2;lat=1;ntol=1e-10`), the
+//! two minima are 32.180895266 and 77.060027791, 20 % and 0.3 % under
+//! IPOPT's. On the descent today's answer is higher than IPOPT's by 2.0
+//! spread over seven hairpin exits (0.1-0.7 per 100 m; the speed term
+//! two thirds of it): ours straightens up sooner out of the 45-51 deg
+//! lean (5 against 8 deg 10 m after the apex) on a tighter line and
+//! then accelerates 0.05-0.07 m/s slower for 100 m. The price is
 //! the relaxed stages' iterations: 99 -> 419 on the criterium, 103 -> 887
 //! on the descent (the `s = 4` stage alone takes 622), which would bring
 //! the speed ratio against IPOPT from 143x / 161x to about 34x / 18x, under

@@ -90,6 +90,11 @@ pub struct Args {
     /// Seed of the simulated rides.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Solve ours (and "ours tight") with the lateral-weight continuation
+    /// as a third path, the lower answer kept (`ocp/relaxed.rs`; several
+    /// times the iterations, not what the GPS pipeline runs).
+    #[arg(long)]
+    pub relaxed: bool,
 }
 
 /// The first window of `scenario` (seed `seed`) solved in windows of
@@ -262,7 +267,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         // The fastest of `repeat` solves (the machine may be shared).
         let mut best: Option<f64> = None;
         for _ in 0..args.repeat.max(1) {
-            d.solve()?;
+            if args.relaxed {
+                d.solve_relaxed()?;
+            } else {
+                d.solve()?;
+            }
             let t = d.rust.as_ref().context("solved")?.solve_s;
             best = Some(best.map_or(t, |b: f64| b.min(t)));
         }
@@ -302,7 +311,11 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         let mut tight = d.clone();
         tight.params.solver.newton_tolerance = args.tight_tolerance;
         tight.params.solver.newton_iterations = 1000;
-        tight.solve()?;
+        if args.relaxed {
+            tight.solve_relaxed()?;
+        } else {
+            tight.solve()?;
+        }
         compare::with_tight(&mut got, tight.rust.as_ref().context("solved")?);
         // Ours from each of IPOPT's answers: whether that answer is a
         // minimum ours stays in (the same settings as the compared solve).
