@@ -14,6 +14,7 @@ pub mod gcv;
 mod interpolate;
 pub mod noise;
 mod smooth;
+mod speed_penalty;
 mod spline;
 pub mod stations;
 

@@ -82,6 +82,14 @@ pub struct SmoothConfig {
     /// pipeline, to fixes about a second apart. Off by default: its read
     /// of the smoothing takes phones for smoothed on tune (module docs).
     pub undo_receiver_smoothing: bool,
+    /// Exponent `p` of the per-segment penalty's scaling with the fixes'
+    /// local spacing (module `clothoid::speed_penalty`, derived there): segment `j`'s `λ` is
+    /// `λ (Δs_j / Δs_med)^p`, `Δs_j` the arc length per fix around it and
+    /// `Δs_med` the ride's median. 0: one `λ` for the whole ride. 5 keeps
+    /// the fit's cut-off in time (Hz) the same at every speed, which is
+    /// what the lean's `v² κ` needs; a fixed `λ` cuts off at a frequency
+    /// that grows as `v^(5/6)`, smoothing slow corners hardest.
+    pub speed_exponent: f64,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
@@ -142,6 +150,17 @@ impl Default for SmoothConfig {
             // 4.63 / 3.35 -> 5.22 / 4.62 / 3.35, p95 9.22 / 10.73 / 9.39 ->
             // 9.08 / 10.73 / 9.48: within the draws' noise either way.
             shorten_by_noise: false,
+            // 5: one cut-off in time at every speed (derived in
+            // `speed_penalty`), not a fitted number. Tuned: checked against 0
+            // on `leanest bench gps --split tune --draws 20` (loaded
+            // machine; OCP RMSE median / p95, deg, 0 -> 5): 1 Hz positions
+            // descent 5.42 / 7.93 -> 4.83 / 7.84, criterium 5.04 / 5.92 ->
+            // 4.90 / 5.90, mountain 4.80 / 6.13 -> 4.63 / 5.71; 1 Hz
+            // Doppler 4.24 / 5.21 -> 4.31 / 5.14, 3.33 / 5.13 -> 3.42 /
+            // 5.09, 2.85 / 4.61 -> 2.84 / 4.74; whole families 4.68 /
+            // 6.30 -> 4.72 / 6.30, 4.11 / 5.69 -> 3.84 / 5.35, 3.25 /
+            // 5.36 -> 3.26 / 4.93.
+            speed_exponent: 5.0,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
@@ -159,6 +178,8 @@ pub(super) struct Problem<'a> {
     pub(super) h: f64,
     pub(super) k: usize,
     pub(super) cfg: SmoothConfig,
+    /// Each segment's multiplier of `λ` ([`super::speed_penalty`]).
+    pub(super) pen_scale: Vec<f64>,
 }
 
 /// One residual: value and up to 8 Jacobian entries `(unknown, ∂r/∂unknown)`.
@@ -234,8 +255,9 @@ impl Problem<'_> {
             out.push(self.normal_row(v, j, u, *zi, inv));
         }
         let w = self.cfg.continuity * inv;
-        let pen = (self.cfg.lambda / self.h).sqrt();
+        let pen0 = (self.cfg.lambda / self.h).sqrt();
         for j in 0..self.k {
+            let pen = pen0 * self.pen_scale[j].sqrt();
             let b = NV * j;
             let next = [v[b + NV], v[b + NV + 1]];
             for (c, mut row) in self.pos_rows(v, j, self.h, next, w).into_iter().enumerate() {
@@ -405,11 +427,14 @@ pub(super) fn smooth(
         prev_th = Some(th);
         v[NV * j..NV * j + 3].copy_from_slice(&[p[0], p[1], th]);
     }
+    check("speed_exponent", cfg.speed_exponent, Allowed::NonNegative)?;
+    let pen_scale = super::speed_penalty::segment_scales(&s, h, k, cfg.speed_exponent);
     let mut prob = Problem {
         z: points,
         h,
         k,
         cfg: *cfg,
+        pen_scale,
     };
     let (mut iterations, mut converged) = gauss_newton(&prob, &mut v, &mut s, total)?;
     let mut source = LambdaSource::Config;
