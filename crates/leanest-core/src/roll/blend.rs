@@ -454,9 +454,11 @@ impl BlendedRoll {
             // elsewhere the ratio's errors (dive, roll transients, the
             // lead) are correlated over seconds, which a constant absorbs.
             let roll_rate = c.gyro_x.map_or(f64::INFINITY, |w| w - cfg.zero.x - kf.x[1]);
-            let steady = roll_rate.abs() < ratio_share::STEADY_ROLL_RATE
-                && pr.abs() < ratio_share::STEADY_PITCH_RATE;
-            let (ha, hc) = if steady { (sh.h_a, sh.h_c) } else { (0.0, 0.0) };
+            let (ha, hc) = if ratio_share::steady_turn(roll_rate, pr) {
+                (sh.h_a, sh.h_c)
+            } else {
+                (0.0, 0.0)
+            };
             kf.correct_gated(
                 [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc],
                 phi - kf.x[0],

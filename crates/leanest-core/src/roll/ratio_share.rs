@@ -61,6 +61,14 @@ pub const STEADY_ROLL_RATE: f64 = 0.05;
 /// Pitch-rate bound of the gate, rad/s (see [`STEADY_ROLL_RATE`]).
 pub const STEADY_PITCH_RATE: f64 = 0.02;
 
+/// The gate: whether a sample is a steady turn, its roll rate `roll_rate`
+/// and the ratio's pitch-rate indicator `pitch_rate` (rad/s) both strictly
+/// inside their bounds ([`STEADY_ROLL_RATE`], [`STEADY_PITCH_RATE`]). A
+/// NaN rate (a missing roll gyro) is not steady.
+pub fn steady_turn(roll_rate: f64, pitch_rate: f64) -> bool {
+    roll_rate.abs() < STEADY_ROLL_RATE && pitch_rate.abs() < STEADY_PITCH_RATE
+}
+
 /// Bound on a learnt share `|a|`, `|c|`: 0.1 is a 5.7 degree tilt, about
 /// twice the worst phone holder's, so only a runaway estimate is clipped.
 pub const SHARE_MAX: f64 = 0.1;
@@ -232,6 +240,98 @@ mod tests {
             }
         }
         ((se / m as f64).sqrt(), f.ratio_shares())
+    }
+
+    /// The gate is open strictly inside both bounds, in either direction,
+    /// and shut on or beyond either (and for a NaN rate).
+    #[test]
+    fn the_gate_is_open_inside_both_bounds_only() {
+        let (r, p) = (STEADY_ROLL_RATE, STEADY_PITCH_RATE);
+        for s in [1.0, -1.0] {
+            assert!(steady_turn(0.0, 0.0));
+            assert!(steady_turn(s * 0.999 * r, s * 0.999 * p));
+            assert!(steady_turn(s * 0.999 * r, -s * 0.999 * p));
+            assert!(!steady_turn(s * r, 0.0));
+            assert!(!steady_turn(0.0, s * p));
+            assert!(!steady_turn(s * 1.001 * r, 0.0));
+            assert!(!steady_turn(0.0, s * 1.001 * p));
+        }
+        assert!(!steady_turn(f64::NAN, 0.0));
+        assert!(!steady_turn(0.0, f64::NAN));
+        assert!(!steady_turn(f64::INFINITY, 0.0));
+    }
+
+    /// Roll rate of the lean ramps below: a quarter inside and a quarter
+    /// outside the gate's bound, rad/s.
+    const INSIDE: f64 = 0.75 * STEADY_ROLL_RATE;
+    const OUTSIDE: f64 = 1.25 * STEADY_ROLL_RATE;
+
+    /// A balanced lean ramp `phi = w t` (level, constant speed, no lead):
+    /// the roll rate is `w` throughout.
+    fn ramp(t: f64, w: f64) -> (Attitude, AttitudeRates, f64, Ned) {
+        let phi = w * t;
+        let r = G * phi.tan() / V;
+        (
+            Attitude {
+                yaw: 0.0,
+                roll: phi,
+                pitch: 0.0,
+            },
+            AttitudeRates {
+                yaw: r,
+                roll: w,
+                pitch: 0.0,
+            },
+            V,
+            Ned {
+                n: 0.0,
+                e: V * r,
+                d: 0.0,
+            },
+        )
+    }
+
+    fn ramp_inside(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
+        ramp(t, INSIDE)
+    }
+
+    fn ramp_outside(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
+        ramp(t, OUTSIDE)
+    }
+
+    /// The shares learnt over a ramp from upright to 0.5 rad at roll rate
+    /// `w` (motion `m`), the pitch gyros reading 0.04 of the yaw rate.
+    fn shares_after_ramp(m: super::super::synth::Motion, w: f64) -> [f64; 2] {
+        let mut f = BlendedRoll::new(BlendConfig {
+            ratio_share_std: 0.03,
+            ..BlendConfig::default()
+        });
+        let (a, dt) = (0.04, 0.01);
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        let n = (0.5 / w / dt) as usize;
+        for k in 0..n {
+            let (mut s, _) = sample(m, k as f64 * dt, dt, [0.0; 5]);
+            let wz = s.gyro_z.unwrap();
+            s.gyro_y = s.gyro_y.map(|x| x + a * wz);
+            s.gyro_y45 = s.gyro_y45.map(|x| x + h * a * wz);
+            s.gyro_z45 = s.gyro_z45.map(|x| x - h * a * wz);
+            f.update(&s);
+        }
+        f.ratio_shares()
+    }
+
+    /// Through the blend: a lean ramp's roll rate just outside the gate
+    /// leaves the shares exactly at their prior 0 (their rows are 0, and
+    /// nothing else couples to them: the filter's gain on them is exactly
+    /// 0); just inside, with the same share in the gyros, they move toward
+    /// it. Both ramps run the ratio's branch alike; only the gate differs.
+    #[test]
+    fn the_shares_learn_inside_the_gate_and_not_outside() {
+        assert_eq!(shares_after_ramp(ramp_outside, OUTSIDE), [0.0, 0.0]);
+        let [a, c] = shares_after_ramp(ramp_inside, INSIDE);
+        // Toward the gyros' share (measured: a_hat 2.1e-3, c_hat -2.2e-4
+        // after the 13 s ramp): the gate let rows through, not convergence.
+        assert!(a > 1e-3 && c.abs() < a, "{a} {c}");
     }
 
     #[test]
