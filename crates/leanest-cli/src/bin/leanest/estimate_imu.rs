@@ -242,6 +242,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             args.method.name()
         ));
     }
+    if args.ratio_share_std.is_some_and(|s| s > 0.0) && !matches!(args.method, ImuMethod::Blend) {
+        ui.warn(&format!(
+            "--ratio-share-std is used by the blend only; {} ignores it",
+            args.method.name()
+        ));
+    }
     if args.gyro_delay > 0.0 && !matches!(args.method, ImuMethod::Blend) {
         ui.warn(&format!(
             "--gyro-delay is used by the blend only; {} ignores it",
