@@ -293,6 +293,46 @@ fn steady_side_slip_is_the_single_track_solution() {
     assert!(cr < axle_stiffness(&p, rear, 0.0));
 }
 
+/// The simulator's spring setting from a roll gradient and the estimators'
+/// one compliance formula (`leanest_core::observer::roll_gradient`) are the
+/// same steady roll, `G = Ms g h / (Kr - Ms g h)` and `k = Ms h / Kr =
+/// G / (g (1 + G))`: each way round they agree to rounding (a few ulp of
+/// a handful of operations: 1e-12 relative is far above it and far below
+/// any physical difference). The simulator keeps its own arithmetic, so
+/// its drawn cars stay bit-identical.
+#[test]
+fn the_simulators_roll_gradient_is_the_cores_compliance() {
+    use leanest_core::observer::roll_gradient::{
+        compliance_from_gradient, gradient_from_compliance,
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    let cars = [
+        CarParams::bmw_320i(),
+        CarParams::ford_escort(),
+        CarParams::vw_vanagon(),
+    ];
+    for base in cars {
+        // The preset's own springs, read both ways.
+        let k = base.model().roll_compliance();
+        assert!(
+            close(gradient_from_compliance(k), base.roll_gradient_deg()),
+            "{}: {} vs {}",
+            base.name,
+            gradient_from_compliance(k),
+            base.roll_gradient_deg()
+        );
+        // Springs set from a gradient over the drawn range and beyond.
+        for g in [1.0, 2.5, 5.5, 7.3, 10.0, 15.0] {
+            let mut p = base.clone();
+            p.set_roll_gradient(g, 0.3);
+            let k = p.model().roll_compliance();
+            assert!(close(k, compliance_from_gradient(g)), "{}: {g}", p.name);
+            assert!(close(gradient_from_compliance(k), g), "{}: {g}", p.name);
+            assert!(close(p.roll_gradient_deg(), g), "{}: {g}", p.name);
+        }
+    }
+}
+
 /// Steady pitch on a constant grade at constant speed: `Kp theta = Ms h f_x`
 /// with `f_x = cos(theta) (a + g sin(sigma)) + sin(theta) g cos(sigma)` (the
 /// specific force along the pitched body x), solved by fixed point; and the

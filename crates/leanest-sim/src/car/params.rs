@@ -198,6 +198,10 @@ impl CarParams {
     /// ratio: the roll equation's steady state is
     /// `rho = Ms h f_y / (Kr - Ms g h)`, so `Kr = Ms g h (1 + 1/G)` with `G`
     /// in rad per g, and `Cr = 2 zeta sqrt((Kr - Ms g h) (Jxx + Ms h^2))`.
+    /// This is the estimators' compliance
+    /// ([`leanest_core::observer::roll_gradient::compliance_from_gradient`],
+    /// `Ms h / Kr`) to rounding; it keeps its own arithmetic so that drawn
+    /// cars do not move by an ulp (the two are tested to agree).
     pub fn set_roll_gradient(&mut self, deg_per_g: f64, zeta: f64) {
         let k = self.overturning();
         self.roll_stiffness = k * (1.0 + 1.0 / deg_per_g.to_radians());
@@ -205,7 +209,9 @@ impl CarParams {
         self.roll_damping = 2.0 * zeta * ((self.roll_stiffness - k) * j).sqrt();
     }
 
-    /// Steady roll gradient, degrees per g (inverse of [`Self::set_roll_gradient`]).
+    /// Steady roll gradient, degrees per g (inverse of [`Self::set_roll_gradient`];
+    /// [`leanest_core::observer::roll_gradient::gradient_from_compliance`]
+    /// of this car's compliance, to rounding).
     pub fn roll_gradient_deg(&self) -> f64 {
         let k = self.overturning();
         (k / (self.roll_stiffness - k)).to_degrees()
