@@ -267,8 +267,7 @@ fn substituted_torque(log: &Log, model: &CarModel) -> Option<Vec<f64>> {
     let speed = match log.column("speed") {
         Some(v) => v.to_vec(),
         None => {
-            // The four wheel speeds lead the observers' column list.
-            let w: Vec<&[f64]> = CarColumns::NAMES[..4]
+            let w: Vec<&[f64]> = CarColumns::WHEEL_SPEED_NAMES
                 .iter()
                 .filter_map(|n| log.column(n))
                 .collect();

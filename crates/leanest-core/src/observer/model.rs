@@ -179,12 +179,21 @@ pub struct CarColumns<'a> {
 }
 
 impl<'a> CarColumns<'a> {
-    /// The canonical column names, in field order.
-    pub const NAMES: [&'static str; 9] = [
+    /// The four wheel-speed columns, `wheel_speed` in field order (front
+    /// left, front right, rear left, rear right).
+    pub const WHEEL_SPEED_NAMES: [&'static str; 4] = [
         "wheel_speed_fl",
         "wheel_speed_fr",
         "wheel_speed_rl",
         "wheel_speed_rr",
+    ];
+
+    /// The canonical column names, in field order.
+    pub const NAMES: [&'static str; 9] = [
+        Self::WHEEL_SPEED_NAMES[0],
+        Self::WHEEL_SPEED_NAMES[1],
+        Self::WHEEL_SPEED_NAMES[2],
+        Self::WHEEL_SPEED_NAMES[3],
         "drive_torque",
         "acc_x",
         "acc_y",

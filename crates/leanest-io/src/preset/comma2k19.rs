@@ -35,6 +35,7 @@ use super::npy::{self, Npy};
 use super::pose_reference::{road_reference, Pose, ReferenceOptions};
 use super::{PresetError, PresetReport};
 use crate::log::Log;
+use leanest_core::observer::CarColumns;
 use std::path::Path;
 
 /// Radius converting the CAN wheel speeds (m/s) to rad/s, m: the effective
@@ -200,15 +201,7 @@ pub(crate) fn load(dir: &Path, given: Option<Mount>) -> Result<(Log, PresetRepor
         log.push_column(name, body_f.iter().map(|v| v[k]).collect())?;
     }
     log.push_column("speed", v_can)?;
-    for (j, name) in [
-        "wheel_speed_fl",
-        "wheel_speed_fr",
-        "wheel_speed_rl",
-        "wheel_speed_rr",
-    ]
-    .iter()
-    .enumerate()
-    {
+    for (j, name) in CarColumns::WHEEL_SPEED_NAMES.iter().enumerate() {
         let col = on_base(&wheels, j)
             .iter()
             .map(|v| v / WHEEL_RADIUS)

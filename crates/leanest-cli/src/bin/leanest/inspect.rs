@@ -2,6 +2,7 @@
 
 use crate::progress::Ui;
 use anyhow::{Context, Result};
+use leanest_core::observer::CarColumns;
 use leanest_io::log::{ColumnMapping, Log};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -55,6 +56,9 @@ struct Capability {
     missing: Vec<&'static str>,
 }
 
+/// The car observer's wheel-speed columns (one list, the core's).
+const WHEELS: [&str; 4] = CarColumns::WHEEL_SPEED_NAMES;
+
 /// What the estimators need: `(name, alternatives of required column sets)`.
 const NEEDS: &[(&str, &[&[&str]])] = &[
     (
@@ -80,22 +84,15 @@ const NEEDS: &[(&str, &[&[&str]])] = &[
         "estimate car",
         &[
             &[
-                "wheel_speed_fl",
-                "wheel_speed_fr",
-                "wheel_speed_rl",
-                "wheel_speed_rr",
+                WHEELS[0],
+                WHEELS[1],
+                WHEELS[2],
+                WHEELS[3],
                 "drive_torque",
                 "acc_y",
             ],
-            &[
-                // Without the torque, estimate car substitutes it from acc_x.
-                "wheel_speed_fl",
-                "wheel_speed_fr",
-                "wheel_speed_rl",
-                "wheel_speed_rr",
-                "acc_x",
-                "acc_y",
-            ],
+            // Without the torque, estimate car substitutes it from acc_x.
+            &[WHEELS[0], WHEELS[1], WHEELS[2], WHEELS[3], "acc_x", "acc_y"],
         ],
     ),
     ("estimate gps", &[&["lat", "lon"]]),
