@@ -45,19 +45,18 @@
 //! stretch holding the largest share of that draw's squared error, the
 //! mean |curvature| and speed there and the columns' RMSE over it.
 
+mod gps_common;
+
+use gps_common::{best_shift, class, group_names, groups, par_map, rmse_deg, stat, Res, Ridden};
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, GnssGrade, Split, FAMILIES};
+use leanest_sim::population::{family, Draw, GnssGrade, Split};
 use leanest_track::clothoid::{FitMethod, SmoothConfig};
 use leanest_track::ocp::pipeline::Estimate;
 use leanest_track::ocp::window::solve_windowed;
 use leanest_track::ocp::{rider_lean, Params, Track};
 use leanest_track::plane::local_track;
 use leanest_track::receiver_smoothing;
-use leanest_track::vehicle::preset;
-
-type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
 const COLS: [&str; 15] = [
     "ocp", "F", "F-rider", "F-best", "lead*", "T", "T-rider", "K", "V", "raw", "nolat", "undo",
@@ -74,13 +73,6 @@ struct Row {
     /// squared error, mean |k| (1/m) and speed there, and `ocp`, `F`,
     /// `T` RMSE over it.
     stretch: [f64; 7],
-}
-
-fn rmse_deg(e: &[f64], r: &[f64]) -> f64 {
-    let n = e.len().min(r.len()).max(1);
-    (e.iter().zip(r).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n as f64)
-        .sqrt()
-        .to_degrees()
 }
 
 /// The pipeline's mesh for a segment at these speeds (`ocp::pipeline`).
@@ -140,44 +132,40 @@ fn monotone(s: &[f64]) -> Vec<f64> {
 }
 
 fn pipeline_ocp(d: &Draw, p: &Params) -> Res<(Estimate, Vec<f64>)> {
-    let ride = d.simulate(RATE_HZ, &mut |_| ())?;
-    let fixes = fixes_of(&ride, d.family)?;
+    let r = Ridden::of(d)?;
     let opts = GpsOptions {
         method: GpsMethod::Ocp,
         params: *p,
         ..GpsOptions::default()
     };
-    let est = estimate(&fixes, &opts)?;
-    let ts: Vec<f64> = est.t.iter().map(|x| x + fixes.time_origin).collect();
+    let est = estimate(&r.fixes, &opts)?;
+    let ts = r.stamps(&est.t);
     Ok((est, ts))
 }
 
 fn score(d: &Draw, quick: bool) -> Res<Row> {
-    let p = preset(vehicle_preset(d.machine.class)).ok_or("no preset")?;
-    let ride = d.simulate(RATE_HZ, &mut |_| ())?;
-    let col = |n: &str| ride.column(n).ok_or_else(|| format!("no column {n}"));
-    let (t, roll) = (col("t")?, col("roll_ref")?);
+    let r = Ridden::of(d)?;
+    let p = r.params;
+    let (t, roll) = (r.col("t")?, r.col("roll_ref")?);
     let (v_ref, k_ref, dist) = (
-        col("speed_ref")?,
-        col("curvature_ref")?,
-        col("distance_ref")?,
+        r.col("speed_ref")?,
+        r.col("curvature_ref")?,
+        r.col("distance_ref")?,
     );
     let g = &d.config.sensors.gnss;
     let latency = g.latency;
-    let fixes = fixes_of(&ride, d.family)?;
+    let fixes = &r.fixes;
     let opts = GpsOptions {
         method: GpsMethod::Ocp,
         params: p,
         ..GpsOptions::default()
     };
-    let est = estimate(&fixes, &opts)?;
-    let ts: Vec<f64> = est.t.iter().map(|x| x + fixes.time_origin).collect();
-    let at = |c: &[f64], dt: f64| -> Vec<f64> {
-        ts.iter().map(|&x| interp_clamped(t, c, x + dt)).collect()
-    };
+    let est = estimate(fixes, &opts)?;
+    let ts = r.stamps(&est.t);
+    let at = |c: &[f64], dt: f64| gps_common::at(t, c, &ts, dt);
     let truth = at(roll, 0.0);
     let steady = estimate(
-        &fixes,
+        fixes,
         &GpsOptions {
             method: GpsMethod::Steady,
             ..opts.clone()
@@ -189,7 +177,7 @@ fn score(d: &Draw, quick: bool) -> Res<Row> {
     });
     let with_undo = |method| -> Res<f64> {
         let e = estimate(
-            &fixes,
+            fixes,
             &GpsOptions {
                 method,
                 fit: undo_fit,
@@ -201,7 +189,7 @@ fn score(d: &Draw, quick: bool) -> Res<Row> {
     let undo = with_undo(GpsMethod::Ocp)?;
     let st_undo = with_undo(GpsMethod::Steady)?;
     let tf: Vec<f64> = fixes.records.iter().map(|r| r.t).collect();
-    let a_hat = receiver_smoothing::estimate(&local_track(&fixes).points, &tf)
+    let a_hat = receiver_smoothing::estimate(&local_track(fixes).points, &tf)
         .filter(|e| e.is_smoothed())
         .map_or(1.0, |e| e.alpha);
     let tail = [undo, rmse_deg(&steady.roll, &truth), st_undo, a_hat];
@@ -224,14 +212,7 @@ fn score(d: &Draw, quick: bool) -> Res<Row> {
     let fitted = solve_on(&s_fit, &steady.curvature, &steady.slope, &steady.speed, &p)?;
     let f = fitted.read(&s_fit, &steady.speed, lead, 0.0, &p);
     let f_rider = fitted.read(&s_fit, &steady.speed, rider_lead, rider_smooth, &p);
-    let mut best = (f64::INFINITY, 0.0);
-    for j in -10..=30 {
-        let dl = 0.05 * f64::from(j);
-        let r = rmse_deg(&fitted.read(&s_fit, &steady.speed, dl, 0.0, &p), &truth);
-        if r < best.0 {
-            best = (r, dl);
-        }
-    }
+    let best = best_shift(|dl| rmse_deg(&fitted.read(&s_fit, &steady.speed, dl, 0.0, &p), &truth));
 
     // The true track over the true distance, fixes at the described instant.
     let d_fix = monotone(&at(dist, -latency));
@@ -311,43 +292,13 @@ fn score(d: &Draw, quick: bool) -> Res<Row> {
     })
 }
 
-fn stat(mut x: Vec<f64>, q: f64) -> f64 {
-    x.retain(|v| v.is_finite());
-    if x.is_empty() {
-        return f64::NAN;
-    }
-    x.sort_by(f64::total_cmp);
-    if q == 0.5 {
-        let n = x.len();
-        return if n % 2 == 1 {
-            x[n / 2]
-        } else {
-            0.5 * (x[n / 2 - 1] + x[n / 2])
-        };
-    }
-    x[((q * x.len() as f64).ceil() as usize).clamp(1, x.len()) - 1]
-}
-
-fn class(d: &Draw) -> String {
-    let dop = if d.config.sensors.gnss.doppler {
-        "dop"
-    } else {
-        "pos"
-    };
-    format!("{} {dop}", d.gnss.name())
-}
-
 fn main() -> Res<()> {
     let mut draws = 20;
     let mut worst_n = 8;
     let mut per_draw = false;
     let mut quick = false;
     let mut alpha_only = false;
-    let mut fams: Vec<String> = FAMILIES
-        .iter()
-        .filter(|f| f.name.starts_with("bicycle-"))
-        .map(|f| f.name.to_string())
-        .collect();
+    let mut fams = gps_common::bicycle_families();
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
         let mut val = || it.next().ok_or_else(|| format!("{k} needs a value"));
@@ -374,8 +325,7 @@ fn main() -> Res<()> {
     if alpha_only {
         // The smoothing the fixes show against the drawn one, per draw.
         for d in &jobs {
-            let ride = d.simulate(RATE_HZ, &mut |_| ())?;
-            let fixes = fixes_of(&ride, d.family)?;
+            let fixes = Ridden::of(d)?.fixes;
             let tf: Vec<f64> = fixes.records.iter().map(|r| r.t).collect();
             let e = receiver_smoothing::estimate(&local_track(&fixes).points, &tf);
             println!(
@@ -389,25 +339,7 @@ fn main() -> Res<()> {
         }
         return Ok(());
     }
-    let results: Vec<Res<Row>> = std::thread::scope(|sc| {
-        let hs: Vec<_> = (0..2)
-            .map(|w| {
-                let jobs = &jobs;
-                sc.spawn(move || {
-                    (w..jobs.len())
-                        .step_by(2)
-                        .map(|i| (i, score(&jobs[i], quick)))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        let mut all: Vec<(usize, Res<Row>)> = hs
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_default())
-            .collect();
-        all.sort_by_key(|x| x.0);
-        all.into_iter().map(|x| x.1).collect()
-    });
+    let results = par_map(&jobs, |d| score(d, quick));
     let mut rows = Vec::new();
     for (d, r) in jobs.iter().zip(results) {
         match r {
@@ -446,31 +378,15 @@ fn main() -> Res<()> {
             println!("{:80} | {}", describe(r), cells(&r.cols));
         }
     }
-    let mut groups: Vec<String> = Vec::new();
-    for r in &rows {
-        for g in [
-            r.draw.family.to_string(),
-            format!("{} {}", r.draw.family, class(&r.draw)),
-            format!("all {}", class(&r.draw)),
-        ] {
-            if !groups.contains(&g) {
-                groups.push(g);
-            }
-        }
-    }
-    groups.sort();
+    let names = group_names(rows.iter().map(|r| &r.draw));
     println!(
         "\nmedian / p95 per group: {}",
         COLS.map(|c| format!("{c:>13}")).join(" ")
     );
-    for g in &groups {
+    for g in &names {
         let sel: Vec<&Row> = rows
             .iter()
-            .filter(|r| {
-                *g == r.draw.family
-                    || *g == format!("{} {}", r.draw.family, class(&r.draw))
-                    || *g == format!("all {}", class(&r.draw))
-            })
+            .filter(|r| groups(&r.draw).contains(g))
             .collect();
         let line: Vec<String> = (0..COLS.len())
             .map(|c| {

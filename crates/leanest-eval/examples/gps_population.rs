@@ -33,17 +33,18 @@
 //! The truth is only read here, to measure; nothing of it reaches the
 //! estimate.
 
+mod gps_common;
+
+use gps_common::{
+    best_shift, class, group_names, groups, par_map, rmse_deg as rmse, stat, Res, Ridden,
+};
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, Split, FAMILIES};
+use leanest_sim::population::{family, Draw, Split};
 use leanest_track::baseline::spline_lean;
 use leanest_track::clothoid::{fix_noise, FitMethod, SmoothConfig};
 use leanest_track::plane::local_track;
 use leanest_track::steady::steady_roll;
-use leanest_track::vehicle::preset;
-
-type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
 struct Args {
     draws: usize,
@@ -61,11 +62,7 @@ struct Args {
 fn parse() -> Res<Args> {
     let mut a = Args {
         draws: 20,
-        families: FAMILIES
-            .iter()
-            .filter(|f| f.name.starts_with("bicycle-"))
-            .map(|f| f.name.to_string())
-            .collect(),
+        families: gps_common::bicycle_families(),
         ocp: false,
         per_draw: false,
         smooth: SmoothConfig::default(),
@@ -140,22 +137,14 @@ const COLS: [&str; 11] = [
     "sig-hat",
 ];
 
-fn rmse(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len()).max(1);
-    (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n as f64)
-        .sqrt()
-        .to_degrees()
-}
-
 fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
-    let ride = d.simulate(RATE_HZ, &mut |_| ())?;
-    let col = |n: &str| ride.column(n).ok_or_else(|| format!("no column {n}"));
-    let (t, roll) = (col("t")?, col("roll_ref")?);
-    let (v_ref, k_ref) = (col("speed_ref")?, col("curvature_ref")?);
-    let dist = col("distance_ref")?;
+    let r = Ridden::of(d)?;
+    let (t, roll) = (r.col("t")?, r.col("roll_ref")?);
+    let (v_ref, k_ref) = (r.col("speed_ref")?, r.col("curvature_ref")?);
+    let dist = r.col("distance_ref")?;
     let latency = d.config.sensors.gnss.latency;
-    let fixes = fixes_of(&ride, d.family)?;
-    let mut params = preset(vehicle_preset(d.machine.class)).ok_or("no preset")?;
+    let fixes = &r.fixes;
+    let mut params = r.params;
     params.lean_lead = args.lead;
     let mut opts = GpsOptions {
         method: GpsMethod::Steady,
@@ -163,11 +152,9 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
         fit: FitMethod::Smooth(args.smooth),
         ..GpsOptions::default()
     };
-    let est = estimate(&fixes, &opts)?;
-    let ts: Vec<f64> = est.t.iter().map(|x| x + fixes.time_origin).collect();
-    let at = |c: &[f64], dt: f64| -> Vec<f64> {
-        ts.iter().map(|&x| interp_clamped(t, c, x + dt)).collect()
-    };
+    let est = estimate(fixes, &opts)?;
+    let ts = r.stamps(&est.t);
+    let at = |c: &[f64], dt: f64| gps_common::at(t, c, &ts, dt);
     let truth = at(roll, 0.0);
     let balance = |dt: f64| -> Vec<f64> {
         at(v_ref, dt)
@@ -185,7 +172,7 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
                     .total_cmp(&(est.roll[b] - truth[b]).abs())
             })
             .unwrap_or(0);
-        let pts = &local_track(&fixes).points;
+        let pts = &local_track(fixes).points;
         let chord = |min: f64| {
             let (mut len, mut last) = (0.0, pts[0]);
             for p in pts {
@@ -225,11 +212,11 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
     }
     let ocp = if args.ocp {
         opts.method = GpsMethod::Ocp;
-        rmse(&estimate(&fixes, &opts)?.roll, &truth)
+        rmse(&estimate(fixes, &opts)?.roll, &truth)
     } else {
         f64::NAN
     };
-    let local = local_track(&fixes);
+    let local = local_track(fixes);
     let tf: Vec<f64> = fixes.records.iter().map(|r| r.t).collect();
     let spl = |c: f64| rmse(&spline_lean(&tf, &local.points, c), &truth);
     let path_est: Vec<f64> = est
@@ -238,14 +225,7 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
         .zip(&est.curvature)
         .map(|(v, k)| steady_roll(*v, *k))
         .collect();
-    let mut best = (f64::INFINITY, 0.0);
-    for k in -10..=30 {
-        let dd = f64::from(k) * 0.05;
-        let r = rmse(&balance(dd), &truth);
-        if r < best.0 {
-            best = (r, dd);
-        }
-    }
+    let best = best_shift(|dd| rmse(&balance(dd), &truth));
     let mut out = vec![
         rmse(&est.roll, &truth),
         ocp,
@@ -263,32 +243,9 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
         opts.method = GpsMethod::Steady;
         opts.fit = FitMethod::Smooth(*cfg);
         opts.params.lean_lead = *lead;
-        out.push(rmse(&estimate(&fixes, &opts)?.roll, &truth));
+        out.push(rmse(&estimate(fixes, &opts)?.roll, &truth));
     }
     Ok(out)
-}
-
-fn median(mut x: Vec<f64>) -> f64 {
-    x.retain(|v| v.is_finite());
-    if x.is_empty() {
-        return f64::NAN;
-    }
-    x.sort_by(f64::total_cmp);
-    let n = x.len();
-    if n % 2 == 1 {
-        x[n / 2]
-    } else {
-        0.5 * (x[n / 2 - 1] + x[n / 2])
-    }
-}
-
-fn p95(mut x: Vec<f64>) -> f64 {
-    x.retain(|v| v.is_finite());
-    if x.is_empty() {
-        return f64::NAN;
-    }
-    x.sort_by(f64::total_cmp);
-    x[((0.95 * x.len() as f64).ceil() as usize).clamp(1, x.len()) - 1]
 }
 
 fn main() -> Res<()> {
@@ -307,33 +264,11 @@ fn main() -> Res<()> {
             jobs.push(fam.draw(s));
         }
     }
-    let results: Vec<(usize, Res<Vec<f64>>)> = std::thread::scope(|sc| {
-        let hs: Vec<_> = (0..2)
-            .map(|w| {
-                let (jobs, args) = (&jobs, &args);
-                sc.spawn(move || {
-                    (w..jobs.len())
-                        .step_by(2)
-                        .map(|i| (i, score(&jobs[i], args)))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        hs.into_iter()
-            .flat_map(|h| h.join().unwrap_or_default())
-            .collect()
-    });
+    let results = par_map(&jobs, |d| score(d, &args));
     let mut rows: Vec<(String, &Draw, Vec<f64>)> = Vec::new();
-    for (i, r) in results {
-        let d = &jobs[i];
-        let g = &d.config.sensors.gnss;
-        let grade = format!(
-            "{} {}",
-            d.gnss.name(),
-            if g.doppler { "dop" } else { "pos" }
-        );
+    for (d, r) in jobs.iter().zip(results) {
         match r {
-            Ok(v) => rows.push((grade, d, v)),
+            Ok(v) => rows.push((class(d), d, v)),
             Err(e) => eprintln!("{} {}: {e}", d.family, d.seed),
         }
     }
@@ -359,36 +294,22 @@ fn main() -> Res<()> {
             );
         }
     }
-    let mut groups: Vec<String> = Vec::new();
-    for (g, d, _) in &rows {
-        for k in [
-            d.family.to_string(),
-            format!("{} {g}", d.family),
-            format!("all {g}"),
-        ] {
-            if !groups.contains(&k) {
-                groups.push(k);
-            }
-        }
-    }
-    groups.sort();
+    let names = group_names(rows.iter().map(|r| r.1));
     println!(
         "median (p95) per group: {} v1..v{}",
         COLS.join(" "),
         args.variants.len()
     );
-    for k in &groups {
+    for k in &names {
         let sel: Vec<&Vec<f64>> = rows
             .iter()
-            .filter(|(g, d, _)| {
-                *k == d.family || *k == format!("{} {g}", d.family) || *k == format!("all {g}")
-            })
+            .filter(|(_, d, _)| groups(d).contains(k))
             .map(|r| &r.2)
             .collect();
         let cells: Vec<String> = (0..sel.first().map_or(0, |v| v.len()))
             .map(|c| {
                 let x: Vec<f64> = sel.iter().map(|v| v[c]).collect();
-                format!("{:.2}({:.2})", median(x.clone()), p95(x))
+                format!("{:.2}({:.2})", stat(x.clone(), 0.5), stat(x, 0.95))
             })
             .collect();
         println!("{k:40} n={:2} {}", sel.len(), cells.join(" "));
