@@ -111,7 +111,8 @@
 //!   `h_a ~ cos^2(phi)`, `h_c ~ -sin^2(phi)` (derived in
 //!   [`super::ratio_share`]); the roll gyro's integral and the speed
 //!   measurement (through which neither share enters) pin the roll.
-//! * Straight running (the [`BiasTracker`]'s detector): pseudo-measurements
+//! * Straight running (the [`BiasTracker`]'s rate conditions, at any speed
+//!   change: [`BiasTracker::straight_rates`]): pseudo-measurements
 //!   `wx = b_x`, `wz = b_z` (every rate averages to zero on a straight), with
 //!   density `sigma_straight^2`. This is what makes `b_z` observable at small
 //!   lean, where `v*b_z/g` is indistinguishable from a gentle curve.
@@ -469,7 +470,9 @@ impl BlendedRoll {
                 kf.x[7] = kf.x[7].clamp(-SHARE_MAX, SHARE_MAX);
             }
         }
-        if self.tracker.learning() {
+        // Upright straights at any speed change (calibration, "Straight at
+        // any speed"): a track's straights are all acceleration and braking.
+        if self.tracker.straight_rates() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
                 let nu = wx - cfg.zero.x - kf.x[1];

@@ -15,6 +15,17 @@
 //! `b += (dt/tau)*(w - b)`; a residual turn rate `e` inside the detection
 //! band biases the result by at most `e`, and a detection slip lasting `T`
 //! moves the bias by at most `(T/tau)*e`.
+//!
+//! **Straight at any speed** ([`BiasTracker::straight_rates`]): the same
+//! rate conditions without `|dv/dt| < accel_max`. Upright and straight,
+//! `wx = phi_dot` and `wz = cos(phi) cos(theta) psi_dot + sin(theta) phi_dot`
+//! (METHODS.md section 0) both average to zero whatever the speed does;
+//! only the pitch gyro's `wy = theta_dot` (and the 45-degree gyros', which
+//! read it) sees the squat and dive of a speed change, which is why the
+//! zero-rate learning above waits for constant speed. A consumer that only
+//! needs the roll and yaw rates to be zero (the blend's `b_x`, `b_z`
+//! pseudo-measurements) can use every straight: on a track the straights
+//! are all acceleration and braking, so `learning` never holds there.
 
 use super::error::RollError;
 use super::sample::{CleanSample, MIN_DT};
@@ -211,6 +222,8 @@ pub struct BiasTracker {
     /// The speed low-pass's previous value, once a speed was seen.
     v_prev: Option<f64>,
     straight_for: f64,
+    /// How long the rate conditions alone have held, s.
+    rates_straight_for: f64,
 }
 
 impl BiasTracker {
@@ -222,6 +235,7 @@ impl BiasTracker {
             detect: Detector::new(cfg.fc_detect),
             v_prev: None,
             straight_for: 0.0,
+            rates_straight_for: 0.0,
         }
     }
 
@@ -233,6 +247,13 @@ impl BiasTracker {
     /// `true` when the last sample was taken as straight, steady running.
     pub fn learning(&self) -> bool {
         self.straight_for >= self.cfg.hold
+    }
+
+    /// `true` when the last sample was taken as straight, upright running
+    /// at any speed change: roll and yaw rates averaging to zero, held for
+    /// `hold` seconds (module docs, "Straight at any speed").
+    pub fn straight_rates(&self) -> bool {
+        self.rates_straight_for >= self.cfg.hold
     }
 
     /// Feed one sample; returns the (possibly updated) zero rates.
@@ -264,13 +285,17 @@ impl BiasTracker {
         }
         let c = &self.cfg;
         let lf = &d.lf;
-        let straight = s.gyro_x.is_some()
+        let rates = s.gyro_x.is_some()
             && s.gyro_z.is_some()
-            && accel_on
             && lf[WX].abs() < c.wx_max
             && lf[WZ].abs() < c.wz_max
-            && lf[ACC].abs() < c.accel_max
             && v >= c.speed_min;
+        self.rates_straight_for = if rates {
+            self.rates_straight_for + dt
+        } else {
+            0.0
+        };
+        let straight = rates && accel_on && lf[ACC].abs() < c.accel_max;
         self.straight_for = if straight {
             self.straight_for + dt
         } else {
@@ -362,5 +387,33 @@ mod tests {
         let z = tr.zero();
         assert!((z.x - b[0]).abs() < 0.01 * b[0] + 1e-4, "{}", z.x);
         assert!((z.z - b[2]).abs() < 0.01 * b[2] + 1e-4, "{}", z.z);
+    }
+
+    #[test]
+    fn straight_rates_hold_through_speed_changes_and_not_in_turns() {
+        let b = [0.0, 0.0, 0.0];
+        let mut tr = BiasTracker::new(GyroZero::default(), TrackerConfig::default());
+        // A straight accelerating at 3 m/s^2 (ten times accel_max) from
+        // 20 m/s for 5 s: the rates are straight after the 2 s hold, the
+        // zero-rate learning never starts.
+        let mut seen = false;
+        for k in 0..500 {
+            let t = k as f64 * 0.01;
+            tr.update(&straight(t, b, 20.0 + 3.0 * t));
+            assert!(!tr.learning(), "{t}");
+            seen |= tr.straight_rates();
+            // Within the hold (less a sample's rounding) nothing is straight.
+            assert!(t >= 1.99 || !tr.straight_rates(), "{t}");
+        }
+        assert!(seen && tr.straight_rates());
+        // A turn at 0.3 rad/s (ten times wz_max) ends it within the
+        // detector's low-pass (time constant 1/(2 pi 0.5 Hz) = 0.32 s: the
+        // filtered rate passes 0.03 after 0.32 ln(1/0.9) = 0.03 s).
+        for k in 0..50 {
+            let mut s = straight(k as f64 * 0.01, b, 35.0);
+            s.gyro_z = s.gyro_z.map(|w| w + 0.3);
+            tr.update(&s);
+        }
+        assert!(!tr.straight_rates());
     }
 }
