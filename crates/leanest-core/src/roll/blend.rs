@@ -472,6 +472,9 @@ impl BlendedRoll {
         }
         // Upright straights at any speed change (calibration, "Straight at
         // any speed"): a track's straights are all acceleration and braking.
+        // Tuned: chosen over the constant-speed `learning()` on `leanest bench
+        // imu --split tune --draws 20` (track p95 RMSE/peak 1.22/4.23 ->
+        // 1.15/3.88, no family's p95 past a target).
         if self.tracker.straight_rates() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
