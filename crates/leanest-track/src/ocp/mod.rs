@@ -27,6 +27,7 @@ pub mod balance;
 pub mod compare;
 pub mod continuation;
 pub mod cost;
+pub mod departure;
 pub mod dump;
 mod fix_fit;
 mod homotopy;

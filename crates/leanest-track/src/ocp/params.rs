@@ -124,6 +124,13 @@ pub struct Params {
     /// the IMU's own balance, which no receiver filter delays. A params
     /// file's `smoothed_fix_lead = 0` turns it off.
     pub smoothed_fix_lead: f64,
+    /// Largest departure of the tracker's speed from the GPS speed, m/s, at
+    /// which a fix keeps the tracker's roll; a fix further off takes the
+    /// steady balance instead, reported as a fallback
+    /// ([`super::departure`]: the lean scales with the speed squared, and
+    /// a tracker several `weights.speed` off the measured speed has left
+    /// it). 0 (the default) keeps every fix's tracker roll.
+    pub speed_departure: f64,
     /// Standard deviation of the Gaussian over which the rider's lean
     /// smooths the model's, s (0, the paper's model, by default).
     ///
@@ -273,6 +280,7 @@ impl Default for Params {
             no_pedal_width: 3f64.to_radians(),
             lean_lead: 0.0,
             smoothed_fix_lead: 0.0,
+            speed_departure: 0.0,
             lean_smoothing: 0.0,
             tyre_radius: 0.0,
             hang_off: 0.0,
@@ -400,6 +408,7 @@ impl Params {
             ("rolling_resistance", self.rolling_resistance),
             ("drag", self.drag),
             ("brake_engage", self.brake_engage),
+            ("speed_departure", self.speed_departure),
             ("weights.time", self.weights.time),
             ("solver.newton_tolerance", self.solver.newton_tolerance),
             ("solver.window", self.solver.window),

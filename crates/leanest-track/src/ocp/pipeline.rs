@@ -16,6 +16,7 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::{pendulum_lean, steady_roll};
 
+use super::departure::{departed, runs as departure_runs};
 use super::fix_fit::gps_speeds;
 pub use super::fix_fit::{fit_for_fixes, per_second, undo_receiver_smoothing};
 use super::segments::split;
@@ -26,7 +27,8 @@ use super::{rider_lean, Convergence, OcpError, Params, Solution, Track};
 /// [`Estimate::source`]: the optimal control gave the fix's roll.
 pub const SOURCE_OCP: u8 = 2;
 /// [`Estimate::source`]: the steady balance gave it (method `steady`, a
-/// segment too short for the tracker, or a window it could not solve).
+/// segment too short for the tracker, a window it could not solve, or a
+/// fix whose tracker speed left the GPS speed, [`Params::speed_departure`]).
 pub const SOURCE_STEADY: u8 = 1;
 /// [`Estimate::source`]: standing or too slow to balance by leaning.
 pub const SOURCE_STANDING: u8 = 0;
@@ -486,11 +488,40 @@ fn run(
             let node = |j: usize| w.ocp.get(j.min(last)).copied().unwrap_or(false);
             node(k) && node(k + 1)
         };
+        let at = |col: &[f64], x: f64| interp_clamped(&sol.s, col, x);
+        // Fixes whose tracker speed left the GPS speed keep the steady
+        // estimate (`departure`), each run reported as a fallback.
+        let speeds: Vec<f64> = (seg.first..=seg.last)
+            .map(|i| {
+                if ocp_at(s[i]) {
+                    at(&sol.speed, s[i])
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        let off = departed(
+            &speeds,
+            &speed_gps[seg.first..=seg.last],
+            params.speed_departure,
+        );
+        for (a, b) in departure_runs(&off) {
+            let worst = (a..=b)
+                .map(|j| (speeds[j] - speed_gps[seg.first + j]).abs())
+                .fold(0.0, f64::max);
+            report.fallbacks.push(FallbackReport {
+                s_start: s[seg.first + a],
+                s_end: s[seg.first + b],
+                reason: format!(
+                    "tracker speed {worst:.1} m/s off the GPS speed (speed_departure {:.1})",
+                    params.speed_departure
+                ),
+            });
+        }
         for i in seg.first..=seg.last {
-            if !ocp_at(s[i]) {
+            if !ocp_at(s[i]) || off[i - seg.first] {
                 continue;
             }
-            let at = |col: &[f64], x: f64| interp_clamped(&sol.s, col, x);
             base.source[i] = SOURCE_OCP;
             base.speed[i] = at(&sol.speed, s[i]);
             // The linearised pendulum balances at phi = ay / g, which is the

@@ -172,7 +172,7 @@ impl Summary {
             .map(|f| format!("{:.0}-{:.0} m ({})", f.s_start, f.s_end, f.reason))
             .collect();
         Some(format!(
-            "the OCP could not solve {} stretch{}, which took the steady estimate (source = 1): {}{}",
+            "{} stretch{} took the steady estimate (source = 1) where the OCP could not solve or left the GPS speed: {}{}",
             self.fallbacks,
             if self.fallbacks == 1 { "" } else { "es" },
             list.join(", "),
