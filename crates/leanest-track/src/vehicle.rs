@@ -80,6 +80,17 @@ pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 // 10 Hz draw moves.
 pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 1.2;
 
+/// The bicycle presets' [`Params::speed_departure`], m/s: twice the speed
+/// cost's 1 m/s scale (`crate::ocp::departure`). Tuned: `gps_peak` example
+/// on the tune split (`--draws 20`, 1 Hz bicycle draws), OCP RMSE median /
+/// p95 at 0 -> 1.5 -> 2 -> 3 m/s: descent 5.10/7.93 -> 4.97/7.05 ->
+/// 4.94/7.63 -> 4.86/7.85, criterium 4.34/5.92 -> 4.56/5.82 -> 4.32/5.89
+/// -> 4.34/5.92, mountain 3.35/6.13 -> 3.37/6.03 -> 3.36/6.04 ->
+/// 3.35/6.01: 2 lowers every p95 without raising a median by more than
+/// 0.01 (1.5 raises the criterium's by 0.22). Motorcycles keep 0 (not
+/// measured there).
+pub const BICYCLE_SPEED_DEPARTURE: f64 = 2.0;
+
 /// The road bike of Zignoli 2025: every parameter the paper's
 /// ([`Params::default`]) but the lean lead ([`BICYCLE_LEAN_LEAD`]),
 /// thin-disc tyres (a 25 mm tyre's 12.5 mm
@@ -89,6 +100,7 @@ pub fn road_bike() -> Params {
     Params {
         lean_lead: BICYCLE_LEAN_LEAD,
         smoothed_fix_lead: BICYCLE_SMOOTHED_FIX_LEAD,
+        speed_departure: BICYCLE_SPEED_DEPARTURE,
         ..Params::default()
     }
 }
@@ -269,6 +281,7 @@ mod tests {
         let road = preset("road-bike").map(|p| Params {
             lean_lead: 0.0,
             smoothed_fix_lead: 0.0,
+            speed_departure: 0.0,
             ..p
         });
         assert_eq!(road, Some(Params::default()));
@@ -283,6 +296,11 @@ mod tests {
                 Some(BICYCLE_SMOOTHED_FIX_LEAD),
                 "{name}"
             );
+            assert_eq!(
+                preset(name).map(|p| p.speed_departure),
+                Some(BICYCLE_SPEED_DEPARTURE),
+                "{name}"
+            );
         }
         for name in ["motorcycle", "motorcycle-track"] {
             assert_eq!(preset(name).map(|p| p.lean_lead), Some(0.0), "{name}");
@@ -291,6 +309,7 @@ mod tests {
                 Some(0.0),
                 "{name}"
             );
+            assert_eq!(preset(name).map(|p| p.speed_departure), Some(0.0), "{name}");
         }
         assert!(preset("tricycle").is_none());
     }
