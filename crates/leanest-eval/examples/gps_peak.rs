@@ -106,6 +106,7 @@ fn run(d: &Draw, context: usize) -> Res<Peak> {
             .as_ref()
             .map_or(f64::NAN, |sol| interp_clamped(&sol.s, c(sol), x))
     };
+    #[allow(clippy::needless_range_loop)] // eight columns by the same index
     for i in io.saturating_sub(context)..(io + context + 1).min(o.t.len()) {
         lines.push(format!(
             "  {:>6.1} {:>7.1} {:>5.2} {:>8.5} {:>3} {:>6.1} {:>6.1} {:>6.1} {:>6.2} {:>6.2} {:>6.2} {:>6.3}{}",
