@@ -23,6 +23,8 @@
 //! lean is the bound's, and the measured speed's balance is the better
 //! estimate.
 
+use super::summary::FallbackReport;
+
 /// Whether each fix's tracker speed `v_ocp[i]` departs from the GPS speed
 /// `v_gps[i]` by more than `limit`, m/s (`limit <= 0`: never). A fix with a
 /// non-finite speed is not judged (false).
@@ -52,6 +54,33 @@ pub fn runs(flags: &[bool]) -> Vec<(usize, usize)> {
         out.push((a, flags.len() - 1));
     }
     out
+}
+
+/// One [`FallbackReport`] per run of departed fixes (`off`), from the
+/// first fix's station `s` to the last's, naming the run's largest
+/// departure `|v_ocp - v_gps|` and the `limit`.
+pub fn fallbacks(
+    off: &[bool],
+    v_ocp: &[f64],
+    v_gps: &[f64],
+    s: &[f64],
+    limit: f64,
+) -> Vec<FallbackReport> {
+    runs(off)
+        .into_iter()
+        .map(|(a, b)| {
+            let worst = (a..=b)
+                .map(|j| (v_ocp[j] - v_gps[j]).abs())
+                .fold(0.0, f64::max);
+            FallbackReport {
+                s_start: s[a],
+                s_end: s[b],
+                reason: format!(
+                    "tracker speed {worst:.1} m/s off the GPS speed (speed_departure {limit:.1})"
+                ),
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ use crate::plane::local_track;
 use crate::ride::Ride;
 use crate::steady::{pendulum_lean, steady_roll};
 
-use super::departure::{departed, runs as departure_runs};
+use super::departure::{departed, fallbacks};
 use super::fix_fit::gps_speeds;
 pub use super::fix_fit::{fit_for_fixes, per_second, undo_receiver_smoothing};
 use super::segments::split;
@@ -505,19 +505,13 @@ fn run(
             &speed_gps[seg.first..=seg.last],
             params.speed_departure,
         );
-        for (a, b) in departure_runs(&off) {
-            let worst = (a..=b)
-                .map(|j| (speeds[j] - speed_gps[seg.first + j]).abs())
-                .fold(0.0, f64::max);
-            report.fallbacks.push(FallbackReport {
-                s_start: s[seg.first + a],
-                s_end: s[seg.first + b],
-                reason: format!(
-                    "tracker speed {worst:.1} m/s off the GPS speed (speed_departure {:.1})",
-                    params.speed_departure
-                ),
-            });
-        }
+        report.fallbacks.extend(fallbacks(
+            &off,
+            &speeds,
+            &speed_gps[seg.first..=seg.last],
+            &s[seg.first..=seg.last],
+            params.speed_departure,
+        ));
         for i in seg.first..=seg.last {
             if !ocp_at(s[i]) || off[i - seg.first] {
                 continue;
@@ -545,7 +539,7 @@ fn run(
         reports.push(report);
         solutions.push(sol);
     }
-    let solution = concat_solutions(solutions);
+    let solution = Solution::concat(solutions);
     base.convergence = solution.as_ref().map(|s| s.convergence);
     base.solution = solution;
     base.summary = Summary::new(&base, &segments, reports);
@@ -593,42 +587,6 @@ fn speed_rate(t: &[f64], v: &[f64]) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-/// The segments' solutions one after the other (their `s` already the
-/// ride's), with one convergence report: converged if every one is, the
-/// iterations, costs and predicted decreases summed, the largest KKT
-/// residual.
-fn concat_solutions(parts: Vec<Solution>) -> Option<Solution> {
-    let mut it = parts.into_iter();
-    let mut all = it.next()?;
-    for p in it {
-        let t0 = all.t.last().copied().unwrap_or(0.0);
-        all.t.extend(p.t.iter().map(|t| t + t0));
-        for (dst, src) in [
-            (&mut all.s, &p.s),
-            (&mut all.n, &p.n),
-            (&mut all.alpha, &p.alpha),
-            (&mut all.speed, &p.speed),
-            (&mut all.roll, &p.roll),
-            (&mut all.roll_rate, &p.roll_rate),
-            (&mut all.steer, &p.steer),
-            (&mut all.power, &p.power),
-            (&mut all.steer_rate, &p.steer_rate),
-            (&mut all.power_rate, &p.power_rate),
-            (&mut all.acc_long, &p.acc_long),
-            (&mut all.acc_lat, &p.acc_lat),
-        ] {
-            dst.extend_from_slice(src);
-        }
-        let (a, b) = (&mut all.convergence, p.convergence);
-        a.converged &= b.converged;
-        a.iterations += b.iterations;
-        a.cost += b.cost;
-        a.predicted_decrease += b.predicted_decrease;
-        a.kkt_residual = a.kkt_residual.max(b.kkt_residual);
-    }
-    Some(all)
 }
 
 #[cfg(test)]

@@ -58,6 +58,42 @@ pub struct Solution {
 }
 
 impl Solution {
+    /// The segments' solutions one after the other (their `s` already the
+    /// ride's), with one convergence report: converged if every one is, the
+    /// iterations, costs and predicted decreases summed, the largest KKT
+    /// residual.
+    pub(crate) fn concat(parts: Vec<Solution>) -> Option<Solution> {
+        let mut it = parts.into_iter();
+        let mut all = it.next()?;
+        for p in it {
+            let t0 = all.t.last().copied().unwrap_or(0.0);
+            all.t.extend(p.t.iter().map(|t| t + t0));
+            for (dst, src) in [
+                (&mut all.s, &p.s),
+                (&mut all.n, &p.n),
+                (&mut all.alpha, &p.alpha),
+                (&mut all.speed, &p.speed),
+                (&mut all.roll, &p.roll),
+                (&mut all.roll_rate, &p.roll_rate),
+                (&mut all.steer, &p.steer),
+                (&mut all.power, &p.power),
+                (&mut all.steer_rate, &p.steer_rate),
+                (&mut all.power_rate, &p.power_rate),
+                (&mut all.acc_long, &p.acc_long),
+                (&mut all.acc_lat, &p.acc_lat),
+            ] {
+                dst.extend_from_slice(src);
+            }
+            let (a, b) = (&mut all.convergence, p.convergence);
+            a.converged &= b.converged;
+            a.iterations += b.iterations;
+            a.cost += b.cost;
+            a.predicted_decrease += b.predicted_decrease;
+            a.kkt_residual = a.kkt_residual.max(b.kkt_residual);
+        }
+        Some(all)
+    }
+
     /// Tabulate the trajectory `(xs, us)` on `track`.
     pub fn from_trajectory(
         track: &Track,
