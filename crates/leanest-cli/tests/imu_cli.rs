@@ -27,7 +27,7 @@ fn write_ride(path: &Path) {
 
 fn estimate(ride: &Path, out: &Path, flags: &[&str]) -> Output {
     let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
-        .args(["estimate", "imu"])
+        .args(["--no-config", "estimate", "imu"])
         .arg(ride)
         .arg("-o")
         .arg(out)

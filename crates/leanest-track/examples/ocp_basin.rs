@@ -168,7 +168,7 @@ fn main() -> Res<()> {
                 .map_err(|e| format!("{out}: {e}"))?;
         }
     }
-    if std::env::var_os("OCP_BASIN_RELAXED").is_some() {
+    if std::env::var("OCP_BASIN_RELAXED").is_ok_and(|v| v == "1") {
         let mut d = base.clone();
         let t0 = std::time::Instant::now();
         d.solve_relaxed()?;

@@ -6,11 +6,14 @@
 //!
 //! ```text
 //! Σ_i d(z_i, P)² / σ²                                      (fixes: distance to the curve)
-//!   + λ Σ_j (κ_{j+1} - κ_j)² / h                            (≈ λ ∫ κ'(s)² ds)
+//!   + λ Σ_j c_j (κ_{j+1} - κ_j)² / h                        (≈ λ ∫ κ'(s)² ds)
 //!   + W² Σ_j (|E_j - (x_{j+1}, y_{j+1})|² + h² (Θ_j - θ_{j+1})²) / σ²   (continuity)
 //! ```
 //!
-//! where `E_j`, `Θ_j` are segment `j`'s end position and heading. Giving each
+//! where `E_j`, `Θ_j` are segment `j`'s end position and heading, and
+//! `c_j = (Δs_j / Δs_med)^p` scales the penalty with the local fix spacing
+//! so that the fit smooths over one time at every speed
+//! ([`super::speed_penalty`], `p` = [`SmoothConfig::speed_exponent`]). Giving each
 //! knot its own pose (multiple shooting) makes every residual depend on two
 //! neighbouring knots only, so the Gauss–Newton normal matrix is banded
 //! (half-bandwidth 7) and each iteration costs time linear in the ride

@@ -26,14 +26,24 @@
 //! ride's typical speed keeps the configured `λ`. The scale is bounded
 //! to [[`MIN_SCALE`], [`MAX_SCALE`]]: standing fixes have no spacing.
 //! Only spacings along the fit's own stations are used, so the fixes'
-//! times are not needed and every fix rate is treated alike.
+//! times are not needed and every fix rate is treated alike, as long as
+//! the rate is constant within a ride: the rule reads `ds = v T` at a
+//! fixed `T`. Where the interval changes (a receiver's smart recording, a
+//! dropout of up to 5 intervals kept inside a segment) the spacing grows
+//! with `T` too, and one cut-off in time would want `λ ∝ v⁵ / T` instead
+//! of `(v T)⁵`; there the penalty is heavier than the rule intends (up to
+//! [`MAX_SCALE`]), i.e. the fit smooths harder across the sparse stretch.
+//! Reading the fixes' times into the fit would remove that; not done.
 
 /// Half-width of the window the local fix spacing is read over, in
 /// knots: wide enough for two 1 s intervals at 20 m/s with 10 m knots.
+/// Not tuned (set from that geometry).
 const WINDOW_KNOTS: f64 = 2.0;
 
 /// Bounds of a segment's penalty scale (speed ratios about 0.4 to 2.5
-/// at `p` = 5).
+/// at `p` = 5). Not tuned: they keep standing and near-duplicate fixes
+/// (spacing near 0) and gaps from taking the penalty to 0 or infinity; a
+/// 5 m/s hairpin on a 15 m/s ride, `(1/3)^5` = 0.004, is held at 0.01.
 pub(super) const MIN_SCALE: f64 = 1e-2;
 /// See [`MIN_SCALE`].
 pub(super) const MAX_SCALE: f64 = 1e2;
@@ -52,7 +62,8 @@ pub(super) fn segment_scales(s: &[f64], h: f64, k: usize, p: f64) -> Vec<f64> {
             let c = (j as f64 + 0.5) * h;
             let a = s.partition_point(|&x| x < c - w);
             let b = s.partition_point(|&x| x <= c + w);
-            // At least one interval on either side of the middle.
+            // At least one interval, and one that spans the middle
+            // (s[mid - 1] < c <= s[mid]).
             let mid = s.partition_point(|&x| x < c);
             let a = a.min(mid.saturating_sub(1));
             let b = b.max((mid + 1).min(s.len())).min(s.len());
@@ -103,9 +114,15 @@ mod tests {
         assert!((slow / fast - 0.25).abs() < 1e-12, "{slow} {fast}");
         assert!(sc.iter().all(|&x| (MIN_SCALE..=MAX_SCALE).contains(&x)));
         assert!(segment_scales(&s, 10.0, k, 0.0).iter().all(|&x| x == 1.0));
-        // Bounded at p = 5: (1/2)^5 = 1/32 is inside, (1/2)^10 is not.
-        let sc = segment_scales(&s, 10.0, k, 10.0);
+        // Bounded: the median spacing lies between the two (about 7 m,
+        // a segment straddling the change), so at p = 20 each side is
+        // (10/7)^20 ~ 1e3 or (5/7)^20 ~ 1e-3 of it, beyond the bounds, and
+        // sits exactly at one; at p = 5 both are inside and keep (1/2)^5.
+        let sc = segment_scales(&s, 10.0, k, 20.0);
         assert!(sc.iter().all(|&x| (MIN_SCALE..=MAX_SCALE).contains(&x)));
+        assert_eq!((sc[10], sc[60]), (MAX_SCALE, MIN_SCALE));
+        let sc = segment_scales(&s, 10.0, k, 5.0);
+        assert!((sc[60] / sc[10] - 1.0 / 32.0).abs() < 1e-12);
     }
 
     /// Noise-free fixes 1 s apart: a 600 m straight at 12 m/s, then a

@@ -27,12 +27,13 @@ use super::summary::FallbackReport;
 
 /// Whether each fix's tracker speed `v_ocp[i]` departs from the GPS speed
 /// `v_gps[i]` by more than `limit`, m/s (`limit <= 0`: never). A fix with a
-/// non-finite speed is not judged (false).
+/// non-finite speed on either side (NaN: not solved there) is not judged
+/// (false).
 pub fn departed(v_ocp: &[f64], v_gps: &[f64], limit: f64) -> Vec<bool> {
     v_ocp
         .iter()
         .zip(v_gps)
-        .map(|(a, b)| limit > 0.0 && (a - b).abs() > limit)
+        .map(|(a, b)| limit > 0.0 && a.is_finite() && b.is_finite() && (a - b).abs() > limit)
         .collect()
 }
 
@@ -90,13 +91,13 @@ mod tests {
     /// The limit is strict, NaN is never departed, 0 turns it off.
     #[test]
     fn departed_flags_only_beyond_the_limit() {
-        let v_ocp = [10.0, 10.0, 10.0, f64::NAN, 13.5];
-        let v_gps = [10.0, 8.0, 7.9, 5.0, 10.0];
+        let v_ocp = [10.0, 10.0, 10.0, f64::NAN, 13.5, f64::INFINITY];
+        let v_gps = [10.0, 8.0, 7.9, 5.0, 10.0, 5.0];
         assert_eq!(
             departed(&v_ocp, &v_gps, 2.0),
-            [false, false, true, false, true]
+            [false, false, true, false, true, false]
         );
-        assert_eq!(departed(&v_ocp, &v_gps, 0.0), [false; 5]);
+        assert_eq!(departed(&v_ocp, &v_gps, 0.0), [false; 6]);
     }
 
     /// The balance ratio the module's doc states: at the 1 Hz hairpin the

@@ -28,9 +28,10 @@
 //! Nothing guarantees the followed minimum is the
 //! lowest of the final problem (a homotopy path can fold), so the answer
 //! of today's two starts is solved too and the lower cost at the requested
-//! problem is kept (a converged answer before an unconverged one): the
-//! result is never above today's, and it is a stationary point of the same
-//! cost, checked by the same stopping test.
+//! problem is kept (a converged answer before an unconverged one): when
+//! today's solve converged the result is never above it, and it is a
+//! stationary point of the same cost, checked by the same stopping test
+//! (a lower but unconverged answer loses to a converged one).
 //!
 //! Measured on `bench ocp`'s dumps (`examples/ocp_basin.rs` with
 //! `OCP_BASIN_RELAXED=1`, machine loaded): criterium 43.97 -> 32.49
@@ -155,5 +156,38 @@ mod tests {
         assert!(relaxed.2.converged);
         assert!(cost(&relaxed) <= cost(&today));
         assert!(relaxed.2.iterations > today.2.iterations);
+    }
+
+    /// `better` ranks a converged answer before an unconverged one
+    /// whatever their costs, and between two of the same standing keeps
+    /// the lower cost (the order the module docs state).
+    #[test]
+    fn better_prefers_converged_then_lower_cost() {
+        let p = Params::default();
+        let t = corner_300m(0.5).expect("track");
+        let g = warm_start(&t, &p);
+        let cost = |s: &Stage| trajectory_cost(&t, &s.0, &s.1, &p);
+        let low = solve_one_window(&t, &p, g, &mut |_, _| {}).expect("solve");
+        assert!(low.2.converged);
+        // A higher-cost copy: every lateral offset 0.5 m off the
+        // solution's (the lateral term grows, nothing else moves).
+        let mut high = low.clone();
+        for x in &mut high.0 {
+            x[crate::ocp::model::N] += 0.5;
+        }
+        assert!(cost(&high) > cost(&low));
+        let flag = |mut s: Stage, c: bool| {
+            s.2.converged = c;
+            s
+        };
+        let pick = |a: Stage, b: Stage| cost(&better(&t, &p, a, b));
+        // Same standing: the lower cost, either order.
+        assert_eq!(pick(low.clone(), high.clone()), cost(&low));
+        assert_eq!(pick(high.clone(), low.clone()), cost(&low));
+        // Converged before unconverged, even when it costs more.
+        let high_ok = flag(high.clone(), true);
+        let low_not = flag(low.clone(), false);
+        assert_eq!(pick(low_not.clone(), high_ok.clone()), cost(&high));
+        assert_eq!(pick(high_ok, low_not), cost(&high));
     }
 }

@@ -318,7 +318,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         }
         compare::with_tight(&mut got, tight.rust.as_ref().context("solved")?);
         // Ours from each of IPOPT's answers: whether that answer is a
-        // minimum ours stays in (the same settings as the compared solve).
+        // minimum ours stays in (the compared solve's settings, always the
+        // plain solve: from IPOPT's answer the continuation is not run).
         for row in &mut got {
             let Some(run) = a.runs.get(&row.start) else {
                 continue;
