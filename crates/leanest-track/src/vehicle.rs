@@ -87,8 +87,13 @@ pub const BICYCLE_SMOOTHED_FIX_LEAD: f64 = 1.2;
 /// 4.94/7.63 -> 4.86/7.85, criterium 4.34/5.92 -> 4.56/5.82 -> 4.32/5.89
 /// -> 4.34/5.92, mountain 3.35/6.13 -> 3.37/6.03 -> 3.36/6.04 ->
 /// 3.35/6.01: 2 lowers every p95 without raising a median by more than
-/// 0.01 (1.5 raises the criterium's by 0.22). Motorcycles keep 0 (not
-/// measured there).
+/// 0.01 (1.5 raises the criterium's by 0.22). Re-swept on the merged
+/// tree with the speed-scaled position fit (session 29, same example,
+/// `GPSPEAK_DEPARTURE`), 1.5 -> 2 -> 3 m/s: descent 4.71/6.51 ->
+/// 4.72/7.13 -> 4.75/7.65, criterium 4.26/5.78 -> 4.15/5.82 ->
+/// 4.17/5.90, mountain 3.40/5.50 -> 3.40/5.53 -> 3.39/5.37: 2 kept (1.5
+/// lowers two p95 but raises the criterium median by 0.11). Motorcycles
+/// keep 0 (not measured there).
 pub const BICYCLE_SPEED_DEPARTURE: f64 = 2.0;
 
 /// The road bike of Zignoli 2025: every parameter the paper's
