@@ -92,7 +92,8 @@ pub struct Args {
     pub seed: u64,
     /// Solve ours (and "ours tight") with the lateral-weight continuation
     /// as a third path, the lower answer kept (`ocp/relaxed.rs`; several
-    /// times the iterations, not what the GPS pipeline runs).
+    /// times the iterations, not what the GPS pipeline runs). The rows'
+    /// `rust_status` then ends in " (relaxed)".
     #[arg(long)]
     pub relaxed: bool,
 }
@@ -334,6 +335,13 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             }
         }
         rows.extend(got);
+    }
+    // The rows say how ours was solved, so a relaxed run's table and JSON
+    // are not taken for the default's.
+    if args.relaxed {
+        for row in &mut rows {
+            row.rust_status.push_str(" (relaxed)");
+        }
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
