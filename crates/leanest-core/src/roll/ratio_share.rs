@@ -192,7 +192,12 @@ mod tests {
         let w = 2.0 * core::f64::consts::PI / PERIOD;
         let t = t % (PERIOD + STRAIGHT);
         let on = if t < PERIOD { 1.0 } else { 0.0 };
-        let phi = on * AMP * (w * t).sin();
+        balanced(on * AMP * (w * t).sin(), on * AMP * w * (w * t).cos())
+    }
+
+    /// Level, constant-speed running balanced at the lean `phi` (no lead):
+    /// yaw rate `g tan(phi) / V`, roll rate `roll_rate`.
+    fn balanced(phi: f64, roll_rate: f64) -> (Attitude, AttitudeRates, f64, Ned) {
         let r = G * phi.tan() / V;
         (
             Attitude {
@@ -202,7 +207,7 @@ mod tests {
             },
             AttitudeRates {
                 yaw: r,
-                roll: on * AMP * w * (w * t).cos(),
+                roll: roll_rate,
                 pitch: 0.0,
             },
             V,
@@ -269,26 +274,7 @@ mod tests {
     /// A balanced lean ramp `phi = w t` (level, constant speed, no lead):
     /// the roll rate is `w` throughout.
     fn ramp(t: f64, w: f64) -> (Attitude, AttitudeRates, f64, Ned) {
-        let phi = w * t;
-        let r = G * phi.tan() / V;
-        (
-            Attitude {
-                yaw: 0.0,
-                roll: phi,
-                pitch: 0.0,
-            },
-            AttitudeRates {
-                yaw: r,
-                roll: w,
-                pitch: 0.0,
-            },
-            V,
-            Ned {
-                n: 0.0,
-                e: V * r,
-                d: 0.0,
-            },
-        )
+        balanced(w * t, w)
     }
 
     fn ramp_inside(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {

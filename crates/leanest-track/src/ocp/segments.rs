@@ -185,9 +185,45 @@ pub fn split(t: &[f64], xy: &[[f64; 2]], v: &[f64], cfg: &SegmentSettings) -> Ve
     out
 }
 
+/// Speed up to which a segment is meshed at the `mesh` given, m/s: the
+/// criterium's, on which the 0.5 m default was chosen.
+pub const MESH_REFERENCE_SPEED: f64 = 12.5;
+
+/// The mesh of a segment whose fixes have speeds `speeds`: `mesh`, or at
+/// a median speed `v` above [`MESH_REFERENCE_SPEED`] `mesh v / 12.5`, so
+/// the time step `h / v` stays the one the mesh has at 12.5 m/s (0.04 s
+/// for 0.5 m). The dynamics' fastest mode, the pendulum's `1/T` = 3.4
+/// rad/s, is then sampled at `omega dt` = 0.14 whatever the speed, where
+/// RK4's local error is `(omega dt)^5 / 120` = 4e-7; a finer mesh at
+/// motorcycle speeds only adds nodes (a 10 Hz fix at 26 m/s is 2.6 m
+/// long).
+pub(super) fn segment_mesh(mesh: f64, speeds: &[f64]) -> f64 {
+    let mut v: Vec<f64> = speeds.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return mesh;
+    }
+    let mid = v.len() / 2;
+    let (_, median, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
+    mesh * (*median / MESH_REFERENCE_SPEED).max(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The mesh keeps its time step above the reference speed and its
+    /// length below it; a segment with no usable speed keeps the mesh.
+    #[test]
+    fn segment_mesh_holds_the_time_step() {
+        assert_eq!(segment_mesh(0.5, &[3.0, 8.0, 12.0]), 0.5);
+        let fast = segment_mesh(0.5, &[20.0, 25.0, 30.0, f64::NAN]);
+        assert!(
+            (fast / 25.0 - 0.5 / MESH_REFERENCE_SPEED).abs() < 1e-15,
+            "{fast}"
+        );
+        assert_eq!(segment_mesh(0.5, &[f64::NAN]), 0.5);
+        assert_eq!(segment_mesh(0.5, &[]), 0.5);
+    }
 
     /// A straight ride along north at speeds `v`, one fix a second.
     fn ride(v: &[f64]) -> (Vec<f64>, Vec<[f64; 2]>) {
