@@ -4,8 +4,11 @@
 //!
 //! ```text
 //! cargo run --release -p leanest-eval --example gps_floor -- \
-//!     [--draws 20] [--families bicycle-descent,..] [--per-draw]
+//!     [--draws 20] [--families bicycle-descent,..] [--per-draw] [--lead-scan]
 //! ```
+//!
+//! `--lead-scan` prints only `bal.5` read at each of a few fixed leads
+//! (one lead for the whole population, as a preset would give).
 //!
 //! Only tune seeds are ridden. The truth is read here as an oracle, never
 //! by an estimator the bench scores. Each fix (a log row with a position)
@@ -418,9 +421,44 @@ fn score(d: &Draw) -> Res<Row> {
     })
 }
 
+/// Fixed leads `--lead-scan` tries, s.
+const SCAN_LEADS: [f64; 9] = [0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.2];
+
+/// `bal.5` read at each fixed lead of [`SCAN_LEADS`] (the floor with one
+/// population-wide lead): the bare truth shifted as `bal.5a`'s.
+fn lead_scan(d: &Draw) -> Res<Row> {
+    let base = d.simulate(RATE_HZ, &mut |_| ())?;
+    let bare = reride(d, &base, |x| {
+        let r = &mut x.config.rider;
+        r.roll_oscillation_deg = 0.0;
+        r.lean_smoothing = 0.0;
+        r.body_lean_deg = 0.0;
+    })?;
+    let (t, lat) = (col(&base, "t")?, col(&base, "lat")?);
+    let ts: Vec<f64> = (0..t.len())
+        .filter(|&i| lat[i].is_finite())
+        .map(|i| t[i])
+        .collect();
+    let truth = gps_common::at(t, col(&base, "roll_ref")?, &ts, 0.0);
+    let bare_roll = col(&bare, "roll_ref")?;
+    let own = d.config.rider.lean_lead + d.config.sensors.gnss.latency;
+    let cols = SCAN_LEADS
+        .iter()
+        .map(|l| {
+            let ts_l: Vec<f64> = ts.iter().map(|x| x + l - own).collect();
+            rmse_deg(&lowpass_at(t, bare_roll, &ts_l, 0.5), &truth)
+        })
+        .collect();
+    Ok(Row {
+        draw: d.clone(),
+        cols,
+    })
+}
+
 fn main() -> Res<()> {
     let mut draws = 20;
     let mut per_draw = false;
+    let mut scan = false;
     let mut fams = gps_common::bicycle_families();
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -429,6 +467,7 @@ fn main() -> Res<()> {
             "--draws" => draws = val()?.parse()?,
             "--families" => fams = val()?.split(',').map(String::from).collect(),
             "--per-draw" => per_draw = true,
+            "--lead-scan" => scan = true,
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
@@ -443,18 +482,23 @@ fn main() -> Res<()> {
         }
     }
     let mut rows = Vec::new();
-    for (d, r) in jobs.iter().zip(par_map(&jobs, score)) {
+    let job = if scan { lead_scan } else { score };
+    for (d, r) in jobs.iter().zip(par_map(&jobs, job)) {
         match r {
             Ok(r) => rows.push(r),
             Err(e) => eprintln!("{} {}: {e}", d.family, d.seed),
         }
     }
-    let names: Vec<String> = ["steady", "ocp"]
-        .iter()
-        .flat_map(|m| METHOD_COLS.iter().map(move |c| format!("{m}:{c}")))
-        .chain(ANATOMY_COLS.iter().map(|c| c.to_string()))
-        .chain(FLOOR_COLS.iter().map(|c| c.to_string()))
-        .collect();
+    let names: Vec<String> = if scan {
+        SCAN_LEADS.iter().map(|l| format!("bal.5@{l:.1}")).collect()
+    } else {
+        ["steady", "ocp"]
+            .iter()
+            .flat_map(|m| METHOD_COLS.iter().map(move |c| format!("{m}:{c}")))
+            .chain(ANATOMY_COLS.iter().map(|c| c.to_string()))
+            .chain(FLOOR_COLS.iter().map(|c| c.to_string()))
+            .collect()
+    };
     let cells = |v: &[f64]| -> String {
         v.iter()
             .map(|x| format!("{x:6.2}"))
@@ -503,6 +547,9 @@ fn main() -> Res<()> {
     println!("groups: {}", groups_all.join(" | "));
     for g in &groups_all {
         println!("  {g}: n={}", select(g).len());
+    }
+    if scan {
+        return Ok(());
     }
     // Each term's cost: `b` minus the column with the term out, per method.
     let per = METHOD_COLS.len();
