@@ -32,6 +32,7 @@ use leanest_track::ocp::compare::IpoptOutput;
 use leanest_track::ocp::cost::stage;
 use leanest_track::ocp::dump::{ProblemDump, ProblemSet, Trajectory};
 use leanest_track::ocp::model::{N, PHI, V};
+use leanest_track::ocp::work::{measure, Work};
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -94,6 +95,22 @@ fn read_ipopt(path: &str) -> Res<Trajectory> {
     Ok(run.solution.clone())
 }
 
+/// The solver work of one solve, on one line: solves started (diverged),
+/// sweeps and rollouts with their node counts and seconds.
+fn work_line(w: &Work) -> String {
+    format!(
+        "solves {} ({} diverged), sweeps {} ({} nodes, {:.2} s), rollouts {} ({} nodes, {:.2} s)",
+        w.solves,
+        w.diverged,
+        w.sweeps,
+        w.sweep_nodes,
+        w.sweep_time.as_secs_f64(),
+        w.rollouts,
+        w.rollout_nodes,
+        w.rollout_time.as_secs_f64()
+    )
+}
+
 /// At most `n` characters of `s`.
 fn clip(s: &str, n: usize) -> String {
     s.chars().take(n).collect()
@@ -131,12 +148,17 @@ fn main() -> Res<()> {
         let stages: Vec<&str> = chain.split(';').filter(|s| !s.is_empty()).collect();
         for st in &stages {
             apply(&mut d, st)?;
-            d.solve()?;
+            let (res, w) = measure(|| d.solve());
+            res?;
             let r = d.rust.as_ref().ok_or("no solve")?;
             its += r.iterations;
             println!(
-                "  [{chain}] stage {st}: {} J = {:.9}, {} it",
-                r.status, r.cost, r.iterations
+                "  [{chain}] stage {st}: {} J = {:.9}, {} it, {:.2} s; {}",
+                r.status,
+                r.cost,
+                r.iterations,
+                r.solve_s,
+                work_line(&w)
             );
             if let Some(s) = &r.solution {
                 d.warm_start = s.clone();
@@ -147,15 +169,19 @@ fn main() -> Res<()> {
         }
         let mut fin = base.clone();
         fin.warm_start = d.warm_start.clone();
-        fin.solve()?;
+        let (res, w) = measure(|| fin.solve());
+        res?;
         let r = fin.rust.as_ref().ok_or("no solve")?;
         its += r.iterations;
         println!(
-            "[{chain}] final: {} J = {:.9}, {} iterations, {:.2} s",
+            "[{chain}] final: {} J = {:.9}, {} iterations ({} in it), {:.2} s ({:.2} s in it); {}",
             r.status,
             r.cost,
             its,
-            t0.elapsed().as_secs_f64()
+            r.iterations,
+            t0.elapsed().as_secs_f64(),
+            r.solve_s,
+            work_line(&w)
         );
         if let Some(s) = &r.solution {
             profiles.push((format!("[{chain}]"), s.clone()));
@@ -171,14 +197,16 @@ fn main() -> Res<()> {
     if std::env::var("OCP_BASIN_RELAXED").is_ok_and(|v| v == "1") {
         let mut d = base.clone();
         let t0 = std::time::Instant::now();
-        d.solve_relaxed()?;
+        let (res, w) = measure(|| d.solve_relaxed());
+        res?;
         let r = d.rust.as_ref().ok_or("no solve")?;
         println!(
-            "[relaxed] final: {} J = {:.9}, {} iterations, {:.2} s",
+            "[relaxed] final: {} J = {:.9}, {} iterations, {:.2} s; {}",
             r.status,
             r.cost,
             r.iterations,
-            t0.elapsed().as_secs_f64()
+            t0.elapsed().as_secs_f64(),
+            work_line(&w)
         );
         if let Some(s) = &r.solution {
             profiles.push(("[relaxed]".into(), s.clone()));

@@ -44,6 +44,7 @@ pub mod segments;
 pub mod solution;
 pub mod solver;
 mod starts;
+pub mod work;
 pub mod summary;
 pub mod window;
 

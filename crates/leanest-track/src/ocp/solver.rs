@@ -163,6 +163,27 @@ pub(super) fn rollout(
     bound: f64,
     p: &Params,
 ) -> Option<(Vec<State>, Vec<Control>, f64)> {
+    super::work::timed(
+        || rollout_nodes(track, ivs, xs, us, gains, alpha, bound, p),
+        |w, dt| {
+            w.rollouts += 1;
+            w.rollout_time += dt;
+        },
+    )
+}
+
+/// [`rollout`]'s work, counting the nodes it reached.
+#[allow(clippy::too_many_arguments)]
+fn rollout_nodes(
+    track: &Track,
+    ivs: &[Interval],
+    xs: &[State],
+    us: &[Control],
+    gains: &[Gain],
+    alpha: f64,
+    bound: f64,
+    p: &Params,
+) -> Option<(Vec<State>, Vec<Control>, f64)> {
     let nk = us.len();
     let mut nx = Vec::with_capacity(nk + 1);
     let mut nu = Vec::with_capacity(nk);
@@ -178,11 +199,13 @@ pub(super) fn rollout(
         x = step_sc(&x, &u, iv, p, sc);
         sc = x[ALPHA].sin_cos();
         if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
+            super::work::add(|w| w.rollout_nodes += k + 1);
             return None;
         }
         nx.push(x);
         nu.push(u);
     }
+    super::work::add(|w| w.rollout_nodes += nk);
     j += terminal(&x, p).0;
     j.is_finite().then_some((nx, nu, j))
 }
@@ -224,6 +247,43 @@ pub(super) fn solve_stage(
     guess: (Vec<State>, Vec<Control>),
     progress: &mut dyn FnMut(usize, f64),
 ) -> Result<Stage, OcpError> {
+    let r = solve_stage_counted(track, p, guess, progress);
+    super::work::add(|w| {
+        w.solves += 1;
+        w.diverged += usize::from(matches!(r, Err(OcpError::Diverged(_))));
+    });
+    r
+}
+
+/// [`sweep`], counted and timed ([`super::work`]).
+#[allow(clippy::too_many_arguments)]
+fn counted_sweep(
+    track: &Track,
+    ivs: &[Interval],
+    xs: &[State],
+    us: &[Control],
+    p: &Params,
+    mu: f64,
+    hessian: Hessian,
+    gains: &mut [Gain],
+) -> Result<super::riccati::Sweep, super::riccati::Indefinite> {
+    super::work::timed(
+        || sweep(track, ivs, xs, us, p, mu, hessian, gains),
+        |w, dt| {
+            w.sweeps += 1;
+            w.sweep_nodes += ivs.len();
+            w.sweep_time += dt;
+        },
+    )
+}
+
+/// [`solve_stage`]'s work.
+fn solve_stage_counted(
+    track: &Track,
+    p: &Params,
+    guess: (Vec<State>, Vec<Control>),
+    progress: &mut dyn FnMut(usize, f64),
+) -> Result<Stage, OcpError> {
     let nk = track.intervals();
     // The intervals' roads once (their slopes' sines and cosines), not in
     // every rollout and sweep.
@@ -239,7 +299,7 @@ pub(super) fn solve_stage(
     let mut mu = 1e-9;
     // Feedback-only rollout about the (dynamically inexact) guess.
     let (mut xs, mut us, mut j) = loop {
-        if sweep(
+        if counted_sweep(
             track,
             &ivs,
             &guess_x,
@@ -280,7 +340,7 @@ pub(super) fn solve_stage(
     let mut hessian = Hessian::GaussNewton;
     let (mut gn_steps, mut newton_steps) = (0, 0);
     for it in 1.. {
-        let sw = match sweep(track, &ivs, &xs, &us, p, mu, hessian, &mut gains) {
+        let sw = match counted_sweep(track, &ivs, &xs, &us, p, mu, hessian, &mut gains) {
             Ok(s) => s,
             // Indefinite without (next to) any damping: no minimum here,
             // and a direction of negative curvature leads down from it.
