@@ -44,9 +44,9 @@ pub mod segments;
 pub mod solution;
 pub mod solver;
 mod starts;
-pub mod work;
 pub mod summary;
 pub mod window;
+pub mod work;
 
 pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD, MAX_LEAN_SMOOTHING};
 pub use problem::Track;

@@ -16,11 +16,14 @@
 //! speed for coasting, and its solve reaches one that keeps the speed.
 //! Each stage `s = 4, 2`, then the problem itself (`s = 1`), starts from
 //! the last stage's answer, a homotopy that follows that low-speed-error
-//! minimum as the line is pulled back onto the path. Each stage is solved
-//! as a window of the ride is (the two starts of [`super::starts`], so the
-//! cap-free copy of the relaxed answer is tried too, and the curvature
-//! homotopy if both diverge). That is the mechanism on the criterium
-//! (stages 27.93, 29.10, then 32.49). On the descent it is not: there the
+//! minimum as the line is pulled back onto the path. A relaxed stage is
+//! solved along one Gauss-Newton path from the last answer (below,
+//! "Cost"); the problem itself as a window of the ride is (the two starts
+//! of [`super::starts`], so the cap-free copy of the chain's answer is
+//! tried too, and the curvature homotopy if both diverge). On session
+//! 29's tree, with every stage solved as a window, that was the mechanism
+//! on the criterium (stages 27.93, 29.10, then 32.49). On the descent it
+//! was not: there the
 //! `s = 4` stage ends in a poor minimum (J = 281.7 at its own weights,
 //! against 79.3 for today's answer at the unrelaxed ones, after 622
 //! iterations), `s = 2` at 90.33, and the last stage's cap-free copy of
@@ -33,7 +36,30 @@
 //! stationary point of the same cost, checked by the same stopping test
 //! (a lower but unconverged answer loses to a converged one).
 //!
-//! Measured on `bench ocp`'s dumps (`examples/ocp_basin.rs` with
+//! **Cost** (`ocp::work` counters, `examples/ocp_basin.rs` on the dumps
+//! of `bench ocp --only criterium,descent` on the tree of commit 026f59f,
+//! after the position fit's speed penalty changed the simulated tracks;
+//! machine loaded, wall seconds inflated alike). One Gauss-Newton iteration is
+//! one Riccati sweep (70 % of the time) and 3-4 line-search rollouts
+//! (30 %); the time follows the iterations (today's criterium 133 it,
+//! 143 sweeps, 2.6 s; the chain with both starts per stage 581 it, 613
+//! sweeps, 10.0 s; descent 124 it / 8.3 s against 647 it / 26.9 s), and
+//! the solves that diverge (5 of 24 on the descent) add only the
+//! sweeps' 15 % over the iterations. Solved as a window, each relaxed
+//! stage ran 8 Gauss-Newton solves (two starts, each the direct solve
+//! and, when it stalls at `direct_iterations`, the three-stage
+//! continuation from the guess again). A relaxed stage's answer is only
+//! the next stage's guess, so it is solved along one path: the last
+//! answer, no cap-free copy, the direct solve up to `max_iterations`.
+//! On that tree this cut the chain's iterations 448 -> 230 (criterium)
+//! and 523 -> 292 (descent), and the criterium's chain ends at 39.36
+//! against 43.68 with both starts per stage (IPOPT warm there 39.88).
+//! On the descent no chain tried ended under today's answer (79.49):
+//! 4-2 80.20 / 81.09 (both starts / one path), 4 alone 80.15 / 80.39,
+//! 2 alone 80.15 / 80.07, 8-4-2 80.20 / 79.98, speed weight 0.5 79.36,
+//! band 6 deg 78.32; so the path that reached 77.16 before is gone.
+//!
+//! Measured before (session 29's tree) on `bench ocp`'s dumps (`examples/ocp_basin.rs` with
 //! `OCP_BASIN_RELAXED=1`, machine loaded): criterium 43.97 -> 32.49
 //! (IPOPT warm converged at 40.43), descent 79.32 -> 77.16 (IPOPT warm,
 //! 900 s, converged at 77.30). Finished with second-order steps to
@@ -104,6 +130,14 @@ pub(super) fn solve_relaxed(
     {
         let mut ps = *p;
         ps.weights.lateral *= s;
+        if s != 1.0 {
+            // A relaxed stage only makes the next stage's guess: one
+            // Gauss-Newton path from the last answer, not both starts
+            // and the continuation's restart from the guess (module
+            // docs, "Cost"). The problem itself gets today's treatment.
+            ps.solver.cap_free_start = false;
+            ps.solver.direct_iterations = ps.solver.max_iterations;
+        }
         let mut prog = |it: usize, j: f64| progress(done + it, j);
         match solve_one_window(track, &ps, g.clone(), &mut prog) {
             Ok((xs, us, conv)) => {
