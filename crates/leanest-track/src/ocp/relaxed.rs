@@ -58,6 +58,12 @@
 //! 4-2 80.20 / 81.09 (both starts / one path), 4 alone 80.15 / 80.39,
 //! 2 alone 80.15 / 80.07, 8-4-2 80.20 / 79.98, speed weight 0.5 79.36,
 //! band 6 deg 78.32; so the path that reached 77.16 before is gone.
+//! Side by side in one run (`bench ocp --against ipopt --relaxed --only
+//! corner,criterium,descent --data NONE --starts warm --max-wall-s 300
+//! --repeat 1`, 552 s user CPU, loaded): criterium 39.362 in 363 it
+//! against IPOPT warm's converged 39.884, 74x; descent 79.487 (today's)
+//! against IPOPT's 77.69 at its 300 s cap (converged without a cap at
+//! 77.373 after 215 it, 661 s), 11x; corner 3.911, 11x.
 //!
 //! Measured before (session 29's tree) on `bench ocp`'s dumps (`examples/ocp_basin.rs` with
 //! `OCP_BASIN_RELAXED=1`, machine loaded): criterium 43.97 -> 32.49
@@ -86,8 +92,9 @@ use super::{Divergence, OcpError};
 
 /// Scales of the lateral weight's scale `dw_n` the continuation passes
 /// through before the problem itself (`dw_n` times 1). Tried on the two
-/// simulated `bench ocp` dumps only (criterium, descent): 4 then 2 reached
-/// the low minimum on both; 2 alone, 4 alone and either with the stages'
+/// simulated `bench ocp` dumps only (criterium, descent): on session 29's
+/// tree 4 then 2 reached the low minimum on both (on today's, module
+/// docs, only the criterium's); 2 alone, 4 alone and either with the stages'
 /// tolerance loosened 10-100x did not (80.1-81.9 on the descent).
 pub const LATERAL_RELAXATION: [f64; 2] = [4.0, 2.0];
 
