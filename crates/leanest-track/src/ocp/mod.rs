@@ -46,6 +46,7 @@ pub mod solver;
 mod starts;
 pub mod summary;
 pub mod window;
+pub mod work;
 
 pub use params::{Params, SolverSettings, Weights, MAX_LEAN_LEAD, MAX_LEAN_SMOOTHING};
 pub use problem::Track;
