@@ -8,6 +8,7 @@
 pub(crate) mod banded;
 pub mod course;
 pub mod curve;
+mod edge_penalty;
 pub mod fresnel;
 pub mod g1;
 pub mod gcv;

@@ -13,7 +13,9 @@
 //! where `E_j`, `Θ_j` are segment `j`'s end position and heading, and
 //! `c_j = (Δs_j / Δs_med)^p` scales the penalty with the local fix spacing
 //! so that the fit smooths over one time at every speed
-//! ([`super::speed_penalty`], `p` = [`SmoothConfig::speed_exponent`]). Giving each
+//! ([`super::speed_penalty`], `p` = [`SmoothConfig::speed_exponent`]); with
+//! [`SmoothConfig::edge_threshold`] each `c_j` also carries Huber's weight
+//! of its step, refitted a few rounds ([`super::edge_penalty`]). Giving each
 //! knot its own pose (multiple shooting) makes every residual depend on two
 //! neighbouring knots only, so the Gauss–Newton normal matrix is banded
 //! (half-bandwidth 7) and each iteration costs time linear in the ride
@@ -93,6 +95,12 @@ pub struct SmoothConfig {
     /// what the lean's `v² κ` needs; a fixed `λ` cuts off at a frequency
     /// that grows as `v^(5/6)`, smoothing slow corners hardest.
     pub speed_exponent: f64,
+    /// Huber threshold `δ` of the curvature-rate penalty, in the prior
+    /// standard deviations of a segment's curvature step (module
+    /// `clothoid::edge_penalty`, derived there): steps beyond it are
+    /// charged linearly, so a corner can end where its fixes do. 0: the
+    /// quadratic penalty alone.
+    pub edge_threshold: f64,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
     /// Most Gauss–Newton iterations.
@@ -164,6 +172,7 @@ impl Default for SmoothConfig {
             // 6.30 -> 4.72 / 6.30, 4.11 / 5.69 -> 3.84 / 5.35, 3.25 /
             // 5.36 -> 3.26 / 4.93.
             speed_exponent: 5.0,
+            edge_threshold: 0.0,
             continuity: 1.0e3,
             max_iter: 100,
             tolerance: 1e-3,
@@ -439,7 +448,22 @@ pub(super) fn smooth(
         cfg: *cfg,
         pen_scale,
     };
-    let (mut iterations, mut converged) = gauss_newton(&prob, &mut v, &mut s, total)?;
+    let (mut iterations, mut converged) =
+        gauss_newton(&prob, &mut v, &mut s, total, FIRST_DAMPING)?;
+    check("edge_threshold", cfg.edge_threshold, Allowed::NonNegative)?;
+    if cfg.edge_threshold > 0.0 {
+        use super::edge_penalty::{rate_scale, reweight, ROUNDS};
+        let base = prob.pen_scale.clone();
+        let steps =
+            |v: &[f64]| -> Vec<f64> { (0..k).map(|j| v[NV * j + 7] - v[NV * j + 3]).collect() };
+        let scale = rate_scale(&steps(&v), &base, h).unwrap_or(0.0);
+        for _ in 0..ROUNDS {
+            prob.pen_scale = reweight(&steps(&v), &base, h, scale, cfg.edge_threshold);
+            let (it, conv) = gauss_newton(&prob, &mut v, &mut s, total, WARM_DAMPING)?;
+            iterations += it;
+            converged = conv;
+        }
+    }
     let mut source = LambdaSource::Config;
     if cfg.lambda_from_fixes {
         source = LambdaSource::PriorKept;
@@ -452,7 +476,7 @@ pub(super) fn smooth(
                 break;
             }
             prob.cfg.lambda *= f;
-            let (it, conv) = gauss_newton(&prob, &mut v, &mut s, total)?;
+            let (it, conv) = gauss_newton(&prob, &mut v, &mut s, total, FIRST_DAMPING)?;
             iterations += it;
             converged = conv;
         }
@@ -493,6 +517,16 @@ pub(super) fn smooth(
     )
 }
 
+/// Levenberg–Marquardt's first damping (relative to the normal matrix's
+/// diagonal) from a cold start.
+const FIRST_DAMPING: f64 = 1e-3;
+/// The first damping of a refit from the last fit with new penalty
+/// weights ([`super::edge_penalty`]): the start is near the minimum, and
+/// the stiff continuity rows make the diagonal so large that the cold
+/// start's damping holds the curvatures' soft direction still (the first
+/// step then passes the stopping test without moving the shape).
+const WARM_DAMPING: f64 = 1e-9;
+
 /// Most refits of the `λ` search: each linearises at the last fit.
 const MAX_ROUNDS: usize = 4;
 /// The search has settled when the next factor's log is below this
@@ -507,13 +541,14 @@ fn gauss_newton(
     v: &mut Vec<f64>,
     s: &mut [f64],
     total: f64,
+    mu0: f64,
 ) -> Result<(usize, bool), ClothoidError> {
     let (cfg, h, points) = (&prob.cfg, prob.h, prob.z);
     let n = v.len();
     let mut rows = Vec::new();
     prob.rows(v, s, &mut rows);
     let mut c0 = cost(&rows);
-    let mut mu = 1e-3;
+    let mut mu = mu0;
     let mut iterations = 0;
     let mut converged = false;
     // Step scale: positions in m, headings times h, curvatures times h².
