@@ -172,6 +172,14 @@ impl Default for SmoothConfig {
             // 6.30 -> 4.72 / 6.30, 4.11 / 5.69 -> 3.84 / 5.35, 3.25 /
             // 5.36 -> 3.26 / 4.93.
             speed_exponent: 5.0,
+            // Off. Tried on tune (`GPSEXIT_EDGE=.. [GPSEXIT_KNOT=..] cargo
+            // run --release -p leanest-eval --example gps_exit -- --draws
+            // 20`, 1 Hz bicycle draws, OCP RMSE median / p95, deg; loaded
+            // machine): off 4.72/7.13, 3.96/5.82, 3.40/5.53 (descent,
+            // criterium, mountain); 1.345 4.92/7.06, 3.89/5.85, 3.47/5.28;
+            // 3 4.67/6.76, 3.88/5.77, 3.40/5.65; 3 with 3.3 m knots
+            // 4.88/6.80, 4.10/5.78, 3.35/5.47. Hairpin-exit errors did not
+            // fall (steady 17.7 -> 17.9-18.9 deg on positions-only exits).
             edge_threshold: 0.0,
             continuity: 1.0e3,
             max_iter: 100,
