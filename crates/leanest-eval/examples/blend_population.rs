@@ -8,6 +8,7 @@
 //!     [--seeds 10] [--families motorcycle-mountain,motorcycle-track] \
 //!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
 //!     [--grade-time SECONDS] [--tilt-share W] [--rate-scale RAD_S] [--offset-std S]
+//!     [--roll-share-std S]
 //!     [--blend-speed-only]
 //! ```
 //!
@@ -15,7 +16,9 @@
 //! grade_time`; default `estimate imu`'s, 0: off), `--tilt-share` the share of its level offset taken as the
 //! accelerometer's tilt (`grade_tilt_share`), `--rate-scale` the roll rate
 //! gating its gyro part (`grade_rate_scale`), `--offset-std` the prior
-//! sigma of its offset state around the level value (`grade_offset_std`);
+//! sigma of its offset state around the level value (`grade_offset_std`),
+//! `--roll-share-std` the prior sigma of the roll gyro's share of the pitch
+//! rate (`roll_share_std`);
 //! `--blend-speed-only` scores only the blend and the speed
 //! method (the AHRS baselines do not depend on it).
 //!
@@ -64,6 +67,7 @@ struct Args {
     tilt_share: f64,
     rate_scale: f64,
     offset_std: f64,
+    roll_share_std: f64,
     methods: usize,
 }
 
@@ -82,6 +86,7 @@ fn parse() -> Res<Args> {
         tilt_share: EstimatorOptions::default().grade_tilt_share,
         rate_scale: EstimatorOptions::default().grade_rate_scale,
         offset_std: EstimatorOptions::default().grade_offset_std,
+        roll_share_std: EstimatorOptions::default().roll_share_std,
         methods: METHODS.len(),
     };
     let mut it = std::env::args().skip(1);
@@ -96,6 +101,7 @@ fn parse() -> Res<Args> {
             "--tilt-share" => a.tilt_share = val()?.parse()?,
             "--rate-scale" => a.rate_scale = val()?.parse()?,
             "--offset-std" => a.offset_std = val()?.parse()?,
+            "--roll-share-std" => a.roll_share_std = val()?.parse()?,
             "--blend-speed-only" => a.methods = 2,
             "--dump" => {
                 let v = val()?;
@@ -213,6 +219,7 @@ fn main() -> Res<()> {
         grade_tilt_share: a.tilt_share,
         grade_rate_scale: a.rate_scale,
         grade_offset_std: a.offset_std,
+        roll_share_std: a.roll_share_std,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {

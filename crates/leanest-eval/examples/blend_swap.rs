@@ -28,9 +28,14 @@
 //! * `speed=ref`: the true speed (no count steps, no tyre radius error).
 //! * `all=ref`: the three above together: what is left is the model's
 //!   (rider lead, lean gain, braking dive in the speed measurement).
+//! * `x-wy`: the roll gyro less its share `m_xy` of the true pitch rate alone.
+//! * `d=ref`: the ride as logged, the blend told the gyros' true filter
+//!   delay (`gyro_delay`, the Butterworth's `sqrt(2)/(2 pi fc)`): how much
+//!   of the error the delay alone makes.
 //!
 //! Only tune seeds are ridden.
 
+use leanest_core::roll::lowpass_delay;
 use leanest_eval::evaluate::Metrics;
 use leanest_pipeline::imu_pipeline::{EstimatorOptions, Pipeline};
 use leanest_sim::population::{family, Split};
@@ -145,7 +150,7 @@ fn main() -> Res<()> {
         ..EstimatorOptions::default()
     };
     println!("grade_time {grade_time}; RMSE/peak deg; m_y m_z: pitch and yaw gyros' share of wx; m_xy m_xz: roll gyro's of wy, wz");
-    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share z-scale y-scale+share gyro=ref acc=ref speed=ref all=ref");
+    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share z-scale y-scale+share gyro=ref acc=ref speed=ref all=ref x-wy d=ref");
     let gyros = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45"];
     for name in &fams {
         let fam = family(name).ok_or("no family")?;
@@ -294,6 +299,22 @@ fn main() -> Res<()> {
                 let (r, p) = run(v, opts)?;
                 line += &format!(" {r:.2}/{p:.1}");
             }
+            // The roll gyro's share of the pitch rate alone removed.
+            let mut xwy = ride.clone();
+            for i in 0..wx.len() {
+                xwy.columns[kx][i] -= mxy * wy[i];
+            }
+            let (r, p) = run(&xwy, opts)?;
+            line += &format!(" x-wy {r:.2}/{p:.1}");
+            let d = lowpass_delay(draw.config.sensors.gyro.bandwidth, 2);
+            let (r, p) = run(
+                &ride,
+                EstimatorOptions {
+                    gyro_delay: d,
+                    ..opts
+                },
+            )?;
+            line += &format!(" {r:.2}/{p:.1} (d {:.1} ms)", d * 1e3);
             println!("{line}");
         }
     }

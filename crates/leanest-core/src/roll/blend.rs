@@ -1,12 +1,15 @@
-//! Blended estimator: an eight-state Kalman filter that fuses the roll-rate
+//! Blended estimator: a nine-state Kalman filter that fuses the roll-rate
 //! gyro with both LF methods (the paper's open problem).
 //!
-//! **State** `x = [phi, b_x, b_z, tau, kappa, b_e, a, c]`: roll, the residual
+//! **State** `x = [phi, b_x, b_z, tau, kappa, b_e, a, c, s_x]`: roll, the residual
 //! roll- and yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
 //! rider's lean lead (s), the machine's lean gain over the balance (see the
 //! speed measurement), the accelerometer's elevation offset (below) and the
 //! gyro ratio's cross-axis shares (the gyro measurement; constants, learnt
-//! when [`BlendConfig::ratio_share_std`] > 0, else inert and 0).
+//! when [`BlendConfig::ratio_share_std`] > 0, else inert and 0) and the roll
+//! gyro's share `s_x` of the pitch rate ([`super::roll_share`]: the roll
+//! rate is `wx - b_x - s_x wy`; learnt when [`BlendConfig::roll_share_std`]
+//! > 0, else inert and 0).
 //!
 //! **Process.** Exact kinematics (METHODS.md section 0, `R = Rz Rx Ry`:
 //! `cos(theta) wx + sin(theta) wz` eliminates `psi_dot` from the body rates)
@@ -127,6 +130,7 @@ use super::gyro_lf::ratio_roll;
 use super::kalman::Kalman;
 use super::lead::LeadEstimator;
 use super::ratio_share::{self, SHARE_MAX};
+use super::roll_share::ROLL_SHARE_MAX;
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::warping::WarpingFunction;
 use crate::math::{cos, sin, sqrt, tan};
@@ -139,7 +143,7 @@ const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 pub struct BlendedRoll {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman<8>,
+    kf: Kalman<9>,
     /// Bound on a learnt lead, s (`None`: the lead is fixed).
     lead_max: Option<f64>,
     pitch: FrequencySplit,
@@ -185,7 +189,12 @@ impl BlendedRoll {
         } else {
             0.0
         };
-        let mut kf = Kalman::new([sr, sb, sb, st, sk, se, sa, sa]);
+        let sx = if learns_roll_share(&cfg) {
+            cfg.roll_share_std
+        } else {
+            0.0
+        };
+        let mut kf = Kalman::new([sr, sb, sb, st, sk, se, sa, sa, sx]);
         kf.x[3] = lead.tau();
         // The calibrated accelerometer offset (config docs); inert without
         // the pitch term, so the filter stays the five-state one there.
@@ -215,15 +224,21 @@ impl BlendedRoll {
         self.lean_limit
     }
 
-    /// State `[phi, b_x, b_z, tau, kappa, b_e, a, c]` (biases relative to
+    /// State `[phi, b_x, b_z, tau, kappa, b_e, a, c, s_x]` (biases relative to
     /// the calibrated zero).
-    pub fn state(&self) -> [f64; 8] {
+    pub fn state(&self) -> [f64; 9] {
         self.kf.x
     }
 
     /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 8]; 8] {
+    pub fn covariance(&self) -> [[f64; 9]; 9] {
         self.kf.p
+    }
+
+    /// The roll gyro's share `s_x` of the pitch rate in use
+    /// ([`super::roll_share`]; 0 when not learnt).
+    pub fn roll_share(&self) -> f64 {
+        self.kf.x[8]
     }
 
     /// The gyro ratio's cross-axis shares `[a, c]` in use
@@ -249,7 +264,15 @@ impl BlendedRoll {
 
     /// `wx`, `wz` less their calibrated zeros (not the states' biases);
     /// `(st, ct)` the pitch's sine and cosine.
-    fn predict(&mut self, wx: Option<f64>, wz: Option<f64>, sg: f64, dt: f64) -> (f64, f64) {
+    /// `wy` the pitch gyro less its zero, for the roll gyro's share of it.
+    fn predict(
+        &mut self,
+        wx: Option<f64>,
+        wy: Option<f64>,
+        wz: Option<f64>,
+        sg: f64,
+        dt: f64,
+    ) -> (f64, f64) {
         let c = &self.cfg;
         // Without a roll rate the roll is a pure random walk of the rate's size.
         let qr = if wx.is_some() {
@@ -285,22 +308,31 @@ impl BlendedRoll {
         } else {
             0.0
         };
+        // The roll gyro's share of the pitch rate (roll_share): the rate is
+        // wx - b_x - s_x wy, gradient -wy in s_x; inert (0) when not learnt.
+        let wy = if learns_roll_share(c) {
+            wy.unwrap_or(0.0)
+        } else {
+            0.0
+        };
         let (rate, k) = match (wx, wz) {
             (Some(wx), Some(wz)) => (
-                Some(ct * (wx - x[1]) + st * (wz - x[2])),
-                [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2]), 0.0, 0.0],
+                Some(ct * (wx - x[1] - x[8] * wy) + st * (wz - x[2])),
+                [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2]), 0.0, 0.0, ct * wy],
             ),
             (Some(wx), None) => (
-                Some(ct * (wx - x[1])),
-                [0.0, ct, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                Some(ct * (wx - x[1] - x[8] * wy)),
+                [0.0, ct, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ct * wy],
             ),
-            _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
         };
         // The shares are a mount's: constant (no walk).
         self.kf
-            .predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe, 0.0, 0.0]);
+            .predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe, 0.0, 0.0, 0.0]);
         // An offset outside the bound is no accelerometer's.
         self.kf.x[5] = self.kf.x[5].clamp(-MAX_SIN, MAX_SIN);
+        // A share outside the bound is no mount's.
+        self.kf.x[8] = self.kf.x[8].clamp(-ROLL_SHARE_MAX, ROLL_SHARE_MAX);
         (st, ct)
     }
 
@@ -318,6 +350,14 @@ impl BlendedRoll {
         let inv_dt = 1.0 / dt;
         let mut out = Meas::default();
         let wz = c.gyro_z.map(|w| w - cfg.zero.z - kf.x[2]);
+        // The pitch rate the roll gyro's share reads (0 when not learnt,
+        // so the filter without it is the eight-state one exactly).
+        let wy_s = if learns_roll_share(cfg) {
+            c.gyro_y.map_or(0.0, |w| w - z.y)
+        } else {
+            0.0
+        };
+        let share = kf.x[8] * wy_s;
         if let (Some(wz), Some(v)) = (wz, c.speed) {
             let w = cfg.warping.apply_measurement(v * wz * INV_G, kf.x[0]);
             if w.saturated
@@ -343,7 +383,7 @@ impl BlendedRoll {
                 // The roll rate, with the pitch term (module docs).
                 let rate = c
                     .gyro_x
-                    .map_or(0.0, |w| ct * (w - cfg.zero.x - kf.x[1]) + st * wz);
+                    .map_or(0.0, |w| ct * (w - cfg.zero.x - kf.x[1] - share) + st * wz);
                 let ep = sm * v * cfg.pitch_std * rate * INV_G;
                 let rc = en * en + er * er + ep * ep;
                 // The lean leads the balance of the path by tau
@@ -371,7 +411,11 @@ impl BlendedRoll {
                     0.0
                 };
                 let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
-                kf.correct([1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0], z - pred, rc * inv_dt);
+                kf.correct(
+                    [1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s],
+                    z - pred,
+                    rc * inv_dt,
+                );
                 // A plain projection, as the lead's below: a gain outside
                 // the bound is no machine's.
                 kf.x[4] = kf.x[4].clamp(-LEAN_GAIN_MAX, LEAN_GAIN_MAX);
@@ -454,14 +498,16 @@ impl BlendedRoll {
             // The shares learn in steady turns only (ratio_share, "Gate"):
             // elsewhere the ratio's errors (dive, roll transients, the
             // lead) are correlated over seconds, which a constant absorbs.
-            let roll_rate = c.gyro_x.map_or(f64::INFINITY, |w| w - cfg.zero.x - kf.x[1]);
+            let roll_rate = c
+                .gyro_x
+                .map_or(f64::INFINITY, |w| w - cfg.zero.x - kf.x[1] - share);
             let (ha, hc) = if ratio_share::steady_turn(roll_rate, pr) {
                 (sh.h_a, sh.h_c)
             } else {
                 (0.0, 0.0)
             };
             kf.correct_gated(
-                [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc],
+                [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc, 0.0],
                 phi - kf.x[0],
                 rc * inv_dt,
                 cfg.gate,
@@ -480,8 +526,16 @@ impl BlendedRoll {
         if self.tracker.straight_rates() {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
-                let nu = wx - cfg.zero.x - kf.x[1];
-                kf.correct_axis(1, nu, r);
+                // wx = b_x + s_x wy (a braking dive pitches on a straight).
+                let nu = wx - cfg.zero.x - kf.x[1] - kf.x[8] * wy_s;
+                if wy_s == 0.0 {
+                    kf.correct_axis(1, nu, r);
+                } else {
+                    let mut h = [0.0; 9];
+                    h[1] = 1.0;
+                    h[8] = wy_s;
+                    kf.correct(h, nu, r);
+                }
             }
             if let Some(gz) = c.gyro_z {
                 let nu = gz - cfg.zero.z - kf.x[2];
@@ -490,6 +544,12 @@ impl BlendedRoll {
         }
         out
     }
+}
+
+/// Whether the roll gyro's share of the pitch rate is learnt (a positive,
+/// finite prior); else it is inert, exactly 0.
+fn learns_roll_share(c: &BlendConfig) -> bool {
+    c.roll_share_std.is_finite() && c.roll_share_std > 0.0
 }
 
 /// Scan `phi_tilde` upwards until the warping saturates or its sensitivity
@@ -526,7 +586,7 @@ impl RollEstimator for BlendedRoll {
                 wz.map(|w| w - self.kf.x[2]),
                 phi,
             );
-            let pitch = self.predict(wx, wz, sg, c.dt);
+            let pitch = self.predict(wx, wy, wz, sg, c.dt);
             m = self.measure(&c, z, pitch);
         }
         self.seen |= m.speed.is_some() || m.gyro.is_some();
@@ -536,8 +596,13 @@ impl RollEstimator for BlendedRoll {
         }
         // The roll now, from the state's roll `gyro_delay` ago.
         let d = self.cfg.gyro_delay;
+        let share = if learns_roll_share(&self.cfg) {
+            self.kf.x[8] * c.gyro_y.map_or(0.0, |w| w - z.y)
+        } else {
+            0.0
+        };
         let advance = match wx {
-            Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1]),
+            Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1] - share),
             _ => 0.0,
         };
         RollEstimate {

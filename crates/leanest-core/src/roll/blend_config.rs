@@ -105,6 +105,11 @@ pub struct BlendConfig {
     /// [`super::ratio_share::SHARE_MAX`]. 0: not learnt, the gyros are
     /// taken as square.
     pub ratio_share_std: f64,
+    /// Prior sigma of the roll gyro's share `s_x` of the pitch rate (state
+    /// 8, [`super::roll_share`]), around 0 and bounded by
+    /// [`super::roll_share::ROLL_SHARE_MAX`]. 0: not learnt, the roll gyro
+    /// is taken as square to the pitch axis.
+    pub roll_share_std: f64,
 }
 
 /// Prior sigma of the gyro ratio's cross-axis shares when they are learnt
@@ -242,6 +247,9 @@ impl Default for BlendConfig {
             // of steady turns need not have. `estimate imu` decides
             // (leanest-pipeline `EstimatorOptions::ratio_share_std`).
             ratio_share_std: 0.0,
+            // Off in the core's default, as the ratio's shares: `estimate
+            // imu` decides (leanest-pipeline `EstimatorOptions::roll_share_std`).
+            roll_share_std: 0.0,
         }
     }
 }

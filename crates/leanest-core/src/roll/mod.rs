@@ -11,7 +11,8 @@
 //!   [`straight`] finds the opening straight.
 //! * [`boniolo`]: the two complete split estimators `phi_HF + phi_LF`.
 //! * [`blend`]: Kalman fusion of both LF methods with the roll-rate gyro;
-//!   [`ratio_share`]: the gyro ratio's cross-axis shares it learns.
+//!   [`ratio_share`]: the gyro ratio's cross-axis shares it learns;
+//!   [`roll_share`]: the roll gyro's share of the pitch rate it learns.
 //! * [`validate`]: range checks of [`BlendConfig`] and [`SplitConfig`] for
 //!   configurations built from user input.
 //!
@@ -29,6 +30,7 @@ pub mod hf;
 mod kalman;
 pub mod lead;
 pub mod ratio_share;
+pub mod roll_share;
 pub mod sample;
 pub mod speed_lf;
 pub mod straight;

@@ -27,6 +27,7 @@
 //! | `grade_time` | finite, >= 0 | the elevation low-pass's time constant, s (0: no pitch term) |
 //! | `grade_offset_std`, `grade_offset_walk` | finite, >= 0 | a prior sigma and a walk density (0: the elevation offset is not learnt) |
 //! | `ratio_share_std` | finite, >= 0 | a prior sigma (0: the gyro ratio's cross-axis shares are not learnt) |
+//! | `roll_share_std` | finite, >= 0 | a prior sigma (0: the roll gyro's share of the pitch rate is not learnt) |
 //! | `grade_offset` | finite, within +-0.5 | the accelerometer's x offset over g from a level window |
 //! | `grade_tilt_share` | 0 to 1 | a share of the level offset (0: all bias, 1: all tilt) |
 //! | `lean_lead` fixed | finite, in [0, 10] s | a lean that leads the balance; the estimator clamps to this range |
@@ -210,6 +211,7 @@ impl BlendConfig {
         c.non_negative("grade_time", self.grade_time)?;
         c.non_negative("grade_offset_std", self.grade_offset_std)?;
         c.non_negative("ratio_share_std", self.ratio_share_std)?;
+        c.non_negative("roll_share_std", self.roll_share_std)?;
         c.non_negative("grade_offset_walk", self.grade_offset_walk)?;
         c.rule(
             "grade_offset",

@@ -178,6 +178,10 @@ pub struct EstimatorOptions {
     /// ([`leanest_core::roll::BlendConfig::ratio_share_std`]; 0: not
     /// learnt; default [`DEFAULT_RATIO_SHARE_STD`]).
     pub ratio_share_std: f64,
+    /// Prior sigma of the blend's roll-gyro share of the pitch rate
+    /// ([`leanest_core::roll::BlendConfig::roll_share_std`]; 0: not learnt;
+    /// default [`DEFAULT_ROLL_SHARE_STD`]).
+    pub roll_share_std: f64,
 }
 
 impl Default for EstimatorOptions {
@@ -202,9 +206,14 @@ impl Default for EstimatorOptions {
             // slalom 0.93 -> 1.08 misses its target (0.05: 1.78 / 4.4).
             grade_offset_std: BlendConfig::default().grade_offset_std,
             ratio_share_std: DEFAULT_RATIO_SHARE_STD,
+            roll_share_std: DEFAULT_ROLL_SHARE_STD,
         }
     }
 }
+
+/// Prior sigma of the roll gyro's share of the pitch rate `estimate imu`
+/// gives the blend ([`leanest_core::roll::roll_share`]).
+pub const DEFAULT_ROLL_SHARE_STD: f64 = 0.0;
 
 /// The blend's elevation time constant `estimate imu` uses, s: the pitch
 /// term on, with the accelerometer's x offset from the level window
@@ -347,6 +356,7 @@ impl EstimatorOptions {
             lean_lead: self.lean_lead,
             gyro_delay: self.gyro_delay,
             ratio_share_std: self.ratio_share_std,
+            roll_share_std: self.roll_share_std,
             grade_time: 0.0,
             // Inert without grade_time; here so validation checks it.
             grade_tilt_share: self.grade_tilt_share,
