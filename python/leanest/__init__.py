@@ -183,6 +183,7 @@ def estimate_imu(
     gyro_delay: float = 0.0,
     grade_time: float = 10.0,
     ratio_share_std: float = 0.0,
+    roll_share_std: float = 0.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: Union[None, PathLike, Mapping[str, str]] = None,
@@ -203,6 +204,9 @@ def estimate_imu(
     off.) ``ratio_share_std``: the prior sigma of the blend's gyro-ratio
     cross-axis shares, learnt from the ride (as ``estimate imu
     --ratio-share-std``; 0, the default: not learnt; 0.03 turns it on).
+    ``roll_share_std``: the prior sigma of the roll gyro's share of the
+    pitch rate, learnt from the ride (as ``estimate imu --roll-share-std``;
+    0, the default: not learnt).
 
     Returns the columns ``t, roll, roll_hf, roll_lf, roll_lf_speed,
     roll_lf_gyro, gyro_x_bias, gyro_z_bias, roll_std, valid, saturated,
@@ -230,6 +234,7 @@ def estimate_imu(
             gyro_delay=gyro_delay,
             grade_time=grade_time,
             ratio_share_std=ratio_share_std,
+            roll_share_std=roll_share_std,
             preset=preset,
             mount=mount,
             mapping=mapping,

@@ -31,6 +31,7 @@ def estimate_imu(
     gyro_delay: float = 0.0,
     grade_time: float = 10.0,
     ratio_share_std: float = 0.0,
+    roll_share_std: float = 0.0,
     preset: Optional[str] = None,
     mount: Optional[str] = None,
     mapping: _Mapping = None,

@@ -8,7 +8,8 @@ use leanest::imu::{CalibrationWindow, ImuMethod, OUTPUT_COLUMNS};
 use leanest::io::log::{Log, Metadata};
 use leanest::io::preset::{self, Mount, PresetOptions};
 use leanest_pipeline::imu_pipeline::{
-    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, MAX_RATIO_SHARE_STD,
+    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, DEFAULT_ROLL_SHARE_STD, MAX_RATIO_SHARE_STD,
+    MAX_ROLL_SHARE_STD,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -97,7 +98,7 @@ pub fn input_log(
 
 /// Batch roll over a log (`leanest estimate imu`).
 #[pyfunction]
-#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, grade_time=DEFAULT_GRADE_TIME, ratio_share_std=DEFAULT_RATIO_SHARE_STD, preset=None, mount=None, mapping=None))]
+#[pyo3(signature = (columns=None, path=None, *, method="blend", fc=0.15, warping=None, tyre_radius=None, cog_height=None, calibration=None, lean_lead=None, gyro_delay=0.0, grade_time=DEFAULT_GRADE_TIME, ratio_share_std=DEFAULT_RATIO_SHARE_STD, roll_share_std=DEFAULT_ROLL_SHARE_STD, preset=None, mount=None, mapping=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_imu<'py>(
     py: Python<'py>,
@@ -113,6 +114,7 @@ pub fn estimate_imu<'py>(
     gyro_delay: f64,
     grade_time: f64,
     ratio_share_std: f64,
+    roll_share_std: f64,
     preset: Option<&str>,
     mount: Option<&str>,
     mapping: Option<Bound<'py, PyAny>>,
@@ -147,6 +149,13 @@ pub fn estimate_imu<'py>(
             ));
         }
         opts.ratio_share_std = ratio_share_std;
+        // As `--roll-share-std`: the roll gyro's share of the pitch rate.
+        if !(roll_share_std.is_finite() && (0.0..=MAX_ROLL_SHARE_STD).contains(&roll_share_std)) {
+            return fail(format!(
+                "roll_share_std={roll_share_std}: give the share's prior sigma, 0 (not learnt) to {MAX_ROLL_SHARE_STD}"
+            ));
+        }
+        opts.roll_share_std = roll_share_std;
         let mut report = String::new();
         let (mut log, source) = input_log(
             columns.as_ref(),
@@ -172,6 +181,7 @@ pub fn estimate_imu<'py>(
         let meta = if matches!(opts.method, ImuMethod::Blend) {
             meta.param("grade_time", opts.grade_time)
                 .param("ratio_share_std", opts.ratio_share_std)
+                .param("roll_share_std", opts.roll_share_std)
         } else {
             meta
         };

@@ -212,8 +212,24 @@ impl Default for EstimatorOptions {
 }
 
 /// Prior sigma of the roll gyro's share of the pitch rate `estimate imu`
-/// gives the blend ([`leanest_core::roll::roll_share`]).
+/// gives the blend ([`leanest_core::roll::roll_share`]; 0: not learnt).
+///
+/// Tuned: `cargo run --release -p leanest-eval --example blend_population
+/// -- --seeds 20 --blend-speed-only --roll-share-std S` (2026-12-25, tune
+/// seeds 1000-1019, machine loaded, 110-120 s CPU each), blend p95 RMSE /
+/// peak, deg, S = 0 -> 0.03: track 1.15 / 3.9 -> 1.18 / 4.4, country
+/// 0.77 / 2.6 -> 0.75 / 2.6, circles 1.12 / 3.9 -> 1.03 / 4.4, slalom
+/// 0.95 / 3.3 -> 0.90 / 3.3 (worst 2.87 -> 2.40), city 0.41 / 3.2 ->
+/// 0.41 / 3.0, mountain 0.85 / 3.5 -> 0.70 / 3.4. The share helps the
+/// slalom and the mountain, but in a track's and a circle's long turns at
+/// 50 degrees (`wy` up to 0.3 rad/s) it also takes whatever else drifts
+/// against the balance there, and both peaks pass 4 deg: 8 of 12 targets
+/// against 10 of 12, so it stays off (opt-in, `--roll-share-std`).
 pub const DEFAULT_ROLL_SHARE_STD: f64 = 0.0;
+
+/// Largest prior sigma of the roll gyro's share the CLI and Python take:
+/// the share's own bound ([`leanest_core::roll::roll_share::ROLL_SHARE_MAX`]).
+pub const MAX_ROLL_SHARE_STD: f64 = leanest_core::roll::roll_share::ROLL_SHARE_MAX;
 
 /// The blend's elevation time constant `estimate imu` uses, s: the pitch
 /// term on, with the accelerometer's x offset from the level window

@@ -30,7 +30,7 @@ pub use channels::ImuColumns;
 pub use error::ImuError;
 pub use method::{
     EstimatorOptions, ImuMethod, DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD,
-    DEFAULT_ROLL_SHARE_STD, MAX_RATIO_SHARE_STD, UNCALIBRATED_BIAS_STD,
+    DEFAULT_ROLL_SHARE_STD, MAX_RATIO_SHARE_STD, MAX_ROLL_SHARE_STD, UNCALIBRATED_BIAS_STD,
 };
 pub use pipeline::{output_row, Pipeline, OUTPUT_COLUMNS};
 pub use runner::{run_stream, RunSummary};

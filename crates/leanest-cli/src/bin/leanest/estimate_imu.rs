@@ -12,7 +12,8 @@ use leanest_pipeline::imu::{
 };
 use leanest_pipeline::imu_pipeline::warping_fit::load_warping;
 use leanest_pipeline::imu_pipeline::{
-    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, MAX_RATIO_SHARE_STD,
+    DEFAULT_GRADE_TIME, DEFAULT_RATIO_SHARE_STD, DEFAULT_ROLL_SHARE_STD, MAX_RATIO_SHARE_STD,
+    MAX_ROLL_SHARE_STD,
 };
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -78,6 +79,9 @@ pub struct Args {
     // The help (`ratio_share_help`) takes its default from the constant.
     #[arg(long, value_name = "SIGMA", help = ratio_share_help())]
     ratio_share_std: Option<f64>,
+    // The help (`roll_share_help`) takes its default from the constant.
+    #[arg(long, value_name = "SIGMA", help = roll_share_help())]
+    roll_share_std: Option<f64>,
     /// Map a column: COL=SRC:UNIT (repeatable), e.g. gyro_x=gx:deg/s.
     #[arg(long = "map", value_name = "COL=SRC:UNIT")]
     map: Vec<String>,
@@ -152,6 +156,15 @@ fn ratio_share_help() -> String {
     )
 }
 
+/// `--roll-share-std`'s help, with the default from its constant.
+fn roll_share_help() -> String {
+    format!(
+        "Prior sigma of the blend's roll-gyro share of the pitch rate (a roll gyro tilted in its \
+         holder reads it through every turn), learnt from the ride; 0: not learnt, up to \
+         {MAX_ROLL_SHARE_STD} [default: {DEFAULT_ROLL_SHARE_STD}; the blend only]"
+    )
+}
+
 fn grade_time_help() -> String {
     format!(
         "Time constant of the blend's elevation filter, s: turns on the pitch term of the roll \
@@ -207,8 +220,19 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
         ratio_share_std: args
             .ratio_share_std
             .unwrap_or(ImuOptions::default().ratio_share_std),
+        roll_share_std: args
+            .roll_share_std
+            .unwrap_or(ImuOptions::default().roll_share_std),
         ..ImuOptions::default()
     };
+    if !(opts.roll_share_std.is_finite()
+        && (0.0..=MAX_ROLL_SHARE_STD).contains(&opts.roll_share_std))
+    {
+        return Err(anyhow!(
+            "--roll-share-std {}: give the share's prior sigma, 0 (not learnt) to {MAX_ROLL_SHARE_STD}",
+            opts.roll_share_std
+        ));
+    }
     if !(opts.ratio_share_std.is_finite()
         && (0.0..=MAX_RATIO_SHARE_STD).contains(&opts.ratio_share_std))
     {
@@ -248,6 +272,12 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
             args.method.name()
         ));
     }
+    if args.roll_share_std.is_some_and(|s| s > 0.0) && !matches!(args.method, ImuMethod::Blend) {
+        ui.warn(&format!(
+            "--roll-share-std is used by the blend only; {} ignores it",
+            args.method.name()
+        ));
+    }
     if args.gyro_delay > 0.0 && !matches!(args.method, ImuMethod::Blend) {
         ui.warn(&format!(
             "--gyro-delay is used by the blend only; {} ignores it",
@@ -268,7 +298,8 @@ pub fn run(args: Args, ui: Ui) -> Result<()> {
     if matches!(args.method, ImuMethod::Blend) {
         meta = meta
             .param("grade_time", opts.grade_time)
-            .param("ratio_share_std", opts.ratio_share_std);
+            .param("ratio_share_std", opts.ratio_share_std)
+            .param("roll_share_std", opts.roll_share_std);
     }
     writer.add_metadata(&meta);
     let bar = ui.bar(args.method.name());
