@@ -301,8 +301,8 @@ fn main() -> Res<()> {
             }
             // The roll gyro's share of the pitch rate alone removed.
             let mut xwy = ride.clone();
-            for i in 0..wx.len() {
-                xwy.columns[kx][i] -= mxy * wy[i];
+            for (v, w) in xwy.columns[kx].iter_mut().zip(wy) {
+                *v -= mxy * w;
             }
             let (r, p) = run(&xwy, opts)?;
             line += &format!(" x-wy {r:.2}/{p:.1}");
