@@ -8,6 +8,10 @@
 //!     [--draws 20] [--families bicycle-descent,..] [--context 6] [--worst 8]
 //! ```
 //!
+//! Experiments (diagnostic only) override the preset from the environment:
+//! `GPSPEAK_WSPEED`, `GPSPEAK_WLAT`, `GPSPEAK_WPOWER` (cost weights),
+//! `GPSPEAK_DEPARTURE` (m/s), `GPSPEAK_LEAD` (the lean lead, s).
+//!
 //! Only tune seeds are ridden; the truth is read here only to score.
 
 use leanest_core::series::interp_clamped;
@@ -46,6 +50,9 @@ fn run(d: &Draw, context: usize) -> Res<Peak> {
     }
     if let Some(x) = env("GPSPEAK_WPOWER") {
         params.weights.power_rate = x;
+    }
+    if let Some(x) = env("GPSPEAK_LEAD") {
+        params.lean_lead = x;
     }
     let opts = |method| GpsOptions {
         method,

@@ -56,6 +56,14 @@ pub const VEHICLES: &[&str] = &[
 // 6.50 / 5.20 / 4.62 / 4.12 / 3.60 deg (criterium) while the 10 Hz
 // loggers' rose above 0.3 s (2.77 / 2.54 / 2.41 / 2.82 / 3.79 deg); 0.4 s
 // is the best of the 1 Hz receivers taken together (the target).
+// Re-checked in session 30 with the OCP on the tree with the speed-scaled
+// position fit (`GPSPEAK_LEAD=L cargo run --release -p leanest-eval
+// --example gps_peak -- --draws 20 --worst 0`, tune, 1 Hz, OCP RMSE
+// median / p95, descent / criterium / mountain): 0.3 s 4.75/7.27,
+// 4.25/5.77, 3.47/5.51; 0.4 s 4.72/7.13, 3.96/5.82, 3.40/5.53; 0.5 s
+// 4.80/7.03, 4.11/5.92, 3.42/5.73; 0.6 s 4.95/7.03, 4.40/6.10,
+// 3.25/6.06: 0.4 s kept. (The oracle `gps_floor` prefers 0.5-0.6 s on a
+// perfect path; the fit's own lag takes the difference.)
 pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 
 /// The bicycle presets' [`Params::smoothed_fix_lead`], s: the lead added

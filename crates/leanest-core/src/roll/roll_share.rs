@@ -19,7 +19,7 @@
 //!
 //! the same sign in a left and a right turn: the roll gyro reads `s_x wy`
 //! of extra roll rate through every turn, and its integral (the roll) drifts
-//! by `s_x g sin(phi) tan(phi) T/v` over a turn of `T` seconds (0.9 degrees
+//! by `s_x g sin(phi) tan(phi) T/v` over a turn of `T` seconds (1.35 degrees
 //! for `s_x` = 0.03 over 2 s at 35 degrees and 10 m/s), always to the same
 //! side. The roll-gyro bias `b_x` cannot hold it: the straights' zero-rate
 //! pseudo-measurements pin `b_x` where `wy = 0`. The lead's error follows
