@@ -42,18 +42,21 @@ fn estimate(ride: &Path, out: &Path, flags: &[&str]) -> Output {
     o
 }
 
-#[test]
-fn ratio_share_std_warns_off_the_blend_and_is_in_the_blends_metadata() {
-    let d = dir("ratio-share");
+/// A blend-only prior `--FLAG` (metadata key `leanest.param.KEY`): under
+/// another method it warns when asked for (> 0) and stays out of the
+/// metadata; the blend uses it silently and records the value it ran with,
+/// the default included.
+fn blend_only_flag(tag: &str, flag: &str, key: &str, default: f64) {
+    let d = dir(tag);
     let ride = d.join("slalom.csv");
     write_ride(&ride);
-    let warning = "--ratio-share-std is used by the blend only";
+    let warning = format!("{flag} is used by the blend only");
     let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
-    // Another method ignores the shares: said on stderr, not in its metadata.
+    // Another method ignores the prior: said on stderr, not in its metadata.
     let speed = estimate(
         &ride,
         &d.join("speed.csv"),
-        &["--method", "speed", "--ratio-share-std", "0.03"],
+        &["--method", "speed", flag, "0.03"],
     );
     let err = stderr(&speed);
     assert!(
@@ -64,34 +67,45 @@ fn ratio_share_std_warns_off_the_blend_and_is_in_the_blends_metadata() {
     let zero = estimate(
         &ride,
         &d.join("speed0.csv"),
-        &["--method", "speed", "--ratio-share-std", "0"],
+        &["--method", "speed", flag, "0"],
     );
-    assert!(!stderr(&zero).contains(warning), "{}", stderr(&zero));
+    assert!(!stderr(&zero).contains(&warning), "{}", stderr(&zero));
     // The blend uses it, does not warn, and records the value it ran with.
     let blend = estimate(
         &ride,
         &d.join("blend.csv"),
-        &["--method", "blend", "--ratio-share-std", "0.03"],
+        &["--method", "blend", flag, "0.03"],
     );
-    assert!(!stderr(&blend).contains(warning), "{}", stderr(&blend));
+    assert!(!stderr(&blend).contains(&warning), "{}", stderr(&blend));
     estimate(&ride, &d.join("default.csv"), &["--method", "blend"]);
     let meta = |name: &str| {
         leanest_io::log::read_metadata(d.join(name))
             .expect("readable sidecar")
             .expect("a sidecar beside the CSV")
     };
-    let share = |name: &str| -> Option<f64> {
+    let value = |name: &str| -> Option<f64> {
         meta(name)
-            .get("leanest.param.ratio_share_std")
+            .get(&format!("leanest.param.{key}"))
             .map(|v| v.parse().expect("a number"))
     };
-    assert_eq!(share("blend.csv"), Some(0.03));
-    let off = leanest_pipeline::imu::ImuOptions::default().ratio_share_std;
-    assert_eq!(share("default.csv"), Some(off));
-    assert_eq!(share("speed.csv"), None);
+    assert_eq!(value("blend.csv"), Some(0.03));
+    assert_eq!(value("default.csv"), Some(default));
+    assert_eq!(value("speed.csv"), None);
     if std::env::var_os("LEANEST_KEEP").is_none() {
         let _ = std::fs::remove_dir_all(&d);
     } else {
         eprintln!("kept {}", d.display());
     }
+}
+
+#[test]
+fn ratio_share_std_warns_off_the_blend_and_is_in_the_blends_metadata() {
+    let off = leanest_pipeline::imu::ImuOptions::default().ratio_share_std;
+    blend_only_flag("ratio-share", "--ratio-share-std", "ratio_share_std", off);
+}
+
+#[test]
+fn roll_share_std_warns_off_the_blend_and_is_in_the_blends_metadata() {
+    let off = leanest_pipeline::imu::ImuOptions::default().roll_share_std;
+    blend_only_flag("roll-share", "--roll-share-std", "roll_share_std", off);
 }
