@@ -109,3 +109,26 @@ fn roll_share_std_warns_off_the_blend_and_is_in_the_blends_metadata() {
     let off = leanest_pipeline::imu::ImuOptions::default().roll_share_std;
     blend_only_flag("roll-share", "--roll-share-std", "roll_share_std", off);
 }
+
+#[test]
+fn blend_priors_out_of_range_are_refused_with_the_flag_named() {
+    let d = dir("prior-range");
+    let ride = d.join("slalom.csv");
+    write_ride(&ride);
+    for flag in ["--ratio-share-std", "--roll-share-std"] {
+        for bad in ["-1", "NaN", "0.2"] {
+            let o = Command::new(env!("CARGO_BIN_EXE_leanest"))
+                .args(["--no-config", "estimate", "imu"])
+                .arg(&ride)
+                .arg("-o")
+                .arg(d.join("bad.csv"))
+                .arg(format!("{flag}={bad}"))
+                .output()
+                .expect("run leanest");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success(), "{flag} {bad} accepted");
+            assert!(err.contains(flag), "{flag} {bad}: {err}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -130,7 +130,7 @@ use super::gyro_lf::ratio_roll;
 use super::kalman::Kalman;
 use super::lead::LeadEstimator;
 use super::ratio_share::{self, SHARE_MAX};
-use super::roll_share::ROLL_SHARE_MAX;
+use super::roll_share::{learns_roll_share, share_pitch_rate, ROLL_SHARE_MAX};
 use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
 use super::warping::WarpingFunction;
 use crate::math::{cos, sin, sqrt, tan};
@@ -352,11 +352,7 @@ impl BlendedRoll {
         let wz = c.gyro_z.map(|w| w - cfg.zero.z - kf.x[2]);
         // The pitch rate the roll gyro's share reads (0 when not learnt,
         // so the filter without it is the eight-state one exactly).
-        let wy_s = if learns_roll_share(cfg) {
-            c.gyro_y.map_or(0.0, |w| w - z.y)
-        } else {
-            0.0
-        };
+        let wy_s = share_pitch_rate(cfg, c.gyro_y, z.y);
         let share = kf.x[8] * wy_s;
         if let (Some(wz), Some(v)) = (wz, c.speed) {
             let w = cfg.warping.apply_measurement(v * wz * INV_G, kf.x[0]);
@@ -546,12 +542,6 @@ impl BlendedRoll {
     }
 }
 
-/// Whether the roll gyro's share of the pitch rate is learnt (a positive,
-/// finite prior); else it is inert, exactly 0.
-fn learns_roll_share(c: &BlendConfig) -> bool {
-    c.roll_share_std.is_finite() && c.roll_share_std > 0.0
-}
-
 /// Scan `phi_tilde` upwards until the warping saturates or its sensitivity
 /// exceeds `max_sens`; the last good lean (512 steps, once at construction).
 fn lean_limit(w: &WarpingFunction, max_sens: f64) -> f64 {
@@ -579,9 +569,12 @@ impl RollEstimator for BlendedRoll {
             let wz = c.gyro_z.map(|w| w - self.cfg.zero.z);
             let phi = self.kf.x[0];
             let wy = c.gyro_y.map(|w| w - z.y);
+            // The gate sees the roll rate with the share off, like every
+            // other use of it.
+            let share = self.kf.x[8] * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
             let sg = self.grade.update_gated(
                 &c,
-                wx.map(|w| w - self.kf.x[1]),
+                wx.map(|w| w - self.kf.x[1] - share),
                 wy,
                 wz.map(|w| w - self.kf.x[2]),
                 phi,
@@ -596,11 +589,7 @@ impl RollEstimator for BlendedRoll {
         }
         // The roll now, from the state's roll `gyro_delay` ago.
         let d = self.cfg.gyro_delay;
-        let share = if learns_roll_share(&self.cfg) {
-            self.kf.x[8] * c.gyro_y.map_or(0.0, |w| w - z.y)
-        } else {
-            0.0
-        };
+        let share = self.kf.x[8] * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
         let advance = match wx {
             Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1] - share),
             _ => 0.0,

@@ -54,6 +54,23 @@
 /// same bound as [`super::ratio_share::SHARE_MAX`]).
 pub const ROLL_SHARE_MAX: f64 = 0.1;
 
+/// Whether the roll gyro's share of the pitch rate is learnt (a positive,
+/// finite prior); else it is inert, exactly 0.
+pub(super) fn learns_roll_share(c: &super::BlendConfig) -> bool {
+    c.roll_share_std.is_finite() && c.roll_share_std > 0.0
+}
+
+/// The pitch rate `wy_m` the share multiplies (the pitch gyro less its
+/// zero), or exactly 0 when the share is not learnt, so that every
+/// `s_x wy_m` term vanishes and the filter runs as the eight-state one.
+pub(super) fn share_pitch_rate(c: &super::BlendConfig, gyro_y: Option<f64>, zero_y: f64) -> f64 {
+    if learns_roll_share(c) {
+        gyro_y.map_or(0.0, |w| w - zero_y)
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::synth::{sample, V};
@@ -122,9 +139,10 @@ mod tests {
         ((se / m as f64).sqrt(), f.roll_share())
     }
 
-    /// Off, the share's drift `s wy` (mean 0.05 rad/s of pitch rate over the
-    /// weave at 40 degrees and 20 m/s: 0.0025 rad/s of roll rate for s =
-    /// 0.05) is left to the filter's roll and its bias; on, the model is
+    /// Off, the share's drift `s wy` (`wy = g sin(phi) tan(phi)/v`: mean
+    /// 0.129 rad/s of pitch rate over the weave at 40 degrees and 20 m/s,
+    /// 0.091 with the straights; 0.0045 rad/s of roll rate for s = 0.05)
+    /// is left to the filter's roll and its bias; on, the model is
     /// exact and noise-free, so the share is learnt and the error goes.
     /// (Measured: RMSE 0.30 deg off, 0.11 on, s_x 0.041.)
     /// The bounds (a third of s, half the RMSE) test that it is learnt with
@@ -145,9 +163,11 @@ mod tests {
         assert!(s0.abs() < s / 10.0, "{s0}");
     }
 
-    /// Not learnt, the filter is the eight-state one to the bit: the share
-    /// stays exactly 0 and uncorrelated (its variance sits at the filter's
-    /// 1e-12 floor, its cross-covariances exactly 0).
+    /// Not learnt, the share stays exactly 0 and uncorrelated (its variance
+    /// sits at the filter's 1e-12 floor, its cross-covariances exactly 0),
+    /// so every term it enters is a product with 0 and the other states
+    /// evolve as in the eight-state filter. (Checked on the bench, not
+    /// here: the tune slalom's figures were the same to the digit.)
     #[test]
     fn off_is_the_eight_state_filter() {
         let mut f = BlendedRoll::new(BlendConfig::default());

@@ -99,7 +99,10 @@ pub struct SmoothConfig {
     /// standard deviations of a segment's curvature step (module
     /// `clothoid::edge_penalty`, derived there): steps beyond it are
     /// charged linearly, so a corner can end where its fixes do. 0: the
-    /// quadratic penalty alone.
+    /// quadratic penalty alone. With `lambda_from_fixes` the `λ` search
+    /// refits with the weights of the first `λ` (not re-weighted per `λ`,
+    /// and cross-validation takes them as fixed): that combination is
+    /// untested.
     pub edge_threshold: f64,
     /// Continuity weight `W` (dimensionless).
     pub continuity: f64,
@@ -402,6 +405,7 @@ pub(super) fn smooth(
     check("sigma", cfg.sigma, Allowed::Positive)?;
     check("continuity", cfg.continuity, Allowed::Positive)?;
     check("lambda", cfg.lambda, Allowed::NonNegative)?;
+    check("edge_threshold", cfg.edge_threshold, Allowed::NonNegative)?;
     if points.len() < 3 {
         return Err(ClothoidError::TooFewPoints {
             needed: 3,
@@ -458,7 +462,6 @@ pub(super) fn smooth(
     };
     let (mut iterations, mut converged) =
         gauss_newton(&prob, &mut v, &mut s, total, FIRST_DAMPING)?;
-    check("edge_threshold", cfg.edge_threshold, Allowed::NonNegative)?;
     if cfg.edge_threshold > 0.0 {
         use super::edge_penalty::{rate_scale, reweight, ROUNDS};
         let base = prob.pen_scale.clone();

@@ -50,10 +50,13 @@
 //! and, when it stalls at `direct_iterations`, the three-stage
 //! continuation from the guess again). A relaxed stage's answer is only
 //! the next stage's guess, so it is solved along one path: the last
-//! answer, no cap-free copy, the direct solve up to `max_iterations`.
+//! answer, no cap-free copy, the direct solve up to `max_iterations`
+//! (when that stalls unconverged or diverges, the continuation from the
+//! guess still runs, and a window's curvature homotopy is unchanged).
 //! On that tree this cut the chain's iterations 448 -> 230 (criterium)
 //! and 523 -> 292 (descent), and the criterium's chain ends at 39.36
-//! against 43.68 with both starts per stage (IPOPT warm there 39.88).
+//! against 43.68 with both starts per stage, where today's 43.29 was
+//! kept (IPOPT warm there 39.88).
 //! On the descent no chain tried ended under today's answer (79.49):
 //! 4-2 80.20 / 81.09 (both starts / one path), 4 alone 80.15 / 80.39,
 //! 2 alone 80.15 / 80.07, 8-4-2 80.20 / 79.98, speed weight 0.5 79.36,
