@@ -31,7 +31,7 @@
 //! * `x-wy`: the roll gyro less its share `m_xy` of the true pitch rate alone.
 //! * `d=ref`: the ride as logged, the blend told the gyros' true filter
 //!   delay (`gyro_delay`, the Butterworth's `sqrt(2)/(2 pi fc)`): how much
-//!   of the error the delay alone makes.
+//!   of the error the delay alone makes; `d_ms`: that delay, ms.
 //!
 //! Only tune seeds are ridden.
 
@@ -136,6 +136,12 @@ fn main() -> Res<()> {
     ];
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
+        if k == "--help" || k == "-h" {
+            println!(
+                "blend_swap [--seeds 20] [--families a,b] [--grade-time 10] [--only 1008,1018]"
+            );
+            return Ok(());
+        }
         let v = it.next().ok_or("missing value")?;
         match k.as_str() {
             "--seeds" => seeds = v.parse()?,
@@ -150,7 +156,7 @@ fn main() -> Res<()> {
         ..EstimatorOptions::default()
     };
     println!("grade_time {grade_time}; RMSE/peak deg; m_y m_z: pitch and yaw gyros' share of wx; m_xy m_xz: roll gyro's of wy, wz");
-    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share z-scale y-scale+share gyro=ref acc=ref speed=ref all=ref x-wy d=ref");
+    println!("family seed imu m_y m_z m_xy m_xz | meas -xshare yz=ref x=ref x-share z-scale y-scale+share gyro=ref acc=ref speed=ref all=ref x-wy d=ref d_ms");
     let gyros = ["gyro_x", "gyro_y", "gyro_z", "gyro_y45", "gyro_z45"];
     for name in &fams {
         let fam = family(name).ok_or("no family")?;
@@ -305,7 +311,7 @@ fn main() -> Res<()> {
                 *v -= mxy * w;
             }
             let (r, p) = run(&xwy, opts)?;
-            line += &format!(" x-wy {r:.2}/{p:.1}");
+            line += &format!(" {r:.2}/{p:.1}");
             let d = lowpass_delay(draw.config.sensors.gyro.bandwidth, 2);
             let (r, p) = run(
                 &ride,
@@ -314,7 +320,7 @@ fn main() -> Res<()> {
                     ..opts
                 },
             )?;
-            line += &format!(" {r:.2}/{p:.1} (d {:.1} ms)", d * 1e3);
+            line += &format!(" {r:.2}/{p:.1} {:.1}", d * 1e3);
             println!("{line}");
         }
     }

@@ -47,7 +47,10 @@
 
 mod gps_common;
 
-use gps_common::{best_shift, class, group_names, groups, par_map, rmse_deg, stat, Res, Ridden};
+use gps_common::{
+    best_shift, class, group_names, groups, mesh_for, monotone, par_map, rmse_deg, stat, Res,
+    Ridden,
+};
 use leanest_core::series::interp_clamped;
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
 use leanest_sim::population::{family, Draw, GnssGrade, Split};
@@ -73,14 +76,6 @@ struct Row {
     /// squared error, mean |k| (1/m) and speed there, and `ocp`, `F`,
     /// `T` RMSE over it.
     stretch: [f64; 7],
-}
-
-/// The pipeline's mesh for a segment at these speeds (`ocp::pipeline`).
-fn mesh_for(speeds: &[f64]) -> f64 {
-    let mut v: Vec<f64> = speeds.iter().copied().filter(|x| x.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    let med = v.get(v.len() / 2).copied().unwrap_or(0.0);
-    0.5 * (med / 12.5).max(1.0)
 }
 
 /// A tracker solved on `(k, slope, v)` given at the stations `s` (sorted),
@@ -119,16 +114,6 @@ impl Solved {
             })
             .collect()
     }
-}
-
-/// `s` made non-decreasing and strictly increasing by a hair, for
-/// interpolation.
-fn monotone(s: &[f64]) -> Vec<f64> {
-    let mut out = s.to_vec();
-    for i in 1..out.len() {
-        out[i] = out[i].max(out[i - 1] + 1e-6);
-    }
-    out
 }
 
 fn pipeline_ocp(d: &Draw, p: &Params) -> Res<(Estimate, Vec<f64>)> {

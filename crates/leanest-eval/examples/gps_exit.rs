@@ -20,6 +20,7 @@ use leanest_core::series::interp_clamped;
 use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
 use leanest_sim::population::{family, Draw, GnssGrade, Split};
+use leanest_track::ocp::pipeline::SOURCE_STANDING;
 use leanest_track::vehicle::preset;
 
 type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
@@ -45,7 +46,8 @@ struct Event {
     lines: Vec<String>,
 }
 
-/// The Menger curvature of three points (signed, left positive).
+/// The Menger curvature of three points (signed, left positive). The
+/// library has its own (`clothoid::interpolate::three_point`), private.
 fn three_point(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     let d = |p: [f64; 2], q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
@@ -93,6 +95,7 @@ fn run(d: &Draw, worst: usize, context: usize) -> Res<(Score, Vec<Event>)> {
     let o = estimate(&fixes, &opts(GpsMethod::Ocp))?;
     let s = estimate(&fixes, &opts(GpsMethod::Steady))?;
     // The lead the pipeline read with: the preset's plus the receiver's.
+    // Parsed from the warning's wording: a note on stderr when it changes.
     let lead = s
         .warnings
         .iter()
@@ -100,13 +103,22 @@ fn run(d: &Draw, worst: usize, context: usize) -> Res<(Score, Vec<Event>)> {
             let i = w.find(" s in all")?;
             w[..i].rsplit(' ').next()?.parse::<f64>().ok()
         })
-        .unwrap_or(params.lean_lead);
+        .unwrap_or_else(|| {
+            eprintln!(
+                "note: {} {}: no \" s in all\" lead in the warnings, reading with the preset's {} s",
+                d.family, d.seed, params.lean_lead
+            );
+            params.lean_lead
+        });
     let lat = d.config.sensors.gnss.latency;
     let rider_lead = d.config.rider.lean_lead;
     let alpha = d.config.sensors.gnss.smoothing_alpha;
     let doppler = d.config.sensors.gnss.doppler;
     let t0 = fixes.time_origin;
     let n = o.t.len();
+    if n == 0 || o.lat.len() < n || o.lon.len() < n {
+        return Err(format!("{} {}: empty estimate", d.family, d.seed).into());
+    }
     let truth: Vec<f64> =
         o.t.iter()
             .map(|x| interp_clamped(t, roll, x + t0))
@@ -158,7 +170,7 @@ fn run(d: &Draw, worst: usize, context: usize) -> Res<(Score, Vec<Event>)> {
     let e_o: Vec<f64> = (0..n).map(|i| o.roll[i] - truth[i]).collect();
     // The draw's worst fixes by the larger of both errors, `worst` of them
     // at least 10 fixes apart.
-    let mut order: Vec<usize> = (0..n).filter(|&i| o.source[i] != 0).collect();
+    let mut order: Vec<usize> = (0..n).filter(|&i| o.source[i] != SOURCE_STANDING).collect();
     order.sort_by(|&a, &b| {
         e_s[b]
             .abs()
@@ -283,7 +295,8 @@ fn main() -> Res<()> {
     let threads = std::env::var("GPSEXIT_THREADS")
         .ok()
         .and_then(|x| x.parse().ok())
-        .unwrap_or(2usize);
+        .unwrap_or(2usize)
+        .max(1);
     let mut events: Vec<Event> = Vec::new();
     let mut scores: Vec<Score> = Vec::new();
     for chunk in jobs.chunks(threads) {

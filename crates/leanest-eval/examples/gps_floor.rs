@@ -75,11 +75,11 @@
 //! column's) at the median and the p95.
 
 // The module is shared with gps_decompose and gps_population; this
-// example uses only its scoring half.
+// example uses only its scoring half and the mesh.
 #[allow(dead_code)]
 mod gps_common;
 
-use gps_common::{class, group_names, groups, par_map, rmse_deg, stat, Res};
+use gps_common::{class, group_names, groups, mesh_for, monotone, par_map, rmse_deg, stat, Res};
 use leanest_core::series::interp_clamped;
 use leanest_core::G;
 use leanest_eval::bench::split::gps::{vehicle_preset, RATE_HZ};
@@ -140,8 +140,9 @@ fn reride(d: &Draw, base: &SimulatedRide, edit: impl Fn(&mut Draw)) -> Res<Simul
 /// `x` (sampled at `t`, evenly) through an ideal low-pass at `fc` Hz, at
 /// each of `ts`: `sum x_j h(ts - t_j) / sum h`, `h(tau) = sinc(2 fc tau)`
 /// times a Blackman window over `+-LP_HALF` (the normalisation keeps a
-/// constant exact).
-fn lowpass_at(t: &[f64], x: &[f64], ts: &[f64], fc: f64) -> Vec<f64> {
+/// constant exact). `None` at a stamp with no sample inside the window
+/// (shifted more than `LP_HALF` past the log), where the ratio is 0/0.
+fn lowpass_at(t: &[f64], x: &[f64], ts: &[f64], fc: f64) -> Vec<Option<f64>> {
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     let half = (LP_HALF / dt).ceil() as isize;
     let n = t.len() as isize;
@@ -165,9 +166,33 @@ fn lowpass_at(t: &[f64], x: &[f64], ts: &[f64], fc: f64) -> Vec<f64> {
                 acc += sinc * blackman * x[j as usize];
                 wsum += sinc * blackman;
             }
-            acc / wsum
+            (wsum > 1e-9).then(|| acc / wsum)
         })
         .collect()
+}
+
+/// RMSE (deg) of [`lowpass_at`] against `truth` over the stamps the
+/// filter covers; the stamps it does not are skipped and added to
+/// `skipped` (NaN if all are).
+fn lowpass_rmse(
+    t: &[f64],
+    x: &[f64],
+    ts: &[f64],
+    fc: f64,
+    truth: &[f64],
+    skipped: &mut usize,
+) -> f64 {
+    let lp = lowpass_at(t, x, ts, fc);
+    let (e, r): (Vec<f64>, Vec<f64>) = lp
+        .iter()
+        .zip(truth)
+        .filter_map(|(a, &b)| Some(((*a)?, b)))
+        .unzip();
+    *skipped += lp.len().min(truth.len()) - e.len();
+    if e.is_empty() {
+        return f64::NAN;
+    }
+    rmse_deg(&e, &r)
 }
 
 /// A method's lean along distance, `phi_m(s)`, rad.
@@ -227,14 +252,6 @@ impl Model for Lean {
     }
 }
 
-/// The pipeline's mesh for a segment at these speeds (`ocp::segments`).
-fn mesh_for(speeds: &[f64]) -> f64 {
-    let mut v: Vec<f64> = speeds.iter().copied().filter(|x| x.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    let med = v.get(v.len() / 2).copied().unwrap_or(0.0);
-    0.5 * (med / 12.5).max(1.0)
-}
-
 /// The tracker solved on the 1 Hz samples: its roll, the balance of its
 /// own speed on the true curvature `v_ocp^2 k / g`, and the balance of
 /// its own lateral acceleration `v_ocp^2 delta / (L g)`.
@@ -291,15 +308,6 @@ fn read(m: &dyn Model, s: &[f64], v: &[f64], lead: f64, smoothing: f64, p: &Para
         .zip(v)
         .map(|(&si, &vi)| p.machine_lean(rider_lean(|d| m.at(si + vi * d), lead, smoothing)))
         .collect()
-}
-
-/// `s` made strictly increasing by a hair, for interpolation.
-fn monotone(s: &[f64]) -> Vec<f64> {
-    let mut out = s.to_vec();
-    for i in 1..out.len() {
-        out[i] = out[i].max(out[i - 1] + 1e-6);
-    }
-    out
 }
 
 fn score(d: &Draw) -> Res<Row> {
@@ -403,18 +411,26 @@ fn score(d: &Draw) -> Res<Row> {
     }
     let roll = col(&base, "roll_ref")?;
     let bare_roll = col(&bare, "roll_ref")?;
+    let mut skipped = 0;
+    let mut lp = |x: &[f64], ts: &[f64], fc: f64| lowpass_rmse(t, x, ts, fc, &truth, &mut skipped);
     cols.extend([
-        rmse_deg(&lowpass_at(t, roll, &ts, 0.5), &truth),
-        rmse_deg(&lowpass_at(t, roll, &ts, 0.25), &truth),
+        lp(roll, &ts, 0.5),
+        lp(roll, &ts, 0.25),
         rmse_deg(&truth_bare, &truth),
-        rmse_deg(&lowpass_at(t, bare_roll, &ts, 0.5), &truth),
+        lp(bare_roll, &ts, 0.5),
     ]);
     // `bal.5` with the preset's lead in place of the rider's: the bare
     // truth is led by the rider's lead; shift it back by that and on by
     // the preset's (the latency is in the stamps).
     let shift = p.lean_lead - rider.lean_lead - latency;
     let ts_a: Vec<f64> = ts.iter().map(|x| x + shift).collect();
-    cols.push(rmse_deg(&lowpass_at(t, bare_roll, &ts_a, 0.5), &truth));
+    cols.push(lp(bare_roll, &ts_a, 0.5));
+    if skipped > 0 {
+        eprintln!(
+            "note: {} {}: {skipped} low-pass stamps past the log skipped",
+            d.family, d.seed
+        );
+    }
     Ok(Row {
         draw: d.clone(),
         cols,
@@ -439,16 +455,26 @@ fn lead_scan(d: &Draw) -> Res<Row> {
         .filter(|&i| lat[i].is_finite())
         .map(|i| t[i])
         .collect();
+    if ts.len() < 10 {
+        return Err(format!("{} {}: {} fixes", d.family, d.seed, ts.len()).into());
+    }
     let truth = gps_common::at(t, col(&base, "roll_ref")?, &ts, 0.0);
     let bare_roll = col(&bare, "roll_ref")?;
     let own = d.config.rider.lean_lead + d.config.sensors.gnss.latency;
+    let mut skipped = 0;
     let cols = SCAN_LEADS
         .iter()
         .map(|l| {
             let ts_l: Vec<f64> = ts.iter().map(|x| x + l - own).collect();
-            rmse_deg(&lowpass_at(t, bare_roll, &ts_l, 0.5), &truth)
+            lowpass_rmse(t, bare_roll, &ts_l, 0.5, &truth, &mut skipped)
         })
         .collect();
+    if skipped > 0 {
+        eprintln!(
+            "note: {} {}: {skipped} low-pass stamps past the log skipped",
+            d.family, d.seed
+        );
+    }
     Ok(Row {
         draw: d.clone(),
         cols,
@@ -547,6 +573,16 @@ fn main() -> Res<()> {
     println!("groups: {}", groups_all.join(" | "));
     for g in &groups_all {
         println!("  {g}: n={}", select(g).len());
+    }
+    // A column NaN for a draw (every stamp skipped) counts fewer draws.
+    for (c, name) in names.iter().enumerate() {
+        for g in &groups_all {
+            let sel = select(g);
+            let n = sel.iter().filter(|r| r.cols[c].is_finite()).count();
+            if n != sel.len() {
+                println!("  {name} in {g}: n={n} of {}", sel.len());
+            }
+        }
     }
     if scan {
         return Ok(());

@@ -8,8 +8,10 @@
 
 use leanest_core::series::interp_clamped;
 use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
+use leanest_pipeline::gps::GpsOptions;
 use leanest_sim::population::{Draw, FAMILIES};
 use leanest_sim::ride::SimulatedRide;
+use leanest_track::ocp::segments::MESH_REFERENCE_SPEED;
 use leanest_track::ocp::Params;
 use leanest_track::ride::Ride;
 use leanest_track::vehicle::preset;
@@ -169,4 +171,26 @@ pub fn stat(mut x: Vec<f64>, q: f64) -> f64 {
         };
     }
     x[((q * x.len() as f64).ceil() as usize).clamp(1, x.len()) - 1]
+}
+
+/// The pipeline's mesh for a segment at these speeds: a copy of
+/// `ocp::segments::segment_mesh` (crate-private) with the pipeline's
+/// default mesh, kept in step through [`MESH_REFERENCE_SPEED`].
+#[allow(dead_code)] // not used by gps_population
+pub fn mesh_for(speeds: &[f64]) -> f64 {
+    let mut v: Vec<f64> = speeds.iter().copied().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    let med = v.get(v.len() / 2).copied().unwrap_or(0.0);
+    GpsOptions::default().mesh * (med / MESH_REFERENCE_SPEED).max(1.0)
+}
+
+/// `s` made non-decreasing and strictly increasing by a hair, for
+/// interpolation.
+#[allow(dead_code)] // not used by gps_population
+pub fn monotone(s: &[f64]) -> Vec<f64> {
+    let mut out = s.to_vec();
+    for i in 1..out.len() {
+        out[i] = out[i].max(out[i - 1] + 1e-6);
+    }
+    out
 }
