@@ -63,7 +63,7 @@ pub const VEHICLES: &[&str] = &[
 // 4.25/5.77, 3.47/5.51; 0.4 s 4.72/7.13, 3.96/5.82, 3.40/5.53; 0.5 s
 // 4.80/7.03, 4.11/5.92, 3.42/5.73; 0.6 s 4.95/7.03, 4.40/6.10,
 // 3.25/6.06: 0.4 s kept. (The oracle `gps_floor` prefers 0.5-0.6 s on a
-// perfect path; the fit's own lag takes the difference.)
+// perfect path; the fit's own lag is the likely difference, not measured.)
 pub const BICYCLE_LEAN_LEAD: f64 = 0.4;
 
 /// The bicycle presets' [`Params::smoothed_fix_lead`], s: the lead added
