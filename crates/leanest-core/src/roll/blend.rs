@@ -131,10 +131,14 @@ use super::kalman::Kalman;
 use super::lead::LeadEstimator;
 use super::ratio_share::{self, SHARE_MAX};
 use super::roll_share::{learns_roll_share, share_pitch_rate, ROLL_SHARE_MAX};
-use super::sample::{ImuSample, RollEstimate, RollEstimator, INV_G};
+use super::sample::{ImuSample, RollEstimate, RollEstimator};
 use super::warping::WarpingFunction;
-use crate::math::{cos, sin, sqrt, tan};
+use crate::math::{cos, sqrt, tan};
 use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
+
+// The speed measurement, one concept of its own.
+#[path = "blend_speed.rs"]
+mod speed;
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 
@@ -342,88 +346,22 @@ impl BlendedRoll {
         z: GyroZero,
         (st, ct): (f64, f64),
     ) -> Meas {
-        // Borrow, do not copy, the configuration: it is most of the struct.
-        let cfg = &self.cfg;
-        let kf = &mut self.kf;
         let dt = c.dt;
         // R = R_c/dt for every measurement of this sample: one division.
         let inv_dt = 1.0 / dt;
         let mut out = Meas::default();
-        let wz = c.gyro_z.map(|w| w - cfg.zero.z - kf.x[2]);
+        let wz = c.gyro_z.map(|w| w - self.cfg.zero.z - self.kf.x[2]);
         // The pitch rate the roll gyro's share reads (0 when not learnt,
         // so the filter without it is the eight-state one exactly).
-        let wy_s = share_pitch_rate(cfg, c.gyro_y, z.y);
-        let share = kf.x[8] * wy_s;
+        let wy_s = share_pitch_rate(&self.cfg, c.gyro_y, z.y);
+        let share = self.kf.x[8] * wy_s;
         if let (Some(wz), Some(v)) = (wz, c.speed) {
-            let w = cfg.warping.apply_measurement(v * wz * INV_G, kf.x[0]);
-            if w.saturated
-                || w.sensitivity.is_nan()
-                || w.sensitivity > cfg.max_sensitivity
-                || kf.x[0].abs() > self.lean_limit
-            {
-                out.saturated = true;
-            } else {
-                out.speed = Some(w.roll);
-                // The machine's lean from the balance, z = F(phi_s), and
-                // F' = 1 + kappa*cos(phi_s), which scales every
-                // sensitivity of phi_s (module docs).
-                let kap = kf.x[4];
-                let (sk, ck) = (sin(w.roll), cos(w.roll));
-                let z = w.roll + kap * sk;
-                let fp = 1.0 + kap * ck;
-                let sm = w.sensitivity * fp;
-                let (en, er) = (sm * cfg.speed_noise, cfg.speed_relative * z);
-                // Unknown body pitch theta: wz carries sin(theta)*phi_dot, so
-                // m is off by v*sin(theta)*phi_dot/g (6 degrees of lean at
-                // 50 m/s, 70 deg/s and 3.5 degrees of braking dive).
-                // The roll rate, with the pitch term (module docs).
-                let rate = c
-                    .gyro_x
-                    .map_or(0.0, |w| ct * (w - cfg.zero.x - kf.x[1] - share) + st * wz);
-                let ep = sm * v * cfg.pitch_std * rate * INV_G;
-                let rc = en * en + er * er + ep * ep;
-                // The lean leads the balance of the path by tau
-                // (countersteering): phi_s ~ phi - tau*A*(wx - b_x).
-                let a = cfg
-                    .warping
-                    .lead_amplification(w.sensitivity, v * wz * INV_G)
-                    * fp;
-                let tau = kf.x[3];
-                let pred = kf.x[0] - tau * a * rate;
-                let hx = if c.gyro_x.is_some() {
-                    tau * a * ct
-                } else {
-                    0.0
-                };
-                let hz = sm * v * INV_G
-                    + if c.gyro_x.is_some() {
-                        tau * a * st
-                    } else {
-                        0.0
-                    };
-                let ht = if self.lead_max.is_some() {
-                    -a * rate
-                } else {
-                    0.0
-                };
-                let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
-                kf.correct(
-                    [1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s],
-                    z - pred,
-                    rc * inv_dt,
-                );
-                // A plain projection, as the lead's below: a gain outside
-                // the bound is no machine's.
-                kf.x[4] = kf.x[4].clamp(-LEAN_GAIN_MAX, LEAN_GAIN_MAX);
-                if let Some(max) = self.lead_max {
-                    // The bound is a plain projection of tau alone (a
-                    // heuristic: the states correlated with it keep the
-                    // update that assumed the unclamped value); a lead
-                    // outside [0, max] is not a rider's.
-                    kf.x[3] = kf.x[3].clamp(0.0, max);
-                }
-            }
+            (out.speed, out.saturated) =
+                self.speed_measurement(c, (wz, v), (share, wy_s), (st, ct), inv_dt);
         }
+        // Borrow, do not copy, the configuration: it is most of the struct.
+        let cfg = &self.cfg;
+        let kf = &mut self.kf;
         // Least squares with the inverse's z column, written out (see gyro_lf).
         let ch = [
             c.gyro_y.map(|w| w - z.y),
