@@ -1,5 +1,6 @@
 //! Blended estimator: a nine-state Kalman filter that fuses the roll-rate
-//! gyro with both LF methods (the paper's open problem).
+//! gyro with both LF methods (the paper's open problem), run with eight
+//! when the ninth (`s_x`) is not learnt (`blend_states.rs`).
 //!
 //! **State** `x = [phi, b_x, b_z, tau, kappa, b_e, a, c, s_x]`: roll, the residual
 //! roll- and yaw-gyro biases left after calibration (rad, rad/s, rad/s), the
@@ -139,15 +140,20 @@ use crate::split::{FrequencySplit, DEFAULT_FC_HZ};
 // The speed measurement, one concept of its own.
 #[path = "blend_speed.rs"]
 mod speed;
+// The public filter, sized to the states in use.
+#[path = "blend_states.rs"]
+mod states;
+pub use states::BlendedRoll;
 
 const C45: f64 = core::f64::consts::FRAC_1_SQRT_2;
 
-/// The blended Kalman estimator (see module docs).
+/// The blended Kalman estimator (see module docs) with its first `N`
+/// states (8: the roll gyro's share off; 9: learnt), behind [`BlendedRoll`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlendedRoll {
+struct Blend<const N: usize> {
     cfg: BlendConfig,
     tracker: BiasTracker,
-    kf: Kalman<9>,
+    kf: Kalman<N>,
     /// Bound on a learnt lead, s (`None`: the lead is fixed).
     lead_max: Option<f64>,
     pitch: FrequencySplit,
@@ -164,9 +170,21 @@ struct Meas {
     saturated: bool,
 }
 
-impl BlendedRoll {
+/// The first `N` of the nine states' entries (a row, noise densities or
+/// priors), the rest being those of inert states.
+fn sized<const N: usize>(v: [f64; 9]) -> [f64; N] {
+    const { assert!(N <= 9) };
+    core::array::from_fn(|i| v[i])
+}
+
+/// The roll gyro's share `s_x` (state 8) in `x`, exactly 0 without it.
+fn share_state<const N: usize>(x: &[f64; N]) -> f64 {
+    x.get(8).copied().unwrap_or(0.0)
+}
+
+impl<const N: usize> Blend<N> {
     /// A filter with the given tuning, roll 0 and biases 0 to start.
-    pub fn new(cfg: BlendConfig) -> Self {
+    fn new(cfg: BlendConfig) -> Self {
         let [sr, sb] = cfg.initial_std;
         // The speed method's sanitising of the setting: a fixed lead's
         // value, a learnt one's bound (none: nothing to learn).
@@ -198,14 +216,14 @@ impl BlendedRoll {
         } else {
             0.0
         };
-        let mut kf = Kalman::new([sr, sb, sb, st, sk, se, sa, sa, sx]);
+        let mut kf = Kalman::new(sized([sr, sb, sb, st, sk, se, sa, sa, sx]));
         kf.x[3] = lead.tau();
         // The calibrated accelerometer offset (config docs); inert without
         // the pitch term, so the filter stays the five-state one there.
         if cfg.grade_time > 0.0 && cfg.grade_offset.is_finite() {
             kf.x[5] = cfg.grade_offset.clamp(-MAX_SIN, MAX_SIN);
         }
-        BlendedRoll {
+        Blend {
             cfg,
             tracker: BiasTracker::new(cfg.zero, cfg.tracker),
             kf,
@@ -219,51 +237,6 @@ impl BlendedRoll {
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
         }
-    }
-
-    /// Largest lean at which the speed method is used: past it (a fat tyre
-    /// past the peak of `v*wz/g`) the measurement is on the wrong branch,
-    /// which `m` alone cannot tell, so the filter's own roll decides.
-    pub fn speed_lean_limit(&self) -> f64 {
-        self.lean_limit
-    }
-
-    /// State `[phi, b_x, b_z, tau, kappa, b_e, a, c, s_x]` (biases relative to
-    /// the calibrated zero).
-    pub fn state(&self) -> [f64; 9] {
-        self.kf.x
-    }
-
-    /// Covariance of the state.
-    pub fn covariance(&self) -> [[f64; 9]; 9] {
-        self.kf.p
-    }
-
-    /// The roll gyro's share `s_x` of the pitch rate in use
-    /// ([`super::roll_share`]; 0 when not learnt).
-    pub fn roll_share(&self) -> f64 {
-        self.kf.x[8]
-    }
-
-    /// The gyro ratio's cross-axis shares `[a, c]` in use
-    /// ([`super::ratio_share`]; 0 when not learnt).
-    pub fn ratio_shares(&self) -> [f64; 2] {
-        [self.kf.x[6], self.kf.x[7]]
-    }
-
-    /// The lean gain `kappa` in use (module docs; 0 when not learnt).
-    pub fn lean_gain(&self) -> f64 {
-        self.kf.x[4]
-    }
-
-    /// The elevation filter's `sin(gamma)` (0 with the pitch term off).
-    pub fn grade_sin(&self) -> f64 {
-        self.grade.sin_elevation()
-    }
-
-    /// The lean lead in use, s (learnt or fixed).
-    pub fn lean_lead(&self) -> f64 {
-        self.kf.x[3]
     }
 
     /// `wx`, `wz` less their calibrated zeros (not the states' biases);
@@ -303,6 +276,7 @@ impl BlendedRoll {
             0.0
         };
         let x = self.kf.x;
+        let sx = share_state(&x);
         // The elevation less its offset state: sin(theta) = (s - b_e)/cos(phi).
         let (st, ct) = pitch_from_elevation(sg - x[5], x[0]);
         // d(phi_dot)/d(b_e) = -(wz - b_z)/cos(phi); 0 when b_e is not learnt,
@@ -321,22 +295,24 @@ impl BlendedRoll {
         };
         let (rate, k) = match (wx, wz) {
             (Some(wx), Some(wz)) => (
-                Some(ct * (wx - x[1] - x[8] * wy) + st * (wz - x[2])),
+                Some(ct * (wx - x[1] - sx * wy) + st * (wz - x[2])),
                 [0.0, ct, st, 0.0, 0.0, ke * (wz - x[2]), 0.0, 0.0, ct * wy],
             ),
             (Some(wx), None) => (
-                Some(ct * (wx - x[1] - x[8] * wy)),
+                Some(ct * (wx - x[1] - sx * wy)),
                 [0.0, ct, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ct * wy],
             ),
             _ => (None, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
         };
         // The shares are a mount's: constant (no walk).
-        self.kf
-            .predict_rate(rate, k, dt, [qr, qb, qb, qt, qk, qe, 0.0, 0.0, 0.0]);
+        let q = [qr, qb, qb, qt, qk, qe, 0.0, 0.0, 0.0];
+        self.kf.predict_rate(rate, sized(k), dt, sized(q));
         // An offset outside the bound is no accelerometer's.
         self.kf.x[5] = self.kf.x[5].clamp(-MAX_SIN, MAX_SIN);
         // A share outside the bound is no mount's.
-        self.kf.x[8] = self.kf.x[8].clamp(-ROLL_SHARE_MAX, ROLL_SHARE_MAX);
+        if let Some(s) = self.kf.x.get_mut(8) {
+            *s = s.clamp(-ROLL_SHARE_MAX, ROLL_SHARE_MAX);
+        }
         (st, ct)
     }
 
@@ -354,7 +330,7 @@ impl BlendedRoll {
         // The pitch rate the roll gyro's share reads (0 when not learnt,
         // so the filter without it is the eight-state one exactly).
         let wy_s = share_pitch_rate(&self.cfg, c.gyro_y, z.y);
-        let share = self.kf.x[8] * wy_s;
+        let share = share_state(&self.kf.x) * wy_s;
         if let (Some(wz), Some(v)) = (wz, c.speed) {
             (out.speed, out.saturated) =
                 self.speed_measurement(c, (wz, v), (share, wy_s), (st, ct), inv_dt);
@@ -441,7 +417,7 @@ impl BlendedRoll {
                 (0.0, 0.0)
             };
             kf.correct_gated(
-                [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc, 0.0],
+                sized([1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc, 0.0]),
                 phi - kf.x[0],
                 rc * inv_dt,
                 cfg.gate,
@@ -461,14 +437,14 @@ impl BlendedRoll {
             let r = cfg.straight_noise * cfg.straight_noise * inv_dt;
             if let Some(wx) = c.gyro_x {
                 // wx = b_x + s_x wy (a braking dive pitches on a straight).
-                let nu = wx - cfg.zero.x - kf.x[1] - kf.x[8] * wy_s;
+                let nu = wx - cfg.zero.x - kf.x[1] - share_state(&kf.x) * wy_s;
                 if wy_s == 0.0 {
                     kf.correct_axis(1, nu, r);
                 } else {
                     let mut h = [0.0; 9];
                     h[1] = 1.0;
                     h[8] = wy_s;
-                    kf.correct(h, nu, r);
+                    kf.correct(sized(h), nu, r);
                 }
             }
             if let Some(gz) = c.gyro_z {
@@ -495,7 +471,7 @@ fn lean_limit(w: &WarpingFunction, max_sens: f64) -> f64 {
     good
 }
 
-impl RollEstimator for BlendedRoll {
+impl<const N: usize> RollEstimator for Blend<N> {
     fn update(&mut self, s: &ImuSample) -> RollEstimate {
         let c = s.clean();
         let z = self.tracker.update(&c);
@@ -509,7 +485,7 @@ impl RollEstimator for BlendedRoll {
             let wy = c.gyro_y.map(|w| w - z.y);
             // The gate sees the roll rate with the share off, like every
             // other use of it.
-            let share = self.kf.x[8] * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
+            let share = share_state(&self.kf.x) * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
             let sg = self.grade.update_gated(
                 &c,
                 wx.map(|w| w - self.kf.x[1] - share),
@@ -523,11 +499,11 @@ impl RollEstimator for BlendedRoll {
         self.seen |= m.speed.is_some() || m.gyro.is_some();
         if !self.kf.x.iter().all(|v| v.is_finite()) {
             // Unreachable by construction; a last line against a silent NaN.
-            *self = BlendedRoll::new(self.cfg);
+            *self = Blend::new(self.cfg);
         }
         // The roll now, from the state's roll `gyro_delay` ago.
         let d = self.cfg.gyro_delay;
-        let share = self.kf.x[8] * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
+        let share = share_state(&self.kf.x) * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
         let advance = match wx {
             Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1] - share),
             _ => 0.0,

@@ -3,11 +3,11 @@
 //! pitch's noise, the lean lead's prediction `phi - tau*A*(wx - b_x)` and the
 //! lean gain's row.
 
-use super::{BlendedRoll, LEAN_GAIN_MAX};
+use super::{sized, Blend, LEAN_GAIN_MAX};
 use crate::math::{cos, sin};
 use crate::roll::sample::{CleanSample, INV_G};
 
-impl BlendedRoll {
+impl<const N: usize> Blend<N> {
     /// The speed measurement of one sample: `wz` the yaw rate less its zero
     /// and `b_z`, `v` the speed, `(share, wy_s)` the roll gyro's share of the
     /// pitch rate and the pitch rate it multiplies (both 0 when not learnt),
@@ -76,7 +76,7 @@ impl BlendedRoll {
         };
         let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
         kf.correct(
-            [1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s],
+            sized([1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s]),
             z - pred,
             rc * inv_dt,
         );

@@ -18,6 +18,10 @@
 //! product at all: `P h^T` is column `j` and `s = P_jj + r`, bit-identical to
 //! the general product for a finite `P`.
 
+/// Floor of every variance after an update (a 1e-6 sigma): [`Kalman`]'s
+/// `apply`.
+pub(crate) const VAR_FLOOR: f64 = 1e-12;
+
 /// State and covariance of the blend's filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Kalman<const N: usize> {
@@ -111,7 +115,7 @@ impl<const N: usize> Kalman<N> {
 
     /// `x += K nu`, `P -= ph ph^T / s` (module docs); skipped when `s` or
     /// `nu` is not finite or `s <= 0` (the sample carries nothing usable).
-    /// Each variance is floored at 1e-12, so a state held fixed (zero
+    /// Each variance is floored at [`VAR_FLOOR`], so a state held fixed (zero
     /// process noise, zero cross-covariances) shows a 1e-6 sigma, not 0.
     // Index loops mirror the matrix equations in the module docs.
     #[allow(clippy::needless_range_loop)]
@@ -134,7 +138,7 @@ impl<const N: usize> Kalman<N> {
             }
         }
         for i in 0..N {
-            p[i][i] = p[i][i].max(1e-12);
+            p[i][i] = p[i][i].max(VAR_FLOOR);
         }
     }
 }
