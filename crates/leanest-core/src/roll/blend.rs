@@ -128,7 +128,7 @@ pub use super::blend_config::{lowpass_delay, BlendConfig, LEAN_GAIN_MAX, RATIO_S
 use super::calibration::{BiasTracker, GyroZero};
 use super::grade::{pitch_from_elevation, GradeFilter, MAX_SIN};
 use super::gyro_lf::ratio_roll;
-use super::kalman::Kalman;
+use super::kalman::{Kalman, Sparse};
 use super::lead::LeadEstimator;
 use super::ratio_share::{self, SHARE_MAX};
 use super::roll_share::{learns_roll_share, share_pitch_rate, ROLL_SHARE_MAX};
@@ -306,7 +306,8 @@ impl<const N: usize> Blend<N> {
         };
         // The shares are a mount's: constant (no walk).
         let q = [qr, qb, qb, qt, qk, qe, 0.0, 0.0, 0.0];
-        self.kf.predict_rate(rate, sized(k), dt, sized(q));
+        self.kf
+            .predict_rate(rate, Sparse::pick([1, 2, 5, 8], k), dt, sized(q));
         // An offset outside the bound is no accelerometer's.
         self.kf.x[5] = self.kf.x[5].clamp(-MAX_SIN, MAX_SIN);
         // A share outside the bound is no mount's.
@@ -417,7 +418,7 @@ impl<const N: usize> Blend<N> {
                 (0.0, 0.0)
             };
             kf.correct_gated(
-                sized([1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc, 0.0]),
+                Sparse::pick([0, 2, 6, 7], [1.0, 0.0, dphi, 0.0, 0.0, 0.0, ha, hc, 0.0]),
                 phi - kf.x[0],
                 rc * inv_dt,
                 cfg.gate,
@@ -444,7 +445,7 @@ impl<const N: usize> Blend<N> {
                     let mut h = [0.0; 9];
                     h[1] = 1.0;
                     h[8] = wy_s;
-                    kf.correct(sized(h), nu, r);
+                    kf.correct(Sparse::pick([1, 8], h), nu, r);
                 }
             }
             if let Some(gz) = c.gyro_z {

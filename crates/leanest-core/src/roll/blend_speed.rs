@@ -3,8 +3,9 @@
 //! pitch's noise, the lean lead's prediction `phi - tau*A*(wx - b_x)` and the
 //! lean gain's row.
 
-use super::{sized, Blend, LEAN_GAIN_MAX};
+use super::{Blend, LEAN_GAIN_MAX};
 use crate::math::{cos, sin};
+use crate::roll::kalman::Sparse;
 use crate::roll::sample::{CleanSample, INV_G};
 
 impl<const N: usize> Blend<N> {
@@ -76,7 +77,10 @@ impl<const N: usize> Blend<N> {
         };
         let hk = if cfg.lean_gain_std > 0.0 { -sk } else { 0.0 };
         kf.correct(
-            sized([1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s]),
+            Sparse::pick(
+                [0, 1, 2, 3, 4, 8],
+                [1.0, hx, hz, ht, hk, 0.0, 0.0, 0.0, hx * wy_s],
+            ),
             z - pred,
             rc * inv_dt,
         );

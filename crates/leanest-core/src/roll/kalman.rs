@@ -22,6 +22,49 @@
 /// `apply`.
 pub(crate) const VAR_FLOOR: f64 = 1e-12;
 
+/// A row (a measurement's `h`, a rate's gradient `k`) by its entries that
+/// can be nonzero: `h[cols[m]] = v[m]`, every other entry exactly 0, `cols`
+/// increasing. Products with the 0 entries are skipped: `x + 0 = x` in IEEE
+/// arithmetic and the other terms are summed in the same order, so the
+/// result is the dense row's to the bit (for a finite `P`). An entry of a
+/// state not carried (`cols[m] >= N`) is dropped: that state is inert.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sparse<const M: usize> {
+    pub cols: [usize; M],
+    pub v: [f64; M],
+}
+
+impl<const M: usize> Sparse<M> {
+    /// The entries `cols` of the full row `h`.
+    #[inline(always)]
+    pub fn pick<const L: usize>(cols: [usize; M], h: [f64; L]) -> Self {
+        Sparse {
+            cols,
+            v: core::array::from_fn(|m| h[cols[m]]),
+        }
+    }
+
+    /// Every entry of `h`.
+    #[cfg(test)]
+    pub fn dense(h: [f64; M]) -> Self {
+        Sparse {
+            cols: core::array::from_fn(|i| i),
+            v: h,
+        }
+    }
+
+    /// `sum_m row[cols[m]] v[m]` over the entries of states carried.
+    #[inline(always)]
+    fn dot<const N: usize>(&self, row: &[f64; N]) -> f64 {
+        self.cols
+            .iter()
+            .zip(self.v)
+            .filter(|(j, _)| **j < N)
+            .map(|(&j, v)| row[j] * v)
+            .sum()
+    }
+}
+
 /// State and covariance of the blend's filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Kalman<const N: usize> {
@@ -46,8 +89,10 @@ impl<const N: usize> Kalman<N> {
     /// noise densities `q`: [`Self::predict_rate`] with `k = e_1`.
     #[cfg(test)]
     pub fn predict(&mut self, wx: Option<f64>, dt: f64, q: [f64; N]) {
-        let mut k = [0.0; N];
-        k[1] = 1.0;
+        let k = Sparse {
+            cols: [1],
+            v: [1.0],
+        };
         self.predict_rate(wx.map(|w| w - self.x[1]), k, dt, q);
     }
 
@@ -62,13 +107,19 @@ impl<const N: usize> Kalman<N> {
     // Index loops mirror the matrix equations in the module docs.
     #[allow(clippy::needless_range_loop)]
     #[inline]
-    pub fn predict_rate(&mut self, rate: Option<f64>, k: [f64; N], dt: f64, q: [f64; N]) {
+    pub fn predict_rate<const M: usize>(
+        &mut self,
+        rate: Option<f64>,
+        k: Sparse<M>,
+        dt: f64,
+        q: [f64; N],
+    ) {
         if let Some(r) = rate {
             self.x[0] += dt * r;
         }
         let p = &mut self.p;
-        let pk: [f64; N] = core::array::from_fn(|i| (0..N).map(|j| p[i][j] * k[j]).sum());
-        let kpk: f64 = (0..N).map(|i| k[i] * pk[i]).sum();
+        let pk: [f64; N] = core::array::from_fn(|i| k.dot(&p[i]));
+        let kpk: f64 = k.dot(&pk);
         p[0][0] += -2.0 * dt * pk[0] + dt * dt * kpk;
         for j in 1..N {
             p[0][j] -= dt * pk[j];
@@ -81,23 +132,23 @@ impl<const N: usize> Kalman<N> {
 
     /// `(P h^T, h P h^T + r)`.
     #[inline(always)]
-    pub fn innovation(&self, h: [f64; N], r: f64) -> ([f64; N], f64) {
+    pub fn innovation<const M: usize>(&self, h: Sparse<M>, r: f64) -> ([f64; N], f64) {
         let p = &self.p;
-        let ph: [f64; N] = core::array::from_fn(|i| (0..N).map(|j| p[i][j] * h[j]).sum());
-        let s = (0..N).map(|i| h[i] * ph[i]).sum::<f64>() + r;
+        let ph: [f64; N] = core::array::from_fn(|i| h.dot(&p[i]));
+        let s = h.dot(&ph) + r;
         (ph, s)
     }
 
     /// Scalar update with row `h`, innovation `nu` and variance `r`.
     #[inline]
-    pub fn correct(&mut self, h: [f64; N], nu: f64, r: f64) {
+    pub fn correct<const M: usize>(&mut self, h: Sparse<M>, nu: f64, r: f64) {
         let (ph, s) = self.innovation(h, r);
         self.apply(ph, s, nu);
     }
 
     /// [`Self::correct`], skipped when `|nu|` exceeds `gate` innovation sigmas.
     #[inline]
-    pub fn correct_gated(&mut self, h: [f64; N], nu: f64, r: f64, gate: f64) {
+    pub fn correct_gated<const M: usize>(&mut self, h: Sparse<M>, nu: f64, r: f64, gate: f64) {
         let (ph, s) = self.innovation(h, r);
         if nu * nu <= gate * gate * s {
             self.apply(ph, s, nu);
@@ -151,12 +202,12 @@ mod tests {
     fn axis_update_is_bit_identical_to_the_general_one() {
         let mut a = Kalman::new([0.3, 0.03, 0.03]);
         a.predict(Some(0.1), 0.01, [4e-4, 4e-8, 4e-8]);
-        a.correct([1.0, 0.15, 2.0], 0.05, 0.4);
+        a.correct(Sparse::dense([1.0, 0.15, 2.0]), 0.05, 0.4);
         for j in 0..3 {
             let (mut g, mut u) = (a, a);
             let mut h = [0.0; 3];
             h[j] = 1.0;
-            g.correct(h, 0.02, 0.04);
+            g.correct(Sparse::dense(h), 0.02, 0.04);
             u.correct_axis(j, 0.02, 0.04);
             assert_eq!(g, u, "axis {j}");
         }
@@ -170,7 +221,7 @@ mod tests {
         let (h, r, nu) = ([1.0, 0.2, 3.0], 0.01, 0.3);
         let d = [0.25, 0.01, 0.01];
         let s = d[0] * h[0] * h[0] + d[1] * h[1] * h[1] + d[2] * h[2] * h[2] + r;
-        k.correct(h, nu, r);
+        k.correct(Sparse::dense(h), nu, r);
         for i in 0..3 {
             assert!((k.x[i] - d[i] * h[i] * nu / s).abs() < 1e-15);
             for j in 0..3 {
@@ -187,7 +238,7 @@ mod tests {
     #[test]
     fn four_state_predict_is_the_matrix_product() {
         let mut k = Kalman::new([0.3, 0.03, 0.02, 0.1]);
-        k.correct([1.0, 0.1, 2.0, -0.5], 0.05, 0.4);
+        k.correct(Sparse::dense([1.0, 0.1, 2.0, -0.5]), 0.05, 0.4);
         let (p0, dt, q) = (k.p, 0.01, [4e-4, 4e-8, 3e-8, 9e-6]);
         let mut f = [[0.0; 4]; 4];
         for (i, row) in f.iter_mut().enumerate() {
@@ -223,11 +274,11 @@ mod tests {
             let x = n as f64 * 0.37;
             k.predict(Some(0.1 * x.sin()), 0.01, [4e-4, 4e-8, 4e-8, 9e-6]);
             k.correct(
-                [1.0, 0.15 * x.cos(), 2.0, -0.3 * x.sin()],
+                Sparse::dense([1.0, 0.15 * x.cos(), 2.0, -0.3 * x.sin()]),
                 0.01 * x.sin(),
                 0.04,
             );
-            k.correct_gated([1.0, 0.0, 0.7, 0.0], 0.02, 0.01, 5.0);
+            k.correct_gated(Sparse::dense([1.0, 0.0, 0.7, 0.0]), 0.02, 0.01, 5.0);
             if n % 7 == 0 {
                 k.correct_axis(2, 0.001, 0.04);
             }
@@ -251,7 +302,7 @@ mod rate_tests {
     #[test]
     fn general_rate_predict_is_the_matrix_product() {
         let mut k = Kalman::new([0.3, 0.03, 0.02, 0.1, 0.05]);
-        k.correct([1.0, 0.1, 2.0, -0.5, 0.3], 0.05, 0.4);
+        k.correct(Sparse::dense([1.0, 0.1, 2.0, -0.5, 0.3]), 0.05, 0.4);
         let (p0, dt, q) = (k.p, 0.01, [4e-4, 4e-8, 3e-8, 9e-6, 1e-6]);
         let kv = [0.0, 0.995, 0.1, 0.0, 0.4];
         let mut f = [[0.0; 5]; 5];
@@ -274,12 +325,44 @@ mod rate_tests {
             }
         }
         let x0 = k.x[0];
-        k.predict_rate(Some(0.2), kv, dt, q);
+        k.predict_rate(Some(0.2), Sparse::dense(kv), dt, q);
         assert_eq!(k.x[0], x0 + dt * 0.2);
         for i in 0..5 {
             for j in 0..5 {
                 assert!((k.p[i][j] - want[i][j]).abs() < 1e-16, "{i}{j}");
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod sparse_tests {
+    use super::*;
+
+    /// A sparse row gives the dense row's update to the bit (module docs of
+    /// [`Sparse`]), in the predict, the plain and the gated update, on a
+    /// full covariance; an entry past the states carried is dropped.
+    #[test]
+    fn sparse_rows_are_the_dense_ones_to_the_bit() {
+        let mut a = Kalman::new([0.3, 0.03, 0.02, 0.1, 0.05, 0.01]);
+        for n in 0..50 {
+            let x = n as f64 * 0.37;
+            let h = [1.0, 0.0, 2.0 * x.cos(), -0.3 * x.sin(), 0.0, 0.2];
+            let k = [0.0, 0.99, 0.1 * x.sin(), 0.0, 0.0, 0.3 * x.cos()];
+            let mut b = a;
+            a.predict_rate(Some(0.1), Sparse::dense(k), 0.01, [4e-4; 6]);
+            let k9 = [0.0, k[1], k[2], 0.0, 0.0, k[5], 0.0, 0.0, 7.0];
+            b.predict_rate(Some(0.1), Sparse::pick([1, 2, 5, 8], k9), 0.01, [4e-4; 6]);
+            assert_eq!(a, b, "predict {n}");
+            a.correct(Sparse::dense(h), 0.01 * x.sin(), 0.04);
+            b.correct(Sparse::pick([0, 2, 3, 5], h), 0.01 * x.sin(), 0.04);
+            assert_eq!(a, b, "correct {n}");
+            let g = [1.0, 0.0, 0.7, 0.0, 0.0, 0.0];
+            a.correct_gated(Sparse::dense(g), 0.02, 0.01, 5.0);
+            b.correct_gated(Sparse::pick([0, 2], g), 0.02, 0.01, 5.0);
+            assert_eq!(a, b, "gated {n}");
+        }
+        // Not vacuous: the rows have filled the covariance.
+        assert!(a.p[3][5] != 0.0 && a.p[1][3] != 0.0);
     }
 }
