@@ -278,7 +278,14 @@ impl<const N: usize> Blend<N> {
         let x = self.kf.x;
         let sx = share_state(&x);
         // The elevation less its offset state: sin(theta) = (s - b_e)/cos(phi).
-        let (st, ct) = pitch_from_elevation(sg - x[5], x[0]);
+        // Exactly 0 with the pitch term off, where every roll gives (0, 1)
+        // (the ratio 0/cos(phi), sqrt(1)): its cosine and root skipped.
+        let e = sg - x[5];
+        let (st, ct) = if e == 0.0 {
+            (e, 1.0)
+        } else {
+            pitch_from_elevation(e, x[0])
+        };
         // d(phi_dot)/d(b_e) = -(wz - b_z)/cos(phi); 0 when b_e is not learnt,
         // so the filter without it is the five-state one exactly.
         let ke = if qe > 0.0 || self.kf.p[5][5] > 1e-12 {
