@@ -180,12 +180,14 @@ impl<const N: usize> Kalman<N> {
             self.x[i] += ph[i] * inv * nu;
         }
         // `(ph_i ph_j)/s` is the same number for (i, j) and (j, i) (the
-        // product commutes exactly), so the full square keeps P symmetric
-        // and vectorises better than a triangle.
+        // product commutes exactly) and `P` is exactly symmetric on entry,
+        // so the upper triangle mirrored is the full square to the bit.
         let p = &mut self.p;
         for i in 0..N {
-            for j in 0..N {
-                p[i][j] -= ph[i] * ph[j] * inv;
+            for j in i..N {
+                let v = p[i][j] - ph[i] * ph[j] * inv;
+                p[i][j] = v;
+                p[j][i] = v;
             }
         }
         for i in 0..N {
