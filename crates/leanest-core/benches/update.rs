@@ -110,7 +110,20 @@ fn bench(c: &mut Criterion) {
         &mut GyroRoll::new(SplitConfig::default(), GyroLfMode::LeastSquares),
     );
     run("blend", &mut BlendedRoll::new(BlendConfig::default()));
+    run(
+        "blend-roll-share",
+        &mut BlendedRoll::new(blend_roll_share()),
+    );
     group.finish();
+}
+
+/// The blend with the roll gyro's share of the pitch rate learnt (its
+/// ninth state; prior 0.03, as `roll_share`'s test), off by default.
+fn blend_roll_share() -> BlendConfig {
+    BlendConfig {
+        roll_share_std: 0.03,
+        ..BlendConfig::default()
+    }
 }
 
 /// The `ahrs` crate's Madgwick (f64, sample period 0.01 s, its usual beta
@@ -182,6 +195,7 @@ fn by_name(name: &str) -> Option<Box<dyn RollEstimator>> {
             GyroLfMode::LeastSquares,
         )),
         "blend" => Box::new(BlendedRoll::new(BlendConfig::default())),
+        "blend-roll-share" => Box::new(BlendedRoll::new(blend_roll_share())),
         _ => return None,
     })
 }
