@@ -13,7 +13,8 @@
 //! **Correct** with a scalar measurement row `h`: `K = P h^T / s`,
 //! `s = h P h^T + r`, `x += K nu`, `P -= K (P h^T)^T`. The update term
 //! `ph_i ph_j / s` is symmetric in floating point too, so `P` stays exactly
-//! symmetric without a separate pass. A row that
+//! symmetric and only its upper triangle is computed (then mirrored). Rows
+//! are given by their entries that can be nonzero ([`Sparse`]). A row that
 //! is a unit vector `e_j` (the straight-running pseudo-measurements) needs no
 //! product at all: `P h^T` is column `j` and `s = P_jj + r`, bit-identical to
 //! the general product for a finite `P`.
