@@ -12,7 +12,7 @@
 //! `r0`, `rm`, `r1` are the road at the interval's start, middle and end.
 
 use super::model::{
-    rhs_sc, rhs_sens_sc as stage, rotate, Control, JacU, JacX, Road, Sens, State, ALPHA, NU, NX,
+    rhs_sc, rhs_sens_sc as stage, rotate, Control, JacU, JacX, Road, Sens, State, ALPHA, NX,
 };
 use super::params::Params;
 
@@ -94,7 +94,9 @@ pub fn step_jac_sc(
     let (k4, d4) = stage(&z4, &(d0 + d3 * h), u, &iv.end, p, sc4);
     let next = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
     let d = d0 + (d1 + d2 * 2.0 + d3 * 2.0 + d4) * (h / 6.0);
-    let a: JacX = d.fixed_columns::<NX>(0).into_owned();
-    let b: JacU = d.fixed_columns::<NU>(NX).into_owned();
+    // Copied entry by entry: `into_owned` of the column views went through
+    // nalgebra's generic iterators (4 % of a solve).
+    let a = JacX::from_fn(|i, j| d[(i, j)]);
+    let b = JacU::from_fn(|i, j| d[(i, NX + j)]);
     (next, a, b)
 }

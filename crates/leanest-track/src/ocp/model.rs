@@ -268,7 +268,9 @@ pub fn rhs_sens(z: &State, dz: &Sens, u: &Control, road: &Road, p: &Params) -> (
 }
 
 /// [`rhs_sens`] with `(sin alpha, cos alpha)` of `z` already known.
-#[inline]
+/// Always inlined: returned by value, its 7 x 9 sensitivity was copied
+/// out through `memcpy` at every one of the four calls a step makes.
+#[inline(always)]
 pub fn rhs_sens_sc(
     z: &State,
     dz: &Sens,

@@ -154,12 +154,43 @@ impl Chol2 {
     }
 }
 
+/// `g + [A B]^T lambda`: a stage gradient `g` in `z = (x, u)` with the
+/// costate term of `lambda^T F_k` added.
+#[inline]
+fn with_costate(
+    g: &SVector<f64, NZ>,
+    a: &JacX,
+    b: &JacU,
+    lambda: &SVector<f64, NX>,
+) -> SVector<f64, NZ> {
+    let mut g = *g;
+    g.fixed_rows_mut::<NX>(0).add_assign(a.transpose() * lambda);
+    g.fixed_rows_mut::<NU>(NX)
+        .add_assign(b.transpose() * lambda);
+    g
+}
+
+/// One stage's linearisation about `(x, u)`: the cost's Gauss-Newton
+/// model ([`stage_sc`]) and the dynamics' Jacobians `A = dx+/dx`, `B =
+/// dx+/du` ([`step_jac_sc`]).
+#[inline]
+fn linearise(
+    x: &State,
+    u: &Control,
+    iv: &Interval,
+    v_ref: f64,
+    p: &Params,
+) -> (Quadratic, JacX, JacU) {
+    let sc = x[ALPHA].sin_cos();
+    let (_, a, b) = step_jac_sc(x, u, iv, p, sc);
+    let q = stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc);
+    (q, a, b)
+}
+
 /// The exact gradient `G(z) = g_k(z) + [A_k B_k]^T(z) lambda` of `l_k +
-/// lambda^T F_k` at `z = (x, u)`, with the stage's cost model and Jacobians.
-///
-/// With `pieces` the penalties stay on the pieces of the base point
-/// ([`stage_pieces_sc`]), so that a difference of two gradients is the
-/// Hessian of one smooth piece.
+/// lambda^T F_k` at `z = (x, u)`, with the penalties on the pieces
+/// `pieces` of the base point ([`stage_pieces_sc`]), so that a difference
+/// of two gradients is the Hessian of one smooth piece.
 fn lagrangian_gradient(
     x: &State,
     u: &Control,
@@ -167,19 +198,29 @@ fn lagrangian_gradient(
     v_ref: f64,
     lambda: &SVector<f64, NX>,
     p: &Params,
-    pieces: Option<u8>,
-) -> (SVector<f64, NZ>, Quadratic, JacX, JacU) {
+    pieces: u8,
+) -> SVector<f64, NZ> {
     let sc = x[ALPHA].sin_cos();
     let (_, a, b) = step_jac_sc(x, u, iv, p, sc);
-    let q = match pieces {
-        Some(m) => stage_pieces_sc(x, u, &iv.start, v_ref, iv.h, p, sc, m),
-        None => stage_sc(x, u, &iv.start, v_ref, iv.h, p, true, sc),
-    };
-    let mut g = q.g;
-    g.fixed_rows_mut::<NX>(0).add_assign(a.transpose() * lambda);
-    g.fixed_rows_mut::<NU>(NX)
-        .add_assign(b.transpose() * lambda);
-    (g, q, a, b)
+    let q = stage_pieces_sc(x, u, &iv.start, v_ref, iv.h, p, sc, pieces);
+    with_costate(&q.g, &a, &b, lambda)
+}
+
+/// `m + h[r0.., c0..]`, the block of `h` at `(r0, c0)` of `m`'s shape
+/// added to `m` entry by entry.
+#[inline(always)]
+fn plus_block<const R: usize, const C: usize, const HR: usize, const HC: usize>(
+    mut m: SMatrix<f64, R, C>,
+    h: &SMatrix<f64, HR, HC>,
+    r0: usize,
+    c0: usize,
+) -> SMatrix<f64, R, C> {
+    for j in 0..C {
+        for i in 0..R {
+            m[(i, j)] += h[(r0 + i, c0 + j)];
+        }
+    }
+    m
 }
 
 /// Backward sweep about `(xs, us)` on `track`, whose intervals are `ivs`,
@@ -204,8 +245,11 @@ pub fn sweep(
         let iv = &ivs[k];
         // The reference speed of the exact cost the rollouts evaluate.
         let v_ref = speed_ref(track, k, p);
-        let (g0, mut q, a, b) = lagrangian_gradient(&xs[k], &us[k], iv, v_ref, &pv, p, None);
+        let (mut q, a, b) = linearise(&xs[k], &us[k], iv, v_ref, p);
         if hessian == Hessian::Exact {
+            // The base gradient G(z) of the difference (Gauss-Newton
+            // sweeps use `q.g` alone, without the costate term).
+            let g0 = with_costate(&q.g, &a, &b, &pv);
             let mut hz = SMatrix::<f64, NZ, NZ>::zeros();
             for i in 0..NZ {
                 let (mut xe, mut ue) = (xs[k], us[k]);
@@ -214,27 +258,25 @@ pub fn sweep(
                 *zi += f64::EPSILON.sqrt() * (1.0 + z0.abs());
                 // The step as represented, (z + e) - z.
                 let de = *zi - z0;
-                let (ge, ..) = lagrangian_gradient(&xe, &ue, iv, v_ref, &pv, p, Some(q.active));
+                let ge = lagrangian_gradient(&xe, &ue, iv, v_ref, &pv, p, q.active);
                 hz.set_column(i, &((ge - g0) / de));
             }
             q.h = (hz + hz.transpose()) * 0.5;
         }
-        let hxx = q.h.fixed_view::<NX, NX>(0, 0);
-        let hux = q.h.fixed_view::<NU, NX>(NX, 0);
-        let huu = q.h.fixed_view::<NU, NU>(NX, NX);
-        let gx = q.g.fixed_rows::<NX>(0);
-        let gu = q.g.fixed_rows::<NU>(NX);
         let pa = pm * a;
         let pb = pm * b;
-        let qxx = hxx + a.transpose() * pa;
-        let qux = hux + b.transpose() * pa;
-        let quu0 = huu + b.transpose() * pb;
+        // Q = H-block + product, added in place: a sum of nalgebra's
+        // strided views went through its generic iterators (11 % of a
+        // solve), and addition is exact in either order.
+        let qxx = plus_block(a.transpose() * pa, &q.h, 0, 0);
+        let qux = plus_block(b.transpose() * pa, &q.h, NX, 0);
+        let quu0 = plus_block(b.transpose() * pb, &q.h, NX, NX);
         let mut quu = quu0;
         for i in 0..NU {
             quu[(i, i)] += mu;
         }
-        let qx = gx + a.transpose() * pv;
-        let qu = gu + b.transpose() * pv;
+        let qx = plus_block(a.transpose() * pv, &q.g, 0, 0);
+        let qu = plus_block(b.transpose() * pv, &q.g, NX, 0);
         gradient = gradient.max(qu.amax());
         let chol = Chol2::new(&quu).ok_or(Indefinite {
             stage: k,
@@ -253,7 +295,7 @@ pub fn sweep(
         pn = (pn + pn.transpose()) * 0.5;
         pv = qx + fb.transpose() * (quu_ff + qu) + qux.transpose() * ff;
         pm = pn;
-        if !pm.iter().all(|v| v.is_finite()) {
+        if !pm.as_slice().iter().all(|v| v.is_finite()) {
             return Err(Indefinite {
                 stage: k,
                 quu: quu0,

@@ -163,8 +163,30 @@ pub(super) fn rollout(
     bound: f64,
     p: &Params,
 ) -> Option<(Vec<State>, Vec<Control>, f64)> {
+    let mut nx = Vec::with_capacity(xs.len());
+    let mut nu = Vec::with_capacity(us.len());
+    let j = rollout_into(track, ivs, xs, us, gains, alpha, bound, p, &mut nx, &mut nu)?;
+    Some((nx, nu, j))
+}
+
+/// [`rollout`] into the caller's `nx`, `nu` (cleared first; the line
+/// search keeps one pair for its trials, so no trial allocates), returning
+/// the cost; on `None` their contents are a partial trial.
+#[allow(clippy::too_many_arguments)]
+fn rollout_into(
+    track: &Track,
+    ivs: &[Interval],
+    xs: &[State],
+    us: &[Control],
+    gains: &[Gain],
+    alpha: f64,
+    bound: f64,
+    p: &Params,
+    nx: &mut Vec<State>,
+    nu: &mut Vec<Control>,
+) -> Option<f64> {
     super::work::timed(
-        || rollout_nodes(track, ivs, xs, us, gains, alpha, bound, p),
+        || rollout_nodes(track, ivs, xs, us, gains, alpha, bound, p, nx, nu),
         |w, dt| {
             w.rollouts += 1;
             w.rollout_time += dt;
@@ -172,7 +194,7 @@ pub(super) fn rollout(
     )
 }
 
-/// [`rollout`]'s work, counting the nodes it reached.
+/// [`rollout_into`]'s work, counting the nodes it reached.
 #[allow(clippy::too_many_arguments)]
 fn rollout_nodes(
     track: &Track,
@@ -183,10 +205,12 @@ fn rollout_nodes(
     alpha: f64,
     bound: f64,
     p: &Params,
-) -> Option<(Vec<State>, Vec<Control>, f64)> {
+    nx: &mut Vec<State>,
+    nu: &mut Vec<Control>,
+) -> Option<f64> {
     let nk = us.len();
-    let mut nx = Vec::with_capacity(nk + 1);
-    let mut nu = Vec::with_capacity(nk);
+    nx.clear();
+    nu.clear();
     let mut x = xs[0];
     let mut sc = x[ALPHA].sin_cos();
     let mut j = 0.0;
@@ -207,7 +231,7 @@ fn rollout_nodes(
     }
     super::work::add(|w| w.rollout_nodes += nk);
     j += terminal(&x, p).0;
-    j.is_finite().then_some((nx, nu, j))
+    j.is_finite().then_some(j)
 }
 
 /// A trajectory and how its solve ended.
@@ -339,6 +363,8 @@ fn solve_stage_counted(
     };
     let mut hessian = Hessian::GaussNewton;
     let (mut gn_steps, mut newton_steps) = (0, 0);
+    // The line search's trial trajectory, allocated once per solve.
+    let mut trial = (Vec::with_capacity(nk + 1), Vec::with_capacity(nk));
     for it in 1.. {
         let sw = match counted_sweep(track, &ivs, &xs, &us, p, mu, hessian, &mut gains) {
             Ok(s) => s,
@@ -421,9 +447,14 @@ fn solve_stage_counted(
         while alpha > 1e-4 {
             let expect = -(sw.d1 * alpha + 0.5 * sw.d2 * alpha * alpha);
             let bound = j - 0.1 * expect;
-            if let Some((nx, nu, nj)) = rollout(track, &ivs, &xs, &us, &gains, alpha, bound, p) {
+            let (tx, tu) = &mut trial;
+            if let Some(nj) = rollout_into(track, &ivs, &xs, &us, &gains, alpha, bound, p, tx, tu) {
                 if j - nj >= 0.1 * expect {
-                    (xs, us, j) = (nx, nu, nj);
+                    // The trial becomes the iterate; the old iterate's
+                    // storage holds the next trials.
+                    std::mem::swap(&mut xs, tx);
+                    std::mem::swap(&mut us, tu);
+                    j = nj;
                     accepted = true;
                     break;
                 }
