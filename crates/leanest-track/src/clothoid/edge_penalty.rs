@@ -34,10 +34,41 @@
 //! lowers `ρ`'s cost at every round for a fixed data term); [`ROUNDS`]
 //! bounds them, and `s` is read once, from the quadratic fit.
 
+use super::problem::{gauss_newton, Problem, WARM_DAMPING};
+use super::ClothoidError;
+
 /// Rounds of reweighting after the quadratic fit. Not tuned: a few
 /// rounds, each warm-started from the last (the fit's cost grows with
 /// them).
-pub(super) const ROUNDS: usize = 3;
+const ROUNDS: usize = 3;
+// `huber_rounds` reports the last round's convergence: there is one.
+const _: () = assert!(ROUNDS > 0);
+
+/// The Huber rounds (module docs) after `prob`'s quadratic fit at `v`
+/// (fixes at stations `s` on a curve `total` m long): the rates' scale
+/// ([`rate_scale`]) read once from that fit, then [`ROUNDS`] refits, each
+/// warm-started from the last with the penalty scales [`reweight`] gives
+/// its curvature steps (`v` and `s` updated in place). Returns the rounds' Levenberg–Marquardt
+/// iterations and whether the last round's stopping test passed;
+/// `prob.pen_scale` is left at the last round's scales.
+pub(super) fn huber_rounds(
+    prob: &mut Problem<'_>,
+    v: &mut Vec<f64>,
+    s: &mut [f64],
+    total: f64,
+) -> Result<(usize, bool), ClothoidError> {
+    let (h, delta) = (prob.h, prob.cfg.edge_threshold);
+    let base = prob.pen_scale.clone();
+    let scale = rate_scale(&prob.curvature_steps(v), &base, h).unwrap_or(0.0);
+    let (mut iterations, mut converged) = (0, false);
+    for _ in 0..ROUNDS {
+        prob.pen_scale = reweight(&prob.curvature_steps(v), &base, h, scale, delta);
+        let (it, conv) = gauss_newton(prob, v, s, total, WARM_DAMPING)?;
+        iterations += it;
+        converged = conv;
+    }
+    Ok((iterations, converged))
+}
 
 /// The rates' scale `s = 1.4826 median |u_j|` of the steps `dk` with the
 /// penalty scales `base` over knots `h` apart (module docs); `None` when

@@ -51,7 +51,7 @@
 //! signal to it, so it follows them down to interpolation.
 
 use super::banded::Banded;
-use super::smooth::{Problem, Row, BAND, ROWS_PER_SEGMENT};
+use super::problem::{Problem, Row, BAND, ROWS_PER_SEGMENT};
 
 /// Least `λ` the search may take, times the prior's.
 pub const LOWEST: f64 = 1.0 / 256.0;

@@ -14,6 +14,7 @@ pub mod g1;
 pub mod gcv;
 mod interpolate;
 pub mod noise;
+mod problem;
 mod smooth;
 mod speed_penalty;
 mod spline;
