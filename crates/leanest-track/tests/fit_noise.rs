@@ -293,3 +293,70 @@ fn cross_validation_is_for_positions_only() {
     let dense: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
     assert_eq!(gated(&dense, false), (false, false));
 }
+
+/// The cross-validated fit is a minimum at the `lambda` it reports: each
+/// refit of the search, warm-started from the last fit, moves the curve to
+/// the new `lambda`'s minimum. (The Huber rounds of `clothoid::edge_penalty`
+/// needed a small first Levenberg–Marquardt damping for that: with the
+/// cold start's, the stiff continuity rows held the curvatures still and
+/// the first step passed the stopping test. The search refits with the
+/// cold damping; this checks it is not caught the same way.)
+///
+/// 1 Hz fixes 10 m apart with 3 m of white noise, where the search takes
+/// `lambda` far from the prior (above); one `lambda` for the whole ride
+/// (`speed_exponent` 0), so the cost `Σ d_i² / σ² + λ Σ_j κ'_j² h` can be
+/// read from the fit (the continuity rows' share is of order `σ² / W²`
+/// per gap, nil). At the reported `lambda`, the search's fit must cost no
+/// more than the cold direct fit at that `lambda` (to 1e-3 of it: the
+/// stopping test stops a fit within 1e-5 a step of its cost, and the
+/// curve creeps along itself for many steps), while the prior's fit, the
+/// search's start, costs more than that by a tenth (measured 332.8
+/// against 296.4; the search's 295.5).
+#[test]
+fn the_cross_validated_fit_is_a_minimum_at_its_lambda() {
+    let road = road();
+    let n = 300;
+    let (ex, ey) = (normals(n, 11), normals(n, 12));
+    let sigma = 3.0;
+    let pts: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let (p, _) = at(&road, 10.0 * i as f64);
+            [p[0] + sigma * ex[i], p[1] + sigma * ey[i]]
+        })
+        .collect();
+    let base = SmoothConfig {
+        sigma,
+        sigma_from_fixes: false,
+        shorten_by_noise: true,
+        speed_exponent: 0.0,
+        ..SmoothConfig::default()
+    };
+    let fit = |c: SmoothConfig| ClothoidSpline::fit(&pts, FitMethod::Smooth(c)).expect("fit");
+    let gcv = fit(SmoothConfig {
+        lambda_from_fixes: true,
+        ..base
+    });
+    assert_eq!(gcv.lambda_source(), LambdaSource::CrossValidation);
+    let lambda = gcv.lambda();
+    // A search that went somewhere: more than an octave from the prior.
+    assert!((lambda / base.lambda).log2().abs() > 1.0, "{lambda}");
+    let direct = fit(SmoothConfig { lambda, ..base });
+    let prior = fit(base);
+    assert!((gcv.length() - direct.length()).abs() < 1e-9 * direct.length());
+    let cost = |a: &ClothoidSpline| {
+        let data: f64 = a.fix_offsets().iter().map(|o| (o / sigma).powi(2)).sum();
+        let pen: f64 = a
+            .segments()
+            .iter()
+            .map(|c| c.dkappa.powi(2) * c.length)
+            .sum();
+        data + lambda * pen
+    };
+    let (c_gcv, c_direct, c_prior) = (cost(&gcv), cost(&direct), cost(&prior));
+    eprintln!(
+        "lambda x{:.1}: cost search {c_gcv:.3}, direct {c_direct:.3}, prior {c_prior:.3}",
+        lambda / base.lambda
+    );
+    assert!(c_gcv <= c_direct * (1.0 + 1e-3), "{c_gcv} vs {c_direct}");
+    assert!(c_prior > 1.1 * c_direct, "{c_prior} vs {c_direct}");
+}
