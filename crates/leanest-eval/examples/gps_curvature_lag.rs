@@ -21,9 +21,11 @@
 //! (the fit's curvature-rate penalty, m^3; the default's first).
 
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ, SPLINE_CUTOFF_HZ};
+use leanest_eval::bench::split::gps::{
+    fixes_of, one_hz, tune_draws, vehicle_preset, RATE_HZ, SPLINE_CUTOFF_HZ,
+};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, GnssGrade, Split, FAMILIES};
+use leanest_sim::population::{Draw, GnssGrade, FAMILIES};
 use leanest_track::baseline::spline_lean;
 use leanest_track::clothoid::{FitMethod, SmoothConfig};
 use leanest_track::plane::local_track;
@@ -135,18 +137,14 @@ fn main() -> Res<()> {
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
-    let mut jobs = Vec::new();
-    for f in FAMILIES.iter().filter(|f| f.name.starts_with("bicycle-")) {
-        let fam = family(f.name).ok_or("no family")?;
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            let g = &d.config.sensors.gnss;
-            let one_hz = matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz);
-            if one_hz && !g.doppler {
-                jobs.push(d);
-            }
-        }
-    }
+    let bicycles: Vec<&str> = FAMILIES
+        .iter()
+        .map(|f| f.name)
+        .filter(|n| n.starts_with("bicycle-"))
+        .collect();
+    let jobs = tune_draws(&bicycles, draws, |d| {
+        one_hz(d) && !d.config.sensors.gnss.doppler
+    })?;
     let rows: Vec<(usize, Res<Vec<f64>>)> = std::thread::scope(|sc| {
         let hs: Vec<_> = (0..2)
             .map(|w| {

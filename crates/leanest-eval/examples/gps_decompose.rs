@@ -52,8 +52,9 @@ use gps_common::{
     Ridden,
 };
 use leanest_core::series::interp_clamped;
+use leanest_eval::bench::split::gps::{one_hz, tune_draws};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, GnssGrade, Split};
+use leanest_sim::population::Draw;
 use leanest_track::clothoid::{FitMethod, SmoothConfig};
 use leanest_track::ocp::pipeline::Estimate;
 use leanest_track::ocp::window::solve_windowed;
@@ -297,16 +298,7 @@ fn main() -> Res<()> {
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
-    let mut jobs = Vec::new();
-    for f in &fams {
-        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            if matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz) {
-                jobs.push(d);
-            }
-        }
-    }
+    let jobs = tune_draws(&fams, draws, one_hz)?;
     if alpha_only {
         // The smoothing the fixes show against the drawn one, per draw.
         for d in &jobs {

@@ -17,9 +17,9 @@
 //! is read here only to score and classify.
 
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
+use leanest_eval::bench::split::gps::{fixes_of, one_hz, tune_draws, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, GnssGrade, Split};
+use leanest_sim::population::Draw;
 use leanest_track::ocp::pipeline::SOURCE_STANDING;
 use leanest_track::vehicle::preset;
 
@@ -282,16 +282,11 @@ fn main() -> Res<()> {
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
-    let mut jobs = Vec::new();
-    for f in ["bicycle-descent", "bicycle-criterium", "bicycle-mountain"] {
-        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            if matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz) {
-                jobs.push(d);
-            }
-        }
-    }
+    let jobs = tune_draws(
+        &["bicycle-descent", "bicycle-criterium", "bicycle-mountain"],
+        draws,
+        one_hz,
+    )?;
     let threads = std::env::var("GPSEXIT_THREADS")
         .ok()
         .and_then(|x| x.parse().ok())

@@ -79,11 +79,12 @@
 #[allow(dead_code)]
 mod gps_common;
 
+use gps_common::floor::{bare, col, fix_stamps, lead_scan, lowpass_rmse, reride, SCAN_LEADS};
 use gps_common::{class, group_names, groups, mesh_for, monotone, par_map, rmse_deg, stat, Res};
 use leanest_core::series::interp_clamped;
 use leanest_core::G;
-use leanest_eval::bench::split::gps::{vehicle_preset, RATE_HZ};
-use leanest_sim::population::{family, Draw, GnssGrade, Split};
+use leanest_eval::bench::split::gps::{one_hz, tune_draws, vehicle_preset, RATE_HZ};
+use leanest_sim::population::Draw;
 use leanest_sim::ride::SimulatedRide;
 use leanest_track::ocp::window::solve_windowed;
 use leanest_track::ocp::{rider_lean, Params, Track};
@@ -106,93 +107,11 @@ const ANATOMY_COLS: [&str; 9] = [
 ];
 /// Estimator-free floors.
 const FLOOR_COLS: [&str; 5] = ["lp.5", "lp.25", "bal", "bal.5", "bal.5a"];
-/// Half length of the low-pass's window, s: several periods of the
-/// lowest cut-off, so its ripple is far below the lean's.
-const LP_HALF: f64 = 6.0;
 
 /// One draw's columns: steady's, the OCP's, then the floors.
 struct Row {
     draw: Draw,
     cols: Vec<f64>,
-}
-
-fn col<'a>(r: &'a SimulatedRide, n: &str) -> Res<&'a [f64]> {
-    Ok(r.column(n).ok_or_else(|| format!("no column {n}"))?)
-}
-
-/// The draw re-ridden with `edit`; an error if its path or speed moved (the
-/// edited terms must not reach the speed plan, or the methods' input would
-/// change with the truth).
-fn reride(d: &Draw, base: &SimulatedRide, edit: impl Fn(&mut Draw)) -> Res<SimulatedRide> {
-    let mut d2 = d.clone();
-    edit(&mut d2);
-    let r = d2.simulate(RATE_HZ, &mut |_| ())?;
-    for n in ["distance_ref", "speed_ref", "curvature_ref"] {
-        let (a, b) = (col(base, n)?, col(&r, n)?);
-        let off = a.len() != b.len() || a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-9);
-        if off {
-            return Err(format!("{} {}: re-ride moved {n}", d.family, d.seed).into());
-        }
-    }
-    Ok(r)
-}
-
-/// `x` (sampled at `t`, evenly) through an ideal low-pass at `fc` Hz, at
-/// each of `ts`: `sum x_j h(ts - t_j) / sum h`, `h(tau) = sinc(2 fc tau)`
-/// times a Blackman window over `+-LP_HALF` (the normalisation keeps a
-/// constant exact). `None` at a stamp with no sample inside the window
-/// (shifted more than `LP_HALF` past the log), where the ratio is 0/0.
-fn lowpass_at(t: &[f64], x: &[f64], ts: &[f64], fc: f64) -> Vec<Option<f64>> {
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    let half = (LP_HALF / dt).ceil() as isize;
-    let n = t.len() as isize;
-    ts.iter()
-        .map(|&tc| {
-            let c = ((tc - t[0]) / dt).round() as isize;
-            let (mut acc, mut wsum) = (0.0, 0.0);
-            for j in (c - half).max(0)..=(c + half).min(n - 1) {
-                let tau = tc - t[j as usize];
-                if tau.abs() > LP_HALF {
-                    continue;
-                }
-                let arg = std::f64::consts::PI * 2.0 * fc * tau;
-                let sinc = if arg.abs() < 1e-12 {
-                    1.0
-                } else {
-                    arg.sin() / arg
-                };
-                let u = std::f64::consts::PI * tau / LP_HALF;
-                let blackman = 0.42 + 0.5 * u.cos() + 0.08 * (2.0 * u).cos();
-                acc += sinc * blackman * x[j as usize];
-                wsum += sinc * blackman;
-            }
-            (wsum > 1e-9).then(|| acc / wsum)
-        })
-        .collect()
-}
-
-/// RMSE (deg) of [`lowpass_at`] against `truth` over the stamps the
-/// filter covers; the stamps it does not are skipped and added to
-/// `skipped` (NaN if all are).
-fn lowpass_rmse(
-    t: &[f64],
-    x: &[f64],
-    ts: &[f64],
-    fc: f64,
-    truth: &[f64],
-    skipped: &mut usize,
-) -> f64 {
-    let lp = lowpass_at(t, x, ts, fc);
-    let (e, r): (Vec<f64>, Vec<f64>) = lp
-        .iter()
-        .zip(truth)
-        .filter_map(|(a, &b)| Some(((*a)?, b)))
-        .unzip();
-    *skipped += lp.len().min(truth.len()) - e.len();
-    if e.is_empty() {
-        return f64::NAN;
-    }
-    rmse_deg(&e, &r)
 }
 
 /// A method's lean along distance, `phi_m(s)`, rad.
@@ -314,14 +233,7 @@ fn score(d: &Draw) -> Res<Row> {
     let p = preset(vehicle_preset(d.machine.class)).ok_or("no preset")?;
     let base = d.simulate(RATE_HZ, &mut |_| ())?;
     let t = col(&base, "t")?;
-    let lat = col(&base, "lat")?;
-    let ts: Vec<f64> = (0..t.len())
-        .filter(|&i| lat[i].is_finite())
-        .map(|i| t[i])
-        .collect();
-    if ts.len() < 10 {
-        return Err(format!("{} {}: {} fixes", d.family, d.seed, ts.len()).into());
-    }
+    let ts = fix_stamps(d, &base)?;
     let latency = d.config.sensors.gnss.latency;
     let at = |c: &[f64], dt: f64| gps_common::at(t, c, &ts, dt);
     let truth_of = |r: &SimulatedRide, n: &str| -> Res<Vec<f64>> { Ok(at(col(r, n)?, 0.0)) };
@@ -330,12 +242,7 @@ fn score(d: &Draw) -> Res<Row> {
     let rider = &d.config.rider;
     let no_sway = reride(d, &base, |x| x.config.rider.roll_oscillation_deg = 0.0)?;
     let no_smooth = reride(d, &base, |x| x.config.rider.lean_smoothing = 0.0)?;
-    let bare = reride(d, &base, |x| {
-        let r = &mut x.config.rider;
-        r.roll_oscillation_deg = 0.0;
-        r.lean_smoothing = 0.0;
-        r.body_lean_deg = 0.0;
-    })?;
+    let bare = bare(d, &base)?;
     let truth = truth_of(&base, "roll_ref")?;
     let truth_cog = truth_of(&base, "roll_cog_ref")?;
     let truth_sway = truth_of(&no_sway, "roll_ref")?;
@@ -437,50 +344,6 @@ fn score(d: &Draw) -> Res<Row> {
     })
 }
 
-/// Fixed leads `--lead-scan` tries, s.
-const SCAN_LEADS: [f64; 9] = [0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0, 1.2];
-
-/// `bal.5` read at each fixed lead of [`SCAN_LEADS`] (the floor with one
-/// population-wide lead): the bare truth shifted as `bal.5a`'s.
-fn lead_scan(d: &Draw) -> Res<Row> {
-    let base = d.simulate(RATE_HZ, &mut |_| ())?;
-    let bare = reride(d, &base, |x| {
-        let r = &mut x.config.rider;
-        r.roll_oscillation_deg = 0.0;
-        r.lean_smoothing = 0.0;
-        r.body_lean_deg = 0.0;
-    })?;
-    let (t, lat) = (col(&base, "t")?, col(&base, "lat")?);
-    let ts: Vec<f64> = (0..t.len())
-        .filter(|&i| lat[i].is_finite())
-        .map(|i| t[i])
-        .collect();
-    if ts.len() < 10 {
-        return Err(format!("{} {}: {} fixes", d.family, d.seed, ts.len()).into());
-    }
-    let truth = gps_common::at(t, col(&base, "roll_ref")?, &ts, 0.0);
-    let bare_roll = col(&bare, "roll_ref")?;
-    let own = d.config.rider.lean_lead + d.config.sensors.gnss.latency;
-    let mut skipped = 0;
-    let cols = SCAN_LEADS
-        .iter()
-        .map(|l| {
-            let ts_l: Vec<f64> = ts.iter().map(|x| x + l - own).collect();
-            lowpass_rmse(t, bare_roll, &ts_l, 0.5, &truth, &mut skipped)
-        })
-        .collect();
-    if skipped > 0 {
-        eprintln!(
-            "note: {} {}: {skipped} low-pass stamps past the log skipped",
-            d.family, d.seed
-        );
-    }
-    Ok(Row {
-        draw: d.clone(),
-        cols,
-    })
-}
-
 fn main() -> Res<()> {
     let mut draws = 20;
     let mut per_draw = false;
@@ -497,18 +360,15 @@ fn main() -> Res<()> {
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
-    let mut jobs = Vec::new();
-    for f in &fams {
-        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            if matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz) {
-                jobs.push(d);
-            }
-        }
-    }
+    let jobs = tune_draws(&fams, draws, one_hz)?;
     let mut rows = Vec::new();
-    let job = if scan { lead_scan } else { score };
+    let scan_row = |d: &Draw| -> Res<Row> {
+        Ok(Row {
+            draw: d.clone(),
+            cols: lead_scan(d)?,
+        })
+    };
+    let job: &(dyn Fn(&Draw) -> Res<Row> + Sync) = if scan { &scan_row } else { &score };
     for (d, r) in jobs.iter().zip(par_map(&jobs, job)) {
         match r {
             Ok(r) => rows.push(r),

@@ -10,14 +10,18 @@
 //!
 //! Experiments (diagnostic only) override the preset from the environment:
 //! `GPSPEAK_WSPEED`, `GPSPEAK_WLAT`, `GPSPEAK_WPOWER` (cost weights),
-//! `GPSPEAK_DEPARTURE` (m/s), `GPSPEAK_LEAD` (the lean lead, s).
+//! `GPSPEAK_DEPARTURE` (m/s), `GPSPEAK_LEAD` (the lean lead, s);
+//! `GPSPEAK_GCV=1` asks the position fit for its cross-validated `lambda`
+//! (`SmoothConfig::lambda_from_fixes`; the pipeline still turns it off
+//! for rides with Doppler course and for fixes closer than 0.9 s).
 //!
 //! Only tune seeds are ridden; the truth is read here only to score.
 
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
+use leanest_eval::bench::split::gps::{fixes_of, one_hz, tune_draws, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, GnssGrade, Split};
+use leanest_sim::population::Draw;
+use leanest_track::clothoid::FitMethod;
 use leanest_track::vehicle::preset;
 
 type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
@@ -54,9 +58,14 @@ fn run(d: &Draw, context: usize) -> Res<Peak> {
     if let Some(x) = env("GPSPEAK_LEAD") {
         params.lean_lead = x;
     }
+    let mut fit = FitMethod::default();
+    if let FitMethod::Smooth(c) = &mut fit {
+        c.lambda_from_fixes = std::env::var("GPSPEAK_GCV").is_ok_and(|v| v == "1");
+    }
     let opts = |method| GpsOptions {
         method,
         params,
+        fit,
         ..GpsOptions::default()
     };
     let o = estimate(&fixes, &opts(GpsMethod::Ocp))?;
@@ -168,16 +177,7 @@ fn main() -> Res<()> {
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
-    let mut jobs = Vec::new();
-    for f in &fams {
-        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            if matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz) {
-                jobs.push(d);
-            }
-        }
-    }
+    let jobs = tune_draws(&fams, draws, one_hz)?;
     let mut rows: Vec<Peak> = std::thread::scope(|sc| {
         let hs: Vec<_> = jobs
             .iter()

@@ -39,8 +39,9 @@ use gps_common::{
     best_shift, class, group_names, groups, par_map, rmse_deg as rmse, stat, Res, Ridden,
 };
 use leanest_core::series::interp_clamped;
+use leanest_eval::bench::split::gps::tune_draws;
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, Draw, Split};
+use leanest_sim::population::{family, Draw};
 use leanest_track::baseline::spline_lean;
 use leanest_track::clothoid::{fix_noise, FitMethod, SmoothConfig};
 use leanest_track::plane::local_track;
@@ -250,20 +251,13 @@ fn score(d: &Draw, args: &Args) -> Res<Vec<f64>> {
 
 fn main() -> Res<()> {
     let args = parse()?;
-    let seeds = Split::Tune.seeds(args.draws);
-    let mut jobs = Vec::new();
     if let Some((f, s)) = &args.dump {
         let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
         let d = fam.draw(*s);
         println!("{:?}", score(&d, &args)?);
         return Ok(());
     }
-    for f in &args.families {
-        let fam = family(f).ok_or_else(|| format!("no family {f}"))?;
-        for &s in &seeds {
-            jobs.push(fam.draw(s));
-        }
-    }
+    let jobs = tune_draws(&args.families, args.draws, |_| true)?;
     let results = par_map(&jobs, |d| score(d, &args));
     let mut rows: Vec<(String, &Draw, Vec<f64>)> = Vec::new();
     for (d, r) in jobs.iter().zip(results) {

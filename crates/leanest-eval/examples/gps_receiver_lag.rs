@@ -13,9 +13,9 @@
 //!
 //! `ONLY_BC` keeps the bike computers only. Lines print as draws finish.
 use leanest_core::series::interp_clamped;
-use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
+use leanest_eval::bench::split::gps::{fixes_of, tune_draws, vehicle_preset, RATE_HZ};
 use leanest_pipeline::gps::{estimate, GpsMethod, GpsOptions};
-use leanest_sim::population::{family, GnssGrade, Split, FAMILIES};
+use leanest_sim::population::{GnssGrade, FAMILIES};
 use leanest_track::plane::local_track;
 use leanest_track::vehicle::preset;
 
@@ -44,19 +44,16 @@ fn main() -> Res<()> {
         .skip(2)
         .map(|s| s.parse().unwrap())
         .collect();
-    let mut jobs = Vec::new();
-    for f in FAMILIES.iter().filter(|f| f.name.starts_with("bicycle-")) {
-        let fam = family(f.name).unwrap();
-        for s in Split::Tune.seeds(draws) {
-            let d = fam.draw(s);
-            let only_bc = std::env::var("ONLY_BC").is_ok();
-            if matches!(d.gnss, GnssGrade::BikeComputer1Hz)
-                || (!only_bc && matches!(d.gnss, GnssGrade::Phone1Hz))
-            {
-                jobs.push(d);
-            }
-        }
-    }
+    let bicycles: Vec<&str> = FAMILIES
+        .iter()
+        .map(|f| f.name)
+        .filter(|n| n.starts_with("bicycle-"))
+        .collect();
+    let only_bc = std::env::var("ONLY_BC").is_ok();
+    let jobs = tune_draws(&bicycles, draws, |d| {
+        matches!(d.gnss, GnssGrade::BikeComputer1Hz)
+            || (!only_bc && matches!(d.gnss, GnssGrade::Phone1Hz))
+    })?;
     let out: Vec<String> = std::thread::scope(|sc| {
         let hs: Vec<_> = (0..2)
             .map(|w| {

@@ -29,7 +29,7 @@ use leanest_core::series::interp_clamped;
 use std::time::Instant;
 
 use leanest_pipeline::gps::{estimate, GpsOptions};
-use leanest_sim::population::{family, Draw, MachineClass, FAMILIES};
+use leanest_sim::population::{family, Draw, GnssGrade, MachineClass, Split, FAMILIES};
 use leanest_sim::ride::SimulatedRide;
 use leanest_track::baseline::spline_lean;
 use leanest_track::ocp::pipeline::GpsMethod;
@@ -111,6 +111,35 @@ pub fn describe(d: &Draw) -> String {
         r.lean_smoothing,
         r.body_lean_deg
     )
+}
+
+/// The tune draws the GPS diagnostics (`examples/gps_*.rs`) ride: for
+/// each family of `names` in turn, the draws of the first `n` tune seeds
+/// that `keep` takes, in seed order. An unknown family is an error naming it.
+pub fn tune_draws(
+    names: &[impl AsRef<str>],
+    n: usize,
+    keep: impl Fn(&Draw) -> bool,
+) -> Result<Vec<Draw>, String> {
+    let mut out = Vec::new();
+    for name in names {
+        let name = name.as_ref();
+        let fam = family(name).ok_or_else(|| format!("no family {name}"))?;
+        out.extend(
+            Split::Tune
+                .seeds(n)
+                .into_iter()
+                .map(|s| fam.draw(s))
+                .filter(&keep),
+        );
+    }
+    Ok(out)
+}
+
+/// Whether the draw's receiver logs at 1 Hz (the bike computers and the
+/// phones).
+pub fn one_hz(d: &Draw) -> bool {
+    matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz)
 }
 
 /// The simulated log's fixes as the CSV reader takes them (`gnss_speed`
