@@ -170,10 +170,9 @@ mod tests {
         assert_eq!((zero.h_a, zero.h_c), (0.0, 0.0));
     }
 
-    use super::super::synth::{sample, V};
-    use super::super::{BlendConfig, BlendedRoll, RollEstimator};
+    use super::super::synth::{self, balanced, rmse_second_half, sample, Motion};
+    use super::super::{BlendConfig, BlendedRoll, ImuSample, RollEstimator};
     use crate::kinematics::{Attitude, AttitudeRates, Ned};
-    use crate::G;
 
     /// Lean amplitude (40 degrees) and period (60 s: a roll rate up to
     /// 0.07 rad/s, under the gate about half of each weave) of the weave below.
@@ -189,62 +188,29 @@ mod tests {
     /// only the ratio is wrong. The straights pin the yaw bias, whose
     /// offset `v b_z/g` in the balance is as even in the lean as the share's.
     fn weave(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
-        let w = 2.0 * core::f64::consts::PI / PERIOD;
-        let t = t % (PERIOD + STRAIGHT);
-        let on = if t < PERIOD { 1.0 } else { 0.0 };
-        balanced(on * AMP * (w * t).sin(), on * AMP * w * (w * t).cos())
+        synth::weave(t, AMP, PERIOD, 1.0, STRAIGHT)
     }
 
-    /// Level, constant-speed running balanced at the lean `phi` (no lead):
-    /// yaw rate `g tan(phi) / V`, roll rate `roll_rate`.
-    fn balanced(phi: f64, roll_rate: f64) -> (Attitude, AttitudeRates, f64, Ned) {
-        let r = G * phi.tan() / V;
-        (
-            Attitude {
-                yaw: 0.0,
-                roll: phi,
-                pitch: 0.0,
-            },
-            AttitudeRates {
-                yaw: r,
-                roll: roll_rate,
-                pitch: 0.0,
-            },
-            V,
-            Ned {
-                n: 0.0,
-                e: V * r,
-                d: 0.0,
-            },
-        )
+    /// The pitch gyros reading `a` of the yaw rate (the yaw gyro square):
+    /// y, y45 = (wy + wz)/sqrt 2 and z45 = (wz - wy)/sqrt 2, each with wy
+    /// read as wy + a wz, so the least-squares wy has share a.
+    fn pitch_reads_yaw(s: &mut ImuSample, a: f64) {
+        let wz = s.gyro_z.unwrap();
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        s.gyro_y = s.gyro_y.map(|w| w + a * wz);
+        s.gyro_y45 = s.gyro_y45.map(|w| w + h * a * wz);
+        s.gyro_z45 = s.gyro_z45.map(|w| w - h * a * wz);
     }
 
     /// Roll RMSE over the last half and the learnt shares, with the pitch
-    /// gyros reading `a` of the yaw rate (the yaw gyro square).
+    /// gyros reading `a` of the yaw rate ([`pitch_reads_yaw`]).
     fn ride(a: f64, std: f64) -> (f64, [f64; 2]) {
         let mut f = BlendedRoll::new(BlendConfig {
             ratio_share_std: std,
             ..BlendConfig::default()
         });
-        let (dt, n) = (0.01, 60_000);
-        let (mut se, mut m) = (0.0, 0);
-        for k in 0..n {
-            let t = k as f64 * dt;
-            let (mut s, att) = sample(weave, t, dt, [0.0; 5]);
-            let wz = s.gyro_z.unwrap();
-            // y, y45 = (wy + wz)/sqrt 2 and z45 = (wz - wy)/sqrt 2, each
-            // with wy read as wy + a wz: the least-squares wy has share a.
-            let h = core::f64::consts::FRAC_1_SQRT_2;
-            s.gyro_y = s.gyro_y.map(|w| w + a * wz);
-            s.gyro_y45 = s.gyro_y45.map(|w| w + h * a * wz);
-            s.gyro_z45 = s.gyro_z45.map(|w| w - h * a * wz);
-            let e = f.update(&s);
-            if k >= n / 2 {
-                se += (e.roll - att.roll).powi(2);
-                m += 1;
-            }
-        }
-        ((se / m as f64).sqrt(), f.ratio_shares())
+        let rmse = rmse_second_half(&mut f, weave, 0.01, 60_000, |s| pitch_reads_yaw(s, a));
+        (rmse, f.ratio_shares())
     }
 
     /// The gate is open strictly inside both bounds, in either direction,
@@ -287,20 +253,16 @@ mod tests {
 
     /// The shares learnt over a ramp from upright to 0.5 rad at roll rate
     /// `w` (motion `m`), the pitch gyros reading 0.04 of the yaw rate.
-    fn shares_after_ramp(m: super::super::synth::Motion, w: f64) -> [f64; 2] {
+    fn shares_after_ramp(m: Motion, w: f64) -> [f64; 2] {
         let mut f = BlendedRoll::new(BlendConfig {
             ratio_share_std: 0.03,
             ..BlendConfig::default()
         });
-        let (a, dt) = (0.04, 0.01);
-        let h = core::f64::consts::FRAC_1_SQRT_2;
+        let dt = 0.01;
         let n = (0.5 / w / dt) as usize;
         for k in 0..n {
             let (mut s, _) = sample(m, k as f64 * dt, dt, [0.0; 5]);
-            let wz = s.gyro_z.unwrap();
-            s.gyro_y = s.gyro_y.map(|x| x + a * wz);
-            s.gyro_y45 = s.gyro_y45.map(|x| x + h * a * wz);
-            s.gyro_z45 = s.gyro_z45.map(|x| x - h * a * wz);
+            pitch_reads_yaw(&mut s, 0.04);
             f.update(&s);
         }
         f.ratio_shares()

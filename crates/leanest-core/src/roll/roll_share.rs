@@ -73,10 +73,9 @@ pub(super) fn share_pitch_rate(c: &super::BlendConfig, gyro_y: Option<f64>, zero
 
 #[cfg(test)]
 mod tests {
-    use super::super::synth::{sample, V};
+    use super::super::synth::{self, rmse_second_half, sample};
     use super::super::{BlendConfig, BlendedRoll, RollEstimator};
     use crate::kinematics::{Attitude, AttitudeRates, Ned};
-    use crate::G;
 
     /// Lean amplitude (40 degrees) and period (8 s) of the weave, and the
     /// straight (upright) running between weaves, s.
@@ -91,30 +90,7 @@ mod tests {
     /// = v psi_dot/g`, level, constant speed, no lead), so the speed
     /// measurement is exact and only the roll gyro is wrong.
     fn weave(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
-        let w = 2.0 * core::f64::consts::PI / PERIOD;
-        let t = t % (WEAVES * PERIOD + STRAIGHT);
-        let on = if t < WEAVES * PERIOD { 1.0 } else { 0.0 };
-        let (phi, rate) = (on * AMP * (w * t).sin(), on * AMP * w * (w * t).cos());
-        let r = G * phi.tan() / V;
-        // Yaw rate r about the vertical: body wy = sin(phi) r, wz = cos(phi) r.
-        (
-            Attitude {
-                yaw: 0.0,
-                roll: phi,
-                pitch: 0.0,
-            },
-            AttitudeRates {
-                yaw: r,
-                roll: rate,
-                pitch: 0.0,
-            },
-            V,
-            Ned {
-                n: 0.0,
-                e: V * r,
-                d: 0.0,
-            },
-        )
+        synth::weave(t, AMP, PERIOD, WEAVES, STRAIGHT)
     }
 
     /// Roll RMSE over the last half and the learnt share, the roll gyro
@@ -124,19 +100,11 @@ mod tests {
             roll_share_std: std,
             ..BlendConfig::default()
         });
-        let (dt, n) = (0.01, 60_000);
-        let (mut se, mut m) = (0.0, 0);
-        for k in 0..n {
-            let (mut smp, att) = sample(weave, k as f64 * dt, dt, [0.0; 5]);
+        let rmse = rmse_second_half(&mut f, weave, 0.01, 60_000, |smp| {
             let wy = smp.gyro_y.unwrap();
             smp.gyro_x += s * wy;
-            let e = f.update(&smp);
-            if k >= n / 2 {
-                se += (e.roll - att.roll).powi(2);
-                m += 1;
-            }
-        }
-        ((se / m as f64).sqrt(), f.roll_share())
+        });
+        (rmse, f.roll_share())
     }
 
     /// Off, the share's drift `s wy` (`wy = g sin(phi) tan(phi)/v`: mean

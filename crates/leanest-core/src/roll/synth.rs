@@ -95,6 +95,69 @@ pub fn steady_left_turn(t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
     )
 }
 
+/// Level, constant-speed (`V`) running balanced at the lean `phi` (no
+/// lead: `tan(phi) = V psi_dot / g`, so the yaw rate is `g tan(phi) / V`),
+/// with roll rate `roll_rate`.
+pub fn balanced(phi: f64, roll_rate: f64) -> (Attitude, AttitudeRates, f64, Ned) {
+    let r = G * phi.tan() / V;
+    (
+        Attitude {
+            yaw: 0.0,
+            roll: phi,
+            pitch: 0.0,
+        },
+        AttitudeRates {
+            yaw: r,
+            roll: roll_rate,
+            pitch: 0.0,
+        },
+        V,
+        Ned {
+            n: 0.0,
+            e: V * r,
+            d: 0.0,
+        },
+    )
+}
+
+/// At time `t`: `weaves` periods of the weave `phi = amp sin(2 pi t /
+/// period)`, then `straight` s upright, repeated; [`balanced`] at every
+/// instant, so a speed-based lean is exact.
+pub fn weave(
+    t: f64,
+    amp: f64,
+    period: f64,
+    weaves: f64,
+    straight: f64,
+) -> (Attitude, AttitudeRates, f64, Ned) {
+    let w = 2.0 * core::f64::consts::PI / period;
+    let t = t % (weaves * period + straight);
+    let on = if t < weaves * period { 1.0 } else { 0.0 };
+    balanced(on * amp * (w * t).sin(), on * amp * w * (w * t).cos())
+}
+
+/// Roll RMSE of `e` over the second half of `n` samples of `m` `dt` apart,
+/// each sample passed through `edit` (a sensor's error) first.
+pub fn rmse_second_half<E: super::RollEstimator>(
+    e: &mut E,
+    m: Motion,
+    dt: f64,
+    n: usize,
+    edit: impl Fn(&mut ImuSample),
+) -> f64 {
+    let (mut se, mut count) = (0.0, 0);
+    for k in 0..n {
+        let (mut s, att) = sample(m, k as f64 * dt, dt, [0.0; 5]);
+        edit(&mut s);
+        let est = e.update(&s);
+        if k >= n / 2 {
+            se += (est.roll - att.roll).powi(2);
+            count += 1;
+        }
+    }
+    (se / count.max(1) as f64).sqrt()
+}
+
 /// Straight, upright, constant speed.
 pub fn straight(_t: f64) -> (Attitude, AttitudeRates, f64, Ned) {
     (
