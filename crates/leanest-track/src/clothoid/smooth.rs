@@ -146,6 +146,12 @@ impl Default for SmoothConfig {
             // the 1 Hz medians 5.22 / 4.63 / 3.35 -> 5.50 / 4.61 / 3.35
             // and p95 9.22 / 10.73 / 9.39 -> 8.91 / 10.73 / 9.91: still
             // worse on the descent median and the mountain p95, so off.
+            // Re-measured (`GPSPEAK_GCV=1 target/release/examples/gps_peak
+            // --draws 20 --worst 0`, tune, 1 Hz bicycle draws, loaded
+            // machine; OCP median / p95, off -> on): descent 4.72 / 7.13
+            // -> 4.52 / 6.12, criterium 3.96 / 5.82 -> 4.04 / 5.77,
+            // mountain 3.40 / 5.53 -> 3.40 / 5.79: the criterium median
+            // and the mountain p95 worse, so still off.
             lambda_from_fixes: false,
             // Off: the shortening alone, positions-only rides (same bench,
             // `--markdown /tmp/gcv_tune.md`, loaded machine): positions-only
