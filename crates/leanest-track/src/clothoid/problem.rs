@@ -6,8 +6,8 @@
 //! matrix is banded (half-bandwidth 7) and each iteration costs time
 //! linear in the ride length; the stiff continuity penalty `W` leaves gaps
 //! of order `σ/W²`, reported as [`super::ClothoidSpline::max_gap`]. The
-//! Jacobian is analytic, from the Fresnel moments: with `θ(w) = θ_j + κ_j w
-//! + (κ_{j+1} - κ_j) w²/(2h)` and `J = [-sin θ, cos θ]`,
+//! Jacobian is analytic, from the Fresnel moments: with
+//! `θ(w) = θ_j + κ_j w + (κ_{j+1} - κ_j) w²/(2h)` and `J = [-sin θ, cos θ]`,
 //! `∂P(u)/∂θ_j = u [-Y_0, X_0]`, `∂P(u)/∂κ_{j+1} = u³/(2h) [-Y_2, X_2]`,
 //! `∂P(u)/∂κ_j = u² [-Y_1, X_1] - u³/(2h) [-Y_2, X_2]`,
 //! arguments `(κ'_j u², κ_j u, θ_j)`. After each accepted step the fixes are
