@@ -299,6 +299,30 @@ pub fn run(
 mod tests {
     use super::*;
 
+    /// Family by family, seed by seed, the kept draws only; an unknown
+    /// family is named.
+    #[test]
+    fn tune_draws_are_each_familys_kept_tune_draws() {
+        let names = ["bicycle-criterium", "bicycle-descent"];
+        let all = tune_draws(&names, 4, |_| true).unwrap();
+        let seeds = Split::Tune.seeds(4);
+        let want: Vec<(&str, u64)> = names
+            .iter()
+            .flat_map(|n| seeds.iter().map(move |&s| (*n, s)))
+            .collect();
+        let got: Vec<(&str, u64)> = all.iter().map(|d| (d.family, d.seed)).collect();
+        assert_eq!(got, want);
+        let kept = tune_draws(&names, 4, one_hz).unwrap();
+        let pairs =
+            |v: &[Draw]| -> Vec<(&str, u64)> { v.iter().map(|d| (d.family, d.seed)).collect() };
+        let one: Vec<Draw> = all.iter().filter(|d| one_hz(d)).cloned().collect();
+        assert_eq!(pairs(&kept), pairs(&one));
+        // The filter did something: these eight draws mix 1 Hz and faster receivers.
+        assert!(!kept.is_empty() && kept.len() < all.len(), "{}", kept.len());
+        let err = tune_draws(&["bicycle-nowhere"], 1, |_| true).unwrap_err();
+        assert!(err.contains("bicycle-nowhere"), "{err}");
+    }
+
     #[test]
     fn one_hz_draws_form_a_subset() {
         let d = DrawScore {
