@@ -29,7 +29,7 @@ use leanest_core::series::interp_clamped;
 use std::time::Instant;
 
 use leanest_pipeline::gps::{estimate, GpsOptions};
-use leanest_sim::population::{family, Draw, MachineClass, FAMILIES};
+use leanest_sim::population::{family, Draw, GnssGrade, MachineClass, Split, FAMILIES};
 use leanest_sim::ride::SimulatedRide;
 use leanest_track::baseline::spline_lean;
 use leanest_track::ocp::pipeline::GpsMethod;
@@ -111,6 +111,35 @@ pub fn describe(d: &Draw) -> String {
         r.lean_smoothing,
         r.body_lean_deg
     )
+}
+
+/// The tune draws the GPS diagnostics (`examples/gps_*.rs`) ride: for
+/// each family of `names` in turn, the draws of the first `n` tune seeds
+/// that `keep` takes, in seed order. An unknown family is an error naming it.
+pub fn tune_draws(
+    names: &[impl AsRef<str>],
+    n: usize,
+    keep: impl Fn(&Draw) -> bool,
+) -> Result<Vec<Draw>, String> {
+    let mut out = Vec::new();
+    for name in names {
+        let name = name.as_ref();
+        let fam = family(name).ok_or_else(|| format!("no family {name}"))?;
+        out.extend(
+            Split::Tune
+                .seeds(n)
+                .into_iter()
+                .map(|s| fam.draw(s))
+                .filter(&keep),
+        );
+    }
+    Ok(out)
+}
+
+/// Whether the draw's receiver logs at 1 Hz (the bike computers and the
+/// phones).
+pub fn one_hz(d: &Draw) -> bool {
+    matches!(d.gnss, GnssGrade::BikeComputer1Hz | GnssGrade::Phone1Hz)
 }
 
 /// The simulated log's fixes as the CSV reader takes them (`gnss_speed`
@@ -269,6 +298,30 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Family by family, seed by seed, the kept draws only; an unknown
+    /// family is named.
+    #[test]
+    fn tune_draws_are_each_familys_kept_tune_draws() {
+        let names = ["bicycle-criterium", "bicycle-descent"];
+        let all = tune_draws(&names, 4, |_| true).unwrap();
+        let seeds = Split::Tune.seeds(4);
+        let want: Vec<(&str, u64)> = names
+            .iter()
+            .flat_map(|n| seeds.iter().map(move |&s| (*n, s)))
+            .collect();
+        let got: Vec<(&str, u64)> = all.iter().map(|d| (d.family, d.seed)).collect();
+        assert_eq!(got, want);
+        let kept = tune_draws(&names, 4, one_hz).unwrap();
+        let pairs =
+            |v: &[Draw]| -> Vec<(&str, u64)> { v.iter().map(|d| (d.family, d.seed)).collect() };
+        let one: Vec<Draw> = all.iter().filter(|d| one_hz(d)).cloned().collect();
+        assert_eq!(pairs(&kept), pairs(&one));
+        // The filter did something: these eight draws mix 1 Hz and faster receivers.
+        assert!(!kept.is_empty() && kept.len() < all.len(), "{}", kept.len());
+        let err = tune_draws(&["bicycle-nowhere"], 1, |_| true).unwrap_err();
+        assert!(err.contains("bicycle-nowhere"), "{err}");
+    }
 
     #[test]
     fn one_hz_draws_form_a_subset() {
