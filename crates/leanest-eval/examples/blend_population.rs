@@ -9,7 +9,8 @@
 //!     [--warping ideal|fitted] [--per-draw] [--dump FAMILY:SEED:FILE.csv] \
 //!     [--grade-time SECONDS] [--tilt-share W] [--rate-scale RAD_S] [--offset-std S]
 //!     [--roll-share-std S]
-//!     [--blend-speed-only]
+//!     [--blend-speed-only] [--blend-only]
+//!     [--gyro-delay SECONDS] [--gyro-delay-truth]
 //! ```
 //!
 //! `--grade-time` sets the blend's pitch term (`EstimatorOptions::
@@ -20,7 +21,15 @@
 //! `--roll-share-std` the prior sigma of the roll gyro's share of the pitch
 //! rate (`roll_share_std`);
 //! `--blend-speed-only` scores only the blend and the speed
-//! method (the AHRS baselines do not depend on it).
+//! method (the AHRS baselines do not depend on it), `--blend-only` the
+//! blend alone. `--gyro-delay` sets the blend's gyro filter delay
+//! (`EstimatorOptions::gyro_delay`); `--gyro-delay-truth` tells it each
+//! draw's true delay instead (the simulated Butterworth's `sqrt(2)/(2 pi
+//! fc)`): a diagnostic that reads truth, never a setting. `--per-draw`
+//! also prints each draw's true delay `d` (diagnostic) and the blend's
+//! effective lag `L = -cov(e, phi')/var(phi')`, the least-squares slope of
+//! its error `e` on the true roll rate (ms; a pure lag `L` makes
+//! `e ~ -L phi'`).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
 //! deciding things, and decisions are made on the tune half. `--warping
@@ -31,7 +40,7 @@
 
 use std::io::Write;
 
-use leanest_core::roll::WarpingFunction;
+use leanest_core::roll::{lowpass_delay, WarpingFunction};
 use leanest_eval::bench::imu::fit_on_ride;
 use leanest_eval::bench::real::percentile;
 use leanest_eval::evaluate::Metrics;
@@ -69,6 +78,8 @@ struct Args {
     offset_std: f64,
     roll_share_std: f64,
     methods: usize,
+    gyro_delay: f64,
+    delay_truth: bool,
 }
 
 fn parse() -> Res<Args> {
@@ -88,6 +99,8 @@ fn parse() -> Res<Args> {
         offset_std: EstimatorOptions::default().grade_offset_std,
         roll_share_std: EstimatorOptions::default().roll_share_std,
         methods: METHODS.len(),
+        gyro_delay: EstimatorOptions::default().gyro_delay,
+        delay_truth: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -103,6 +116,9 @@ fn parse() -> Res<Args> {
             "--offset-std" => a.offset_std = val()?.parse()?,
             "--roll-share-std" => a.roll_share_std = val()?.parse()?,
             "--blend-speed-only" => a.methods = 2,
+            "--blend-only" => a.methods = 1,
+            "--gyro-delay" => a.gyro_delay = val()?.parse()?,
+            "--gyro-delay-truth" => a.delay_truth = true,
             "--dump" => {
                 let v = val()?;
                 let p: Vec<&str> = v.splitn(3, ':').collect();
@@ -136,11 +152,13 @@ fn run(ride: &SimulatedRide, opts: EstimatorOptions) -> Res<Vec<[f64; 12]>> {
     Ok(out)
 }
 
-/// `(rmse, peak)` in degrees of `est` against `roll_ref` after the warm-up.
-fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64)> {
+/// `(rmse, peak)` in degrees of `est` against `roll_ref` after the warm-up,
+/// and the effective lag `L = -cov(e, phi')/var(phi')`, s (module docs;
+/// `phi'` the central difference of `roll_ref`).
+fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64, f64)> {
     let t = ride.column("t").ok_or("no t")?;
     let truth = ride.column("roll_ref").ok_or("no roll_ref")?;
-    let (mut err, mut tr) = (Vec::new(), Vec::new());
+    let (mut err, mut tr, mut rate) = (Vec::new(), Vec::new(), Vec::new());
     let mut j = 0;
     for e in est {
         while j < t.len() && t[j] < e[0] {
@@ -149,11 +167,22 @@ fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64)> {
         if j >= t.len() || t[j] != e[0] || e[0] < t[0] + WARMUP_S {
             continue;
         }
+        if j == 0 || j + 1 >= t.len() {
+            continue;
+        }
         err.push(e[1] - truth[j]);
         tr.push(truth[j]);
+        rate.push((truth[j + 1] - truth[j - 1]) / (t[j + 1] - t[j - 1]));
     }
     let m = Metrics::from_errors(&err, &tr)?.scaled(180.0 / std::f64::consts::PI);
-    Ok((m.rmse, m.peak))
+    let n = err.len().max(1) as f64;
+    let (me, mr) = (err.iter().sum::<f64>() / n, rate.iter().sum::<f64>() / n);
+    let (mut cov, mut var) = (0.0, 0.0);
+    for (e, r) in err.iter().zip(&rate) {
+        cov += (e - me) * (r - mr);
+        var += (r - mr) * (r - mr);
+    }
+    Ok((m.rmse, m.peak, -cov / var))
 }
 
 fn warping(kind: &str) -> Res<WarpingFunction> {
@@ -220,6 +249,7 @@ fn main() -> Res<()> {
         grade_rate_scale: a.rate_scale,
         grade_offset_std: a.offset_std,
         roll_share_std: a.roll_share_std,
+        gyro_delay: a.gyro_delay,
         ..EstimatorOptions::default()
     };
     if let Some((fam, seed, path)) = &a.dump {
@@ -239,11 +269,16 @@ fn main() -> Res<()> {
         return Ok(());
     }
     println!(
-        "tune seeds {:?}, warping {}, grade_time {} s, tilt share {}, warm-up {WARMUP_S} s; RMSE / peak error, deg",
+        "tune seeds {:?}, warping {}, grade_time {} s, tilt share {}, gyro delay {}, warm-up {WARMUP_S} s; RMSE / peak error, deg",
         Split::Tune.seeds(a.seeds).first()..Split::Tune.seeds(a.seeds).last(),
         a.warping,
         a.grade_time,
-        a.tilt_share
+        a.tilt_share,
+        if a.delay_truth {
+            "each draw's true one (diagnostic)".to_string()
+        } else {
+            format!("{} s", a.gyro_delay)
+        }
     );
     for name in &a.families {
         let fam = family(name).ok_or_else(|| format!("no family '{name}'"))?;
@@ -256,11 +291,17 @@ fn main() -> Res<()> {
         for seed in Split::Tune.seeds(a.seeds) {
             let draw = fam.draw(seed);
             let ride = draw.simulate(RATE_HZ, &mut |_| {})?;
-            let mut line = format!("  {seed} {:<8}", draw.imu.name());
+            // The true delay: printed, and passed only with --gyro-delay-truth.
+            let d = lowpass_delay(draw.config.sensors.gyro.bandwidth, 2);
+            let mut line = format!("  {seed} {:<10} d={:4.1}ms", draw.imu.name(), d * 1e3);
             for (k, m) in METHODS.iter().enumerate().take(a.methods) {
-                let s = score(&ride, &run(&ride, opts(*m))?)?;
-                line += &format!(" {}={:.2}/{:.1}", m.name(), s.0, s.1);
-                scores[k].push(s);
+                let mut o = opts(*m);
+                if a.delay_truth {
+                    o.gyro_delay = d;
+                }
+                let s = score(&ride, &run(&ride, o)?)?;
+                line += &format!(" {}={:.2}/{:.1} L={:.1}ms", m.name(), s.0, s.1, s.2 * 1e3);
+                scores[k].push((s.0, s.1));
             }
             if scores[0].last().map(|b| b.0) > scores[1].last().map(|s| s.0) {
                 blend_worse += 1;

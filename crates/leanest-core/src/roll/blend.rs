@@ -126,6 +126,7 @@
 pub use super::blend_config::{lowpass_delay, BlendConfig, LEAN_GAIN_MAX, RATIO_SHARE_STD};
 use super::calibration::{BiasTracker, GyroZero};
 use super::grade::{pitch_from_elevation, GradeFilter, MAX_SIN};
+use super::gyro_delay;
 use super::gyro_lf::ratio_roll;
 use super::kalman::Kalman;
 use super::lead::LeadEstimator;
@@ -590,12 +591,9 @@ impl RollEstimator for BlendedRoll {
         // The roll now, from the state's roll `gyro_delay` ago.
         let d = self.cfg.gyro_delay;
         let share = self.kf.x[8] * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
-        let advance = match wx {
-            Some(w) if d > 0.0 && d.is_finite() => d * (w - self.kf.x[1] - share),
-            _ => 0.0,
-        };
+        let rate = wx.map(|w| w - self.kf.x[1] - share);
         RollEstimate {
-            roll: self.kf.x[0] + advance,
+            roll: gyro_delay::advance(self.kf.x[0], rate, d, c.dt),
             roll_lf_speed: m.speed,
             roll_lf_gyro: m.gyro,
             bias_x: Some(self.cfg.zero.x + self.kf.x[1]),

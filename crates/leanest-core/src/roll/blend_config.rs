@@ -2,6 +2,7 @@
 //! and its defaults, with the bench runs that chose them.
 
 use super::calibration::{GyroZero, TrackerConfig};
+pub use super::gyro_delay::lowpass_delay;
 use super::gyro_lf::DEFAULT_EPS;
 use super::lead::LeanLeadMode;
 use super::speed_lf::DEFAULT_MAX_SENSITIVITY;
@@ -63,12 +64,12 @@ pub struct BlendConfig {
     /// Random-walk density `sqrt(q_kappa)` of the lean gain, 1/sqrt(s).
     pub lean_gain_walk: f64,
     /// Group delay `d` of the gyros' own low-pass (the IMU's digital filter,
-    /// from its datasheet; see [`lowpass_delay`]), s. The filter integrates
-    /// the gyro, so its roll is the roll `d` ago; the output is advanced by
-    /// `d*(wx - b_x)`, the first-order Taylor step. The state is left in the
-    /// gyro's time frame: the learnt lead absorbs the speed measurement's
-    /// share of `d`. The delay cannot be learnt from the ride (gyro-ratio and
-    /// speed only see `tau - d`), so it is given. 0: no compensation.
+    /// from its datasheet; see [`lowpass_delay`]), s. Every gyro is late by
+    /// it, so the filter runs in the gyros' time frame (its roll is the
+    /// roll `d` ago, the learnt lead stays the rider's) and the output is
+    /// advanced by `d*(wx - b_x - s_x wy)`, the first-order Taylor step
+    /// ([`super::gyro_delay`], which derives it and why the ride does not
+    /// tell `d`). 0: no compensation.
     pub gyro_delay: f64,
     /// Time constant `T` of the elevation filter's accelerometer low-pass
     /// ([`super::grade`]), s; 0: the pitch term `sin(theta) wz` of the roll
@@ -119,22 +120,6 @@ pub struct BlendConfig {
 /// sigma: 0.03 is a 2.5 degree tilt, the middle of the phone holders'
 /// 1-3 degrees (sim population) and ten times an automotive unit's.
 pub const RATIO_SHARE_STD: f64 = 0.03;
-
-/// Low-frequency group delay of a Butterworth low-pass of cut-off `fc_hz`
-/// and order 1 or 2, s: `1/(2 pi fc)` and `sqrt(2)/(2 pi fc)` (the slope of
-/// the phase at 0, `-sum(1/p_k)` over the poles `p_k`). 0 for any other
-/// order or a cut-off that is not positive and finite.
-pub fn lowpass_delay(fc_hz: f64, order: u32) -> f64 {
-    if !(fc_hz.is_finite() && fc_hz > 0.0) {
-        return 0.0;
-    }
-    let wc = 2.0 * core::f64::consts::PI * fc_hz;
-    match order {
-        1 => 1.0 / wc,
-        2 => core::f64::consts::SQRT_2 / wc,
-        _ => 0.0,
-    }
-}
 
 impl Default for BlendConfig {
     fn default() -> Self {

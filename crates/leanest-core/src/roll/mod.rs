@@ -25,6 +25,7 @@ pub mod boniolo;
 pub mod calibration;
 pub mod error;
 pub mod grade;
+pub mod gyro_delay;
 pub mod gyro_lf;
 pub mod hf;
 mod kalman;
