@@ -303,7 +303,7 @@ fn main() -> Res<()> {
                 line += &format!(" {}={:.2}/{:.1} L={:.1}ms", m.name(), s.0, s.1, s.2 * 1e3);
                 scores[k].push((s.0, s.1));
             }
-            if scores[0].last().map(|b| b.0) > scores[1].last().map(|s| s.0) {
+            if a.methods > 1 && scores[0].last().map(|b| b.0) > scores[1].last().map(|s| s.0) {
                 blend_worse += 1;
             }
             if a.per_draw {

@@ -156,6 +156,16 @@ impl Default for BlendConfig {
             // give the same tune-half medians and worsts to 0.02 deg
             // (track 0.43 / 1.21-1.23, country 0.55 / 1.43 deg RMSE).
             lean_gain_walk: 0.0005,
+            // Tuned: no population-typical delay wins (cargo run --release
+            // -p leanest-eval --example blend_population -- --seeds 20
+            // --blend-only --gyro-delay D, 2026-12-25, tune seeds
+            // 1000-1019, every motorcycle family, with the plain advance
+            // `d*y`): targets met at D = 0 / 5 / 10 / 15 ms: 10 / 10 / 9 / 8
+            // of 12 (slalom p95 RMSE 0.95 / 1.00 / 1.08 / 1.19: its p95 is
+            // a phone's, whose 5.6 ms the integration's half sample
+            // cancels; track 1.16 / 1.16 / 1.18 / 1.21 and circles 1.12
+            // miss at every D). With the half sample now off, D here is D
+            // + 5 ms there, so 0 stays: the datasheet value is the user's.
             gyro_delay: 0.0,
             // Off in the core's default, which has no measured offset
             // (`grade_offset` 0 takes the accelerometer as exact, which the

@@ -53,7 +53,10 @@
 //! term (tune, `blend_population --per-draw --gyro-delay-truth`, the slope
 //! of the error on the true roll rate): told the true `d`, the slalom's
 //! tactical and phone draws went from a lag of about -1 ms to -5.5 ms,
-//! i.e. `dt/2` = 5 ms too far at 100 Hz. A datasheet's delay is from the
+//! i.e. `dt/2` = 5 ms too far at 100 Hz; with the half sample off, the
+//! slalom's automotive draws' mean RMSE goes 0.52 -> 0.33 deg told the
+//! true `d` (0.36 without it), and the phone and tactical draws stay at
+//! 0.98 and 0.22 (0.99 and 0.27 without it). A datasheet's delay is from the
 //! motion to the sample's time stamp (a decimating filter's averaging
 //! included), so the half sample is the integration's alone, on any IMU.
 //! A delay under half a sample is left alone (the retard it would take,
