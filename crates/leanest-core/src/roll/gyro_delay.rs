@@ -56,7 +56,7 @@
 //! i.e. `dt/2` = 5 ms too far at 100 Hz; with the half sample off, the
 //! slalom's automotive draws' mean RMSE goes 0.52 -> 0.33 deg told the
 //! true `d` (0.36 without it), and the phone and tactical draws stay at
-//! 0.98 and 0.22 (0.99 and 0.27 without it). A datasheet's delay is from the
+//! 0.98 and 0.22 (1.00 and 0.27 without it). A datasheet's delay is from the
 //! motion to the sample's time stamp (a decimating filter's averaging
 //! included), so the half sample is the integration's alone, on any IMU.
 //! A delay under half a sample is left alone (the retard it would take,
