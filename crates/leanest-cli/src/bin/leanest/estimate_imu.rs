@@ -69,7 +69,8 @@ pub struct Args {
     lean_lead: LeanLeadMode,
     /// Group delay of the gyros' own low-pass, s, from the IMU's datasheet
     /// (a second-order Butterworth of bandwidth B delays sqrt(2)/(2 pi B),
-    /// 22.5 ms at 10 Hz); the blend advances its roll by it (0: none).
+    /// 22.5 ms at 10 Hz); the blend advances its roll by it less half a
+    /// sample, its own integration's lead (0: none).
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     gyro_delay: f64,
     // The help (`grade_time_help`) takes its default from the constant;
