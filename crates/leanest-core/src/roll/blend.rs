@@ -129,7 +129,7 @@ use super::calibration::{BiasTracker, GyroZero};
 use super::grade::{pitch_from_elevation, GradeFilter, MAX_SIN};
 use super::gyro_delay;
 use super::gyro_lf::ratio_roll;
-use super::kalman::{Kalman, Sparse};
+use super::kalman::{Kalman, Sparse, VAR_FLOOR};
 use super::lead::LeadEstimator;
 use super::ratio_share::{self, SHARE_MAX};
 use super::roll_share::{learns_roll_share, share_pitch_rate, ROLL_SHARE_MAX};
@@ -161,6 +161,28 @@ struct Blend<const N: usize> {
     grade: GradeFilter,
     seen: bool,
     lean_limit: f64,
+    /// Running means of `dt` and `dt^2` over the samples that integrated
+    /// a roll rate, s and s^2 (0 before the first). The newest-sample sum
+    /// `sum dt_j y_j` runs ahead of the integral by `sum (dt_j^2/2) y'_j`,
+    /// a lead of `<dt^2>/(2 <dt>)` (`roll::gyro_delay`; `dt/2` for a steady
+    /// clock), so a repeated stamp (`dt` 0) or a jittery clock moves no
+    /// output.
+    steps: [f64; 2],
+}
+
+/// Weight of the newest step in [`Blend::steps`]' running means: about
+/// ten samples, a span short against any roll motion, long against a
+/// clock's jitter.
+const STEP_WEIGHT: f64 = 0.1;
+
+/// The step whose half the newest-sample sum leads by, s:
+/// `<dt^2>/<dt>` from [`Blend::steps`] (0 before any).
+fn lead_step([dt, dt2]: [f64; 2]) -> f64 {
+    if dt > 0.0 {
+        dt2 / dt
+    } else {
+        0.0
+    }
 }
 
 /// Outcome of one measurement, for the estimate's internals.
@@ -237,6 +259,7 @@ impl<const N: usize> Blend<N> {
                 .with_rate_scale(cfg.grade_rate_scale),
             seen: false,
             lean_limit: lean_limit(&cfg.warping, cfg.max_sensitivity),
+            steps: [0.0; 2],
         }
     }
 
@@ -289,7 +312,7 @@ impl<const N: usize> Blend<N> {
         };
         // d(phi_dot)/d(b_e) = -(wz - b_z)/cos(phi); 0 when b_e is not learnt,
         // so the filter without it is the five-state one exactly.
-        let ke = if qe > 0.0 || self.kf.p[5][5] > 1e-12 {
+        let ke = if qe > 0.0 || self.kf.p[5][5] > VAR_FLOOR {
             1.0 / cos(x[0].clamp(-1.4, 1.4))
         } else {
             0.0
@@ -503,6 +526,16 @@ impl<const N: usize> RollEstimator for Blend<N> {
                 phi,
             );
             let pitch = self.predict(wx, wy, wz, sg, c.dt);
+            if wx.is_some() {
+                let now = [c.dt, c.dt * c.dt];
+                for (m, x) in self.steps.iter_mut().zip(now) {
+                    *m = if *m > 0.0 {
+                        *m + STEP_WEIGHT * (x - *m)
+                    } else {
+                        x
+                    };
+                }
+            }
             m = self.measure(&c, z, pitch);
         }
         self.seen |= m.speed.is_some() || m.gyro.is_some();
@@ -515,7 +548,7 @@ impl<const N: usize> RollEstimator for Blend<N> {
         let share = share_state(&self.kf.x) * share_pitch_rate(&self.cfg, c.gyro_y, z.y);
         let rate = wx.map(|w| w - self.kf.x[1] - share);
         RollEstimate {
-            roll: gyro_delay::advance(self.kf.x[0], rate, d, c.dt),
+            roll: gyro_delay::advance(self.kf.x[0], rate, d, lead_step(self.steps)),
             roll_lf_speed: m.speed,
             roll_lf_gyro: m.gyro,
             bias_x: Some(self.cfg.zero.x + self.kf.x[1]),

@@ -67,9 +67,11 @@ pub struct BlendConfig {
     /// from its datasheet; see [`lowpass_delay`]), s. Every gyro is late by
     /// it, so the filter runs in the gyros' time frame (its roll is the
     /// roll `d` ago, the learnt lead stays the rider's) and the output is
-    /// advanced by `d*(wx - b_x - s_x wy)`, the first-order Taylor step
-    /// ([`super::gyro_delay`], which derives it and why the ride does not
-    /// tell `d`). 0: no compensation.
+    /// advanced by `max(d - dt/2, 0)*(wx - b_x - s_x wy)`, the first-order
+    /// Taylor step less the half sample the newest-sample integration
+    /// already leads by (`dt` the running step, `<dt^2>/<dt>`; a delay
+    /// under half a sample does nothing; [`super::gyro_delay`], which
+    /// derives it and why the ride does not tell `d`). 0: no compensation.
     pub gyro_delay: f64,
     /// Time constant `T` of the elevation filter's accelerometer low-pass
     /// ([`super::grade`]), s; 0: the pitch term `sin(theta) wz` of the roll
@@ -164,8 +166,9 @@ impl Default for BlendConfig {
             // of 12 (slalom p95 RMSE 0.95 / 1.00 / 1.08 / 1.19: its p95 is
             // a phone's, whose 5.6 ms the integration's half sample
             // cancels; track 1.16 / 1.16 / 1.18 / 1.21 and circles 1.12
-            // miss at every D). With the half sample now off, D here is D
-            // + 5 ms there, so 0 stays: the datasheet value is the user's.
+            // miss at every D). With the half sample now off, a setting D
+            // here is the sweep's D - dt/2 (D - 5 ms at its 100 Hz), so 0
+            // stays: the datasheet value is the user's.
             gyro_delay: 0.0,
             // Off in the core's default, which has no measured offset
             // (`grade_offset` 0 takes the accelerometer as exact, which the

@@ -5,7 +5,8 @@
 //! states only (`Kalman<8>`: 64 covariance entries per update, not 81);
 //! learnt, all nine.
 //!
-//! The eight-state filter is the nine-state one with share 0 to the bit:
+//! The eight-state filter is the nine-state one with share 0 exactly (the
+//! test below compares with `==`, which does not tell -0 from +0):
 //! each sum the ninth state enters gains a term `0*p` or `p*0` (`p` finite),
 //! and `x + 0 = x` exactly in IEEE arithmetic (test below).
 
@@ -86,7 +87,7 @@ impl BlendedRoll {
     /// Covariance of the state. A state not carried (the share, off)
     /// reads as the nine-state filter's inert one: variance at the floor
     /// [`VAR_FLOOR`] (where the nine-state filter sits from its first
-    /// update on), uncorrelated.
+    /// applied correction on; before one, 0 there), uncorrelated.
     pub fn covariance(&self) -> [[f64; 9]; 9] {
         each!(self, b => padded(&b.kf.p))
     }

@@ -43,7 +43,9 @@
 //! newest sample, `phi_k = phi_(k-1) + dt*y_k` (`super::kalman`), and by
 //! Euler-Maclaurin `sum_j dt*y_j = int_0^t y + (dt/2)*y + (dt^2/12)*y' + ...`
 //! (from rest): the right-endpoint rule leads by half a sample. So the
-//! state is the roll at `t - d + dt/2`, and the advance is
+//! state is the roll at `t - d + dt/2`, and the advance is (for an
+//! uneven clock the sum leads by `sum (dt_j^2/2) y'_j`, i.e. `dt` below is
+//! `<dt^2>/<dt>` over the last samples, which the blend keeps)
 //!
 //! ```text
 //! phi(t) ~ phi_k + max(d - dt/2, 0)*y_k,
@@ -52,11 +54,12 @@
 //! off by `(d^2/2 - dt^2/12) phi''` when `d >= dt/2`. Measured before this
 //! term (tune, `blend_population --per-draw --gyro-delay-truth`, the slope
 //! of the error on the true roll rate): told the true `d`, the slalom's
-//! tactical and phone draws went from a lag of about -1 ms to -5.5 ms,
-//! i.e. `dt/2` = 5 ms too far at 100 Hz; with the half sample off, the
-//! slalom's automotive draws' mean RMSE goes 0.52 -> 0.33 deg told the
-//! true `d` (0.36 without it), and the phone and tactical draws stay at
-//! 0.98 and 0.22 (1.00 and 0.27 without it). A datasheet's delay is from the
+//! tactical and phone draws went from a lag of -0.0 and -0.7 ms to -4.5
+//! and -6.4 ms, i.e. `dt/2` = 5 ms too far at 100 Hz; with the half sample
+//! off, the slalom's automotive draws' mean RMSE goes 0.52 -> 0.33 deg
+//! told the true `d` (0.36 with the plain advance `d*y_k`), and the phone
+//! and tactical draws' mean stays at 0.98 and 0.22, as without any advance
+//! (1.00 and 0.27 with the plain one). A datasheet's delay is from the
 //! motion to the sample's time stamp (a decimating filter's averaging
 //! included), so the half sample is the integration's alone, on any IMU.
 //! A delay under half a sample is left alone (the retard it would take,
@@ -88,7 +91,7 @@ pub fn lowpass_delay(fc_hz: f64, order: u32) -> f64 {
 }
 
 /// The roll now from the filter's roll `roll_f`, integrated with the
-/// newest sample of step `dt` from gyros late by `d` s, and the late roll
+/// newest sample of (mean) step `dt` from gyros late by `d` s, and the late roll
 /// rate `rate` (bias and share removed): `roll_f + max(d - dt/2, 0)*rate`
 /// (module docs). `roll_f` itself without a rate, or when `d` or `dt` is
 /// not finite or `d` not positive (an unvalidated setting changes nothing).
@@ -105,6 +108,8 @@ pub fn advance(roll_f: f64, rate: Option<f64>, d: f64, dt: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::math::{cos, sin};
+    use crate::roll::{BlendConfig, BlendedRoll, ImuSample, RollEstimator};
+    use core::f64::consts::PI;
 
     /// The worst errors after 1 s of [`weave`]'s output (the filter's
     /// transient decays as `exp(-wc t/sqrt(2))`, 1e-19 by then).
@@ -227,5 +232,103 @@ mod tests {
         assert!((advance(0.3, Some(2.0), 0.01, 0.008) - 0.312).abs() < 1e-15);
         // Under half a sample: no retard.
         assert_eq!(advance(0.3, Some(2.0), 0.004, 0.01), 0.3);
+    }
+
+    #[test]
+    fn blend_advances_its_roll_by_the_gyro_delay() {
+        // The roll gyro alone (nothing else to pull the state), `late` s
+        // behind the motion, summed with the newest sample at dt = 0.01 s:
+        // the filter's roll is phi(t - late + dt/2) (roll::gyro_delay), off
+        // by about (late - dt/2)*phi' (0.72 deg here for a 10 Hz
+        // second-order filter's 22.5 ms); advancing by the delay less the
+        // half sample leaves (d^2/2 - dt^2/12)*phi'' (0.02 deg).
+        let d = lowpass_delay(10.0, 2);
+        assert!((d - 0.0225).abs() < 1e-4, "{d}");
+        assert!((lowpass_delay(10.0, 1) - 1.0 / (20.0 * PI)).abs() < 1e-15);
+        for (fc, order) in [(0.0, 2), (f64::NAN, 1), (10.0, 3)] {
+            assert_eq!(lowpass_delay(fc, order), 0.0);
+        }
+        let (a, w, dt) = (0.4, 1.8, 0.01);
+        // Worst difference from the true roll after the first second.
+        let run = |late: f64, delay: f64| {
+            let mut est = BlendedRoll::new(BlendConfig {
+                gyro_delay: delay,
+                ..Default::default()
+            });
+            let mut worst: f64 = 0.0;
+            for k in 0..2000 {
+                let t = k as f64 * dt;
+                // phi = a (1 - cos(w t)) from rest at t = 0, seen `late` s
+                // late.
+                let sample = ImuSample {
+                    dt,
+                    gyro_x: if t >= late {
+                        a * w * sin(w * (t - late))
+                    } else {
+                        0.0
+                    },
+                    ..Default::default()
+                };
+                let e = est.update(&sample).roll - a * (1.0 - cos(w * t));
+                if t > 1.0 {
+                    worst = worst.max(e.abs());
+                }
+            }
+            worst
+        };
+        let (late, advanced) = (run(d, 0.0), run(d, d));
+        assert!(late > 0.95 * (d - 0.5 * dt) * a * w, "late {late}");
+        assert!(advanced < 0.05 * late, "advanced {advanced} vs late {late}");
+    }
+
+    /// Worst error after the first second of the roll gyro alone on
+    /// `phi = a (1 - cos(w t))` (a = 0.4 rad, w = 1.8 rad/s), read `late` s
+    /// late, with the steps `dts` cycled and the sample `repeat` (if any)
+    /// sent twice, the second time with `dt` 0 (a repeated stamp).
+    fn weave_worst(late: f64, delay: f64, dts: &[f64], repeat: Option<usize>) -> f64 {
+        let (a, w) = (0.4, 1.8);
+        let mut est = BlendedRoll::new(BlendConfig {
+            gyro_delay: delay,
+            ..Default::default()
+        });
+        let (mut t, mut worst) = (0.0, 0.0_f64);
+        for k in 0..2000 {
+            let dt = dts[k % dts.len()];
+            t += dt;
+            let sample = ImuSample {
+                dt,
+                gyro_x: if t >= late {
+                    a * w * sin(w * (t - late))
+                } else {
+                    0.0
+                },
+                ..Default::default()
+            };
+            let first = est.update(&sample).roll;
+            if repeat == Some(k) {
+                let again = est.update(&ImuSample { dt: 0.0, ..sample }).roll;
+                // Nothing was integrated: the same stamp, the same roll.
+                assert!((again - first).abs() < 1e-15, "{first} -> {again}");
+            }
+            if t > 1.0 {
+                worst = worst.max((first - a * (1.0 - cos(w * t))).abs());
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn a_repeated_stamp_or_a_jittery_clock_moves_no_advanced_roll() {
+        let d = lowpass_delay(10.0, 2);
+        // A repeated stamp: the same roll both times (checked inside).
+        let steady = weave_worst(d, d, &[0.01], Some(1500));
+        // Steps alternating 5 and 15 ms (a 10 ms mean): advancing by half of
+        // each step instead of half their mean would add (0.005/2)*a*w =
+        // 0.10 deg of chatter, over five times what the advance leaves.
+        let late = weave_worst(d, 0.0, &[0.005, 0.015], None);
+        let jittery = weave_worst(d, d, &[0.005, 0.015], None);
+        assert!(late > 0.9 * (d - 0.005) * 0.4 * 1.8, "late {late}");
+        assert!(jittery < 0.05 * late, "jittery {jittery} vs late {late}");
+        assert!(steady < 0.05 * late, "steady {steady}");
     }
 }

@@ -39,6 +39,8 @@ impl<const M: usize> Sparse<M> {
     /// The entries `cols` of the full row `h`.
     #[inline(always)]
     pub fn pick<const L: usize>(cols: [usize; M], h: [f64; L]) -> Self {
+        // The dense row's order of summation is what makes it exact.
+        debug_assert!(cols.windows(2).all(|w| w[0] < w[1]), "{cols:?}");
         Sparse {
             cols,
             v: core::array::from_fn(|m| h[cols[m]]),
@@ -66,7 +68,8 @@ impl<const M: usize> Sparse<M> {
     }
 }
 
-/// State and covariance of the blend's filter.
+/// State and covariance of the blend's filter. `p` is written only by
+/// these methods, which keep it exactly symmetric (the updates rely on it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Kalman<const N: usize> {
     /// `[phi, b_x, b_z, ...]`.
@@ -177,6 +180,11 @@ impl<const N: usize> Kalman<N> {
             return;
         }
         let inv = 1.0 / s;
+        // Only this type's methods write `P`, and each keeps it exactly
+        // symmetric: the triangle below relies on it.
+        debug_assert!(
+            (0..N).all(|i| (0..i).all(|j| self.p[i][j].to_bits() == self.p[j][i].to_bits()))
+        );
         for i in 0..N {
             self.x[i] += ph[i] * inv * nu;
         }
@@ -342,6 +350,13 @@ mod rate_tests {
 mod sparse_tests {
     use super::*;
 
+    /// Every entry of the state and covariance the same bits (`==` would
+    /// not tell -0 from +0).
+    fn same_bits<const N: usize>(a: &Kalman<N>, b: &Kalman<N>) -> bool {
+        let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits());
+        same(&a.x, &b.x) && (0..N).all(|i| same(&a.p[i], &b.p[i]))
+    }
+
     /// A sparse row gives the dense row's update to the bit (module docs of
     /// [`Sparse`]), in the predict, the plain and the gated update, on a
     /// full covariance; an entry past the states carried is dropped.
@@ -356,14 +371,14 @@ mod sparse_tests {
             a.predict_rate(Some(0.1), Sparse::dense(k), 0.01, [4e-4; 6]);
             let k9 = [0.0, k[1], k[2], 0.0, 0.0, k[5], 0.0, 0.0, 7.0];
             b.predict_rate(Some(0.1), Sparse::pick([1, 2, 5, 8], k9), 0.01, [4e-4; 6]);
-            assert_eq!(a, b, "predict {n}");
+            assert!(same_bits(&a, &b), "predict {n}");
             a.correct(Sparse::dense(h), 0.01 * x.sin(), 0.04);
             b.correct(Sparse::pick([0, 2, 3, 5], h), 0.01 * x.sin(), 0.04);
-            assert_eq!(a, b, "correct {n}");
+            assert!(same_bits(&a, &b), "correct {n}");
             let g = [1.0, 0.0, 0.7, 0.0, 0.0, 0.0];
             a.correct_gated(Sparse::dense(g), 0.02, 0.01, 5.0);
             b.correct_gated(Sparse::pick([0, 2], g), 0.02, 0.01, 5.0);
-            assert_eq!(a, b, "gated {n}");
+            assert!(same_bits(&a, &b), "gated {n}");
         }
         // Not vacuous: the rows have filled the covariance.
         assert!(a.p[3][5] != 0.0 && a.p[1][3] != 0.0);

@@ -73,8 +73,8 @@ pub(super) fn share_pitch_rate(c: &super::BlendConfig, gyro_y: Option<f64>, zero
 
 #[cfg(test)]
 mod tests {
-    use super::super::synth::{self, rmse_second_half, sample};
-    use super::super::{BlendConfig, BlendedRoll, RollEstimator};
+    use super::super::synth::{self, rmse_second_half};
+    use super::super::{BlendConfig, BlendedRoll};
     use crate::kinematics::{Attitude, AttitudeRates, Ned};
 
     /// Lean amplitude (40 degrees) and period (8 s) of the weave, and the
@@ -131,20 +131,7 @@ mod tests {
         assert!(s0.abs() < s / 10.0, "{s0}");
     }
 
-    /// Not learnt, the share stays exactly 0 and uncorrelated (its variance
-    /// sits at the filter's 1e-12 floor, its cross-covariances exactly 0),
-    /// so every term it enters is a product with 0 and the other states
-    /// evolve as in the eight-state filter. (Checked on the bench, not
-    /// here: the tune slalom's figures were the same to the digit.)
-    #[test]
-    fn off_is_the_eight_state_filter() {
-        let mut f = BlendedRoll::new(BlendConfig::default());
-        for k in 0..3000 {
-            let (smp, _) = sample(weave, k as f64 * 0.01, 0.01, [0.0; 5]);
-            f.update(&smp);
-        }
-        assert_eq!(f.roll_share(), 0.0);
-        let p = f.covariance();
-        assert!((0..8).all(|i| p[8][i] == 0.0 && p[i][8] == 0.0));
-    }
+    // Not learnt, the filter is the eight-state one (the share's terms are
+    // products with exact zeros): `blend_states`'
+    // `eight_states_are_the_nine_with_the_share_off` runs both side by side.
 }

@@ -386,53 +386,6 @@ fn on_a_slope_speed_method_is_exact_and_gyro_method_reads_tan_over_cos() {
     assert!(want - PHI > 0.5 * DEG);
 }
 
-#[test]
-fn blend_advances_its_roll_by_the_gyro_delay() {
-    // The roll gyro alone (nothing else to pull the state), `late` s
-    // behind the motion, summed with the newest sample at dt = 0.01 s:
-    // the filter's roll is phi(t - late + dt/2) (roll::gyro_delay), off
-    // by about (late - dt/2)*phi' (0.72 deg here for a 10 Hz
-    // second-order filter's 22.5 ms); advancing by the delay less the
-    // half sample leaves (d^2/2 - dt^2/12)*phi'' (0.02 deg).
-    let d = super::lowpass_delay(10.0, 2);
-    assert!((d - 0.0225).abs() < 1e-4, "{d}");
-    assert!((super::lowpass_delay(10.0, 1) - 1.0 / (20.0 * PI)).abs() < 1e-15);
-    for (fc, order) in [(0.0, 2), (f64::NAN, 1), (10.0, 3)] {
-        assert_eq!(super::lowpass_delay(fc, order), 0.0);
-    }
-    let (a, w, dt) = (0.4, 1.8, 0.01);
-    // Worst difference from the true roll after the first second.
-    let run = |late: f64, delay: f64| {
-        let mut est = BlendedRoll::new(BlendConfig {
-            gyro_delay: delay,
-            ..Default::default()
-        });
-        let mut worst: f64 = 0.0;
-        for k in 0..2000 {
-            let t = k as f64 * dt;
-            // phi = a (1 - cos(w t)) from rest at t = 0, seen `late` s
-            // late.
-            let sample = ImuSample {
-                dt,
-                gyro_x: if t >= late {
-                    a * w * sin(w * (t - late))
-                } else {
-                    0.0
-                },
-                ..Default::default()
-            };
-            let e = est.update(&sample).roll - a * (1.0 - cos(w * t));
-            if t > 1.0 {
-                worst = worst.max(e.abs());
-            }
-        }
-        worst
-    };
-    let (late, advanced) = (run(d, 0.0), run(d, d));
-    assert!(late > 0.95 * (d - 0.5 * dt) * a * w, "late {late}");
-    assert!(advanced < 0.05 * late, "advanced {advanced} vs late {late}");
-}
-
 use crate::kinematics::{Attitude, AttitudeRates, Ned};
 
 /// Balance lean of [`tyre_turn`], rad (35 degrees).
