@@ -76,10 +76,12 @@
 
 // The module is shared with gps_decompose and gps_population; this
 // example uses only its scoring half and the mesh.
+#[path = "gps_common/floor.rs"]
+mod floor;
 #[allow(dead_code)]
 mod gps_common;
 
-use gps_common::floor::{bare, col, fix_stamps, lead_scan, lowpass_rmse, reride, SCAN_LEADS};
+use floor::{bare, col, fix_stamps, lead_scan, lowpass_rmse, reride, SCAN_LEADS};
 use gps_common::{class, group_names, groups, mesh_for, monotone, par_map, rmse_deg, stat, Res};
 use leanest_core::series::interp_clamped;
 use leanest_core::G;

@@ -4,7 +4,7 @@
 //!
 //! The truth is read here as an oracle only, never by an estimator.
 
-use super::{rmse_deg, Res};
+use crate::gps_common::{at, rmse_deg, Res};
 use leanest_eval::bench::split::gps::RATE_HZ;
 use leanest_sim::population::Draw;
 use leanest_sim::ride::SimulatedRide;
@@ -129,7 +129,7 @@ pub fn lead_scan(d: &Draw) -> Res<Vec<f64>> {
     let bare = bare(d, &base)?;
     let t = col(&base, "t")?;
     let ts = fix_stamps(d, &base)?;
-    let truth = super::at(t, col(&base, "roll_ref")?, &ts, 0.0);
+    let truth = at(t, col(&base, "roll_ref")?, &ts, 0.0);
     let bare_roll = col(&bare, "roll_ref")?;
     let own = d.config.rider.lean_lead + d.config.sensors.gnss.latency;
     let mut skipped = 0;

@@ -2,12 +2,10 @@
 //! share: a draw ridden as `bench gps --split` rides it, the truth read at
 //! the estimate's stamps, the RMSE in degrees, the best shift of a reading,
 //! a two-thread map over the draws, the groups a draw counts in and the
-//! median / p95 of a column; [`floor`], `gps_floor`'s truth floors.
+//! median / p95 of a column. (`gps_floor`'s truth floors, `floor.rs`
+//! here, are declared from `gps_floor` alone.)
 //!
 //! The truth is read here only to score; nothing of it reaches an estimate.
-
-#[allow(dead_code)] // gps_floor's alone
-pub mod floor;
 
 use leanest_core::series::interp_clamped;
 use leanest_eval::bench::split::gps::{fixes_of, vehicle_preset, RATE_HZ};
