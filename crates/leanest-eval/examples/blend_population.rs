@@ -29,7 +29,7 @@
 //! also prints each draw's true delay `d` (diagnostic) and the blend's
 //! effective lag `L = -cov(e, phi')/var(phi')`, the least-squares slope of
 //! its error `e` on the true roll rate (ms; a pure lag `L` makes
-//! `e ~ -L phi'`).
+//! `e ~ -L phi'`; `n/a` when the true roll rate is constant).
 //!
 //! Only tune seeds (`Split::Tune`, 1000..2000) are ridden: this tool is for
 //! deciding things, and decisions are made on the tune half. `--warping
@@ -154,8 +154,9 @@ fn run(ride: &SimulatedRide, opts: EstimatorOptions) -> Res<Vec<[f64; 12]>> {
 
 /// `(rmse, peak)` in degrees of `est` against `roll_ref` after the warm-up,
 /// and the effective lag `L = -cov(e, phi')/var(phi')`, s (module docs;
-/// `phi'` the central difference of `roll_ref`).
-fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64, f64)> {
+/// `phi'` the central difference of `roll_ref`), `None` when `var(phi')`
+/// is 0 (no roll rate to regress on).
+fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64, Option<f64>)> {
     let t = ride.column("t").ok_or("no t")?;
     let truth = ride.column("roll_ref").ok_or("no roll_ref")?;
     let (mut err, mut tr, mut rate) = (Vec::new(), Vec::new(), Vec::new());
@@ -182,7 +183,7 @@ fn score(ride: &SimulatedRide, est: &[[f64; 12]]) -> Res<(f64, f64, f64)> {
         cov += (e - me) * (r - mr);
         var += (r - mr) * (r - mr);
     }
-    Ok((m.rmse, m.peak, -cov / var))
+    Ok((m.rmse, m.peak, (var > 0.0).then(|| -cov / var)))
 }
 
 fn warping(kind: &str) -> Res<WarpingFunction> {
@@ -300,7 +301,9 @@ fn main() -> Res<()> {
                     o.gyro_delay = d;
                 }
                 let s = score(&ride, &run(&ride, o)?)?;
-                line += &format!(" {}={:.2}/{:.1} L={:.1}ms", m.name(), s.0, s.1, s.2 * 1e3);
+                let lag =
+                    s.2.map_or("n/a".to_string(), |l| format!("{:.1}ms", l * 1e3));
+                line += &format!(" {}={:.2}/{:.1} L={lag}", m.name(), s.0, s.1);
                 scores[k].push((s.0, s.1));
             }
             if a.methods > 1 && scores[0].last().map(|b| b.0) > scores[1].last().map(|s| s.0) {
@@ -310,10 +313,15 @@ fn main() -> Res<()> {
                 println!("{line}");
             }
         }
-        println!(
-            "{name} ({} draws; blend RMSE worse than speed on {blend_worse})",
-            a.seeds
-        );
+        // The count compares blend with speed: only when speed ran too.
+        if a.methods > 1 {
+            println!(
+                "{name} ({} draws; blend RMSE worse than speed on {blend_worse})",
+                a.seeds
+            );
+        } else {
+            println!("{name} ({} draws)", a.seeds);
+        }
         println!(
             "  {:<9} {:>15} {:>15} {:>15}",
             "method", "median", "p95", "worst"
