@@ -28,9 +28,14 @@ pub(super) const NV: usize = 4;
 /// first (one each, in order), then per segment two position continuity
 /// rows, one heading continuity row and one curvature-rate penalty row.
 pub(super) struct Problem<'a> {
+    /// The fixes, planar `[x, y]` in m, in ride order.
     pub(super) z: &'a [[f64; 2]],
+    /// Arc length of every segment (the knot spacing), m.
     pub(super) h: f64,
+    /// Number of segments (`k + 1` knots, `NV * (k + 1)` unknowns).
     pub(super) k: usize,
+    /// The fit's settings; `cfg.lambda` is the current `λ`, m³ (the GCV
+    /// search rescales it between solves).
     pub(super) cfg: SmoothConfig,
     /// Each segment's multiplier of `λ` ([`super::speed_penalty`]).
     pub(super) pen_scale: Vec<f64>,
@@ -47,6 +52,8 @@ pub(super) const ROWS_PER_SEGMENT: usize = 4;
 pub(super) const BAND: usize = 7;
 
 impl Problem<'_> {
+    /// Segment `j` at `v`: the clothoid of length `h` from knot `j`'s pose
+    /// and curvature `κ_j`, with curvature rate `(κ_{j+1} - κ_j)/h`, 1/m².
     pub(super) fn segment(&self, v: &[f64], j: usize) -> Clothoid {
         let b = NV * j;
         Clothoid {
@@ -62,6 +69,9 @@ impl Problem<'_> {
     pub(super) fn curvature_steps(&self, v: &[f64]) -> Vec<f64> {
         (0..self.k).map(|j| v[NV * j + 7] - v[NV * j + 3]).collect()
     }
+    /// The segment holding station `s` (arc length, m) and the local arc
+    /// length `u` in it, m; a station outside `[0, k h]` goes to the end
+    /// segment, with `u` outside `[0, h]`.
     pub(super) fn seg_of(&self, s: f64) -> (usize, f64) {
         let j = ((s / self.h).floor().max(0.0) as usize).min(self.k - 1);
         (j, s - j as f64 * self.h)
@@ -139,6 +149,9 @@ impl Problem<'_> {
     }
 }
 
+/// The least-squares cost: the sum of the rows' squared residuals
+/// (dimensionless: the fixes' and continuity rows are scaled by `1/σ`,
+/// the penalty's by `sqrt(λ/h)`).
 fn cost(rows: &[Row]) -> f64 {
     rows.iter().map(|r| r.0 * r.0).sum()
 }
