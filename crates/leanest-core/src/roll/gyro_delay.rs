@@ -249,34 +249,8 @@ mod tests {
             assert_eq!(lowpass_delay(fc, order), 0.0);
         }
         let (a, w, dt) = (0.4, 1.8, 0.01);
-        // Worst difference from the true roll after the first second.
-        let run = |late: f64, delay: f64| {
-            let mut est = BlendedRoll::new(BlendConfig {
-                gyro_delay: delay,
-                ..Default::default()
-            });
-            let mut worst: f64 = 0.0;
-            for k in 0..2000 {
-                let t = k as f64 * dt;
-                // phi = a (1 - cos(w t)) from rest at t = 0, seen `late` s
-                // late.
-                let sample = ImuSample {
-                    dt,
-                    gyro_x: if t >= late {
-                        a * w * sin(w * (t - late))
-                    } else {
-                        0.0
-                    },
-                    ..Default::default()
-                };
-                let e = est.update(&sample).roll - a * (1.0 - cos(w * t));
-                if t > 1.0 {
-                    worst = worst.max(e.abs());
-                }
-            }
-            worst
-        };
-        let (late, advanced) = (run(d, 0.0), run(d, d));
+        let late = weave_worst(d, 0.0, &[dt], None);
+        let advanced = weave_worst(d, d, &[dt], None);
         assert!(late > 0.95 * (d - 0.5 * dt) * a * w, "late {late}");
         assert!(advanced < 0.05 * late, "advanced {advanced} vs late {late}");
     }
