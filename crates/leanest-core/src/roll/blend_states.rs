@@ -86,14 +86,14 @@ impl BlendedRoll {
 
     /// Covariance of the state. A state not carried (the share, off)
     /// reads as the nine-state filter's inert one: variance at the floor
-    /// [`VAR_FLOOR`] (where the nine-state filter sits from its first
-    /// applied correction on; before one, 0 there), uncorrelated.
+    /// 1e-12 (`kalman::VAR_FLOOR`, where the nine-state filter sits from
+    /// its first applied correction on; before one, 0 there), uncorrelated.
     pub fn covariance(&self) -> [[f64; 9]; 9] {
         each!(self, b => padded(&b.kf.p))
     }
 
     /// The roll gyro's share `s_x` of the pitch rate in use
-    /// ([`super::roll_share`]; 0 when not learnt).
+    /// ([`crate::roll::roll_share`]; 0 when not learnt).
     pub fn roll_share(&self) -> f64 {
         each!(self, b => share_state(&b.kf.x))
     }
