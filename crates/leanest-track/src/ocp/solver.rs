@@ -185,53 +185,40 @@ fn rollout_into(
     nx: &mut Vec<State>,
     nu: &mut Vec<Control>,
 ) -> Option<f64> {
+    // Timed and counted as one rollout (`ocp::work`), the nodes it reached
+    // counted inside.
     super::work::timed(
-        || rollout_nodes(track, ivs, xs, us, gains, alpha, bound, p, nx, nu),
+        || {
+            let nk = us.len();
+            nx.clear();
+            nu.clear();
+            let mut x = xs[0];
+            let mut sc = x[ALPHA].sin_cos();
+            let mut j = 0.0;
+            nx.push(x);
+            for k in 0..nk {
+                let g = &gains[k];
+                let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
+                let iv = &ivs[k];
+                j += stage_cost_sc(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, sc);
+                x = step_sc(&x, &u, iv, p, sc);
+                sc = x[ALPHA].sin_cos();
+                if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
+                    super::work::add(|w| w.rollout_nodes += k + 1);
+                    return None;
+                }
+                nx.push(x);
+                nu.push(u);
+            }
+            super::work::add(|w| w.rollout_nodes += nk);
+            j += terminal(&x, p).0;
+            j.is_finite().then_some(j)
+        },
         |w, dt| {
             w.rollouts += 1;
             w.rollout_time += dt;
         },
     )
-}
-
-/// [`rollout_into`]'s work, counting the nodes it reached.
-#[allow(clippy::too_many_arguments)]
-fn rollout_nodes(
-    track: &Track,
-    ivs: &[Interval],
-    xs: &[State],
-    us: &[Control],
-    gains: &[Gain],
-    alpha: f64,
-    bound: f64,
-    p: &Params,
-    nx: &mut Vec<State>,
-    nu: &mut Vec<Control>,
-) -> Option<f64> {
-    let nk = us.len();
-    nx.clear();
-    nu.clear();
-    let mut x = xs[0];
-    let mut sc = x[ALPHA].sin_cos();
-    let mut j = 0.0;
-    nx.push(x);
-    for k in 0..nk {
-        let g = &gains[k];
-        let u = us[k] + g.ff * alpha + g.fb * (x - xs[k]);
-        let iv = &ivs[k];
-        j += stage_cost_sc(&x, &u, &iv.start, speed_ref(track, k, p), iv.h, p, sc);
-        x = step_sc(&x, &u, iv, p, sc);
-        sc = x[ALPHA].sin_cos();
-        if !admissible_cos(&x, sc.1, iv.end.curvature, p) || j > bound {
-            super::work::add(|w| w.rollout_nodes += k + 1);
-            return None;
-        }
-        nx.push(x);
-        nu.push(u);
-    }
-    super::work::add(|w| w.rollout_nodes += nk);
-    j += terminal(&x, p).0;
-    j.is_finite().then_some(j)
 }
 
 /// A trajectory and how its solve ended.
